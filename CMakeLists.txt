@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(avoidlab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(AVOIDLAB_WERROR "Treat compiler warnings as errors" OFF)
+option(AVOIDLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings are attached per target through this interface library, never as
+# global flags.
+add_library(avoidlab_warnings INTERFACE)
+target_compile_options(avoidlab_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${AVOIDLAB_WERROR}>:-Werror>)
+
+# The git revision goes into every manifest.json.
+execute_process(
+  COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE AVOIDLAB_GIT_HASH
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(
+  COMMAND git status --porcelain --untracked-files=no
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE AVOIDLAB_GIT_DIRTY
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT AVOIDLAB_GIT_HASH)
+  set(AVOIDLAB_GIT_HASH "unknown")
+elseif(AVOIDLAB_GIT_DIRTY)
+  set(AVOIDLAB_GIT_HASH "${AVOIDLAB_GIT_HASH}-dirty")
+endif()
+
+add_subdirectory(common)
+add_subdirectory(plant)
+add_subdirectory(estimators)
+add_subdirectory(guidance)
+add_subdirectory(sim)
+add_subdirectory(apps)
+
+if(AVOIDLAB_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,230 @@
+#include "apps/commands.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "apps/report.h"
+#include "sim/config_io.h"
+#include "sim/output_files.h"
+#include "sim/paper_reproduction.h"
+#include "sim/run_table.h"
+#include "sim/study.h"
+#include "sim/trace_writer.h"
+
+namespace avoidlab {
+namespace {
+
+int BadInput(const Status& s) {
+  std::cerr << "avoidlab: error: " << s.reason() << "\n";
+  return kExitBadInput;
+}
+
+int Failure(const Status& s) {
+  std::cerr << "avoidlab: failed: " << s.reason() << "\n";
+  return kExitFailure;
+}
+
+// Refuses an --out that exists and is not a directory, before any work.
+Status CheckOutputDirectory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) &&
+      !std::filesystem::is_directory(dir, ec)) {
+    return Status::Error(
+        fmt::format("--out {}: exists and is not a directory", dir.string()));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+int RunCommand(const SharedFlags& flags, const RunFlags& run,
+               const nlohmann::json& invocation) {
+  Config config;
+  if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
+  if (run.run_index < 0) {
+    return BadInput(Status::Error("--run-index must be >= 0"));
+  }
+  const std::filesystem::path out = OutputDirectory(flags, "run");
+  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
+
+  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
+  const auto t0 = std::chrono::steady_clock::now();
+  TraceWriter trace;
+  const EpisodeResult result =
+      RunEpisode(config, static_cast<std::uint64_t>(config.monte_carlo.seed),
+                 static_cast<std::uint64_t>(run.run_index), &trace);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+
+  if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
+  const int obstacles = static_cast<int>(result.obstacles.size());
+  Status s = WriteFileAtomic(out / "trace.csv", trace.csv());
+  if (s.ok()) {
+    s = WriteFileAtomic(out / "runs.csv",
+                        RunsCsvHeader(obstacles) + RunsCsvRow(result));
+  }
+  if (s.ok()) {
+    nlohmann::json summary = SummaryToJson(Summarize({result}));
+    summary["run_index"] = run.run_index;
+    s = WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
+  }
+  if (s.ok()) {
+    nlohmann::json manifest = MakeManifest(
+        config, invocation, 1, started,
+        UtcTimestamp(std::chrono::system_clock::now()), wall);
+    manifest["run_index"] = run.run_index;
+    s = WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+  }
+  if (!s.ok()) return Failure(s);
+
+  std::cout << fmt::format(
+      "run {} (seed {}): {}{}\n  flight {:.2f} s, destination miss {:.2f} m\n",
+      run.run_index, config.monte_carlo.seed,
+      kRunStatusNames[static_cast<int>(result.status)],
+      result.reason.empty() ? "" : " (" + result.reason + ")",
+      result.final_time, result.destination_miss);
+  for (int i = 0; i < obstacles; ++i) {
+    const ObstacleOutcome& o = result.obstacles[i];
+    int best = 0;
+    for (int b = kBandCount; b >= 1; --b) {
+      if (BandSuccess(result, b, i)) best = b;
+    }
+    std::cout << fmt::format(
+        "  obstacle {}: closest approach {:.2f} m = {:.1f}% of d at t={:.2f} "
+        "s, smoothed estimate error there {:.2f} m; {}\n",
+        i + 1, o.closest_approach, 100.0 * o.closest_approach / o.safety_radius,
+        o.time_of_closest_approach, o.estimate_error_at_closest,
+        best ? fmt::format("inside S-{}", best) : std::string("outside S-5"));
+  }
+  std::cout << "  wrote " << (out / "trace.csv").string() << "\n";
+  return kExitOk;
+}
+
+int MonteCarloCommand(const SharedFlags& flags,
+                      const nlohmann::json& invocation) {
+  Config config;
+  if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
+  const std::filesystem::path out = OutputDirectory(flags, "mc");
+  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
+  StudyRequest request{config, "mc", out, flags.quiet, invocation};
+  StudyOutcome outcome;
+  if (Status s = RunStudy(request, outcome); !s.ok()) return Failure(s);
+  std::cout << StudyReport(
+      fmt::format("Monte Carlo: {} obstacle(s), {} guidance, {} runs, seed {}",
+                  config.scenario.obstacles,
+                  kGuidanceLawNames[static_cast<int>(config.guidance.law)],
+                  config.monte_carlo.runs, config.monte_carlo.seed),
+      outcome);
+  std::cout << "  wrote " << out.string() << "/{runs.csv,summary.json,"
+            << "manifest.json}\n";
+  return kExitOk;
+}
+
+int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
+                     const nlohmann::json& invocation) {
+  Config base;
+  if (Status s = ResolveConfig(flags, base); !s.ok()) return BadInput(s);
+  for (int table : reproduce.tables) {
+    if (table < 2 || table > 4) {
+      return BadInput(Status::Error(
+          fmt::format("--tables: {} is not one of 2, 3, 4", table)));
+    }
+  }
+  const std::filesystem::path out = OutputDirectory(flags, "reproduce");
+  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
+
+  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string report;
+  nlohmann::json combined;
+  combined["runs_per_study"] = base.monte_carlo.runs;
+  combined["seed"] = base.monte_carlo.seed;
+  int threads = 1;
+  for (int table : {2, 3, 4}) {
+    if (std::find(reproduce.tables.begin(), reproduce.tables.end(), table) ==
+        reproduce.tables.end()) {
+      continue;
+    }
+    std::vector<const PaperStudy*> studies;
+    for (const PaperStudy& st : kPaperStudies) {
+      if (st.table == table) studies.push_back(&st);
+    }
+    std::vector<StudyOutcome> outcomes(studies.size());
+    std::vector<const StudyOutcome*> outcome_ptrs;
+    for (std::size_t k = 0; k < studies.size(); ++k) {
+      StudyRequest request{PaperStudyConfig(base, *studies[k]),
+                           std::string(studies[k]->id),
+                           out / std::string(studies[k]->id), flags.quiet,
+                           invocation};
+      if (Status s = RunStudy(request, outcomes[k]); !s.ok()) return Failure(s);
+      threads = outcomes[k].threads;
+      outcome_ptrs.push_back(&outcomes[k]);
+      nlohmann::json entry = SummaryToJson(outcomes[k].summary);
+      entry["table"] = table;
+      entry["published_percent"] = studies[k]->published;
+      entry["published_columns"] =
+          studies[k]->published_columns == 1
+              ? nlohmann::json::array({"obstacle 1"})
+              : nlohmann::json::array({"obstacle 1", "obstacle 2", "both"});
+      entry["wall_seconds"] = outcomes[k].wall_seconds;
+      combined["studies"][std::string(studies[k]->id)] = entry;
+    }
+    const std::string text = PaperTableReport(table, studies, outcome_ptrs);
+    std::cout << text << "\n" << std::flush;
+    report += text + "\n";
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+  const std::string closing = fmt::format(
+      "Total wall time {:.1f} s on {} threads. Published numbers: Padhi & "
+      "Gupta 2012, Tables 2-4 (1000 runs each). Choices the paper leaves "
+      "open: experiments/paper/ASSUMPTIONS.md.\n",
+      wall, threads);
+  std::cout << closing;
+  report += closing;
+  combined["wall_seconds"] = wall;
+  Status s = WriteFileAtomic(out / "tables.txt", report);
+  if (s.ok()) s = WriteFileAtomic(out / "summary.json", combined.dump(2) + "\n");
+  if (s.ok()) {
+    s = WriteFileAtomic(
+        out / "manifest.json",
+        MakeManifest(base, invocation, threads, started,
+                     UtcTimestamp(std::chrono::system_clock::now()), wall)
+                .dump(2) +
+            "\n");
+  }
+  if (!s.ok()) return Failure(s);
+  std::cout << "Wrote " << out.string() << "/{tables.txt,summary.json,"
+            << "manifest.json} and one folder per study.\n";
+  return kExitOk;
+}
+
+int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags) {
+  Config config;
+  if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
+  if (config_flags.keys) {
+    std::cout << ConfigKeysMarkdown(config);
+  } else {
+    std::cout << DumpConfigToml(config);
+  }
+  return kExitOk;
+}
+
+int EstimatorsCommand() {
+  Config defaults;
+  std::cout << "spherical_ekf  the paper's spherical-coordinate EKF "
+               "(eq 18-30); propagator: rk4\n  options ([estimator]):\n";
+  for (const ConfigKey& k : ListConfigKeys(defaults)) {
+    if (k.key.rfind("estimator.", 0) != 0) continue;
+    std::cout << fmt::format("    {:<32} {:<14} {}\n", k.key, k.default_value,
+                             k.allowed);
+  }
+  return kExitOk;
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,118 @@
+#include "apps/report.h"
+
+#include <fmt/format.h>
+
+#include <string_view>
+
+namespace avoidlab {
+namespace {
+
+std::string Cell(const Proportion& p) {
+  return fmt::format("{:5.1f} [{:4.1f}, {:4.1f}]", p.percent, p.lo, p.hi);
+}
+
+std::string Footer(const StudyOutcome& o) {
+  const StudySummary& s = o.summary;
+  std::string out = fmt::format(
+      "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {} threads\n",
+      s.runs, s.ok, s.failed, s.timeouts, o.wall_seconds, o.threads);
+  for (std::size_t i = 0; i < s.closest_approach_ratio.size(); ++i) {
+    const Distribution& d = s.closest_approach_ratio[i];
+    out += fmt::format(
+        "  obstacle {} closest approach D/d: p05 {:.2f}, median {:.2f}, p95 "
+        "{:.2f} (min {:.2f}, max {:.2f})\n",
+        i + 1, d.p05, d.median, d.p95, d.min, d.max);
+  }
+  out += fmt::format("  destination miss [m]: median {:.2f}, p95 {:.2f}, max {:.2f}\n",
+                     s.destination_miss.median, s.destination_miss.p95,
+                     s.destination_miss.max);
+  for (const auto& [reason, count] : s.failure_reasons) {
+    out += fmt::format("  failed {} x: {}\n", count, reason);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string StudyReport(const std::string& title, const StudyOutcome& outcome) {
+  const StudySummary& s = outcome.summary;
+  const std::size_t obstacles = s.bands.size();
+  std::string out = title + "\n";
+  out += "band ";
+  for (std::size_t i = 0; i < obstacles; ++i) {
+    out += fmt::format(" | {:^22}", fmt::format("obstacle {} [95% CI]", i + 1));
+  }
+  if (obstacles > 1) out += fmt::format(" | {:^22}", "all [95% CI]");
+  out += "\n";
+  for (int b = 0; b < kBandCount; ++b) {
+    out += fmt::format("S-{}  ", b + 1);
+    for (std::size_t i = 0; i < obstacles; ++i) {
+      out += fmt::format(" | {:>22}", Cell(s.bands[i][b]));
+    }
+    if (obstacles > 1) out += fmt::format(" | {:>22}", Cell(s.all[b]));
+    out += "\n";
+  }
+  return out + Footer(outcome);
+}
+
+std::string PaperTableReport(int table,
+                             const std::vector<const PaperStudy*>& studies,
+                             const std::vector<const StudyOutcome*>& outcomes) {
+  std::string out;
+  // Columns: (label, published, measured) triples.
+  struct Column {
+    std::string label;
+    const BandPercents* published;
+    const std::array<Proportion, kBandCount>* measured;
+  };
+  std::vector<Column> columns;
+  std::string title;
+  const long long runs = outcomes.empty() ? 0 : outcomes[0]->summary.runs;
+  if (table == 2) {
+    title = fmt::format(
+        "Table 2: single obstacle with destination estimation ({} runs per "
+        "law)",
+        runs);
+    for (std::size_t k = 0; k < studies.size(); ++k) {
+      columns.push_back({std::string(studies[k]->law == GuidanceLawKind::kDgg
+                                         ? "DGG"
+                                         : "NGG"),
+                         &studies[k]->published[0],
+                         &outcomes[k]->summary.bands[0]});
+    }
+  } else {
+    const PaperStudy& st = *studies[0];
+    title = fmt::format(
+        "Table {}: two obstacles with destination estimation, {} guidance "
+        "({} runs)",
+        table, st.law == GuidanceLawKind::kDgg ? "DGG" : "NGG", runs);
+    columns.push_back({"obstacle 1", &st.published[0],
+                       &outcomes[0]->summary.bands[0]});
+    columns.push_back({"obstacle 2", &st.published[1],
+                       &outcomes[0]->summary.bands[1]});
+    columns.push_back({"both", &st.published[2], &outcomes[0]->summary.all});
+  }
+  out += title + "\n";
+  out += "      ";
+  for (const Column& c : columns) out += fmt::format("| {:^30} ", c.label);
+  out += "\n band ";
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    out += fmt::format("| {:>5} {:>24} ", "paper", "measured [95% CI]");
+  }
+  out += "\n";
+  for (int b = 0; b < kBandCount; ++b) {
+    out += fmt::format(" S-{}  ", b + 1);
+    for (const Column& c : columns) {
+      out += fmt::format("| {:5.1f} {:>24} ", (*c.published)[b],
+                         Cell((*c.measured)[b]));
+    }
+    out += "\n";
+  }
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    out += fmt::format(" {}:\n", studies[k]->id);
+    out += Footer(*outcomes[k]);
+  }
+  return out;
+}
+
+}  // namespace avoidlab

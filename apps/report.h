@@ -1,0 +1,21 @@
+#pragma once
+
+// Text reports of study summaries for the terminal (and tables.txt).
+
+#include <string>
+#include <vector>
+
+#include "sim/paper_reproduction.h"
+#include "sim/study.h"
+
+namespace avoidlab {
+
+// Band table of one study: per obstacle and all obstacles, with intervals.
+std::string StudyReport(const std::string& title, const StudyOutcome& outcome);
+
+// One of the paper's tables, published next to measured, for the studies
+// of that table (Table 2: DGG and NGG; Tables 3 and 4: one law each).
+std::string PaperTableReport(int table, const std::vector<const PaperStudy*>& studies,
+                             const std::vector<const StudyOutcome*>& outcomes);
+
+}  // namespace avoidlab

@@ -1,0 +1,96 @@
+#include "common/fields.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <vector>
+
+namespace avoidlab {
+
+bool RealRange::Contains(double x) const {
+  if (!std::isfinite(x)) return false;
+  const bool above = lo_open ? x > lo : x >= lo;
+  const bool below = hi_open ? x < hi : x <= hi;
+  return above && below;
+}
+
+std::string RealRange::ToString() const {
+  auto bound = [](double b) {
+    if (std::isinf(b)) return std::string(b > 0 ? "inf" : "-inf");
+    return FormatReal(b);
+  };
+  return fmt::format("{}{}, {}{}", lo_open ? '(' : '[', bound(lo), bound(hi),
+                     hi_open ? ')' : ']');
+}
+
+std::string FormatReal(double value) {
+  // {} in fmt gives the shortest round-trip representation.
+  return fmt::format("{}", value);
+}
+
+namespace {
+
+class RangeCheckVisitor final : public FieldVisitor {
+ public:
+  explicit RangeCheckVisitor(std::string_view prefix) {
+    if (!prefix.empty()) path_.emplace_back(prefix);
+  }
+
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>& fields) override {
+    path_.emplace_back(name);
+    fields(*this);
+    path_.pop_back();
+  }
+  void Real(const RealField& field, double& value) override {
+    if (!first_error_.ok()) return;
+    if (std::isnan(value)) {
+      first_error_ = Status::Error(
+          fmt::format("{}: value is NaN; allowed range {}", Key(field.name),
+                      field.range.ToString()));
+    } else if (!field.range.Contains(value)) {
+      first_error_ = Status::Error(fmt::format(
+          "{}: value {} is out of range; allowed range {}", Key(field.name),
+          FormatReal(value), field.range.ToString()));
+    }
+  }
+  void Integer(const IntegerField& field, long long& value) override {
+    if (!first_error_.ok()) return;
+    if (value < field.lo || value > field.hi) {
+      first_error_ = Status::Error(
+          fmt::format("{}: value {} is out of range; allowed range [{}, {}]",
+                      Key(field.name), value, field.lo, field.hi));
+    }
+  }
+  void Boolean(const BooleanField&, bool&) override {}
+  void Choice(const ChoiceField& field, int& index) override {
+    if (!first_error_.ok()) return;
+    if (index < 0 || index >= static_cast<int>(field.choices.size())) {
+      first_error_ = Status::Error(
+          fmt::format("{}: invalid choice index {}", Key(field.name), index));
+    }
+  }
+
+  Status result() const { return first_error_; }
+
+ private:
+  std::string Key(std::string_view name) const {
+    std::string key;
+    for (const auto& p : path_) key += p + ".";
+    return key + std::string(name);
+  }
+  std::vector<std::string> path_;
+  Status first_error_;
+};
+
+}  // namespace
+
+Status CheckFieldRanges(
+    std::string_view prefix,
+    const std::function<void(FieldVisitor&)>& describe_fields) {
+  RangeCheckVisitor visitor(prefix);
+  describe_fields(visitor);
+  return visitor.result();
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,60 @@
+#pragma once
+
+// The Estimator seam (DESIGN.md): one track's estimate of one stationary
+// object (an obstacle or the destination) from bearings alone. It is given
+// only what a real vehicle has: the known UAV state and bearing measurements.
+// Numerical trouble comes back as a Status, never as an abort.
+
+#include <Eigen/Core>
+#include <string_view>
+
+#include "common/status.h"
+#include "plant/bearing.h"
+#include "plant/uav.h"
+
+namespace avoidlab {
+
+// The known UAV motion over one prediction interval [t, t + dt]: the state at
+// t and the (constant) acceleration applied over the interval.
+struct UavMotion {
+  UavState start;
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  double dt = 0.0;
+
+  // UAV velocity at time tau in [0, dt] into the interval.
+  Eigen::Vector3d VelocityAt(double tau) const {
+    return start.velocity + acceleration * tau;
+  }
+};
+
+// The estimator's own state and covariance, in its own coordinates (for
+// NEES in native coordinates). Angles are wrapped.
+struct NativeEstimate {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+};
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+
+  virtual std::string_view name() const = 0;
+
+  // Paper Steps 1-2: state from the first bearing and the range guess, P0.
+  virtual Status Initialize(const UavState& uav, const Bearing& first,
+                            double range_guess) = 0;
+  // Time update over one interval (eq 22-23).
+  virtual Status Predict(const UavMotion& motion) = 0;
+  // Measurement update with one bearing taken at UAV state `uav` (eq 24-26).
+  virtual Status Update(const UavState& uav, const Bearing& measurement) = 0;
+  // Paper Steps 5-6: restart at an inertial point with the initial P0.
+  virtual Status Reinitialize(const UavState& uav,
+                              const Eigen::Vector3d& inertial_point) = 0;
+
+  // The object's inertial position estimate and its 3x3 covariance.
+  virtual Eigen::Vector3d InertialPosition(const UavState& uav) const = 0;
+  virtual Eigen::Matrix3d InertialCovariance(const UavState& uav) const = 0;
+  virtual NativeEstimate Native() const = 0;
+};
+
+}  // namespace avoidlab

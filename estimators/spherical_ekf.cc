@@ -1,0 +1,251 @@
+#include "estimators/spherical_ekf.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <utility>
+
+#include "estimators/rk4_propagator.h"
+#include "plant/spherical.h"
+
+namespace avoidlab {
+
+void SphericalEkfOptions::DescribeFields(FieldVisitor& v) {
+  v.Real({"q_range", NonNegative(), "m^2/s or m^2",
+          "Process noise Q on the range, eq 23 and eq 30 (paper: 0.2).", true},
+         q_range);
+  v.Real(
+      {"q_azimuth", NonNegative(), "rad^2/s or rad^2",
+       "Process noise Q on the azimuth, eq 23 and eq 30 (paper: 0.025).", true},
+      q_azimuth);
+  v.Real({"q_elevation", NonNegative(), "rad^2/s or rad^2",
+          "Process noise Q on the elevation, eq 23 and eq 30 (paper: 0.025).",
+          true},
+         q_elevation);
+  EnumMember(v, "q_interpretation", kNoiseInterpretationNames,
+             "continuous: Q is the spectral density of eq 23 (units per s); "
+             "discrete: Q is added once per prediction interval (NOTES 1.5).",
+             q_interpretation);
+  v.Real({"a1", Positive(), "",
+          "P0 weight on the range variance a1 e_R^2, eq 19 (paper: 1).", true},
+         a1);
+  v.Real({"a2", Positive(), "",
+          "P0 weight on the azimuth variance a2 (m0 w_v/100)^2, eq 19 "
+          "(paper: 2).",
+          true},
+         a2);
+  v.Real({"a3", Positive(), "",
+          "P0 weight on the elevation variance a3 (m0 w_v/100)^2, eq 19 "
+          "(paper: 2).",
+          true},
+         a3);
+  v.Real({"e_r_fraction", Positive(), "",
+          "e_R of eq 19 as a fraction of the initial range guess (paper: "
+          "50 % range uncertainty, 0.5).",
+          true},
+         e_r_fraction);
+  v.Real({"m0", OpenClosed(0.0, 100.0), "%",
+          "The filter's own initial percentage noise m0 for R_k, eq 16-17, "
+          "eq 28, and for P0, eq 19 (paper: 20).",
+          true},
+         m0);
+  v.Real({"delta", Open(0.0, 1.0), "",
+          "The filter's own range shaping parameter delta for R_k, eq 16 "
+          "(paper: 0.99).",
+          true},
+         delta);
+  v.Real({"width_of_view_deg", OpenClosed(0.0, 180.0), "deg",
+          "The filter's own width of view w_v, used in radians in eq 17, 19 "
+          "and 28 (paper: 120)."},
+         width_of_view_deg);
+  EnumMember(v, "propagator", kPropagatorNames,
+             "Integrator of eq 22-23 over each prediction interval "
+             "(rk4: joint (x, P) Runge-Kutta).",
+             propagator);
+  IntegerMember(v,
+                {"rk4_substeps", 1, 1000,
+                 "Equal RK4 sub-steps per prediction interval (NOTES 6: one "
+                 "is enough at dt <= 0.1 s)."},
+                rk4_substeps);
+  v.Real({"min_range", Positive(), "m",
+          "A range estimate below this is reported as a numerical failure "
+          "of the run."},
+         min_range);
+}
+
+namespace {
+
+// C of eq 5 and eq 24: the bearing picks (theta, phi) out of the state.
+Eigen::Matrix<double, 2, 3> MeasurementMatrix() {
+  Eigen::Matrix<double, 2, 3> C;
+  C << 0.0, 1.0, 0.0,  //
+      0.0, 0.0, 1.0;
+  return C;
+}
+
+std::unique_ptr<SphericalPropagator> MakePropagator(
+    const SphericalEkfOptions& options) {
+  switch (options.propagator) {
+    case PropagatorKind::kRk4:
+      return std::make_unique<Rk4Propagator>(options.rk4_substeps);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+SphericalEkf::SphericalEkf(const SphericalEkfOptions& options)
+    : SphericalEkf(options, MakePropagator(options)) {}
+
+SphericalEkf::SphericalEkf(const SphericalEkfOptions& options,
+                           std::unique_ptr<SphericalPropagator> propagator)
+    : options_(options), propagator_(std::move(propagator)) {
+  // Q of eq 30. For the continuous interpretation it is the spectral density
+  // of eq 23. For the discrete one it is the per-interval covariance: Predict
+  // then integrates eq 23 with Q_c = 0 and adds Q once after propagation
+  // (P_k = Phi P Phi^T + Q), which is the definition of a per-step Q.
+  Q_c_ = Eigen::Vector3d(options_.q_range, options_.q_azimuth,
+                         options_.q_elevation)
+             .asDiagonal();
+}
+
+Eigen::Matrix3d SphericalEkf::InitialCovariance() const {
+  // eq 19, w_v in radians (NOTES 1.6).
+  const double angle = options_.m0 * options_.width_of_view_rad() / 100.0;
+  return Eigen::Vector3d(options_.a1 * e_r_ * e_r_, options_.a2 * angle * angle,
+                         options_.a3 * angle * angle)
+      .asDiagonal();
+}
+
+Eigen::Matrix2d SphericalEkf::MeasurementCovariance(double range) const {
+  // eq 28 with m_k of eq 16 at the filter's own range estimate (NOTES 5).
+  const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
+                                         options_.width_of_view_rad());
+  return Eigen::Matrix2d::Identity() * (sigma * sigma);
+}
+
+Status SphericalEkf::Initialize(const UavState& /*uav*/, const Bearing& first,
+                                double range_guess) {
+  if (!propagator_) return Status::Error("spherical_ekf: no propagator");
+  if (!std::isfinite(first.azimuth) || !std::isfinite(first.elevation)) {
+    return Status::Error("spherical_ekf: non-finite first bearing");
+  }
+  if (!std::isfinite(range_guess) || range_guess < options_.min_range) {
+    return Status::Error(
+        fmt::format("spherical_ekf: range guess {} m is below min_range {} m",
+                    FormatReal(range_guess), FormatReal(options_.min_range)));
+  }
+  // eq 18: range from the prior, angles from the first bearing.
+  x_ = Eigen::Vector3d(range_guess, WrapAngle(first.azimuth), first.elevation);
+  e_r_ = options_.e_r_fraction * range_guess;
+  P_ = InitialCovariance();  // eq 19
+  initialized_ = true;
+  return Status::Ok();
+}
+
+Status SphericalEkf::Predict(const UavMotion& motion) {
+  if (!initialized_) return Status::Error("spherical_ekf: not initialized");
+  const bool discrete =
+      options_.q_interpretation == NoiseInterpretation::kDiscrete;
+  const Eigen::Matrix3d Q_c = discrete ? Eigen::Matrix3d::Zero().eval() : Q_c_;
+  // Work on copies so a failed step leaves the last good estimate in place.
+  Eigen::Vector3d x = x_;
+  Eigen::Matrix3d P = P_;
+  if (Status s = propagator_->Propagate(motion, Q_c, x, P); !s.ok()) return s;
+  if (discrete && motion.dt > 0.0) P += Q_c_;
+  if (!(x(0) >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "spherical_ekf: range estimate {} m below min_range {} m after "
+        "predict",
+        FormatReal(x(0)), FormatReal(options_.min_range)));
+  }
+  x(1) = WrapAngle(x(1));
+  x_ = x;
+  P_ = P;
+  return Status::Ok();
+}
+
+Status SphericalEkf::Update(const UavState& /*uav*/,
+                            const Bearing& measurement) {
+  if (!initialized_) return Status::Error("spherical_ekf: not initialized");
+  if (!std::isfinite(measurement.azimuth) ||
+      !std::isfinite(measurement.elevation)) {
+    return Status::Error("spherical_ekf: non-finite measurement");
+  }
+  const Eigen::Matrix<double, 2, 3> C = MeasurementMatrix();
+  const Eigen::Matrix2d R = MeasurementCovariance(x_(0));  // eq 28
+  // Innovation Y_k - h(x^-) of eq 25, azimuth wrapped to (-pi, pi].
+  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - x_(1)),
+                           measurement.elevation - x_(2));
+  // eq 24: K = P^- C^T S^-1 with S = C P^- C^T + R, by Cholesky; since S and
+  // P are symmetric, K^T = S^-1 (C P^-).
+  const Eigen::Matrix2d S = C * P_ * C.transpose() + R;
+  const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
+  if (S_llt.info() != Eigen::Success) {
+    return Status::Error(
+        "spherical_ekf: innovation covariance not positive definite");
+  }
+  const Eigen::Matrix<double, 3, 2> K = S_llt.solve(C * P_).transpose();
+  Eigen::Vector3d x = x_ + K * nu;  // eq 25
+  // eq 26, Joseph form.
+  const Eigen::Matrix3d I_KC = Eigen::Matrix3d::Identity() - K * C;
+  Eigen::Matrix3d P = I_KC * P_ * I_KC.transpose() + K * R * K.transpose();
+  P = 0.5 * (P + P.transpose()).eval();
+  if (!x.allFinite() || !P.allFinite()) {
+    return Status::Error("spherical_ekf: non-finite state after update");
+  }
+  if (Eigen::LLT<Eigen::Matrix3d>(P).info() != Eigen::Success) {
+    return Status::Error(
+        "spherical_ekf: covariance not positive definite after update");
+  }
+  if (!(x(0) >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "spherical_ekf: range estimate {} m below min_range {} m after "
+        "update",
+        FormatReal(x(0)), FormatReal(options_.min_range)));
+  }
+  x(1) = WrapAngle(x(1));
+  x_ = x;
+  P_ = P;
+  return Status::Ok();
+}
+
+Status SphericalEkf::Reinitialize(const UavState& uav,
+                                  const Eigen::Vector3d& inertial_point) {
+  if (!initialized_) return Status::Error("spherical_ekf: not initialized");
+  if (!inertial_point.allFinite()) {
+    return Status::Error("spherical_ekf: non-finite re-initialisation point");
+  }
+  // eq 21: back to F_U, then to spherical coordinates.
+  const Eigen::Vector3d x =
+      CartesianToSpherical<double>(inertial_point - uav.position);
+  if (!(x(0) >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "spherical_ekf: re-initialisation range {} m below min_range {} m",
+        FormatReal(x(0)), FormatReal(options_.min_range)));
+  }
+  x_ = x;
+  P_ = InitialCovariance();  // Step 6: eq 19 with the e_R of Initialize
+  return Status::Ok();
+}
+
+Eigen::Vector3d SphericalEkf::InertialPosition(const UavState& uav) const {
+  return uav.position + SphericalToCartesian<double>(x_);  // eq 20
+}
+
+Eigen::Matrix3d SphericalEkf::InertialCovariance(
+    const UavState& /*uav*/) const {
+  // J = d(eq 7)/d(r, theta, phi); the UAV position is known exactly.
+  const double r = x_(0);
+  const double st = std::sin(x_(1)), ct = std::cos(x_(1));
+  const double sp = std::sin(x_(2)), cp = std::cos(x_(2));
+  Eigen::Matrix3d J;
+  J << ct * cp, -r * st * cp, -r * ct * sp,  //
+      st * cp, r * ct * cp, -r * st * sp,    //
+      sp, 0.0, r * cp;
+  const Eigen::Matrix3d cov = J * P_ * J.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
+
+}  // namespace avoidlab

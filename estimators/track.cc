@@ -1,0 +1,102 @@
+#include "estimators/track.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace avoidlab {
+
+void TrackOptions::DescribeFields(FieldVisitor& v) {
+  v.Real({"prerun_duration", NonNegative(), "s",
+          "Open-loop pre-run of the filter before guidance starts, Step 4 "
+          "(paper: 10)."},
+         prerun_duration);
+  v.Boolean({"reinitialize",
+             "At the end of the pre-run, restart the filter at the average "
+             "of the pre-run inertial estimates with P0 reset, Steps 5-6, "
+             "eq 20-21 (paper: yes)."},
+            reinitialize);
+  IntegerMember(v,
+                {"smoothing_window", 1, 1000,
+                 "n of eq 27: guidance sees the mean of the last n inertial "
+                 "estimates (NOTES 1.4; paper: 10; 1 = no smoothing)."},
+                smoothing_window);
+}
+
+Track::Track(std::unique_ptr<Estimator> estimator, const TrackOptions& options)
+    : estimator_(std::move(estimator)),
+      options_(options),
+      // Sized once; at least one slot even for options that fail Validate().
+      window_(static_cast<std::size_t>(std::max(1, options.smoothing_window)),
+              Eigen::Vector3d::Zero()) {}
+
+Status Track::Initialize(const UavState& uav, const Bearing& first,
+                         double range_guess, bool in_prerun) {
+  if (Status s = estimator_->Initialize(uav, first, range_guess); !s.ok()) {
+    return s;
+  }
+  prerun_sum_.setZero();
+  prerun_count_ = 0;
+  window_next_ = 0;
+  window_count_ = 0;
+  last_estimate_ = estimator_->InertialPosition(uav);
+  phase_ = in_prerun ? Phase::kPrerun : Phase::kClosedLoop;
+  return Status::Ok();
+}
+
+Status Track::Predict(const UavMotion& motion) {
+  if (!initialized()) return Status::Error("track: not initialized");
+  return estimator_->Predict(motion);
+}
+
+Status Track::Update(const UavState& uav, const Bearing& measurement) {
+  if (!initialized()) return Status::Error("track: not initialized");
+  return estimator_->Update(uav, measurement);
+}
+
+void Track::Record(const UavState& uav) {
+  if (!initialized()) return;
+  // eq 20: the estimate projected into F_I.
+  last_estimate_ = estimator_->InertialPosition(uav);
+  if (phase_ == Phase::kPrerun) {
+    prerun_sum_ += last_estimate_;
+    ++prerun_count_;
+    return;
+  }
+  window_[static_cast<std::size_t>(window_next_)] = last_estimate_;
+  const int size = static_cast<int>(window_.size());
+  window_next_ = (window_next_ + 1) % size;
+  window_count_ = std::min(window_count_ + 1, size);
+}
+
+Status Track::FinishPrerun(const UavState& uav) {
+  // Nothing to finish for a track that is not in its pre-run (not yet seen,
+  // or first seen after the pre-run ended).
+  if (phase_ != Phase::kPrerun) return Status::Ok();
+  if (options_.reinitialize && prerun_count_ > 0) {
+    // eq 21: restart at the average of the pre-run estimates (Step 5); the
+    // estimator resets P0 (Step 6).
+    const Eigen::Vector3d mean = prerun_sum_ / prerun_count_;
+    if (Status s = estimator_->Reinitialize(uav, mean); !s.ok()) return s;
+    last_estimate_ = mean;
+  } else {
+    last_estimate_ = estimator_->InertialPosition(uav);
+  }
+  window_next_ = 0;
+  window_count_ = 0;
+  phase_ = Phase::kClosedLoop;
+  return Status::Ok();
+}
+
+Eigen::Vector3d Track::Smoothed() const {
+  // eq 27 with the last n estimates (NOTES 1.4): while fewer than n have been
+  // recorded, the mean of those; before any, the last estimate (Initialize,
+  // pre-run Record, or the re-initialisation point of FinishPrerun).
+  if (window_count_ == 0) return last_estimate_;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < window_count_; ++i) {
+    sum += window_[static_cast<std::size_t>(i)];
+  }
+  return sum / window_count_;
+}
+
+}  // namespace avoidlab

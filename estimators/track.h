@@ -1,0 +1,71 @@
+#pragma once
+
+// One track per object: wraps an Estimator into the paper's pipeline.
+// Pre-run (Step 4): the filter runs open loop and every estimate is kept in
+// F_I. Step 5-6: re-initialisation at the average of the pre-run estimates
+// (eq 20-21) with P0 reset. Step 7.2: a moving average of the last n
+// inertial estimates (eq 27, corrected per NOTES 1.4) feeds guidance.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "common/fields.h"
+#include "estimators/estimator.h"
+
+namespace avoidlab {
+
+struct TrackOptions {
+  double prerun_duration = 10.0;  // s, open-loop pre-run (Step 4)
+  bool reinitialize = true;       // Steps 5-6 at the end of the pre-run
+  int smoothing_window = 10;      // n of eq 27; 1 = no smoothing
+
+  void DescribeFields(FieldVisitor& v);
+  Status Validate() const { return CheckOptionFields(*this, "track"); }
+};
+
+class Track {
+ public:
+  enum class Phase { kUninitialized, kPrerun, kClosedLoop };
+
+  Track(std::unique_ptr<Estimator> estimator, const TrackOptions& options);
+
+  Phase phase() const { return phase_; }
+  bool initialized() const { return phase_ != Phase::kUninitialized; }
+  const Estimator& estimator() const { return *estimator_; }
+
+  // Step 1-2 at the first sighting. `in_prerun` says whether the pre-run is
+  // still going on (a late first sighting starts directly in closed loop).
+  Status Initialize(const UavState& uav, const Bearing& first,
+                    double range_guess, bool in_prerun);
+  Status Predict(const UavMotion& motion);
+  Status Update(const UavState& uav, const Bearing& measurement);
+
+  // Records the current inertial estimate once per step (after any update):
+  // into the pre-run average or the smoothing window.
+  void Record(const UavState& uav);
+  // End of the pre-run: Steps 5-6 (if enabled), then closed loop.
+  Status FinishPrerun(const UavState& uav);
+
+  // Inertial estimate from the estimator now, and the smoothed one (eq 27).
+  Eigen::Vector3d Current(const UavState& uav) const {
+    return estimator_->InertialPosition(uav);
+  }
+  Eigen::Vector3d Smoothed() const;
+  int prerun_samples() const { return prerun_count_; }
+
+ private:
+  std::unique_ptr<Estimator> estimator_;
+  TrackOptions options_;
+  Phase phase_ = Phase::kUninitialized;
+  Eigen::Vector3d prerun_sum_ = Eigen::Vector3d::Zero();
+  int prerun_count_ = 0;
+  std::vector<Eigen::Vector3d> window_;  // ring buffer, allocated once
+  int window_next_ = 0;
+  int window_count_ = 0;
+  // What Smoothed() returns while the window is empty: the latest recorded
+  // estimate, or the re-initialisation point right after FinishPrerun.
+  Eigen::Vector3d last_estimate_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace avoidlab

@@ -1,0 +1,83 @@
+#pragma once
+
+// One guidance step: collision cones of all obstacle beliefs, choice of the
+// critical obstacle and tangent (aiming point), NGG or DGG towards it (or
+// towards the destination belief when nothing is critical), saturation.
+// Input is beliefs only; it never sees the truth. The decision carries the
+// reasons so traces can be plotted and tested.
+
+#include <Eigen/Core>
+#include <array>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "common/fields.h"
+#include "guidance/guidance_law.h"
+#include "plant/uav.h"
+
+namespace avoidlab {
+
+enum class NggGainKind { kUncorrelated = 0, kCorrelated = 1 };
+inline constexpr std::array<std::string_view, 2> kNggGainNames = {
+    "uncorrelated", "correlated"};
+
+struct GuidanceOptions {
+  GuidanceLawKind law = GuidanceLawKind::kDgg;
+  double n_g = 8.0;       // k = min(N_g / t_go, k_max)  (NOTES 3)
+  double k_max = 5.0;     // 1/s
+  NggGainKind ngg_gain = NggGainKind::kUncorrelated;
+  double acceleration_limit = 20.0;  // m/s^2 per axis (paper)
+  // Keep the chosen obstacle and side until the destination line of sight
+  // leaves its cone or the obstacle is passed (NOTES 2). On by default: with
+  // two obstacles and perfect knowledge, recomputing every step turns
+  // towards obstacle 2 before obstacle 1 is passed (ASSUMPTIONS.md row 22).
+  bool latch = true;
+  // Coast (zero command) when the aiming vector's x component is below this.
+  double coast_distance = 1.0;  // m
+
+  void DescribeFields(FieldVisitor& v);
+  Status Validate() const { return CheckOptionFields(*this, "guidance"); }
+};
+
+struct ObstacleBelief {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double safety_radius = 0.0;
+};
+
+struct GuidanceDecision {
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // saturated, a_x=0
+  Eigen::Vector3d unsaturated = Eigen::Vector3d::Zero();
+  Eigen::Vector3d aiming_point = Eigen::Vector3d::Zero();  // X_ap in F_I
+  int critical_obstacle = -1;  // index into the beliefs, -1: none
+  int side = 0;                // 1: r1, 2: r2, 0: destination
+  double cone_a = 0.0;         // a, b of the chosen obstacle's cone
+  double cone_b = 0.0;
+  bool coasting = false;
+  bool saturated = false;
+};
+
+class Guidance {
+ public:
+  explicit Guidance(const GuidanceOptions& options);
+
+  // Forgets latched choices and previous sides (start of an episode).
+  void Reset(int obstacle_count);
+
+  GuidanceDecision Step(const UavState& uav,
+                        std::span<const ObstacleBelief> obstacles,
+                        const Eigen::Vector3d& destination);
+
+ private:
+  GuidanceOptions options_;
+  std::vector<int> previous_side_;  // per obstacle, for degenerate cases
+  // Per obstacle: unit vector perpendicular to r pointing to the tangent
+  // chosen last (zero: none yet). Side labels 1/2 follow V (u1 leans the way
+  // V does), so the physical side must be kept as a direction.
+  std::vector<Eigen::Vector3d> previous_normal_;
+  int latched_obstacle_ = -1;
+  int latched_side_ = 0;
+  Eigen::Vector3d latched_normal_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace avoidlab

@@ -1,0 +1,46 @@
+#pragma once
+
+// The world's camera: produces noisy bearings of the true objects. Its noise
+// parameters belong to the plant; filters keep their own copies.
+
+#include <Eigen/Core>
+#include <numbers>
+#include <optional>
+
+#include "common/fields.h"
+#include "plant/bearing.h"
+
+namespace avoidlab {
+
+struct CameraOptions {
+  double m0 = 20.0;            // initial percentage noise m0 (eq 16) [%]
+  double delta = 0.99;         // range shaping parameter delta (eq 16)
+  double width_of_view_deg = 120.0;  // w_v, horizontal and vertical (eq 17)
+  bool field_of_view_gate = false;   // no measurement outside +-w_v/2
+  double rate_hz = 50.0;       // measurement rate; a multiple of sim.dt
+
+  double width_of_view_rad() const {
+    return width_of_view_deg * std::numbers::pi / 180.0;
+  }
+  void DescribeFields(FieldVisitor& v);
+  Status Validate() const { return CheckOptionFields(*this, "camera"); }
+};
+
+class Camera {
+ public:
+  explicit Camera(const CameraOptions& options) : options_(options) {}
+
+  const CameraOptions& options() const { return options_; }
+  double NoiseSigma(double range) const;
+  bool InFieldOfView(const Eigen::Vector3d& relative) const;
+
+  // Bearing of `relative` (= X_ob - X) corrupted by sigma(r) times the two
+  // given standard normal draws; nullopt when gated out of the field of view.
+  std::optional<Bearing> Measure(const Eigen::Vector3d& relative,
+                                 const Eigen::Vector2d& standard_normals) const;
+
+ private:
+  CameraOptions options_;
+};
+
+}  // namespace avoidlab

@@ -1,0 +1,172 @@
+#include "plant/scenario.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <numbers>
+
+namespace avoidlab {
+
+void ScenarioOptions::DescribeFields(FieldVisitor& v) {
+  IntegerMember(v,
+                {"obstacles", 1, 2,
+                 "Number of obstacles: 1 (paper Table 2) or 2 (Tables 3-4)."},
+                obstacles);
+  v.Real({"safety_radius", Positive(), "m",
+          "Safety-sphere radius d of every obstacle (not given in the paper)."},
+         safety_radius);
+  v.Real({"speed_u_min", Positive(), "m/s", "Lower bound of u (eq 36: 5)."},
+         speed_u_min);
+  v.Real({"speed_u_max", Positive(), "m/s", "Upper bound of u (eq 36: 20)."},
+         speed_u_max);
+  v.Real({"speed_lateral_max", NonNegative(), "m/s",
+          "v and w are uniform in [-this, this] (eq 36: 5)."},
+         speed_lateral_max);
+  v.Real({"destination_distance_min", Positive(), "m",
+          "Destination distance from the start, lower bound (paper: about "
+          "600)."},
+         destination_distance_min);
+  v.Real({"destination_distance_max", Positive(), "m",
+          "Destination distance from the start, upper bound."},
+         destination_distance_max);
+  v.Real({"obstacle_distance_min", Positive(), "m",
+          "One obstacle: distance along the initial path, lower bound "
+          "(paper: 300)."},
+         obstacle_distance_min);
+  v.Real({"obstacle_distance_max", Positive(), "m",
+          "One obstacle: distance along the initial path, upper bound "
+          "(paper: 500)."},
+         obstacle_distance_max);
+  v.Real({"obstacle_spacing_min", Positive(), "m",
+          "Two obstacles: spacing obstacle 1 -> obstacle 2 -> destination, "
+          "lower bound (paper: about 100)."},
+         obstacle_spacing_min);
+  v.Real({"obstacle_spacing_max", Positive(), "m",
+          "Two obstacles: spacing, upper bound."},
+         obstacle_spacing_max);
+  v.Real({"lateral_offset_max_fraction", Closed(0.0, 1.0), "",
+          "Obstacle offset from the initial straight path is uniform in "
+          "[0, this*d], in a uniformly random direction."},
+         lateral_offset_max_fraction);
+  v.Real({"range_guess_error", Closed(0.0, 0.95), "",
+          "Initial range guess uniform within +-this fraction of the true "
+          "range (paper: 0.5)."},
+         range_guess_error);
+}
+
+Status ScenarioOptions::Validate() const {
+  if (Status s = CheckOptionFields(*this, "scenario"); !s.ok()) return s;
+  auto ordered = [](const char* lo_key, double lo, const char* hi_key,
+                    double hi) -> Status {
+    if (lo > hi) {
+      return Status::Error(fmt::format(
+          "scenario.{} = {} must not exceed scenario.{} = {}", lo_key,
+          FormatReal(lo), hi_key, FormatReal(hi)));
+    }
+    return Status::Ok();
+  };
+  for (Status s :
+       {ordered("speed_u_min", speed_u_min, "speed_u_max", speed_u_max),
+        ordered("destination_distance_min", destination_distance_min,
+                "destination_distance_max", destination_distance_max),
+        ordered("obstacle_distance_min", obstacle_distance_min,
+                "obstacle_distance_max", obstacle_distance_max),
+        ordered("obstacle_spacing_min", obstacle_spacing_min,
+                "obstacle_spacing_max", obstacle_spacing_max)}) {
+    if (!s.ok()) return s;
+  }
+  if (obstacles == 1 && obstacle_distance_max >= destination_distance_min) {
+    return Status::Error(fmt::format(
+        "scenario.obstacle_distance_max = {} must be below "
+        "scenario.destination_distance_min = {} (the obstacle lies before "
+        "the destination)",
+        FormatReal(obstacle_distance_max),
+        FormatReal(destination_distance_min)));
+  }
+  if (obstacles == 2 &&
+      2.0 * obstacle_spacing_max >= destination_distance_min) {
+    return Status::Error(fmt::format(
+        "scenario.obstacle_spacing_max = {} is too large: two spacings must "
+        "fit before scenario.destination_distance_min = {}",
+        FormatReal(obstacle_spacing_max),
+        FormatReal(destination_distance_min)));
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+// Indices of the scenario draws (one key each, so adding a draw later does
+// not shift the others).
+enum Draw : std::uint64_t {
+  kSpeedU = 0,
+  kSpeedV,
+  kSpeedW,
+  kDestinationDistance,
+  kObstacleDistance,
+  kSpacing1,
+  kSpacing2,
+  kRangeGuessBase = 100,  // + object
+  kOffsetMagnitudeBase = 200,  // + obstacle
+  kOffsetAngleBase = 300,      // + obstacle
+};
+
+}  // namespace
+
+Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
+  auto uniform = [&](std::uint64_t draw, double lo, double hi) {
+    return streams.Uniform(Stream::kScenario, 0, 0, draw, lo, hi);
+  };
+  Scenario s;
+  s.uav.position = Eigen::Vector3d::Zero();
+  s.uav.velocity = {uniform(kSpeedU, o.speed_u_min, o.speed_u_max),
+                    uniform(kSpeedV, -o.speed_lateral_max, o.speed_lateral_max),
+                    uniform(kSpeedW, -o.speed_lateral_max, o.speed_lateral_max)};
+  const Eigen::Vector3d along = s.uav.velocity.normalized();
+  // Two unit vectors perpendicular to the path.
+  const Eigen::Vector3d side =
+      along.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d up = side.cross(along);
+
+  const double destination_distance = uniform(
+      kDestinationDistance, o.destination_distance_min,
+      o.destination_distance_max);
+  s.destination = destination_distance * along;
+
+  std::vector<double> path_distances;
+  if (o.obstacles == 1) {
+    path_distances.push_back(uniform(kObstacleDistance, o.obstacle_distance_min,
+                                     o.obstacle_distance_max));
+  } else {
+    const double spacing_to_destination =
+        uniform(kSpacing2, o.obstacle_spacing_min, o.obstacle_spacing_max);
+    const double spacing_between =
+        uniform(kSpacing1, o.obstacle_spacing_min, o.obstacle_spacing_max);
+    const double second = destination_distance - spacing_to_destination;
+    path_distances.push_back(second - spacing_between);
+    path_distances.push_back(second);
+  }
+  for (std::size_t i = 0; i < path_distances.size(); ++i) {
+    const double offset =
+        uniform(kOffsetMagnitudeBase + i, 0.0,
+                o.lateral_offset_max_fraction * o.safety_radius);
+    const double angle =
+        uniform(kOffsetAngleBase + i, 0.0, 2.0 * std::numbers::pi);
+    Obstacle obstacle;
+    obstacle.position = path_distances[i] * along +
+                        offset * (std::cos(angle) * side + std::sin(angle) * up);
+    obstacle.safety_radius = o.safety_radius;
+    s.obstacles.push_back(obstacle);
+  }
+  for (int object = 0; object < s.object_count(); ++object) {
+    const double range = (s.ObjectPosition(object) - s.uav.position).norm();
+    s.range_guesses.push_back(
+        range * (1.0 + uniform(kRangeGuessBase + object, -o.range_guess_error,
+                               o.range_guess_error)));
+  }
+  return s;
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages avoidlab needs (NOTES §7). Idempotent: it
+# asks apt only for what is missing, and does nothing when all is present.
+#   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh --plots    also python3-matplotlib, python3-numpy
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build git pkg-config
+  libeigen3-dev libceres-dev libnlopt-cxx-dev libsundials-dev
+  libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev
+  nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libboost-dev
+)
+if [[ "${1:-}" == "--plots" ]]; then
+  packages+=(python3-matplotlib python3-numpy)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

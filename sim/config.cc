@@ -1,0 +1,59 @@
+#include "sim/config.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace avoidlab {
+
+void Config::DescribeFields(FieldVisitor& v) {
+  v.Section("sim", "Time step, time limit and belief source.",
+            [this](FieldVisitor& s) { sim.DescribeFields(s); });
+  v.Section("scenario", "The random encounter (paper Test Environment).",
+            [this](FieldVisitor& s) { scenario.DescribeFields(s); });
+  v.Section("uav", "UAV kinematics.",
+            [this](FieldVisitor& s) { uav.DescribeFields(s); });
+  v.Section("camera", "The world's camera (eq 16-17).",
+            [this](FieldVisitor& s) { camera.DescribeFields(s); });
+  v.Section("process_noise", "The world's truth process noise (NOTES 1.9).",
+            [this](FieldVisitor& s) { process_noise.DescribeFields(s); });
+  v.Section("estimator",
+            "The spherical EKF and its own beliefs (eq 18-30); used for the "
+            "obstacles and the destination.",
+            [this](FieldVisitor& s) { estimator.DescribeFields(s); });
+  v.Section("track", "Pre-run, re-initialisation and smoothing (Steps 4-7).",
+            [this](FieldVisitor& s) { track.DescribeFields(s); });
+  v.Section("guidance", "Collision cone, NGG/DGG and gains (eq 31-35).",
+            [this](FieldVisitor& s) { guidance.DescribeFields(s); });
+  v.Section("monte_carlo", "Runs, seed and threads.",
+            [this](FieldVisitor& s) { monte_carlo.DescribeFields(s); });
+}
+
+int Config::CameraPeriodSteps() const {
+  return static_cast<int>(std::lround(1.0 / (camera.rate_hz * sim.dt)));
+}
+
+Status Config::Validate() const {
+  Config copy = *this;
+  if (Status s = CheckFieldRanges(
+          "", [&copy](FieldVisitor& v) { copy.DescribeFields(v); });
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = scenario.Validate(); !s.ok()) return s;
+  const double period = 1.0 / (camera.rate_hz * sim.dt);
+  if (period < 1.0 - 1e-9 || std::abs(period - std::round(period)) > 1e-6) {
+    return Status::Error(fmt::format(
+        "camera.rate_hz = {}: 1/(camera.rate_hz * sim.dt) = {} must be a "
+        "whole number of steps >= 1 (sim.dt = {})",
+        FormatReal(camera.rate_hz), FormatReal(period), FormatReal(sim.dt)));
+  }
+  if (track.prerun_duration >= sim.time_limit) {
+    return Status::Error(fmt::format(
+        "track.prerun_duration = {} must be below sim.time_limit = {}",
+        FormatReal(track.prerun_duration), FormatReal(sim.time_limit)));
+  }
+  return Status::Ok();
+}
+
+}  // namespace avoidlab

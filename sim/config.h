@@ -1,0 +1,38 @@
+#pragma once
+
+// The whole resolved configuration of a study: one section per component,
+// each an Options struct with documented defaults. The built-in default is
+// the paper's setup (Table 2 scenario, DGG).
+
+#include "common/fields.h"
+#include "estimators/spherical_ekf.h"
+#include "estimators/track.h"
+#include "guidance/guidance.h"
+#include "plant/camera.h"
+#include "plant/process_noise.h"
+#include "plant/scenario.h"
+#include "plant/uav.h"
+#include "sim/sim_options.h"
+
+namespace avoidlab {
+
+struct Config {
+  SimOptions sim;
+  ScenarioOptions scenario;
+  UavOptions uav;
+  CameraOptions camera;              // the world's camera
+  ProcessNoiseOptions process_noise;  // the world's truth process noise
+  SphericalEkfOptions estimator;     // the filter's own beliefs
+  TrackOptions track;
+  GuidanceOptions guidance;
+  MonteCarloOptions monte_carlo;
+
+  void DescribeFields(FieldVisitor& v);
+  // Ranges of every field, then the constraints between fields.
+  Status Validate() const;
+
+  // Camera period in simulation steps (camera.rate_hz * sim.dt must divide).
+  int CameraPeriodSteps() const;
+};
+
+}  // namespace avoidlab

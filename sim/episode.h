@@ -1,0 +1,79 @@
+#pragma once
+
+// One closed-loop episode (DESIGN data flow): scenario -> plant -> camera ->
+// one track per object -> guidance -> plant. Only this layer sees the truth;
+// metrics compare the truth with the estimates.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "estimators/track.h"
+#include "guidance/guidance.h"
+#include "plant/scenario.h"
+#include "sim/config.h"
+
+namespace avoidlab {
+
+enum class RunStatus { kOk = 0, kFailed = 1, kTimeout = 2 };
+inline constexpr std::array<std::string_view, 3> kRunStatusNames = {
+    "ok", "failed", "timeout"};
+
+struct ObstacleOutcome {
+  double safety_radius = 0.0;
+  double closest_approach = 0.0;  // D_i over the whole flight [m]
+  double time_of_closest_approach = 0.0;
+  // |smoothed estimate - truth| at the step nearest the closest approach.
+  double estimate_error_at_closest = 0.0;
+  // Range error of the guidance belief at that step, (|est-X| - |ob-X|) [m].
+  double range_error_at_closest = 0.0;
+};
+
+struct EpisodeResult {
+  std::uint64_t run = 0;
+  RunStatus status = RunStatus::kOk;
+  std::string reason;  // why a run failed or timed out
+  double final_time = 0.0;
+  long long steps = 0;
+  std::vector<ObstacleOutcome> obstacles;
+  double destination_miss = 0.0;  // M [m]
+  // Relative range error (r_hat - r)/r of each object's estimate right after
+  // the pre-run re-initialisation (obstacles first, then the destination).
+  std::vector<double> prerun_range_error;
+  long long saturated_steps = 0;
+  // When the UAV came inside sim.arrival_radius (NaN if it never did).
+  double arrival_time = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Receives every step of an episode (for `avoidlab run` traces).
+struct EpisodeStep {
+  double t = 0.0;
+  bool closed_loop = false;
+  const Scenario* scenario = nullptr;
+  const UavState* uav = nullptr;
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  const std::vector<Track>* tracks = nullptr;
+  const std::vector<ObstacleBelief>* obstacle_beliefs = nullptr;
+  Eigen::Vector3d destination_belief = Eigen::Vector3d::Zero();
+  const GuidanceDecision* decision = nullptr;  // null during the pre-run
+};
+
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  virtual void OnStep(const EpisodeStep& step) = 0;
+};
+
+// Runs episode `run` of the study with seed `seed`. Never throws for a
+// numerical failure: that comes back as RunStatus::kFailed with a reason.
+EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
+                         std::uint64_t run,
+                         EpisodeObserver* observer = nullptr);
+
+// Success of band `band` (1..5) for obstacle i, or for all obstacles at once
+// (`obstacle` = -1). A run that failed is never a success.
+bool BandSuccess(const EpisodeResult& result, int band, int obstacle);
+
+}  // namespace avoidlab

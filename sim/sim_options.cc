@@ -1,0 +1,36 @@
+#include "sim/sim_options.h"
+
+namespace avoidlab {
+
+void SimOptions::DescribeFields(FieldVisitor& v) {
+  v.Real({"dt", OpenClosed(0.0, 1.0), "s",
+          "Simulation, estimation and guidance time step (not given in the "
+          "paper; 0.02)."},
+         dt);
+  v.Real({"time_limit", Positive(), "s",
+          "A run that has not passed its destination by then ends as a "
+          "timeout."},
+         time_limit);
+  v.Real({"arrival_radius", NonNegative(), "m",
+          "Inside this true distance of the destination the mission has "
+          "arrived: tracks stop, the UAV coasts until it passes the "
+          "destination (0 = estimate and steer to the end)."},
+         arrival_radius);
+  EnumMember(v, "belief", kBeliefSourceNames,
+             "What guidance sees: the tracks' smoothed estimates, or the true "
+             "positions (guidance-only tests).",
+             belief);
+}
+
+void MonteCarloOptions::DescribeFields(FieldVisitor& v) {
+  v.Integer({"runs", 1, 100000000, "Number of Monte Carlo runs (--runs)."},
+            runs);
+  v.Integer({"seed", 0, 9007199254740991LL,
+             "Seed of all random streams; run i uses (seed, i) (--seed)."},
+            seed);
+  IntegerMember(v, {"threads", 0, 1024, "Worker threads, 0 = all cores "
+                                        "(--threads)."},
+                threads);
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,199 @@
+#include "sim/summary.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace avoidlab {
+
+Proportion WilsonProportion(long long successes, long long trials) {
+  Proportion p;
+  p.successes = successes;
+  p.trials = trials;
+  if (trials == 0) return p;
+  constexpr double z = 1.959963984540054;
+  const double n = static_cast<double>(trials);
+  const double phat = successes / n;
+  const double denom = 1.0 + z * z / n;
+  const double centre = (phat + z * z / (2.0 * n)) / denom;
+  const double half =
+      z * std::sqrt(phat * (1.0 - phat) / n + z * z / (4.0 * n * n)) / denom;
+  p.percent = 100.0 * phat;
+  p.lo = 100.0 * std::max(0.0, centre - half);
+  p.hi = 100.0 * std::min(1.0, centre + half);
+  return p;
+}
+
+Distribution Describe(std::vector<double> values) {
+  std::erase_if(values, [](double v) { return !std::isfinite(v); });
+  Distribution d;
+  if (values.empty()) {
+    d.min = d.p05 = d.p25 = d.median = d.p75 = d.p95 = d.max = d.mean =
+        std::nan("");
+    return d;
+  }
+  std::sort(values.begin(), values.end());
+  auto quantile = [&](double q) {
+    const double pos = q * (values.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(pos);
+    const double frac = pos - i;
+    return i + 1 < values.size()
+               ? values[i] * (1.0 - frac) + values[i + 1] * frac
+               : values[i];
+  };
+  d.min = values.front();
+  d.max = values.back();
+  d.p05 = quantile(0.05);
+  d.p25 = quantile(0.25);
+  d.median = quantile(0.5);
+  d.p75 = quantile(0.75);
+  d.p95 = quantile(0.95);
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  d.mean = sum / values.size();
+  return d;
+}
+
+namespace {
+
+// "obstacle 1 at t=12.34s: spherical_ekf: range estimate -3.2 m ..." ->
+// "spherical_ekf: range estimate # m ...": the part after the time with
+// numbers masked, so reasons of the same kind are counted together.
+std::string ReasonClass(const EpisodeResult& r) {
+  const auto colon = r.reason.find("s: ");
+  const std::string text =
+      colon == std::string::npos ? r.reason : r.reason.substr(colon + 3);
+  std::string out;
+  bool in_number = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const bool starts_number =
+        std::isdigit(static_cast<unsigned char>(c)) ||
+        (c == '-' && i + 1 < text.size() &&
+         std::isdigit(static_cast<unsigned char>(text[i + 1])) &&
+         (i == 0 || text[i - 1] == ' '));
+    const bool continues_number =
+        in_number && (std::isdigit(static_cast<unsigned char>(c)) ||
+                      c == '.' || c == 'e' || c == '+' || c == '-');
+    if (continues_number) continue;
+    in_number = starts_number;
+    out += starts_number ? '#' : c;
+  }
+  return out;
+}
+
+nlohmann::json ToJson(const Proportion& p) {
+  return {{"successes", p.successes}, {"runs", p.trials},
+          {"percent", p.percent},     {"wilson95_lo", p.lo},
+          {"wilson95_hi", p.hi}};
+}
+
+nlohmann::json ToJson(const Distribution& d) {
+  auto num = [](double v) -> nlohmann::json {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  return {{"min", num(d.min)},       {"p05", num(d.p05)},
+          {"p25", num(d.p25)},       {"median", num(d.median)},
+          {"p75", num(d.p75)},       {"p95", num(d.p95)},
+          {"max", num(d.max)},       {"mean", num(d.mean)}};
+}
+
+}  // namespace
+
+StudySummary Summarize(const std::vector<EpisodeResult>& results) {
+  StudySummary s;
+  s.runs = static_cast<long long>(results.size());
+  const int obstacles =
+      results.empty() ? 0 : static_cast<int>(results[0].obstacles.size());
+  const int objects = obstacles + 1;
+  s.bands.resize(obstacles);
+  s.closest_approach_histogram.assign(obstacles,
+                                      std::vector<long long>(kHistogramBins));
+  std::vector<std::vector<double>> ratio(obstacles), est_err(obstacles),
+      range_err(obstacles), prerun(objects);
+  std::vector<double> miss;
+  std::vector<std::array<long long, kBandCount>> band_hits(obstacles);
+  std::array<long long, kBandCount> all_hits{};
+  for (const EpisodeResult& r : results) {
+    switch (r.status) {
+      case RunStatus::kOk: ++s.ok; break;
+      case RunStatus::kFailed:
+        ++s.failed;
+        ++s.failure_reasons[ReasonClass(r)];
+        break;
+      case RunStatus::kTimeout: ++s.timeouts; break;
+    }
+    for (int b = 0; b < kBandCount; ++b) {
+      for (int i = 0; i < obstacles; ++i) band_hits[i][b] += BandSuccess(r, b + 1, i);
+      all_hits[b] += BandSuccess(r, b + 1, -1);
+    }
+    if (r.status == RunStatus::kFailed) continue;
+    miss.push_back(r.destination_miss);
+    for (int i = 0; i < obstacles; ++i) {
+      const ObstacleOutcome& o = r.obstacles[i];
+      const double q = o.closest_approach / o.safety_radius;
+      ratio[i].push_back(q);
+      const int bin = std::min(kHistogramBins - 1, static_cast<int>(q * 10.0));
+      ++s.closest_approach_histogram[i][bin];
+      est_err[i].push_back(o.estimate_error_at_closest);
+      range_err[i].push_back(o.range_error_at_closest);
+    }
+    for (int j = 0; j < objects && j < static_cast<int>(r.prerun_range_error.size()); ++j) {
+      prerun[j].push_back(r.prerun_range_error[j]);
+    }
+  }
+  for (int i = 0; i < obstacles; ++i) {
+    for (int b = 0; b < kBandCount; ++b) {
+      s.bands[i][b] = WilsonProportion(band_hits[i][b], s.runs);
+    }
+    s.closest_approach_ratio.push_back(Describe(ratio[i]));
+    s.estimate_error_at_closest.push_back(Describe(est_err[i]));
+    s.range_error_at_closest.push_back(Describe(range_err[i]));
+  }
+  for (int b = 0; b < kBandCount; ++b) {
+    s.all[b] = WilsonProportion(all_hits[b], s.runs);
+  }
+  s.destination_miss = Describe(miss);
+  for (int j = 0; j < objects; ++j) s.prerun_range_error.push_back(Describe(prerun[j]));
+  return s;
+}
+
+nlohmann::json SummaryToJson(const StudySummary& s) {
+  nlohmann::json j;
+  j["runs"] = s.runs;
+  j["ok"] = s.ok;
+  j["failed"] = s.failed;
+  j["timeouts"] = s.timeouts;
+  j["failure_reasons"] = s.failure_reasons;
+  j["note"] =
+      "Band percentages count every run; failed runs count as not "
+      "successful. Distributions exclude failed runs.";
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.bands.size(); ++i) {
+    nlohmann::json o;
+    for (int b = 0; b < kBandCount; ++b) {
+      o["bands"]["S-" + std::to_string(b + 1)] = ToJson(s.bands[i][b]);
+    }
+    o["closest_approach_over_d"] = ToJson(s.closest_approach_ratio[i]);
+    o["closest_approach_histogram"] = {
+        {"bin_width_fraction_of_d", 0.1},
+        {"counts", s.closest_approach_histogram[i]},
+        {"last_bin", ">= 2.0 d"}};
+    o["estimate_error_at_closest_m"] = ToJson(s.estimate_error_at_closest[i]);
+    o["range_error_at_closest_m"] = ToJson(s.range_error_at_closest[i]);
+    obstacles.push_back(o);
+  }
+  j["obstacles"] = obstacles;
+  for (int b = 0; b < kBandCount; ++b) {
+    j["all_obstacles"]["S-" + std::to_string(b + 1)] = ToJson(s.all[b]);
+  }
+  j["destination_miss_m"] = ToJson(s.destination_miss);
+  nlohmann::json prerun = nlohmann::json::array();
+  for (const Distribution& d : s.prerun_range_error) prerun.push_back(ToJson(d));
+  j["prerun_relative_range_error"] = prerun;
+  j["prerun_relative_range_error_order"] = "obstacles..., destination";
+  return j;
+}
+
+}  // namespace avoidlab

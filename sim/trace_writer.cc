@@ -1,0 +1,72 @@
+#include "sim/trace_writer.h"
+
+#include <fmt/format.h>
+
+#include "common/fields.h"
+
+namespace avoidlab {
+namespace {
+
+void AppendVector(std::string& out, const Eigen::Vector3d& v) {
+  out += fmt::format(",{},{},{}", FormatReal(v.x()), FormatReal(v.y()),
+                     FormatReal(v.z()));
+}
+
+}  // namespace
+
+void TraceWriter::OnStep(const EpisodeStep& step) {
+  const Scenario& scenario = *step.scenario;
+  const int objects = scenario.object_count();
+  if (csv_.empty()) {
+    csv_ = "t,phase,x,y,z,u,v,w,a_y,a_z";
+    for (int j = 0; j < objects; ++j) {
+      const std::string p = j == scenario.destination_index()
+                                ? std::string("dest")
+                                : fmt::format("ob{}", j + 1);
+      csv_ += fmt::format(
+          ",{0}_true_x,{0}_true_y,{0}_true_z,{0}_est_x,{0}_est_y,{0}_est_z,"
+          "{0}_smooth_x,{0}_smooth_y,{0}_smooth_z,{0}_P00,{0}_P11,{0}_P22",
+          p);
+    }
+    csv_ +=
+        ",critical_obstacle,side,aim_x,aim_y,aim_z,cone_a,cone_b,coasting,"
+        "saturated\n";
+  }
+  const UavState& uav = *step.uav;
+  csv_ += fmt::format("{},{}", FormatReal(step.t),
+                      step.closed_loop ? "closed_loop" : "prerun");
+  AppendVector(csv_, uav.position);
+  AppendVector(csv_, uav.velocity);
+  csv_ += fmt::format(",{},{}", FormatReal(step.acceleration.y()),
+                      FormatReal(step.acceleration.z()));
+  for (int j = 0; j < objects; ++j) {
+    AppendVector(csv_, scenario.ObjectPosition(j));
+    const Track& track = (*step.tracks)[j];
+    if (track.initialized()) {
+      AppendVector(csv_, track.Current(uav));
+      if (track.phase() == Track::Phase::kClosedLoop) {
+        AppendVector(csv_, track.Smoothed());
+      } else {
+        csv_ += ",,,";
+      }
+      const NativeEstimate native = track.estimator().Native();
+      csv_ += fmt::format(",{},{},{}", FormatReal(native.P(0, 0)),
+                          FormatReal(native.P(1, 1)),
+                          FormatReal(native.P(2, 2)));
+    } else {
+      csv_ += ",,,,,,,,,,,,";
+    }
+  }
+  if (step.decision) {
+    const GuidanceDecision& d = *step.decision;
+    csv_ += fmt::format(",{},{}", d.critical_obstacle + 1, d.side);
+    AppendVector(csv_, d.aiming_point);
+    csv_ += fmt::format(",{},{},{},{}\n", FormatReal(d.cone_a),
+                        FormatReal(d.cone_b), d.coasting ? 1 : 0,
+                        d.saturated ? 1 : 0);
+  } else {
+    csv_ += ",,,,,,,,,\n";
+  }
+}
+
+}  // namespace avoidlab

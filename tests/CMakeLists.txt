@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# avoidlab_test(NAME SOURCES ... LIBS ... [LABEL unit|closed_loop|cli])
+function(avoidlab_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main
+                                        avoidlab_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(plant)
+add_subdirectory(estimators)
+add_subdirectory(guidance)
+add_subdirectory(sim)
+
+# Command-line tests: exit codes, messages, no partial output, determinism.
+add_test(NAME cli.config_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/config_errors.sh
+                 $<TARGET_FILE:avoidlab>)
+add_test(NAME cli.determinism
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh
+                 $<TARGET_FILE:avoidlab>)
+add_test(NAME cli.outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh
+                 $<TARGET_FILE:avoidlab>)
+set_tests_properties(cli.config_errors cli.determinism cli.outputs
+                     PROPERTIES LABELS cli)

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# `avoidlab mc` writes a byte-identical runs.csv with 1 and 2 threads, and
+# the same seed again gives the same file; another seed does not.
+set -eu
+bin="$1"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+"$bin" mc --runs 60 --seed 7 --threads 1 --quiet --out "$tmp/t1" >/dev/null
+"$bin" mc --runs 60 --seed 7 --threads 2 --quiet --out "$tmp/t2" >/dev/null
+"$bin" mc --runs 60 --seed 8 --threads 2 --quiet --out "$tmp/s8" >/dev/null
+"$bin" mc --runs 60 --seed 7 --threads 2 --quiet --out "$tmp/t2b" \
+  --set scenario.obstacles=2 >/dev/null
+failures=0
+if cmp -s "$tmp/t1/runs.csv" "$tmp/t2/runs.csv"; then
+  echo "ok   runs.csv identical with 1 and 2 threads ($(wc -l <"$tmp/t1/runs.csv") lines)"
+else
+  echo "FAIL runs.csv differs between 1 and 2 threads"; failures=$((failures + 1))
+fi
+if cmp -s "$tmp/t1/runs.csv" "$tmp/s8/runs.csv"; then
+  echo "FAIL another seed gave the same runs.csv"; failures=$((failures + 1))
+else
+  echo "ok   another seed gives another runs.csv"
+fi
+"$bin" mc --runs 60 --seed 7 --threads 1 --quiet --out "$tmp/t2c" \
+  --set scenario.obstacles=2 >/dev/null
+if cmp -s "$tmp/t2b/runs.csv" "$tmp/t2c/runs.csv"; then
+  echo "ok   two-obstacle runs.csv identical with 2 and 1 threads"
+else
+  echo "FAIL two-obstacle runs.csv differs"; failures=$((failures + 1))
+fi
+echo "$((3 - failures)) passed, $failures failed"
+[[ $failures -eq 0 ]]

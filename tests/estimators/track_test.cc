@@ -1,0 +1,235 @@
+// The track wrapper: pre-run averaging and re-initialisation (Steps 4-6,
+// eq 20-21) and the moving-average smoothing of eq 27 (NOTES 1.4).
+
+#include "estimators/track.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimators/spherical_ekf.h"
+#include "plant/bearing.h"
+#include "plant/uav.h"
+
+namespace avoidlab {
+namespace {
+
+// An estimator whose inertial estimate is set by the test, recording the
+// re-initialisations it receives.
+class FakeEstimator final : public Estimator {
+ public:
+  struct Log {
+    std::vector<Eigen::Vector3d> reinit_points;
+    int predicts = 0;
+    int updates = 0;
+  };
+  explicit FakeEstimator(Log* log) : log_(log) {}
+
+  std::string_view name() const override { return "fake"; }
+  Status Initialize(const UavState&, const Bearing&, double) override {
+    return Status::Ok();
+  }
+  Status Predict(const UavMotion&) override {
+    ++log_->predicts;
+    return Status::Ok();
+  }
+  Status Update(const UavState&, const Bearing&) override {
+    ++log_->updates;
+    return Status::Ok();
+  }
+  Status Reinitialize(const UavState& uav,
+                      const Eigen::Vector3d& point) override {
+    log_->reinit_points.push_back(point);
+    relative_ = point - uav.position;
+    return Status::Ok();
+  }
+  Eigen::Vector3d InertialPosition(const UavState& uav) const override {
+    return uav.position + relative_;
+  }
+  Eigen::Matrix3d InertialCovariance(const UavState&) const override {
+    return Eigen::Matrix3d::Identity();
+  }
+  NativeEstimate Native() const override { return {}; }
+
+  void set_relative(const Eigen::Vector3d& r) { relative_ = r; }
+
+ private:
+  Log* log_;
+  Eigen::Vector3d relative_ = Eigen::Vector3d(100.0, 0.0, 0.0);
+};
+
+struct FakeTrack {
+  explicit FakeTrack(const TrackOptions& options) {
+    auto estimator = std::make_unique<FakeEstimator>(&log);
+    fake = estimator.get();
+    track = std::make_unique<Track>(std::move(estimator), options);
+  }
+  // Records an estimate whose inertial position is `p` (UAV at the origin).
+  void RecordAt(const Eigen::Vector3d& p) {
+    fake->set_relative(p);
+    track->Record(UavState{});
+  }
+  FakeEstimator::Log log;
+  FakeEstimator* fake = nullptr;
+  std::unique_ptr<Track> track;
+};
+
+Eigen::Vector3d Point(int i) {
+  return Eigen::Vector3d(100.0 + i, 2.0 * i - 7.0, 0.5 * i * i);
+}
+
+TEST(TrackOptionsTest, DefaultsAreValid) {
+  EXPECT_TRUE(TrackOptions().Validate().ok());
+}
+
+TEST(TrackOptionsTest, ValidationNamesTheKeyAndRange) {
+  TrackOptions window;
+  window.smoothing_window = 0;
+  Status s = window.Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("track.smoothing_window"), std::string::npos)
+      << s.reason();
+  EXPECT_NE(s.reason().find("[1, 1000]"), std::string::npos) << s.reason();
+
+  TrackOptions prerun;
+  prerun.prerun_duration = -1.0;
+  s = prerun.Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("track.prerun_duration"), std::string::npos)
+      << s.reason();
+  EXPECT_NE(s.reason().find("[0, inf)"), std::string::npos) << s.reason();
+}
+
+TEST(TrackTest, CallsBeforeInitializeFailAndRecordIsIgnored) {
+  FakeTrack t({});
+  EXPECT_EQ(t.track->phase(), Track::Phase::kUninitialized);
+  EXPECT_FALSE(t.track->initialized());
+  EXPECT_FALSE(t.track->Predict({}).ok());
+  EXPECT_FALSE(t.track->Update({}, {}).ok());
+  t.RecordAt(Point(1));
+  EXPECT_EQ(t.track->prerun_samples(), 0);
+  EXPECT_TRUE(t.track->FinishPrerun({}).ok());
+  EXPECT_EQ(t.track->phase(), Track::Phase::kUninitialized);
+  EXPECT_EQ(t.log.predicts, 0);
+}
+
+TEST(TrackTest, PrerunAverageReinitialisesTheEstimator) {
+  FakeTrack t({});
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, /*in_prerun=*/true).ok());
+  EXPECT_EQ(t.track->phase(), Track::Phase::kPrerun);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 7; ++i) {
+    t.RecordAt(Point(i));
+    sum += Point(i);
+  }
+  EXPECT_EQ(t.track->prerun_samples(), 7);
+  UavState end;
+  end.position = Eigen::Vector3d(30.0, 1.0, -2.0);
+  ASSERT_TRUE(t.track->FinishPrerun(end).ok());
+  EXPECT_EQ(t.track->phase(), Track::Phase::kClosedLoop);
+  ASSERT_EQ(t.log.reinit_points.size(), 1u);
+  EXPECT_LT((t.log.reinit_points[0] - sum / 7.0).norm(), 1e-12);
+  EXPECT_LT((t.track->Current(end) - sum / 7.0).norm(), 1e-12);
+  // Before any closed-loop record, guidance sees the re-initialisation point.
+  EXPECT_LT((t.track->Smoothed() - sum / 7.0).norm(), 1e-12);
+  // The pre-run estimates do not leak into the smoothing window.
+  t.RecordAt(Point(50));
+  EXPECT_EQ(t.track->Smoothed(), Point(50));
+}
+
+TEST(TrackTest, WithoutReinitialisationThePrerunOnlyEnds) {
+  TrackOptions options;
+  options.reinitialize = false;
+  FakeTrack t(options);
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, true).ok());
+  for (int i = 0; i < 5; ++i) t.RecordAt(Point(i));
+  ASSERT_TRUE(t.track->FinishPrerun({}).ok());
+  EXPECT_EQ(t.track->phase(), Track::Phase::kClosedLoop);
+  EXPECT_TRUE(t.log.reinit_points.empty());
+  EXPECT_EQ(t.track->Smoothed(), Point(4));
+}
+
+TEST(TrackTest, LateFirstSightingStartsInClosedLoop) {
+  FakeTrack t({});
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, /*in_prerun=*/false).ok());
+  EXPECT_EQ(t.track->phase(), Track::Phase::kClosedLoop);
+  t.RecordAt(Point(3));
+  t.RecordAt(Point(4));
+  EXPECT_EQ(t.track->prerun_samples(), 0);
+  EXPECT_LT((t.track->Smoothed() - 0.5 * (Point(3) + Point(4))).norm(), 1e-12);
+  // FinishPrerun does nothing to a closed-loop track.
+  ASSERT_TRUE(t.track->FinishPrerun({}).ok());
+  EXPECT_TRUE(t.log.reinit_points.empty());
+  EXPECT_LT((t.track->Smoothed() - 0.5 * (Point(3) + Point(4))).norm(), 1e-12);
+}
+
+TEST(TrackTest, SmoothedIsTheMeanOfTheLastNEstimates) {
+  TrackOptions options;
+  options.smoothing_window = 10;
+  FakeTrack t(options);
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, false).ok());
+  for (int k = 0; k < 37; ++k) {
+    t.RecordAt(Point(k));
+    // eq 27 corrected (NOTES 1.4): i = k - n + 1 ... k, fewer at the start.
+    const int first = std::max(0, k - 10 + 1);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i = first; i <= k; ++i) mean += Point(i);
+    mean /= (k - first + 1);
+    EXPECT_LT((t.track->Smoothed() - mean).norm(), 1e-10 * mean.norm())
+        << "k " << k;
+  }
+}
+
+TEST(TrackTest, WindowOfOneIsTheCurrentEstimate) {
+  TrackOptions options;
+  options.smoothing_window = 1;
+  FakeTrack t(options);
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, false).ok());
+  for (int k = 0; k < 5; ++k) {
+    t.RecordAt(Point(k));
+    EXPECT_EQ(t.track->Smoothed(), t.track->Current(UavState{}));
+  }
+}
+
+TEST(TrackTest, ForwardsPredictAndUpdate) {
+  FakeTrack t({});
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, true).ok());
+  ASSERT_TRUE(t.track->Predict({}).ok());
+  ASSERT_TRUE(t.track->Update({}, {}).ok());
+  EXPECT_EQ(t.log.predicts, 1);
+  EXPECT_EQ(t.log.updates, 1);
+}
+
+TEST(TrackTest, SphericalEkfPrerunReinitialisesAtTheAverageInertialPoint) {
+  // The real pipeline: a noise-free 10 s pre-run of the spherical EKF, then
+  // Steps 5-6 put the filter at the mean of the recorded F_I estimates.
+  const Eigen::Vector3d object(380.0, 25.0, -15.0);
+  TrackOptions options;
+  Track track(std::make_unique<SphericalEkf>(SphericalEkfOptions{}), options);
+  UavState uav;
+  uav.velocity = Eigen::Vector3d(15.0, 0.0, 0.0);
+  auto bearing = [&] {
+    const Eigen::Vector2d b = BearingOf<double>(object - uav.position);
+    return Bearing{b(0), b(1)};
+  };
+  ASSERT_TRUE(track.Initialize(uav, bearing(), 0.7 * object.norm(), true).ok());
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const double dt = 0.02;
+  for (int k = 0; k < 500; ++k) {
+    ASSERT_TRUE(track.Predict({uav, Eigen::Vector3d::Zero(), dt}).ok());
+    uav = PropagateUav(uav, Eigen::Vector3d::Zero(), dt);
+    ASSERT_TRUE(track.Update(uav, bearing()).ok());
+    track.Record(uav);
+    sum += track.Current(uav);
+  }
+  ASSERT_EQ(track.prerun_samples(), 500);
+  ASSERT_TRUE(track.FinishPrerun(uav).ok());
+  EXPECT_LT((track.Current(uav) - sum / 500.0).norm(), 1e-9);
+  const SphericalEkf& ekf = static_cast<const SphericalEkf&>(track.estimator());
+  EXPECT_EQ(ekf.Native().P, ekf.InitialCovariance());
+}
+
+}  // namespace
+}  // namespace avoidlab

@@ -1,0 +1,3 @@
+avoidlab_test(test_guidance
+  SOURCES collision_cone_test.cc guidance_law_test.cc guidance_test.cc
+  LIBS avoidlab::guidance)
