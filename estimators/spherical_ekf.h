@@ -8,47 +8,17 @@
 #include <memory>
 #include <numbers>
 
-#include "common/fields.h"
+#include "estimators/estimator_options.h"
 #include "estimators/estimator.h"
 #include "estimators/spherical_propagator.h"
-#include "plant/process_noise.h"
 
 namespace avoidlab {
 
-// The filter's beliefs. They are the filter's own copies: tuning changes
-// these, never the world's camera or process noise.
-struct SphericalEkfOptions {
-  // Q of eq 30 (range, azimuth, elevation).
-  double q_range = 0.2;        // m^2/s (continuous) or m^2 per step
-  double q_azimuth = 0.025;    // rad^2/s or rad^2 per step
-  double q_elevation = 0.025;  // rad^2/s or rad^2 per step
-  NoiseInterpretation q_interpretation = NoiseInterpretation::kContinuous;
-  // P0 weights of eq 19 and e_R = e_r_fraction * initial range guess.
-  double a1 = 1.0;
-  double a2 = 2.0;
-  double a3 = 2.0;
-  double e_r_fraction = 0.5;
-  // The filter's own measurement-noise model for R_k (eq 16-17, 28).
-  double m0 = 20.0;
-  double delta = 0.99;
-  double width_of_view_deg = 120.0;
-  // How eq 22-23 are integrated.
-  PropagatorKind propagator = PropagatorKind::kRk4;
-  int rk4_substeps = 1;
-  // A range estimate below this is reported as a numerical failure.
-  double min_range = 0.1;
-
-  double width_of_view_rad() const {
-    return width_of_view_deg * std::numbers::pi / 180.0;
-  }
-  void DescribeFields(FieldVisitor& v);
-  Status Validate() const { return CheckOptionFields(*this, "estimator"); }
-};
 
 class SphericalEkf final : public Estimator {
  public:
-  explicit SphericalEkf(const SphericalEkfOptions& options);
-  SphericalEkf(const SphericalEkfOptions& options,
+  explicit SphericalEkf(const EstimatorOptions& options);
+  SphericalEkf(const EstimatorOptions& options,
                std::unique_ptr<SphericalPropagator> propagator);
 
   std::string_view name() const override { return "spherical_ekf"; }
@@ -68,7 +38,7 @@ class SphericalEkf final : public Estimator {
   Eigen::Matrix2d MeasurementCovariance(double range) const;
 
  private:
-  SphericalEkfOptions options_;
+  EstimatorOptions options_;
   std::unique_ptr<SphericalPropagator> propagator_;
   Eigen::Matrix3d Q_c_;  // continuous-time Q used by eq 23
   double e_r_ = 0.0;     // e_R of eq 19 [m]

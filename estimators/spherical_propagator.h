@@ -13,9 +13,6 @@
 
 namespace avoidlab {
 
-enum class PropagatorKind { kRk4 = 0 };
-inline constexpr std::array<std::string_view, 1> kPropagatorNames = {"rk4"};
-
 class SphericalPropagator {
  public:
   virtual ~SphericalPropagator() = default;

@@ -22,7 +22,7 @@ struct Config {
   UavOptions uav;
   CameraOptions camera;              // the world's camera
   ProcessNoiseOptions process_noise;  // the world's truth process noise
-  SphericalEkfOptions estimator;     // the filter's own beliefs
+  EstimatorOptions estimator;     // the filter's own beliefs
   TrackOptions track;
   GuidanceOptions guidance;
   MonteCarloOptions monte_carlo;

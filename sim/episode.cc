@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "estimators/spherical_ekf.h"
+#include "estimators/registry.h"
 #include "plant/camera.h"
 #include "plant/random_streams.h"
 #include "sim/geometry.h"
@@ -52,8 +52,9 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   std::vector<Track> tracks;
   tracks.reserve(objects);
   for (int j = 0; j < objects; ++j) {
-    tracks.emplace_back(std::make_unique<SphericalEkf>(config.estimator),
-                        config.track);
+    const EstimatorKind kind = j == destination ? config.estimator.destination
+                                                : config.estimator.obstacles;
+    tracks.emplace_back(MakeEstimator(kind, config.estimator), config.track);
   }
   Guidance guidance(config.guidance);
   guidance.Reset(obstacles);

@@ -57,36 +57,36 @@ UavState StraightStart() {
   return uav;
 }
 
-TEST(SphericalEkfOptionsTest, DefaultsAreValid) {
-  EXPECT_TRUE(SphericalEkfOptions().Validate().ok());
+TEST(EstimatorOptionsTest, DefaultsAreValid) {
+  EXPECT_TRUE(EstimatorOptions().Validate().ok());
 }
 
-TEST(SphericalEkfOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
+TEST(EstimatorOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
   struct Case {
-    void (*set)(SphericalEkfOptions&);
+    void (*set)(EstimatorOptions&);
     const char* key;
     const char* range;
   };
   const Case cases[] = {
-      {[](SphericalEkfOptions& o) { o.q_range = -0.1; }, "estimator.q_range",
+      {[](EstimatorOptions& o) { o.q_range = -0.1; }, "estimator.q_range",
        "[0, inf)"},
-      {[](SphericalEkfOptions& o) { o.a1 = 0.0; }, "estimator.a1", "(0, inf)"},
-      {[](SphericalEkfOptions& o) { o.e_r_fraction = -1.0; },
+      {[](EstimatorOptions& o) { o.a1 = 0.0; }, "estimator.a1", "(0, inf)"},
+      {[](EstimatorOptions& o) { o.e_r_fraction = -1.0; },
        "estimator.e_r_fraction", "(0, inf)"},
-      {[](SphericalEkfOptions& o) { o.m0 = 0.0; }, "estimator.m0", "(0, 100]"},
-      {[](SphericalEkfOptions& o) { o.delta = 1.0; }, "estimator.delta",
+      {[](EstimatorOptions& o) { o.m0 = 0.0; }, "estimator.m0", "(0, 100]"},
+      {[](EstimatorOptions& o) { o.delta = 1.0; }, "estimator.delta",
        "(0, 1)"},
-      {[](SphericalEkfOptions& o) { o.width_of_view_deg = 181.0; },
+      {[](EstimatorOptions& o) { o.width_of_view_deg = 181.0; },
        "estimator.width_of_view_deg", "(0, 180]"},
-      {[](SphericalEkfOptions& o) { o.rk4_substeps = 0; },
+      {[](EstimatorOptions& o) { o.rk4_substeps = 0; },
        "estimator.rk4_substeps", "[1, 1000]"},
-      {[](SphericalEkfOptions& o) { o.min_range = 0.0; }, "estimator.min_range",
+      {[](EstimatorOptions& o) { o.min_range = 0.0; }, "estimator.min_range",
        "(0, inf)"},
-      {[](SphericalEkfOptions& o) { o.a2 = std::nan(""); }, "estimator.a2",
+      {[](EstimatorOptions& o) { o.a2 = std::nan(""); }, "estimator.a2",
        "NaN"},
   };
   for (const Case& c : cases) {
-    SphericalEkfOptions options;
+    EstimatorOptions options;
     c.set(options);
     const Status s = options.Validate();
     ASSERT_FALSE(s.ok()) << c.key;
@@ -97,10 +97,10 @@ TEST(SphericalEkfOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
 
 class TunableCollector final : public FieldVisitor {
  public:
+  // Only the top level of [estimator]: the sub-sections of the individual
+  // estimators are checked by their own tests.
   void Section(std::string_view, std::string_view,
-               const std::function<void(FieldVisitor&)>& fields) override {
-    fields(*this);
-  }
+               const std::function<void(FieldVisitor&)>&) override {}
   void Real(const RealField& field, double&) override {
     all.insert(std::string(field.name));
     if (field.tunable) tunable.insert(std::string(field.name));
@@ -117,13 +117,14 @@ class TunableCollector final : public FieldVisitor {
   std::set<std::string> all, tunable;
 };
 
-TEST(SphericalEkfOptionsTest, DescribesEveryFieldAndTheTunables) {
-  SphericalEkfOptions options;
+TEST(EstimatorOptionsTest, DescribesEveryFieldAndTheTunables) {
+  EstimatorOptions options;
   TunableCollector c;
   options.DescribeFields(c);
   EXPECT_EQ(c.all,
             (std::set<std::string>{
-                "q_range", "q_azimuth", "q_elevation", "q_interpretation", "a1",
+                "obstacles", "destination", "q_range", "q_azimuth",
+                "q_elevation", "q_interpretation", "a1",
                 "a2", "a3", "e_r_fraction", "m0", "delta", "width_of_view_deg",
                 "propagator", "rk4_substeps", "min_range"}));
   EXPECT_EQ(c.tunable,
@@ -132,7 +133,7 @@ TEST(SphericalEkfOptionsTest, DescribesEveryFieldAndTheTunables) {
 }
 
 TEST(SphericalEkfTest, InitializeUsesFirstBearingRangeGuessAndEq19) {
-  SphericalEkfOptions options;
+  EstimatorOptions options;
   options.a1 = 1.5;
   options.a2 = 2.5;
   options.a3 = 3.5;
@@ -153,7 +154,7 @@ TEST(SphericalEkfTest, InitializeUsesFirstBearingRangeGuessAndEq19) {
 }
 
 TEST(SphericalEkfTest, MeasurementCovarianceUsesTheFiltersOwnModel) {
-  SphericalEkfOptions options;
+  EstimatorOptions options;
   options.m0 = 15.0;
   options.delta = 0.98;
   options.width_of_view_deg = 60.0;
@@ -318,7 +319,7 @@ TEST(SphericalEkfTest, CovarianceStaysSpdUnderNoisyBearings) {
 
 TEST(SphericalEkfTest, DiscreteQAddsTheStepCovarianceOnce) {
   // With Q added once per interval, a zero-motion step must give P0 + Q.
-  SphericalEkfOptions options;
+  EstimatorOptions options;
   options.q_interpretation = NoiseInterpretation::kDiscrete;
   SphericalEkf ekf(options);
   UavState still;
@@ -334,8 +335,8 @@ TEST(SphericalEkfTest, DiscreteQTimesDtApproximatesContinuousQ) {
   // NOTES 1.5: a discrete Q of q dt is the first-order equivalent of a
   // continuous q. Over one 0.02 s step the two must agree to O(dt^2).
   const Eigen::Vector3d object(200.0, 30.0, 10.0);
-  SphericalEkfOptions continuous;
-  SphericalEkfOptions discrete;
+  EstimatorOptions continuous;
+  EstimatorOptions discrete;
   discrete.q_interpretation = NoiseInterpretation::kDiscrete;
   discrete.q_range = continuous.q_range * kDt;
   discrete.q_azimuth = continuous.q_azimuth * kDt;
@@ -355,7 +356,7 @@ TEST(SphericalEkfTest, DiscreteQTimesDtApproximatesContinuousQ) {
 
 TEST(SphericalEkfTest, RangeBelowMinRangeIsReportedWithItsValue) {
   // Head on at 15 m/s from 1 m: after 0.04 s the range is 0.4 m < 0.5 m.
-  SphericalEkfOptions options;
+  EstimatorOptions options;
   options.min_range = 0.5;
   SphericalEkf ekf(options);
   UavState uav = StraightStart();

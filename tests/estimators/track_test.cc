@@ -207,7 +207,7 @@ TEST(TrackTest, SphericalEkfPrerunReinitialisesAtTheAverageInertialPoint) {
   // Steps 5-6 put the filter at the mean of the recorded F_I estimates.
   const Eigen::Vector3d object(380.0, 25.0, -15.0);
   TrackOptions options;
-  Track track(std::make_unique<SphericalEkf>(SphericalEkfOptions{}), options);
+  Track track(std::make_unique<SphericalEkf>(EstimatorOptions{}), options);
   UavState uav;
   uav.velocity = Eigen::Vector3d(15.0, 0.0, 0.0);
   auto bearing = [&] {

@@ -1,0 +1,80 @@
+#include "estimators/estimator_options.h"
+
+namespace avoidlab {
+
+void EstimatorOptions::DescribeFields(FieldVisitor& v) {
+  EnumMember(v, "obstacles", kEstimatorNames,
+             "Estimator of every obstacle track (see `avoidlab estimators`).",
+             obstacles);
+  EnumMember(v, "destination", kEstimatorNames,
+             "Estimator of the destination track.", destination);
+  v.Real({"q_range", NonNegative(), "m^2/s or m^2",
+          "Process noise Q on the range, eq 23 and eq 30 (paper: 0.2).", true},
+         q_range);
+  v.Real(
+      {"q_azimuth", NonNegative(), "rad^2/s or rad^2",
+       "Process noise Q on the azimuth, eq 23 and eq 30 (paper: 0.025).", true},
+      q_azimuth);
+  v.Real({"q_elevation", NonNegative(), "rad^2/s or rad^2",
+          "Process noise Q on the elevation, eq 23 and eq 30 (paper: 0.025).",
+          true},
+         q_elevation);
+  EnumMember(v, "q_interpretation", kNoiseInterpretationNames,
+             "continuous: Q is the spectral density of eq 23 (units per s); "
+             "discrete: Q is added once per prediction interval (NOTES 1.5).",
+             q_interpretation);
+  v.Real({"a1", Positive(), "",
+          "P0 weight on the range variance a1 e_R^2, eq 19 (paper: 1).", true},
+         a1);
+  v.Real({"a2", Positive(), "",
+          "P0 weight on the azimuth variance a2 (m0 w_v/100)^2, eq 19 "
+          "(paper: 2).",
+          true},
+         a2);
+  v.Real({"a3", Positive(), "",
+          "P0 weight on the elevation variance a3 (m0 w_v/100)^2, eq 19 "
+          "(paper: 2).",
+          true},
+         a3);
+  v.Real({"e_r_fraction", Positive(), "",
+          "e_R of eq 19 as a fraction of the initial range guess (paper: "
+          "50 % range uncertainty, 0.5).",
+          true},
+         e_r_fraction);
+  v.Real({"m0", OpenClosed(0.0, 100.0), "%",
+          "The filter's own initial percentage noise m0 for R_k, eq 16-17, "
+          "eq 28, and for P0, eq 19 (paper: 20).",
+          true},
+         m0);
+  v.Real({"delta", Open(0.0, 1.0), "",
+          "The filter's own range shaping parameter delta for R_k, eq 16 "
+          "(paper: 0.99).",
+          true},
+         delta);
+  v.Real({"width_of_view_deg", OpenClosed(0.0, 180.0), "deg",
+          "The filter's own width of view w_v, used in radians in eq 17, 19 "
+          "and 28 (paper: 120)."},
+         width_of_view_deg);
+  EnumMember(v, "propagator", kPropagatorNames,
+             "Spherical EKF: integrator of eq 22-23 over each prediction "
+             "interval (rk4: joint (x, P) Runge-Kutta; cvode: SUNDIALS "
+             "CVODE; discrete: first-order / Van Loan step).",
+             propagator);
+  IntegerMember(v,
+                {"rk4_substeps", 1, 1000,
+                 "Equal RK4 sub-steps per prediction interval (NOTES 6: one "
+                 "is enough at dt <= 0.1 s)."},
+                rk4_substeps);
+  v.Real({"min_range", Positive(), "m",
+          "A range estimate below this is reported as a numerical failure "
+          "of the run."},
+         min_range);
+  v.Section("cvode", "CVODE propagator of the spherical EKF.",
+            [this](FieldVisitor& s) { cvode.DescribeFields(s); });
+  v.Section("cartesian", "Cartesian EKF.",
+            [this](FieldVisitor& s) { cartesian.DescribeFields(s); });
+  v.Section("smoother", "Batch Ceres smoother.",
+            [this](FieldVisitor& s) { smoother.DescribeFields(s); });
+}
+
+}  // namespace avoidlab
