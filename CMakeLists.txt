@@ -15,6 +15,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# Used privately: SUNDIALS only in the CVODE propagator, Ceres only in the
+# batch smoother (DESIGN: one small adapter each).
+find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvode)
+find_package(Ceres 2.1 REQUIRED)
+option(AVOIDLAB_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 
 # Warnings are attached per target through this interface library, never as
 # global flags.
@@ -45,6 +50,10 @@ add_subdirectory(estimators)
 add_subdirectory(guidance)
 add_subdirectory(sim)
 add_subdirectory(apps)
+if(AVOIDLAB_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()
 
 if(AVOIDLAB_BUILD_TESTS)
   enable_testing()

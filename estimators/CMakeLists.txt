@@ -1,6 +1,11 @@
-add_library(avoidlab_estimators estimator_options.cc propagator_factory.cc
-                                spherical_model.cc rk4_propagator.cc
-                                spherical_ekf.cc track.cc registry.cc)
+add_library(avoidlab_estimators
+  estimator_options.cc registry.cc
+  spherical_model.cc spherical_ekf.cc track.cc
+  propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
+  discrete_propagator.cc
+  cartesian_ekf.cc
+  batch_smoother.cc pseudo_linear.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
-target_link_libraries(avoidlab_estimators PUBLIC avoidlab::plant
-                      PRIVATE avoidlab_warnings)
+target_link_libraries(avoidlab_estimators
+  PUBLIC avoidlab::plant
+  PRIVATE SUNDIALS::cvode Ceres::ceres fmt::fmt avoidlab_warnings)
