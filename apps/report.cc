@@ -29,6 +29,13 @@ std::string Footer(const StudyOutcome& o) {
   for (const auto& [reason, count] : s.failure_reasons) {
     out += fmt::format("  failed {} x: {}\n", count, reason);
   }
+  if (s.runs_with_track_failures > 0) {
+    out += fmt::format("  runs with a frozen track: {}\n",
+                       s.runs_with_track_failures);
+    for (const auto& [reason, count] : s.track_failure_reasons) {
+      out += fmt::format("    {} x: {}\n", count, reason);
+    }
+  }
   return out;
 }
 

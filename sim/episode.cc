@@ -72,11 +72,22 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   }
   result.destination_miss = (scenario.destination - uav.position).norm();
 
+  // A failed track either fails the run (returns true: stop) or freezes.
+  std::vector<char> frozen(objects, 0);
   auto fail = [&](long long k, int object, const Status& status) {
-    result.status = RunStatus::kFailed;
-    result.reason = fmt::format("{} at t={:.2f}s: {}",
-                                ObjectName(scenario, object), k * dt,
-                                status.reason());
+    std::string reason = fmt::format("{} at t={:.2f}s: {}",
+                                     ObjectName(scenario, object), k * dt,
+                                     status.reason());
+    if (config.sim.on_track_failure == TrackFailurePolicy::kFailRun) {
+      result.status = RunStatus::kFailed;
+      result.reason = std::move(reason);
+      return true;
+    }
+    frozen[object] = 1;
+    if (result.track_failures++ == 0) {
+      result.track_failure_reason = std::move(reason);
+    }
+    return false;
   };
 
   // With the truth belief source guidance is tested alone: no tracks run.
@@ -102,27 +113,24 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
         const Eigen::Vector2d noise =
             streams.Normal2(Stream::kMeasurementNoise, j, k);
         const auto bearing = camera.Measure(relative, noise);
-        if (!bearing) continue;
+        if (!bearing || frozen[j]) continue;
         Status s = tracks[j].initialized()
                        ? tracks[j].Update(uav, *bearing)
                        : tracks[j].Initialize(uav, *bearing,
                                               scenario.range_guesses[j],
                                               k < prerun_steps);
-        if (!s.ok()) {
-          fail(k, j, s);
-          break;
-        }
+        if (!s.ok() && fail(k, j, s)) break;
       }
       if (result.status == RunStatus::kFailed) break;
     }
     // Pre-run bookkeeping (Steps 4-6) and the smoothing window (Step 7.2).
     for (int j = 0; j < objects && !tracking_stopped; ++j) {
-      if (!tracks[j].initialized() || k == 0) continue;
+      if (!tracks[j].initialized() || k == 0 || frozen[j]) continue;
       tracks[j].Record(uav);
       if (k == prerun_steps) {
         if (Status s = tracks[j].FinishPrerun(uav); !s.ok()) {
-          fail(k, j, s);
-          break;
+          if (fail(k, j, s)) break;
+          continue;
         }
         const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
         result.prerun_range_error[j] =
@@ -214,9 +222,8 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
     const UavMotion motion{uav, acceleration, dt};
     for (int j = 0; j < objects && !tracking_stopped; ++j) {
-      if (!tracks[j].initialized()) continue;
-      if (Status s = tracks[j].Predict(motion); !s.ok()) {
-        fail(k, j, s);
+      if (!tracks[j].initialized() || frozen[j]) continue;
+      if (Status s = tracks[j].Predict(motion); !s.ok() && fail(k, j, s)) {
         break;
       }
     }

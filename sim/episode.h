@@ -43,6 +43,10 @@ struct EpisodeResult {
   // the pre-run re-initialisation (obstacles first, then the destination).
   std::vector<double> prerun_range_error;
   long long saturated_steps = 0;
+  // With sim.on_track_failure = freeze_track: how many tracks failed and
+  // froze, and the first failure's reason.
+  int track_failures = 0;
+  std::string track_failure_reason;
   // When the UAV came inside sim.arrival_radius (NaN if it never did).
   double arrival_time = std::numeric_limits<double>::quiet_NaN();
 };

@@ -35,7 +35,7 @@ std::string RunsCsvHeader(int obstacles) {
     for (int b = 1; b <= kBandCount; ++b) h += fmt::format(",S{}_obstacle{}", b, i);
   }
   for (int b = 1; b <= kBandCount; ++b) h += fmt::format(",S{}_all", b);
-  h += ",saturated_steps,reason\n";
+  h += ",saturated_steps,track_failures,reason,track_failure_reason\n";
   return h;
 }
 
@@ -61,8 +61,11 @@ std::string RunsCsvRow(const EpisodeResult& r) {
     }
   }
   for (int b = 1; b <= kBandCount; ++b) row += BandSuccess(r, b, -1) ? ",1" : ",0";
-  row += fmt::format(",{},{}\n", r.saturated_steps,
-                     r.reason.empty() ? "" : CsvQuote(r.reason));
+  row += fmt::format(",{},{},{},{}\n", r.saturated_steps, r.track_failures,
+                     r.reason.empty() ? "" : CsvQuote(r.reason),
+                     r.track_failure_reason.empty()
+                         ? ""
+                         : CsvQuote(r.track_failure_reason));
   return row;
 }
 

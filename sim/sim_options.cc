@@ -20,6 +20,12 @@ void SimOptions::DescribeFields(FieldVisitor& v) {
              "What guidance sees: the tracks' smoothed estimates, or the true "
              "positions (guidance-only tests).",
              belief);
+  EnumMember(v, "on_track_failure", kTrackFailurePolicyNames,
+             "fail_run: a numerical failure of any track fails the run (it "
+             "counts as no success); freeze_track: that track keeps its last "
+             "good estimate and stops, the flight goes on, and the failure is "
+             "counted in runs.csv (track_failures).",
+             on_track_failure);
 }
 
 void MonteCarloOptions::DescribeFields(FieldVisitor& v) {

@@ -13,6 +13,11 @@ enum class BeliefSource { kEstimated = 0, kTruth = 1 };
 inline constexpr std::array<std::string_view, 2> kBeliefSourceNames = {
     "estimated", "truth"};
 
+// What a numerical failure of one track does to its run.
+enum class TrackFailurePolicy { kFailRun = 0, kFreezeTrack = 1 };
+inline constexpr std::array<std::string_view, 2> kTrackFailurePolicyNames = {
+    "fail_run", "freeze_track"};
+
 struct SimOptions {
   double dt = 0.02;          // s, simulation and guidance step
   double time_limit = 300.0;  // s, a run still flying then is a timeout
@@ -21,6 +26,7 @@ struct SimOptions {
   // destination, so the miss distance is still measured exactly.
   double arrival_radius = 10.0;  // m (Table 1 miss limit)
   BeliefSource belief = BeliefSource::kEstimated;
+  TrackFailurePolicy on_track_failure = TrackFailurePolicy::kFailRun;
 
   void DescribeFields(FieldVisitor& v);
 };

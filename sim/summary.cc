@@ -60,10 +60,10 @@ namespace {
 // "obstacle 1 at t=12.34s: spherical_ekf: range estimate -3.2 m ..." ->
 // "spherical_ekf: range estimate # m ...": the part after the time with
 // numbers masked, so reasons of the same kind are counted together.
-std::string ReasonClass(const EpisodeResult& r) {
-  const auto colon = r.reason.find("s: ");
+std::string ReasonClass(const std::string& reason) {
+  const auto colon = reason.find("s: ");
   const std::string text =
-      colon == std::string::npos ? r.reason : r.reason.substr(colon + 3);
+      colon == std::string::npos ? reason : reason.substr(colon + 3);
   std::string out;
   bool in_number = false;
   for (std::size_t i = 0; i < text.size(); ++i) {
@@ -120,9 +120,13 @@ StudySummary Summarize(const std::vector<EpisodeResult>& results) {
       case RunStatus::kOk: ++s.ok; break;
       case RunStatus::kFailed:
         ++s.failed;
-        ++s.failure_reasons[ReasonClass(r)];
+        ++s.failure_reasons[ReasonClass(r.reason)];
         break;
       case RunStatus::kTimeout: ++s.timeouts; break;
+    }
+    if (r.track_failures > 0) {
+      ++s.runs_with_track_failures;
+      ++s.track_failure_reasons[ReasonClass(r.track_failure_reason)];
     }
     for (int b = 0; b < kBandCount; ++b) {
       for (int i = 0; i < obstacles; ++i) band_hits[i][b] += BandSuccess(r, b + 1, i);
@@ -166,6 +170,8 @@ nlohmann::json SummaryToJson(const StudySummary& s) {
   j["failed"] = s.failed;
   j["timeouts"] = s.timeouts;
   j["failure_reasons"] = s.failure_reasons;
+  j["runs_with_frozen_tracks"] = s.runs_with_track_failures;
+  j["frozen_track_reasons"] = s.track_failure_reasons;
   j["note"] =
       "Band percentages count every run; failed runs count as not "
       "successful. Distributions exclude failed runs.";

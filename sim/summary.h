@@ -37,6 +37,9 @@ struct StudySummary {
   long long failed = 0;
   long long timeouts = 0;
   std::map<std::string, long long> failure_reasons;  // reason class -> count
+  // sim.on_track_failure = freeze_track: runs in which a track froze.
+  long long runs_with_track_failures = 0;
+  std::map<std::string, long long> track_failure_reasons;
   // bands[i][k]: obstacle i, band S-(k+1); `all` = every obstacle at once.
   std::vector<std::array<Proportion, kBandCount>> bands;
   std::array<Proportion, kBandCount> all;
