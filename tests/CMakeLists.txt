@@ -9,7 +9,7 @@ function(avoidlab_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main
                                         avoidlab_warnings)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL}
+  gtest_discover_tests(${name} NO_PRETTY_VALUES PROPERTIES LABELS ${T_LABEL}
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -49,7 +49,12 @@ INSTANTIATE_TEST_SUITE_P(
     BothLawsBothScenarios, TruthClosedLoop,
     ::testing::Combine(::testing::Values(1, 2),
                        ::testing::Values(GuidanceLawKind::kDgg,
-                                         GuidanceLawKind::kNgg)));
+                                         GuidanceLawKind::kNgg)),
+    [](const auto& info) {
+      return std::to_string(std::get<0>(info.param)) + "obstacles_" +
+             std::string(kGuidanceLawNames[static_cast<int>(
+                 std::get<1>(info.param))]);
+    });
 
 }  // namespace
 }  // namespace avoidlab

@@ -39,6 +39,7 @@ TEST(ConfigIo, AppliesKeysOneToOne) {
 }
 
 struct BadCase {
+  const char* name;
   const char* toml;
   const char* must_contain[2];
 };
@@ -60,26 +61,30 @@ TEST_P(ConfigIoErrors, RejectedWithKeyPathAndConfigUnchanged) {
 INSTANTIATE_TEST_SUITE_P(
     AllErrorPaths, ConfigIoErrors,
     ::testing::Values(
-        BadCase{"[estimator]\nq_rnage = 1.0\n",
+        BadCase{"UnknownKey", "[estimator]\nq_rnage = 1.0\n",
                 {"unknown key 'estimator.q_rnage'", "bad.toml:2"}},
-        BadCase{"[estimatr]\nq_range = 1.0\n", {"unknown key 'estimatr'", ""}},
-        BadCase{"top = 1\n", {"unknown key 'top'", ""}},
-        BadCase{"[estimator]\na1 = \"big\"\n",
+        BadCase{"UnknownSection", "[estimatr]\nq_range = 1.0\n", {"unknown key 'estimatr'", ""}},
+        BadCase{"UnknownTopLevelKey", "top = 1\n", {"unknown key 'top'", ""}},
+        BadCase{"WrongTypeForReal", "[estimator]\na1 = \"big\"\n",
                 {"estimator.a1: expected a number", "(0, inf)"}},
-        BadCase{"[estimator]\na1 = nan\n", {"estimator.a1", "NaN"}},
-        BadCase{"[estimator]\na1 = -2.0\n",
+        BadCase{"NaN", "[estimator]\na1 = nan\n", {"estimator.a1", "NaN"}},
+        BadCase{"OutOfRange", "[estimator]\na1 = -2.0\n",
                 {"estimator.a1: value -2 is out of range", "(0, inf)"}},
-        BadCase{"[camera]\ndelta = inf\n", {"camera.delta", "(0, 1)"}},
-        BadCase{"[scenario]\nobstacles = 3\n",
+        BadCase{"Infinity", "[camera]\ndelta = inf\n", {"camera.delta", "(0, 1)"}},
+        BadCase{"IntegerOutOfRange", "[scenario]\nobstacles = 3\n",
                 {"scenario.obstacles", "[1, 2]"}},
-        BadCase{"[scenario]\nobstacles = 1.5\n",
+        BadCase{"FloatForInteger", "[scenario]\nobstacles = 1.5\n",
                 {"scenario.obstacles: expected an integer", ""}},
-        BadCase{"[guidance]\nlaw = \"pn\"\n",
+        BadCase{"UnknownChoice", "[guidance]\nlaw = \"pn\"\n",
                 {"guidance.law", "allowed: dgg | ngg"}},
-        BadCase{"[guidance]\nlatch = 1\n",
+        BadCase{"IntegerForBoolean", "[guidance]\nlatch = 1\n",
                 {"guidance.latch: expected true or false", ""}},
-        BadCase{"estimator = 3\n", {"estimator: expected a table", ""}},
-        BadCase{"[estimator\n", {"bad.toml:1", "TOML syntax error"}}));
+        BadCase{"ScalarForTable", "estimator = 3\n", {"estimator: expected a table", ""}},
+        BadCase{"SyntaxError", "[estimator\n",
+                {"bad.toml:1", "TOML syntax error"}}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      return std::string(info.param.name);
+    });
 
 TEST(ConfigIo, SetAcceptsTomlValuesAndBareWords) {
   Config c;
