@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "apps/report.h"
+#include "estimators/registry.h"
 #include "sim/config_io.h"
 #include "sim/output_files.h"
 #include "sim/paper_reproduction.h"
@@ -217,13 +218,28 @@ int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags) {
 
 int EstimatorsCommand() {
   Config defaults;
-  std::cout << "spherical_ekf  the paper's spherical-coordinate EKF "
-               "(eq 18-30); propagator: rk4\n  options ([estimator]):\n";
-  for (const ConfigKey& k : ListConfigKeys(defaults)) {
-    if (k.key.rfind("estimator.", 0) != 0) continue;
-    std::cout << fmt::format("    {:<32} {:<14} {}\n", k.key, k.default_value,
-                             k.allowed);
+  const std::vector<ConfigKey> keys = ListConfigKeys(defaults);
+  auto print_keys = [&](auto&& select) {
+    for (const ConfigKey& k : keys) {
+      if (!select(k.key)) continue;
+      std::cout << fmt::format("    {:<40} {:<16} {}\n", k.key,
+                               k.default_value, k.allowed);
+    }
+  };
+  std::cout << "Estimators (config: estimator.obstacles, "
+               "estimator.destination):\n";
+  for (const EstimatorInfo& info : RegisteredEstimators()) {
+    std::cout << fmt::format("\n{}\n  {}\n  options:\n", info.name,
+                             info.description);
+    const std::string prefix = std::string(info.options_section) + ".";
+    print_keys([&](const std::string& key) { return key.rfind(prefix, 0) == 0; });
   }
+  std::cout << "\nShared filter beliefs and spherical-EKF settings "
+               "([estimator]):\n";
+  print_keys([](const std::string& key) {
+    return key.rfind("estimator.", 0) == 0 &&
+           key.find('.', std::string("estimator.").size()) == std::string::npos;
+  });
   return kExitOk;
 }
 
