@@ -1,1 +1,217 @@
-// placeholder: written by the estimator-suite work
+#include "estimators/cartesian_ekf.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "estimators/bearing_jacobian.h"
+#include "plant/bearing.h"
+#include "plant/spherical.h"
+
+namespace avoidlab {
+
+namespace {
+
+bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
+  return P.allFinite() &&
+         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
+}
+
+}  // namespace
+
+CartesianEkf::CartesianEkf(const EstimatorOptions& options)
+    : options_(options),
+      relative_frame_(options.cartesian.frame == CartesianFrame::kRelative) {}
+
+Eigen::Vector3d CartesianEkf::RelativeOf(
+    const Eigen::Vector3d& x, const Eigen::Vector3d& uav_position) const {
+  return relative_frame_ ? x : Eigen::Vector3d(x - uav_position);
+}
+
+Eigen::Matrix3d CartesianEkf::InitialCovariance(
+    const Eigen::Vector3d& relative) const {
+  return MappedPrior(relative, e_r_);
+}
+
+Eigen::Matrix3d CartesianEkf::MappedPrior(const Eigen::Vector3d& relative,
+                                          double e_r) const {
+  // eq 19 in (r, theta, phi), w_v in radians (NOTES 1.6) ...
+  const double angle = options_.m0 * options_.width_of_view_rad() / 100.0;
+  const Eigen::Vector3d P_sph(options_.a1 * e_r * e_r,
+                              options_.a2 * angle * angle,
+                              options_.a3 * angle * angle);
+  // ... mapped to Cartesian to first order, J P0 J^T.
+  const Eigen::Matrix3d J =
+      SphericalToCartesianJacobian(CartesianToSpherical<double>(relative));
+  const Eigen::Matrix3d P = J * P_sph.asDiagonal() * J.transpose();
+  return 0.5 * (P + P.transpose());
+}
+
+Eigen::Matrix2d CartesianEkf::MeasurementCovariance(double range) const {
+  // eq 28 with m_k of eq 16 at the filter's own range estimate (NOTES 5).
+  const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
+                                         options_.width_of_view_rad());
+  return Eigen::Matrix2d::Identity() * (sigma * sigma);
+}
+
+Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
+                                double range_guess) {
+  if (!std::isfinite(first.azimuth) || !std::isfinite(first.elevation)) {
+    return Status::Error("cartesian_ekf: non-finite first bearing");
+  }
+  if (!uav.position.allFinite()) {
+    return Status::Error("cartesian_ekf: non-finite UAV position");
+  }
+  if (!std::isfinite(range_guess) || range_guess < options_.min_range) {
+    return Status::Error(
+        fmt::format("cartesian_ekf: range guess {} m is below min_range {} m",
+                    FormatReal(range_guess), FormatReal(options_.min_range)));
+  }
+  // eq 18 in Cartesian form: range guess along the first bearing (eq 7).
+  const Eigen::Vector3d relative = SphericalToCartesian<double>(
+      Eigen::Vector3d(range_guess, first.azimuth, first.elevation));
+  const double e_r = options_.e_r_fraction * range_guess;
+  const Eigen::Matrix3d P = MappedPrior(relative, e_r);  // eq 19
+  if (!IsPositiveDefinite(P)) {
+    return Status::Error(
+        "cartesian_ekf: initial covariance not positive definite (first "
+        "bearing on the vertical?)");
+  }
+  x_ = relative_frame_ ? relative : Eigen::Vector3d(uav.position + relative);
+  P_ = P;
+  e_r_ = e_r;
+  initialized_ = true;
+  return Status::Ok();
+}
+
+Status CartesianEkf::Predict(const UavMotion& motion) {
+  if (!initialized_) return Status::Error("cartesian_ekf: not initialized");
+  if (!std::isfinite(motion.dt) || motion.dt < 0.0 ||
+      !motion.start.position.allFinite() ||
+      !motion.start.velocity.allFinite() || !motion.acceleration.allFinite()) {
+    return Status::Error("cartesian_ekf: invalid UAV motion");
+  }
+  const double dt = motion.dt;
+  // UAV displacement over the interval, exact for a constant acceleration.
+  const Eigen::Vector3d displacement =
+      motion.start.velocity * dt + 0.5 * motion.acceleration * (dt * dt);
+  // Inertial frame: X_ob' = 0. Relative frame: (X_ob - X)' = -V.
+  Eigen::Vector3d x = x_;
+  if (relative_frame_) x -= displacement;
+  // The transition is the identity in both frames, so P' = Q integrates to
+  // P + Q dt exactly (eq 23 with A = 0).
+  Eigen::Matrix3d P = P_;
+  P.diagonal().array() += options_.cartesian.q_position * dt;
+  const double range =
+      RelativeOf(x, motion.start.position + displacement).norm();
+  if (!(range >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "cartesian_ekf: range estimate {} m below min_range {} m after "
+        "predict",
+        FormatReal(range), FormatReal(options_.min_range)));
+  }
+  x_ = x;
+  P_ = P;
+  return Status::Ok();
+}
+
+Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
+  if (!initialized_) return Status::Error("cartesian_ekf: not initialized");
+  if (!std::isfinite(measurement.azimuth) ||
+      !std::isfinite(measurement.elevation)) {
+    return Status::Error("cartesian_ekf: non-finite measurement");
+  }
+  if (!uav.position.allFinite()) {
+    return Status::Error("cartesian_ekf: non-finite UAV position");
+  }
+  const Eigen::Vector3d d = RelativeOf(x_, uav.position);
+  const double range = d.norm();
+  if (!(range >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "cartesian_ekf: range estimate {} m below min_range {} m before "
+        "update",
+        FormatReal(range), FormatReal(options_.min_range)));
+  }
+  if (!(d.head<2>().norm() > 0.0)) {
+    return Status::Error(
+        "cartesian_ekf: estimated line of sight is vertical, azimuth "
+        "undefined");
+  }
+  // H = d(theta, phi)/dX_ob = d(theta, phi)/d(X_ob - X) in both frames.
+  const Eigen::Matrix<double, 2, 3> H = BearingJacobian<double>(d);
+  const Eigen::Matrix2d R = MeasurementCovariance(range);  // eq 28
+  // Innovation Y_k - h(x^-) of eq 25, azimuth wrapped to (-pi, pi].
+  const Eigen::Vector2d h = BearingOf<double>(d);
+  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - h(0)),
+                           measurement.elevation - h(1));
+  // eq 24 with C = H: K = P H^T S^-1, S = H P H^T + R by Cholesky; as S and
+  // P are symmetric, K^T = S^-1 (H P).
+  const Eigen::Matrix<double, 2, 3> HP = H * P_;
+  const Eigen::Matrix2d S = HP * H.transpose() + R;
+  const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
+  if (!S.allFinite() || S_llt.info() != Eigen::Success) {
+    return Status::Error(
+        "cartesian_ekf: innovation covariance not positive definite");
+  }
+  const Eigen::Matrix<double, 3, 2> K = S_llt.solve(HP).transpose();
+  const Eigen::Vector3d x = x_ + K * nu;  // eq 25
+  // eq 26, Joseph form.
+  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
+  Eigen::Matrix3d P = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
+  P = 0.5 * (P + P.transpose()).eval();
+  if (!x.allFinite() || !P.allFinite()) {
+    return Status::Error("cartesian_ekf: non-finite state after update");
+  }
+  if (!IsPositiveDefinite(P)) {
+    return Status::Error(
+        "cartesian_ekf: covariance not positive definite after update");
+  }
+  const double new_range = RelativeOf(x, uav.position).norm();
+  if (!(new_range >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "cartesian_ekf: range estimate {} m below min_range {} m after "
+        "update",
+        FormatReal(new_range), FormatReal(options_.min_range)));
+  }
+  x_ = x;
+  P_ = P;
+  return Status::Ok();
+}
+
+Status CartesianEkf::Reinitialize(const UavState& uav,
+                                  const Eigen::Vector3d& inertial_point) {
+  if (!initialized_) return Status::Error("cartesian_ekf: not initialized");
+  if (!inertial_point.allFinite() || !uav.position.allFinite()) {
+    return Status::Error("cartesian_ekf: non-finite re-initialisation point");
+  }
+  const Eigen::Vector3d relative = inertial_point - uav.position;
+  const double range = relative.norm();
+  if (!(range >= options_.min_range)) {
+    return Status::Error(fmt::format(
+        "cartesian_ekf: re-initialisation range {} m below min_range {} m",
+        FormatReal(range), FormatReal(options_.min_range)));
+  }
+  // Step 6: eq 19 with the e_R of Initialize, mapped at the new point.
+  const Eigen::Matrix3d P = InitialCovariance(relative);
+  if (!IsPositiveDefinite(P)) {
+    return Status::Error(
+        "cartesian_ekf: re-initialisation covariance not positive definite "
+        "(point on the vertical through the UAV?)");
+  }
+  x_ = relative_frame_ ? relative : inertial_point;
+  P_ = P;
+  return Status::Ok();
+}
+
+Eigen::Vector3d CartesianEkf::InertialPosition(const UavState& uav) const {
+  return relative_frame_ ? Eigen::Vector3d(uav.position + x_) : x_;
+}
+
+Eigen::Matrix3d CartesianEkf::InertialCovariance(
+    const UavState& /*uav*/) const {
+  // The UAV position is known exactly, so X_ob and X_ob - X share P.
+  return P_;
+}
+
+}  // namespace avoidlab

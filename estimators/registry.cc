@@ -2,16 +2,21 @@
 
 #include <array>
 
+#include "estimators/cartesian_ekf.h"
 #include "estimators/spherical_ekf.h"
 
 namespace avoidlab {
 
 std::span<const EstimatorInfo> RegisteredEstimators() {
-  static constexpr std::array<EstimatorInfo, 1> kInfo = {{
+  static constexpr std::array<EstimatorInfo, 2> kInfo = {{
       {EstimatorKind::kSphericalEkf, "spherical_ekf",
        "The paper's EKF on (r, theta, phi) relative to the UAV (eq 18-30); "
        "propagator rk4 | cvode | discrete",
        "estimator.cvode"},
+      {EstimatorKind::kCartesianEkf, "cartesian_ekf",
+       "EKF on the obstacle's Cartesian position (inertial or relative to "
+       "the UAV) with the bearing measurement and its analytic Jacobian",
+       "estimator.cartesian"},
   }};
   return kInfo;
 }
@@ -22,6 +27,7 @@ std::unique_ptr<Estimator> MakeEstimator(EstimatorKind kind,
     case EstimatorKind::kSphericalEkf:
       return std::make_unique<SphericalEkf>(options);
     case EstimatorKind::kCartesianEkf:
+      return std::make_unique<CartesianEkf>(options);
     case EstimatorKind::kBatchSmoother:
       return nullptr;  // not built yet
   }

@@ -11,7 +11,6 @@
 
 namespace avoidlab {
 
-
 namespace {
 
 // C of eq 5 and eq 24: the bearing picks (theta, phi) out of the state.
@@ -21,7 +20,6 @@ Eigen::Matrix<double, 2, 3> MeasurementMatrix() {
       0.0, 0.0, 1.0;
   return C;
 }
-
 
 }  // namespace
 
@@ -167,13 +165,7 @@ Eigen::Vector3d SphericalEkf::InertialPosition(const UavState& uav) const {
 Eigen::Matrix3d SphericalEkf::InertialCovariance(
     const UavState& /*uav*/) const {
   // J = d(eq 7)/d(r, theta, phi); the UAV position is known exactly.
-  const double r = x_(0);
-  const double st = std::sin(x_(1)), ct = std::cos(x_(1));
-  const double sp = std::sin(x_(2)), cp = std::cos(x_(2));
-  Eigen::Matrix3d J;
-  J << ct * cp, -r * st * cp, -r * ct * sp,  //
-      st * cp, r * ct * cp, -r * st * sp,    //
-      sp, 0.0, r * cp;
+  const Eigen::Matrix3d J = SphericalToCartesianJacobian(x_);
   const Eigen::Matrix3d cov = J * P_ * J.transpose();
   return 0.5 * (cov + cov.transpose());
 }

@@ -44,4 +44,17 @@ Vector3<T> SphericalToCartesian(const Vector3<T>& s) {
                     r * sin(phi));
 }
 
+// J = d(eq 7)/d(r, theta, phi) at s = (r, theta, phi): maps a spherical
+// covariance into Cartesian coordinates (J P J^T).
+inline Eigen::Matrix3d SphericalToCartesianJacobian(const Eigen::Vector3d& s) {
+  const double r = s(0);
+  const double st = std::sin(s(1)), ct = std::cos(s(1));
+  const double sp = std::sin(s(2)), cp = std::cos(s(2));
+  Eigen::Matrix3d J;
+  J << ct * cp, -r * st * cp, -r * ct * sp,  //
+      st * cp, r * ct * cp, -r * st * sp,    //
+      sp, 0.0, r * cp;
+  return J;
+}
+
 }  // namespace avoidlab
