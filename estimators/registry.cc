@@ -2,13 +2,14 @@
 
 #include <array>
 
+#include "estimators/batch_smoother.h"
 #include "estimators/cartesian_ekf.h"
 #include "estimators/spherical_ekf.h"
 
 namespace avoidlab {
 
 std::span<const EstimatorInfo> RegisteredEstimators() {
-  static constexpr std::array<EstimatorInfo, 2> kInfo = {{
+  static constexpr std::array<EstimatorInfo, 3> kInfo = {{
       {EstimatorKind::kSphericalEkf, "spherical_ekf",
        "The paper's EKF on (r, theta, phi) relative to the UAV (eq 18-30); "
        "propagator rk4 | cvode | discrete",
@@ -17,6 +18,10 @@ std::span<const EstimatorInfo> RegisteredEstimators() {
        "EKF on the obstacle's Cartesian position (inertial or relative to "
        "the UAV) with the bearing measurement and its analytic Jacobian",
        "estimator.cartesian"},
+      {EstimatorKind::kBatchSmoother, "batch_smoother",
+       "Nonlinear least squares (Ceres) on the inertial position from the "
+       "stored bearings, sliding window with marginal prior",
+       "estimator.smoother"},
   }};
   return kInfo;
 }
@@ -29,7 +34,7 @@ std::unique_ptr<Estimator> MakeEstimator(EstimatorKind kind,
     case EstimatorKind::kCartesianEkf:
       return std::make_unique<CartesianEkf>(options);
     case EstimatorKind::kBatchSmoother:
-      return nullptr;  // not built yet
+      return std::make_unique<BatchSmoother>(options);
   }
   return nullptr;
 }

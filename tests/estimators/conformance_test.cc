@@ -1,0 +1,324 @@
+// One typed conformance suite over every estimator (DESIGN Testing habits):
+// hand-written Jacobians against central differences, covariance symmetric
+// positive definite after every step, convergence with noise-free bearings
+// and parallax, re-initialisation at an inertial point, and a linearised
+// single step against a hand-written Kalman update.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <random>
+
+#include "estimators/batch_smoother.h"
+#include "estimators/bearing_jacobian.h"
+#include "estimators/cartesian_ekf.h"
+#include "estimators/registry.h"
+#include "estimators/spherical_ekf.h"
+#include "estimators/spherical_model.h"
+#include "plant/bearing.h"
+#include "plant/spherical.h"
+
+namespace avoidlab {
+namespace {
+
+using Matrix23 = Eigen::Matrix<double, 2, 3>;
+
+// Per-estimator facts the suite needs: its native measurement function
+// h(x) and the hand-written Jacobian the estimator itself uses.
+template <class E>
+struct Traits;
+
+template <>
+struct Traits<SphericalEkf> {
+  static constexpr EstimatorKind kKind = EstimatorKind::kSphericalEkf;
+  static EstimatorOptions Options() { return EstimatorOptions{}; }
+  static Eigen::Vector2d Measure(const Eigen::Vector3d& x, const UavState&) {
+    return x.tail<2>();  // eq 5
+  }
+  static Matrix23 MeasurementJacobian(const Eigen::Vector3d&, const UavState&) {
+    Matrix23 C;
+    C << 0, 1, 0, 0, 0, 1;  // eq 5, C constant
+    return C;
+  }
+  // Hand-written dynamics Jacobian (NOTES 5) against central differences.
+  static double DynamicsJacobianError(const Eigen::Vector3d& x,
+                                      const Eigen::Vector3d& v_rel) {
+    const Eigen::Matrix3d A = SphericalDynamicsJacobian(x, v_rel);
+    Eigen::Matrix3d numeric;
+    for (int i = 0; i < 3; ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x(i)));
+      Eigen::Vector3d xp = x, xm = x;
+      xp(i) += h;
+      xm(i) -= h;
+      numeric.col(i) = (SphericalDynamics<double>(xp, v_rel) -
+                        SphericalDynamics<double>(xm, v_rel)) /
+                       (2 * h);
+    }
+    return (A - numeric).norm() / std::max(1e-12, A.norm());
+  }
+  static constexpr bool kExactKalmanStep = true;
+  static constexpr int kSpdRuns = 20;
+};
+
+// The two Cartesian-position estimators share the bearing model of p - X.
+struct InertialPositionTraits {
+  static Eigen::Vector2d Measure(const Eigen::Vector3d& p, const UavState& u) {
+    return BearingOf<double>(Eigen::Vector3d(p - u.position));
+  }
+  static Matrix23 MeasurementJacobian(const Eigen::Vector3d& p,
+                                      const UavState& u) {
+    return BearingJacobian<double>(Eigen::Vector3d(p - u.position));
+  }
+  static double DynamicsJacobianError(const Eigen::Vector3d&,
+                                      const Eigen::Vector3d&) {
+    return 0.0;  // static object: the transition is the identity
+  }
+};
+
+template <>
+struct Traits<CartesianEkf> : InertialPositionTraits {
+  static constexpr EstimatorKind kKind = EstimatorKind::kCartesianEkf;
+  static EstimatorOptions Options() { return EstimatorOptions{}; }
+  static constexpr bool kExactKalmanStep = true;
+  static constexpr int kSpdRuns = 20;
+};
+
+template <>
+struct Traits<BatchSmoother> : InertialPositionTraits {
+  static constexpr EstimatorKind kKind = EstimatorKind::kBatchSmoother;
+  static EstimatorOptions Options() {
+    EstimatorOptions o;
+    o.smoother.cadence = 1;  // solve at every update, like a filter
+    return o;
+  }
+  // A batch solve is not a Kalman step; with zero innovation its MAP stays
+  // at the prior and its covariance must equal the Kalman posterior
+  // (P0^-1 + H^T R^-1 H)^-1 exactly (information form).
+  static constexpr bool kExactKalmanStep = false;
+  static constexpr int kSpdRuns = 5;  // a solve per step: fewer runs
+};
+
+// The flight used throughout: 10 s straight at 15 m/s, then 20 s weaving
+// (parallax), dt = 0.02 s; obstacle about 290 m away, 32 deg off the track.
+struct Flight {
+  static constexpr double kDt = 0.02;
+  static constexpr int kSteps = 1500;
+  Eigen::Vector3d obstacle{240.0, 150.0, -60.0};
+
+  static Eigen::Vector3d Acceleration(int k) {
+    const double t = k * kDt;
+    if (t < 10.0) return Eigen::Vector3d::Zero();
+    return {0.0, 4.0 * std::sin(0.6 * (t - 10.0)),
+            -2.0 * std::sin(0.4 * (t - 10.0))};
+  }
+  static UavState Start() {
+    UavState u;
+    u.velocity = {15.0, 0.0, 0.0};
+    return u;
+  }
+};
+
+Bearing BearingFrom(const Eigen::Vector3d& relative,
+                    const Eigen::Vector2d& noise) {
+  const Eigen::Vector2d b = BearingOf<double>(relative);
+  return {WrapAngle(b(0) + noise(0)), b(1) + noise(1)};
+}
+
+bool SymmetricPositiveDefinite(const Eigen::Matrix3d& P) {
+  return P.allFinite() && (P - P.transpose()).norm() <= 1e-9 * P.norm() &&
+         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
+}
+
+template <class E>
+class EstimatorConformance : public ::testing::Test {};
+
+using AllEstimators = ::testing::Types<SphericalEkf, CartesianEkf,
+                                       BatchSmoother>;
+class EstimatorNames {
+ public:
+  template <class E>
+  static std::string GetName(int) {
+    return std::string(kEstimatorNames[static_cast<int>(Traits<E>::kKind)]);
+  }
+};
+TYPED_TEST_SUITE(EstimatorConformance, AllEstimators, EstimatorNames);
+
+TYPED_TEST(EstimatorConformance, IsInTheRegistry) {
+  using T = Traits<TypeParam>;
+  const auto e = MakeEstimator(T::kKind, T::Options());
+  ASSERT_NE(e, nullptr);
+  EXPECT_NE(dynamic_cast<TypeParam*>(e.get()), nullptr);
+  bool listed = false;
+  for (const EstimatorInfo& info : RegisteredEstimators()) {
+    listed = listed || info.kind == T::kKind;
+  }
+  EXPECT_TRUE(listed);
+}
+
+TYPED_TEST(EstimatorConformance, HandWrittenJacobiansMatchCentralDifferences) {
+  using T = Traits<TypeParam>;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> range(20.0, 800.0);
+  std::uniform_real_distribution<double> azimuth(-2.5, 2.5);
+  std::uniform_real_distribution<double> elevation(-1.2, 1.2);
+  std::uniform_real_distribution<double> speed(-20.0, 20.0);
+  UavState uav;
+  uav.position = {10.0, -5.0, 3.0};
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d s(range(rng), azimuth(rng), elevation(rng));
+    // Native state: (r, theta, phi) for the spherical EKF, p otherwise.
+    const Eigen::Vector3d x =
+        T::kKind == EstimatorKind::kSphericalEkf
+            ? s
+            : Eigen::Vector3d(uav.position + SphericalToCartesian<double>(s));
+    const Matrix23 H = T::MeasurementJacobian(x, uav);
+    Matrix23 numeric;
+    for (int c = 0; c < 3; ++c) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
+      Eigen::Vector3d xp = x, xm = x;
+      xp(c) += h;
+      xm(c) -= h;
+      numeric.col(c) = (T::Measure(xp, uav) - T::Measure(xm, uav)) / (2 * h);
+    }
+    EXPECT_LT((H - numeric).norm(), 1e-6 * std::max(1e-3, H.norm()))
+        << "state " << x.transpose();
+    const Eigen::Vector3d v_rel(speed(rng), speed(rng), speed(rng));
+    EXPECT_LT(T::DynamicsJacobianError(s, v_rel), 1e-6);
+  }
+}
+
+TYPED_TEST(EstimatorConformance, CovarianceSymmetricPositiveDefiniteEveryStep) {
+  using T = Traits<TypeParam>;
+  Flight flight;
+  for (int run = 0; run < T::kSpdRuns; ++run) {
+    std::mt19937 rng(1000 + run);
+    std::normal_distribution<double> normal;
+    std::uniform_real_distribution<double> guess(0.5, 1.5);
+    auto e = MakeEstimator(T::kKind, T::Options());
+    UavState uav = Flight::Start();
+    Eigen::Vector3d rel = flight.obstacle - uav.position;
+    auto noisy = [&](const Eigen::Vector3d& r) {
+      const double sigma = BearingNoiseSigma(r.norm(), 20.0, 0.99,
+                                             120.0 * std::numbers::pi / 180);
+      return BearingFrom(r, sigma * Eigen::Vector2d(normal(rng), normal(rng)));
+    };
+    ASSERT_TRUE(e->Initialize(uav, noisy(rel), rel.norm() * guess(rng)).ok());
+    for (int k = 0; k < 1000; ++k) {
+      const Eigen::Vector3d a = Flight::Acceleration(k);
+      ASSERT_TRUE(e->Predict({uav, a, Flight::kDt}).ok()) << "run " << run;
+      uav = PropagateUav(uav, a, Flight::kDt);
+      ASSERT_TRUE(SymmetricPositiveDefinite(e->Native().P)) << "run " << run;
+      rel = flight.obstacle - uav.position;
+      const Status s = e->Update(uav, noisy(rel));
+      ASSERT_TRUE(s.ok()) << "run " << run << " step " << k << ": "
+                          << s.reason();
+      ASSERT_TRUE(SymmetricPositiveDefinite(e->Native().P))
+          << "run " << run << " step " << k;
+      ASSERT_TRUE(SymmetricPositiveDefinite(e->InertialCovariance(uav)));
+    }
+  }
+}
+
+// Noise-free bearings from a geometry with parallax: after the 20 s weave
+// the estimate must sit within 1 % of the initial range (2.9 m) of the
+// truth. With exact bearings the truth is the only fixed point, so what is
+// left is the lag of each method (process noise Q keeps the spherical EKF
+// from trusting its own range fully); 1 % of range is far below the 25 %+
+// range errors that a method without parallax information keeps.
+TYPED_TEST(EstimatorConformance, NoiseFreeBearingsWithParallaxConverge) {
+  using T = Traits<TypeParam>;
+  Flight flight;
+  auto e = MakeEstimator(T::kKind, T::Options());
+  UavState uav = Flight::Start();
+  const double initial_range = (flight.obstacle - uav.position).norm();
+  ASSERT_TRUE(e->Initialize(uav,
+                            BearingFrom(flight.obstacle - uav.position,
+                                        Eigen::Vector2d::Zero()),
+                            1.4 * initial_range)
+                  .ok());
+  double error_at_10s = 0.0;
+  for (int k = 0; k < Flight::kSteps; ++k) {
+    const Eigen::Vector3d a = Flight::Acceleration(k);
+    ASSERT_TRUE(e->Predict({uav, a, Flight::kDt}).ok());
+    uav = PropagateUav(uav, a, Flight::kDt);
+    ASSERT_TRUE(e->Update(uav, BearingFrom(flight.obstacle - uav.position,
+                                           Eigen::Vector2d::Zero()))
+                    .ok());
+    if (k == 500) {
+      error_at_10s = (e->InertialPosition(uav) - flight.obstacle).norm();
+    }
+  }
+  const double error = (e->InertialPosition(uav) - flight.obstacle).norm();
+  ::testing::Test::RecordProperty("final_error_m", std::to_string(error));
+  EXPECT_LT(error, 0.01 * initial_range)
+      << "error at 10 s " << error_at_10s << " m";
+  EXPECT_LT(error, error_at_10s);
+}
+
+TYPED_TEST(EstimatorConformance, ReinitializationKeepsTheInertialPoint) {
+  using T = Traits<TypeParam>;
+  auto e = MakeEstimator(T::kKind, T::Options());
+  UavState uav = Flight::Start();
+  ASSERT_TRUE(e->Initialize(uav, {0.2, -0.1}, 350.0).ok());
+  for (int k = 0; k < 50; ++k) {
+    ASSERT_TRUE(e->Predict({uav, Eigen::Vector3d::Zero(), 0.02}).ok());
+    uav = PropagateUav(uav, Eigen::Vector3d::Zero(), 0.02);
+    ASSERT_TRUE(e->Update(uav, {0.2 + 0.001 * k, -0.1}).ok());
+  }
+  const Eigen::Vector3d point(250.0, 80.0, -30.0);
+  ASSERT_TRUE(e->Reinitialize(uav, point).ok());
+  EXPECT_LT((e->InertialPosition(uav) - point).norm(), 1e-9 * point.norm());
+  EXPECT_TRUE(SymmetricPositiveDefinite(e->InertialCovariance(uav)));
+}
+
+// One measurement update from a known prior against a Kalman update written
+// here: K = P H^T (H P H^T + R)^-1, x+ = x + K nu, P+ = (I - K H) P, with H
+// the estimator's own Jacobian at the prior and R from the filter's own
+// noise model at its prior range (eq 24-28).
+TYPED_TEST(EstimatorConformance, LinearisedStepMatchesHandWrittenKalmanUpdate) {
+  using T = Traits<TypeParam>;
+  const EstimatorOptions options = T::Options();
+  auto e = MakeEstimator(T::kKind, options);
+  UavState uav = Flight::Start();
+  ASSERT_TRUE(e->Initialize(uav, {0.3, 0.05}, 320.0).ok());
+  // A prior with correlations: lateral motion and one zero-innovation
+  // update (for the smoother: its first solve, after which its reported P
+  // is the inverse of its information at the estimate).
+  const Eigen::Vector3d a(0, 3, -1);
+  ASSERT_TRUE(e->Predict({uav, a, 0.5}).ok());
+  uav = PropagateUav(uav, a, 0.5);
+  {
+    const Eigen::Vector2d h = T::Measure(e->Native().x, uav);
+    ASSERT_TRUE(e->Update(uav, {h(0), h(1)}).ok());
+  }
+  ASSERT_TRUE(e->Predict({uav, a, 0.5}).ok());
+  uav = PropagateUav(uav, a, 0.5);
+  const NativeEstimate prior = e->Native();
+  const Eigen::Vector3d prior_inertial = e->InertialPosition(uav);
+  const double range = (prior_inertial - uav.position).norm();
+  const double sigma = BearingNoiseSigma(range, options.m0, options.delta,
+                                         options.width_of_view_rad());
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * sigma * sigma;
+  const Matrix23 H = T::MeasurementJacobian(prior.x, uav);
+  const Eigen::Vector2d nu = T::kExactKalmanStep
+                                 ? Eigen::Vector2d(0.01, -0.006)
+                                 : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d predicted = T::Measure(prior.x, uav);
+  const Bearing z{predicted(0) + nu(0), predicted(1) + nu(1)};
+  ASSERT_TRUE(e->Update(uav, z).ok());
+
+  const Eigen::Matrix2d S = H * prior.P * H.transpose() + R;
+  const Eigen::Matrix<double, 3, 2> K = prior.P * H.transpose() * S.inverse();
+  const Eigen::Vector3d x_expected = prior.x + K * nu;
+  const Eigen::Matrix3d P_expected =
+      (Eigen::Matrix3d::Identity() - K * H) * prior.P;
+  const NativeEstimate posterior = e->Native();
+  EXPECT_LT((posterior.x - x_expected).norm(), 1e-10 * x_expected.norm())
+      << posterior.x.transpose() << " vs " << x_expected.transpose();
+  EXPECT_LT((posterior.P - P_expected).norm(), 1e-10 * P_expected.norm())
+      << "\n" << posterior.P << "\nvs\n" << P_expected;
+}
+
+}  // namespace
+}  // namespace avoidlab
