@@ -7,3 +7,5 @@ avoidlab_test(test_cartesian_ekf SOURCES cartesian_ekf_test.cc
               LIBS avoidlab::estimators)
 avoidlab_test(test_batch_smoother SOURCES batch_smoother_test.cc
               LIBS avoidlab::estimators)
+avoidlab_test(test_estimator_conformance SOURCES conformance_test.cc
+              LIBS avoidlab::estimators)
