@@ -14,6 +14,10 @@ void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
   sub->add_option("--set", flags.sets,
                   "Override one key: --set key.path=value (repeatable)")
       ->allow_extra_args(false);
+  sub->add_option("--estimator", flags.estimator,
+                  "Estimator of every track: spherical_ekf | cartesian_ekf | "
+                  "batch_smoother (estimator.obstacles and "
+                  "estimator.destination)");
   sub->add_option("--runs", flags.runs, "Monte Carlo runs (monte_carlo.runs)");
   sub->add_option("--seed", flags.seed, "Seed of all random streams "
                                         "(monte_carlo.seed)");
@@ -34,6 +38,15 @@ Status ResolveConfig(const SharedFlags& flags, Config& config) {
   }
   for (const std::string& set : flags.sets) {
     if (Status s = ApplySetting(set, config); !s.ok()) return s;
+  }
+  if (!flags.estimator.empty()) {
+    for (const char* key : {"estimator.obstacles", "estimator.destination"}) {
+      const std::string set = std::string(key) + "=" + flags.estimator;
+      if (Status s = ApplySetting(set, config); !s.ok()) {
+        return Status::Error("--estimator " + flags.estimator + ": " +
+                             s.reason());
+      }
+    }
   }
   if (flags.app->count("--runs")) config.monte_carlo.runs = flags.runs;
   if (flags.app->count("--seed")) config.monte_carlo.seed = flags.seed;

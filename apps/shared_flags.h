@@ -26,6 +26,7 @@ struct SharedFlags {
   long long runs = 0;
   long long seed = 0;
   int threads = 0;
+  std::string estimator;  // sets estimator.obstacles and .destination
   std::string out;
   bool quiet = false;
   CLI::App* app = nullptr;  // the subcommand these flags belong to
@@ -34,6 +35,8 @@ struct SharedFlags {
 void AddSharedFlags(CLI::App* subcommand, SharedFlags& flags);
 
 // Resolves and validates; the error names the key and the allowed range.
+// Order: default, --config, --overlay..., --set..., --estimator, --runs,
+// --seed, --threads.
 Status ResolveConfig(const SharedFlags& flags, Config& config);
 
 // --out, or results/<command> when not given.
