@@ -1,4 +1,9 @@
 # Google Benchmark suite: one binary, `--benchmark_format=json` works.
-add_executable(avoidlab_benchmarks estimator_benchmark.cc)
-target_link_libraries(avoidlab_benchmarks PRIVATE avoidlab::sim
+#   (a) propagators x settings, (b) spherical EKF predict + update per
+#   propagator, (c) guidance step, (d) closed-loop episode and Monte Carlo
+#   throughput.
+add_executable(avoidlab_benchmarks
+  benchmark_scenarios.cc propagator_benchmark.cc estimator_benchmark.cc
+  closed_loop_benchmark.cc)
+target_link_libraries(avoidlab_benchmarks PRIVATE avoidlab::sim fmt::fmt
                       benchmark::benchmark_main avoidlab_warnings)

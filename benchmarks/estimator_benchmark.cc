@@ -1,6 +1,93 @@
-// placeholder: written by the estimator-suite work
+// (b) One spherical-EKF predict (eq 22-23) + update (eq 24-26) per 0.02 s
+// step with each propagator, along the straight 10 s pre-run with noisy
+// bearings; the median of 5 repetitions is the reported figure.
+
 #include <benchmark/benchmark.h>
-static void BM_Nothing(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(0);
+
+#include <random>
+#include <vector>
+
+#include "benchmarks/benchmark_scenarios.h"
+#include "estimators/spherical_ekf.h"
+#include "plant/bearing.h"
+
+namespace avoidlab::bench {
+namespace {
+
+struct Flight {
+  UavState start;
+  Bearing first;
+  double range_guess = 0.0;
+  std::vector<UavMotion> motions;     // interval k
+  std::vector<UavState> next;         // UAV at the end of interval k
+  std::vector<Bearing> measurements;  // bearing at the end of interval k
+};
+
+const Flight& PrerunFlight() {
+  static const Flight flight = [] {
+    Flight f;
+    const Eigen::Vector3d object(400.0, 30.0, -20.0);
+    const double w_v = EstimatorOptions().width_of_view_rad();
+    std::mt19937 rng(20120302);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    auto measure = [&](const UavState& u) {
+      const Eigen::Vector3d rel = object - u.position;
+      const double sigma = BearingNoiseSigma(rel.norm(), 20.0, 0.99, w_v);
+      const Eigen::Vector2d b = BearingOf<double>(rel);
+      return Bearing{b(0) + sigma * normal(rng), b(1) + sigma * normal(rng)};
+    };
+    f.start.velocity = Eigen::Vector3d(15.0, 0.0, 0.0);
+    f.first = measure(f.start);
+    f.range_guess = 1.3 * object.norm();
+    UavState uav = f.start;
+    for (int k = 0; k < 500; ++k) {
+      f.motions.push_back({uav, Eigen::Vector3d::Zero(), kDt});
+      uav = PropagateUav(uav, Eigen::Vector3d::Zero(), kDt);
+      f.next.push_back(uav);
+      f.measurements.push_back(measure(uav));
+    }
+    return f;
+  }();
+  return flight;
 }
-BENCHMARK(BM_Nothing);
+
+void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind) {
+  const Flight& f = PrerunFlight();
+  EstimatorOptions options;
+  options.propagator = kind;
+  SphericalEkf ekf(options);
+  std::size_t k = 0;
+  auto restart = [&] {
+    if (!ekf.Initialize(f.start, f.first, f.range_guess).ok()) {
+      state.SkipWithError("initialize failed");
+    }
+    k = 0;
+  };
+  restart();
+  for (auto _ : state) {
+    Status s = ekf.Predict(f.motions[k]);
+    if (s.ok()) s = ekf.Update(f.next[k], f.measurements[k]);
+    if (!s.ok()) {
+      state.SkipWithError(s.reason().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(ekf);
+    if (++k == f.motions.size()) restart();  // 1 in 500 steps
+  }
+}
+
+BENCHMARK_CAPTURE(BM_SphericalEkfStep, rk4, PropagatorKind::kRk4)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->MinTime(0.2);
+BENCHMARK_CAPTURE(BM_SphericalEkfStep, cvode, PropagatorKind::kCvode)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->MinTime(0.2);
+BENCHMARK_CAPTURE(BM_SphericalEkfStep, discrete, PropagatorKind::kDiscrete)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->MinTime(0.2);
+
+}  // namespace
+}  // namespace avoidlab::bench

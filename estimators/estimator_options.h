@@ -50,7 +50,7 @@ struct EstimatorOptions {
   double delta = 0.99;
   double width_of_view_deg = 120.0;
   // How eq 22-23 are integrated.
-  PropagatorKind propagator = PropagatorKind::kRk4;
+  PropagatorKind propagator = PropagatorKind::kCvode;
   int rk4_substeps = 1;
   // A range estimate below this is reported as a numerical failure.
   double min_range = 0.1;

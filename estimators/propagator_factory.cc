@@ -1,5 +1,7 @@
 #include "estimators/propagator_factory.h"
 
+#include "estimators/cvode_propagator.h"
+#include "estimators/discrete_propagator.h"
 #include "estimators/rk4_propagator.h"
 
 namespace avoidlab {
@@ -10,8 +12,10 @@ std::unique_ptr<SphericalPropagator> MakeSphericalPropagator(
     case PropagatorKind::kRk4:
       return std::make_unique<Rk4Propagator>(options.rk4_substeps);
     case PropagatorKind::kCvode:
+      // A construction failure comes back from the first Propagate.
+      return std::make_unique<CvodePropagator>(options.cvode);
     case PropagatorKind::kDiscrete:
-      return nullptr;  // not built yet
+      return std::make_unique<DiscretePropagator>(DiscreteScheme::kVanLoan);
   }
   return nullptr;
 }

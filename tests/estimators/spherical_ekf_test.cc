@@ -336,7 +336,10 @@ TEST(SphericalEkfTest, DiscreteQTimesDtApproximatesContinuousQ) {
   // continuous q. Over one 0.02 s step the two must agree to O(dt^2).
   const Eigen::Vector3d object(200.0, 30.0, 10.0);
   EstimatorOptions continuous;
-  EstimatorOptions discrete;
+  // RK4 takes the same steps whatever P is, so x must agree bit for bit
+  // (CVODE's adaptive steps depend on P).
+  continuous.propagator = PropagatorKind::kRk4;
+  EstimatorOptions discrete = continuous;
   discrete.q_interpretation = NoiseInterpretation::kDiscrete;
   discrete.q_range = continuous.q_range * kDt;
   discrete.q_azimuth = continuous.q_azimuth * kDt;
