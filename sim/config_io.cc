@@ -366,8 +366,10 @@ std::string ConfigKeysMarkdown(const Config& config) {
          pos = allowed.find(" | ")) {
       allowed.replace(pos, 3, ", ");
     }
+    std::string doc;  // a '|' would end the Markdown cell
+    for (char c : k.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
     out += fmt::format("| `{}` | `{}` | {} | {} | {}{} |\n", k.key,
-                       k.default_value, allowed, k.unit, k.doc,
+                       k.default_value, allowed, k.unit, doc,
                        k.tunable ? " *(tunable)*" : "");
   }
   return out;
