@@ -318,20 +318,8 @@ BatchSmoother::Impl::Impl(const EstimatorOptions& o)
 
 Eigen::Matrix3d BatchSmoother::Impl::InitialCovarianceAt(
     const Eigen::Vector3d& relative) const {
-  // eq 19 (w_v in radians), mapped through the Jacobian of eq 7.
-  const Eigen::Vector3d s = CartesianToSpherical<double>(relative);
-  const double angle = options.m0 * options.width_of_view_rad() / 100.0;
-  const Eigen::Vector3d P0(options.a1 * e_r * e_r, options.a2 * angle * angle,
-                           options.a3 * angle * angle);
-  const double r = s(0);
-  const double st = std::sin(s(1)), ct = std::cos(s(1));
-  const double sp = std::sin(s(2)), cp = std::cos(s(2));
-  Eigen::Matrix3d J;
-  J << ct * cp, -r * st * cp, -r * ct * sp,  //
-      st * cp, r * ct * cp, -r * st * sp,    //
-      sp, 0.0, r * cp;
-  const Eigen::Matrix3d cov = J * P0.asDiagonal() * J.transpose();
-  return 0.5 * (cov + cov.transpose());
+  // eq 19 mapped through the Jacobian of eq 7.
+  return options.CartesianPrior(relative, e_r);
 }
 
 void BatchSmoother::Impl::ResetProblem() {

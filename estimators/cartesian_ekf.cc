@@ -36,16 +36,7 @@ Eigen::Matrix3d CartesianEkf::InitialCovariance(
 
 Eigen::Matrix3d CartesianEkf::MappedPrior(const Eigen::Vector3d& relative,
                                           double e_r) const {
-  // eq 19 in (r, theta, phi), w_v in radians (NOTES 1.6) ...
-  const double angle = options_.m0 * options_.width_of_view_rad() / 100.0;
-  const Eigen::Vector3d P_sph(options_.a1 * e_r * e_r,
-                              options_.a2 * angle * angle,
-                              options_.a3 * angle * angle);
-  // ... mapped to Cartesian to first order, J P0 J^T.
-  const Eigen::Matrix3d J =
-      SphericalToCartesianJacobian(CartesianToSpherical<double>(relative));
-  const Eigen::Matrix3d P = J * P_sph.asDiagonal() * J.transpose();
-  return 0.5 * (P + P.transpose());
+  return options_.CartesianPrior(relative, e_r);  // eq 19, J P0 J^T
 }
 
 Eigen::Matrix2d CartesianEkf::MeasurementCovariance(double range) const {

@@ -1,6 +1,23 @@
 #include "estimators/estimator_options.h"
 
+#include "plant/spherical.h"
+
 namespace avoidlab {
+
+Eigen::Matrix3d EstimatorOptions::SphericalPrior(double e_r) const {
+  // eq 19, w_v in radians (NOTES 1.6).
+  const double angle = m0 * width_of_view_rad() / 100.0;
+  return Eigen::Vector3d(a1 * e_r * e_r, a2 * angle * angle, a3 * angle * angle)
+      .asDiagonal();
+}
+
+Eigen::Matrix3d EstimatorOptions::CartesianPrior(const Eigen::Vector3d& relative,
+                                                 double e_r) const {
+  const Eigen::Matrix3d J =
+      SphericalToCartesianJacobian(CartesianToSpherical<double>(relative));
+  const Eigen::Matrix3d cov = J * SphericalPrior(e_r) * J.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
 
 void EstimatorOptions::DescribeFields(FieldVisitor& v) {
   EnumMember(v, "obstacles", kEstimatorNames,

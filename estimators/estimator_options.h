@@ -6,6 +6,7 @@
 // model) serve every estimator; Q and the propagator are the spherical
 // EKF's; the sub-sections belong to one estimator each.
 
+#include <Eigen/Core>
 #include <array>
 #include <numbers>
 #include <string_view>
@@ -62,6 +63,13 @@ struct EstimatorOptions {
   CvodeOptions cvode;
   CartesianEkfOptions cartesian;
   BatchSmootherOptions smoother;
+
+  // P0 of eq 19 in (r, theta, phi) for e_R = e_r (w_v in radians).
+  Eigen::Matrix3d SphericalPrior(double e_r) const;
+  // The same prior mapped into Cartesian coordinates at the relative vector
+  // `relative` (to first order, J P0 J^T with J of eq 7).
+  Eigen::Matrix3d CartesianPrior(const Eigen::Vector3d& relative,
+                                 double e_r) const;
 
   void DescribeFields(FieldVisitor& v);
   Status Validate() const { return CheckOptionFields(*this, "estimator"); }

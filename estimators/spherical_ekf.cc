@@ -39,11 +39,7 @@ SphericalEkf::SphericalEkf(const EstimatorOptions& options,
 }
 
 Eigen::Matrix3d SphericalEkf::InitialCovariance() const {
-  // eq 19, w_v in radians (NOTES 1.6).
-  const double angle = options_.m0 * options_.width_of_view_rad() / 100.0;
-  return Eigen::Vector3d(options_.a1 * e_r_ * e_r_, options_.a2 * angle * angle,
-                         options_.a3 * angle * angle)
-      .asDiagonal();
+  return options_.SphericalPrior(e_r_);  // eq 19
 }
 
 Eigen::Matrix2d SphericalEkf::MeasurementCovariance(double range) const {
