@@ -6,7 +6,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build git pkg-config
+  build-essential cmake ninja-build git pkg-config python3
   libeigen3-dev libceres-dev libnlopt-cxx-dev libsundials-dev
   libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libboost-dev
