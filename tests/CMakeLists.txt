@@ -7,6 +7,7 @@ function(avoidlab_test name)
     set(T_LABEL unit)
   endif()
   add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main
                                         avoidlab_warnings)
   gtest_discover_tests(${name} NO_PRETTY_VALUES PROPERTIES LABELS ${T_LABEL}

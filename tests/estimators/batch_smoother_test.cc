@@ -21,40 +21,14 @@
 #include "estimators/estimator_options.h"
 #include "estimators/pseudo_linear.h"
 #include "plant/bearing.h"
+#include "tests/estimators/estimator_test_support.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
 
 namespace avoidlab {
 namespace {
 
-constexpr double kDt = 0.02;  // s, 50 Hz bearings
-constexpr double kWidthOfViewRad = 120.0 * std::numbers::pi / 180.0;
-
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::string_view part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" does not contain \"" << part << "\"";
-}
-
-::testing::AssertionResult IsSpd(const Eigen::Matrix3d& P) {
-  if (!P.allFinite()) return ::testing::AssertionFailure() << "non-finite P";
-  if ((P - P.transpose()).norm() > 1e-9 * P.norm()) {
-    return ::testing::AssertionFailure() << "asymmetric P:\n" << P;
-  }
-  if (Eigen::LLT<Eigen::Matrix3d>(P).info() != Eigen::Success) {
-    return ::testing::AssertionFailure() << "not positive definite:\n" << P;
-  }
-  return ::testing::AssertionSuccess();
-}
-
-Bearing TrueBearing(const Eigen::Vector3d& object,
-                    const Eigen::Vector3d& origin) {
-  const Eigen::Vector2d b = BearingOf<double>(object - origin);
-  return {b(0), b(1)};
-}
+using namespace testing_support;
 
 double Nees(const Eigen::Vector3d& e, const Eigen::Matrix3d& P) {
   return e.dot(Eigen::LLT<Eigen::Matrix3d>(P).solve(e));

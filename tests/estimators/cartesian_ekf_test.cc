@@ -21,43 +21,17 @@
 
 #include "estimators/bearing_jacobian.h"
 #include "plant/bearing.h"
+#include "tests/estimators/estimator_test_support.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
 
 namespace avoidlab {
 namespace {
 
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::string_view part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" does not contain \"" << part << "\"";
-}
+using namespace testing_support;
 
-constexpr double kDt = 0.02;  // s
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
-constexpr double kWidthOfViewRad = 120.0 * kDeg;
-
-Bearing TrueBearing(const Eigen::Vector3d& object, const UavState& uav) {
-  const Eigen::Vector2d b = BearingOf<double>(object - uav.position);
-  return {b(0), b(1)};
-}
-
-// Symmetric to 1e-9 relative and Cholesky succeeds.
-::testing::AssertionResult IsSpd(const Eigen::Matrix3d& P) {
-  if (!P.allFinite()) return ::testing::AssertionFailure() << "non-finite P";
-  const double asym = (P - P.transpose()).norm();
-  if (asym > 1e-9 * P.norm()) {
-    return ::testing::AssertionFailure() << "asymmetry " << asym;
-  }
-  if (Eigen::LLT<Eigen::Matrix3d>(P).info() != Eigen::Success) {
-    return ::testing::AssertionFailure() << "not positive definite:\n" << P;
-  }
-  return ::testing::AssertionSuccess();
-}
 
 // d(eq 7)/d(r, theta, phi) by central differences.
 Eigen::Matrix3d NumericSphericalToCartesianJacobian(const Eigen::Vector3d& s) {
@@ -87,12 +61,6 @@ EstimatorOptions WithFrame(CartesianFrame frame, double q_position = 0.01) {
   options.cartesian.frame = frame;
   options.cartesian.q_position = q_position;
   return options;
-}
-
-UavState StraightStart() {
-  UavState uav;
-  uav.velocity = Eigen::Vector3d(15.0, 0.0, 0.0);
-  return uav;
 }
 
 // ---------------------------------------------------------------- options
@@ -132,26 +100,6 @@ TEST(CartesianEkfOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
     EXPECT_TRUE(Contains(t.reason(), c.key));
   }
 }
-
-class FieldCollector final : public FieldVisitor {
- public:
-  void Section(std::string_view, std::string_view,
-               const std::function<void(FieldVisitor&)>&) override {}
-  void Real(const RealField& field, double&) override {
-    all.insert(std::string(field.name));
-    if (field.tunable) tunable.insert(std::string(field.name));
-  }
-  void Integer(const IntegerField& field, long long&) override {
-    all.insert(std::string(field.name));
-  }
-  void Boolean(const BooleanField& field, bool&) override {
-    all.insert(std::string(field.name));
-  }
-  void Choice(const ChoiceField& field, int&) override {
-    all.insert(std::string(field.name));
-  }
-  std::set<std::string> all, tunable;
-};
 
 TEST(CartesianEkfOptionsTest, DescribesEveryFieldAndTheTunables) {
   CartesianEkfOptions options;

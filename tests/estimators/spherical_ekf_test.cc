@@ -15,47 +15,14 @@
 #include <string>
 
 #include "plant/bearing.h"
+#include "tests/estimators/estimator_test_support.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
 
 namespace avoidlab {
 namespace {
 
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::string_view part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" does not contain \"" << part << "\"";
-}
-
-constexpr double kDt = 0.02;  // s
-constexpr double kWidthOfViewRad = 120.0 * std::numbers::pi / 180.0;
-
-Bearing TrueBearing(const Eigen::Vector3d& object, const UavState& uav) {
-  const Eigen::Vector2d b = BearingOf<double>(object - uav.position);
-  return {b(0), b(1)};
-}
-
-// Symmetric to 1e-9 relative and Cholesky succeeds.
-::testing::AssertionResult IsSpd(const Eigen::Matrix3d& P) {
-  if (!P.allFinite()) return ::testing::AssertionFailure() << "non-finite P";
-  const double asym = (P - P.transpose()).norm();
-  if (asym > 1e-9 * P.norm()) {
-    return ::testing::AssertionFailure() << "asymmetry " << asym;
-  }
-  if (Eigen::LLT<Eigen::Matrix3d>(P).info() != Eigen::Success) {
-    return ::testing::AssertionFailure() << "not positive definite:\n" << P;
-  }
-  return ::testing::AssertionSuccess();
-}
-
-UavState StraightStart() {
-  UavState uav;
-  uav.velocity = Eigen::Vector3d(15.0, 0.0, 0.0);
-  return uav;
-}
+using namespace testing_support;
 
 TEST(EstimatorOptionsTest, DefaultsAreValid) {
   EXPECT_TRUE(EstimatorOptions().Validate().ok());
@@ -95,31 +62,9 @@ TEST(EstimatorOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
   }
 }
 
-class TunableCollector final : public FieldVisitor {
- public:
-  // Only the top level of [estimator]: the sub-sections of the individual
-  // estimators are checked by their own tests.
-  void Section(std::string_view, std::string_view,
-               const std::function<void(FieldVisitor&)>&) override {}
-  void Real(const RealField& field, double&) override {
-    all.insert(std::string(field.name));
-    if (field.tunable) tunable.insert(std::string(field.name));
-  }
-  void Integer(const IntegerField& field, long long&) override {
-    all.insert(std::string(field.name));
-  }
-  void Boolean(const BooleanField& field, bool&) override {
-    all.insert(std::string(field.name));
-  }
-  void Choice(const ChoiceField& field, int&) override {
-    all.insert(std::string(field.name));
-  }
-  std::set<std::string> all, tunable;
-};
-
 TEST(EstimatorOptionsTest, DescribesEveryFieldAndTheTunables) {
   EstimatorOptions options;
-  TunableCollector c;
+  FieldCollector c;
   options.DescribeFields(c);
   EXPECT_EQ(c.all,
             (std::set<std::string>{
