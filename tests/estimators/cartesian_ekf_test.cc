@@ -21,9 +21,9 @@
 
 #include "estimators/bearing_jacobian.h"
 #include "plant/bearing.h"
-#include "tests/estimators/estimator_test_support.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
+#include "tests/estimators/estimator_test_support.h"
 
 namespace avoidlab {
 namespace {
@@ -418,50 +418,8 @@ TEST_P(CartesianEkfFrameTest, NoiseFreeBearingsWithParallaxConverge) {
 }
 
 TEST_P(CartesianEkfFrameTest, CovarianceStaysSpdUnderNoisyBearings) {
-  // 50 seeded runs: a 10 s straight pre-run, then 6 s of lateral
-  // manoeuvres, bearings corrupted with sigma(true range) of eq 16-17 at
-  // m0 = 20, delta = 0.99, w_v = 120 deg. P must be SPD after every
-  // predict and every update.
-  for (int run = 0; run < 50; ++run) {
-    std::mt19937 rng(1000 + run);
-    std::uniform_real_distribution<double> along(300.0, 500.0);
-    std::uniform_real_distribution<double> offset(-40.0, 40.0);
-    std::uniform_real_distribution<double> guess(0.5, 1.5);
-    std::normal_distribution<double> normal;
-    const Eigen::Vector3d object(along(rng), offset(rng), offset(rng));
-    UavState uav;
-    uav.velocity = Eigen::Vector3d(15.0, 2.0, -1.0);
-    CartesianEkf ekf(WithFrame(GetParam()));
-    auto measure = [&] {
-      const Eigen::Vector3d rel = object - uav.position;
-      const double sigma =
-          BearingNoiseSigma(rel.norm(), 20.0, 0.99, kWidthOfViewRad);
-      const Eigen::Vector2d b = BearingOf<double>(rel);
-      return Bearing{WrapAngle(b(0) + sigma * normal(rng)),
-                     b(1) + sigma * normal(rng)};
-    };
-    ASSERT_TRUE(
-        ekf.Initialize(uav, measure(), guess(rng) * object.norm()).ok());
-    ASSERT_TRUE(IsSpd(ekf.Native().P));
-    for (int k = 0; k < 800; ++k) {
-      const double t = k * kDt;
-      Eigen::Vector3d a = Eigen::Vector3d::Zero();
-      if (t >= 10.0)
-        a = t < 13.0 ? Eigen::Vector3d(0.0, 8.0, -5.0)
-                     : Eigen::Vector3d(0.0, -8.0, 5.0);
-      const Status p = ekf.Predict({uav, a, kDt});
-      ASSERT_TRUE(p.ok()) << "run " << run << " step " << k << ": "
-                          << p.reason();
-      ASSERT_TRUE(IsSpd(ekf.Native().P))
-          << "run " << run << " after predict " << k;
-      uav = PropagateUav(uav, a, kDt);
-      const Status u = ekf.Update(uav, measure());
-      ASSERT_TRUE(u.ok()) << "run " << run << " step " << k << ": "
-                          << u.reason();
-      ASSERT_TRUE(IsSpd(ekf.Native().P))
-          << "run " << run << " after update " << k;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(ExpectSpdUnderNoisyBearings(
+      [&] { return std::make_unique<CartesianEkf>(WithFrame(GetParam())); }));
 }
 
 // ---------------------------------------------------- re-initialisation
@@ -507,12 +465,7 @@ TEST(CartesianEkfTest, RelativeFrameGivesTheInertialFramesEstimate) {
     UavState uav;
     uav.velocity = Eigen::Vector3d(15.0, 1.0, 0.5);
     auto measure = [&] {
-      const Eigen::Vector3d rel = object - uav.position;
-      const double sigma =
-          BearingNoiseSigma(rel.norm(), 20.0, 0.99, kWidthOfViewRad);
-      const Eigen::Vector2d b = BearingOf<double>(rel);
-      return Bearing{WrapAngle(b(0) + sigma * normal(rng)),
-                     b(1) + sigma * normal(rng)};
+      return NoisyBearing(object - uav.position, normal, rng);
     };
     const Bearing first = measure();
     ASSERT_TRUE(inertial.Initialize(uav, first, 300.0).ok());

@@ -7,13 +7,17 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <numbers>
+#include <random>
 #include <set>
 #include <string>
 #include <string_view>
 
 #include "common/fields.h"
+#include "estimators/estimator.h"
 #include "plant/bearing.h"
+#include "plant/spherical.h"
 #include "plant/uav.h"
 
 namespace avoidlab::testing_support {
@@ -81,5 +85,79 @@ class FieldCollector final : public FieldVisitor {
   }
   std::set<std::string> all, tunable;
 };
+
+// Bearing of `relative` corrupted with sigma(true range) of eq 16-17 at the
+// paper's camera (m0 = 20, delta = 0.99, w_v = 120 deg).
+inline Bearing NoisyBearing(const Eigen::Vector3d& relative,
+                            std::normal_distribution<double>& normal,
+                            std::mt19937& rng) {
+  const double sigma =
+      BearingNoiseSigma(relative.norm(), 20.0, 0.99, kWidthOfViewRad);
+  const Eigen::Vector2d b = BearingOf<double>(relative);
+  return Bearing{WrapAngle(b(0) + sigma * normal(rng)),
+                 b(1) + sigma * normal(rng)};
+}
+
+// A manoeuvring UAV 10 m from the object: the hardest case of NOTES 6.
+inline UavMotion CloseManoeuvre(double dt) {
+  UavMotion motion;
+  motion.start.position = Eigen::Vector3d(3.0, -1.0, 2.0);
+  motion.start.velocity = Eigen::Vector3d(15.0, 3.0, -2.0);
+  motion.acceleration = Eigen::Vector3d(0.0, 12.0, -8.0);
+  motion.dt = dt;
+  return motion;
+}
+
+// A fixed, well-conditioned correlated covariance.
+inline Eigen::Matrix3d SomeCovariance() {
+  Eigen::Matrix3d L;
+  L << 3.0, 0.0, 0.0,  //
+      0.05, 0.1, 0.0,  //
+      -0.02, 0.03, 0.08;
+  return L * L.transpose();
+}
+
+// 50 seeded runs: a 10 s straight pre-run, then 6 s of lateral manoeuvres,
+// bearings corrupted with sigma(true range) of eq 16-17 at m0 = 20,
+// delta = 0.99, w_v = 120 deg. P must be SPD after the initialisation and
+// after every predict and every update. Call under ASSERT_NO_FATAL_FAILURE.
+inline void ExpectSpdUnderNoisyBearings(
+    const std::function<std::unique_ptr<Estimator>()>& make) {
+  for (int run = 0; run < 50; ++run) {
+    std::mt19937 rng(1000 + run);
+    std::uniform_real_distribution<double> along(300.0, 500.0);
+    std::uniform_real_distribution<double> offset(-40.0, 40.0);
+    std::uniform_real_distribution<double> guess(0.5, 1.5);
+    std::normal_distribution<double> normal;
+    const Eigen::Vector3d object(along(rng), offset(rng), offset(rng));
+    UavState uav;
+    uav.velocity = Eigen::Vector3d(15.0, 2.0, -1.0);
+    const std::unique_ptr<Estimator> e = make();
+    auto measure = [&] {
+      return NoisyBearing(object - uav.position, normal, rng);
+    };
+    ASSERT_TRUE(e->Initialize(uav, measure(), guess(rng) * object.norm()).ok());
+    ASSERT_TRUE(IsSpd(e->Native().P));
+    for (int k = 0; k < 800; ++k) {
+      const double t = k * kDt;
+      Eigen::Vector3d a = Eigen::Vector3d::Zero();
+      if (t >= 10.0) {
+        a = t < 13.0 ? Eigen::Vector3d(0.0, 8.0, -5.0)
+                     : Eigen::Vector3d(0.0, -8.0, 5.0);
+      }
+      const Status p = e->Predict({uav, a, kDt});
+      ASSERT_TRUE(p.ok()) << "run " << run << " step " << k << ": "
+                          << p.reason();
+      ASSERT_TRUE(IsSpd(e->Native().P))
+          << "run " << run << " after predict " << k;
+      uav = PropagateUav(uav, a, kDt);
+      const Status u = e->Update(uav, measure());
+      ASSERT_TRUE(u.ok()) << "run " << run << " step " << k << ": "
+                          << u.reason();
+      ASSERT_TRUE(IsSpd(e->Native().P))
+          << "run " << run << " after update " << k;
+    }
+  }
+}
 
 }  // namespace avoidlab::testing_support

@@ -36,9 +36,13 @@
 #include "plant/bearing.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
+#include "tests/estimators/estimator_test_support.h"
 
 namespace avoidlab {
 namespace {
+
+using testing_support::CloseManoeuvre;
+using testing_support::SomeCovariance;
 
 constexpr double kDt = 0.02;  // s
 
@@ -161,24 +165,6 @@ double MaxError(SphericalPropagator& p, SphericalPropagator& reference,
     worst = std::max(worst, CovError(P, P_ref));
   }
   return worst;
-}
-
-// A manoeuvring UAV 10 m from the object (the hardest case of NOTES 6).
-UavMotion CloseManoeuvre(double dt) {
-  UavMotion motion;
-  motion.start.position = Eigen::Vector3d(3.0, -1.0, 2.0);
-  motion.start.velocity = Eigen::Vector3d(15.0, 3.0, -2.0);
-  motion.acceleration = Eigen::Vector3d(0.0, 12.0, -8.0);
-  motion.dt = dt;
-  return motion;
-}
-
-Eigen::Matrix3d SomeCovariance() {
-  Eigen::Matrix3d L;
-  L << 3.0, 0.0, 0.0,  //
-      0.05, 0.1, 0.0,  //
-      -0.02, 0.03, 0.08;
-  return L * L.transpose();
 }
 
 // ---------------------------------------------------------------------------

@@ -15,9 +15,9 @@
 #include <string>
 
 #include "plant/bearing.h"
-#include "tests/estimators/estimator_test_support.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
+#include "tests/estimators/estimator_test_support.h"
 
 namespace avoidlab {
 namespace {
@@ -41,16 +41,14 @@ TEST(EstimatorOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
       {[](EstimatorOptions& o) { o.e_r_fraction = -1.0; },
        "estimator.e_r_fraction", "(0, inf)"},
       {[](EstimatorOptions& o) { o.m0 = 0.0; }, "estimator.m0", "(0, 100]"},
-      {[](EstimatorOptions& o) { o.delta = 1.0; }, "estimator.delta",
-       "(0, 1)"},
+      {[](EstimatorOptions& o) { o.delta = 1.0; }, "estimator.delta", "(0, 1)"},
       {[](EstimatorOptions& o) { o.width_of_view_deg = 181.0; },
        "estimator.width_of_view_deg", "(0, 180]"},
       {[](EstimatorOptions& o) { o.rk4_substeps = 0; },
        "estimator.rk4_substeps", "[1, 1000]"},
       {[](EstimatorOptions& o) { o.min_range = 0.0; }, "estimator.min_range",
        "(0, inf)"},
-      {[](EstimatorOptions& o) { o.a2 = std::nan(""); }, "estimator.a2",
-       "NaN"},
+      {[](EstimatorOptions& o) { o.a2 = std::nan(""); }, "estimator.a2", "NaN"},
   };
   for (const Case& c : cases) {
     EstimatorOptions options;
@@ -66,12 +64,11 @@ TEST(EstimatorOptionsTest, DescribesEveryFieldAndTheTunables) {
   EstimatorOptions options;
   FieldCollector c;
   options.DescribeFields(c);
-  EXPECT_EQ(c.all,
-            (std::set<std::string>{
-                "obstacles", "destination", "q_range", "q_azimuth",
-                "q_elevation", "q_interpretation", "a1",
-                "a2", "a3", "e_r_fraction", "m0", "delta", "width_of_view_deg",
-                "propagator", "rk4_substeps", "min_range"}));
+  EXPECT_EQ(c.all, (std::set<std::string>{
+                       "obstacles", "destination", "q_range", "q_azimuth",
+                       "q_elevation", "q_interpretation", "a1", "a2", "a3",
+                       "e_r_fraction", "m0", "delta", "width_of_view_deg",
+                       "propagator", "rk4_substeps", "min_range"}));
   EXPECT_EQ(c.tunable,
             (std::set<std::string>{"q_range", "q_azimuth", "q_elevation", "a1",
                                    "a2", "a3", "e_r_fraction", "m0", "delta"}));
@@ -217,49 +214,8 @@ TEST(SphericalEkfTest, NoiseFreePrerunConvergesInAngle) {
 }
 
 TEST(SphericalEkfTest, CovarianceStaysSpdUnderNoisyBearings) {
-  // 50 seeded runs: a 10 s straight pre-run, then 6 s of lateral
-  // manoeuvres, bearings corrupted with sigma(true range) of eq 16-17 at
-  // m0 = 20, delta = 0.99, w_v = 120 deg. P must be SPD after every
-  // predict and every update.
-  for (int run = 0; run < 50; ++run) {
-    std::mt19937 rng(1000 + run);
-    std::uniform_real_distribution<double> along(300.0, 500.0);
-    std::uniform_real_distribution<double> offset(-40.0, 40.0);
-    std::uniform_real_distribution<double> guess(0.5, 1.5);
-    std::normal_distribution<double> normal;
-    const Eigen::Vector3d object(along(rng), offset(rng), offset(rng));
-    UavState uav;
-    uav.velocity = Eigen::Vector3d(15.0, 2.0, -1.0);
-    SphericalEkf ekf({});
-    auto measure = [&] {
-      const Eigen::Vector3d rel = object - uav.position;
-      const double sigma =
-          BearingNoiseSigma(rel.norm(), 20.0, 0.99, kWidthOfViewRad);
-      const Eigen::Vector2d b = BearingOf<double>(rel);
-      return Bearing{WrapAngle(b(0) + sigma * normal(rng)),
-                     b(1) + sigma * normal(rng)};
-    };
-    ASSERT_TRUE(
-        ekf.Initialize(uav, measure(), guess(rng) * object.norm()).ok());
-    for (int k = 0; k < 800; ++k) {
-      const double t = k * kDt;
-      Eigen::Vector3d a = Eigen::Vector3d::Zero();
-      if (t >= 10.0)
-        a = t < 13.0 ? Eigen::Vector3d(0.0, 8.0, -5.0)
-                     : Eigen::Vector3d(0.0, -8.0, 5.0);
-      const Status p = ekf.Predict({uav, a, kDt});
-      ASSERT_TRUE(p.ok()) << "run " << run << " step " << k << ": "
-                          << p.reason();
-      ASSERT_TRUE(IsSpd(ekf.Native().P))
-          << "run " << run << " after predict " << k;
-      uav = PropagateUav(uav, a, kDt);
-      const Status u = ekf.Update(uav, measure());
-      ASSERT_TRUE(u.ok()) << "run " << run << " step " << k << ": "
-                          << u.reason();
-      ASSERT_TRUE(IsSpd(ekf.Native().P))
-          << "run " << run << " after update " << k;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(ExpectSpdUnderNoisyBearings(
+      [&] { return std::make_unique<SphericalEkf>(EstimatorOptions{}); }));
 }
 
 TEST(SphericalEkfTest, DiscreteQAddsTheStepCovarianceOnce) {
