@@ -19,6 +19,10 @@ find_package(Threads REQUIRED)
 # batch smoother (DESIGN: one small adapter each).
 find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvode)
 find_package(Ceres 2.1 REQUIRED)
+# NLopt only in tuning/ (the C API; the C-only build is enough), Boost.Math
+# (headers) for the exact McNemar test.
+find_package(NLopt 2.7 CONFIG REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 option(AVOIDLAB_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 
 # Warnings are attached per target through this interface library, never as
@@ -49,6 +53,7 @@ add_subdirectory(plant)
 add_subdirectory(estimators)
 add_subdirectory(guidance)
 add_subdirectory(sim)
+add_subdirectory(tuning)
 add_subdirectory(apps)
 if(AVOIDLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -14,6 +14,10 @@ struct RunFlags {
 struct ReproduceFlags {
   std::vector<int> tables = {2, 3, 4};
 };
+struct TuneFlags {
+  bool list = false;
+  std::string resume;  // directory of an interrupted study
+};
 struct ConfigFlags {
   bool dump = false;
   bool keys = false;
@@ -25,6 +29,8 @@ int MonteCarloCommand(const SharedFlags& flags,
                       const nlohmann::json& invocation);
 int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
                      const nlohmann::json& invocation);
+int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
+                const nlohmann::json& invocation);
 int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags);
 int EstimatorsCommand();
 

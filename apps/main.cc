@@ -14,9 +14,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "avoidlab " AVOIDLAB_VERSION);
 
-  SharedFlags run_shared, mc_shared, reproduce_shared, config_shared;
+  SharedFlags run_shared, mc_shared, reproduce_shared, tune_shared,
+      config_shared;
   RunFlags run_flags;
   ReproduceFlags reproduce_flags;
+  TuneFlags tune_flags;
   ConfigFlags config_flags;
 
   CLI::App* run = app.add_subcommand(
@@ -35,6 +37,17 @@ int main(int argc, char** argv) {
   reproduce->add_option("--tables", reproduce_flags.tables,
                         "Which tables (2, 3, 4; default all)")
       ->delimiter(',');
+
+  CLI::App* tune = app.add_subcommand(
+      "tune",
+      "Auto-tune filter parameters with NLopt against closed-loop Monte "
+      "Carlo success ([tuning] section), validated on held-out runs");
+  AddSharedFlags(tune, tune_shared);
+  tune->add_flag("--list", tune_flags.list,
+                 "Print the tunable parameters of the config and exit");
+  tune->add_option("--resume", tune_flags.resume,
+                   "Continue the interrupted study in DIR (same --config, "
+                   "--overlay and --set)");
 
   CLI::App* config = app.add_subcommand(
       "config", "Print the resolved config (--dump, default) or the keys");
@@ -61,6 +74,7 @@ int main(int argc, char** argv) {
     if (*reproduce) {
       return ReproduceCommand(reproduce_shared, reproduce_flags, invocation);
     }
+    if (*tune) return TuneCommand(tune_shared, tune_flags, invocation);
     if (*config) return ConfigCommand(config_shared, config_flags);
     if (*estimators) return EstimatorsCommand();
   } catch (const std::exception& e) {

@@ -18,6 +18,8 @@ namespace avoidlab {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+// `tune` stopped by Ctrl-C (128 + SIGINT): journal intact, partial report.
+inline constexpr int kExitInterrupted = 130;
 
 struct SharedFlags {
   std::string config_file;

@@ -37,7 +37,8 @@ class RangeCheckVisitor final : public FieldVisitor {
   }
 
   void Section(std::string_view name, std::string_view,
-               const std::function<void(FieldVisitor&)>& fields) override {
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
     path_.emplace_back(name);
     fields(*this);
     path_.pop_back();
@@ -68,6 +69,23 @@ class RangeCheckVisitor final : public FieldVisitor {
     if (index < 0 || index >= static_cast<int>(field.choices.size())) {
       first_error_ = Status::Error(
           fmt::format("{}: invalid choice index {}", Key(field.name), index));
+    }
+  }
+
+  // Text and lists are checked by the component that reads them.
+  void Text(const TextField&, std::string&) override {}
+  void TextList(const TextListField&, std::vector<std::string>&) override {}
+  void BoundsTable(const BoundsTableField& field,
+                   BoundsOverrides& value) override {
+    if (!first_error_.ok()) return;
+    for (const auto& [key, bounds] : value) {
+      for (const auto& bound : {bounds.lo, bounds.hi}) {
+        if (bound && std::isnan(*bound)) {
+          first_error_ = Status::Error(fmt::format(
+              "{}.{}: a bound is NaN", Key(field.name), key));
+          return;
+        }
+      }
     }
   }
 

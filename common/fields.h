@@ -1,16 +1,20 @@
 #pragma once
 
 // Options structs describe their fields once, through a FieldVisitor: name,
-// allowed range, unit and documentation. The same description drives range
+// allowed range, unit and documentation, and for tunable fields their search
+// bounds, scale and when they apply. The same description drives range
 // validation, the TOML loader, `avoidlab config --dump`, the key reference in
-// the README and the tunable-parameter list of the tuning layer.
+// the README and the parameter space of the tuning layer.
 
 #include <array>
 #include <functional>
 #include <limits>
+#include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "common/status.h"
 
@@ -36,12 +40,48 @@ inline RealRange NonNegative() {
 inline RealRange OpenClosed(double lo, double hi) { return {lo, hi, true, false}; }
 inline RealRange Open(double lo, double hi) { return {lo, hi, true, true}; }
 
+// How the tuning layer searches a field (the field's own declaration, so the
+// tuner needs no knowledge of the component): finite default bounds inside
+// the field's allowed range, a linear or log scale, and whether the field is
+// part of the default search space of its component.
+enum class SearchScale { kLinear = 0, kLog = 1 };
+inline constexpr std::array<std::string_view, 2> kSearchScaleNames = {
+    "linear", "log"};
+
+struct Tunable {
+  double lo = 0.0;
+  double hi = 0.0;
+  SearchScale scale = SearchScale::kLinear;
+  bool in_default_space = true;
+};
+inline Tunable SearchLinear(double lo, double hi) {
+  return {lo, hi, SearchScale::kLinear, true};
+}
+inline Tunable SearchLog(double lo, double hi) {
+  return {lo, hi, SearchScale::kLog, true};
+}
+// Tunable on request (listed in tuning.parameters), not by default.
+inline Tunable OnRequest(Tunable t) {
+  t.in_default_space = false;
+  return t;
+}
+
+// When a section or a field applies, e.g. "a track uses spherical_ekf". The
+// predicate reads the options struct that declares it (capture `this`); an
+// empty predicate always holds.
+struct AppliesWhen {
+  std::string_view description;
+  std::function<bool()> holds;
+  bool Holds() const { return !holds || holds(); }
+};
+
 struct RealField {
   std::string_view name;
   RealRange range;
   std::string_view unit;  // "m", "s", "rad^2/s", "" for dimensionless
   std::string_view doc;
-  bool tunable = false;  // searchable by the tuning layer
+  std::optional<Tunable> tunable{};  // searchable by the tuning layer
+  AppliesWhen when{};                  // when the tunable applies
 };
 
 struct IntegerField {
@@ -49,6 +89,8 @@ struct IntegerField {
   long long lo;
   long long hi;
   std::string_view doc;
+  std::optional<Tunable> tunable{};  // searched over whole numbers
+  AppliesWhen when{};
 };
 
 struct BooleanField {
@@ -62,16 +104,54 @@ struct ChoiceField {
   std::string_view doc;
 };
 
+// Free text, checked by the component that reads it (an algorithm name, an
+// objective expression).
+struct TextField {
+  std::string_view name;
+  std::string_view doc;
+};
+
+// A list of strings (key paths, `key=value` settings).
+struct TextListField {
+  std::string_view name;
+  std::string_view doc;
+};
+
+// Per-key overrides of the declared search bounds: a table keyed by the
+// parameter's key path, e.g. [tuning.bounds] estimator.a1 = { lo = 0.1 }.
+struct BoundsOverride {
+  std::optional<double> lo;
+  std::optional<double> hi;
+  std::optional<SearchScale> scale;
+  bool operator==(const BoundsOverride&) const = default;
+};
+using BoundsOverrides = std::map<std::string, BoundsOverride>;
+struct BoundsTableField {
+  std::string_view name;
+  std::string_view doc;
+};
+
 class FieldVisitor {
  public:
   virtual ~FieldVisitor() = default;
+  // A sub-section; `when` says when its fields apply (tunables only).
   virtual void Section(std::string_view name, std::string_view doc,
-                       const std::function<void(FieldVisitor&)>& fields) = 0;
+                       const std::function<void(FieldVisitor&)>& fields,
+                       const AppliesWhen& when) = 0;
+  void Section(std::string_view name, std::string_view doc,
+               const std::function<void(FieldVisitor&)>& fields) {
+    Section(name, doc, fields, AppliesWhen{});
+  }
   virtual void Real(const RealField& field, double& value) = 0;
   virtual void Integer(const IntegerField& field, long long& value) = 0;
   virtual void Boolean(const BooleanField& field, bool& value) = 0;
   // `index` indexes field.choices.
   virtual void Choice(const ChoiceField& field, int& index) = 0;
+  virtual void Text(const TextField& field, std::string& value) = 0;
+  virtual void TextList(const TextListField& field,
+                        std::vector<std::string>& value) = 0;
+  virtual void BoundsTable(const BoundsTableField& field,
+                           BoundsOverrides& value) = 0;
 };
 
 // Adapters so options structs can keep natural member types.

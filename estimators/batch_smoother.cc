@@ -51,7 +51,9 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
   v.Real({"loss_scale", Positive(), "sigma",
           "Scale of the robust loss on the norm of the whitened 2-vector "
           "residual, in sigmas.",
-          true},
+          SearchLog(0.5, 10.0),
+          {"estimator.smoother.robust_loss is not none",
+           [this] { return robust_loss != RobustLoss::kNone; }}},
          loss_scale);
   IntegerMember(v,
                 {"max_iterations", 0, 10000,

@@ -44,7 +44,7 @@ struct CartesianEkfOptions {
             "Isotropic process-noise spectral density on the Cartesian "
             "position state, P += q_position dt I per prediction (0 is exact "
             "for a static obstacle in the inertial frame).",
-            true},
+            SearchLog(1e-6, 10.0)},
            q_position);
   }
   Status Validate() const {

@@ -56,6 +56,10 @@ struct EstimatorOptions {
   // A range estimate below this is reported as a numerical failure.
   double min_range = 0.1;
 
+  // Whether the obstacle or the destination track uses `kind`.
+  bool Uses(EstimatorKind kind) const {
+    return obstacles == kind || destination == kind;
+  }
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
   }

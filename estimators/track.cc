@@ -18,8 +18,16 @@ void TrackOptions::DescribeFields(FieldVisitor& v) {
   IntegerMember(v,
                 {"smoothing_window", 1, 1000,
                  "n of eq 27: guidance sees the mean of the last n inertial "
-                 "estimates (NOTES 1.4; paper: 10; 1 = no smoothing)."},
+                 "estimates (NOTES 1.4; paper: 10; 1 = no smoothing).",
+                 OnRequest(SearchLinear(1, 50))},
                 smoothing_window);
+  IntegerMember(v,
+                {"update_every", 1, 1000,
+                 "The filter uses only every k-th bearing after the first "
+                 "sighting in its measurement update (1 = every bearing; the "
+                 "world's camera is unchanged).",
+                 OnRequest(SearchLinear(1, 10))},
+                update_every);
 }
 
 Track::Track(std::unique_ptr<Estimator> estimator, const TrackOptions& options)
@@ -36,6 +44,7 @@ Status Track::Initialize(const UavState& uav, const Bearing& first,
   }
   prerun_sum_.setZero();
   prerun_count_ = 0;
+  bearings_since_init_ = 0;
   window_next_ = 0;
   window_count_ = 0;
   last_estimate_ = estimator_->InertialPosition(uav);
@@ -50,6 +59,10 @@ Status Track::Predict(const UavMotion& motion) {
 
 Status Track::Update(const UavState& uav, const Bearing& measurement) {
   if (!initialized()) return Status::Error("track: not initialized");
+  ++bearings_since_init_;
+  if (bearings_since_init_ % std::max(1, options_.update_every) != 0) {
+    return Status::Ok();
+  }
   return estimator_->Update(uav, measurement);
 }
 

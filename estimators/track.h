@@ -19,6 +19,9 @@ struct TrackOptions {
   double prerun_duration = 10.0;  // s, open-loop pre-run (Step 4)
   bool reinitialize = true;       // Steps 5-6 at the end of the pre-run
   int smoothing_window = 10;      // n of eq 27; 1 = no smoothing
+  // Use only every k-th bearing in the measurement update (1 = all). A
+  // filter-side choice: the world's camera still takes every bearing.
+  int update_every = 1;
 
   void DescribeFields(FieldVisitor& v);
   Status Validate() const { return CheckOptionFields(*this, "track"); }
@@ -39,6 +42,8 @@ class Track {
   Status Initialize(const UavState& uav, const Bearing& first,
                     double range_guess, bool in_prerun);
   Status Predict(const UavMotion& motion);
+  // Skips (returns Ok without updating) all but every update_every-th
+  // bearing after the first sighting.
   Status Update(const UavState& uav, const Bearing& measurement);
 
   // Records the current inertial estimate once per step (after any update):
@@ -60,6 +65,7 @@ class Track {
   Phase phase_ = Phase::kUninitialized;
   Eigen::Vector3d prerun_sum_ = Eigen::Vector3d::Zero();
   int prerun_count_ = 0;
+  long long bearings_since_init_ = 0;  // for update_every
   std::vector<Eigen::Vector3d> window_;  // ring buffer, allocated once
   int window_next_ = 0;
   int window_count_ = 0;

@@ -15,10 +15,11 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
   v.Real({"n_g", OpenClosed(0.0, 100.0), "",
           "Gain schedule k = min(n_g / t_go, k_max), t_go = rho_x / u "
           "(NOTES 3); n_g > 1 is needed for k > 1/t_go.",
-          true},
+          OnRequest(SearchLog(1.5, 30.0))},
          n_g);
   v.Real({"k_max", OpenClosed(0.0, 100.0), "1/s",
-          "Upper limit of the scheduled gain k (NOTES 3).", true},
+          "Upper limit of the scheduled gain k (NOTES 3).",
+          OnRequest(SearchLog(0.5, 20.0))},
          k_max);
   EnumMember(v, "ngg_gain", kNggGainNames,
              "NGG gain k_hat: uncorrelated k sqrt(u^2+v^2) (the paper's "

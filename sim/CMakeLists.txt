@@ -1,6 +1,7 @@
 add_library(avoidlab_sim sim_options.cc config.cc config_io.cc episode.cc
                          summary.cc monte_carlo.cc run_table.cc
-                         output_files.cc trace_writer.cc study.cc)
+                         output_files.cc trace_writer.cc study.cc
+                         tuning_options.cc config_access.cc progress_line.cc)
 add_library(avoidlab::sim ALIAS avoidlab_sim)
 target_link_libraries(avoidlab_sim
   PUBLIC avoidlab::estimators avoidlab::guidance avoidlab::plant

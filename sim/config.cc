@@ -27,6 +27,10 @@ void Config::DescribeFields(FieldVisitor& v) {
             [this](FieldVisitor& s) { guidance.DescribeFields(s); });
   v.Section("monte_carlo", "Runs, seed and threads.",
             [this](FieldVisitor& s) { monte_carlo.DescribeFields(s); });
+  v.Section("tuning",
+            "`avoidlab tune`: parameters, objective, NLopt search, budget and "
+            "held-out validation (other commands ignore it).",
+            [this](FieldVisitor& s) { tuning.DescribeFields(s); });
 }
 
 int Config::CameraPeriodSteps() const {

@@ -13,6 +13,7 @@
 #include "plant/scenario.h"
 #include "plant/uav.h"
 #include "sim/sim_options.h"
+#include "sim/tuning_options.h"
 
 namespace avoidlab {
 
@@ -26,6 +27,7 @@ struct Config {
   TrackOptions track;
   GuidanceOptions guidance;
   MonteCarloOptions monte_carlo;
+  TuningOptions tuning;  // read by `avoidlab tune` only
 
   void DescribeFields(FieldVisitor& v);
   // Ranges of every field, then the constraints between fields.

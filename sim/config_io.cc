@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -48,7 +50,8 @@ class TomlReadVisitor final : public FieldVisitor {
       : current_(&root), source_(source) {}
 
   void Section(std::string_view name, std::string_view,
-               const std::function<void(FieldVisitor&)>& fields) override {
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
     known_.insert(JoinKey(path_, name));
     const toml::node* node = current_ ? current_->get(name) : nullptr;
     if (node && !node->is_table()) {
@@ -145,6 +148,59 @@ class TomlReadVisitor final : public FieldVisitor {
                             JoinChoices(field.choices)));
   }
 
+  void Text(const TextField& field, std::string& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto s = node->as_string();
+    if (!s) {
+      Fail(*node, fmt::format("{}: expected a string, got {}", Key(field.name),
+                              TypeName(*node)));
+      return;
+    }
+    value = s->get();
+  }
+
+  void TextList(const TextListField& field,
+                std::vector<std::string>& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto array = node->as_array();
+    if (!array) {
+      Fail(*node, fmt::format("{}: expected an array of strings, got {}",
+                              Key(field.name), TypeName(*node)));
+      return;
+    }
+    std::vector<std::string> items;
+    for (const toml::node& item : *array) {
+      auto s = item.as_string();
+      if (!s) {
+        Fail(item, fmt::format("{}: expected an array of strings, got an "
+                               "element that is {}",
+                               Key(field.name), TypeName(item)));
+        return;
+      }
+      items.push_back(s->get());
+    }
+    value = std::move(items);
+  }
+
+  // [<section>.bounds] <key.path> = { lo = .., hi = .., scale = ".." }: the
+  // nested tables down to a record of lo / hi / scale name the key path.
+  void BoundsTable(const BoundsTableField& field,
+                   BoundsOverrides& value) override {
+    const toml::node* node = Find(field.name);
+    opaque_.insert(Key(field.name));
+    if (!node) return;
+    if (!node->is_table()) {
+      Fail(*node, fmt::format("{}: expected a table of key paths, got {}",
+                              Key(field.name), TypeName(*node)));
+      return;
+    }
+    BoundsOverrides merged = value;
+    ReadBounds(*node->as_table(), Key(field.name), "", merged);
+    if (error_.ok()) value = std::move(merged);
+  }
+
   // After the walk: the first key of the document that no field claims.
   void CheckUnknownKeys(const toml::table& table, const std::string& prefix) {
     for (auto&& [k, node] : table) {
@@ -154,6 +210,7 @@ class TomlReadVisitor final : public FieldVisitor {
         Fail(node, fmt::format("unknown key '{}'", key));
         return;
       }
+      if (opaque_.contains(key)) continue;
       if (auto sub = node.as_table()) CheckUnknownKeys(*sub, key + ".");
     }
   }
@@ -175,10 +232,76 @@ class TomlReadVisitor final : public FieldVisitor {
                                     : fmt::format("{}: {}", source_, message));
   }
 
+  void ReadBounds(const toml::table& table, const std::string& field_key,
+                  const std::string& prefix, BoundsOverrides& out) {
+    static constexpr std::array<std::string_view, 3> kRecordKeys = {
+        "lo", "hi", "scale"};
+    const bool record = table.contains("lo") || table.contains("hi") ||
+                        table.contains("scale");
+    if (!record) {
+      if (table.empty() && !prefix.empty()) {
+        Fail(table, fmt::format("{}.{}: empty table; expected lo, hi or scale",
+                                field_key, prefix));
+      }
+      for (auto&& [k, node] : table) {
+        if (!error_.ok()) return;
+        const std::string key =
+            prefix.empty() ? std::string(k.str())
+                           : prefix + "." + std::string(k.str());
+        if (!node.is_table()) {
+          Fail(node, fmt::format("{}.{}: expected lo, hi or scale (or the "
+                                 "table of a longer key path), got {}",
+                                 field_key, key, TypeName(node)));
+          return;
+        }
+        ReadBounds(*node.as_table(), field_key, key, out);
+      }
+      return;
+    }
+    BoundsOverride& entry = out[prefix];
+    for (auto&& [k, node] : table) {
+      if (!error_.ok()) return;
+      const std::string at = fmt::format("{}.{}.{}", field_key, prefix, k.str());
+      if (std::find(kRecordKeys.begin(), kRecordKeys.end(), k.str()) ==
+          kRecordKeys.end()) {
+        Fail(node, fmt::format("unknown key '{}' (expected lo, hi, scale)", at));
+        return;
+      }
+      if (k.str() == "scale") {
+        auto s = node.as_string();
+        const std::string text = s ? s->get() : std::string();
+        if (text == "linear") {
+          entry.scale = SearchScale::kLinear;
+        } else if (text == "log") {
+          entry.scale = SearchScale::kLog;
+        } else {
+          Fail(node, fmt::format("{}: expected \"linear\" or \"log\"", at));
+        }
+        continue;
+      }
+      double x;
+      if (auto i = node.as_integer()) {
+        x = static_cast<double>(i->get());
+      } else if (auto f = node.as_floating_point()) {
+        x = f->get();
+      } else {
+        Fail(node, fmt::format("{}: expected a number, got {}", at,
+                               TypeName(node)));
+        return;
+      }
+      if (std::isnan(x)) {
+        Fail(node, fmt::format("{}: value is NaN", at));
+        return;
+      }
+      (k.str() == "lo" ? entry.lo : entry.hi) = x;
+    }
+  }
+
   const toml::table* current_;
   std::string source_;
   std::vector<std::string> path_;
   std::set<std::string> known_;
+  std::set<std::string> opaque_;  // keys whose sub-tables are data
   Status error_;
 };
 
@@ -202,8 +325,37 @@ std::string TomlString(std::string_view s) {
   return out + "\"";
 }
 
+std::string TomlStringList(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i ? ", " : "") + TomlString(items[i]);
+  }
+  return out + "]";
+}
+
+std::string TomlBounds(const BoundsOverrides& bounds) {
+  std::string out = "{";
+  bool first_key = true;
+  for (const auto& [key, b] : bounds) {
+    std::string inner;
+    auto add = [&inner](const std::string& item) {
+      inner += (inner.empty() ? " " : ", ") + item;
+    };
+    if (b.lo) add("lo = " + FormatReal(*b.lo));
+    if (b.hi) add("hi = " + FormatReal(*b.hi));
+    if (b.scale) {
+      add("scale = " +
+          TomlString(kSearchScaleNames[static_cast<int>(*b.scale)]));
+    }
+    out += fmt::format("{} {} = {{{} }}", first_key ? "" : ",", key, inner);
+    first_key = false;
+  }
+  return out + (bounds.empty() ? "}" : " }");
+}
+
 // Walks the fields and calls `emit` with the key, its TOML value text and
-// the field's metadata.
+// the field's metadata, including whether a tunable applies to this config
+// (every enclosing section's condition and the field's own hold).
 class FlatVisitor final : public FieldVisitor {
  public:
   using Emit = std::function<void(const ConfigKey&)>;
@@ -213,37 +365,139 @@ class FlatVisitor final : public FieldVisitor {
       : emit_(std::move(emit)), on_section_(std::move(on_section)) {}
 
   void Section(std::string_view name, std::string_view doc,
-               const std::function<void(FieldVisitor&)>& fields) override {
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen& when) override {
     if (on_section_) on_section_(JoinKey(path_, name), doc);
     path_.emplace_back(name);
+    conditions_.push_back(&when);
     fields(*this);
+    conditions_.pop_back();
     path_.pop_back();
   }
   void Real(const RealField& f, double& value) override {
-    emit_({JoinKey(path_, f.name), "real", FormatReal(value),
-           f.range.ToString(), std::string(f.unit), std::string(f.doc),
-           f.tunable});
+    ConfigKey k{JoinKey(path_, f.name), "real", FormatReal(value),
+                f.range.ToString(), std::string(f.unit), std::string(f.doc),
+                f.range};
+    AddTunable(k, f.tunable, f.when);
+    emit_(k);
   }
   void Integer(const IntegerField& f, long long& value) override {
-    emit_({JoinKey(path_, f.name), "integer", std::to_string(value),
-           fmt::format("[{}, {}]", f.lo, f.hi), "", std::string(f.doc),
-           false});
+    ConfigKey k{JoinKey(path_, f.name), "integer", std::to_string(value),
+                fmt::format("[{}, {}]", f.lo, f.hi), "", std::string(f.doc),
+                Closed(static_cast<double>(f.lo), static_cast<double>(f.hi))};
+    AddTunable(k, f.tunable, f.when);
+    emit_(k);
   }
   void Boolean(const BooleanField& f, bool& value) override {
     emit_({JoinKey(path_, f.name), "boolean", value ? "true" : "false",
-           "true | false", "", std::string(f.doc), false});
+           "true | false", "", std::string(f.doc)});
   }
   void Choice(const ChoiceField& f, int& index) override {
     emit_({JoinKey(path_, f.name), "choice",
            TomlString(f.choices[static_cast<std::size_t>(index)]),
-           JoinChoices(f.choices), "", std::string(f.doc), false});
+           JoinChoices(f.choices), "", std::string(f.doc)});
+  }
+  void Text(const TextField& f, std::string& value) override {
+    emit_({JoinKey(path_, f.name), "text", TomlString(value), "string", "",
+           std::string(f.doc)});
+  }
+  void TextList(const TextListField& f,
+                std::vector<std::string>& value) override {
+    emit_({JoinKey(path_, f.name), "text list", TomlStringList(value),
+           "array of strings", "", std::string(f.doc)});
+  }
+  void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {
+    emit_({JoinKey(path_, f.name), "bounds table", TomlBounds(value),
+           "key.path = { lo, hi, scale }", "", std::string(f.doc)});
   }
 
  private:
+  void AddTunable(ConfigKey& k, const std::optional<Tunable>& tunable,
+                  const AppliesWhen& when) {
+    if (!tunable) return;
+    k.tunable = tunable;
+    std::vector<const AppliesWhen*> all = conditions_;
+    all.push_back(&when);
+    for (const AppliesWhen* c : all) {
+      if (!c->Holds()) k.applies = false;
+      if (c->description.empty()) continue;
+      if (!k.condition.empty()) k.condition += " and ";
+      k.condition += c->description;
+    }
+  }
+
   Emit emit_;
   OnSection on_section_;
   std::vector<std::string> path_;
+  std::vector<const AppliesWhen*> conditions_;
 };
+
+// Builds the config as a JSON object from the typed values (no text round
+// trip, so every value validation accepted is written as it is).
+class JsonVisitor final : public FieldVisitor {
+ public:
+  explicit JsonVisitor(nlohmann::json& root) { nodes_.push_back(&root); }
+
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
+    nlohmann::json& sub = Leaf(name);
+    sub = nlohmann::json::object();
+    nodes_.push_back(&sub);
+    fields(*this);
+    nodes_.pop_back();
+  }
+  void Real(const RealField& f, double& value) override {
+    Leaf(f.name) = value;
+  }
+  void Integer(const IntegerField& f, long long& value) override {
+    Leaf(f.name) = value;
+  }
+  void Boolean(const BooleanField& f, bool& value) override {
+    Leaf(f.name) = value;
+  }
+  void Choice(const ChoiceField& f, int& index) override {
+    Leaf(f.name) = std::string(f.choices[static_cast<std::size_t>(index)]);
+  }
+  void Text(const TextField& f, std::string& value) override {
+    Leaf(f.name) = value;
+  }
+  void TextList(const TextListField& f,
+                std::vector<std::string>& value) override {
+    Leaf(f.name) = value;
+  }
+  void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {
+    nlohmann::json table = nlohmann::json::object();
+    for (const auto& [key, b] : value) {
+      nlohmann::json entry = nlohmann::json::object();
+      if (b.lo) entry["lo"] = *b.lo;
+      if (b.hi) entry["hi"] = *b.hi;
+      if (b.scale) {
+        entry["scale"] = std::string(kSearchScaleNames[static_cast<int>(*b.scale)]);
+      }
+      table[key] = entry;
+    }
+    Leaf(f.name) = table;
+  }
+
+ private:
+  nlohmann::json& Leaf(std::string_view name) {
+    return (*nodes_.back())[std::string(name)];
+  }
+  std::vector<nlohmann::json*> nodes_;
+};
+
+// " *(tunable: log [1e-08, 0.1], when a track uses spherical_ekf)*".
+std::string TunableNote(const ConfigKey& k) {
+  if (!k.tunable) return "";
+  const Tunable& t = *k.tunable;
+  std::string note = fmt::format(
+      " *(tunable{}: {} [{}, {}]{})*",
+      t.in_default_space ? "" : " on request",
+      kSearchScaleNames[static_cast<int>(t.scale)], FormatReal(t.lo),
+      FormatReal(t.hi), k.condition.empty() ? "" : ", when " + k.condition);
+  return note;
+}
 
 std::string LeafName(const std::string& key) {
   return key.substr(key.rfind('.') + 1);
@@ -323,27 +577,7 @@ std::string DumpConfigToml(const Config& config) {
 nlohmann::json ConfigToJson(const Config& config) {
   Config copy = config;
   nlohmann::json root = nlohmann::json::object();
-  FlatVisitor visitor(
-      [&](const ConfigKey& k) {
-        nlohmann::json* node = &root;
-        std::string_view rest = k.key;
-        for (auto dot = rest.find('.'); dot != std::string_view::npos;
-             dot = rest.find('.')) {
-          node = &(*node)[std::string(rest.substr(0, dot))];
-          rest.remove_prefix(dot + 1);
-        }
-        nlohmann::json& leaf = (*node)[std::string(rest)];
-        if (k.type == "real") {
-          leaf = std::stod(k.default_value);
-        } else if (k.type == "integer") {
-          leaf = std::stoll(k.default_value);
-        } else if (k.type == "boolean") {
-          leaf = k.default_value == "true";
-        } else {
-          leaf = k.default_value.substr(1, k.default_value.size() - 2);
-        }
-      },
-      nullptr);
+  JsonVisitor visitor(root);
   copy.DescribeFields(visitor);
   return root;
 }
@@ -370,7 +604,7 @@ std::string ConfigKeysMarkdown(const Config& config) {
     for (char c : k.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
     out += fmt::format("| `{}` | `{}` | {} | {} | {}{} |\n", k.key,
                        k.default_value, allowed, k.unit, doc,
-                       k.tunable ? " *(tunable)*" : "");
+                       TunableNote(k));
   }
   return out;
 }

@@ -5,6 +5,7 @@
 // values are errors naming the key path and the allowed range.
 
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,13 +30,17 @@ std::string DumpConfigToml(const Config& config);
 nlohmann::json ConfigToJson(const Config& config);
 
 struct ConfigKey {
-  std::string key;           // "estimator.q_range"
-  std::string type;          // real, integer, boolean, choice
-  std::string default_value;
-  std::string allowed;       // "[0, inf)", "dgg | ngg"
+  std::string key;  // "estimator.q_range"
+  // real, integer, boolean, choice, text, text list, bounds table
+  std::string type;
+  std::string default_value;  // the current value as TOML text
+  std::string allowed;        // "[0, inf)", "dgg | ngg"
   std::string unit;
   std::string doc;
-  bool tunable = false;
+  RealRange range{};  // allowed values of a real or integer field
+  std::optional<Tunable> tunable{};  // declared search bounds and scale
+  bool applies = true;      // every condition on the tunable holds here
+  std::string condition{};  // "a track uses spherical_ekf", "" = always
 };
 // Every key of the config with its current value as the default.
 std::vector<ConfigKey> ListConfigKeys(const Config& config);

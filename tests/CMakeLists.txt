@@ -18,6 +18,7 @@ add_subdirectory(plant)
 add_subdirectory(estimators)
 add_subdirectory(guidance)
 add_subdirectory(sim)
+add_subdirectory(tuning)
 
 # Command-line tests: exit codes, messages, no partial output, determinism.
 add_test(NAME cli.config_errors
@@ -29,5 +30,8 @@ add_test(NAME cli.determinism
 add_test(NAME cli.outputs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh
                  $<TARGET_FILE:avoidlab>)
-set_tests_properties(cli.config_errors cli.determinism cli.outputs
+add_test(NAME cli.tune
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune.sh
+                 $<TARGET_FILE:avoidlab>)
+set_tests_properties(cli.config_errors cli.determinism cli.outputs cli.tune
                      PROPERTIES LABELS cli)

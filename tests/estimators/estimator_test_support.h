@@ -69,10 +69,11 @@ inline UavState StraightStart() {
 class FieldCollector final : public FieldVisitor {
  public:
   void Section(std::string_view, std::string_view,
-               const std::function<void(FieldVisitor&)>&) override {}
+               const std::function<void(FieldVisitor&)>&,
+               const AppliesWhen&) override {}
   void Real(const RealField& field, double&) override {
     all.insert(std::string(field.name));
-    if (field.tunable) tunable.insert(std::string(field.name));
+    if (field.tunable.has_value()) tunable.insert(std::string(field.name));
   }
   void Integer(const IntegerField& field, long long&) override {
     all.insert(std::string(field.name));
@@ -83,6 +84,9 @@ class FieldCollector final : public FieldVisitor {
   void Choice(const ChoiceField& field, int&) override {
     all.insert(std::string(field.name));
   }
+  void Text(const TextField&, std::string&) override {}
+  void TextList(const TextListField&, std::vector<std::string>&) override {}
+  void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
   std::set<std::string> all, tunable;
 };
 

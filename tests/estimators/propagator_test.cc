@@ -211,11 +211,15 @@ TEST(CvodeOptionsTest, OutOfRangeValuesNameTheKey) {
 class NameCollector final : public FieldVisitor {
  public:
   void Section(std::string_view, std::string_view,
-               const std::function<void(FieldVisitor&)>&) override {}
+               const std::function<void(FieldVisitor&)>&,
+               const AppliesWhen&) override {}
   void Real(const RealField& f, double&) override { Add(f.name); }
   void Integer(const IntegerField& f, long long&) override { Add(f.name); }
   void Boolean(const BooleanField& f, bool&) override { Add(f.name); }
   void Choice(const ChoiceField& f, int&) override { Add(f.name); }
+  void Text(const TextField&, std::string&) override {}
+  void TextList(const TextListField&, std::vector<std::string>&) override {}
+  void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
   std::set<std::string> names;
 
  private:

@@ -60,11 +60,12 @@ TEST(GuidanceOptions, OutOfRangeValueNamesTheKey) {
 class TunableCollector final : public FieldVisitor {
  public:
   void Section(std::string_view, std::string_view,
-               const std::function<void(FieldVisitor&)>& fields) override {
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
     fields(*this);
   }
   void Real(const RealField& field, double&) override {
-    if (field.tunable) tunable.emplace_back(field.name);
+    if (field.tunable.has_value()) tunable.emplace_back(field.name);
     all.emplace_back(field.name);
   }
   void Integer(const IntegerField& field, long long&) override {
@@ -76,6 +77,9 @@ class TunableCollector final : public FieldVisitor {
   void Choice(const ChoiceField& field, int&) override {
     all.emplace_back(field.name);
   }
+  void Text(const TextField&, std::string&) override {}
+  void TextList(const TextListField&, std::vector<std::string>&) override {}
+  void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
   std::vector<std::string> tunable;
   std::vector<std::string> all;
 };

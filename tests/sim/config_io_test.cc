@@ -138,7 +138,7 @@ TEST(ConfigIo, KeysListEveryFieldWithTunables) {
   bool found_q = false;
   for (const ConfigKey& k : keys) {
     EXPECT_FALSE(k.doc.empty()) << k.key;
-    if (k.key == "estimator.q_range") found_q = k.tunable;
+    if (k.key == "estimator.q_range") found_q = k.tunable.has_value();
   }
   EXPECT_TRUE(found_q);
   EXPECT_GT(keys.size(), 40u);

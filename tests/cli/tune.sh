@@ -1,0 +1,194 @@
+#!/usr/bin/env bash
+# `avoidlab tune` as a user runs it: every bad-input case exits 2 before any
+# simulation with a message naming the key and writes nothing; --list; a
+# study killed with SIGKILL or stopped with Ctrl-C (SIGINT) and resumed
+# ends with the same journal (up to the measured timings) and the same
+# tuned.toml as an uninterrupted one; 1 and 2 threads give the same
+# evaluations; tuned.toml is an overlay that `mc` accepts.
+set -u
+bin="$1"
+tmp="$(mktemp -d)"
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+failures=0
+cases=0
+fail() { echo "FAIL $*"; failures=$((failures + 1)); }
+ok() { echo "ok   $*"; }
+
+expect_bad() {  # expect_bad "needle" args...
+  local needle="$1"
+  shift
+  cases=$((cases + 1))
+  local out="$tmp/bad$cases"
+  "$bin" tune "$@" --out "$out" --quiet >"$tmp/stdout" 2>"$tmp/stderr"
+  local status=$?
+  if [[ $status -ne 2 ]]; then
+    fail "[$*]: exit status $status, expected 2"; cat "$tmp/stderr"
+  elif ! grep -qF -- "$needle" "$tmp/stderr"; then
+    fail "[$*]: stderr lacks '$needle':"; cat "$tmp/stderr"
+  elif [[ -e "$out" ]]; then
+    fail "[$*]: output directory $out was created"
+  else
+    ok "[$*] -> $(head -c 150 "$tmp/stderr")"
+  fi
+}
+
+# A small, fast study: RK4, 16 training runs, 10 evaluations, 16 validation
+# runs with another seed.
+small=(--runs 16 --seed 3 --set estimator.propagator=rk4
+       --set tuning.max_evaluations=10 --set tuning.validation_runs=16
+       --set tuning.validation_seed=4)
+
+expect_bad "tuning.parameters: unknown key 'estimator.q_rnage'" \
+  --set 'tuning.parameters=["estimator.q_rnage"]'
+expect_bad "tuning.parameters: 'sim.dt' is not tunable" \
+  --set 'tuning.parameters=["sim.dt"]'
+expect_bad "'estimator.cartesian.q_position' does not apply" \
+  --set 'tuning.parameters=["estimator.cartesian.q_position"]'
+expect_bad "tuning.bounds.estimator.a1: search bounds log [5, 0.5] are inverted" \
+  --set tuning.bounds.estimator.a1.lo=5 --set tuning.bounds.estimator.a1.hi=0.5
+expect_bad "leave the allowed range (0, 1) of estimator.delta" \
+  --set tuning.bounds.estimator.delta.hi=1.2
+expect_bad "log scale needs lo > 0" \
+  --set tuning.bounds.estimator.q_range.lo=0
+expect_bad "tuning.algorithm: unknown NLopt algorithm \"LN_NOPE\"" \
+  --set tuning.algorithm=LN_NOPE
+expect_bad "global algorithms need finite bounds" \
+  --set tuning.algorithm=GN_DIRECT_L --set tuning.bounds.estimator.a2.hi=inf
+expect_bad "tuning.local_algorithm: G_MLSL_LDS is a multi-level algorithm" \
+  --set tuning.algorithm=G_MLSL_LDS
+expect_bad "needs derivatives" --set tuning.algorithm=LD_LBFGS
+expect_bad "tuning.max_evaluations: value 0 is out of range" \
+  --set tuning.max_evaluations=0
+expect_bad "tuning.validation_seed = 3 equals monte_carlo.seed" \
+  --seed 3 --set tuning.validation_seed=3
+expect_bad "tuning.objective" --set 'tuning.objective="2 s1 + speed"'
+expect_bad "tuning.search_settings" \
+  --set 'tuning.search_settings=["estimator.a1=3"]'
+expect_bad "tuning.bounds.estimator.a1.low: expected lo, hi or scale" \
+  --set tuning.bounds.estimator.a1.low=3
+printf '[tuning.bounds]\nestimator.a1 = { lo = 0.1, step = 3 }\n' >"$tmp/step.toml"
+expect_bad "unknown key 'tuning.bounds.estimator.a1.step' (expected lo, hi, scale)" \
+  --config "$tmp/step.toml"
+
+# --list
+if "$bin" tune --list >"$tmp/list" 2>&1 && grep -q "estimator.q_azimuth" "$tmp/list" &&
+   grep -q "log \[1e-08, 0.1\]" "$tmp/list"; then
+  ok "--list shows the tunables with bounds and scale"
+else
+  fail "--list"; cat "$tmp/list"
+fi
+if "$bin" tune --list --estimator cartesian_ekf | grep -q "estimator.cartesian.q_position"; then
+  ok "--list follows the configured estimator"
+else
+  fail "--list --estimator cartesian_ekf"
+fi
+
+# The uninterrupted reference.
+"$bin" tune "${small[@]}" --out "$tmp/a" --quiet >"$tmp/a.stdout" 2>"$tmp/a.stderr"
+status=$?
+if [[ $status -ne 0 ]]; then
+  fail "uninterrupted study: exit $status"; cat "$tmp/a.stderr"
+else
+  ok "uninterrupted study"
+fi
+for f in journal.jsonl tuned.toml report.md summary.json manifest.json \
+         validation/tuned/runs.csv validation/untuned/runs.csv; do
+  [[ -s "$tmp/a/$f" ]] || fail "missing $f"
+done
+grep -q "McNemar" "$tmp/a/report.md" || fail "report.md lacks the McNemar test"
+
+strip_timing() { sed -E 's/"timing":\{[^}]*\}//' "$1"; }
+
+# A new study into a directory that holds a journal is refused.
+"$bin" tune "${small[@]}" --out "$tmp/a" --quiet >/dev/null 2>"$tmp/err"
+[[ $? -eq 2 ]] && grep -q -- "--resume" "$tmp/err" && ok "refuses to overwrite a journal" ||
+  { fail "overwrite of a journal"; cat "$tmp/err"; }
+
+# Resume that does not match the config names the key; nothing changes.
+before="$(md5sum "$tmp/a/journal.jsonl")"
+"$bin" tune "${small[@]}" --set estimator.m0=25 --resume "$tmp/a" --quiet \
+  >/dev/null 2>"$tmp/err"
+status=$?
+if [[ $status -eq 2 ]] && grep -q "estimator.m0 was 20 and is now 25" "$tmp/err" &&
+   [[ "$(md5sum "$tmp/a/journal.jsonl")" == "$before" ]]; then
+  ok "resume with another config -> $(head -c 150 "$tmp/err")"
+else
+  fail "resume mismatch: exit $status"; cat "$tmp/err"
+fi
+
+# Wait until the journal holds $2 lines or the process $1 ends.
+wait_lines() {
+  local pid="$1" lines="$2" file="$3"
+  for _ in $(seq 1 600); do
+    [[ -f "$file" ]] && (($(wc -l <"$file") >= lines)) && return 0
+    kill -0 "$pid" 2>/dev/null || return 0
+    sleep 0.05
+  done
+}
+
+# Killed with SIGKILL in the middle of the search, then resumed.
+"$bin" tune "${small[@]}" --out "$tmp/b" --quiet >/dev/null 2>&1 &
+pid=$!
+wait_lines $pid 5 "$tmp/b/journal.jsonl"
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+killed_at=$(($(wc -l <"$tmp/b/journal.jsonl") - 2))
+"$bin" tune "${small[@]}" --resume "$tmp/b" --quiet >/dev/null 2>"$tmp/err"
+status=$?
+if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$tmp/b/tuned.toml" &&
+   cmp -s <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/b/journal.jsonl"); then
+  ok "kill -9 after $killed_at search evaluations + --resume: same journal and tuned.toml"
+else
+  fail "kill -9 + resume: exit $status"; cat "$tmp/err"
+  diff <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/b/journal.jsonl") | head -5
+fi
+
+# Ctrl-C: stops after the evaluation in flight, exit 130, partial report.
+"$bin" tune "${small[@]}" --out "$tmp/c" --quiet >"$tmp/c.stdout" 2>"$tmp/c.stderr" &
+pid=$!
+wait_lines $pid 4 "$tmp/c/journal.jsonl"
+kill -INT $pid 2>/dev/null
+wait $pid
+status=$?
+if [[ $status -eq 130 ]] && grep -q "Interrupted" "$tmp/c/report.md" &&
+   grep -q "INTERRUPTED" "$tmp/c/tuned.toml" && [[ ! -e "$tmp/c/validation" ]]; then
+  ok "Ctrl-C: exit 130, partial report, no validation"
+elif [[ $status -eq 0 ]]; then
+  ok "Ctrl-C arrived after the study had finished (nothing to check)"
+else
+  fail "Ctrl-C: exit $status"; cat "$tmp/c.stderr"
+fi
+"$bin" tune "${small[@]}" --resume "$tmp/c" --quiet >/dev/null 2>"$tmp/err"
+status=$?
+if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$tmp/c/tuned.toml" &&
+   cmp -s <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/c/journal.jsonl"); then
+  ok "Ctrl-C + --resume: same journal and tuned.toml"
+else
+  fail "Ctrl-C + resume: exit $status"; cat "$tmp/err"
+fi
+
+# One thread: the same evaluations (the header records the thread count).
+"$bin" tune "${small[@]}" --threads 1 --out "$tmp/d" --quiet >/dev/null 2>&1
+if cmp -s <(strip_timing "$tmp/a/journal.jsonl" | tail -n +2) \
+          <(strip_timing "$tmp/d/journal.jsonl" | tail -n +2) &&
+   cmp -s "$tmp/a/tuned.toml" "$tmp/d/tuned.toml"; then
+  ok "1 and 2 threads: same evaluations and tuned.toml"
+else
+  fail "1 vs 2 threads differ"
+fi
+
+# tuned.toml is an overlay: mc on the validation runs reproduces the
+# report's tuned S-1 count.
+"$bin" mc --runs 16 --seed 4 --set estimator.propagator=rk4 \
+  --overlay "$tmp/a/tuned.toml" --out "$tmp/mc" --quiet >/dev/null 2>"$tmp/err"
+status=$?
+want=$(python3 -c "import json;print(json.load(open('$tmp/a/summary.json'))['validation']['tuned']['bands_all_obstacles']['S-1']['successes'])")
+got=$(python3 -c "import json;print(json.load(open('$tmp/mc/summary.json'))['all_obstacles']['S-1']['successes'])")
+if [[ $status -eq 0 && "$want" == "$got" ]]; then
+  ok "mc --overlay tuned.toml reproduces the validated S-1 ($got of 16)"
+else
+  fail "mc --overlay: exit $status, S-1 $got vs report $want"; cat "$tmp/err"
+fi
+
+echo "$((cases)) bad-input cases; $failures failure(s)"
+[[ $failures -eq 0 ]]

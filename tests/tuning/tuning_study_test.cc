@@ -1,0 +1,176 @@
+// A whole tuning study on a small problem: killed and resumed, interrupted
+// and resumed, and on 1 or 2 threads, it writes the same journal and the
+// same tuned.toml as an uninterrupted run.
+
+#include "tuning/tuning_study.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "sim/config_io.h"
+
+namespace avoidlab {
+namespace {
+
+std::string Read(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class TuningStudyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = std::filesystem::temp_directory_path() /
+            ("avoidlab_study_test_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(root_);
+  }
+  void TearDown() override { std::filesystem::remove_all(root_); }
+
+  static Config SmallConfig(int threads = 2) {
+    Config c;
+    c.monte_carlo.runs = 12;
+    c.monte_carlo.threads = threads;
+    c.tuning.max_evaluations = 8;
+    c.tuning.validation_runs = 12;
+    c.tuning.validation_seed = 99;
+    c.tuning.search_settings = {"estimator.propagator=rk4"};
+    c.estimator.propagator = PropagatorKind::kRk4;  // keep the test fast
+    c.estimator.rk4_substeps = 2;  // the config as is differs from the search
+    return c;
+  }
+
+  // Every evaluation takes 0.5 s on this clock.
+  static Clock FakeClock() {
+    auto now = std::make_shared<double>(0.0);
+    return [now] { return *now += 0.25; };
+  }
+
+  Status Study(const Config& config, const std::string& dir, bool resume,
+               TuneCallbacks callbacks, TuneOutcome& outcome) {
+    TuneRequest request;
+    if (Status s = PlanTuning(config, request.plan); !s.ok()) return s;
+    request.out_dir = root_ / dir;
+    request.resume = resume;
+    request.callbacks = std::move(callbacks);
+    request.clock = FakeClock();
+    TuningStudy study(std::move(request));
+    bool bad_input = false;
+    if (Status s = study.Prepare(bad_input); !s.ok()) return s;
+    return study.Run(outcome);
+  }
+
+  std::filesystem::path root_;
+};
+
+TEST_F(TuningStudyTest, ResumedAfterAKillWritesTheSameJournalAndOverlay) {
+  TuneOutcome a;
+  ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
+  ASSERT_FALSE(a.interrupted);
+  EXPECT_EQ(a.evaluations, 8);
+  for (const char* file : {"journal.jsonl", "tuned.toml", "report.md",
+                           "summary.json", "manifest.json",
+                           "validation/tuned/runs.csv",
+                           "validation/untuned/runs.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(root_ / "a" / file)) << file;
+  }
+
+  // "Killed" after the 3rd search evaluation has been journaled.
+  TuneCallbacks dies;
+  dies.on_evaluation = [](const EvaluationRecord& r, const SearchProgress&) {
+    if (r.index == 3) throw std::runtime_error("killed");
+  };
+  TuneOutcome b;
+  const Status killed = Study(SmallConfig(), "b", false, dies, b);
+  ASSERT_FALSE(killed.ok());
+  EXPECT_EQ(killed.reason(), "killed");
+  TuneOutcome resumed;
+  ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
+  EXPECT_EQ(resumed.replayed, 3);
+  EXPECT_EQ(Read(root_ / "b" / "journal.jsonl"), Read(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(Read(root_ / "b" / "tuned.toml"), Read(root_ / "a" / "tuned.toml"));
+  EXPECT_EQ(Read(root_ / "b" / "validation/tuned/runs.csv"),
+            Read(root_ / "a" / "validation/tuned/runs.csv"));
+}
+
+TEST_F(TuningStudyTest, InterruptedStudyKeepsItsJournalAndResumes) {
+  TuneOutcome a;
+  ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
+
+  int asked = 0;
+  TuneCallbacks ctrl_c;
+  ctrl_c.stop_requested = [&asked] { return ++asked > 4; };
+  TuneOutcome b;
+  ASSERT_TRUE(Study(SmallConfig(), "b", false, ctrl_c, b).ok());
+  EXPECT_TRUE(b.interrupted);
+  EXPECT_EQ(b.evaluations, 4);
+  EXPECT_NE(b.report.find("Interrupted"), std::string::npos);
+  EXPECT_NE(Read(root_ / "b" / "tuned.toml").find("INTERRUPTED"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(root_ / "b" / "validation"));
+
+  TuneOutcome resumed;
+  ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(resumed.replayed, 4);
+  EXPECT_EQ(Read(root_ / "b" / "journal.jsonl"), Read(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(Read(root_ / "b" / "tuned.toml"), Read(root_ / "a" / "tuned.toml"));
+}
+
+// The journal after its header (which records the thread count).
+std::string Evaluations(const std::filesystem::path& journal) {
+  const std::string text = Read(journal);
+  return text.substr(text.find('\n') + 1);
+}
+
+TEST_F(TuningStudyTest, OneAndTwoThreadsWriteTheSameJournal) {
+  TuneOutcome one, two;
+  ASSERT_TRUE(Study(SmallConfig(1), "one", false, {}, one).ok());
+  ASSERT_TRUE(Study(SmallConfig(2), "two", false, {}, two).ok());
+  const std::string evaluations = Evaluations(root_ / "one" / "journal.jsonl");
+  EXPECT_GT(std::count(evaluations.begin(), evaluations.end(), '\n'), 10);
+  EXPECT_EQ(evaluations, Evaluations(root_ / "two" / "journal.jsonl"));
+  EXPECT_EQ(Read(root_ / "one" / "tuned.toml"), Read(root_ / "two" / "tuned.toml"));
+}
+
+TEST_F(TuningStudyTest, ResumeRefusesAnotherConfigAndFreshRunsRefuseAJournal) {
+  TuneOutcome a;
+  ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
+  const std::string journal = Read(root_ / "a" / "journal.jsonl");
+
+  Config other = SmallConfig();
+  other.estimator.q_range = 0.3;
+  TuneOutcome b;
+  Status s = Study(other, "a", true, {}, b);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("estimator.q_range was 0.2 and is now 0.3"),
+            std::string::npos)
+      << s.reason();
+
+  s = Study(SmallConfig(), "a", false, {}, b);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("--resume"), std::string::npos) << s.reason();
+
+  // Threads and a larger budget may change on resume: the search goes on
+  // from where it ended, the journal keeps what it had.
+  Config more = SmallConfig(1);
+  more.tuning.max_evaluations = 10;
+  const Status extended = Study(more, "a", true, {}, b);
+  ASSERT_TRUE(extended.ok()) << extended.reason();
+  EXPECT_EQ(b.replayed, 8);
+  EXPECT_EQ(b.evaluations, 10);
+  EXPECT_EQ(Read(root_ / "a" / "journal.jsonl").substr(0, journal.size()), journal);
+
+  Config fewer = SmallConfig();
+  fewer.tuning.max_evaluations = 5;
+  s = Study(fewer, "a", true, {}, b);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("tuning.max_evaluations = 5 is below"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace avoidlab

@@ -1,0 +1,37 @@
+#pragma once
+
+// One objective evaluation of a tuning study: the plan's parameters set to a
+// candidate point in a copy of a config, one Monte Carlo batch of runs
+// (seed, 0..runs-1) on the thread pool, the objective and its terms, and
+// what the journal keeps about the batch (runs, failures by reason, band
+// counts; with `keep_flags` the per-run success of every band, for the
+// paired test). Common random numbers: every candidate of a study sees the
+// same runs, so the value is a deterministic function of the point, the
+// same on any number of threads.
+
+#include <vector>
+
+#include "sim/config.h"
+#include "sim/episode.h"
+#include "sim/monte_carlo.h"
+#include "tuning/search.h"
+#include "tuning/tuning_plan.h"
+
+namespace avoidlab {
+
+struct CandidateRuns {
+  long long seed = 1;
+  long long runs = 1;
+  int threads = 0;  // 0 = all cores
+  bool keep_flags = false;
+};
+
+// A point the config cannot take (cross-field validation) scores the
+// objective's worst value, with the reason in details["invalid"].
+Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
+                             const std::vector<double>& physical,
+                             const CandidateRuns& runs,
+                             const MonteCarloCallbacks& callbacks = {},
+                             std::vector<EpisodeResult>* results = nullptr);
+
+}  // namespace avoidlab

@@ -1,0 +1,150 @@
+#include "tuning/journal.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+namespace avoidlab {
+
+nlohmann::json EvaluationRecord::ToJson() const {
+  nlohmann::json j;
+  j["type"] = "evaluation";
+  j["phase"] = phase;
+  if (!label.empty()) j["label"] = label;
+  if (phase == "search") {
+    j["index"] = index;
+    j["start"] = start;
+    j["unit"] = unit;
+  }
+  j["physical"] = physical;
+  j["objective"] = objective;
+  nlohmann::json t = nlohmann::json::object();
+  for (const auto& [name, loss] : terms) t[name] = loss;
+  j["terms"] = t;
+  j["details"] = details;
+  j["timing"] = {{"wall_seconds", wall_seconds}};
+  return j;
+}
+
+Status EvaluationRecord::FromJson(const nlohmann::json& j,
+                                  EvaluationRecord& r) {
+  try {
+    r = EvaluationRecord{};
+    r.phase = j.at("phase").get<std::string>();
+    r.label = j.value("label", std::string());
+    if (r.phase == "search") {
+      r.index = j.at("index").get<long long>();
+      r.start = j.at("start").get<int>();
+      r.unit = j.at("unit").get<std::vector<double>>();
+    }
+    r.physical = j.at("physical").get<std::vector<double>>();
+    r.objective = j.at("objective").get<double>();
+    for (const auto& [name, loss] : j.at("terms").items()) {
+      r.terms.emplace_back(name, loss.get<double>());
+    }
+    r.details = j.at("details");
+    r.wall_seconds = j.at("timing").at("wall_seconds").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    return Status::Error(fmt::format("malformed evaluation record: {}", e.what()));
+  }
+  return Status::Ok();
+}
+
+Journal::~Journal() {
+  if (file_) std::fclose(file_);
+}
+
+Status Journal::Create(const std::filesystem::path& path,
+                       const nlohmann::json& header) {
+  path_ = path;
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_) {
+    return Status::Error(fmt::format("{}: cannot create: {}", path.string(),
+                                     std::strerror(errno)));
+  }
+  return WriteLine(header);
+}
+
+Status Journal::Open(const std::filesystem::path& path, nlohmann::json& header,
+                     std::vector<EvaluationRecord>& records) {
+  path_ = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return Status::Error(fmt::format("{}: cannot open the journal",
+                                     path.string()));
+  }
+  std::string text((std::istreambuf_iterator<char>(in)),
+                   std::istreambuf_iterator<char>());
+  in.close();
+  // Whole lines end with '\n'; anything after the last one is torn.
+  const std::size_t whole = text.rfind('\n') == std::string::npos
+                                ? 0
+                                : text.rfind('\n') + 1;
+  records.clear();
+  std::size_t line_start = 0;
+  int line_number = 0;
+  while (line_start < whole) {
+    const std::size_t end = text.find('\n', line_start);
+    const std::string line = text.substr(line_start, end - line_start);
+    line_start = end + 1;
+    ++line_number;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& e) {
+      return Status::Error(fmt::format("{}:{}: not JSON: {}", path.string(),
+                                       line_number, e.what()));
+    }
+    if (line_number == 1) {
+      if (j.value("type", "") != "header") {
+        return Status::Error(fmt::format(
+            "{}:1: not a tuning journal (no header line)", path.string()));
+      }
+      header = j;
+      continue;
+    }
+    EvaluationRecord r;
+    if (Status s = EvaluationRecord::FromJson(j, r); !s.ok()) {
+      return Status::Error(
+          fmt::format("{}:{}: {}", path.string(), line_number, s.reason()));
+    }
+    records.push_back(std::move(r));
+  }
+  if (line_number == 0) {
+    return Status::Error(fmt::format("{}: empty journal", path.string()));
+  }
+  if (whole < text.size()) {
+    std::error_code ec;
+    std::filesystem::resize_file(path, whole, ec);
+    if (ec) {
+      return Status::Error(fmt::format("{}: cannot cut the torn last line: {}",
+                                       path.string(), ec.message()));
+    }
+  }
+  file_ = std::fopen(path.c_str(), "ab");
+  if (!file_) {
+    return Status::Error(fmt::format("{}: cannot append: {}", path.string(),
+                                     std::strerror(errno)));
+  }
+  return Status::Ok();
+}
+
+Status Journal::Append(const EvaluationRecord& record) {
+  return WriteLine(record.ToJson());
+}
+
+Status Journal::WriteLine(const nlohmann::json& line) {
+  if (!file_) return Status::Error("journal: not open");
+  const std::string text = line.dump() + "\n";
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() ||
+      std::fflush(file_) != 0 || fsync(fileno(file_)) != 0) {
+    return Status::Error(fmt::format("{}: write failed: {}", path_.string(),
+                                     std::strerror(errno)));
+  }
+  return Status::Ok();
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,65 @@
+#pragma once
+
+// journal.jsonl: the record of a tuning study, one JSON object per line,
+// appended and flushed to disk as each evaluation finishes, so a killed
+// study loses at most the evaluation in flight. Line 1 is the header (the
+// resolved config and the parameter space); every other line is one
+// evaluation. Keys are sorted and numbers are written in shortest
+// round-trip form, so the same study writes the same bytes (except each
+// evaluation's "timing", which is measured).
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/status.h"
+
+namespace avoidlab {
+
+struct EvaluationRecord {
+  // "baseline" (the config's values, training runs, search settings),
+  // "search", "final_train" (training runs without the search settings) or
+  // "validation".
+  std::string phase;
+  std::string label;   // "baseline" or "tuned" outside the search
+  long long index = 0;  // search evaluations 1, 2, ...
+  int start = 0;        // which local search (0-based)
+  std::vector<double> unit;  // the point in the unit box (search only)
+  std::vector<double> physical;
+  double objective = 0.0;
+  std::vector<std::pair<std::string, double>> terms;  // unweighted losses
+  nlohmann::json details = nlohmann::json::object();  // runs, failures, bands
+  double wall_seconds = 0.0;
+
+  nlohmann::json ToJson() const;
+  static Status FromJson(const nlohmann::json& j, EvaluationRecord& record);
+};
+
+class Journal {
+ public:
+  Journal() = default;
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+  ~Journal();
+
+  // A new journal at `path` with `header` as its first line.
+  Status Create(const std::filesystem::path& path,
+                const nlohmann::json& header);
+  // An existing journal: its header and evaluations. A torn last line (a
+  // kill during a write) is dropped and cut from the file; later appends
+  // continue after the last whole line.
+  Status Open(const std::filesystem::path& path, nlohmann::json& header,
+              std::vector<EvaluationRecord>& records);
+  // Appends one line and flushes it to disk (fsync).
+  Status Append(const EvaluationRecord& record);
+
+ private:
+  Status WriteLine(const nlohmann::json& line);
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace avoidlab

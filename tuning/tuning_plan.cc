@@ -1,0 +1,83 @@
+#include "tuning/tuning_plan.h"
+
+#include <fmt/format.h>
+
+#include "sim/config_io.h"
+
+namespace avoidlab {
+
+Status PlanTuning(const Config& config, TuningPlan& plan) {
+  const TuningOptions& t = config.tuning;
+  plan.config = config;
+  if (Status s = ParameterSpace::Build(config, plan.space); !s.ok()) return s;
+  if (Status s = Objective::Parse(t.objective, config.scenario.obstacles,
+                                  "tuning.objective", plan.objective);
+      !s.ok()) {
+    return s;
+  }
+
+  SearchOptions& search = plan.search;
+  search.nlopt.algorithm = t.algorithm;
+  search.nlopt.local_algorithm = t.local_algorithm;
+  search.nlopt.max_evaluations = t.max_evaluations;
+  search.nlopt.ftol_rel = t.ftol_rel;
+  search.nlopt.xtol_rel = t.xtol_rel;
+  search.nlopt.initial_step = t.initial_step;
+  search.nlopt.random_seed = static_cast<unsigned long>(t.random_seed);
+  search.starts = t.starts;
+  search.max_time = t.max_time;
+  if (Status s =
+          CheckNloptSettings(search.nlopt, plan.space.size(), search.kind);
+      !s.ok()) {
+    return s;
+  }
+  if (t.starts > 1 && search.kind != AlgorithmKind::kLocal) {
+    return Status::Error(fmt::format(
+        "tuning.starts = {}: several starts apply to the local (LN_) "
+        "algorithms; {} is global",
+        t.starts, t.algorithm));
+  }
+
+  plan.search_config = config;
+  for (const std::string& setting : t.search_settings) {
+    const std::string key = setting.substr(0, setting.find('='));
+    for (const Parameter& p : plan.space.parameters()) {
+      if (p.key == key) {
+        return Status::Error(fmt::format(
+            "tuning.search_settings: \"{}\" sets {}, which is searched",
+            setting, key));
+      }
+    }
+    if (key.rfind("monte_carlo.", 0) == 0 || key.rfind("tuning.", 0) == 0) {
+      return Status::Error(fmt::format(
+          "tuning.search_settings: \"{}\": monte_carlo.* and tuning.* cannot "
+          "differ between the search and the validation",
+          setting));
+    }
+    if (Status s = ApplySetting(setting, plan.search_config); !s.ok()) {
+      // "--set key=value:1: why" -> "why".
+      std::string why = s.reason();
+      const std::string prefix = "--set " + setting;
+      if (why.rfind(prefix, 0) == 0) {
+        why = why.substr(why.find(": ", prefix.size()) + 2);
+      }
+      return Status::Error(
+          fmt::format("tuning.search_settings: \"{}\": {}", setting, why));
+    }
+  }
+  if (Status s = plan.search_config.Validate(); !s.ok()) {
+    return Status::Error("tuning.search_settings: " + s.reason());
+  }
+
+  if (t.validation_seed == config.monte_carlo.seed) {
+    return Status::Error(fmt::format(
+        "tuning.validation_seed = {} equals monte_carlo.seed: the validation "
+        "runs (seed {}, runs 0..{}) would overlap the training runs (seed {}, "
+        "runs 0..{}); choose another tuning.validation_seed or --seed",
+        t.validation_seed, t.validation_seed, t.validation_runs - 1,
+        config.monte_carlo.seed, config.monte_carlo.runs - 1));
+  }
+  return Status::Ok();
+}
+
+}  // namespace avoidlab

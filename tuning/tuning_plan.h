@@ -1,0 +1,26 @@
+#pragma once
+
+// Everything `avoidlab tune` checks before any simulation runs: the
+// parameter space, the objective, the NLopt algorithm and its options, the
+// search-only settings and the held-out validation set. A failure here is
+// bad input (exit status 2) and its message names the key.
+
+#include "common/status.h"
+#include "sim/config.h"
+#include "tuning/objective.h"
+#include "tuning/parameter_space.h"
+#include "tuning/search.h"
+
+namespace avoidlab {
+
+struct TuningPlan {
+  Config config;         // the resolved config: baseline, validation, report
+  Config search_config;  // config + tuning.search_settings: the search
+  ParameterSpace space;
+  Objective objective;
+  SearchOptions search;
+};
+
+Status PlanTuning(const Config& config, TuningPlan& plan);
+
+}  // namespace avoidlab

@@ -1,0 +1,350 @@
+#include "tuning/tuning_report.h"
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "common/fields.h"
+#include "sim/summary.h"
+#include "sim/success_bands.h"
+#include "tuning/mcnemar.h"
+
+namespace avoidlab {
+namespace {
+
+std::string Number(double x) { return fmt::format("{:.4g}", x); }
+
+std::string Percent(const Proportion& p) {
+  return fmt::format("{:.1f} [{:.1f}, {:.1f}]", p.percent, p.lo, p.hi);
+}
+
+// Band successes of a record: "all" or "ob1", "ob2", ...
+Proportion Band(const EvaluationRecord& r, const std::string& which, int band) {
+  const long long runs = r.details.value("runs", 0LL);
+  const auto& counts = r.details.at("band_successes").at(which);
+  return WilsonProportion(counts.at(static_cast<std::size_t>(band - 1)).get<long long>(),
+                          runs);
+}
+
+std::vector<bool> Flags(const EvaluationRecord& r, int band) {
+  const std::string text =
+      r.details.at("success_flags").at(fmt::format("S-{}", band)).get<std::string>();
+  std::vector<bool> flags;
+  for (char c : text) flags.push_back(c == '1');
+  return flags;
+}
+
+std::string Reasons(const EvaluationRecord& r) {
+  const long long failed = r.details.value("failed", 0LL);
+  const long long timeouts = r.details.value("timeouts", 0LL);
+  std::string out = fmt::format("{} of {} runs failed, {} timed out",
+                                failed, r.details.value("runs", 0LL), timeouts);
+  if (r.details.contains("failure_reasons")) {
+    std::string list;
+    for (const auto& [reason, count] : r.details["failure_reasons"].items()) {
+      list += fmt::format("{}{} x \"{}\"", list.empty() ? "" : "; ",
+                          count.get<long long>(), reason);
+    }
+    if (!list.empty()) out += " (" + list + ")";
+  }
+  if (r.details.contains("invalid")) {
+    out += "; invalid candidate: " + r.details["invalid"].get<std::string>();
+  }
+  return out;
+}
+
+double Term(const EvaluationRecord& r, const std::string& name) {
+  for (const auto& [n, v] : r.terms) {
+    if (n == name) return v;
+  }
+  return std::nan("");
+}
+
+int Obstacles(const TuningResults& res) {
+  return res.plan->config.scenario.obstacles;
+}
+
+// Exact (shortest round trip) for tuned.toml; 4 digits for the report.
+std::string ParameterValue(const Parameter& p, double x) {
+  return p.integer ? fmt::format("{}", static_cast<long long>(x)) : FormatReal(x);
+}
+std::string ShortValue(const Parameter& p, double x) {
+  return p.integer ? fmt::format("{}", static_cast<long long>(x))
+                   : fmt::format("{:.4g}", x);
+}
+
+nlohmann::json BandsJson(const EvaluationRecord& r, const std::string& which) {
+  nlohmann::json j;
+  for (int b = 1; b <= kBandCount; ++b) {
+    const Proportion p = Band(r, which, b);
+    j[fmt::format("S-{}", b)] = {{"successes", p.successes},
+                                 {"runs", p.trials},
+                                 {"percent", p.percent},
+                                 {"wilson95_lo", p.lo},
+                                 {"wilson95_hi", p.hi}};
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string TunedOverlayToml(const TuningResults& res) {
+  const std::vector<Parameter>& params = res.plan->space.parameters();
+  std::string out = fmt::format(
+      "# avoidlab tune: {} parameters{}\n"
+      "# training objective {} ({}), untuned {}\n"
+      "# use: avoidlab mc --config <the study's config> --overlay tuned.toml\n",
+      res.tuned_is_baseline ? "untuned (no candidate beat the config's)"
+                            : "tuned",
+      res.tuned_is_baseline
+          ? ""
+          : fmt::format(" from search evaluation {}", res.tuned_train.index),
+      Number(res.tuned_train.objective), res.plan->objective.ToString(),
+      Number(res.baseline_train.objective));
+  if (res.interrupted) {
+    out += "# INTERRUPTED: best so far, not validated (resume with --resume)\n";
+  }
+  // Group the keys by their table, in the order of the parameters.
+  std::vector<std::string> tables;
+  std::map<std::string, std::string> body;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string& key = params[i].key;
+    const std::size_t dot = key.rfind('.');
+    const std::string table = key.substr(0, dot);
+    if (!body.contains(table)) tables.push_back(table);
+    body[table] += fmt::format("{} = {}\n", key.substr(dot + 1),
+                               ParameterValue(params[i], res.tuned_train.physical[i]));
+  }
+  for (const std::string& table : tables) {
+    out += fmt::format("\n[{}]\n{}", table, body[table]);
+  }
+  return out;
+}
+
+std::string TuningReportMarkdown(const TuningResults& res,
+                                 const std::string& out_dir) {
+  const TuningPlan& plan = *res.plan;
+  const Config& config = plan.config;
+  const TuningOptions& t = config.tuning;
+  const SearchResult& search = res.search;
+  const std::vector<Parameter>& params = plan.space.parameters();
+  const long long evaluations = static_cast<long long>(search.evaluations.size());
+  std::string md = "# Tuning report\n\n";
+
+  if (res.interrupted) {
+    md += fmt::format(
+        "**Interrupted** after {} of {} search evaluations: the best point so "
+        "far is below, **not validated**. Continue with `avoidlab tune "
+        "--resume {}` and the same --config, --overlay and --set.\n\n",
+        evaluations, t.max_evaluations, out_dir);
+  }
+  const double per_eval =
+      evaluations > 0 ? search.evaluation_seconds / evaluations : 0.0;
+  md += "| | |\n|---|---|\n";
+  md += fmt::format("| scenario | {} obstacle(s), {} guidance |\n",
+                    config.scenario.obstacles,
+                    kGuidanceLawNames[static_cast<int>(config.guidance.law)]);
+  md += fmt::format("| estimators | obstacles {}, destination {} |\n",
+                    kEstimatorNames[static_cast<int>(config.estimator.obstacles)],
+                    kEstimatorNames[static_cast<int>(config.estimator.destination)]);
+  md += fmt::format("| objective (minimised) | `{}` |\n", plan.objective.ToString());
+  md += fmt::format(
+      "| algorithm | {}{}, {} start(s), budget {} evaluations{} |\n",
+      t.algorithm, t.local_algorithm.empty() ? "" : " with " + t.local_algorithm,
+      plan.search.kind == AlgorithmKind::kLocal ? t.starts : 1,
+      t.max_evaluations,
+      t.max_time > 0 ? fmt::format(" or {} s", FormatReal(t.max_time)) : "");
+  md += fmt::format("| stop | {} after {} evaluations{} |\n", search.stop_reason,
+                    evaluations,
+                    search.replayed ? fmt::format(" ({} replayed from the journal)",
+                                                  search.replayed)
+                                    : "");
+  md += fmt::format("| training runs | seed {}, runs 0..{} |\n",
+                    config.monte_carlo.seed, config.monte_carlo.runs - 1);
+  std::string settings;
+  for (const std::string& s : t.search_settings) {
+    settings += (settings.empty() ? "`" : ", `") + s + "`";
+  }
+  md += fmt::format("| search-only settings | {} |\n",
+                    settings.empty() ? "none" : settings +
+                                                    " (the baseline on the "
+                                                    "training runs too; not "
+                                                    "the validation)");
+  md += fmt::format("| validation runs | seed {}, runs 0..{}, the config as is |\n",
+                    t.validation_seed, t.validation_runs - 1);
+  md += fmt::format(
+      "| time | search {:.0f} s ({:.2f} s per evaluation, {:.2f} evaluations/s), "
+      "validation {:.0f} s, this session {:.0f} s, {} threads |\n\n",
+      search.evaluation_seconds, per_eval, per_eval > 0 ? 1.0 / per_eval : 0.0,
+      res.validation_seconds, res.wall_seconds, res.threads);
+
+  md += "## Parameters\n\n| key | untuned | tuned | search bounds | unit |\n"
+        "|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    md += fmt::format("| `{}` | {} | {} | {} | {} |\n", params[i].key,
+                      ShortValue(params[i], params[i].start),
+                      ShortValue(params[i], res.tuned_train.physical[i]),
+                      params[i].BoundsText(), params[i].unit);
+  }
+  md += res.tuned_is_baseline
+            ? "\nNo candidate beat the untuned values on the training runs; "
+              "tuned.toml holds the untuned values.\n\n"
+            : fmt::format("\nTuned = search evaluation {} (start {}).\n\n",
+                          res.tuned_train.index, res.tuned_train.start + 1);
+
+  md += "## Objective (lower is better)\n\n| runs | untuned | tuned |\n"
+        "|---|---|---|\n";
+  md += fmt::format("| training{} | {} | {} |\n",
+                    settings.empty() ? "" : " (search settings)",
+                    Number(res.baseline_train.objective),
+                    Number(res.tuned_train.objective));
+  if (res.baseline_final_train && res.tuned_final_train) {
+    md += fmt::format("| training (config as is) | {} | {} |\n",
+                      Number(res.baseline_final_train->objective),
+                      Number(res.tuned_final_train->objective));
+  }
+  if (res.baseline_validation && res.tuned_validation) {
+    md += fmt::format("| validation | {} | {} |\n",
+                      Number(res.baseline_validation->objective),
+                      Number(res.tuned_validation->objective));
+    md += "\nLoss of each term on the validation runs (0 is perfect):\n\n"
+          "| term | weight | untuned | tuned |\n|---|---|---|---|\n";
+    for (const ObjectiveTerm& term : plan.objective.terms()) {
+      md += fmt::format("| {} | {} | {} | {} |\n", term.name,
+                        FormatReal(term.weight),
+                        Number(Term(*res.baseline_validation, term.name)),
+                        Number(Term(*res.tuned_validation, term.name)));
+    }
+  }
+  md += "\n";
+
+  if (res.baseline_validation && res.tuned_validation) {
+    const EvaluationRecord& before = *res.baseline_validation;
+    const EvaluationRecord& after = *res.tuned_validation;
+    md += fmt::format(
+        "## Success bands on the {} validation runs\n\n"
+        "Percent of runs with every obstacle in the band and the destination "
+        "missed by less than 10 m (paper Table 1), 95 % Wilson intervals. "
+        "McNemar: the exact test on the paired runs (runs in the band only "
+        "untuned / only tuned); a small p says the change is unlikely to be "
+        "chance.\n\n"
+        "| band | untuned | tuned | change | only untuned / only tuned | "
+        "McNemar p |\n|---|---|---|---|---|---|\n",
+        before.details.value("runs", 0LL));
+    for (int b = 1; b <= kBandCount; ++b) {
+      const Proportion p0 = Band(before, "all", b);
+      const Proportion p1 = Band(after, "all", b);
+      const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
+      md += fmt::format("| S-{} | {} | {} | {:+.1f} | {} / {} | {:.3g} |\n", b,
+                        Percent(p0), Percent(p1), p1.percent - p0.percent,
+                        m.only_before, m.only_after, m.p_value);
+    }
+    if (Obstacles(res) > 1) {
+      for (int i = 1; i <= Obstacles(res); ++i) {
+        md += fmt::format("\nObstacle {} alone:\n\n| band | untuned | tuned |\n"
+                          "|---|---|---|\n",
+                          i);
+        for (int b = 1; b <= kBandCount; ++b) {
+          const std::string which = fmt::format("ob{}", i);
+          md += fmt::format("| S-{} | {} | {} |\n", b,
+                            Percent(Band(before, which, b)),
+                            Percent(Band(after, which, b)));
+        }
+      }
+    }
+    md += fmt::format("\nFailures: untuned {}; tuned {}.\n\n", Reasons(before),
+                      Reasons(after));
+  }
+
+  md += "## Search\n\n";
+  for (std::size_t s = 0; s < search.per_start.size(); ++s) {
+    md += fmt::format("- local search {}: ended by {}\n", s + 1,
+                      search.per_start[s]);
+  }
+  md += fmt::format(
+      "- training objective: untuned {}, best {} (evaluation {})\n\n"
+      "Files: `journal.jsonl` (every evaluation), `tuned.toml` (the overlay), "
+      "`summary.json`, `manifest.json`, `validation/*/runs.csv`. Convergence "
+      "plot: `experiments/plots/convergence.py {}/journal.jsonl`. Use the "
+      "tuned parameters: `avoidlab mc --config <this config> --overlay "
+      "{}/tuned.toml`.\n",
+      Number(res.baseline_train.objective), Number(res.tuned_train.objective),
+      res.tuned_is_baseline ? "the untuned values"
+                            : std::to_string(res.tuned_train.index),
+      out_dir, out_dir);
+  return md;
+}
+
+nlohmann::json TuningSummaryJson(const TuningResults& res) {
+  const TuningPlan& plan = *res.plan;
+  const std::vector<Parameter>& params = plan.space.parameters();
+  nlohmann::json j;
+  j["status"] = res.interrupted ? "interrupted" : "complete";
+  j["algorithm"] = plan.config.tuning.algorithm;
+  j["local_algorithm"] = plan.config.tuning.local_algorithm;
+  j["objective"] = plan.objective.ToString();
+  j["stop_reason"] = res.search.stop_reason;
+  j["per_start_stop_reasons"] = res.search.per_start;
+  j["evaluations"] = res.search.evaluations.size();
+  j["evaluations_replayed"] = res.search.replayed;
+  j["search_evaluation_seconds"] = res.search.evaluation_seconds;
+  j["validation_seconds"] = res.validation_seconds;
+  j["session_wall_seconds"] = res.wall_seconds;
+  j["threads"] = res.threads;
+  j["search_settings"] = plan.config.tuning.search_settings;
+  j["tuned_is_untuned"] = res.tuned_is_baseline;
+  j["tuned_evaluation"] = res.tuned_is_baseline ? nlohmann::json(nullptr)
+                                                : nlohmann::json(res.tuned_train.index);
+  nlohmann::json p = nlohmann::json::array();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    p.push_back({{"key", params[i].key},
+                 {"untuned", params[i].start},
+                 {"tuned", res.tuned_train.physical[i]},
+                 {"lo", params[i].lo},
+                 {"hi", params[i].hi},
+                 {"scale", kSearchScaleNames[static_cast<int>(params[i].scale)]},
+                 {"integer", params[i].integer}});
+  }
+  j["parameters"] = p;
+  j["objective_values"]["training"] = {{"untuned", res.baseline_train.objective},
+                                       {"tuned", res.tuned_train.objective}};
+  if (res.baseline_final_train && res.tuned_final_train) {
+    j["objective_values"]["training_config_as_is"] = {
+        {"untuned", res.baseline_final_train->objective},
+        {"tuned", res.tuned_final_train->objective}};
+  }
+  if (res.baseline_validation && res.tuned_validation) {
+    const EvaluationRecord& before = *res.baseline_validation;
+    const EvaluationRecord& after = *res.tuned_validation;
+    j["objective_values"]["validation"] = {{"untuned", before.objective},
+                                           {"tuned", after.objective}};
+    nlohmann::json v;
+    v["seed"] = plan.config.tuning.validation_seed;
+    v["runs"] = plan.config.tuning.validation_runs;
+    v["untuned"]["bands_all_obstacles"] = BandsJson(before, "all");
+    v["tuned"]["bands_all_obstacles"] = BandsJson(after, "all");
+    for (int i = 1; i <= Obstacles(res); ++i) {
+      const std::string which = fmt::format("ob{}", i);
+      v["untuned"]["bands_obstacle"].push_back(BandsJson(before, which));
+      v["tuned"]["bands_obstacle"].push_back(BandsJson(after, which));
+    }
+    for (const char* side : {"untuned", "tuned"}) {
+      const EvaluationRecord& r = std::string(side) == "tuned" ? after : before;
+      v[side]["failed"] = r.details.value("failed", 0LL);
+      v[side]["timeouts"] = r.details.value("timeouts", 0LL);
+      v[side]["failure_reasons"] = r.details.value("failure_reasons", nlohmann::json::object());
+      v[side]["terms"] = nlohmann::json::object();
+      for (const auto& [name, loss] : r.terms) v[side]["terms"][name] = loss;
+    }
+    for (int b = 1; b <= kBandCount; ++b) {
+      const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
+      v["mcnemar"][fmt::format("S-{}", b)] = {{"only_untuned", m.only_before},
+                                              {"only_tuned", m.only_after},
+                                              {"p_value", m.p_value}};
+    }
+    j["validation"] = v;
+  }
+  return j;
+}
+
+}  // namespace avoidlab

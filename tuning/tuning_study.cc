@@ -1,0 +1,285 @@
+#include "tuning/tuning_study.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "sim/config_io.h"
+#include "sim/monte_carlo.h"
+#include "sim/output_files.h"
+#include "sim/run_table.h"
+#include "sim/study.h"
+#include "tuning/candidate.h"
+#include "tuning/tuning_report.h"
+
+namespace avoidlab {
+namespace {
+
+// Keys that may differ between an interrupted study and its resumption:
+// they change neither the search nor any recorded value.
+bool MayDifferOnResume(const std::string& key) {
+  return key == "monte_carlo.threads" || key == "tuning.max_evaluations" ||
+         key == "tuning.max_time";
+}
+
+nlohmann::json JournalHeader(const TuningPlan& plan) {
+  nlohmann::json h;
+  h["type"] = "header";
+  h["format"] = 1;
+  h["tool"] = "avoidlab tune";
+  h["build"] = BuildAndHostInfo()["git"];
+  h["config_toml"] = DumpConfigToml(plan.config);
+  nlohmann::json parameters = nlohmann::json::array();
+  for (const Parameter& p : plan.space.parameters()) {
+    parameters.push_back({{"key", p.key},
+                          {"lo", p.lo},
+                          {"hi", p.hi},
+                          {"scale", kSearchScaleNames[static_cast<int>(p.scale)]},
+                          {"integer", p.integer},
+                          {"start", p.start}});
+  }
+  h["parameters"] = parameters;
+  h["objective"] = plan.objective.ToString();
+  h["training"] = {{"seed", plan.config.monte_carlo.seed},
+                   {"runs", plan.config.monte_carlo.runs}};
+  h["validation"] = {{"seed", plan.config.tuning.validation_seed},
+                     {"runs", plan.config.tuning.validation_runs}};
+  return h;
+}
+
+// The first key whose value differs between the journal's config and this
+// one (keys that may differ on resume excepted); empty when they agree.
+std::string FirstDifference(const Config& recorded, const Config& now,
+                            std::string& was, std::string& is) {
+  const std::vector<ConfigKey> a = ListConfigKeys(recorded);
+  const std::vector<ConfigKey> b = ListConfigKeys(now);
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    if (MayDifferOnResume(a[i].key)) continue;
+    if (a[i].key != b[i].key || a[i].default_value != b[i].default_value) {
+      was = a[i].default_value;
+      is = b[i].default_value;
+      return a[i].key;
+    }
+  }
+  return a.size() == b.size() ? "" : "(the list of keys)";
+}
+
+}  // namespace
+
+TuningStudy::TuningStudy(TuneRequest request) : request_(std::move(request)) {}
+TuningStudy::~TuningStudy() = default;
+
+Status TuningStudy::Prepare(bool& bad_input) {
+  bad_input = true;
+  started_utc_ = UtcTimestamp(std::chrono::system_clock::now());
+  const std::filesystem::path journal = request_.out_dir / "journal.jsonl";
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(journal, ec);
+  if (!request_.resume) {
+    if (exists) {
+      return Status::Error(fmt::format(
+          "--out {}: holds the journal of another tuning study; continue it "
+          "with --resume {} or choose another --out",
+          request_.out_dir.string(), request_.out_dir.string()));
+    }
+    bad_input = false;
+    if (Status s = EnsureDirectory(request_.out_dir); !s.ok()) return s;
+    return journal_.Create(journal, JournalHeader(request_.plan));
+  }
+  if (!exists) {
+    return Status::Error(fmt::format("--resume {}: no journal.jsonl there",
+                                     request_.out_dir.string()));
+  }
+  nlohmann::json header;
+  if (Status s = journal_.Open(journal, header, recorded_); !s.ok()) {
+    return Status::Error("--resume: " + s.reason());
+  }
+  Config recorded;
+  if (Status s = ApplyTomlText(header.value("config_toml", ""),
+                               "journal header", recorded);
+      !s.ok()) {
+    return Status::Error("--resume: " + s.reason());
+  }
+  std::string was, is;
+  const std::string key =
+      FirstDifference(recorded, request_.plan.config, was, is);
+  if (!key.empty()) {
+    return Status::Error(fmt::format(
+        "--resume {}: the journal does not match this config: {} was {} "
+        "and is now {}; resume with the same --config, --overlay and --set "
+        "as the interrupted study",
+        request_.out_dir.string(), key, was, is));
+  }
+  long long searched = 0;
+  for (const EvaluationRecord& r : recorded_) searched += r.phase == "search";
+  const TuningOptions& was_tuning = recorded.tuning;
+  const TuningOptions& now_tuning = request_.plan.config.tuning;
+  if (now_tuning.starts > 1 &&
+      now_tuning.max_evaluations != was_tuning.max_evaluations) {
+    return Status::Error(fmt::format(
+        "--resume {}: tuning.max_evaluations was {} and is now {}; with "
+        "tuning.starts = {} the budget decides where each local search "
+        "starts, so it cannot change on resume",
+        request_.out_dir.string(), was_tuning.max_evaluations,
+        now_tuning.max_evaluations, now_tuning.starts));
+  }
+  if (searched > request_.plan.config.tuning.max_evaluations) {
+    return Status::Error(fmt::format(
+        "tuning.max_evaluations = {} is below the {} search evaluations the "
+        "journal in {} holds",
+        request_.plan.config.tuning.max_evaluations, searched,
+        request_.out_dir.string()));
+  }
+  bad_input = false;
+  const std::string build = BuildAndHostInfo()["git"];
+  if (header.value("build", build) != build && request_.callbacks.on_message) {
+    request_.callbacks.on_message(fmt::format(
+        "warning: the journal was written by build {}, this is {}; recorded "
+        "evaluations are replayed as they are",
+        header.value("build", std::string("?")), build));
+  }
+  return Status::Ok();
+}
+
+Status TuningStudy::Run(TuneOutcome& outcome) {
+  const TuningPlan& plan = request_.plan;
+  const TuneCallbacks& cb = request_.callbacks;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int threads = ResolveThreadCount(plan.config.monte_carlo.threads);
+  const std::filesystem::path& out = request_.out_dir;
+  auto say = [&cb](const std::string& m) {
+    if (cb.on_message) cb.on_message(m);
+  };
+
+  // One Monte Carlo batch of `base` at a point on (seed, runs).
+  // `validation_dir`: keep the per-run success flags and write the runs to
+  // out/validation/<validation_dir>/runs.csv.
+  auto evaluator = [&](const Config& base, long long seed, long long runs,
+                       const std::string& label,
+                       const std::string& validation_dir) -> Evaluator {
+    const CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
+    return [&, base, set, label, validation_dir](
+               const std::vector<double>& physical) {
+      MonteCarloCallbacks mc;
+      if (!label.empty() && cb.on_runs) {
+        mc.on_progress = [&cb, label](long long done, long long total) {
+          cb.on_runs(label, done, total);
+        };
+      }
+      std::vector<EpisodeResult> results;
+      Evaluation e = EvaluateCandidate(plan, base, physical, set, mc, &results);
+      if (!validation_dir.empty() && !results.empty()) {
+        // Written before the journal line, so a recorded validation always
+        // has its runs.csv.
+        std::string csv = RunsCsvHeader(base.scenario.obstacles);
+        for (const EpisodeResult& r : results) csv += RunsCsvRow(r);
+        const std::filesystem::path dir = out / "validation" / validation_dir;
+        if (Status s = EnsureDirectory(dir); !s.ok()) {
+          throw std::runtime_error(s.reason());
+        }
+        if (Status s = WriteFileAtomic(dir / "runs.csv", csv); !s.ok()) {
+          throw std::runtime_error(s.reason());
+        }
+      }
+      return e;
+    };
+  };
+
+  TuningResults results;
+  results.plan = &plan;
+  results.threads = threads;
+  EvaluationLog log(&journal_, recorded_, request_.clock);
+  const long long train_seed = plan.config.monte_carlo.seed;
+  const long long train_runs = plan.config.monte_carlo.runs;
+  const std::vector<double> start = plan.space.StartPhysical();
+  const bool search_settings = !plan.config.tuning.search_settings.empty();
+  try {
+    say(fmt::format("baseline: the config's values on the {} training runs "
+                    "(seed {})",
+                    train_runs, train_seed));
+    results.baseline_train =
+        log.Fixed("baseline", "untuned", start,
+                  evaluator(plan.search_config, train_seed, train_runs,
+                            "baseline", ""));
+    say(fmt::format("search: {} over {} parameter(s), budget {} evaluations of "
+                    "{} runs",
+                    plan.search.nlopt.algorithm, plan.space.size(),
+                    plan.search.nlopt.max_evaluations, train_runs));
+    SearchCallbacks search_cb;
+    search_cb.on_evaluation = cb.on_evaluation;
+    search_cb.stop_requested = cb.stop_requested;
+    results.search = RunSearch(
+        plan.space, plan.search,
+        evaluator(plan.search_config, train_seed, train_runs, "", ""), log,
+        search_cb);
+    const SearchResult& search = results.search;
+    results.tuned_is_baseline =
+        search.best < 0 ||
+        !(search.evaluations[static_cast<std::size_t>(search.best)].objective <
+          results.baseline_train.objective);
+    results.tuned_train =
+        results.tuned_is_baseline
+            ? results.baseline_train
+            : search.evaluations[static_cast<std::size_t>(search.best)];
+    results.interrupted = search.interrupted;
+
+    if (!results.interrupted) {
+      const std::vector<double> tuned = results.tuned_train.physical;
+      if (search_settings) {
+        say("training runs with the config as is (without "
+            "tuning.search_settings)");
+        results.baseline_final_train = log.Fixed(
+            "final_train", "untuned", start,
+            evaluator(plan.config, train_seed, train_runs, "untuned (train)",
+                      ""));
+        results.tuned_final_train = log.Fixed(
+            "final_train", "tuned", tuned,
+            evaluator(plan.config, train_seed, train_runs, "tuned (train)",
+                      ""));
+      }
+      const long long vseed = plan.config.tuning.validation_seed;
+      const long long vruns = plan.config.tuning.validation_runs;
+      say(fmt::format("validation: untuned and tuned parameters on {} held-out "
+                      "runs (seed {})",
+                      vruns, vseed));
+      results.baseline_validation = log.Fixed(
+          "validation", "untuned", start,
+          evaluator(plan.config, vseed, vruns, "untuned (validation)",
+                    "untuned"));
+      results.tuned_validation = log.Fixed(
+          "validation", "tuned", tuned,
+          evaluator(plan.config, vseed, vruns, "tuned (validation)",
+                    "tuned"));
+      results.validation_seconds = results.baseline_validation->wall_seconds +
+                                   results.tuned_validation->wall_seconds;
+    }
+  } catch (const JournalMismatch& e) {
+    return Status::Error(fmt::format("--resume {}: {}", out.string(), e.what()));
+  } catch (const std::exception& e) {
+    return Status::Error(e.what());
+  }
+  results.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+
+  outcome.interrupted = results.interrupted;
+  outcome.evaluations = static_cast<long long>(results.search.evaluations.size());
+  outcome.replayed = results.search.replayed;
+  outcome.report = TuningReportMarkdown(results, out.string());
+  nlohmann::json summary = TuningSummaryJson(results);
+  Status s = WriteFileAtomic(out / "report.md", outcome.report);
+  if (s.ok()) s = WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
+  if (s.ok()) s = WriteFileAtomic(out / "tuned.toml", TunedOverlayToml(results));
+  if (s.ok()) {
+    nlohmann::json manifest = MakeManifest(
+        plan.config, request_.invocation, threads, started_utc_,
+        UtcTimestamp(std::chrono::system_clock::now()), results.wall_seconds);
+    manifest["resumed"] = request_.resume;
+    manifest["evaluations_replayed"] = results.search.replayed;
+    manifest["search_config_toml"] = DumpConfigToml(plan.search_config);
+    s = WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+  }
+  return s;
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,77 @@
+#pragma once
+
+// One tuning study end to end: the untuned baseline on the training runs,
+// the search, then the untuned and the tuned parameters re-evaluated on
+// held-out validation runs (and on the training runs with the config as is
+// when the search used search-only settings). Every evaluation goes to the
+// journal as it finishes; the outputs are written atomically at the end, or
+// as a partial report when the search is interrupted.
+//   out/journal.jsonl  every evaluation (see journal.h)
+//   out/tuned.toml     the tuned parameters as an overlay (--overlay)
+//   out/report.md      the report: parameters, objective, bands, McNemar
+//   out/summary.json   the same, machine-readable
+//   out/manifest.json  config, seeds, build, host, times
+//   out/validation/{untuned,tuned}/runs.csv  the validation runs
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/status.h"
+#include "tuning/journal.h"
+#include "tuning/tuning_plan.h"
+
+namespace avoidlab {
+
+struct TuneCallbacks {
+  // After each search evaluation (replayed ones included).
+  std::function<void(const EvaluationRecord&, const SearchProgress&)>
+      on_evaluation;
+  // A line of news: "validation: untuned parameters on 1000 runs".
+  std::function<void(const std::string&)> on_message;
+  // Runs done in a fixed (baseline / validation) evaluation.
+  std::function<void(const std::string& label, long long done, long long total)>
+      on_runs;
+  std::function<bool()> stop_requested;
+};
+
+struct TuneRequest {
+  TuningPlan plan;
+  std::filesystem::path out_dir;
+  bool resume = false;
+  nlohmann::json invocation;
+  TuneCallbacks callbacks;
+  Clock clock = SteadyClock();
+};
+
+struct TuneOutcome {
+  bool interrupted = false;
+  std::string report;  // report.md
+  long long evaluations = 0;
+  long long replayed = 0;
+};
+
+class TuningStudy {
+ public:
+  explicit TuningStudy(TuneRequest request);
+  ~TuningStudy();
+
+  // Creates the journal, or opens it for --resume and checks that it was
+  // made with this config (the message names the first key that differs).
+  // Nothing is simulated. `bad_input` tells a refusal (an existing journal
+  // without --resume, a mismatch) from an I/O failure.
+  Status Prepare(bool& bad_input);
+  // Runs the study and writes the outputs. An error here is a failure
+  // (exit 1); an interrupted search is not an error (outcome.interrupted).
+  Status Run(TuneOutcome& outcome);
+
+ private:
+  TuneRequest request_;
+  Journal journal_;
+  std::vector<EvaluationRecord> recorded_;
+  std::string started_utc_;
+};
+
+}  // namespace avoidlab
