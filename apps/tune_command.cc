@@ -43,7 +43,7 @@ int PrintTunables(const Config& config) {
   };
   std::cout << "Tunable parameters of this config (* = searched by "
                "tuning.parameters; d = in the default space):\n\n";
-  std::cout << fmt::format("  {:<2} {:<34} {:>10}  {:<26} {:<14} {}\n", "", "key",
+  std::cout << fmt::format("  {:<2} {:<34} {:>10}  {:<26} {:<16} {}\n", "", "key",
                            "value", "search bounds", "unit", "meaning");
   int inactive = 0;
   for (const ConfigKey& k : TunableKeys(config)) {
@@ -55,7 +55,7 @@ int PrintTunables(const Config& config) {
     const std::string mark = std::string(built.ok() && selected(k.key) ? "*" : " ") +
                              (t.in_default_space ? "d" : " ");
     std::cout << fmt::format(
-        "  {:<2} {:<34} {:>10}  {:<26} {:<14} {}\n", mark, k.key,
+        "  {:<2} {:<34} {:>10}  {:<26} {:<16} {}\n", mark, k.key,
         k.default_value,
         fmt::format("{} [{}, {}]{}", kSearchScaleNames[static_cast<int>(t.scale)],
                     FormatReal(t.lo), FormatReal(t.hi),

@@ -98,6 +98,7 @@ std::string StopReasonOf(const std::string& nlopt_result) {
   if (nlopt_result == "MAXEVAL_REACHED") return "max_evaluations";
   if (nlopt_result == "XTOL_REACHED") return "xtol_rel";
   if (nlopt_result == "FTOL_REACHED") return "ftol_rel";
+  if (nlopt_result == "SUCCESS") return "converged (NLopt SUCCESS)";
   return "nlopt: " + nlopt_result;
 }
 

@@ -3,3 +3,5 @@ avoidlab_test(test_tuning
           mcnemar_test.cc journal_test.cc tuning_plan_test.cc
           candidate_test.cc tuning_study_test.cc
   LIBS avoidlab::tuning)
+target_compile_definitions(test_tuning PRIVATE
+                           AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

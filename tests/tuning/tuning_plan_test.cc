@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "sim/config_io.h"
 
 namespace avoidlab {
@@ -87,6 +89,32 @@ TEST(TuningPlan, ZeroBudgetIsOutOfRange) {
   EXPECT_NE(s.reason().find("tuning.max_evaluations: value 0 is out of range"),
             std::string::npos)
       << s.reason();
+}
+
+}  // namespace
+}  // namespace avoidlab
+
+namespace avoidlab {
+namespace {
+
+// The shipped studies load and plan (every key valid, the space non-empty).
+TEST(TuningPlan, ShippedStudiesArePlannable) {
+  const std::filesystem::path dir =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
+  int studies = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    Config c;
+    const Status loaded = ApplyTomlFile(entry.path().string(), c);
+    ASSERT_TRUE(loaded.ok()) << loaded.reason();
+    ASSERT_TRUE(c.Validate().ok()) << entry.path();
+    TuningPlan plan;
+    const Status planned = PlanTuning(c, plan);
+    EXPECT_TRUE(planned.ok()) << entry.path() << ": " << planned.reason();
+    EXPECT_GE(plan.space.size(), 7) << entry.path();
+    ++studies;
+  }
+  EXPECT_GE(studies, 2);
 }
 
 }  // namespace
