@@ -5,9 +5,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <memory>
 
 #include "apps/commands.h"
 #include "sim/config_io.h"
@@ -24,12 +27,15 @@ std::atomic<bool> g_stop_requested{false};
 // First Ctrl-C: finish the evaluation in flight, then stop with the journal
 // intact. A second one ends the process at once (the default action).
 extern "C" void OnInterrupt(int) {
+  const int saved_errno = errno;  // write() may change it
   g_stop_requested = true;
   static const char kMessage[] =
       "\navoidlab tune: stopping after the current evaluation (Ctrl-C again "
       "to abort at once)\n";
-  [[maybe_unused]] const auto n = write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
+  [[maybe_unused]] const auto n =
+      write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
   std::signal(SIGINT, SIG_DFL);
+  errno = saved_errno;
 }
 
 int PrintTunables(const Config& config) {
@@ -43,8 +49,8 @@ int PrintTunables(const Config& config) {
   };
   std::cout << "Tunable parameters of this config (* = searched by "
                "tuning.parameters; d = in the default space):\n\n";
-  std::cout << fmt::format("  {:<2} {:<34} {:>10}  {:<26} {:<16} {}\n", "", "key",
-                           "value", "search bounds", "unit", "meaning");
+  std::cout << fmt::format("  {:<2} {:<34} {:>10}  {:<26} {:<16} {}\n", "",
+                           "key", "value", "search bounds", "unit", "meaning");
   int inactive = 0;
   for (const ConfigKey& k : TunableKeys(config)) {
     if (!k.applies) {
@@ -52,15 +58,14 @@ int PrintTunables(const Config& config) {
       continue;
     }
     const Tunable& t = *k.tunable;
-    const std::string mark = std::string(built.ok() && selected(k.key) ? "*" : " ") +
-                             (t.in_default_space ? "d" : " ");
+    const std::string mark =
+        std::string(built.ok() && selected(k.key) ? "*" : " ") +
+        (t.in_default_space ? "d" : " ");
     std::cout << fmt::format(
         "  {:<2} {:<34} {:>10}  {:<26} {:<16} {}\n", mark, k.key,
         k.default_value,
-        fmt::format("{} [{}, {}]{}", kSearchScaleNames[static_cast<int>(t.scale)],
-                    FormatReal(t.lo), FormatReal(t.hi),
-                    k.type == "integer" ? " int" : ""),
-        k.unit, k.doc);
+        SearchBoundsText(t.lo, t.hi, t.scale, k.type == "integer"), k.unit,
+        k.doc);
   }
   if (inactive > 0) {
     std::cout << fmt::format(
@@ -104,14 +109,16 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
     return kExitBadInput;
   };
   TuneRequest request;
-  if (Status s = PlanTuning(config, request.plan); !s.ok()) return bad(s.reason());
+  if (Status s = PlanTuning(config, request.plan); !s.ok())
+    return bad(s.reason());
   std::filesystem::path out = OutputDirectory(flags, "tune");
   if (!tune.resume.empty()) {
-    if (!flags.out.empty() &&
-        std::filesystem::path(flags.out) != std::filesystem::path(tune.resume)) {
-      return bad(fmt::format("--out {} and --resume {} name different "
-                             "directories; --resume writes where it resumes",
-                             flags.out, tune.resume));
+    if (!flags.out.empty() && std::filesystem::path(flags.out) !=
+                                  std::filesystem::path(tune.resume)) {
+      return bad(
+          fmt::format("--out {} and --resume {} name different "
+                      "directories; --resume writes where it resumes",
+                      flags.out, tune.resume));
     }
     out = tune.resume;
     if (!std::filesystem::is_directory(out)) {
@@ -119,8 +126,8 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
     }
   } else if (std::filesystem::exists(out) &&
              !std::filesystem::is_directory(out)) {
-    return bad(fmt::format("--out {}: exists and is not a directory",
-                           out.string()));
+    return bad(
+        fmt::format("--out {}: exists and is not a directory", out.string()));
   }
   request.out_dir = out;
   request.resume = !tune.resume.empty();
@@ -128,7 +135,8 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
 
   const bool quiet = flags.quiet;
   std::vector<std::string> keys;
-  for (const Parameter& p : request.plan.space.parameters()) keys.push_back(p.key);
+  for (const Parameter& p : request.plan.space.parameters())
+    keys.push_back(p.key);
   long long replayed = 0;
   double last_best = std::numeric_limits<double>::infinity();
   std::unique_ptr<ProgressLine> runs_line;
@@ -145,8 +153,8 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
     }
     if (quiet) return;
     if (replayed > 0) {
-      std::cerr << fmt::format("tune: replayed {} evaluations from the journal\n",
-                               replayed);
+      std::cerr << fmt::format(
+          "tune: replayed {} evaluations from the journal\n", replayed);
       replayed = 0;
     }
     std::cerr << fmt::format(
@@ -155,7 +163,8 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
         p.evaluation, p.budget, r.objective, p.best->objective, p.best->index,
         p.seconds_per_evaluation, p.eta_seconds / 60.0);
     if (p.best->objective < last_best) {
-      std::cerr << "      new best: " << ShortPoint(keys, p.best->physical) << "\n";
+      std::cerr << "      new best: " << ShortPoint(keys, p.best->physical)
+                << "\n";
       last_best = p.best->objective;
     }
   };

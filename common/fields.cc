@@ -28,6 +28,12 @@ std::string FormatReal(double value) {
   return fmt::format("{}", value);
 }
 
+std::string SearchBoundsText(double lo, double hi, SearchScale scale,
+                             bool integer) {
+  return fmt::format("{} [{}, {}]{}", kSearchScaleNames[static_cast<int>(scale)],
+                     FormatReal(lo), FormatReal(hi), integer ? " integer" : "");
+}
+
 namespace {
 
 class RangeCheckVisitor final : public FieldVisitor {

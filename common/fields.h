@@ -188,4 +188,8 @@ Status CheckOptionFields(const Options& options, std::string_view prefix) {
 // Shortest text that reads back as the same double ("0.1", "1e-06", "20").
 std::string FormatReal(double value);
 
+// "log [1e-08, 0.1]", "linear [1, 10] integer".
+std::string SearchBoundsText(double lo, double hi, SearchScale scale,
+                             bool integer);
+
 }  // namespace avoidlab

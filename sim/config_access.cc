@@ -51,21 +51,28 @@ class KeyAccessVisitor final : public FieldVisitor {
     }
     const double x = *new_value_;
     if (!(x == std::floor(x))) {
-      error_ = fmt::format("{}: expected an integer, got {}; allowed range "
-                           "[{}, {}]",
-                           key_, FormatReal(x), f.lo, f.hi);
-    } else if (x < static_cast<double>(f.lo) ||
-               x > static_cast<double>(f.hi)) {
-      error_ = fmt::format("{}: value {} is out of range; allowed range [{}, "
-                           "{}]",
-                           key_, FormatReal(x), f.lo, f.hi);
+      error_ = fmt::format(
+          "{}: expected an integer, got {}; allowed range "
+          "[{}, {}]",
+          key_, FormatReal(x), f.lo, f.hi);
+    } else if (x < static_cast<double>(f.lo) || x > static_cast<double>(f.hi)) {
+      error_ = fmt::format(
+          "{}: value {} is out of range; allowed range [{}, "
+          "{}]",
+          key_, FormatReal(x), f.lo, f.hi);
     } else {
       value = static_cast<long long>(x);
     }
   }
-  void Boolean(const BooleanField& f, bool&) override { NotANumber(f.name, "a boolean"); }
-  void Choice(const ChoiceField& f, int&) override { NotANumber(f.name, "a choice"); }
-  void Text(const TextField& f, std::string&) override { NotANumber(f.name, "text"); }
+  void Boolean(const BooleanField& f, bool&) override {
+    NotANumber(f.name, "a boolean");
+  }
+  void Choice(const ChoiceField& f, int&) override {
+    NotANumber(f.name, "a choice");
+  }
+  void Text(const TextField& f, std::string&) override {
+    NotANumber(f.name, "text");
+  }
   void TextList(const TextListField& f, std::vector<std::string>&) override {
     NotANumber(f.name, "a list");
   }

@@ -491,12 +491,10 @@ class JsonVisitor final : public FieldVisitor {
 std::string TunableNote(const ConfigKey& k) {
   if (!k.tunable) return "";
   const Tunable& t = *k.tunable;
-  std::string note = fmt::format(
-      " *(tunable{}: {} [{}, {}]{})*",
-      t.in_default_space ? "" : " on request",
-      kSearchScaleNames[static_cast<int>(t.scale)], FormatReal(t.lo),
-      FormatReal(t.hi), k.condition.empty() ? "" : ", when " + k.condition);
-  return note;
+  return fmt::format(" *(tunable{}: {}{})*",
+                     t.in_default_space ? "" : " on request",
+                     SearchBoundsText(t.lo, t.hi, t.scale, k.type == "integer"),
+                     k.condition.empty() ? "" : ", when " + k.condition);
 }
 
 std::string LeafName(const std::string& key) {

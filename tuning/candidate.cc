@@ -37,7 +37,8 @@ nlohmann::json Details(long long seed,
   d["failure_reasons"] = s.failure_reasons;
   d["band_successes"]["all"] = Counts(s.all);
   for (std::size_t i = 0; i < s.bands.size(); ++i) {
-    d["band_successes"][fmt::format("ob{}", i + 1)] = Counts(s.bands[i]);
+    d["band_successes"][ObstacleKey(static_cast<int>(i) + 1)] =
+        Counts(s.bands[i]);
   }
   nlohmann::json median = nlohmann::json::array();
   for (const Distribution& q : s.closest_approach_ratio) {
@@ -47,7 +48,7 @@ nlohmann::json Details(long long seed,
   d["closest_approach_over_d_median"] = median;
   if (keep_flags) {
     for (int b = 1; b <= kBandCount; ++b) {
-      d["success_flags"][fmt::format("S-{}", b)] = SuccessFlags(results, b);
+      d["success_flags"][BandKey(b)] = SuccessFlags(results, b);
     }
   }
   return d;

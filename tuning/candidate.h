@@ -9,6 +9,7 @@
 // same runs, so the value is a deterministic function of the point, the
 // same on any number of threads.
 
+#include <string>
 #include <vector>
 
 #include "sim/config.h"
@@ -25,6 +26,14 @@ struct CandidateRuns {
   int threads = 0;  // 0 = all cores
   bool keep_flags = false;
 };
+
+// Keys in an evaluation's details: "band_successes" holds, under "all" and
+// under ObstacleKey(i), the successes of bands S-1..S-5; "success_flags"
+// holds one '0'/'1' string per run under BandKey(b) (all obstacles).
+inline std::string BandKey(int band) { return "S-" + std::to_string(band); }
+inline std::string ObstacleKey(int obstacle) {  // 1-based
+  return "ob" + std::to_string(obstacle);
+}
 
 // A point the config cannot take (cross-field validation) scores the
 // objective's worst value, with the reason in details["invalid"].

@@ -20,7 +20,8 @@ int NthPrime(int n) {  // n = 0 -> 2
 double RadicalInverse(long long i, int base) {
   double result = 0.0;
   double f = 1.0 / base;
-  for (; i > 0; i /= base, f /= base) result += f * static_cast<double>(i % base);
+  for (; i > 0; i /= base, f /= base)
+    result += f * static_cast<double>(i % base);
   return result;
 }
 

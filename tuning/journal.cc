@@ -1,11 +1,11 @@
 #include "tuning/journal.h"
 
 #include <fmt/format.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 
 namespace avoidlab {
 
@@ -48,41 +48,54 @@ Status EvaluationRecord::FromJson(const nlohmann::json& j,
     r.details = j.at("details");
     r.wall_seconds = j.at("timing").at("wall_seconds").get<double>();
   } catch (const nlohmann::json::exception& e) {
-    return Status::Error(fmt::format("malformed evaluation record: {}", e.what()));
+    return Status::Error(
+        fmt::format("malformed evaluation record: {}", e.what()));
   }
   return Status::Ok();
 }
 
 Journal::~Journal() {
-  if (file_) std::fclose(file_);
+  if (file_) std::fclose(file_);  // also releases the lock
+}
+
+Status Journal::Lock() {
+  if (flock(fileno(file_), LOCK_EX | LOCK_NB) != 0) {
+    return Status::Error(fmt::format(
+        "{}: in use by another avoidlab tune (the journal is locked)",
+        path_.string()));
+  }
+  return Status::Ok();
 }
 
 Status Journal::Create(const std::filesystem::path& path,
                        const nlohmann::json& header) {
   path_ = path;
-  file_ = std::fopen(path.c_str(), "wb");
+  file_ = std::fopen(path.c_str(), "wbx");  // fails if it exists
   if (!file_) {
     return Status::Error(fmt::format("{}: cannot create: {}", path.string(),
                                      std::strerror(errno)));
   }
+  if (Status s = Lock(); !s.ok()) return s;
   return WriteLine(header);
 }
 
 Status Journal::Open(const std::filesystem::path& path, nlohmann::json& header,
                      std::vector<EvaluationRecord>& records) {
   path_ = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return Status::Error(fmt::format("{}: cannot open the journal",
-                                     path.string()));
+  file_ = std::fopen(path.c_str(), "r+b");
+  if (!file_) {
+    return Status::Error(fmt::format("{}: cannot open the journal: {}",
+                                     path.string(), std::strerror(errno)));
   }
-  std::string text((std::istreambuf_iterator<char>(in)),
-                   std::istreambuf_iterator<char>());
-  in.close();
+  if (Status s = Lock(); !s.ok()) return s;
+  std::string text;
+  char buffer[1 << 16];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), file_)) > 0;) {
+    text.append(buffer, n);
+  }
   // Whole lines end with '\n'; anything after the last one is torn.
-  const std::size_t whole = text.rfind('\n') == std::string::npos
-                                ? 0
-                                : text.rfind('\n') + 1;
+  const std::size_t last = text.rfind('\n');
+  const std::size_t whole = last == std::string::npos ? 0 : last + 1;
   records.clear();
   std::size_t line_start = 0;
   int line_number = 0;
@@ -97,6 +110,10 @@ Status Journal::Open(const std::filesystem::path& path, nlohmann::json& header,
     } catch (const nlohmann::json::exception& e) {
       return Status::Error(fmt::format("{}:{}: not JSON: {}", path.string(),
                                        line_number, e.what()));
+    }
+    if (!j.is_object()) {
+      return Status::Error(fmt::format("{}:{}: not a journal record",
+                                       path.string(), line_number));
     }
     if (line_number == 1) {
       if (j.value("type", "") != "header") {
@@ -116,18 +133,16 @@ Status Journal::Open(const std::filesystem::path& path, nlohmann::json& header,
   if (line_number == 0) {
     return Status::Error(fmt::format("{}: empty journal", path.string()));
   }
-  if (whole < text.size()) {
-    std::error_code ec;
-    std::filesystem::resize_file(path, whole, ec);
-    if (ec) {
-      return Status::Error(fmt::format("{}: cannot cut the torn last line: {}",
-                                       path.string(), ec.message()));
-    }
-  }
-  file_ = std::fopen(path.c_str(), "ab");
-  if (!file_) {
-    return Status::Error(fmt::format("{}: cannot append: {}", path.string(),
-                                     std::strerror(errno)));
+  whole_bytes_ = static_cast<long>(whole);
+  return Status::Ok();
+}
+
+Status Journal::PrepareAppend() {
+  if (!file_ || whole_bytes_ < 0) return Status::Error("journal: not open");
+  if (std::fflush(file_) != 0 || ftruncate(fileno(file_), whole_bytes_) != 0 ||
+      std::fseek(file_, 0, SEEK_END) != 0) {
+    return Status::Error(fmt::format("{}: cannot cut the torn last line: {}",
+                                     path_.string(), std::strerror(errno)));
   }
   return Status::Ok();
 }

@@ -24,9 +24,9 @@ struct EvaluationRecord {
   // "search", "final_train" (training runs without the search settings) or
   // "validation".
   std::string phase;
-  std::string label;   // "baseline" or "tuned" outside the search
-  long long index = 0;  // search evaluations 1, 2, ...
-  int start = 0;        // which local search (0-based)
+  std::string label;         // "baseline" or "tuned" outside the search
+  long long index = 0;       // search evaluations 1, 2, ...
+  int start = 0;             // which local search (0-based)
   std::vector<double> unit;  // the point in the unit box (search only)
   std::vector<double> physical;
   double objective = 0.0;
@@ -45,21 +45,27 @@ class Journal {
   Journal& operator=(const Journal&) = delete;
   ~Journal();
 
-  // A new journal at `path` with `header` as its first line.
+  // A new journal at `path` (which must not exist) with `header` as its
+  // first line.
   Status Create(const std::filesystem::path& path,
                 const nlohmann::json& header);
-  // An existing journal: its header and evaluations. A torn last line (a
-  // kill during a write) is dropped and cut from the file; later appends
-  // continue after the last whole line.
+  // An existing journal: its header and evaluations, read without changing
+  // the file. A torn last line (a kill during a write) is left out.
   Status Open(const std::filesystem::path& path, nlohmann::json& header,
               std::vector<EvaluationRecord>& records);
+  // After Open: cuts the torn last line, if any, so appends continue after
+  // the last whole line.
+  Status PrepareAppend();
   // Appends one line and flushes it to disk (fsync).
   Status Append(const EvaluationRecord& record);
 
  private:
+  // Takes an exclusive lock on the open file: one process per journal.
+  Status Lock();
   Status WriteLine(const nlohmann::json& line);
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
+  long whole_bytes_ = -1;  // Open: the bytes up to the last whole line
 };
 
 }  // namespace avoidlab

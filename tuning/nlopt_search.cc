@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <stdexcept>
+#include <type_traits>
 
 namespace avoidlab {
 namespace {
@@ -86,7 +89,8 @@ double Trampoline(unsigned n, const double* x, double* /*grad*/, void* data) {
 }
 
 Opt Create(const NloptSettings& s, int n) {
-  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(s.algorithm.c_str());
+  const nlopt_algorithm algorithm =
+      nlopt_algorithm_from_string(s.algorithm.c_str());
   Opt opt(nlopt_create(algorithm, static_cast<unsigned>(n)));
   if (!opt) return opt;
   nlopt_set_lower_bounds1(opt.get(), 0.0);
@@ -97,9 +101,9 @@ Opt Create(const NloptSettings& s, int n) {
   nlopt_set_xtol_rel(opt.get(), s.xtol_rel);
   nlopt_set_initial_step1(opt.get(), s.initial_step);
   if (!s.local_algorithm.empty()) {
-    Opt local(nlopt_create(
-        nlopt_algorithm_from_string(s.local_algorithm.c_str()),
-        static_cast<unsigned>(n)));
+    Opt local(
+        nlopt_create(nlopt_algorithm_from_string(s.local_algorithm.c_str()),
+                     static_cast<unsigned>(n)));
     if (local) {
       nlopt_set_ftol_rel(local.get(), s.ftol_rel);
       nlopt_set_xtol_rel(local.get(), s.xtol_rel);
@@ -117,9 +121,9 @@ Status CheckNloptSettings(const NloptSettings& s, int n, AlgorithmKind& kind) {
     return st;
   }
   const bool multi = IsMultiLevel(s.algorithm);
-  kind = multi                             ? AlgorithmKind::kMultiLevel
+  kind = multi                            ? AlgorithmKind::kMultiLevel
          : StartsWith(s.algorithm, "LN_") ? AlgorithmKind::kLocal
-                                           : AlgorithmKind::kGlobal;
+                                          : AlgorithmKind::kGlobal;
   if (multi && s.local_algorithm.empty()) {
     return Status::Error(fmt::format(
         "tuning.local_algorithm: {} is a multi-level algorithm and needs a "
@@ -185,7 +189,13 @@ NloptOutcome MinimiseInUnitBox(const NloptSettings& s, std::vector<double> x,
   double value = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), x.data(), &value);
   if (cb.error) std::rethrow_exception(cb.error);
-  return {nlopt_result_to_string(r), cb.stopped};
+  NloptOutcome outcome{nlopt_result_to_string(r), cb.stopped};
+  if (r < 0 && r != NLOPT_FORCED_STOP) {
+    if (const char* message = nlopt_get_errmsg(opt.get())) {
+      outcome.result += std::string(" (") + message + ")";
+    }
+  }
+  return outcome;
 }
 
 }  // namespace avoidlab

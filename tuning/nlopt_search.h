@@ -40,7 +40,10 @@ using UnitBoxFunction =
     std::function<double(const std::vector<double>& x, bool& stop)>;
 
 struct NloptOutcome {
-  std::string result;  // NLopt's result name, e.g. "MAXEVAL_REACHED"
+  // NLopt's result name, e.g. "MAXEVAL_REACHED"; for a failure also
+  // NLopt's message. A failure ends the search, not the study: the best
+  // point so far is still validated, and the report gives the reason.
+  std::string result;
   bool stopped_by_function = false;
 };
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 
 #include "common/fields.h"
 #include "sim/success_bands.h"
@@ -16,7 +16,9 @@ namespace {
 // Pseudo-Huber penalty of the relative closest-approach error, the width of
 // band S-1, normalised so that touching the obstacle (D = 0) scores 1.
 double ClosenessPenalty(double ratio) {
-  auto psi = [](double e) { return std::sqrt(1.0 + (e / 0.1) * (e / 0.1)) - 1.0; };
+  auto psi = [](double e) {
+    return std::sqrt(1.0 + (e / 0.1) * (e / 0.1)) - 1.0;
+  };
   if (!std::isfinite(ratio)) return 1.0;
   return std::min(psi(ratio - 1.0) / psi(1.0), 1.0);
 }
@@ -105,20 +107,21 @@ Status Objective::Parse(std::string_view text, int obstacles,
   auto error = [&](const std::string& why) {
     std::string list;
     for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-    return Status::Error(fmt::format("{} = \"{}\": {}; terms are {}", key,
-                                     text, why, list));
+    return Status::Error(
+        fmt::format("{} = \"{}\": {}; terms are {}", key, text, why, list));
   };
   std::vector<ObjectiveTerm> terms;
   std::size_t i = 0;
   auto skip_space = [&] {
-    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i])))
+      ++i;
   };
   while (true) {
     skip_space();
     ObjectiveTerm term;
     // Optional weight: a number, then optionally '*'.
-    if (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) ||
-                            text[i] == '.')) {
+    if (i < text.size() &&
+        (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.')) {
       double w = 0.0;
       const auto [end, ec] =
           std::from_chars(text.data() + i, text.data() + text.size(), w);
@@ -135,8 +138,9 @@ Status Objective::Parse(std::string_view text, int obstacles,
       }
     }
     std::size_t start = i;
-    while (i < text.size() && (std::isalnum(static_cast<unsigned char>(text[i])) ||
-                               text[i] == '_')) {
+    while (
+        i < text.size() &&
+        (std::isalnum(static_cast<unsigned char>(text[i])) || text[i] == '_')) {
       ++i;
     }
     term.name = std::string(text.substr(start, i - start));
@@ -152,7 +156,8 @@ Status Objective::Parse(std::string_view text, int obstacles,
     terms.push_back(term);
     skip_space();
     if (i == text.size()) break;
-    if (text[i] != '+') return error(fmt::format("expected '+' at '{}'", text.substr(i)));
+    if (text[i] != '+')
+      return error(fmt::format("expected '+' at '{}'", text.substr(i)));
     ++i;
   }
   objective.terms_ = std::move(terms);
@@ -165,7 +170,8 @@ double Objective::Worst() const {
   return sum;
 }
 
-ObjectiveValue Objective::Evaluate(const std::vector<EpisodeResult>& runs) const {
+ObjectiveValue Objective::Evaluate(
+    const std::vector<EpisodeResult>& runs) const {
   ObjectiveValue v;
   for (const ObjectiveTerm& t : terms_) {
     const double loss = TermLoss(t.name, runs);
@@ -178,8 +184,8 @@ ObjectiveValue Objective::Evaluate(const std::vector<EpisodeResult>& runs) const
 std::string Objective::ToString() const {
   std::string out;
   for (const ObjectiveTerm& t : terms_) {
-    out += fmt::format("{}{} {}", out.empty() ? "" : " + ", FormatReal(t.weight),
-                       t.name);
+    out += fmt::format("{}{} {}", out.empty() ? "" : " + ",
+                       FormatReal(t.weight), t.name);
   }
   return out;
 }

@@ -39,8 +39,7 @@ double Parameter::ToPhysical(double unit) const {
 }
 
 std::string Parameter::BoundsText() const {
-  return fmt::format("{} [{}, {}]{}", kSearchScaleNames[static_cast<int>(scale)],
-                     FormatReal(lo), FormatReal(hi), integer ? " integer" : "");
+  return SearchBoundsText(lo, hi, scale, integer);
 }
 
 std::vector<ConfigKey> TunableKeys(const Config& config) {
@@ -61,18 +60,18 @@ Status CheckBounds(const Parameter& p, const RealRange& valid,
         where, text));
   }
   if (!(p.lo < p.hi)) {
-    return Status::Error(fmt::format(
-        "{}: search bounds {} are inverted or empty; need lo < hi", where,
-        text));
+    return Status::Error(
+        fmt::format("{}: search bounds {} are inverted or empty; need lo < hi",
+                    where, text));
   }
   if (p.scale == SearchScale::kLog && p.lo <= 0.0) {
-    return Status::Error(fmt::format(
-        "{}: log scale needs lo > 0, got {}", where, text));
+    return Status::Error(
+        fmt::format("{}: log scale needs lo > 0, got {}", where, text));
   }
   if (!valid.Contains(p.lo) || !valid.Contains(p.hi)) {
-    return Status::Error(fmt::format(
-        "{}: search bounds {} leave the allowed range {} of {}", where, text,
-        valid.ToString(), p.key));
+    return Status::Error(
+        fmt::format("{}: search bounds {} leave the allowed range {} of {}",
+                    where, text, valid.ToString(), p.key));
   }
   if (p.integer && (p.lo != std::floor(p.lo) || p.hi != std::floor(p.hi))) {
     return Status::Error(fmt::format(

@@ -21,7 +21,9 @@ Clock SteadyClock() {
 EvaluationLog::EvaluationLog(Journal* journal,
                              std::vector<EvaluationRecord> recorded,
                              Clock clock)
-    : journal_(journal), recorded_(std::move(recorded)), clock_(std::move(clock)) {
+    : journal_(journal),
+      recorded_(std::move(recorded)),
+      clock_(std::move(clock)) {
   for (std::size_t i = 0; i < recorded_.size(); ++i) {
     if (recorded_[i].phase == "search") search_order_.push_back(i);
   }
@@ -45,6 +47,14 @@ EvaluationRecord EvaluationLog::Evaluate(EvaluationRecord record,
     }
   }
   return record;
+}
+
+bool EvaluationLog::HasFixed(const std::string& phase, const std::string& label,
+                             const std::vector<double>& physical) const {
+  return std::any_of(
+      recorded_.begin(), recorded_.end(), [&](const EvaluationRecord& r) {
+        return r.phase == phase && r.label == label && r.physical == physical;
+      });
 }
 
 EvaluationRecord EvaluationLog::Fixed(const std::string& phase,
@@ -72,7 +82,8 @@ EvaluationRecord EvaluationLog::Search(long long index, int start,
                                        bool& replayed) {
   if (next_search_ < search_order_.size()) {
     const EvaluationRecord& r = recorded_[search_order_[next_search_]];
-    if (r.index != index || r.start != start || r.unit != unit) {
+    if (r.index != index || r.start != start || r.unit != unit ||
+        r.physical != physical) {
       throw JournalMismatch(fmt::format(
           "search evaluation {} asks for another point than the journal "
           "holds (a journal from another build, config or algorithm?)",
@@ -119,11 +130,11 @@ SearchResult RunSearch(const ParameterSpace& space,
     const long long used = static_cast<long long>(result.evaluations.size());
     const long long share = (budget - used) / (starts - s);
     if (share <= 0) break;
-    std::vector<double> x0 =
-        s == 0 ? space.StartUnit() : HaltonPoint(s, n);
+    std::vector<double> x0 = s == 0 ? space.StartUnit() : HaltonPoint(s, n);
     NloptSettings settings = options.nlopt;
     settings.max_evaluations = share;
-    settings.random_seed = options.nlopt.random_seed + static_cast<unsigned long>(s);
+    settings.random_seed =
+        options.nlopt.random_seed + static_cast<unsigned long>(s);
 
     const long long first = used;
     bool share_used = false;
@@ -150,8 +161,8 @@ SearchResult RunSearch(const ParameterSpace& space,
         }
       }
       bool replayed = false;
-      EvaluationRecord record = log.Search(index, s, unit, space.ToPhysical(unit),
-                                           evaluate, replayed);
+      EvaluationRecord record = log.Search(
+          index, s, unit, space.ToPhysical(unit), evaluate, replayed);
       result.evaluation_seconds += record.wall_seconds;
       if (replayed) {
         ++result.replayed;
@@ -162,7 +173,9 @@ SearchResult RunSearch(const ParameterSpace& space,
       result.evaluations.push_back(std::move(record));
       const EvaluationRecord& last = result.evaluations.back();
       if (result.best < 0 ||
-          last.objective < result.evaluations[static_cast<std::size_t>(result.best)].objective) {
+          last.objective <
+              result.evaluations[static_cast<std::size_t>(result.best)]
+                  .objective) {
         result.best = static_cast<int>(result.evaluations.size()) - 1;
       }
       if (callbacks.on_evaluation) {
@@ -172,7 +185,8 @@ SearchResult RunSearch(const ParameterSpace& space,
         p.replayed = replayed;
         p.best = &result.evaluations[static_cast<std::size_t>(result.best)];
         p.seconds_per_evaluation = new_count ? new_seconds / new_count : 0.0;
-        p.eta_seconds = p.seconds_per_evaluation * static_cast<double>(budget - index);
+        p.eta_seconds =
+            p.seconds_per_evaluation * static_cast<double>(budget - index);
         if (options.max_time > 0.0) {
           p.eta_seconds = std::min(
               p.eta_seconds,
@@ -185,7 +199,13 @@ SearchResult RunSearch(const ParameterSpace& space,
     const NloptOutcome outcome = MinimiseInUnitBox(settings, x0, f);
     result.per_start.push_back(!own_stop.empty() ? own_stop
                                : share_used      ? "max_evaluations"
-                                                 : StopReasonOf(outcome.result));
+                                            : StopReasonOf(outcome.result));
+  }
+  if (log.pending_search() > 0 && own_stop.empty()) {
+    throw JournalMismatch(fmt::format(
+        "the search ended after {} evaluations but the journal holds {} more "
+        "(a journal from another build, config or algorithm?)",
+        result.evaluations.size(), log.pending_search()));
   }
   result.interrupted = own_stop == "interrupted";
   if (!own_stop.empty()) {
@@ -195,7 +215,8 @@ SearchResult RunSearch(const ParameterSpace& space,
   } else if (!result.per_start.empty()) {
     result.stop_reason = result.per_start.back();
     if (starts > 1) {
-      result.stop_reason += fmt::format(" (all {} local searches ended)", starts);
+      result.stop_reason +=
+          fmt::format(" (all {} local searches ended)", starts);
     }
   }
   return result;

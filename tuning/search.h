@@ -9,6 +9,7 @@
 // resumed search ends where an uninterrupted one does.
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ struct Evaluation {
   std::vector<std::pair<std::string, double>> terms;
   nlohmann::json details = nlohmann::json::object();
 };
-using Evaluator = std::function<Evaluation(const std::vector<double>& physical)>;
+using Evaluator =
+    std::function<Evaluation(const std::vector<double>& physical)>;
 
 // Seconds from some fixed origin (a steady clock; tests inject their own).
 using Clock = std::function<double()>;
@@ -48,6 +50,8 @@ class EvaluationLog {
                           const std::vector<double>& unit,
                           const std::vector<double>& physical,
                           const Evaluator& evaluate, bool& replayed);
+  bool HasFixed(const std::string& phase, const std::string& label,
+                const std::vector<double>& physical) const;
   // Recorded search evaluations not yet replayed.
   long long pending_search() const;
 
@@ -76,8 +80,8 @@ struct SearchProgress {
   long long budget = 0;
   bool replayed = false;
   const EvaluationRecord* best = nullptr;  // best so far (this one included)
-  double seconds_per_evaluation = 0.0;  // mean of this session's new ones
-  double eta_seconds = 0.0;             // at that rate, for the budget left
+  double seconds_per_evaluation = 0.0;     // mean of this session's new ones
+  double eta_seconds = 0.0;                // at that rate, for the budget left
 };
 
 struct SearchCallbacks {
@@ -98,8 +102,9 @@ struct SearchResult {
   double evaluation_seconds = 0.0;  // sum over the evaluations (recorded)
 };
 
-// Runs the search. Exceptions from `evaluate` (and JournalMismatch)
-// propagate after NLopt has returned.
+// Runs the search. Exceptions from `evaluate` propagate after NLopt has
+// returned; JournalMismatch when the journal's search evaluations are not
+// the ones this search asks for (other points, or more of them).
 SearchResult RunSearch(const ParameterSpace& space,
                        const SearchOptions& options, const Evaluator& evaluate,
                        EvaluationLog& log, const SearchCallbacks& callbacks);

@@ -31,6 +31,12 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
       !s.ok()) {
     return s;
   }
+  if (t.starts > t.max_evaluations) {
+    return Status::Error(fmt::format(
+        "tuning.starts = {}: more local searches than tuning.max_evaluations "
+        "= {}; each needs at least one evaluation",
+        t.starts, t.max_evaluations));
+  }
   if (t.starts > 1 && search.kind != AlgorithmKind::kLocal) {
     return Status::Error(fmt::format(
         "tuning.starts = {}: several starts apply to the local (LN_) "
@@ -58,8 +64,9 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
       // "--set key=value:1: why" -> "why".
       std::string why = s.reason();
       const std::string prefix = "--set " + setting;
-      if (why.rfind(prefix, 0) == 0) {
-        why = why.substr(why.find(": ", prefix.size()) + 2);
+      if (const std::size_t colon = why.find(": ", prefix.size());
+          why.rfind(prefix, 0) == 0 && colon != std::string::npos) {
+        why = why.substr(colon + 2);
       }
       return Status::Error(
           fmt::format("tuning.search_settings: \"{}\": {}", setting, why));

@@ -5,8 +5,9 @@
 #include <map>
 
 #include "common/fields.h"
-#include "sim/summary.h"
 #include "sim/success_bands.h"
+#include "sim/summary.h"
+#include "tuning/candidate.h"
 #include "tuning/mcnemar.h"
 
 namespace avoidlab {
@@ -22,13 +23,13 @@ std::string Percent(const Proportion& p) {
 Proportion Band(const EvaluationRecord& r, const std::string& which, int band) {
   const long long runs = r.details.value("runs", 0LL);
   const auto& counts = r.details.at("band_successes").at(which);
-  return WilsonProportion(counts.at(static_cast<std::size_t>(band - 1)).get<long long>(),
-                          runs);
+  return WilsonProportion(
+      counts.at(static_cast<std::size_t>(band - 1)).get<long long>(), runs);
 }
 
 std::vector<bool> Flags(const EvaluationRecord& r, int band) {
   const std::string text =
-      r.details.at("success_flags").at(fmt::format("S-{}", band)).get<std::string>();
+      r.details.at("success_flags").at(BandKey(band)).get<std::string>();
   std::vector<bool> flags;
   for (char c : text) flags.push_back(c == '1');
   return flags;
@@ -37,8 +38,8 @@ std::vector<bool> Flags(const EvaluationRecord& r, int band) {
 std::string Reasons(const EvaluationRecord& r) {
   const long long failed = r.details.value("failed", 0LL);
   const long long timeouts = r.details.value("timeouts", 0LL);
-  std::string out = fmt::format("{} of {} runs failed, {} timed out",
-                                failed, r.details.value("runs", 0LL), timeouts);
+  std::string out = fmt::format("{} of {} runs failed, {} timed out", failed,
+                                r.details.value("runs", 0LL), timeouts);
   if (r.details.contains("failure_reasons")) {
     std::string list;
     for (const auto& [reason, count] : r.details["failure_reasons"].items()) {
@@ -66,7 +67,8 @@ int Obstacles(const TuningResults& res) {
 
 // Exact (shortest round trip) for tuned.toml; 4 digits for the report.
 std::string ParameterValue(const Parameter& p, double x) {
-  return p.integer ? fmt::format("{}", static_cast<long long>(x)) : FormatReal(x);
+  return p.integer ? fmt::format("{}", static_cast<long long>(x))
+                   : FormatReal(x);
 }
 std::string ShortValue(const Parameter& p, double x) {
   return p.integer ? fmt::format("{}", static_cast<long long>(x))
@@ -77,11 +79,11 @@ nlohmann::json BandsJson(const EvaluationRecord& r, const std::string& which) {
   nlohmann::json j;
   for (int b = 1; b <= kBandCount; ++b) {
     const Proportion p = Band(r, which, b);
-    j[fmt::format("S-{}", b)] = {{"successes", p.successes},
-                                 {"runs", p.trials},
-                                 {"percent", p.percent},
-                                 {"wilson95_lo", p.lo},
-                                 {"wilson95_hi", p.hi}};
+    j[BandKey(b)] = {{"successes", p.successes},
+                     {"runs", p.trials},
+                     {"percent", p.percent},
+                     {"wilson95_lo", p.lo},
+                     {"wilson95_hi", p.hi}};
   }
   return j;
 }
@@ -112,8 +114,9 @@ std::string TunedOverlayToml(const TuningResults& res) {
     const std::size_t dot = key.rfind('.');
     const std::string table = key.substr(0, dot);
     if (!body.contains(table)) tables.push_back(table);
-    body[table] += fmt::format("{} = {}\n", key.substr(dot + 1),
-                               ParameterValue(params[i], res.tuned_train.physical[i]));
+    body[table] +=
+        fmt::format("{} = {}\n", key.substr(dot + 1),
+                    ParameterValue(params[i], res.tuned_train.physical[i]));
   }
   for (const std::string& table : tables) {
     out += fmt::format("\n[{}]\n{}", table, body[table]);
@@ -128,14 +131,16 @@ std::string TuningReportMarkdown(const TuningResults& res,
   const TuningOptions& t = config.tuning;
   const SearchResult& search = res.search;
   const std::vector<Parameter>& params = plan.space.parameters();
-  const long long evaluations = static_cast<long long>(search.evaluations.size());
+  const long long evaluations =
+      static_cast<long long>(search.evaluations.size());
   std::string md = "# Tuning report\n\n";
 
   if (res.interrupted) {
     md += fmt::format(
-        "**Interrupted** after {} of {} search evaluations: the best point so "
-        "far is below, **not validated**. Continue with `avoidlab tune "
-        "--resume {}` and the same --config, --overlay and --set.\n\n",
+        "**Interrupted** after {} of {} search evaluations, before the "
+        "validation was complete: the best point so far is below, **not "
+        "validated**. Continue with `avoidlab tune --resume {}` and the same "
+        "--config, --overlay and --set.\n\n",
         evaluations, t.max_evaluations, out_dir);
   }
   const double per_eval =
@@ -144,21 +149,24 @@ std::string TuningReportMarkdown(const TuningResults& res,
   md += fmt::format("| scenario | {} obstacle(s), {} guidance |\n",
                     config.scenario.obstacles,
                     kGuidanceLawNames[static_cast<int>(config.guidance.law)]);
-  md += fmt::format("| estimators | obstacles {}, destination {} |\n",
-                    kEstimatorNames[static_cast<int>(config.estimator.obstacles)],
-                    kEstimatorNames[static_cast<int>(config.estimator.destination)]);
-  md += fmt::format("| objective (minimised) | `{}` |\n", plan.objective.ToString());
+  md += fmt::format(
+      "| estimators | obstacles {}, destination {} |\n",
+      kEstimatorNames[static_cast<int>(config.estimator.obstacles)],
+      kEstimatorNames[static_cast<int>(config.estimator.destination)]);
+  md += fmt::format("| objective (minimised) | `{}` |\n",
+                    plan.objective.ToString());
   md += fmt::format(
       "| algorithm | {}{}, {} start(s), budget {} evaluations{} |\n",
-      t.algorithm, t.local_algorithm.empty() ? "" : " with " + t.local_algorithm,
+      t.algorithm,
+      t.local_algorithm.empty() ? "" : " with " + t.local_algorithm,
       plan.search.kind == AlgorithmKind::kLocal ? t.starts : 1,
       t.max_evaluations,
       t.max_time > 0 ? fmt::format(" or {} s", FormatReal(t.max_time)) : "");
-  md += fmt::format("| stop | {} after {} evaluations{} |\n", search.stop_reason,
-                    evaluations,
-                    search.replayed ? fmt::format(" ({} replayed from the journal)",
-                                                  search.replayed)
-                                    : "");
+  md += fmt::format(
+      "| stop | {} after {} evaluations{} |\n", search.stop_reason, evaluations,
+      search.replayed
+          ? fmt::format(" ({} replayed from the journal)", search.replayed)
+          : "");
   md += fmt::format("| training runs | seed {}, runs 0..{} |\n",
                     config.monte_carlo.seed, config.monte_carlo.runs - 1);
   std::string settings;
@@ -166,20 +174,24 @@ std::string TuningReportMarkdown(const TuningResults& res,
     settings += (settings.empty() ? "`" : ", `") + s + "`";
   }
   md += fmt::format("| search-only settings | {} |\n",
-                    settings.empty() ? "none" : settings +
-                                                    " (the baseline on the "
-                                                    "training runs too; not "
-                                                    "the validation)");
-  md += fmt::format("| validation runs | seed {}, runs 0..{}, the config as is |\n",
-                    t.validation_seed, t.validation_runs - 1);
+                    settings.empty() ? "none"
+                                     : settings +
+                                           " (the baseline on the "
+                                           "training runs too; not "
+                                           "the validation)");
   md += fmt::format(
-      "| time | search {:.0f} s ({:.2f} s per evaluation, {:.2f} evaluations/s), "
+      "| validation runs | seed {}, runs 0..{}, the config as is |\n",
+      t.validation_seed, t.validation_runs - 1);
+  md += fmt::format(
+      "| time | search {:.0f} s ({:.2f} s per evaluation, {:.2f} "
+      "evaluations/s), "
       "validation {:.0f} s, this session {:.0f} s, {} threads |\n\n",
       search.evaluation_seconds, per_eval, per_eval > 0 ? 1.0 / per_eval : 0.0,
       res.validation_seconds, res.wall_seconds, res.threads);
 
-  md += "## Parameters\n\n| key | untuned | tuned | search bounds | unit |\n"
-        "|---|---|---|---|---|\n";
+  md +=
+      "## Parameters\n\n| key | untuned | tuned | search bounds | unit |\n"
+      "|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < params.size(); ++i) {
     md += fmt::format("| `{}` | {} | {} | {} | {} |\n", params[i].key,
                       ShortValue(params[i], params[i].start),
@@ -192,8 +204,9 @@ std::string TuningReportMarkdown(const TuningResults& res,
             : fmt::format("\nTuned = search evaluation {} (start {}).\n\n",
                           res.tuned_train.index, res.tuned_train.start + 1);
 
-  md += "## Objective (lower is better)\n\n| runs | untuned | tuned |\n"
-        "|---|---|---|\n";
+  md +=
+      "## Objective (lower is better)\n\n| runs | untuned | tuned |\n"
+      "|---|---|---|\n";
   md += fmt::format("| training{} | {} | {} |\n",
                     settings.empty() ? "" : " (search settings)",
                     Number(res.baseline_train.objective),
@@ -207,8 +220,9 @@ std::string TuningReportMarkdown(const TuningResults& res,
     md += fmt::format("| validation | {} | {} |\n",
                       Number(res.baseline_validation->objective),
                       Number(res.tuned_validation->objective));
-    md += "\nLoss of each term on the validation runs (0 is perfect):\n\n"
-          "| term | weight | untuned | tuned |\n|---|---|---|---|\n";
+    md +=
+        "\nLoss of each term on the validation runs (0 is perfect):\n\n"
+        "| term | weight | untuned | tuned |\n|---|---|---|---|\n";
     for (const ObjectiveTerm& term : plan.objective.terms()) {
       md += fmt::format("| {} | {} | {} | {} |\n", term.name,
                         FormatReal(term.weight),
@@ -241,11 +255,12 @@ std::string TuningReportMarkdown(const TuningResults& res,
     }
     if (Obstacles(res) > 1) {
       for (int i = 1; i <= Obstacles(res); ++i) {
-        md += fmt::format("\nObstacle {} alone:\n\n| band | untuned | tuned |\n"
-                          "|---|---|---|\n",
-                          i);
+        md += fmt::format(
+            "\nObstacle {} alone:\n\n| band | untuned | tuned |\n"
+            "|---|---|---|\n",
+            i);
         for (int b = 1; b <= kBandCount; ++b) {
-          const std::string which = fmt::format("ob{}", i);
+          const std::string which = ObstacleKey(i);
           md += fmt::format("| S-{} | {} | {} |\n", b,
                             Percent(Band(before, which, b)),
                             Percent(Band(after, which, b)));
@@ -293,21 +308,24 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
   j["threads"] = res.threads;
   j["search_settings"] = plan.config.tuning.search_settings;
   j["tuned_is_untuned"] = res.tuned_is_baseline;
-  j["tuned_evaluation"] = res.tuned_is_baseline ? nlohmann::json(nullptr)
-                                                : nlohmann::json(res.tuned_train.index);
+  j["tuned_evaluation"] = res.tuned_is_baseline
+                              ? nlohmann::json(nullptr)
+                              : nlohmann::json(res.tuned_train.index);
   nlohmann::json p = nlohmann::json::array();
   for (std::size_t i = 0; i < params.size(); ++i) {
-    p.push_back({{"key", params[i].key},
-                 {"untuned", params[i].start},
-                 {"tuned", res.tuned_train.physical[i]},
-                 {"lo", params[i].lo},
-                 {"hi", params[i].hi},
-                 {"scale", kSearchScaleNames[static_cast<int>(params[i].scale)]},
-                 {"integer", params[i].integer}});
+    p.push_back(
+        {{"key", params[i].key},
+         {"untuned", params[i].start},
+         {"tuned", res.tuned_train.physical[i]},
+         {"lo", params[i].lo},
+         {"hi", params[i].hi},
+         {"scale", kSearchScaleNames[static_cast<int>(params[i].scale)]},
+         {"integer", params[i].integer}});
   }
   j["parameters"] = p;
-  j["objective_values"]["training"] = {{"untuned", res.baseline_train.objective},
-                                       {"tuned", res.tuned_train.objective}};
+  j["objective_values"]["training"] = {
+      {"untuned", res.baseline_train.objective},
+      {"tuned", res.tuned_train.objective}};
   if (res.baseline_final_train && res.tuned_final_train) {
     j["objective_values"]["training_config_as_is"] = {
         {"untuned", res.baseline_final_train->objective},
@@ -324,7 +342,7 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
     v["untuned"]["bands_all_obstacles"] = BandsJson(before, "all");
     v["tuned"]["bands_all_obstacles"] = BandsJson(after, "all");
     for (int i = 1; i <= Obstacles(res); ++i) {
-      const std::string which = fmt::format("ob{}", i);
+      const std::string which = ObstacleKey(i);
       v["untuned"]["bands_obstacle"].push_back(BandsJson(before, which));
       v["tuned"]["bands_obstacle"].push_back(BandsJson(after, which));
     }
@@ -332,15 +350,16 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
       const EvaluationRecord& r = std::string(side) == "tuned" ? after : before;
       v[side]["failed"] = r.details.value("failed", 0LL);
       v[side]["timeouts"] = r.details.value("timeouts", 0LL);
-      v[side]["failure_reasons"] = r.details.value("failure_reasons", nlohmann::json::object());
+      v[side]["failure_reasons"] =
+          r.details.value("failure_reasons", nlohmann::json::object());
       v[side]["terms"] = nlohmann::json::object();
       for (const auto& [name, loss] : r.terms) v[side]["terms"][name] = loss;
     }
     for (int b = 1; b <= kBandCount; ++b) {
       const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
-      v["mcnemar"][fmt::format("S-{}", b)] = {{"only_untuned", m.only_before},
-                                              {"only_tuned", m.only_after},
-                                              {"p_value", m.p_value}};
+      v["mcnemar"][BandKey(b)] = {{"only_untuned", m.only_before},
+                                  {"only_tuned", m.only_after},
+                                  {"p_value", m.p_value}};
     }
     j["validation"] = v;
   }

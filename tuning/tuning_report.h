@@ -26,7 +26,7 @@ struct TuningResults {
   std::optional<EvaluationRecord> baseline_final_train, tuned_final_train;
   std::optional<EvaluationRecord> baseline_validation, tuned_validation;
   int threads = 1;
-  double wall_seconds = 0.0;       // this session
+  double wall_seconds = 0.0;        // this session
   double validation_seconds = 0.0;  // recorded wall time of the validation
 };
 

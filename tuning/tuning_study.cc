@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <optional>
 
 #include "sim/config_io.h"
 #include "sim/monte_carlo.h"
@@ -31,12 +32,13 @@ nlohmann::json JournalHeader(const TuningPlan& plan) {
   h["config_toml"] = DumpConfigToml(plan.config);
   nlohmann::json parameters = nlohmann::json::array();
   for (const Parameter& p : plan.space.parameters()) {
-    parameters.push_back({{"key", p.key},
-                          {"lo", p.lo},
-                          {"hi", p.hi},
-                          {"scale", kSearchScaleNames[static_cast<int>(p.scale)]},
-                          {"integer", p.integer},
-                          {"start", p.start}});
+    parameters.push_back(
+        {{"key", p.key},
+         {"lo", p.lo},
+         {"hi", p.hi},
+         {"scale", kSearchScaleNames[static_cast<int>(p.scale)]},
+         {"integer", p.integer},
+         {"start", p.start}});
   }
   h["parameters"] = parameters;
   h["objective"] = plan.objective.ToString();
@@ -110,6 +112,19 @@ Status TuningStudy::Prepare(bool& bad_input) {
         "as the interrupted study",
         request_.out_dir.string(), key, was, is));
   }
+  // The parameter space and the objective come from the code's
+  // declarations as well as the config: a rebuild may change them.
+  const nlohmann::json expected = JournalHeader(request_.plan);
+  for (const char* part :
+       {"parameters", "objective", "training", "validation"}) {
+    if (header.value(part, nlohmann::json()) != expected[part]) {
+      return Status::Error(fmt::format(
+          "--resume {}: the journal's {} differ from this build's: {} was {} "
+          "and is now {}",
+          request_.out_dir.string(), part, part,
+          header.value(part, nlohmann::json()).dump(), expected[part].dump()));
+    }
+  }
   long long searched = 0;
   for (const EvaluationRecord& r : recorded_) searched += r.phase == "search";
   const TuningOptions& was_tuning = recorded.tuning;
@@ -131,6 +146,7 @@ Status TuningStudy::Prepare(bool& bad_input) {
         request_.out_dir.string()));
   }
   bad_input = false;
+  if (Status s = journal_.PrepareAppend(); !s.ok()) return s;
   const std::string build = BuildAndHostInfo()["git"];
   if (header.value("build", build) != build && request_.callbacks.on_message) {
     request_.callbacks.on_message(fmt::format(
@@ -158,8 +174,8 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
                        const std::string& label,
                        const std::string& validation_dir) -> Evaluator {
     const CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
-    return [&, base, set, label, validation_dir](
-               const std::vector<double>& physical) {
+    return [&, base, set, label,
+            validation_dir](const std::vector<double>& physical) {
       MonteCarloCallbacks mc;
       if (!label.empty() && cb.on_runs) {
         mc.on_progress = [&cb, label](long long done, long long total) {
@@ -194,24 +210,33 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   const std::vector<double> start = plan.space.StartPhysical();
   const bool search_settings = !plan.config.tuning.search_settings.empty();
   try {
-    say(fmt::format("baseline: the config's values on the {} training runs "
+    say(
+        fmt::format("baseline: the config's values on the {} training runs "
                     "(seed {})",
                     train_runs, train_seed));
-    results.baseline_train =
-        log.Fixed("baseline", "untuned", start,
-                  evaluator(plan.search_config, train_seed, train_runs,
-                            "baseline", ""));
-    say(fmt::format("search: {} over {} parameter(s), budget {} evaluations of "
+    results.baseline_train = log.Fixed(
+        "baseline", "untuned", start,
+        evaluator(plan.search_config, train_seed, train_runs, "baseline", ""));
+    say(
+        fmt::format("search: {} over {} parameter(s), budget {} evaluations of "
                     "{} runs",
                     plan.search.nlopt.algorithm, plan.space.size(),
                     plan.search.nlopt.max_evaluations, train_runs));
     SearchCallbacks search_cb;
     search_cb.on_evaluation = cb.on_evaluation;
     search_cb.stop_requested = cb.stop_requested;
-    results.search = RunSearch(
-        plan.space, plan.search,
-        evaluator(plan.search_config, train_seed, train_runs, "", ""), log,
-        search_cb);
+    // The search usually starts at the config's values, which the baseline
+    // has just flown on the same runs with the same settings.
+    const Evaluator train =
+        evaluator(plan.search_config, train_seed, train_runs, "", "");
+    const EvaluationRecord& baseline = results.baseline_train;
+    const Evaluator search_evaluator = [&](const std::vector<double>& x) {
+      if (x == start)
+        return Evaluation{baseline.objective, baseline.terms, baseline.details};
+      return train(x);
+    };
+    results.search =
+        RunSearch(plan.space, plan.search, search_evaluator, log, search_cb);
     const SearchResult& search = results.search;
     results.tuned_is_baseline =
         search.best < 0 ||
@@ -223,38 +248,68 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
             : search.evaluations[static_cast<std::size_t>(search.best)];
     results.interrupted = search.interrupted;
 
-    if (!results.interrupted) {
-      const std::vector<double> tuned = results.tuned_train.physical;
-      if (search_settings) {
-        say("training runs with the config as is (without "
-            "tuning.search_settings)");
-        results.baseline_final_train = log.Fixed(
-            "final_train", "untuned", start,
-            evaluator(plan.config, train_seed, train_runs, "untuned (train)",
-                      ""));
-        results.tuned_final_train = log.Fixed(
-            "final_train", "tuned", tuned,
-            evaluator(plan.config, train_seed, train_runs, "tuned (train)",
-                      ""));
+    // The evaluations after the search; Ctrl-C stops before any that is not
+    // already in the journal.
+    auto fixed =
+        [&](const std::string& phase, const std::string& label,
+            const std::vector<double>& x,
+            const Evaluator& evaluate) -> std::optional<EvaluationRecord> {
+      if (results.interrupted) return std::nullopt;
+      if (!log.HasFixed(phase, label, x) && cb.stop_requested &&
+          cb.stop_requested()) {
+        results.interrupted = true;
+        return std::nullopt;
       }
-      const long long vseed = plan.config.tuning.validation_seed;
-      const long long vruns = plan.config.tuning.validation_runs;
-      say(fmt::format("validation: untuned and tuned parameters on {} held-out "
-                      "runs (seed {})",
+      return log.Fixed(phase, label, x, evaluate);
+    };
+    const std::vector<double> tuned = results.tuned_train.physical;
+    if (search_settings && !results.interrupted) {
+      say("training runs with the config as is (without "
+          "tuning.search_settings)");
+      results.baseline_final_train =
+          fixed("final_train", "untuned", start,
+                evaluator(plan.config, train_seed, train_runs,
+                          "untuned (train)", ""));
+      results.tuned_final_train = fixed(
+          "final_train", "tuned", tuned,
+          evaluator(plan.config, train_seed, train_runs, "tuned (train)", ""));
+    }
+    const long long vseed = plan.config.tuning.validation_seed;
+    const long long vruns = plan.config.tuning.validation_runs;
+    if (!results.interrupted) {
+      say(
+          fmt::format("validation: untuned and tuned parameters on {} "
+                      "held-out runs (seed {})",
                       vruns, vseed));
-      results.baseline_validation = log.Fixed(
-          "validation", "untuned", start,
-          evaluator(plan.config, vseed, vruns, "untuned (validation)",
-                    "untuned"));
-      results.tuned_validation = log.Fixed(
-          "validation", "tuned", tuned,
-          evaluator(plan.config, vseed, vruns, "tuned (validation)",
-                    "tuned"));
+    }
+    results.baseline_validation =
+        fixed("validation", "untuned", start,
+              evaluator(plan.config, vseed, vruns, "untuned (validation)",
+                        "untuned"));
+    results.tuned_validation = fixed(
+        "validation", "tuned", tuned,
+        evaluator(plan.config, vseed, vruns, "tuned (validation)", "tuned"));
+    if (results.interrupted) {
+      results.baseline_final_train.reset();
+      results.tuned_final_train.reset();
+      results.baseline_validation.reset();
+      results.tuned_validation.reset();
+    } else {
+      for (const auto* r :
+           {&*results.baseline_validation, &*results.tuned_validation}) {
+        if (r->details.contains("invalid")) {
+          return Status::Error(fmt::format(
+              "the {} parameters are not valid with the config as is (without "
+              "tuning.search_settings): {}",
+              r->label, r->details["invalid"].get<std::string>()));
+        }
+      }
       results.validation_seconds = results.baseline_validation->wall_seconds +
                                    results.tuned_validation->wall_seconds;
     }
   } catch (const JournalMismatch& e) {
-    return Status::Error(fmt::format("--resume {}: {}", out.string(), e.what()));
+    return Status::Error(
+        fmt::format("--resume {}: {}", out.string(), e.what()));
   } catch (const std::exception& e) {
     return Status::Error(e.what());
   }
@@ -263,13 +318,15 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
           .count();
 
   outcome.interrupted = results.interrupted;
-  outcome.evaluations = static_cast<long long>(results.search.evaluations.size());
+  outcome.evaluations =
+      static_cast<long long>(results.search.evaluations.size());
   outcome.replayed = results.search.replayed;
   outcome.report = TuningReportMarkdown(results, out.string());
   nlohmann::json summary = TuningSummaryJson(results);
   Status s = WriteFileAtomic(out / "report.md", outcome.report);
   if (s.ok()) s = WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  if (s.ok()) s = WriteFileAtomic(out / "tuned.toml", TunedOverlayToml(results));
+  if (s.ok())
+    s = WriteFileAtomic(out / "tuned.toml", TunedOverlayToml(results));
   if (s.ok()) {
     nlohmann::json manifest = MakeManifest(
         plan.config, request_.invocation, threads, started_utc_,

@@ -55,12 +55,15 @@ def main():
     if baseline:
         ax.axhline(baseline["objective"], color="C3", linestyle="--",
                    linewidth=1, label="untuned (training runs)")
-    tuned_index = min(range(len(value)), key=value.__getitem__)
     for label, color, marker in (("untuned", "C3", "s"), ("tuned", "C2", "*")):
         record = fixed.get(("validation", label))
-        if record:
-            x = index[tuned_index] if label == "tuned" else index[0]
-            ax.plot([x], [record["objective"]], marker, color=color,
+        if not record:
+            continue
+        # The tuned point is the search evaluation at its parameters (the
+        # first, the config's values, when nothing beat them).
+        x = next((r["index"] for r in search
+                  if r["physical"] == record["physical"]), index[0])
+        ax.plot([x], [record["objective"]], marker, color=color,
                     markersize=11 if marker == "*" else 7,
                     label=f"{label}, validation runs")
     ax.set_xlabel("search evaluation")

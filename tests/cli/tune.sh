@@ -32,11 +32,12 @@ expect_bad() {  # expect_bad "needle" args...
   fi
 }
 
-# A small, fast study: RK4, 16 training runs, 10 evaluations, 16 validation
-# runs with another seed.
+# A small, fast study: RK4, 16 training runs, 40 evaluations, 16 validation
+# runs with another seed; 2 threads unless said otherwise.
+evaluations=40
 small=(--runs 16 --seed 3 --set estimator.propagator=rk4
-       --set tuning.max_evaluations=10 --set tuning.validation_runs=16
-       --set tuning.validation_seed=4)
+       --set tuning.max_evaluations=$evaluations --set tuning.validation_runs=16
+       --set tuning.validation_seed=4 --threads 2)
 
 expect_bad "tuning.parameters: unknown key 'estimator.q_rnage'" \
   --set 'tuning.parameters=["estimator.q_rnage"]'
@@ -59,6 +60,8 @@ expect_bad "tuning.local_algorithm: G_MLSL_LDS is a multi-level algorithm" \
 expect_bad "needs derivatives" --set tuning.algorithm=LD_LBFGS
 expect_bad "tuning.max_evaluations: value 0 is out of range" \
   --set tuning.max_evaluations=0
+expect_bad "tuning.starts = 8: more local searches than tuning.max_evaluations" \
+  --set tuning.starts=8 --set tuning.max_evaluations=5
 expect_bad "tuning.validation_seed = 3 equals monte_carlo.seed" \
   --seed 3 --set tuning.validation_seed=3
 expect_bad "tuning.objective" --set 'tuning.objective="2 s1 + speed"'
@@ -133,6 +136,9 @@ wait_lines $pid 5 "$tmp/b/journal.jsonl"
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
 killed_at=$(($(wc -l <"$tmp/b/journal.jsonl") - 2))
+if ((killed_at >= evaluations)); then
+  fail "kill -9 came after the search had finished ($killed_at evaluations)"
+fi
 "$bin" tune "${small[@]}" --resume "$tmp/b" --quiet >/dev/null 2>"$tmp/err"
 status=$?
 if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$tmp/b/tuned.toml" &&
@@ -140,7 +146,8 @@ if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$tmp/b/tuned.toml" &&
   ok "kill -9 after $killed_at search evaluations + --resume: same journal and tuned.toml"
 else
   fail "kill -9 + resume: exit $status"; cat "$tmp/err"
-  diff <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/b/journal.jsonl") | head -5
+  diff <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/b/journal.jsonl") |
+    cut -c1-200 | head -6
 fi
 
 # Ctrl-C: stops after the evaluation in flight, exit 130, partial report.
@@ -150,11 +157,11 @@ wait_lines $pid 4 "$tmp/c/journal.jsonl"
 kill -INT $pid 2>/dev/null
 wait $pid
 status=$?
+stopped_at=$(($(wc -l <"$tmp/c/journal.jsonl") - 2))
 if [[ $status -eq 130 ]] && grep -q "Interrupted" "$tmp/c/report.md" &&
-   grep -q "INTERRUPTED" "$tmp/c/tuned.toml" && [[ ! -e "$tmp/c/validation" ]]; then
-  ok "Ctrl-C: exit 130, partial report, no validation"
-elif [[ $status -eq 0 ]]; then
-  ok "Ctrl-C arrived after the study had finished (nothing to check)"
+   grep -q "INTERRUPTED" "$tmp/c/tuned.toml" && [[ ! -e "$tmp/c/validation" ]] &&
+   ((stopped_at < evaluations)); then
+  ok "Ctrl-C after $stopped_at evaluations: exit 130, partial report, no validation"
 else
   fail "Ctrl-C: exit $status"; cat "$tmp/c.stderr"
 fi
@@ -167,8 +174,10 @@ else
   fail "Ctrl-C + resume: exit $status"; cat "$tmp/err"
 fi
 
-# One thread: the same evaluations (the header records the thread count).
-"$bin" tune "${small[@]}" --threads 1 --out "$tmp/d" --quiet >/dev/null 2>&1
+# One thread: the same evaluations (the header's config records the thread
+# count, so it is left out of the comparison).
+"$bin" tune "${small[@]:0:${#small[@]}-2}" --threads 1 --out "$tmp/d" --quiet \
+  >/dev/null 2>&1
 if cmp -s <(strip_timing "$tmp/a/journal.jsonl" | tail -n +2) \
           <(strip_timing "$tmp/d/journal.jsonl" | tail -n +2) &&
    cmp -s "$tmp/a/tuned.toml" "$tmp/d/tuned.toml"; then

@@ -24,16 +24,15 @@ TEST(Candidate, ObjectiveIsBitIdenticalOnOneAndTwoThreads) {
   EXPECT_EQ(one.terms, two.terms);
   EXPECT_EQ(one.details.dump(), two.details.dump());
   // And it is a function of the point: another point, another value.
-  const Evaluation start =
-      EvaluateCandidate(plan, plan.config, plan.space.StartPhysical(), {7, 24, 2});
+  const Evaluation start = EvaluateCandidate(
+      plan, plan.config, plan.space.StartPhysical(), {7, 24, 2});
   EXPECT_NE(start.objective, one.objective);
 }
 
 TEST(Candidate, KeepsPerRunFlagsForThePairedTest) {
   const TuningPlan plan = SmallPlan();
-  const Evaluation e = EvaluateCandidate(plan, plan.config,
-                                         plan.space.StartPhysical(),
-                                         {3, 12, 0, true});
+  const Evaluation e = EvaluateCandidate(
+      plan, plan.config, plan.space.StartPhysical(), {3, 12, 0, true});
   const std::string flags = e.details["success_flags"]["S-5"];
   EXPECT_EQ(flags.size(), 12u);
   long long ones = 0;

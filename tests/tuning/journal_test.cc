@@ -8,47 +8,23 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
+#include "tests/tuning/test_support.h"
 #include "tuning/search.h"
 
 namespace avoidlab {
 namespace {
 
-std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("avoidlab_journal_test_" + name + "_" +
-                    std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string Read(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::FakeClock;
+using testing::FreshDirectory;
+using testing::MakeParameter;
+using testing::ReadFile;
 
 ParameterSpace Space() {
-  Parameter x;
-  x.key = "x";
-  x.lo = -2.0;
-  x.hi = 2.0;
-  x.start = -1.2;
-  Parameter y = x;
-  y.key = "y";
-  y.lo = -1.0;
-  y.hi = 3.0;
-  y.start = 1.0;
-  Parameter q = x;
-  q.key = "q";
-  q.lo = 1e-6;
-  q.hi = 1.0;
-  q.scale = SearchScale::kLog;
-  q.start = 1e-2;
-  return ParameterSpace::FromParameters({x, y, q});
+  return ParameterSpace::FromParameters(
+      {MakeParameter("x", -2.0, 2.0, SearchScale::kLinear, -1.2),
+       MakeParameter("y", -1.0, 3.0, SearchScale::kLinear, 1.0),
+       MakeParameter("q", 1e-6, 1.0, SearchScale::kLog, 1e-2)});
 }
 
 // Rosenbrock plus a log-scale bowl, with terms and details like a study's.
@@ -63,40 +39,37 @@ Evaluation Objective(const std::vector<double>& p) {
   return e;
 }
 
-SearchOptions Options(const std::string& algorithm) {
+// "ALGORITHM" or "ALGORITHM*k" for k local searches.
+SearchOptions Options(const std::string& spec) {
   SearchOptions o;
-  o.nlopt.algorithm = algorithm;
+  const std::size_t star = spec.find('*');
+  o.nlopt.algorithm = spec.substr(0, star);
+  o.starts = star == std::string::npos ? 1 : std::stoi(spec.substr(star + 1));
   o.nlopt.max_evaluations = 40;
   o.nlopt.random_seed = 7;
   EXPECT_TRUE(CheckNloptSettings(o.nlopt, 3, o.kind).ok());
   return o;
 }
 
-// A fake clock: every evaluation takes 0.25 s.
-Clock FakeClock() {
-  auto now = std::make_shared<double>(0.0);
-  return [now] { return *now += 0.125; };
-}
-
 std::string Uninterrupted(const std::filesystem::path& dir,
                           const std::string& algorithm, SearchResult& result) {
   Journal journal;
   EXPECT_TRUE(journal.Create(dir / "journal.jsonl", {{"type", "header"}}).ok());
-  EvaluationLog log(&journal, {}, FakeClock());
+  EvaluationLog log(&journal, {}, FakeClock(0.125));
   log.Fixed("baseline", "untuned", Space().StartPhysical(), Objective);
   result = RunSearch(Space(), Options(algorithm), Objective, log, {});
   log.Fixed("validation", "tuned",
             result.evaluations[static_cast<std::size_t>(result.best)].physical,
             Objective);
-  return Read(dir / "journal.jsonl");
+  return ReadFile(dir / "journal.jsonl");
 }
 
 class ResumeAfterKill : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
   const std::string algorithm = GetParam();
-  const auto dir_a = TempDir("a");
-  const auto dir_b = TempDir("b");
+  const auto dir_a = FreshDirectory("a");
+  const auto dir_b = FreshDirectory("b");
   SearchResult a;
   const std::string journal_a = Uninterrupted(dir_a, algorithm, a);
 
@@ -106,8 +79,9 @@ TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
     {
       std::filesystem::remove(dir_b / "journal.jsonl");
       Journal journal;
-      ASSERT_TRUE(journal.Create(dir_b / "journal.jsonl", {{"type", "header"}}).ok());
-      EvaluationLog log(&journal, {}, FakeClock());
+      ASSERT_TRUE(
+          journal.Create(dir_b / "journal.jsonl", {{"type", "header"}}).ok());
+      EvaluationLog log(&journal, {}, FakeClock(0.125));
       log.Fixed("baseline", "untuned", Space().StartPhysical(), Objective);
       int n = 0;
       const Evaluator dies = [&](const std::vector<double>& p) {
@@ -121,26 +95,30 @@ TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
         RunSearch(Space(), Options(algorithm), dies, log, {});
       }
     }
-    std::ofstream(dir_b / "journal.jsonl", std::ios::app) << R"({"type":"evaluation","pha)";
+    std::ofstream(dir_b / "journal.jsonl", std::ios::app)
+        << R"({"type":"evaluation","pha)";
 
     Journal journal;
     nlohmann::json header;
     std::vector<EvaluationRecord> records;
     ASSERT_TRUE(journal.Open(dir_b / "journal.jsonl", header, records).ok());
+    ASSERT_TRUE(journal.PrepareAppend().ok());
     EXPECT_EQ(records.size(), static_cast<std::size_t>(k + 1));
-    EvaluationLog log(&journal, records, FakeClock());
+    EvaluationLog log(&journal, records, FakeClock(0.125));
     log.Fixed("baseline", "untuned", Space().StartPhysical(), Objective);
     int fresh = 0;
     const Evaluator counted = [&](const std::vector<double>& p) {
       ++fresh;
       return Objective(p);
     };
-    const SearchResult b = RunSearch(Space(), Options(algorithm), counted, log, {});
+    const SearchResult b =
+        RunSearch(Space(), Options(algorithm), counted, log, {});
     log.Fixed("validation", "tuned",
-              b.evaluations[static_cast<std::size_t>(b.best)].physical, Objective);
+              b.evaluations[static_cast<std::size_t>(b.best)].physical,
+              Objective);
     EXPECT_EQ(b.replayed, k);
     EXPECT_EQ(fresh, 40 - k) << "finished evaluations are not re-run";
-    EXPECT_EQ(Read(dir_b / "journal.jsonl"), journal_a) << "k = " << k;
+    EXPECT_EQ(ReadFile(dir_b / "journal.jsonl"), journal_a) << "k = " << k;
     EXPECT_EQ(b.best, a.best);
     EXPECT_EQ(b.stop_reason, a.stop_reason);
   }
@@ -150,19 +128,68 @@ TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, ResumeAfterKill,
                          ::testing::Values("LN_BOBYQA", "LN_SBPLX",
-                                           "GN_CRS2_LM", "GN_DIRECT_L"));
+                                           "LN_NELDERMEAD*3", "GN_CRS2_LM",
+                                           "GN_DIRECT_L"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name) {
+                             if (c == '*') c = '_';
+                           }
+                           return name;
+                         });
 
 TEST(Journal, ReplayOfAnotherSearchIsRefused) {
-  const auto dir = TempDir("mismatch");
+  const auto dir = FreshDirectory("mismatch");
   SearchResult a;
   Uninterrupted(dir, "LN_BOBYQA", a);
   Journal journal;
   nlohmann::json header;
   std::vector<EvaluationRecord> records;
   ASSERT_TRUE(journal.Open(dir / "journal.jsonl", header, records).ok());
-  EvaluationLog log(&journal, records, FakeClock());
+  EvaluationLog log(&journal, records, FakeClock(0.125));
   EXPECT_THROW(RunSearch(Space(), Options("LN_SBPLX"), Objective, log, {}),
                JournalMismatch);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Journal, AJournalWithMoreSearchEvaluationsIsRefused) {
+  const auto dir = FreshDirectory("longer");
+  SearchResult a;
+  Uninterrupted(dir, "LN_BOBYQA", a);
+  Journal journal;
+  nlohmann::json header;
+  std::vector<EvaluationRecord> records;
+  ASSERT_TRUE(journal.Open(dir / "journal.jsonl", header, records).ok());
+  EvaluationLog log(&journal, records, FakeClock(0.125));
+  SearchOptions shorter = Options("LN_BOBYQA");
+  shorter.nlopt.max_evaluations = 30;
+  EXPECT_THROW(RunSearch(Space(), shorter, Objective, log, {}),
+               JournalMismatch);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Journal, OpenDoesNotChangeTheFileAndLocksIt) {
+  const auto dir = FreshDirectory("lock");
+  SearchResult a;
+  const std::string text = Uninterrupted(dir, "LN_BOBYQA", a) + "{\"torn";
+  std::ofstream(dir / "journal.jsonl", std::ios::app) << "{\"torn";
+  {
+    Journal journal;
+    nlohmann::json header;
+    std::vector<EvaluationRecord> records;
+    ASSERT_TRUE(journal.Open(dir / "journal.jsonl", header, records).ok());
+    EXPECT_EQ(ReadFile(dir / "journal.jsonl"), text)
+        << "a refused resume changes nothing";
+    Journal second;
+    const Status busy = second.Open(dir / "journal.jsonl", header, records);
+    EXPECT_FALSE(busy.ok());
+    EXPECT_NE(busy.reason().find("in use"), std::string::npos) << busy.reason();
+    ASSERT_TRUE(journal.PrepareAppend().ok());
+    EXPECT_EQ(ReadFile(dir / "journal.jsonl") + "{\"torn", text);
+  }
+  Journal fresh;
+  EXPECT_FALSE(fresh.Create(dir / "journal.jsonl", {{"type", "header"}}).ok())
+      << "Create never overwrites";
   std::filesystem::remove_all(dir);
 }
 
@@ -178,9 +205,9 @@ TEST(Journal, RecordsRoundTripExactly) {
   r.details = {{"runs", 100}};
   r.wall_seconds = 1.5;
   EvaluationRecord back;
-  ASSERT_TRUE(EvaluationRecord::FromJson(
-                  nlohmann::json::parse(r.ToJson().dump()), back)
-                  .ok());
+  ASSERT_TRUE(
+      EvaluationRecord::FromJson(nlohmann::json::parse(r.ToJson().dump()), back)
+          .ok());
   EXPECT_EQ(back.unit, r.unit);
   EXPECT_EQ(back.physical, r.physical);
   EXPECT_EQ(back.objective, r.objective);
@@ -188,12 +215,14 @@ TEST(Journal, RecordsRoundTripExactly) {
 }
 
 TEST(Journal, OpenRejectsWhatIsNotAJournal) {
-  const auto dir = TempDir("bad");
+  const auto dir = FreshDirectory("bad");
   std::ofstream(dir / "empty.jsonl") << "";
-  std::ofstream(dir / "noheader.jsonl") << R"({"type":"evaluation"})" << "\n";
-  std::ofstream(dir / "garbage.jsonl") << R"({"type":"header"})" << "\nnot json\n";
-  for (const char* name : {"empty.jsonl", "noheader.jsonl", "garbage.jsonl",
-                           "missing.jsonl"}) {
+  std::ofstream(dir / "noheader.jsonl") << R"({"type":"evaluation"})"
+                                        << "\n";
+  std::ofstream(dir / "garbage.jsonl") << R"({"type":"header"})"
+                                       << "\nnot json\n";
+  for (const char* name :
+       {"empty.jsonl", "noheader.jsonl", "garbage.jsonl", "missing.jsonl"}) {
     Journal journal;
     nlohmann::json header;
     std::vector<EvaluationRecord> records;

@@ -7,7 +7,8 @@
 namespace avoidlab {
 namespace {
 
-EpisodeResult Outcome(double ratio, double miss, RunStatus status = RunStatus::kOk) {
+EpisodeResult Outcome(double ratio, double miss,
+                      RunStatus status = RunStatus::kOk) {
   EpisodeResult r;
   r.status = status;
   r.destination_miss = miss;
@@ -70,8 +71,8 @@ TEST(Objective, SurrogateIsZeroOnTheSphereOneAtContactAndMonotone) {
   EXPECT_DOUBLE_EQ(TermLoss("surrogate", {Outcome(1.0, 0.0)}), 0.0);
   // Touching the obstacle: closeness 1, miss 0 -> (1 + 0) / 2.
   EXPECT_DOUBLE_EQ(TermLoss("surrogate", {Outcome(0.0, 0.0)}), 0.5);
-  EXPECT_DOUBLE_EQ(TermLoss("surrogate", {Outcome(1.0, 0.0, RunStatus::kFailed)}),
-                   1.0);
+  EXPECT_DOUBLE_EQ(
+      TermLoss("surrogate", {Outcome(1.0, 0.0, RunStatus::kFailed)}), 1.0);
   double last = -1.0;
   for (double ratio = 1.0; ratio >= 0.0; ratio -= 0.05) {
     const double v = TermLoss("surrogate", {Outcome(ratio, 0.0)});
@@ -89,8 +90,8 @@ TEST(Objective, SurrogateIsZeroOnTheSphereOneAtContactAndMonotone) {
 TEST(Objective, ValueIsTheWeightedSum) {
   Objective o;
   ASSERT_TRUE(Objective::Parse("3 s1 + 2 failure_rate", 1, "k", o).ok());
-  const std::vector<EpisodeResult> runs = {Outcome(1.0, 0.0),
-                                           Outcome(1.0, 0.0, RunStatus::kFailed)};
+  const std::vector<EpisodeResult> runs = {
+      Outcome(1.0, 0.0), Outcome(1.0, 0.0, RunStatus::kFailed)};
   const ObjectiveValue v = o.Evaluate(runs);
   EXPECT_DOUBLE_EQ(v.value, 3 * 0.5 + 2 * 0.5);
   ASSERT_EQ(v.terms.size(), 2u);

@@ -6,20 +6,14 @@
 
 #include "sim/config_access.h"
 #include "sim/config_io.h"
+#include "tests/tuning/test_support.h"
 
 namespace avoidlab {
 namespace {
 
 Parameter Make(double lo, double hi, SearchScale scale, bool integer,
                double start) {
-  Parameter p;
-  p.key = "test.x";
-  p.lo = lo;
-  p.hi = hi;
-  p.scale = scale;
-  p.integer = integer;
-  p.start = start;
-  return p;
+  return testing::MakeParameter("test.x", lo, hi, scale, start, integer);
 }
 
 TEST(Parameter, LinearRoundTrips) {
@@ -86,7 +80,8 @@ TEST(ParameterSpace, DefaultSpaceOfTheSphericalEkf) {
 
 TEST(ParameterSpace, DefaultSpaceFollowsTheConfiguredEstimator) {
   Config c;
-  c.estimator.obstacles = c.estimator.destination = EstimatorKind::kCartesianEkf;
+  c.estimator.obstacles = c.estimator.destination =
+      EstimatorKind::kCartesianEkf;
   ParameterSpace space;
   ASSERT_TRUE(ParameterSpace::Build(c, space).ok());
   std::vector<std::string> keys;
@@ -117,9 +112,9 @@ TEST(ParameterSpace, ExplicitKeysOverridesAndIntegers) {
 // positive for log scale, and the built-in default inside them (the search
 // starts there).
 TEST(ParameterSpace, EveryDeclaredTunableIsSearchable) {
-  for (EstimatorKind kind : {EstimatorKind::kSphericalEkf,
-                             EstimatorKind::kCartesianEkf,
-                             EstimatorKind::kBatchSmoother}) {
+  for (EstimatorKind kind :
+       {EstimatorKind::kSphericalEkf, EstimatorKind::kCartesianEkf,
+        EstimatorKind::kBatchSmoother}) {
     Config c;
     c.estimator.obstacles = c.estimator.destination = kind;
     c.estimator.smoother.robust_loss = RobustLoss::kHuber;
@@ -155,15 +150,18 @@ TEST_P(ParameterSpaceErrors, NameTheKeyAndSayWhy) {
   ParameterSpace space;
   const Status s = ParameterSpace::Build(c, space);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.reason().find(GetParam().needle), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find(GetParam().needle), std::string::npos)
+      << s.reason();
 }
 
 INSTANTIATE_TEST_SUITE_P(
     All, ParameterSpaceErrors,
     ::testing::Values(
-        BadSpace{"Unknown", {R"(tuning.parameters=["estimator.q_rnage"])"},
+        BadSpace{"Unknown",
+                 {R"(tuning.parameters=["estimator.q_rnage"])"},
                  "unknown key 'estimator.q_rnage'"},
-        BadSpace{"NotTunable", {R"(tuning.parameters=["sim.dt"])"},
+        BadSpace{"NotTunable",
+                 {R"(tuning.parameters=["sim.dt"])"},
                  "'sim.dt' is not tunable"},
         BadSpace{"DoesNotApply",
                  {R"(tuning.parameters=["estimator.cartesian.q_position"])"},
@@ -173,23 +171,27 @@ INSTANTIATE_TEST_SUITE_P(
                   "tuning.bounds.estimator.a1.hi=0.5"},
                  "tuning.bounds.estimator.a1: search bounds log [5, 0.5] are "
                  "inverted"},
-        BadSpace{"OutsideValidity", {"tuning.bounds.estimator.delta.hi=1.5"},
+        BadSpace{"OutsideValidity",
+                 {"tuning.bounds.estimator.delta.hi=1.5"},
                  "leave the allowed range (0, 1)"},
         BadSpace{"LogNotPositive",
                  {"tuning.bounds.estimator.q_range.lo=0"},
                  "log scale needs lo > 0"},
-        BadSpace{"Infinite", {"tuning.bounds.estimator.q_range.hi=inf"},
+        BadSpace{"Infinite",
+                 {"tuning.bounds.estimator.q_range.hi=inf"},
                  "must be finite"},
         BadSpace{"NotSearched",
                  {"tuning.bounds.guidance.n_g.lo=2"},
                  "'guidance.n_g' is not one of the searched parameters"},
-        BadSpace{"StartOutside", {"estimator.q_range=0"},
+        BadSpace{"StartOutside",
+                 {"estimator.q_range=0"},
                  "estimator.q_range: the config's value 0"},
         BadSpace{"IntegerBounds",
                  {R"(tuning.parameters=["track.update_every"])",
                   "tuning.bounds.track.update_every.hi=2.5"},
                  "must be whole numbers"},
-        BadSpace{"Empty", {"tuning.parameters=[]"}, "tuning.parameters: empty"}),
+        BadSpace{
+            "Empty", {"tuning.parameters=[]"}, "tuning.parameters: empty"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(ConfigAccess, TypedSetAgreesWithSetFlag) {
@@ -227,7 +229,9 @@ TEST(ConfigAccess, RejectsLikeTheSetFlag) {
     EXPECT_EQ(DumpConfigToml(typed), DumpConfigToml(Config{}));
   }
   Config c;
-  EXPECT_NE(SetNumber(c, "track.update_every", 2.5).reason().find("expected an integer"),
+  EXPECT_NE(SetNumber(c, "track.update_every", 2.5)
+                .reason()
+                .find("expected an integer"),
             std::string::npos);
   EXPECT_NE(SetNumber(c, "estimator.q_rnage", 1.0).reason().find("unknown key"),
             std::string::npos);

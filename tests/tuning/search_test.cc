@@ -8,19 +8,12 @@
 
 #include <cmath>
 
+#include "tests/tuning/test_support.h"
+
 namespace avoidlab {
 namespace {
 
-Parameter Make(std::string key, double lo, double hi, SearchScale scale,
-               double start) {
-  Parameter p;
-  p.key = std::move(key);
-  p.lo = lo;
-  p.hi = hi;
-  p.scale = scale;
-  p.start = start;
-  return p;
-}
+using testing::MakeParameter;
 
 Evaluator Synthetic(double (*f)(const std::vector<double>&)) {
   return [f](const std::vector<double>& x) {
@@ -51,7 +44,8 @@ SearchResult Minimise(const ParameterSpace& space, const std::string& algorithm,
   options.nlopt.max_evaluations = budget;
   options.nlopt.xtol_rel = 0.0;
   options.nlopt.initial_step = 0.1;
-  const Status s = CheckNloptSettings(options.nlopt, space.size(), options.kind);
+  const Status s =
+      CheckNloptSettings(options.nlopt, space.size(), options.kind);
   EXPECT_TRUE(s.ok()) << s.reason();
   EvaluationLog log(nullptr, {}, SteadyClock());
   return RunSearch(space, options, f, log, {});
@@ -59,14 +53,14 @@ SearchResult Minimise(const ParameterSpace& space, const std::string& algorithm,
 
 ParameterSpace LogSpace() {
   return ParameterSpace::FromParameters(
-      {Make("q", 1e-8, 1.0, SearchScale::kLog, 0.1),
-       Make("k", 1e-2, 1e3, SearchScale::kLog, 100.0)});
+      {MakeParameter("q", 1e-8, 1.0, SearchScale::kLog, 0.1),
+       MakeParameter("k", 1e-2, 1e3, SearchScale::kLog, 100.0)});
 }
 
 ParameterSpace RosenbrockSpace() {
   return ParameterSpace::FromParameters(
-      {Make("x", -2.0, 2.0, SearchScale::kLinear, -1.2),
-       Make("y", -1.0, 3.0, SearchScale::kLinear, 1.0)});
+      {MakeParameter("x", -2.0, 2.0, SearchScale::kLinear, -1.2),
+       MakeParameter("y", -1.0, 3.0, SearchScale::kLinear, 1.0)});
 }
 
 const std::vector<double>& Best(const SearchResult& r) {
@@ -74,8 +68,8 @@ const std::vector<double>& Best(const SearchResult& r) {
 }
 
 TEST(Search, LocalFindsTheShiftedQuadraticInLogScale) {
-  const SearchResult r =
-      Minimise(LogSpace(), "LN_BOBYQA", "", 200, Synthetic(ShiftedLogQuadratic));
+  const SearchResult r = Minimise(LogSpace(), "LN_BOBYQA", "", 200,
+                                  Synthetic(ShiftedLogQuadratic));
   EXPECT_NEAR(std::log10(Best(r)[0]), -3.0, 1e-4);
   EXPECT_NEAR(Best(r)[1], 5.0, 5.0 * 1e-4);
   EXPECT_EQ(r.evaluations.front().physical, (std::vector<double>{0.1, 100.0}))
@@ -121,17 +115,17 @@ TEST(Search, NeverExceedsTheBudget) {
   // DIRECT finishes its sweep past NLopt's maxeval; CRS2 fills its
   // population: the driver stops both at the budget.
   for (const char* algorithm : {"GN_DIRECT", "GN_DIRECT_L", "GN_CRS2_LM"}) {
-    const SearchResult r = Minimise(RosenbrockSpace(), algorithm, "", 13,
-                                    Synthetic(Rosenbrock));
+    const SearchResult r =
+        Minimise(RosenbrockSpace(), algorithm, "", 13, Synthetic(Rosenbrock));
     EXPECT_EQ(r.evaluations.size(), 13u) << algorithm;
   }
 }
 
 TEST(Search, StochasticAlgorithmsRepeatExactly) {
-  const SearchResult a = Minimise(RosenbrockSpace(), "GN_CRS2_LM", "", 200,
-                                  Synthetic(Rosenbrock));
-  const SearchResult b = Minimise(RosenbrockSpace(), "GN_CRS2_LM", "", 200,
-                                  Synthetic(Rosenbrock));
+  const SearchResult a =
+      Minimise(RosenbrockSpace(), "GN_CRS2_LM", "", 200, Synthetic(Rosenbrock));
+  const SearchResult b =
+      Minimise(RosenbrockSpace(), "GN_CRS2_LM", "", 200, Synthetic(Rosenbrock));
   ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
   for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
     EXPECT_EQ(a.evaluations[i].unit, b.evaluations[i].unit) << i;
@@ -173,8 +167,7 @@ TEST(Search, StopsWhenAskedAndOnTheTimeBudget) {
   EXPECT_EQ(r.stop_reason, "interrupted");
 
   // Every evaluation takes 1 s on this clock; 3.5 s of budget: 4 of them.
-  double now = 0.0;
-  EvaluationLog timed(nullptr, {}, [&now] { return now += 1.0; });
+  EvaluationLog timed(nullptr, {}, testing::FakeClock(1.0));
   options.max_time = 3.5;
   const SearchResult t =
       RunSearch(RosenbrockSpace(), options, Synthetic(Rosenbrock), timed, {});
@@ -218,7 +211,8 @@ TEST_P(NloptSettingsErrors, AreRejectedBeforeAnyEvaluation) {
   AlgorithmKind kind;
   const Status st = CheckNloptSettings(s, GetParam().n, kind);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.reason().find(GetParam().needle), std::string::npos) << st.reason();
+  EXPECT_NE(st.reason().find(GetParam().needle), std::string::npos)
+      << st.reason();
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -15,8 +15,9 @@ TEST(TuningPlan, TheDefaultConfigPlansTheSphericalEkfSearch) {
   ASSERT_TRUE(s.ok()) << s.reason();
   EXPECT_EQ(plan.space.size(), 9);
   EXPECT_EQ(plan.search.kind, AlgorithmKind::kLocal);
-  EXPECT_EQ(plan.objective.ToString(), "3 s1 + 1 s2 + 1 s3 + 1 s4 + 1 s5 + 2 "
-                                       "failure_rate + 1 surrogate");
+  EXPECT_EQ(plan.objective.ToString(),
+            "3 s1 + 1 s2 + 1 s3 + 1 s4 + 1 s5 + 2 "
+            "failure_rate + 1 surrogate");
 }
 
 TEST(TuningPlan, SearchSettingsChangeOnlyTheSearchConfig) {
@@ -47,17 +48,21 @@ TEST_P(TuningPlanErrors, NameTheKey) {
   TuningPlan plan;
   const Status s = PlanTuning(c, plan);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.reason().find(GetParam().needle), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find(GetParam().needle), std::string::npos)
+      << s.reason();
 }
 
 INSTANTIATE_TEST_SUITE_P(
     All, TuningPlanErrors,
     ::testing::Values(
-        BadPlan{"UnknownParameter", {R"(tuning.parameters=["estimator.q"])"},
+        BadPlan{"UnknownParameter",
+                {R"(tuning.parameters=["estimator.q"])"},
                 "tuning.parameters: unknown key 'estimator.q'"},
-        BadPlan{"UnknownAlgorithm", {"tuning.algorithm=LN_FOO"},
+        BadPlan{"UnknownAlgorithm",
+                {"tuning.algorithm=LN_FOO"},
                 "tuning.algorithm: unknown NLopt algorithm \"LN_FOO\""},
-        BadPlan{"MultiLevelWithoutLocal", {"tuning.algorithm=G_MLSL_LDS"},
+        BadPlan{"MultiLevelWithoutLocal",
+                {"tuning.algorithm=G_MLSL_LDS"},
                 "tuning.local_algorithm"},
         BadPlan{"GlobalWithoutFiniteBounds",
                 {"tuning.algorithm=GN_DIRECT_L",
@@ -66,9 +71,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadPlan{"StartsWithGlobal",
                 {"tuning.algorithm=GN_CRS2_LM", "tuning.starts=3"},
                 "tuning.starts = 3"},
-        BadPlan{"UnknownTerm", {"tuning.objective=\"3 s1 + ace\""},
+        BadPlan{"UnknownTerm",
+                {"tuning.objective=\"3 s1 + ace\""},
                 "unknown term 'ace'"},
-        BadPlan{"ValidationOverlapsTraining", {"tuning.validation_seed=1"},
+        BadPlan{"ValidationOverlapsTraining",
+                {"tuning.validation_seed=1"},
                 "tuning.validation_seed = 1 equals monte_carlo.seed"},
         BadPlan{"SearchSettingOfASearchedKey",
                 {R"(tuning.search_settings=["estimator.a1=2"])"},

@@ -7,29 +7,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "sim/config_io.h"
+#include "tests/tuning/test_support.h"
 
 namespace avoidlab {
 namespace {
 
-std::string Read(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
 
 class TuningStudyTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = std::filesystem::temp_directory_path() /
-            ("avoidlab_study_test_" +
-             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(root_);
-  }
+  void SetUp() override { root_ = testing::FreshDirectory("study"); }
   void TearDown() override { std::filesystem::remove_all(root_); }
 
   static Config SmallConfig(int threads = 2) {
@@ -39,16 +28,12 @@ class TuningStudyTest : public ::testing::Test {
     c.tuning.max_evaluations = 8;
     c.tuning.validation_runs = 12;
     c.tuning.validation_seed = 99;
-    c.tuning.search_settings = {"estimator.propagator=rk4"};
-    c.estimator.propagator = PropagatorKind::kRk4;  // keep the test fast
-    c.estimator.rk4_substeps = 2;  // the config as is differs from the search
+    // Fast: RK4 everywhere; the search flies 1 sub-step, the config as is 2,
+    // so the final_train phase runs too.
+    c.estimator.propagator = PropagatorKind::kRk4;
+    c.estimator.rk4_substeps = 2;
+    c.tuning.search_settings = {"estimator.rk4_substeps=1"};
     return c;
-  }
-
-  // Every evaluation takes 0.5 s on this clock.
-  static Clock FakeClock() {
-    auto now = std::make_shared<double>(0.0);
-    return [now] { return *now += 0.25; };
   }
 
   Status Study(const Config& config, const std::string& dir, bool resume,
@@ -58,7 +43,7 @@ class TuningStudyTest : public ::testing::Test {
     request.out_dir = root_ / dir;
     request.resume = resume;
     request.callbacks = std::move(callbacks);
-    request.clock = FakeClock();
+    request.clock = testing::FakeClock(0.25);
     TuningStudy study(std::move(request));
     bool bad_input = false;
     if (Status s = study.Prepare(bad_input); !s.ok()) return s;
@@ -73,10 +58,10 @@ TEST_F(TuningStudyTest, ResumedAfterAKillWritesTheSameJournalAndOverlay) {
   ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
   ASSERT_FALSE(a.interrupted);
   EXPECT_EQ(a.evaluations, 8);
-  for (const char* file : {"journal.jsonl", "tuned.toml", "report.md",
-                           "summary.json", "manifest.json",
-                           "validation/tuned/runs.csv",
-                           "validation/untuned/runs.csv"}) {
+  for (const char* file :
+       {"journal.jsonl", "tuned.toml", "report.md", "summary.json",
+        "manifest.json", "validation/tuned/runs.csv",
+        "validation/untuned/runs.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(root_ / "a" / file)) << file;
   }
 
@@ -92,10 +77,12 @@ TEST_F(TuningStudyTest, ResumedAfterAKillWritesTheSameJournalAndOverlay) {
   TuneOutcome resumed;
   ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
   EXPECT_EQ(resumed.replayed, 3);
-  EXPECT_EQ(Read(root_ / "b" / "journal.jsonl"), Read(root_ / "a" / "journal.jsonl"));
-  EXPECT_EQ(Read(root_ / "b" / "tuned.toml"), Read(root_ / "a" / "tuned.toml"));
-  EXPECT_EQ(Read(root_ / "b" / "validation/tuned/runs.csv"),
-            Read(root_ / "a" / "validation/tuned/runs.csv"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "journal.jsonl"),
+            ReadFile(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
+            ReadFile(root_ / "a" / "tuned.toml"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "validation/tuned/runs.csv"),
+            ReadFile(root_ / "a" / "validation/tuned/runs.csv"));
 }
 
 TEST_F(TuningStudyTest, InterruptedStudyKeepsItsJournalAndResumes) {
@@ -110,21 +97,49 @@ TEST_F(TuningStudyTest, InterruptedStudyKeepsItsJournalAndResumes) {
   EXPECT_TRUE(b.interrupted);
   EXPECT_EQ(b.evaluations, 4);
   EXPECT_NE(b.report.find("Interrupted"), std::string::npos);
-  EXPECT_NE(Read(root_ / "b" / "tuned.toml").find("INTERRUPTED"), std::string::npos);
+  EXPECT_NE(ReadFile(root_ / "b" / "tuned.toml").find("INTERRUPTED"),
+            std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(root_ / "b" / "validation"));
 
   TuneOutcome resumed;
   ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
   EXPECT_FALSE(resumed.interrupted);
   EXPECT_EQ(resumed.replayed, 4);
-  EXPECT_EQ(Read(root_ / "b" / "journal.jsonl"), Read(root_ / "a" / "journal.jsonl"));
-  EXPECT_EQ(Read(root_ / "b" / "tuned.toml"), Read(root_ / "a" / "tuned.toml"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "journal.jsonl"),
+            ReadFile(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
+            ReadFile(root_ / "a" / "tuned.toml"));
 }
 
 // The journal after its header (which records the thread count).
 std::string Evaluations(const std::filesystem::path& journal) {
-  const std::string text = Read(journal);
+  const std::string text = ReadFile(journal);
   return text.substr(text.find('\n') + 1);
+}
+
+TEST_F(TuningStudyTest, CtrlCDuringTheValidationStopsThereAndResumes) {
+  TuneOutcome a;
+  ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
+  // Asked before each of the 8 search evaluations, then before each fixed
+  // evaluation after the search: stop before the second validation one.
+  int asked = 0;
+  TuneCallbacks ctrl_c;
+  ctrl_c.stop_requested = [&asked] { return ++asked > 8 + 3; };
+  TuneOutcome b;
+  ASSERT_TRUE(Study(SmallConfig(), "b", false, ctrl_c, b).ok());
+  EXPECT_TRUE(b.interrupted);
+  EXPECT_EQ(b.evaluations, 8);
+  EXPECT_NE(b.report.find("Interrupted"), std::string::npos);
+  const std::string partial = ReadFile(root_ / "b" / "journal.jsonl");
+  EXPECT_NE(partial.find(R"("label":"untuned","objective")"),
+            std::string::npos);
+  TuneOutcome resumed;
+  ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(ReadFile(root_ / "b" / "journal.jsonl"),
+            ReadFile(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
+            ReadFile(root_ / "a" / "tuned.toml"));
 }
 
 TEST_F(TuningStudyTest, OneAndTwoThreadsWriteTheSameJournal) {
@@ -134,13 +149,14 @@ TEST_F(TuningStudyTest, OneAndTwoThreadsWriteTheSameJournal) {
   const std::string evaluations = Evaluations(root_ / "one" / "journal.jsonl");
   EXPECT_GT(std::count(evaluations.begin(), evaluations.end(), '\n'), 10);
   EXPECT_EQ(evaluations, Evaluations(root_ / "two" / "journal.jsonl"));
-  EXPECT_EQ(Read(root_ / "one" / "tuned.toml"), Read(root_ / "two" / "tuned.toml"));
+  EXPECT_EQ(ReadFile(root_ / "one" / "tuned.toml"),
+            ReadFile(root_ / "two" / "tuned.toml"));
 }
 
 TEST_F(TuningStudyTest, ResumeRefusesAnotherConfigAndFreshRunsRefuseAJournal) {
   TuneOutcome a;
   ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
-  const std::string journal = Read(root_ / "a" / "journal.jsonl");
+  const std::string journal = ReadFile(root_ / "a" / "journal.jsonl");
 
   Config other = SmallConfig();
   other.estimator.q_range = 0.3;
@@ -163,13 +179,15 @@ TEST_F(TuningStudyTest, ResumeRefusesAnotherConfigAndFreshRunsRefuseAJournal) {
   ASSERT_TRUE(extended.ok()) << extended.reason();
   EXPECT_EQ(b.replayed, 8);
   EXPECT_EQ(b.evaluations, 10);
-  EXPECT_EQ(Read(root_ / "a" / "journal.jsonl").substr(0, journal.size()), journal);
+  EXPECT_EQ(ReadFile(root_ / "a" / "journal.jsonl").substr(0, journal.size()),
+            journal);
 
   Config fewer = SmallConfig();
   fewer.tuning.max_evaluations = 5;
   s = Study(fewer, "a", true, {}, b);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.reason().find("tuning.max_evaluations = 5 is below"), std::string::npos);
+  EXPECT_NE(s.reason().find("tuning.max_evaluations = 5 is below"),
+            std::string::npos);
 }
 
 }  // namespace
