@@ -119,6 +119,22 @@ else
   fail "resume mismatch: exit $status"; cat "$tmp/err"
 fi
 
+# Resumes the study in $tmp/$1 and checks it ends like the uninterrupted
+# one in $tmp/a: the same tuned.toml and journal (up to the timings).
+resume_matches() {
+  local dir="$tmp/$1" what="$2"
+  "$bin" tune "${small[@]}" --resume "$dir" --quiet >/dev/null 2>"$tmp/err"
+  local status=$?
+  if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$dir/tuned.toml" &&
+     cmp -s <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$dir/journal.jsonl"); then
+    ok "$what: same journal and tuned.toml"
+  else
+    fail "$what: exit $status"; cat "$tmp/err"
+    diff <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$dir/journal.jsonl") |
+      cut -c1-200 | head -6
+  fi
+}
+
 # Wait until the journal holds $2 lines or the process $1 ends.
 wait_lines() {
   local pid="$1" lines="$2" file="$3"
@@ -139,16 +155,7 @@ killed_at=$(($(wc -l <"$tmp/b/journal.jsonl") - 2))
 if ((killed_at >= evaluations)); then
   fail "kill -9 came after the search had finished ($killed_at evaluations)"
 fi
-"$bin" tune "${small[@]}" --resume "$tmp/b" --quiet >/dev/null 2>"$tmp/err"
-status=$?
-if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$tmp/b/tuned.toml" &&
-   cmp -s <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/b/journal.jsonl"); then
-  ok "kill -9 after $killed_at search evaluations + --resume: same journal and tuned.toml"
-else
-  fail "kill -9 + resume: exit $status"; cat "$tmp/err"
-  diff <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/b/journal.jsonl") |
-    cut -c1-200 | head -6
-fi
+resume_matches b "kill -9 after $killed_at search evaluations + --resume"
 
 # Ctrl-C: stops after the evaluation in flight, exit 130, partial report.
 "$bin" tune "${small[@]}" --out "$tmp/c" --quiet >"$tmp/c.stdout" 2>"$tmp/c.stderr" &
@@ -165,14 +172,7 @@ if [[ $status -eq 130 ]] && grep -q "Interrupted" "$tmp/c/report.md" &&
 else
   fail "Ctrl-C: exit $status"; cat "$tmp/c.stderr"
 fi
-"$bin" tune "${small[@]}" --resume "$tmp/c" --quiet >/dev/null 2>"$tmp/err"
-status=$?
-if [[ $status -eq 0 ]] && cmp -s "$tmp/a/tuned.toml" "$tmp/c/tuned.toml" &&
-   cmp -s <(strip_timing "$tmp/a/journal.jsonl") <(strip_timing "$tmp/c/journal.jsonl"); then
-  ok "Ctrl-C + --resume: same journal and tuned.toml"
-else
-  fail "Ctrl-C + resume: exit $status"; cat "$tmp/err"
-fi
+resume_matches c "Ctrl-C + --resume"
 
 # One thread: the same evaluations (the header's config records the thread
 # count, so it is left out of the comparison).

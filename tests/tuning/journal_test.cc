@@ -138,8 +138,9 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, ResumeAfterKill,
                            return name;
                          });
 
-TEST(Journal, ReplayOfAnotherSearchIsRefused) {
-  const auto dir = FreshDirectory("mismatch");
+// Replays the uninterrupted BOBYQA journal into another search: refused.
+void ExpectReplayRefused(const std::string& name, const SearchOptions& other) {
+  const auto dir = FreshDirectory(name);
   SearchResult a;
   Uninterrupted(dir, "LN_BOBYQA", a);
   Journal journal;
@@ -147,25 +148,18 @@ TEST(Journal, ReplayOfAnotherSearchIsRefused) {
   std::vector<EvaluationRecord> records;
   ASSERT_TRUE(journal.Open(dir / "journal.jsonl", header, records).ok());
   EvaluationLog log(&journal, records, FakeClock(0.125));
-  EXPECT_THROW(RunSearch(Space(), Options("LN_SBPLX"), Objective, log, {}),
-               JournalMismatch);
+  EXPECT_THROW(RunSearch(Space(), other, Objective, log, {}), JournalMismatch);
   std::filesystem::remove_all(dir);
 }
 
+TEST(Journal, ReplayOfAnotherSearchIsRefused) {
+  ExpectReplayRefused("mismatch", Options("LN_SBPLX"));
+}
+
 TEST(Journal, AJournalWithMoreSearchEvaluationsIsRefused) {
-  const auto dir = FreshDirectory("longer");
-  SearchResult a;
-  Uninterrupted(dir, "LN_BOBYQA", a);
-  Journal journal;
-  nlohmann::json header;
-  std::vector<EvaluationRecord> records;
-  ASSERT_TRUE(journal.Open(dir / "journal.jsonl", header, records).ok());
-  EvaluationLog log(&journal, records, FakeClock(0.125));
   SearchOptions shorter = Options("LN_BOBYQA");
   shorter.nlopt.max_evaluations = 30;
-  EXPECT_THROW(RunSearch(Space(), shorter, Objective, log, {}),
-               JournalMismatch);
-  std::filesystem::remove_all(dir);
+  ExpectReplayRefused("longer", shorter);
 }
 
 TEST(Journal, OpenDoesNotChangeTheFileAndLocksIt) {
