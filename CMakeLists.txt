@@ -8,6 +8,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(AVOIDLAB_WERROR "Treat compiler warnings as errors" OFF)
 option(AVOIDLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The sanitizer preset turns the command line (and its cli tests) and the
+# benchmarks off: it runs the unit tests only.
+option(AVOIDLAB_BUILD_APPS "Build the avoidlab command line" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -54,7 +57,9 @@ add_subdirectory(estimators)
 add_subdirectory(guidance)
 add_subdirectory(sim)
 add_subdirectory(tuning)
-add_subdirectory(apps)
+if(AVOIDLAB_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
 if(AVOIDLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)

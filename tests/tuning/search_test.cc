@@ -235,3 +235,43 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace avoidlab
+
+namespace avoidlab {
+namespace {
+
+// Every algorithm the documentation names runs through the driver and finds
+// the basin of the log-scale quadratic from the start (objective 7.4 there)
+// within 400 evaluations: within 0.1 of the minimum, about 0.3 decades.
+class EveryDocumentedAlgorithm : public ::testing::TestWithParam<const char*> {
+};
+
+TEST_P(EveryDocumentedAlgorithm, FindsTheBasin) {
+  const std::string spec = GetParam();
+  const std::size_t plus = spec.find('+');
+  const std::string algorithm = spec.substr(0, plus);
+  const std::string local =
+      plus == std::string::npos ? "" : spec.substr(plus + 1);
+  const SearchResult r = Minimise(LogSpace(), algorithm, local, 400,
+                                  Synthetic(ShiftedLogQuadratic));
+  ASSERT_GE(r.best, 0);
+  EXPECT_LE(r.evaluations.size(), 400u);
+  EXPECT_LT(r.evaluations[static_cast<std::size_t>(r.best)].objective, 0.1)
+      << spec;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Nlopt, EveryDocumentedAlgorithm,
+    ::testing::Values("LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD", "LN_COBYLA",
+                      "LN_NEWUOA_BOUND", "LN_PRAXIS", "GN_DIRECT",
+                      "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "GN_ESCH",
+                      "G_MLSL_LDS+LN_BOBYQA", "GN_MLSL_LDS+LN_SBPLX"),
+    [](const auto& info) {
+      std::string name = info.param;
+      for (char& c : name) {
+        if (c == '+') c = '_';
+      }
+      return name;
+    });
+
+}  // namespace
+}  // namespace avoidlab
