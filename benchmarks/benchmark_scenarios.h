@@ -28,7 +28,7 @@ const std::vector<Interval>& PrerunIntervals();
 
 // A manoeuvring approach (lateral acceleration) from ~90 m down to ~10 m
 // range: the hardest part of the flight envelope for the propagators
-// (NOTES 6: errors grow like dt^2 / r^2).
+// (docs/NOTES.md §6: errors grow like dt^2 / r^2).
 const std::vector<Interval>& CloseIntervals();
 
 // P after each interval from a CVODE reference at rtol 1e-12, atol 0

@@ -64,9 +64,9 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
                 {"weight_refresh", 1, 100,
                  "Passes per solve call (at least 1): freeze sigma(r) of eq "
                  "16-17 at the estimate, solve, refresh sigma from the new "
-                 "estimate, solve again (NOTES 5; sigma never varies inside a "
-                 "solve). Further passes are skipped once no sigma changes by "
-                 "more than 0.1 %."},
+                 "estimate, solve again (docs/NOTES.md §5; sigma never varies "
+                 "inside a solve). Further passes are skipped once no sigma "
+                 "changes by more than 0.1 %."},
                 weight_refresh);
   v.Real({"function_tolerance", Positive(), "",
           "Ceres function tolerance: relative cost decrease that ends a "
@@ -123,9 +123,9 @@ Vector3<T> UnitVector(const T& theta, const T& phi) {
 
 // The solver's parameters: anchored inverse depth q = (theta, phi, rho) of p
 // seen from an anchor A (the newest UAV position), p = A + u(theta, phi) /
-// rho (NOTES 5 lists it for angle-only problems). The line of sight from X_k
-// is parallel to u + rho (A - X_k): smooth in q, nearly linear in rho for a
-// short baseline, and the far end of the flat range valley (rho -> 0, the
+// rho (docs/NOTES.md §5 lists it for angle-only problems). The line of sight
+// from X_k is parallel to u + rho (A - X_k): smooth in q, nearly linear in rho
+// for a short baseline, and the far end of the flat range valley (rho -> 0, the
 // point at infinity) is a finite, bounded parameter value. In Cartesian p an
 // early solve could run off to 1e6 m and the next warm start take hundreds
 // of iterations to come back. The estimate, its priors and its covariance
@@ -460,8 +460,8 @@ void BatchSmoother::Impl::Append(const Eigen::Vector3d& origin,
 
 std::optional<Eigen::Vector3d> BatchSmoother::Impl::PseudoLinearGuess(
     const Eigen::Vector3d& weights_at) const {
-  // NOTES 5, weighted ~ 1/(r sigma(r))^2 at the ranges of weights_at (the
-  // distance off the line that a bearing error makes, pseudo_linear.h) so
+  // docs/NOTES.md §5, weighted ~ 1/(r sigma(r))^2 at the ranges of weights_at
+  // (the distance off the line that a bearing error makes, pseudo_linear.h) so
   // that the priors' information adds in the same units.
   PseudoLinearAccumulator acc;
   for (int k = 0; k < stored; ++k) {
@@ -484,7 +484,7 @@ double BatchSmoother::Impl::NegativeLogLikelihood(
     const Eigen::Vector3d& c) const {
   // -log p(bearings | c) - log prior(c) + const, with sigma(|c - X_k|) and
   // its log-determinant term: a fair comparison of starting points (the
-  // solver itself keeps sigma frozen, NOTES 5).
+  // solver itself keeps sigma frozen, docs/NOTES.md §5).
   double nll = 0.5 * (prior_A * c - prior_b).squaredNorm();
   for (int k = 0; k < stored; ++k) {
     Slot s = slots[SlotIndex(k)];
@@ -537,8 +537,8 @@ Status BatchSmoother::Impl::Fail(std::string reason) {
 Status BatchSmoother::Impl::RunPasses(Eigen::Vector3d* x, std::string* reason) {
   anchor = last_origin;
   for (int pass = 0; pass < so().weight_refresh; ++pass) {
-    // sigma_k frozen at this pass's starting estimate (NOTES 5). After the
-    // first pass, a refresh that changes no sigma_k by more than
+    // sigma_k frozen at this pass's starting estimate (docs/NOTES.md §5). After
+    // the first pass, a refresh that changes no sigma_k by more than
     // kWeightRefreshTolerance would re-solve the same problem: stop.
     double change = 0.0;
     for (int k = 0; k < stored; ++k) {

@@ -2,7 +2,7 @@
 
 // Batch smoother: the obstacle's inertial position p fitted to the stored
 // bearings and the known UAV positions by weighted nonlinear least squares
-// (Ceres, autodiff through BearingOf). Following NOTES 5:
+// (Ceres, autodiff through BearingOf). Following docs/NOTES.md §5:
 //  - residual of bearing k: (wrap(theta(p - X_k) - theta_k), phi(p - X_k) -
 //    phi_k) / sigma_k, with sigma_k = sigma(|p_hat - X_k|) of eq 16-17 from
 //    the filter's own m0, delta, w_v, frozen at the start of every solve and

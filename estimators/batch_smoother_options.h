@@ -2,8 +2,8 @@
 
 // Options of the batch Ceres smoother ([estimator.smoother]). The smoother
 // fits the obstacle's inertial position to the stored bearings by weighted
-// nonlinear least squares (NOTES 5); these fields bound its cost per step
-// (cadence, window, marginal prior) and set its solver.
+// nonlinear least squares (docs/NOTES.md §5); these fields bound its cost per
+// step (cadence, window, marginal prior) and set its solver.
 
 #include <array>
 #include <string_view>
@@ -40,7 +40,8 @@ struct BatchSmootherOptions {
   int max_iterations = 100;
   // Passes per solve call: each freezes sigma(r) of eq 16-17 at the current
   // estimate and solves; the next refreshes sigma from the new estimate
-  // (NOTES 5). A pass is skipped once no sigma_k changes by more than 0.1 %.
+  // (docs/NOTES.md §5). A pass is skipped once no sigma_k changes by more
+  // than 0.1 %.
   int weight_refresh = 2;
   // Ceres function tolerance: relative cost change that ends a solve.
   double function_tolerance = 1e-8;

@@ -16,9 +16,9 @@ namespace avoidlab {
 // phi = atan2(z, sqrt(x^2 + y^2)). With rho^2 = x^2 + y^2, r^2 = rho^2 + z^2:
 //   d theta = (-y, x, 0) / rho^2
 //   d phi   = (-x z / rho, -y z / rho, rho) / r^2
-// Both rows are orthogonal to d (NOTES 5): a bearing says nothing about the
-// range. Undefined on the vertical axis (rho = 0), where theta is undefined;
-// the caller checks rho.
+// Both rows are orthogonal to d (docs/NOTES.md §5): a bearing says nothing
+// about the range. Undefined on the vertical axis (rho = 0), where theta is
+// undefined; the caller checks rho.
 template <class T>
 Eigen::Matrix<T, 2, 3> BearingJacobian(const Vector3<T>& d) {
   using std::sqrt;

@@ -40,7 +40,8 @@ Eigen::Matrix3d CartesianEkf::MappedPrior(const Eigen::Vector3d& relative,
 }
 
 Eigen::Matrix2d CartesianEkf::MeasurementCovariance(double range) const {
-  // eq 28 with m_k of eq 16 at the filter's own range estimate (NOTES 5).
+  // eq 28 with m_k of eq 16 at the filter's own range estimate
+  // (docs/NOTES.md §5).
   const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
                                          options_.width_of_view_rad());
   return Eigen::Matrix2d::Identity() * (sigma * sigma);

@@ -18,8 +18,9 @@ namespace avoidlab {
 // Both see the same measurement (eq 6b-6c of X_ob - X). With consistent UAV
 // positions they give the same inertial estimate; they differ when the
 // UAV positions handed to Update do not follow the integrated UAV motion
-// (the truth-only UAV position noise of NOTES 1.9): the inertial filter uses
-// the reported position, the relative one has only its motion model.
+// (the truth-only UAV position noise of docs/NOTES.md §1.9): the inertial
+// filter uses the reported position, the relative one has only its motion
+// model.
 enum class CartesianFrame { kInertial = 0, kRelative = 1 };
 inline constexpr std::array<std::string_view, 2> kCartesianFrameNames = {
     "inertial", "relative"};
@@ -27,11 +28,11 @@ inline constexpr std::array<std::string_view, 2> kCartesianFrameNames = {
 struct CartesianEkfOptions {
   CartesianFrame frame = CartesianFrame::kInertial;
   // Isotropic spectral density of the state's process noise, P += q dt I per
-  // prediction interval (continuous-time, NOTES 1.5). A stationary obstacle
-  // seen from a known UAV position has no process noise, so 0 is the exact
-  // model for the inertial frame; a small floor keeps the filter from
-  // collapsing on linearisation error (NOTES 5). In the relative frame it
-  // must also absorb any unmodelled UAV position noise (process_noise.q_*).
+  // prediction interval (continuous-time, docs/NOTES.md §1.5). A stationary
+  // obstacle seen from a known UAV position has no process noise, so 0 is the
+  // exact model for the inertial frame; a small floor keeps the filter from
+  // collapsing on linearisation error (docs/NOTES.md §5). In the relative frame
+  // it must also absorb any unmodelled UAV position noise (process_noise.q_*).
   double q_position = 0.01;  // m^2/s
 
   void DescribeFields(FieldVisitor& v) {

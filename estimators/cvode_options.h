@@ -5,8 +5,8 @@
 // interval. The measurement update changes (x, P) between intervals, so
 // every interval is a restart (CVodeReInit, order 1). The defaults were
 // chosen with the benchmark suite (benchmarks/propagator_benchmark.cc,
-// NOTES 6): Adams with the fixed-point corrector and no linear solver, the
-// 6 unique entries of P, CVODE's own first-step estimate, one corrector
+// docs/NOTES.md §6): Adams with the fixed-point corrector and no linear solver,
+// the 6 unique entries of P, CVODE's own first-step estimate, one corrector
 // iteration per step, and rtol 1e-9, the loosest tolerance whose worst
 // covariance error over the flight envelope (the pre-run at ~400 m and a
 // manoeuvring pass at ~30-90 m) stays below RK4's worst one.
@@ -69,7 +69,7 @@ struct CvodeOptions {
   // without CVodeReInit, keeping CVODE's step size and order history.
   bool continue_unchanged = true;
   // Replace the serial vector's kernels by optimised loops (the system
-  // SUNDIALS library is built without optimisation; NOTES 6 timings).
+  // SUNDIALS library is built without optimisation; docs/NOTES.md §6 timings).
   bool fast_vector_kernels = true;
 
   void DescribeFields(FieldVisitor& v);  // cvode_propagator.cc

@@ -125,8 +125,8 @@ bool JointRhs(CvodeCovariance kind, const double* y,
   if (!(x(0) > 0.0) || !x.allFinite()) return false;
   const Eigen::Matrix3d P = UnpackCovariance(kind, y + 3);
   const Eigen::Matrix3d A = SphericalDynamicsJacobian(x, v_rel);
-  // eq 8-10 from the entries of A (NOTES 5: A21 = -f2/r, A31 = -f3/r, and
-  // A33 = -f1/r), which saves the model's second set of sines and cosines;
+  // eq 8-10 from the entries of A (docs/NOTES.md §5: A21 = -f2/r, A31 = -f3/r,
+  // and A33 = -f1/r), which saves the model's second set of sines and cosines;
   // the tests check it against SphericalDynamics.
   const Eigen::Vector3d x_dot(-x(0) * A(2, 2), -x(0) * A(1, 0),
                               -x(0) * A(2, 0));

@@ -5,7 +5,7 @@
 namespace avoidlab {
 
 Eigen::Matrix3d EstimatorOptions::SphericalPrior(double e_r) const {
-  // eq 19, w_v in radians (NOTES 1.6).
+  // eq 19, w_v in radians (docs/NOTES.md §1.6).
   const double angle = m0 * width_of_view_rad() / 100.0;
   return Eigen::Vector3d(a1 * e_r * e_r, a2 * angle * angle, a3 * angle * angle)
       .asDiagonal();
@@ -44,7 +44,8 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
          q_elevation);
   EnumMember(v, "q_interpretation", kNoiseInterpretationNames,
              "continuous: Q is the spectral density of eq 23 (units per s); "
-             "discrete: Q is added once per prediction interval (NOTES 1.5).",
+             "discrete: Q is added once per prediction interval "
+             "(docs/NOTES.md §1.5).",
              q_interpretation);
   v.Real({"a1", Positive(), "",
           "P0 weight on the range variance a1 e_R^2, eq 19 (paper: 1). Only "
@@ -87,8 +88,8 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
              propagator);
   IntegerMember(v,
                 {"rk4_substeps", 1, 1000,
-                 "Equal RK4 sub-steps per prediction interval (NOTES 6: one "
-                 "is enough at dt <= 0.1 s)."},
+                 "Equal RK4 sub-steps per prediction interval (docs/NOTES.md "
+                 "§6: one is enough at dt <= 0.1 s)."},
                 rk4_substeps);
   v.Real({"min_range", Positive(), "m",
           "A range estimate below this is reported as a numerical failure "

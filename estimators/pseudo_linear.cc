@@ -16,7 +16,7 @@ void PseudoLinearAccumulator::Add(const Eigen::Vector3d& origin,
   const double st = std::sin(bearing.azimuth), ct = std::cos(bearing.azimuth);
   const double sp = std::sin(bearing.elevation),
                cp = std::cos(bearing.elevation);
-  // The two equations of NOTES 5: a . p = a . X.
+  // The two equations of docs/NOTES.md §5: a . p = a . X.
   const Eigen::Vector3d a1(st, -ct, 0.0);
   const Eigen::Vector3d a2(sp * ct, sp * st, -cp);
   N_.noalias() += weight_azimuth * a1 * a1.transpose() +

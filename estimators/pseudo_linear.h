@@ -1,8 +1,8 @@
 #pragma once
 
 // Pseudo-linear least-squares position of a static point from bearings taken
-// at known positions (NOTES 5). Each bearing (theta, phi) from X gives two
-// equations linear in p:
+// at known positions (docs/NOTES.md §5). Each bearing (theta, phi) from X gives
+// two equations linear in p:
 //   a1 . (p - X) = 0,  a1 = (sin theta, -cos theta, 0),
 //   a2 . (p - X) = 0,  a2 = (sin phi cos theta, sin phi sin theta, -cos phi).
 // a1 and a2 are orthonormal and orthogonal to the line of sight, so

@@ -4,7 +4,7 @@
 
 namespace avoidlab {
 
-// A = df/dx of eq 11 at x = (r, theta, phi), NOTES 5, with
+// A = df/dx of eq 11 at x = (r, theta, phi), docs/NOTES.md §5, with
 // (u_r, v_r, w_r) = v_rel.
 Eigen::Matrix3d SphericalDynamicsJacobian(const Eigen::Vector3d& x,
                                           const Eigen::Vector3d& v_rel) {

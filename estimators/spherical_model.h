@@ -25,7 +25,7 @@ Vector3<T> SphericalDynamics(const Vector3<T>& x, const Vector3<T>& v_rel) {
                     (-ct * sp * ur - st * sp * vr + cp * wr) / r);    // eq 10
 }
 
-// A = df/dx of eq 11 (NOTES 5), used by eq 23.
+// A = df/dx of eq 11 (docs/NOTES.md §5), used by eq 23.
 Eigen::Matrix3d SphericalDynamicsJacobian(const Eigen::Vector3d& x,
                                           const Eigen::Vector3d& v_rel);
 

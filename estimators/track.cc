@@ -18,7 +18,7 @@ void TrackOptions::DescribeFields(FieldVisitor& v) {
   IntegerMember(v,
                 {"smoothing_window", 1, 1000,
                  "n of eq 27: guidance sees the mean of the last n inertial "
-                 "estimates (NOTES 1.4; paper: 10; 1 = no smoothing).",
+                 "estimates (docs/NOTES.md §1.4; paper: 10; 1 = no smoothing).",
                  OnRequest(SearchLinear(1, 50))},
                 smoothing_window);
   IntegerMember(v,
@@ -101,9 +101,10 @@ Status Track::FinishPrerun(const UavState& uav) {
 }
 
 Eigen::Vector3d Track::Smoothed() const {
-  // eq 27 with the last n estimates (NOTES 1.4): while fewer than n have been
-  // recorded, the mean of those; before any, the last estimate (Initialize,
-  // pre-run Record, or the re-initialisation point of FinishPrerun).
+  // eq 27 with the last n estimates (docs/NOTES.md §1.4): while fewer than n
+  // have been recorded, the mean of those; before any, the last estimate
+  // (Initialize, pre-run Record, or the re-initialisation point of
+  // FinishPrerun).
   if (window_count_ == 0) return last_estimate_;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int i = 0; i < window_count_; ++i) {

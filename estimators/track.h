@@ -4,7 +4,7 @@
 // Pre-run (Step 4): the filter runs open loop and every estimate is kept in
 // F_I. Step 5-6: re-initialisation at the average of the pre-run estimates
 // (eq 20-21) with P0 reset. Step 7.2: a moving average of the last n
-// inertial estimates (eq 27, corrected per NOTES 1.4) feeds guidance.
+// inertial estimates (eq 27, corrected per docs/NOTES.md §1.4) feeds guidance.
 
 #include <Eigen/Core>
 #include <memory>

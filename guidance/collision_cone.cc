@@ -21,7 +21,8 @@ CollisionCone ComputeCollisionCone(const Eigen::Vector3d& r,
   const double V2 = V.squaredNorm();
   const double rV = r.dot(V);
 
-  // Straight-line prediction (NOTES 2), clamped at 0 for a passed obstacle.
+  // Straight-line prediction (docs/NOTES.md §2), clamped at 0 for a passed
+  // obstacle.
   cone.time_to_closest_approach = V2 > 0.0 ? std::max(0.0, rV / V2) : 0.0;
   cone.miss_distance = (r - V * cone.time_to_closest_approach).norm();
 
@@ -34,7 +35,7 @@ CollisionCone ComputeCollisionCone(const Eigen::Vector3d& r,
   const double cross2 = r.cross(V).squaredNorm();
   if (!(cross2 > kParallelSin2 * R2 * V2)) return cone;
 
-  // eq 31 / NOTES 2.
+  // eq 31 / docs/NOTES.md §2.
   const double R2_minus_d2 = R2 - d * d;
   const double c = std::sqrt(R2_minus_d2 / cross2);
   cone.c = c;

@@ -1,7 +1,7 @@
 #pragma once
 
-// The collision cone of one obstacle (paper eq 31, Appendix 7.3, NOTES 2),
-// in the plane of r = X_ob_hat - X and V, for a safety radius d.
+// The collision cone of one obstacle (paper eq 31, Appendix 7.3, docs/NOTES.md
+// §2), in the plane of r = X_ob_hat - X and V, for a safety radius d.
 
 #include <Eigen/Core>
 

@@ -14,11 +14,11 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
              "Guidance law: dgg (eq 33) or ngg (eq 32).", law);
   v.Real({"n_g", OpenClosed(0.0, 100.0), "",
           "Gain schedule k = min(n_g / t_go, k_max), t_go = rho_x / u "
-          "(NOTES 3); n_g > 1 is needed for k > 1/t_go.",
+          "(docs/NOTES.md §3); n_g > 1 is needed for k > 1/t_go.",
           OnRequest(SearchLog(1.5, 30.0))},
          n_g);
   v.Real({"k_max", OpenClosed(0.0, 100.0), "1/s",
-          "Upper limit of the scheduled gain k (NOTES 3).",
+          "Upper limit of the scheduled gain k (docs/NOTES.md §3).",
           OnRequest(SearchLog(0.5, 20.0))},
          k_max);
   EnumMember(v, "ngg_gain", kNggGainNames,
@@ -30,7 +30,8 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
          acceleration_limit);
   v.Boolean({"latch",
              "Keep the chosen obstacle and side until the obstacle is passed "
-             "or the destination line of sight leaves its cone (NOTES 2)."},
+             "or the destination line of sight leaves its cone "
+             "(docs/NOTES.md §2)."},
             latch);
   v.Real({"coast_distance", NonNegative(), "m",
           "Zero command while the aiming vector's x component is below "
@@ -60,7 +61,7 @@ Eigen::Vector3d AnyPerpendicular(const Eigen::Vector3d& r) {
 
 // UAV -> tangent point on the side n (unit, perpendicular to r) of the
 // circle of radius d around r, R > d. Centre -> tangent point is
-// u = -(d/R^2) r + (sqrt(R^2 - d^2)/R) n, the NOTES 2 u1 with c V_perp
+// u = -(d/R^2) r + (sqrt(R^2 - d^2)/R) n, the docs/NOTES.md §2 u1 with c V_perp
 // replaced by its direction n.
 Eigen::Vector3d TangentOnSide(const Eigen::Vector3d& r, double d,
                               const Eigen::Vector3d& n) {

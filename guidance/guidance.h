@@ -24,14 +24,15 @@ inline constexpr std::array<std::string_view, 2> kNggGainNames = {
 
 struct GuidanceOptions {
   GuidanceLawKind law = GuidanceLawKind::kDgg;
-  double n_g = 8.0;       // k = min(N_g / t_go, k_max)  (NOTES 3)
+  double n_g = 8.0;       // k = min(N_g / t_go, k_max)  (docs/NOTES.md §3)
   double k_max = 5.0;     // 1/s
   NggGainKind ngg_gain = NggGainKind::kUncorrelated;
   double acceleration_limit = 20.0;  // m/s^2 per axis (paper)
   // Keep the chosen obstacle and side until the destination line of sight
-  // leaves its cone or the obstacle is passed (NOTES 2). On by default: with
-  // two obstacles and perfect knowledge, recomputing every step turns
-  // towards obstacle 2 before obstacle 1 is passed (ASSUMPTIONS.md row 22).
+  // leaves its cone or the obstacle is passed (docs/NOTES.md §2). On by
+  // default: with two obstacles and perfect knowledge, recomputing every step
+  // turns towards obstacle 2 before obstacle 1 is passed (ASSUMPTIONS.md row
+  // 22).
   bool latch = true;
   // Coast (zero command) when the aiming vector's x component is below this.
   double coast_distance = 1.0;  // m

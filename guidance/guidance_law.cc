@@ -7,15 +7,15 @@ namespace avoidlab {
 
 Eigen::Vector2d DesiredLateralVelocity(const Eigen::Vector3d& V,
                                        const Eigen::Vector3d& rho) {
-  // Appendix 7.6 with the relative aiming vector (NOTES 1.3).
+  // Appendix 7.6 with the relative aiming vector (docs/NOTES.md §1.3).
   const double u = V.x();
   return {u * rho.y() / rho.x(), u * rho.z() / rho.x()};
 }
 
 Eigen::Vector2d AimingAngles(const Eigen::Vector3d& V,
                              const Eigen::Vector3d& rho) {
-  // NOTES 1.2: signed angle from (u, v) to (rho_x, rho_y), resp. (u, w) to
-  // (rho_x, rho_z).
+  // docs/NOTES.md §1.2: signed angle from (u, v) to (rho_x, rho_y), resp. (u,
+  // w) to (rho_x, rho_z).
   const double u = V.x();
   const double v = V.y();
   const double w = V.z();
@@ -25,7 +25,7 @@ Eigen::Vector2d AimingAngles(const Eigen::Vector3d& V,
 
 Eigen::Vector2d DggCommand(const Eigen::Vector3d& V, const Eigen::Vector3d& rho,
                            const Eigen::Vector2d& k) {
-  // eq 33 (the stable sign, NOTES 1.1).
+  // eq 33 (the stable sign, docs/NOTES.md §1.1).
   const Eigen::Vector2d lateral_star = DesiredLateralVelocity(V, rho);
   return {-k(0) * (V.y() - lateral_star(0)), -k(1) * (V.z() - lateral_star(1))};
 }
@@ -53,12 +53,12 @@ Eigen::Vector2d CorrelatedNggGain(const Eigen::Vector3d& V,
 
 Eigen::Vector2d UncorrelatedNggGain(const Eigen::Vector3d& V,
                                     const Eigen::Vector2d& k) {
-  // NOTES 3.
+  // docs/NOTES.md §3.
   return {k(0) * std::hypot(V.x(), V.y()), k(1) * std::hypot(V.x(), V.z())};
 }
 
 double ScheduledGain(double rho_x, double u, double n_g, double k_max) {
-  // NOTES 3: k = min(N_g / t_go, k_max), t_go = rho_x / u.
+  // docs/NOTES.md §3: k = min(N_g / t_go, k_max), t_go = rho_x / u.
   const double t_go = rho_x / u;
   if (!(t_go > 0.0)) return k_max;
   return std::min(n_g / t_go, k_max);

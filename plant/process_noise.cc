@@ -25,7 +25,7 @@ void ProcessNoiseOptions::DescribeFields(FieldVisitor& v) {
          q_z);
   EnumMember(v, "interpretation", kNoiseInterpretationNames,
              "continuous: q is a spectral density, per-step covariance q*dt; "
-             "discrete: q is the per-step covariance (NOTES 1.5).",
+             "discrete: q is the per-step covariance (docs/NOTES.md §1.5).",
              interpretation);
 }
 

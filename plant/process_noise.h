@@ -1,7 +1,7 @@
 #pragma once
 
 // Truth process noise: the paper adds noise "with covariance eq 30" to the
-// UAV's position at every iteration (NOTES 1.9). It is a truth-only
+// UAV's position at every iteration (docs/NOTES.md §1.9). It is a truth-only
 // perturbation; the estimators know the perturbed position as the UAV's
 // position, but their motion model does not contain the jump.
 

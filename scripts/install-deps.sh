@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages avoidlab needs (NOTES §7). Idempotent: it
+# Installs the Debian 12 packages avoidlab needs (docs/NOTES.md §7). Idempotent: it
 # asks apt only for what is missing, and does nothing when all is present.
 #   scripts/install-deps.sh            build + test dependencies
 #   scripts/install-deps.sh --plots    also python3-matplotlib, python3-numpy

@@ -15,7 +15,8 @@ void Config::DescribeFields(FieldVisitor& v) {
             [this](FieldVisitor& s) { uav.DescribeFields(s); });
   v.Section("camera", "The world's camera (eq 16-17).",
             [this](FieldVisitor& s) { camera.DescribeFields(s); });
-  v.Section("process_noise", "The world's truth process noise (NOTES 1.9).",
+  v.Section("process_noise",
+            "The world's truth process noise (docs/NOTES.md §1.9).",
             [this](FieldVisitor& s) { process_noise.DescribeFields(s); });
   v.Section("estimator",
             "The spherical EKF and its own beliefs (eq 18-30); used for the "

@@ -1,8 +1,8 @@
 #pragma once
 
-// Success bands S-1..S-5 of paper Table 1 (NOTES 4): band k holds when the
-// closest approach D to an obstacle satisfies (1 - p_k) d <= D <= (1 + p_k) d
-// with p_k = 0.1 k, and the destination miss distance M is below 10 m.
+// Success bands S-1..S-5 of paper Table 1 (docs/NOTES.md §4): band k holds when
+// the closest approach D to an obstacle satisfies (1 - p_k) d <= D <= (1 + p_k)
+// d with p_k = 0.1 k, and the destination miss distance M is below 10 m.
 
 namespace avoidlab {
 

@@ -1,5 +1,5 @@
-// The batch smoother and its pseudo-linear start (NOTES 5): exactness of the
-// pseudo-linear point, rank-deficiency flags, noise-free convergence,
+// The batch smoother and its pseudo-linear start (docs/NOTES.md §5): exactness
+// of the pseudo-linear point, rank-deficiency flags, noise-free convergence,
 // re-initialisation, failure handling, the sliding window, options
 // validation, and consistency (NEES) on a seeded Monte Carlo.
 

@@ -137,7 +137,7 @@ TEST(BearingJacobianTest, MatchesCentralDifferencesAwayFromThePoles) {
         << "at d = " << d.transpose() << "\n"
         << H << "\nvs\n"
         << H_num;
-    // NOTES 5: both rows are orthogonal to the line of sight.
+    // docs/NOTES.md §5: both rows are orthogonal to the line of sight.
     ASSERT_LT((H * d).norm(), 1e-12 * H.norm() * r);
   }
 }

@@ -41,7 +41,8 @@ struct Traits<SphericalEkf> {
     C << 0, 1, 0, 0, 0, 1;  // eq 5, C constant
     return C;
   }
-  // Hand-written dynamics Jacobian (NOTES 5) against central differences.
+  // Hand-written dynamics Jacobian (docs/NOTES.md §5) against central
+  // differences.
   static double DynamicsJacobianError(const Eigen::Vector3d& x,
                                       const Eigen::Vector3d& v_rel) {
     const Eigen::Matrix3d A = SphericalDynamicsJacobian(x, v_rel);

@@ -102,7 +102,7 @@ inline Bearing NoisyBearing(const Eigen::Vector3d& relative,
                  b(1) + sigma * normal(rng)};
 }
 
-// A manoeuvring UAV 10 m from the object: the hardest case of NOTES 6.
+// A manoeuvring UAV 10 m from the object: the hardest case of docs/NOTES.md §6.
 inline UavMotion CloseManoeuvre(double dt) {
   UavMotion motion;
   motion.start.position = Eigen::Vector3d(3.0, -1.0, 2.0);

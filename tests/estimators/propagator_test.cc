@@ -5,7 +5,8 @@
 // Covariance errors are measured as max_ij |P_ij - R_ij| / sqrt(R_ii R_jj):
 // in units of the reference's standard deviations, so range and angle
 // entries count alike. Tolerances:
-//  - NOTES 6: every propagator's discretisation error of P per 0.02 s step
+// - docs/NOTES.md §6: every propagator's discretisation error of P per 0.02 s
+// step
 //    is below 1e-4 relative (first order, Van Loan and RK4 alike), so two
 //    propagators started from the same (x, P) agree within 1e-4 per step.
 //  - With a measurement update every step the filter forgets old errors
@@ -342,8 +343,8 @@ TEST(PropagatorAgreementTest, EveryIntervalOfThePrerunAgreesWithinNotes6) {
   EXPECT_LT(MaxError(rk4, cvode, Prerun()), 1e-4);
   EXPECT_LT(MaxError(van_loan, cvode, Prerun()), 1e-4);
   EXPECT_LT(MaxError(van_loan, rk4, Prerun()), 1e-4);
-  // The first-order step sits at the bound (NOTES 6 counts it as small):
-  // its Q dt misses (A Q + Q A^T) dt^2 / 2.
+  // The first-order step sits at the bound (docs/NOTES.md §6 counts it as
+  // small): its Q dt misses (A Q + Q A^T) dt^2 / 2.
   EXPECT_LT(MaxError(first_order, rk4, Prerun()), 2e-4);
 }
 
@@ -403,7 +404,7 @@ TEST(PropagatorAgreementTest, WholePrerunWithoutMeasurements) {
 }
 
 TEST(PropagatorAgreementTest, HalvingTheStepBarelyChangesRk4At10m) {
-  // NOTES 6: the error grows like dt^2 / r^2; 10 m under a 14 m/s^2
+  // docs/NOTES.md §6: the error grows like dt^2 / r^2; 10 m under a 14 m/s^2
   // manoeuvre is the worst case of the flight.
   const Eigen::Vector3d x0(10.0, 0.3, -0.1);
   Eigen::Matrix3d P_by[2];
@@ -439,7 +440,7 @@ TEST(PropagatorAgreementTest, DefaultCvodeIsNoWorseThanRk4) {
   const double e_rk4 = std::max(MaxError(rk4, reference, Prerun()),
                                 MaxError(rk4, reference, ClosePass()));
   EXPECT_LE(e_cvode, e_rk4) << "cvode " << e_cvode << " rk4 " << e_rk4;
-  // Both far inside the NOTES 6 budget.
+  // Both far inside the docs/NOTES.md §6 budget.
   EXPECT_LT(e_rk4, 1e-6);
 }
 

@@ -233,7 +233,7 @@ TEST(SphericalEkfTest, DiscreteQAddsTheStepCovarianceOnce) {
 }
 
 TEST(SphericalEkfTest, DiscreteQTimesDtApproximatesContinuousQ) {
-  // NOTES 1.5: a discrete Q of q dt is the first-order equivalent of a
+  // docs/NOTES.md §1.5: a discrete Q of q dt is the first-order equivalent of a
   // continuous q. Over one 0.02 s step the two must agree to O(dt^2).
   const Eigen::Vector3d object(200.0, 30.0, 10.0);
   EstimatorOptions continuous;

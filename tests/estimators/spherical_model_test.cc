@@ -1,4 +1,4 @@
-// The spherical model (eq 8-11), its Jacobian (NOTES 5) and the RK4
+// The spherical model (eq 8-11), its Jacobian (docs/NOTES.md §5) and the RK4
 // propagator of eq 22-23, checked against independent references.
 
 #include "estimators/spherical_model.h"

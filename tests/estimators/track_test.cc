@@ -1,5 +1,5 @@
 // The track wrapper: pre-run averaging and re-initialisation (Steps 4-6,
-// eq 20-21) and the moving-average smoothing of eq 27 (NOTES 1.4).
+// eq 20-21) and the moving-average smoothing of eq 27 (docs/NOTES.md §1.4).
 
 #include "estimators/track.h"
 
@@ -172,7 +172,8 @@ TEST(TrackTest, SmoothedIsTheMeanOfTheLastNEstimates) {
   ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, false).ok());
   for (int k = 0; k < 37; ++k) {
     t.RecordAt(Point(k));
-    // eq 27 corrected (NOTES 1.4): i = k - n + 1 ... k, fewer at the start.
+    // eq 27 corrected (docs/NOTES.md §1.4): i = k - n + 1 ... k, fewer at the
+    // start.
     const int first = std::max(0, k - 10 + 1);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (int i = first; i <= k; ++i) mean += Point(i);

@@ -49,7 +49,7 @@ TEST(GuidanceLaw, DggIsEq33WithTheStableSign) {
     const Eigen::Vector2d a = DggCommand(s.V, s.rho, s.k);
     EXPECT_NEAR(a(0), -s.k(0) * (s.V.y() - star(0)), 1e-12);
     EXPECT_NEAR(a(1), -s.k(1) * (s.V.z() - star(1)), 1e-12);
-    // The command drives v towards v* (NOTES 1.1).
+    // The command drives v towards v* (docs/NOTES.md §1.1).
     EXPECT_LE(a(0) * (s.V.y() - star(0)), 0.0);
     EXPECT_LE(a(1) * (s.V.z() - star(1)), 0.0);
   }
@@ -159,7 +159,7 @@ TEST(GuidanceLaw, ScheduledGainIsNgOverTgoCapped) {
   for (double rho_x = 2.0; rho_x < 1000.0; rho_x *= 1.5) {
     const double k = ScheduledGain(rho_x, 10.0, 8.0, 5.0);
     EXPECT_LE(k, previous);
-    // Below the cap k t_go = N_g, so k > 1/t_go for N_g > 1 (NOTES 3).
+    // Below the cap k t_go = N_g, so k > 1/t_go for N_g > 1 (docs/NOTES.md §3).
     if (k < 5.0) {
       EXPECT_DOUBLE_EQ(k * rho_x / 10.0, 8.0);
     }
