@@ -21,19 +21,12 @@ add_subdirectory(sim)
 add_subdirectory(tuning)
 
 if(TARGET avoidlab)
-  # Command-line tests: exit codes, messages, no partial output, determinism.
-  add_test(NAME cli.config_errors
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/config_errors.sh
-                   $<TARGET_FILE:avoidlab>)
-  add_test(NAME cli.determinism
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism.sh
-                   $<TARGET_FILE:avoidlab>)
-  add_test(NAME cli.outputs
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh
-                   $<TARGET_FILE:avoidlab>)
-  add_test(NAME cli.tune
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune.sh
-                   $<TARGET_FILE:avoidlab>)
-  set_tests_properties(cli.config_errors cli.determinism cli.outputs cli.tune
-                       PROPERTIES LABELS cli)
+  # Command-line tests: exit codes, messages, no partial output, determinism,
+  # and `tune` (bad input, kill and Ctrl-C with --resume, threads, overlay).
+  foreach(name config_errors determinism outputs tune)
+    add_test(NAME cli.${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh
+                     $<TARGET_FILE:avoidlab>)
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+  endforeach()
 endif()

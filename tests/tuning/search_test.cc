@@ -132,12 +132,18 @@ TEST(Search, StochasticAlgorithmsRepeatExactly) {
   }
 }
 
-TEST(Search, StopsOnTheBudgetAndSharesItBetweenStarts) {
+// Checked options for a 2-parameter search.
+SearchOptions CheckedOptions(const std::string& algorithm, long long budget) {
   SearchOptions options;
-  options.nlopt.algorithm = "LN_NELDERMEAD";
-  options.nlopt.max_evaluations = 30;
+  options.nlopt.algorithm = algorithm;
+  options.nlopt.max_evaluations = budget;
+  EXPECT_TRUE(CheckNloptSettings(options.nlopt, 2, options.kind).ok());
+  return options;
+}
+
+TEST(Search, StopsOnTheBudgetAndSharesItBetweenStarts) {
+  SearchOptions options = CheckedOptions("LN_NELDERMEAD", 30);
   options.starts = 3;
-  ASSERT_TRUE(CheckNloptSettings(options.nlopt, 2, options.kind).ok());
   EvaluationLog log(nullptr, {}, SteadyClock());
   const SearchResult r =
       RunSearch(RosenbrockSpace(), options, Synthetic(Rosenbrock), log, {});
@@ -152,10 +158,7 @@ TEST(Search, StopsOnTheBudgetAndSharesItBetweenStarts) {
 }
 
 TEST(Search, StopsWhenAskedAndOnTheTimeBudget) {
-  SearchOptions options;
-  options.nlopt.algorithm = "LN_SBPLX";
-  options.nlopt.max_evaluations = 100;
-  ASSERT_TRUE(CheckNloptSettings(options.nlopt, 2, options.kind).ok());
+  SearchOptions options = CheckedOptions("LN_SBPLX", 100);
   int calls = 0;
   SearchCallbacks cb;
   cb.stop_requested = [&calls] { return ++calls > 5; };
@@ -176,10 +179,7 @@ TEST(Search, StopsWhenAskedAndOnTheTimeBudget) {
 }
 
 TEST(Search, AnExceptionInTheObjectiveKeepsItsReason) {
-  SearchOptions options;
-  options.nlopt.algorithm = "LN_BOBYQA";
-  options.nlopt.max_evaluations = 50;
-  ASSERT_TRUE(CheckNloptSettings(options.nlopt, 2, options.kind).ok());
+  const SearchOptions options = CheckedOptions("LN_BOBYQA", 50);
   int n = 0;
   const Evaluator failing = [&n](const std::vector<double>&) -> Evaluation {
     if (++n == 3) throw std::runtime_error("disk full while writing");
