@@ -22,8 +22,9 @@ add_subdirectory(tuning)
 
 if(TARGET avoidlab)
   # Command-line tests: exit codes, messages, no partial output, determinism,
-  # and `tune` (bad input, kill and Ctrl-C with --resume, threads, overlay).
-  foreach(name config_errors determinism outputs tune)
+  # `tune` (bad input, kill and Ctrl-C with --resume, threads, overlay), and
+  # runs.csv byte-identical to the recorded pre-refactor episode.
+  foreach(name config_errors determinism outputs tune golden_runs)
     add_test(NAME cli.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh
                      $<TARGET_FILE:avoidlab>)

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The closed-loop numbers must not move: every invocation listed in
+# tests/data/golden_runs/commands.txt gives a runs.csv byte-identical to the
+# recorded one (on 2 threads; determinism.sh covers the thread count).
+set -eu
+bin="$1"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+data="$root/tests/data/golden_runs"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+checks=0
+while IFS='|' read -r file args; do
+  file="$(echo "$file" | xargs)"
+  [[ -z "$file" || "$file" == \#* ]] && continue
+  checks=$((checks + 1))
+  # shellcheck disable=SC2086
+  (cd "$root" && "$bin" mc $args --threads 2 --quiet --out "$tmp/$file.d" >/dev/null)
+  if cmp -s "$data/$file" "$tmp/$file.d/runs.csv"; then
+    echo "ok   $file"
+  else
+    echo "FAIL $file differs from the recorded runs.csv:"
+    diff "$data/$file" "$tmp/$file.d/runs.csv" | head -5
+    failures=$((failures + 1))
+  fi
+done <"$data/commands.txt"
+echo "$checks checks, $failures failures"
+[[ $failures -eq 0 ]]
