@@ -3,5 +3,5 @@ add_executable(avoidlab main.cc shared_flags.cc commands.cc report.cc
 target_include_directories(avoidlab PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(avoidlab PRIVATE
                            AVOIDLAB_VERSION="${PROJECT_VERSION}")
-target_link_libraries(avoidlab PRIVATE avoidlab::tuning avoidlab::sim CLI11::CLI11 fmt::fmt
+target_link_libraries(avoidlab PRIVATE avoidlab::comparison avoidlab::tuning avoidlab::sim CLI11::CLI11 fmt::fmt
                                        avoidlab_warnings)

@@ -19,6 +19,7 @@ add_subdirectory(estimators)
 add_subdirectory(guidance)
 add_subdirectory(sim)
 add_subdirectory(tuning)
+add_subdirectory(comparison)
 
 if(TARGET avoidlab)
   # Command-line tests: exit codes, messages, no partial output, determinism,

@@ -1,0 +1,1 @@
+#include "comparison/paired_statistics.h"

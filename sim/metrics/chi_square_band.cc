@@ -1,0 +1,1 @@
+#include "sim/metrics/chi_square_band.h"

@@ -1,0 +1,1 @@
+#include "sim/metrics/cramer_rao.h"
