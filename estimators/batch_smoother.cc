@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "estimators/estimator_checks.h"
 #include "estimators/pseudo_linear.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
@@ -48,7 +49,9 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
              "Robust loss on each whitened bearing residual: none | huber | "
              "cauchy.",
              robust_loss);
-  v.Real({"loss_scale", Positive(), "sigma",
+  v.Real({"loss_scale",
+          Positive(),
+          "sigma",
           "Scale of the robust loss on the norm of the whitened 2-vector "
           "residual, in sigmas.",
           SearchLog(0.5, 10.0),
@@ -531,7 +534,7 @@ Eigen::Vector3d BatchSmoother::Impl::InitialGuess() const {
 Status BatchSmoother::Impl::Fail(std::string reason) {
   ++failed_solves;
   last_failure = std::move(reason);
-  return Status::Error(last_failure);
+  return Status::Error(FailureCode::kSolver, last_failure);
 }
 
 Status BatchSmoother::Impl::RunPasses(Eigen::Vector3d* x, std::string* reason) {
@@ -562,20 +565,20 @@ Status BatchSmoother::Impl::RunPasses(Eigen::Vector3d* x, std::string* reason) {
           fmt::format("pass {} {}: {}", pass + 1,
                       ceres::TerminationTypeToString(summary.termination_type),
                       summary.message);
-      return Status::Error(*reason);
+      return Status::Error(FailureCode::kSolver, *reason);
     }
     *x = anchor + SphericalToCartesian<double>(
                       {1.0 / parameters[2], parameters[0], parameters[1]});
     if (!x->allFinite()) {
       *reason = "non-finite solution";
-      return Status::Error(*reason);
+      return Status::Error(FailureCode::kSolver, *reason);
     }
   }
   return Status::Ok();
 }
 
 Status BatchSmoother::Impl::Solve() {
-  if (!initialized) return Status::Error("batch_smoother: not initialized");
+  if (!initialized) return NotInitialized("batch_smoother");
   ++solves;
   updates_since_solve = 0;
   UpdatePriorSquareRoot();
@@ -648,13 +651,12 @@ Status BatchSmoother::Initialize(const UavState& uav, const Bearing& first,
   Impl& m = *impl_;
   if (!uav.position.allFinite() || !std::isfinite(first.azimuth) ||
       !std::isfinite(first.elevation)) {
-    return Status::Error("batch_smoother: non-finite first bearing");
+    return NonFinite("batch_smoother", "first bearing");
   }
-  if (!std::isfinite(range_guess) || range_guess < m.options.min_range) {
-    return Status::Error(
-        fmt::format("batch_smoother: range guess {} m is below min_range {} m",
-                    FormatReal(range_guess), FormatReal(m.options.min_range)));
-  }
+  if (Status s =
+          CheckRangeGuess("batch_smoother", range_guess, m.options.min_range);
+      !s.ok())
+    return s;
   m.ResetProblem();
   // eq 18 in F_I: the range guess along the first line of sight.
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
@@ -679,17 +681,17 @@ Status BatchSmoother::Initialize(const UavState& uav, const Bearing& first,
 
 Status BatchSmoother::Predict(const UavMotion& /*motion*/) {
   if (!impl_->initialized) {
-    return Status::Error("batch_smoother: not initialized");
+    return NotInitialized("batch_smoother");
   }
   return Status::Ok();
 }
 
 Status BatchSmoother::Update(const UavState& uav, const Bearing& measurement) {
   Impl& m = *impl_;
-  if (!m.initialized) return Status::Error("batch_smoother: not initialized");
+  if (!m.initialized) return NotInitialized("batch_smoother");
   if (!uav.position.allFinite() || !std::isfinite(measurement.azimuth) ||
       !std::isfinite(measurement.elevation)) {
-    return Status::Error("batch_smoother: non-finite measurement");
+    return NonFinite("batch_smoother", "measurement");
   }
   m.Append(uav.position, measurement);
   if (++m.updates_since_solve >= m.so().cadence) {
@@ -703,15 +705,15 @@ Status BatchSmoother::Update(const UavState& uav, const Bearing& measurement) {
 Status BatchSmoother::Reinitialize(const UavState& uav,
                                    const Eigen::Vector3d& inertial_point) {
   Impl& m = *impl_;
-  if (!m.initialized) return Status::Error("batch_smoother: not initialized");
+  if (!m.initialized) return NotInitialized("batch_smoother");
   if (!inertial_point.allFinite()) {
-    return Status::Error("batch_smoother: non-finite re-initialisation point");
+    return NonFinite("batch_smoother", "re-initialisation point");
   }
   const Eigen::Vector3d relative = inertial_point - uav.position;
-  if (!(relative.norm() >= m.options.min_range)) {
-    return Status::Error(fmt::format(
-        "batch_smoother: re-initialisation range {} m below min_range {} m",
-        FormatReal(relative.norm()), FormatReal(m.options.min_range)));
+  if (Status s = CheckReinitializationRange("batch_smoother", relative.norm(),
+                                            m.options.min_range);
+      !s.ok()) {
+    return s;
   }
   m.p = inertial_point;
   m.P = m.InitialCovarianceAt(relative);  // Step 6: eq 19, e_R of Initialize

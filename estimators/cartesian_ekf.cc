@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "estimators/bearing_jacobian.h"
+#include "estimators/estimator_checks.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
 
@@ -49,17 +50,16 @@ Eigen::Matrix2d CartesianEkf::MeasurementCovariance(double range) const {
 
 Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
                                 double range_guess) {
-  if (!std::isfinite(first.azimuth) || !std::isfinite(first.elevation)) {
-    return Status::Error("cartesian_ekf: non-finite first bearing");
-  }
+  if (Status s = CheckFiniteBearing("cartesian_ekf", first, "first bearing");
+      !s.ok())
+    return s;
   if (!uav.position.allFinite()) {
-    return Status::Error("cartesian_ekf: non-finite UAV position");
+    return NonFinite("cartesian_ekf", "UAV position");
   }
-  if (!std::isfinite(range_guess) || range_guess < options_.min_range) {
-    return Status::Error(
-        fmt::format("cartesian_ekf: range guess {} m is below min_range {} m",
-                    FormatReal(range_guess), FormatReal(options_.min_range)));
-  }
+  if (Status s =
+          CheckRangeGuess("cartesian_ekf", range_guess, options_.min_range);
+      !s.ok())
+    return s;
   // eq 18 in Cartesian form: range guess along the first bearing (eq 7).
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
       Eigen::Vector3d(range_guess, first.azimuth, first.elevation));
@@ -67,6 +67,7 @@ Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
   const Eigen::Matrix3d P = MappedPrior(relative, e_r);  // eq 19
   if (!IsPositiveDefinite(P)) {
     return Status::Error(
+        FailureCode::kNotPositiveDefinite,
         "cartesian_ekf: initial covariance not positive definite (first "
         "bearing on the vertical?)");
   }
@@ -78,11 +79,12 @@ Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
 }
 
 Status CartesianEkf::Predict(const UavMotion& motion) {
-  if (!initialized_) return Status::Error("cartesian_ekf: not initialized");
+  if (!initialized_) return NotInitialized("cartesian_ekf");
   if (!std::isfinite(motion.dt) || motion.dt < 0.0 ||
       !motion.start.position.allFinite() ||
       !motion.start.velocity.allFinite() || !motion.acceleration.allFinite()) {
-    return Status::Error("cartesian_ekf: invalid UAV motion");
+    return Status::Error(FailureCode::kNonFinite,
+                         "cartesian_ekf: invalid UAV motion");
   }
   const double dt = motion.dt;
   // UAV displacement over the interval, exact for a constant acceleration.
@@ -97,11 +99,10 @@ Status CartesianEkf::Predict(const UavMotion& motion) {
   P.diagonal().array() += options_.cartesian.q_position * dt;
   const double range =
       RelativeOf(x, motion.start.position + displacement).norm();
-  if (!(range >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "cartesian_ekf: range estimate {} m below min_range {} m after "
-        "predict",
-        FormatReal(range), FormatReal(options_.min_range)));
+  if (Status s = CheckRangeEstimate("cartesian_ekf", range, options_.min_range,
+                                    "after predict");
+      !s.ok()) {
+    return s;
   }
   x_ = x;
   P_ = P;
@@ -109,24 +110,24 @@ Status CartesianEkf::Predict(const UavMotion& motion) {
 }
 
 Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
-  if (!initialized_) return Status::Error("cartesian_ekf: not initialized");
-  if (!std::isfinite(measurement.azimuth) ||
-      !std::isfinite(measurement.elevation)) {
-    return Status::Error("cartesian_ekf: non-finite measurement");
-  }
+  if (!initialized_) return NotInitialized("cartesian_ekf");
+  if (Status s =
+          CheckFiniteBearing("cartesian_ekf", measurement, "measurement");
+      !s.ok())
+    return s;
   if (!uav.position.allFinite()) {
-    return Status::Error("cartesian_ekf: non-finite UAV position");
+    return NonFinite("cartesian_ekf", "UAV position");
   }
   const Eigen::Vector3d d = RelativeOf(x_, uav.position);
   const double range = d.norm();
-  if (!(range >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "cartesian_ekf: range estimate {} m below min_range {} m before "
-        "update",
-        FormatReal(range), FormatReal(options_.min_range)));
+  if (Status s = CheckRangeEstimate("cartesian_ekf", range, options_.min_range,
+                                    "before update");
+      !s.ok()) {
+    return s;
   }
   if (!(d.head<2>().norm() > 0.0)) {
     return Status::Error(
+        FailureCode::kInvalidState,
         "cartesian_ekf: estimated line of sight is vertical, azimuth "
         "undefined");
   }
@@ -143,8 +144,7 @@ Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
   const Eigen::Matrix2d S = HP * H.transpose() + R;
   const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
   if (!S.allFinite() || S_llt.info() != Eigen::Success) {
-    return Status::Error(
-        "cartesian_ekf: innovation covariance not positive definite");
+    return NotPositiveDefinite("cartesian_ekf", "innovation covariance");
   }
   const Eigen::Matrix<double, 3, 2> K = S_llt.solve(HP).transpose();
   const Eigen::Vector3d x = x_ + K * nu;  // eq 25
@@ -153,18 +153,18 @@ Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
   Eigen::Matrix3d P = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
   P = 0.5 * (P + P.transpose()).eval();
   if (!x.allFinite() || !P.allFinite()) {
-    return Status::Error("cartesian_ekf: non-finite state after update");
+    return NonFinite("cartesian_ekf", "state after update");
   }
   if (!IsPositiveDefinite(P)) {
     return Status::Error(
+        FailureCode::kNotPositiveDefinite,
         "cartesian_ekf: covariance not positive definite after update");
   }
   const double new_range = RelativeOf(x, uav.position).norm();
-  if (!(new_range >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "cartesian_ekf: range estimate {} m below min_range {} m after "
-        "update",
-        FormatReal(new_range), FormatReal(options_.min_range)));
+  if (Status s = CheckRangeEstimate("cartesian_ekf", new_range,
+                                    options_.min_range, "after update");
+      !s.ok()) {
+    return s;
   }
   x_ = x;
   P_ = P;
@@ -173,21 +173,22 @@ Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
 
 Status CartesianEkf::Reinitialize(const UavState& uav,
                                   const Eigen::Vector3d& inertial_point) {
-  if (!initialized_) return Status::Error("cartesian_ekf: not initialized");
+  if (!initialized_) return NotInitialized("cartesian_ekf");
   if (!inertial_point.allFinite() || !uav.position.allFinite()) {
-    return Status::Error("cartesian_ekf: non-finite re-initialisation point");
+    return NonFinite("cartesian_ekf", "re-initialisation point");
   }
   const Eigen::Vector3d relative = inertial_point - uav.position;
   const double range = relative.norm();
-  if (!(range >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "cartesian_ekf: re-initialisation range {} m below min_range {} m",
-        FormatReal(range), FormatReal(options_.min_range)));
+  if (Status s = CheckReinitializationRange("cartesian_ekf", range,
+                                            options_.min_range);
+      !s.ok()) {
+    return s;
   }
   // Step 6: eq 19 with the e_R of Initialize, mapped at the new point.
   const Eigen::Matrix3d P = InitialCovariance(relative);
   if (!IsPositiveDefinite(P)) {
     return Status::Error(
+        FailureCode::kNotPositiveDefinite,
         "cartesian_ekf: re-initialisation covariance not positive definite "
         "(point on the vertical through the UAV?)");
   }

@@ -671,7 +671,7 @@ Status CvodePropagator::Impl::Fail(const char* call, int flag, double t_start) {
   if (call) reason += fmt::format(" ({})", call);
   if (!error_message.empty()) reason += ": " + error_message;
   error_message.clear();
-  return Status::Error(std::move(reason));
+  return Status::Error(FailureCode::kPropagator, std::move(reason));
 }
 
 Status CvodePropagator::Impl::Setup() {
@@ -680,16 +680,20 @@ Status CvodePropagator::Impl::Setup() {
   if (Status s = options.Validate(); !s.ok()) return s;
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0 || ctx == nullptr) {
-    return Status::Error("cvode: SUNContext_Create failed");
+    return Status::Error(FailureCode::kPropagator,
+                         "cvode: SUNContext_Create failed");
   }
   context.reset(ctx);
   y.reset(N_VNew_Serial(n, ctx));
-  if (!y) return Status::Error("cvode: N_VNew_Serial failed");
+  if (!y)
+    return Status::Error(FailureCode::kPropagator,
+                         "cvode: N_VNew_Serial failed");
   if (options.fast_vector_kernels) UseFastKernels(y.get());
   N_VConst(1.0, y.get());
   const int lmm = options.method == CvodeMethod::kAdams ? CV_ADAMS : CV_BDF;
   cvode.reset(CVodeCreate(lmm, ctx));
-  if (!cvode) return Status::Error("cvode: CVodeCreate failed");
+  if (!cvode)
+    return Status::Error(FailureCode::kPropagator, "cvode: CVodeCreate failed");
   void* mem = cvode.get();
   int flag = CVodeSetErrHandlerFn(mem, &Impl::ErrorHandler, this);
   if (flag == CV_SUCCESS) flag = CVodeInit(mem, &Impl::Rhs, 0.0, y.get());
@@ -708,7 +712,8 @@ Status CvodePropagator::Impl::Setup() {
   if (options.nonlinear_solver == CvodeNonlinearSolver::kFixedPoint) {
     fixed_point.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx));
     if (!fixed_point) {
-      return Status::Error("cvode: SUNNonlinSol_FixedPoint failed");
+      return Status::Error(FailureCode::kPropagator,
+                           "cvode: SUNNonlinSol_FixedPoint failed");
     }
     flag = CVodeSetNonlinearSolver(mem, fixed_point.get());
     if (flag != CV_SUCCESS) return Fail("CVodeSetNonlinearSolver", flag, 0.0);
@@ -716,9 +721,13 @@ Status CvodePropagator::Impl::Setup() {
     // CVodeInit attached CVODE's own Newton solver; give it a dense linear
     // solver and the analytic Jacobian.
     jacobian.reset(SUNDenseMatrix(n, n, ctx));
-    if (!jacobian) return Status::Error("cvode: SUNDenseMatrix failed");
+    if (!jacobian)
+      return Status::Error(FailureCode::kPropagator,
+                           "cvode: SUNDenseMatrix failed");
     linear_solver.reset(SUNLinSol_Dense(y.get(), jacobian.get(), ctx));
-    if (!linear_solver) return Status::Error("cvode: SUNLinSol_Dense failed");
+    if (!linear_solver)
+      return Status::Error(FailureCode::kPropagator,
+                           "cvode: SUNLinSol_Dense failed");
     flag = CVodeSetLinearSolver(mem, linear_solver.get(), jacobian.get());
     if (flag == CV_SUCCESS) flag = CVodeSetJacFn(mem, &Impl::Jacobian);
     if (flag != CV_SUCCESS) return Fail("CVodeSetLinearSolver", flag, 0.0);
@@ -734,6 +743,7 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
   const double dt = motion.dt;
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
     return Status::Error(
+        FailureCode::kPropagator,
         fmt::format("cvode: invalid interval dt={}", FormatReal(dt)));
   }
   if (dt == 0.0) {
@@ -808,7 +818,7 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
   }
   if (!x_end.allFinite() || !P_end.allFinite()) {
     have_last = false;
-    return Status::Error("cvode: non-finite result");
+    return Status::Error(FailureCode::kPropagator, "cvode: non-finite result");
   }
   x = x_end;
   P = P_end;

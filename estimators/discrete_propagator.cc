@@ -48,11 +48,18 @@ Status DiscretePropagator::Propagate(const UavMotion& motion,
                                      Eigen::Vector3d& x, Eigen::Matrix3d& P) {
   const double dt = motion.dt;
   if (!(dt >= 0.0) || !std::isfinite(dt)) {
-    return Status::Error("discrete: invalid interval dt");
+    return Status::Error(FailureCode::kPropagator,
+                         "discrete: invalid interval dt");
   }
-  if (!x.allFinite()) return Status::Error("discrete: non-finite state");
-  if (!P.allFinite()) return Status::Error("discrete: non-finite covariance");
-  if (!(x(0) > 0.0)) return Status::Error("discrete: non-positive range");
+  if (!x.allFinite())
+    return Status::Error(FailureCode::kPropagator,
+                         "discrete: non-finite state");
+  if (!P.allFinite())
+    return Status::Error(FailureCode::kPropagator,
+                         "discrete: non-finite covariance");
+  if (!(x(0) > 0.0))
+    return Status::Error(FailureCode::kPropagator,
+                         "discrete: non-positive range");
   if (dt == 0.0) {
     P = 0.5 * (P + P.transpose()).eval();
     return Status::Ok();
@@ -67,7 +74,8 @@ Status DiscretePropagator::Propagate(const UavMotion& motion,
   const Eigen::Vector3d x_mid = SphericalNear(c0 - displacement(0.5 * dt), x);
   const Eigen::Vector3d x_end = SphericalNear(c0 - displacement(dt), x);
   if (!x_end.allFinite() || !(x_end(0) > 0.0) || !(x_mid(0) > 0.0)) {
-    return Status::Error("discrete: range became non-positive");
+    return Status::Error(FailureCode::kPropagator,
+                         "discrete: range became non-positive");
   }
   // A of eq 23 frozen at the midpoint, v_rel = -V (eq 2).
   const Eigen::Matrix3d A =
@@ -90,7 +98,8 @@ Status DiscretePropagator::Propagate(const UavMotion& motion,
   Eigen::Matrix3d P_end = Phi * P * Phi.transpose() + Q_d;
   P_end = 0.5 * (P_end + P_end.transpose()).eval();
   if (!P_end.allFinite()) {
-    return Status::Error("discrete: non-finite covariance");
+    return Status::Error(FailureCode::kPropagator,
+                         "discrete: non-finite covariance");
   }
   x = x_end;
   P = P_end;

@@ -22,7 +22,9 @@ void JointDerivative(const Eigen::Vector3d& x, const Eigen::Matrix3d& P,
 Status Rk4Propagator::Propagate(const UavMotion& motion,
                                 const Eigen::Matrix3d& Q_c, Eigen::Vector3d& x,
                                 Eigen::Matrix3d& P) {
-  if (substeps_ < 1) return Status::Error("rk4: substeps must be at least 1");
+  if (substeps_ < 1)
+    return Status::Error(FailureCode::kPropagator,
+                         "rk4: substeps must be at least 1");
   const double h = motion.dt / substeps_;
   Eigen::Vector3d k1x, k2x, k3x, k4x;
   Eigen::Matrix3d k1P, k2P, k3P, k4P;
@@ -40,9 +42,14 @@ Status Rk4Propagator::Propagate(const UavMotion& motion,
     JointDerivative(x + h * k3x, P + h * k3P, v1, Q_c, k4x, k4P);
     x += (h / 6.0) * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
     P += (h / 6.0) * (k1P + 2.0 * k2P + 2.0 * k3P + k4P);
-    if (!x.allFinite()) return Status::Error("rk4: non-finite state");
-    if (!P.allFinite()) return Status::Error("rk4: non-finite covariance");
-    if (x(0) <= 0.0) return Status::Error("rk4: range became non-positive");
+    if (!x.allFinite())
+      return Status::Error(FailureCode::kPropagator, "rk4: non-finite state");
+    if (!P.allFinite())
+      return Status::Error(FailureCode::kPropagator,
+                           "rk4: non-finite covariance");
+    if (x(0) <= 0.0)
+      return Status::Error(FailureCode::kPropagator,
+                           "rk4: range became non-positive");
   }
   P = 0.5 * (P + P.transpose()).eval();
   return Status::Ok();

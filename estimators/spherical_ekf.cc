@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "estimators/estimator_checks.h"
 #include "estimators/propagator_factory.h"
 #include "plant/spherical.h"
 
@@ -52,15 +53,16 @@ Eigen::Matrix2d SphericalEkf::MeasurementCovariance(double range) const {
 
 Status SphericalEkf::Initialize(const UavState& /*uav*/, const Bearing& first,
                                 double range_guess) {
-  if (!propagator_) return Status::Error("spherical_ekf: no propagator");
-  if (!std::isfinite(first.azimuth) || !std::isfinite(first.elevation)) {
-    return Status::Error("spherical_ekf: non-finite first bearing");
-  }
-  if (!std::isfinite(range_guess) || range_guess < options_.min_range) {
-    return Status::Error(
-        fmt::format("spherical_ekf: range guess {} m is below min_range {} m",
-                    FormatReal(range_guess), FormatReal(options_.min_range)));
-  }
+  if (!propagator_)
+    return Status::Error(FailureCode::kInvalidState,
+                         "spherical_ekf: no propagator");
+  if (Status s = CheckFiniteBearing("spherical_ekf", first, "first bearing");
+      !s.ok())
+    return s;
+  if (Status s =
+          CheckRangeGuess("spherical_ekf", range_guess, options_.min_range);
+      !s.ok())
+    return s;
   // eq 18: range from the prior, angles from the first bearing.
   x_ = Eigen::Vector3d(range_guess, WrapAngle(first.azimuth), first.elevation);
   e_r_ = options_.e_r_fraction * range_guess;
@@ -70,7 +72,7 @@ Status SphericalEkf::Initialize(const UavState& /*uav*/, const Bearing& first,
 }
 
 Status SphericalEkf::Predict(const UavMotion& motion) {
-  if (!initialized_) return Status::Error("spherical_ekf: not initialized");
+  if (!initialized_) return NotInitialized("spherical_ekf");
   const bool discrete =
       options_.q_interpretation == NoiseInterpretation::kDiscrete;
   const Eigen::Matrix3d Q_c = discrete ? Eigen::Matrix3d::Zero().eval() : Q_c_;
@@ -79,11 +81,10 @@ Status SphericalEkf::Predict(const UavMotion& motion) {
   Eigen::Matrix3d P = P_;
   if (Status s = propagator_->Propagate(motion, Q_c, x, P); !s.ok()) return s;
   if (discrete && motion.dt > 0.0) P += Q_c_;
-  if (!(x(0) >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "spherical_ekf: range estimate {} m below min_range {} m after "
-        "predict",
-        FormatReal(x(0)), FormatReal(options_.min_range)));
+  if (Status s = CheckRangeEstimate("spherical_ekf", x(0), options_.min_range,
+                                    "after predict");
+      !s.ok()) {
+    return s;
   }
   x(1) = WrapAngle(x(1));
   x_ = x;
@@ -93,11 +94,11 @@ Status SphericalEkf::Predict(const UavMotion& motion) {
 
 Status SphericalEkf::Update(const UavState& /*uav*/,
                             const Bearing& measurement) {
-  if (!initialized_) return Status::Error("spherical_ekf: not initialized");
-  if (!std::isfinite(measurement.azimuth) ||
-      !std::isfinite(measurement.elevation)) {
-    return Status::Error("spherical_ekf: non-finite measurement");
-  }
+  if (!initialized_) return NotInitialized("spherical_ekf");
+  if (Status s =
+          CheckFiniteBearing("spherical_ekf", measurement, "measurement");
+      !s.ok())
+    return s;
   const Eigen::Matrix<double, 2, 3> C = MeasurementMatrix();
   const Eigen::Matrix2d R = MeasurementCovariance(x_(0));  // eq 28
   // Innovation Y_k - h(x^-) of eq 25, azimuth wrapped to (-pi, pi].
@@ -108,8 +109,7 @@ Status SphericalEkf::Update(const UavState& /*uav*/,
   const Eigen::Matrix2d S = C * P_ * C.transpose() + R;
   const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
   if (S_llt.info() != Eigen::Success) {
-    return Status::Error(
-        "spherical_ekf: innovation covariance not positive definite");
+    return NotPositiveDefinite("spherical_ekf", "innovation covariance");
   }
   const Eigen::Matrix<double, 3, 2> K = S_llt.solve(C * P_).transpose();
   Eigen::Vector3d x = x_ + K * nu;  // eq 25
@@ -118,17 +118,17 @@ Status SphericalEkf::Update(const UavState& /*uav*/,
   Eigen::Matrix3d P = I_KC * P_ * I_KC.transpose() + K * R * K.transpose();
   P = 0.5 * (P + P.transpose()).eval();
   if (!x.allFinite() || !P.allFinite()) {
-    return Status::Error("spherical_ekf: non-finite state after update");
+    return NonFinite("spherical_ekf", "state after update");
   }
   if (Eigen::LLT<Eigen::Matrix3d>(P).info() != Eigen::Success) {
     return Status::Error(
+        FailureCode::kNotPositiveDefinite,
         "spherical_ekf: covariance not positive definite after update");
   }
-  if (!(x(0) >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "spherical_ekf: range estimate {} m below min_range {} m after "
-        "update",
-        FormatReal(x(0)), FormatReal(options_.min_range)));
+  if (Status s = CheckRangeEstimate("spherical_ekf", x(0), options_.min_range,
+                                    "after update");
+      !s.ok()) {
+    return s;
   }
   x(1) = WrapAngle(x(1));
   x_ = x;
@@ -138,17 +138,17 @@ Status SphericalEkf::Update(const UavState& /*uav*/,
 
 Status SphericalEkf::Reinitialize(const UavState& uav,
                                   const Eigen::Vector3d& inertial_point) {
-  if (!initialized_) return Status::Error("spherical_ekf: not initialized");
+  if (!initialized_) return NotInitialized("spherical_ekf");
   if (!inertial_point.allFinite()) {
-    return Status::Error("spherical_ekf: non-finite re-initialisation point");
+    return NonFinite("spherical_ekf", "re-initialisation point");
   }
   // eq 21: back to F_U, then to spherical coordinates.
   const Eigen::Vector3d x =
       CartesianToSpherical<double>(inertial_point - uav.position);
-  if (!(x(0) >= options_.min_range)) {
-    return Status::Error(fmt::format(
-        "spherical_ekf: re-initialisation range {} m below min_range {} m",
-        FormatReal(x(0)), FormatReal(options_.min_range)));
+  if (Status s =
+          CheckReinitializationRange("spherical_ekf", x(0), options_.min_range);
+      !s.ok()) {
+    return s;
   }
   x_ = x;
   P_ = InitialCovariance();  // Step 6: eq 19 with the e_R of Initialize
