@@ -1,5 +1,5 @@
 add_library(avoidlab_estimators
-  estimator_options.cc registry.cc
+  estimator.cc estimator_options.cc registry.cc
   spherical_model.cc spherical_ekf.cc track.cc
   propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
   discrete_propagator.cc

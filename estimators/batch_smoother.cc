@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "estimators/bearing_jacobian.h"
 #include "estimators/estimator_checks.h"
 #include "estimators/pseudo_linear.h"
 #include "plant/bearing.h"
@@ -261,6 +262,7 @@ struct BatchSmoother::Impl {
   double e_r = 0.0;  // e_R of eq 19 [m]
   bool initialized = false;
   bool solved_once = false;
+  Innovation innovation;
 
   // Diagnostics.
   int solves = 0;
@@ -667,6 +669,7 @@ Status BatchSmoother::Initialize(const UavState& uav, const Bearing& first,
   m.SetRangePrior(m.p, m.P);
   m.initialized = true;
   m.solved_once = false;
+  m.innovation = {};
   m.solves = 0;
   m.failed_solves = 0;
   m.retries = 0;
@@ -693,11 +696,23 @@ Status BatchSmoother::Update(const UavState& uav, const Bearing& measurement) {
       !std::isfinite(measurement.elevation)) {
     return NonFinite("batch_smoother", "measurement");
   }
+  // The bearing against the estimate before it is stored (for NIS).
+  const Eigen::Vector3d d = m.p - uav.position;
+  const Eigen::Vector2d h = BearingOf<double>(d);
+  const Eigen::Matrix<double, 2, 3> H = BearingJacobian<double>(d);
+  const double sigma = BearingNoiseSigma(
+      d.norm(), m.options.m0, m.options.delta, m.options.width_of_view_rad());
+  m.innovation.nu = {WrapAngle(measurement.azimuth - h(0)),
+                     measurement.elevation - h(1)};
+  m.innovation.S =
+      H * m.P * H.transpose() + Eigen::Matrix2d::Identity() * (sigma * sigma);
+  m.innovation.valid = d.head<2>().norm() > 0.0;
+  m.innovation.applied = false;
   m.Append(uav.position, measurement);
   if (++m.updates_since_solve >= m.so().cadence) {
     // A failed solve is counted and the last good estimate kept; there is
     // always an estimate after Initialize, so the update succeeds.
-    static_cast<void>(m.Solve());
+    m.innovation.applied = m.Solve().ok();
   }
   return Status::Ok();
 }
@@ -734,6 +749,15 @@ Eigen::Matrix3d BatchSmoother::InertialCovariance(
 }
 
 NativeEstimate BatchSmoother::Native() const { return {impl_->p, impl_->P}; }
+
+Eigen::Vector3d BatchSmoother::NativeOf(const UavState& /*uav*/,
+                                        const Eigen::Vector3d& object) const {
+  return object;
+}
+
+const Innovation& BatchSmoother::LastInnovation() const {
+  return impl_->innovation;
+}
 
 int BatchSmoother::solves() const { return impl_->solves; }
 int BatchSmoother::failed_solves() const { return impl_->failed_solves; }

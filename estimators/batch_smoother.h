@@ -56,6 +56,12 @@ class BatchSmoother final : public Estimator {
   Eigen::Vector3d InertialPosition(const UavState& uav) const override;
   Eigen::Matrix3d InertialCovariance(const UavState& uav) const override;
   NativeEstimate Native() const override;  // x = p, P, both in F_I
+  Eigen::Vector3d NativeOf(const UavState& uav,
+                           const Eigen::Vector3d& object) const override;
+  // The bearing against its prediction from the estimate before the bearing
+  // was stored, S = H P H^T + R at that estimate; applied when a solve ran
+  // and succeeded on this update.
+  const Innovation& LastInnovation() const override;
 
   // Solves now on the stored bearings (Update calls it every `cadence`
   // updates). On a failed or non-converged solve the estimate is kept, the

@@ -75,6 +75,7 @@ Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
   P_ = P;
   e_r_ = e_r;
   initialized_ = true;
+  innovation_ = {};
   return Status::Ok();
 }
 
@@ -142,6 +143,7 @@ Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
   // P are symmetric, K^T = S^-1 (H P).
   const Eigen::Matrix<double, 2, 3> HP = H * P_;
   const Eigen::Matrix2d S = HP * H.transpose() + R;
+  innovation_ = {nu, S, true, false};
   const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
   if (!S.allFinite() || S_llt.info() != Eigen::Success) {
     return NotPositiveDefinite("cartesian_ekf", "innovation covariance");
@@ -168,6 +170,7 @@ Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
   }
   x_ = x;
   P_ = P;
+  innovation_.applied = true;
   return Status::Ok();
 }
 
@@ -195,6 +198,11 @@ Status CartesianEkf::Reinitialize(const UavState& uav,
   x_ = relative_frame_ ? relative : inertial_point;
   P_ = P;
   return Status::Ok();
+}
+
+Eigen::Vector3d CartesianEkf::NativeOf(const UavState& uav,
+                                       const Eigen::Vector3d& object) const {
+  return relative_frame_ ? Eigen::Vector3d(object - uav.position) : object;
 }
 
 Eigen::Vector3d CartesianEkf::InertialPosition(const UavState& uav) const {

@@ -32,6 +32,9 @@ class CartesianEkf final : public Estimator {
   Eigen::Matrix3d InertialCovariance(const UavState& uav) const override;
   // x in the option's frame (inertial X_ob or relative X_ob - X) and its P.
   NativeEstimate Native() const override { return {x_, P_}; }
+  Eigen::Vector3d NativeOf(const UavState& uav,
+                           const Eigen::Vector3d& object) const override;
+  const Innovation& LastInnovation() const override { return innovation_; }
 
   // P0 of eq 19 (with the e_R of Initialize) mapped into Cartesian
   // coordinates at the relative vector `relative`: J P0 J^T with
@@ -49,6 +52,7 @@ class CartesianEkf final : public Estimator {
                              const Eigen::Vector3d& uav_position) const;
 
   EstimatorOptions options_;
+  Innovation innovation_;
   bool relative_frame_ = false;  // options_.cartesian.frame == kRelative
   double e_r_ = 0.0;             // e_R of eq 19 [m]
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();

@@ -6,6 +6,7 @@
 // Numerical trouble comes back as a Status, never as an abort.
 
 #include <Eigen/Core>
+#include <array>
 #include <string_view>
 
 #include "common/status.h"
@@ -28,10 +29,24 @@ struct UavMotion {
 };
 
 // The estimator's own state and covariance, in its own coordinates (for
-// NEES in native coordinates). Angles are wrapped.
+// NEES in native coordinates). Angles are wrapped; `angle` marks the
+// components whose differences wrap to (-pi, pi].
 struct NativeEstimate {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+  std::array<bool, 3> angle = {false, false, false};
+};
+
+// The innovation of the last measurement update: the bearing minus its
+// prediction from the state before the update (azimuth wrapped) and its
+// predicted covariance S = H P H^T + R, for NIS. `applied` says whether the
+// state was corrected with it (false when the update failed, or when a batch
+// estimator only stored the bearing).
+struct Innovation {
+  Eigen::Vector2d nu = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  bool valid = false;  // an update has computed it since Initialize
+  bool applied = false;
 };
 
 class Estimator {
@@ -55,6 +70,16 @@ class Estimator {
   virtual Eigen::Vector3d InertialPosition(const UavState& uav) const = 0;
   virtual Eigen::Matrix3d InertialCovariance(const UavState& uav) const = 0;
   virtual NativeEstimate Native() const = 0;
+  // The true object position (inertial) in the same native coordinates as
+  // Native().x, so NEES in native coordinates needs no knowledge of the
+  // class. Only the metrics layer, which sees the truth, calls it.
+  virtual Eigen::Vector3d NativeOf(const UavState& uav,
+                                   const Eigen::Vector3d& object) const = 0;
+  virtual const Innovation& LastInnovation() const = 0;
 };
+
+// Native().x minus NativeOf(object), angle components wrapped.
+Eigen::Vector3d NativeError(const Estimator& estimator, const UavState& uav,
+                            const Eigen::Vector3d& object);
 
 }  // namespace avoidlab

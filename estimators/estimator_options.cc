@@ -11,8 +11,8 @@ Eigen::Matrix3d EstimatorOptions::SphericalPrior(double e_r) const {
       .asDiagonal();
 }
 
-Eigen::Matrix3d EstimatorOptions::CartesianPrior(const Eigen::Vector3d& relative,
-                                                 double e_r) const {
+Eigen::Matrix3d EstimatorOptions::CartesianPrior(
+    const Eigen::Vector3d& relative, double e_r) const {
   const Eigen::Matrix3d J =
       SphericalToCartesianJacobian(CartesianToSpherical<double>(relative));
   const Eigen::Matrix3d cov = J * SphericalPrior(e_r) * J.transpose();
@@ -22,9 +22,9 @@ Eigen::Matrix3d EstimatorOptions::CartesianPrior(const Eigen::Vector3d& relative
 void EstimatorOptions::DescribeFields(FieldVisitor& v) {
   // Search bounds (tuning): several decades around the paper's values on a
   // log scale; the world's camera and process noise are never searched.
-  const AppliesWhen spherical{
-      "a track uses spherical_ekf",
-      [this] { return Uses(EstimatorKind::kSphericalEkf); }};
+  const AppliesWhen spherical{"a track uses spherical_ekf", [this] {
+                                return Uses(EstimatorKind::kSphericalEkf);
+                              }};
   EnumMember(v, "obstacles", kEstimatorNames,
              "Estimator of every obstacle track (see `avoidlab estimators`).",
              obstacles);

@@ -20,7 +20,11 @@
 namespace avoidlab {
 
 // Registry names of the estimators.
-enum class EstimatorKind { kSphericalEkf = 0, kCartesianEkf = 1, kBatchSmoother = 2 };
+enum class EstimatorKind {
+  kSphericalEkf = 0,
+  kCartesianEkf = 1,
+  kBatchSmoother = 2
+};
 inline constexpr std::array<std::string_view, 3> kEstimatorNames = {
     "spherical_ekf", "cartesian_ekf", "batch_smoother"};
 
@@ -78,6 +82,5 @@ struct EstimatorOptions {
   void DescribeFields(FieldVisitor& v);
   Status Validate() const { return CheckOptionFields(*this, "estimator"); }
 };
-
 
 }  // namespace avoidlab

@@ -14,8 +14,8 @@ namespace avoidlab {
 
 struct EstimatorInfo {
   EstimatorKind kind;
-  std::string_view name;         // registry / config name
-  std::string_view description;  // one line
+  std::string_view name;             // registry / config name
+  std::string_view description;      // one line
   std::string_view options_section;  // its own [estimator.*] sub-section
 };
 

@@ -68,6 +68,7 @@ Status SphericalEkf::Initialize(const UavState& /*uav*/, const Bearing& first,
   e_r_ = options_.e_r_fraction * range_guess;
   P_ = InitialCovariance();  // eq 19
   initialized_ = true;
+  innovation_ = {};
   return Status::Ok();
 }
 
@@ -107,6 +108,7 @@ Status SphericalEkf::Update(const UavState& /*uav*/,
   // eq 24: K = P^- C^T S^-1 with S = C P^- C^T + R, by Cholesky; since S and
   // P are symmetric, K^T = S^-1 (C P^-).
   const Eigen::Matrix2d S = C * P_ * C.transpose() + R;
+  innovation_ = {nu, S, true, false};
   const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
   if (S_llt.info() != Eigen::Success) {
     return NotPositiveDefinite("spherical_ekf", "innovation covariance");
@@ -133,6 +135,7 @@ Status SphericalEkf::Update(const UavState& /*uav*/,
   x(1) = WrapAngle(x(1));
   x_ = x;
   P_ = P;
+  innovation_.applied = true;
   return Status::Ok();
 }
 
@@ -153,6 +156,11 @@ Status SphericalEkf::Reinitialize(const UavState& uav,
   x_ = x;
   P_ = InitialCovariance();  // Step 6: eq 19 with the e_R of Initialize
   return Status::Ok();
+}
+
+Eigen::Vector3d SphericalEkf::NativeOf(const UavState& uav,
+                                       const Eigen::Vector3d& object) const {
+  return CartesianToSpherical<double>(object - uav.position);  // eq 6
 }
 
 Eigen::Vector3d SphericalEkf::InertialPosition(const UavState& uav) const {

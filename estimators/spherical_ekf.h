@@ -8,12 +8,11 @@
 #include <memory>
 #include <numbers>
 
-#include "estimators/estimator_options.h"
 #include "estimators/estimator.h"
+#include "estimators/estimator_options.h"
 #include "estimators/spherical_propagator.h"
 
 namespace avoidlab {
-
 
 class SphericalEkf final : public Estimator {
  public:
@@ -30,7 +29,12 @@ class SphericalEkf final : public Estimator {
                       const Eigen::Vector3d& inertial_point) override;
   Eigen::Vector3d InertialPosition(const UavState& uav) const override;
   Eigen::Matrix3d InertialCovariance(const UavState& uav) const override;
-  NativeEstimate Native() const override { return {x_, P_}; }
+  NativeEstimate Native() const override {
+    return {x_, P_, {false, true, false}};
+  }
+  Eigen::Vector3d NativeOf(const UavState& uav,
+                           const Eigen::Vector3d& object) const override;
+  const Innovation& LastInnovation() const override { return innovation_; }
 
   // P0 of eq 19 for the current e_R.
   Eigen::Matrix3d InitialCovariance() const;
@@ -45,6 +49,7 @@ class SphericalEkf final : public Estimator {
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();
   bool initialized_ = false;  // Initialize has succeeded
+  Innovation innovation_;
 };
 
 }  // namespace avoidlab

@@ -20,9 +20,9 @@ Vector3<T> SphericalDynamics(const Vector3<T>& x, const Vector3<T>& v_rel) {
   const T st = sin(x(1)), ct = cos(x(1));
   const T sp = sin(x(2)), cp = cos(x(2));
   const T ur = v_rel(0), vr = v_rel(1), wr = v_rel(2);
-  return Vector3<T>(ur * ct * cp + vr * st * cp + wr * sp,           // eq 8
-                    (-st * ur + ct * vr) / (r * cp),                  // eq 9
-                    (-ct * sp * ur - st * sp * vr + cp * wr) / r);    // eq 10
+  return Vector3<T>(ur * ct * cp + vr * st * cp + wr * sp,          // eq 8
+                    (-st * ur + ct * vr) / (r * cp),                // eq 9
+                    (-ct * sp * ur - st * sp * vr + cp * wr) / r);  // eq 10
 }
 
 // A = df/dx of eq 11 (docs/NOTES.md §5), used by eq 23.

@@ -45,6 +45,7 @@ Status Track::Initialize(const UavState& uav, const Bearing& first,
   prerun_sum_.setZero();
   prerun_count_ = 0;
   bearings_since_init_ = 0;
+  last_bearing_used_ = false;
   window_next_ = 0;
   window_count_ = 0;
   last_estimate_ = estimator_->InertialPosition(uav);
@@ -60,9 +61,9 @@ Status Track::Predict(const UavMotion& motion) {
 Status Track::Update(const UavState& uav, const Bearing& measurement) {
   if (!initialized()) return Status::Error("track: not initialized");
   ++bearings_since_init_;
-  if (bearings_since_init_ % std::max(1, options_.update_every) != 0) {
-    return Status::Ok();
-  }
+  last_bearing_used_ =
+      bearings_since_init_ % std::max(1, options_.update_every) == 0;
+  if (!last_bearing_used_) return Status::Ok();
   return estimator_->Update(uav, measurement);
 }
 

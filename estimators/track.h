@@ -58,6 +58,9 @@ class Track {
   }
   Eigen::Vector3d Smoothed() const;
   int prerun_samples() const { return prerun_count_; }
+  // Whether the last Update call gave its bearing to the estimator (false
+  // when update_every skipped it).
+  bool last_bearing_used() const { return last_bearing_used_; }
 
  private:
   std::unique_ptr<Estimator> estimator_;
@@ -66,6 +69,7 @@ class Track {
   Eigen::Vector3d prerun_sum_ = Eigen::Vector3d::Zero();
   int prerun_count_ = 0;
   long long bearings_since_init_ = 0;  // for update_every
+  bool last_bearing_used_ = false;
   std::vector<Eigen::Vector3d> window_;  // ring buffer, allocated once
   int window_next_ = 0;
   int window_count_ = 0;

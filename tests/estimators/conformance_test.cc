@@ -273,6 +273,40 @@ TYPED_TEST(EstimatorConformance, ReinitializationKeepsTheInertialPoint) {
   EXPECT_TRUE(SymmetricPositiveDefinite(e->InertialCovariance(uav)));
 }
 
+// The metrics seam: the truth mapped by NativeOf is the native state when the
+// estimate is the truth, NativeError wraps angles, and every update reports
+// an innovation whose S is symmetric positive definite.
+TYPED_TEST(EstimatorConformance, NativeTruthMapAndInnovationReport) {
+  using T = Traits<TypeParam>;
+  auto e = MakeEstimator(T::kKind, T::Options());
+  UavState uav = Flight::Start();
+  ASSERT_FALSE(e->LastInnovation().valid);
+  ASSERT_TRUE(e->Initialize(uav, {0.2, -0.1}, 350.0).ok());
+  EXPECT_FALSE(e->LastInnovation().valid);
+  // The estimate maps onto itself: NativeOf(InertialPosition) = Native().x.
+  const Eigen::Vector3d estimate = e->InertialPosition(uav);
+  EXPECT_LT(NativeError(*e, uav, estimate).norm(), 1e-9 * estimate.norm());
+  // An object displaced from the estimate gives a non-zero native error.
+  EXPECT_GT(NativeError(*e, uav, estimate + Eigen::Vector3d(5, 5, 5)).norm(),
+            1e-6);
+  const Bearing b{0.25, -0.08};
+  ASSERT_TRUE(e->Predict({uav, Eigen::Vector3d::Zero(), 0.02}).ok());
+  uav = PropagateUav(uav, Eigen::Vector3d::Zero(), 0.02);
+  const Eigen::Vector3d before = e->InertialPosition(uav);
+  ASSERT_TRUE(e->Update(uav, b).ok());
+  const Innovation& in = e->LastInnovation();
+  ASSERT_TRUE(in.valid);
+  // nu = bearing - predicted bearing from the state before the update.
+  const Eigen::Vector2d predicted = BearingOf<double>(before - uav.position);
+  EXPECT_NEAR(in.nu(0), WrapAngle(b.azimuth - predicted(0)), 1e-9);
+  EXPECT_NEAR(in.nu(1), b.elevation - predicted(1), 1e-9);
+  EXPECT_LT((in.S - in.S.transpose()).norm(), 1e-12 * in.S.norm());
+  EXPECT_EQ(Eigen::LLT<Eigen::Matrix2d>(in.S).info(), Eigen::Success);
+  // A non-finite bearing fails with the shared failure code.
+  const Status bad = e->Update(uav, {std::nan(""), 0.0});
+  EXPECT_EQ(bad.code(), FailureCode::kNonFinite) << bad.reason();
+}
+
 // One measurement update from a known prior against a Kalman update written
 // here: K = P H^T (H P H^T + R)^-1, x+ = x + K nu, P+ = (I - K H) P, with H
 // the estimator's own Jacobian at the prior and R from the filter's own

@@ -52,11 +52,17 @@ class FakeEstimator final : public Estimator {
     return Eigen::Matrix3d::Identity();
   }
   NativeEstimate Native() const override { return {}; }
+  Eigen::Vector3d NativeOf(const UavState&,
+                           const Eigen::Vector3d& object) const override {
+    return object;
+  }
+  const Innovation& LastInnovation() const override { return innovation_; }
 
   void set_relative(const Eigen::Vector3d& r) { relative_ = r; }
 
  private:
   Log* log_;
+  Innovation innovation_;
   Eigen::Vector3d relative_ = Eigen::Vector3d(100.0, 0.0, 0.0);
 };
 
