@@ -4,19 +4,50 @@
 
 #include <cmath>
 
-#include "estimators/registry.h"
-#include "plant/camera.h"
 #include "plant/random_streams.h"
 #include "sim/geometry.h"
+#include "sim/simulated_camera.h"
 #include "sim/success_bands.h"
+#include "sim/track_bank.h"
 
 namespace avoidlab {
 namespace {
 
-std::string ObjectName(const Scenario& s, int object) {
-  return object == s.destination_index()
-             ? std::string("destination")
-             : fmt::format("obstacle {}", object + 1);
+std::vector<std::string> ObjectNames(const Scenario& s) {
+  std::vector<std::string> names;
+  for (int j = 0; j < s.object_count(); ++j) {
+    names.push_back(j == s.destination_index()
+                        ? std::string("destination")
+                        : fmt::format("obstacle {}", j + 1));
+  }
+  return names;
+}
+
+// What guidance steers on at this step: the smoothed track estimates, or
+// the truth (sim.belief = truth, truth_with_tracks). Returns the number of
+// obstacle beliefs filled in and sets `destination`; false when guidance
+// has nothing to steer on yet (the destination is not tracked).
+bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
+                     BeliefSource source, std::vector<ObstacleBelief>& beliefs,
+                     int& count, Eigen::Vector3d& destination) {
+  const bool truth = source != BeliefSource::kEstimated;
+  count = 0;
+  for (int i = 0; i < static_cast<int>(scenario.obstacles.size()); ++i) {
+    if (!truth && !bank.track(i).initialized()) continue;
+    ObstacleBelief& b = beliefs[static_cast<std::size_t>(count++)];
+    b.position =
+        truth ? scenario.obstacles[i].position : bank.track(i).Smoothed();
+    b.safety_radius = scenario.obstacles[i].safety_radius;
+  }
+  const int d = scenario.destination_index();
+  destination = truth ? scenario.destination : bank.track(d).Smoothed();
+  return truth || bank.track(d).initialized();
+}
+
+void Fail(EpisodeResult& result, const Status& status) {
+  result.status = RunStatus::kFailed;
+  result.reason = status.reason();
+  result.failure_code = status.code();
 }
 
 }  // namespace
@@ -38,27 +69,23 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
                          std::uint64_t run, EpisodeObserver* observer) {
   const RandomStreams streams(seed, run);
   const Scenario scenario = DrawScenario(config.scenario, streams);
-  const Camera camera(config.camera);
-  const int camera_period = config.CameraPeriodSteps();
+  const SimulatedCamera camera(scenario, config.camera, streams,
+                               config.CameraPeriodSteps());
   const double dt = config.sim.dt;
   const long long prerun_steps =
       std::llround(config.track.prerun_duration / dt);
   const long long max_steps = std::llround(config.sim.time_limit / dt);
   const Eigen::Vector3d process_sigma = config.process_noise.StepSigma(dt);
   const int objects = scenario.object_count();
-  const int destination = scenario.destination_index();
-  const int obstacles = destination;
+  const int obstacles = scenario.destination_index();
 
-  std::vector<Track> tracks;
-  tracks.reserve(objects);
-  for (int j = 0; j < objects; ++j) {
-    const EstimatorKind kind = j == destination ? config.estimator.destination
-                                                : config.estimator.obstacles;
-    tracks.emplace_back(MakeEstimator(kind, config.estimator), config.track);
-  }
+  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario));
+  // With the truth belief source guidance is tested alone: no tracks run.
+  if (config.sim.belief == BeliefSource::kTruth) bank.Stop();
   Guidance guidance(config.guidance);
   guidance.Reset(obstacles);
   std::vector<ObstacleBelief> beliefs(obstacles);
+  std::vector<std::optional<Sighting>> sightings(objects);
 
   EpisodeResult result;
   result.run = run;
@@ -72,27 +99,6 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   }
   result.destination_miss = (scenario.destination - uav.position).norm();
 
-  // A failed track either fails the run (returns true: stop) or freezes.
-  std::vector<char> frozen(objects, 0);
-  auto fail = [&](long long k, int object, const Status& status) {
-    std::string reason = fmt::format("{} at t={:.2f}s: {}",
-                                     ObjectName(scenario, object), k * dt,
-                                     status.reason());
-    if (config.sim.on_track_failure == TrackFailurePolicy::kFailRun) {
-      result.status = RunStatus::kFailed;
-      result.reason = std::move(reason);
-      return true;
-    }
-    frozen[object] = 1;
-    if (result.track_failures++ == 0) {
-      result.track_failure_reason = std::move(reason);
-    }
-    return false;
-  };
-
-  // With the truth belief source guidance is tested alone: no tracks run.
-  const bool estimate = config.sim.belief == BeliefSource::kEstimated;
-  bool tracking_stopped = !estimate;
   bool destination_reached = false;
   long long k = 0;
   for (;; ++k) {
@@ -101,70 +107,40 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     if (!destination_reached && (scenario.destination - uav.position).norm() <
                                     config.sim.arrival_radius) {
       destination_reached = true;
-      tracking_stopped = true;
+      bank.Stop();
       result.arrival_time = t;
     }
-    // Measurements at this grid time (Step 4.5), then the update (4.6-4.7).
-    if (!tracking_stopped && k % camera_period == 0) {
-      for (int j = 0; j < objects; ++j) {
-        const Eigen::Vector3d relative =
-            scenario.ObjectPosition(j) - uav.position;
-        // The noise draw is taken whether or not it is used (CRN).
-        const Eigen::Vector2d noise =
-            streams.Normal2(Stream::kMeasurementNoise, j, k);
-        const auto bearing = camera.Measure(relative, noise);
-        if (!bearing || frozen[j]) continue;
-        Status s = tracks[j].initialized()
-                       ? tracks[j].Update(uav, *bearing)
-                       : tracks[j].Initialize(uav, *bearing,
-                                              scenario.range_guesses[j],
-                                              k < prerun_steps);
-        if (!s.ok() && fail(k, j, s)) break;
-      }
-      if (result.status == RunStatus::kFailed) break;
+    // Measurements at this grid time, then the tracks' step (Steps 4-7.2).
+    const bool measured = !bank.stopped() && camera.Measure(k, uav, sightings);
+    if (Status s = bank.Step(
+            k, uav,
+            measured ? std::span<const std::optional<Sighting>>(sightings)
+                     : std::span<const std::optional<Sighting>>());
+        !s.ok()) {
+      Fail(result, s);
+      break;
     }
-    // Pre-run bookkeeping (Steps 4-6) and the smoothing window (Step 7.2).
-    for (int j = 0; j < objects && !tracking_stopped; ++j) {
-      if (!tracks[j].initialized() || k == 0 || frozen[j]) continue;
-      tracks[j].Record(uav);
-      if (k == prerun_steps) {
-        if (Status s = tracks[j].FinishPrerun(uav); !s.ok()) {
-          if (fail(k, j, s)) break;
-          continue;
-        }
-        const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
-        result.prerun_range_error[j] =
-            ((tracks[j].Current(uav) - uav.position).norm() - truth) / truth;
-        tracks[j].Record(uav);
-      }
+    for (int j = 0; j < objects; ++j) {
+      if (!bank.finished_prerun(j)) continue;
+      const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
+      result.prerun_range_error[j] =
+          ((bank.track(j).Current(uav) - uav.position).norm() - truth) / truth;
     }
-    if (result.status == RunStatus::kFailed) break;
 
     // Guidance (Step 7.3-7.6) after the pre-run; straight flight before.
     const bool closed_loop = k >= prerun_steps;
     Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
     GuidanceDecision decision;
     Eigen::Vector3d destination_belief = scenario.destination;
-    int belief_count = 0;
     if (closed_loop && !destination_reached) {
-      const bool truth = config.sim.belief == BeliefSource::kTruth;
-      for (int i = 0; i < obstacles; ++i) {
-        if (!truth && !tracks[i].initialized()) continue;
-        beliefs[belief_count].position = truth
-                                             ? scenario.obstacles[i].position
-                                             : tracks[i].Smoothed();
-        beliefs[belief_count].safety_radius =
-            scenario.obstacles[i].safety_radius;
-        ++belief_count;
-      }
-      if (!truth) destination_belief = tracks[destination].Smoothed();
-      if (truth || tracks[destination].initialized()) {
+      int count = 0;
+      if (GuidanceBeliefs(scenario, bank, config.sim.belief, beliefs, count,
+                          destination_belief)) {
         decision = guidance.Step(
-            uav, std::span<const ObstacleBelief>(beliefs.data(), belief_count),
+            uav, std::span<const ObstacleBelief>(beliefs.data(), count),
             destination_belief);
-        acceleration =
-            LimitAcceleration(decision.acceleration,
-                              config.uav.acceleration_limit);
+        acceleration = LimitAcceleration(decision.acceleration,
+                                         config.uav.acceleration_limit);
         if (decision.saturated) ++result.saturated_steps;
       }
     }
@@ -175,7 +151,10 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
       step.scenario = &scenario;
       step.uav = &uav;
       step.acceleration = acceleration;
-      step.tracks = &tracks;
+      step.tracks = &bank.tracks();
+      step.updated = bank.updated_flags();
+      step.frozen = bank.frozen_flags();
+      if (measured) step.sightings = sightings;
       step.obstacle_beliefs = &beliefs;
       step.destination_belief = destination_belief;
       step.decision = closed_loop && !destination_reached ? &decision : nullptr;
@@ -205,33 +184,31 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
       if (d < o.closest_approach) {
         o.closest_approach = d;
         o.time_of_closest_approach = t;
-        if (tracks[i].initialized()) {
-          const Eigen::Vector3d estimate = tracks[i].Smoothed();
+        if (bank.track(i).initialized()) {
+          const Eigen::Vector3d estimate = bank.track(i).Smoothed();
           const Eigen::Vector3d truth = scenario.obstacles[i].position;
           o.estimate_error_at_closest = (estimate - truth).norm();
-          o.range_error_at_closest = (estimate - uav.position).norm() -
-                                     (truth - uav.position).norm();
+          o.range_error_at_closest =
+              (estimate - uav.position).norm() - (truth - uav.position).norm();
         }
       }
     }
-    result.destination_miss =
-        std::min(result.destination_miss,
-                 SegmentDistance(scenario.destination, uav.position,
-                                 next.position));
+    result.destination_miss = std::min(
+        result.destination_miss,
+        SegmentDistance(scenario.destination, uav.position, next.position));
 
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
-    const UavMotion motion{uav, acceleration, dt};
-    for (int j = 0; j < objects && !tracking_stopped; ++j) {
-      if (!tracks[j].initialized() || frozen[j]) continue;
-      if (Status s = tracks[j].Predict(motion); !s.ok() && fail(k, j, s)) {
-        break;
-      }
+    if (Status s = bank.Predict(k, UavMotion{uav, acceleration, dt}); !s.ok()) {
+      Fail(result, s);
+      break;
     }
-    if (result.status == RunStatus::kFailed) break;
     uav = next;
   }
   result.steps = k;
   result.final_time = k * dt;
+  result.track_failures = bank.failures();
+  result.track_failure_reason = bank.first_failure_reason();
+  if (observer) observer->OnEnd(result);
   return result;
 }
 

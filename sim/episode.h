@@ -7,13 +7,16 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "common/status.h"
 #include "estimators/track.h"
 #include "guidance/guidance.h"
 #include "plant/scenario.h"
 #include "sim/config.h"
+#include "sim/measurement_source.h"
 
 namespace avoidlab {
 
@@ -35,6 +38,7 @@ struct EpisodeResult {
   std::uint64_t run = 0;
   RunStatus status = RunStatus::kOk;
   std::string reason;  // why a run failed or timed out
+  FailureCode failure_code = FailureCode::kNone;  // of a failed run
   double final_time = 0.0;
   long long steps = 0;
   std::vector<ObstacleOutcome> obstacles;
@@ -59,6 +63,13 @@ struct EpisodeStep {
   const UavState* uav = nullptr;
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
   const std::vector<Track>* tracks = nullptr;
+  // Per track: whether its estimator took a bearing at this step, and
+  // whether it froze after a failure (sim.on_track_failure = freeze_track).
+  std::span<const char> updated;
+  std::span<const char> frozen;
+  // This step's bearings, one slot per object (empty span: no measurement
+  // instant, or tracking has stopped).
+  std::span<const std::optional<Sighting>> sightings;
   const std::vector<ObstacleBelief>* obstacle_beliefs = nullptr;
   Eigen::Vector3d destination_belief = Eigen::Vector3d::Zero();
   const GuidanceDecision* decision = nullptr;  // null during the pre-run
@@ -68,6 +79,8 @@ class EpisodeObserver {
  public:
   virtual ~EpisodeObserver() = default;
   virtual void OnStep(const EpisodeStep& step) = 0;
+  // After the last step, with the run's result.
+  virtual void OnEnd(const EpisodeResult& /*result*/) {}
 };
 
 // Runs episode `run` of the study with seed `seed`. Never throws for a

@@ -17,8 +17,11 @@ void SimOptions::DescribeFields(FieldVisitor& v) {
           "destination (0 = estimate and steer to the end)."},
          arrival_radius);
   EnumMember(v, "belief", kBeliefSourceNames,
-             "What guidance sees: the tracks' smoothed estimates, or the true "
-             "positions (guidance-only tests).",
+             "What guidance sees: estimated = the tracks' smoothed estimates "
+             "(closed loop); truth = the true positions, no tracks run "
+             "(guidance alone); truth_with_tracks = the true positions while "
+             "every track still runs on the same bearings (open-loop "
+             "estimator comparison on an identical trajectory).",
              belief);
   EnumMember(v, "on_track_failure", kTrackFailurePolicyNames,
              "fail_run: a numerical failure of any track fails the run (it "

@@ -7,11 +7,13 @@
 
 namespace avoidlab {
 
-// What guidance is fed: the smoothed estimates of the tracks, or the true
-// positions (for testing guidance alone).
-enum class BeliefSource { kEstimated = 0, kTruth = 1 };
-inline constexpr std::array<std::string_view, 2> kBeliefSourceNames = {
-    "estimated", "truth"};
+// What guidance is fed: the smoothed estimates of the tracks (closed loop);
+// the true positions with no tracks (guidance alone); or the true positions
+// while every track still runs on the same bearings (open-loop estimator
+// comparison on an identical trajectory).
+enum class BeliefSource { kEstimated = 0, kTruth = 1, kTruthWithTracks = 2 };
+inline constexpr std::array<std::string_view, 3> kBeliefSourceNames = {
+    "estimated", "truth", "truth_with_tracks"};
 
 // What a numerical failure of one track does to its run.
 enum class TrackFailurePolicy { kFailRun = 0, kFreezeTrack = 1 };
