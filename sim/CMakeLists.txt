@@ -3,7 +3,9 @@ add_library(avoidlab_sim sim_options.cc config.cc config_io.cc episode.cc
                          output_files.cc trace_writer.cc study.cc
                          tuning_options.cc config_access.cc progress_line.cc
                          simulated_camera.cc track_bank.cc
-                         metrics/chi_square_band.cc metrics/cramer_rao.cc)
+                         metrics/chi_square_band.cc metrics/cramer_rao.cc
+                         metrics/track_metrics_recorder.cc
+                         metrics/series_aggregate.cc)
 add_library(avoidlab::sim ALIAS avoidlab_sim)
 target_link_libraries(avoidlab_sim
   PUBLIC avoidlab::estimators avoidlab::guidance avoidlab::plant

@@ -28,6 +28,10 @@ void Config::DescribeFields(FieldVisitor& v) {
             [this](FieldVisitor& s) { guidance.DescribeFields(s); });
   v.Section("monte_carlo", "Runs, seed and threads.",
             [this](FieldVisitor& s) { monte_carlo.DescribeFields(s); });
+  v.Section("metrics",
+            "Per-step track metrics: NEES, NIS, sigma bounds, Cramér-Rao "
+            "bound (`compare` turns them on).",
+            [this](FieldVisitor& s) { metrics.DescribeFields(s); });
   v.Section("tuning",
             "`avoidlab tune`: parameters, objective, NLopt search, budget and "
             "held-out validation (other commands ignore it).",
@@ -57,6 +61,12 @@ Status Config::Validate() const {
     return Status::Error(fmt::format(
         "track.prerun_duration = {} must be below sim.time_limit = {}",
         FormatReal(track.prerun_duration), FormatReal(sim.time_limit)));
+  }
+  if (metrics.tgo_max / metrics.tgo_bin > 100000.0) {
+    return Status::Error(fmt::format(
+        "metrics.tgo_max / metrics.tgo_bin = {} / {}: at most 100000 "
+        "time-to-go bins",
+        FormatReal(metrics.tgo_max), FormatReal(metrics.tgo_bin)));
   }
   return Status::Ok();
 }

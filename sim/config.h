@@ -12,6 +12,7 @@
 #include "plant/process_noise.h"
 #include "plant/scenario.h"
 #include "plant/uav.h"
+#include "sim/metrics/metrics_options.h"
 #include "sim/sim_options.h"
 #include "sim/tuning_options.h"
 
@@ -27,6 +28,7 @@ struct Config {
   TrackOptions track;
   GuidanceOptions guidance;
   MonteCarloOptions monte_carlo;
+  MetricsOptions metrics;
   TuningOptions tuning;  // read by `avoidlab tune` only
 
   void DescribeFields(FieldVisitor& v);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "plant/random_streams.h"
@@ -99,6 +100,9 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   }
   result.destination_miss = (scenario.destination - uav.position).norm();
 
+  // With metrics on, the estimators' share of the run is timed (timing.csv).
+  using Clock = std::chrono::steady_clock;
+  const bool timed = config.metrics.enabled;
   bool destination_reached = false;
   long long k = 0;
   for (;; ++k) {
@@ -112,12 +116,21 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     }
     // Measurements at this grid time, then the tracks' step (Steps 4-7.2).
     const bool measured = !bank.stopped() && camera.Measure(k, uav, sightings);
-    if (Status s = bank.Step(
-            k, uav,
-            measured ? std::span<const std::optional<Sighting>>(sightings)
-                     : std::span<const std::optional<Sighting>>());
-        !s.ok()) {
-      Fail(result, s);
+    const bool tracking = !bank.stopped();
+    const auto step_start = timed ? Clock::now() : Clock::time_point{};
+    const Status stepped =
+        bank.Step(k, uav,
+                  measured ? std::span<const std::optional<Sighting>>(sightings)
+                           : std::span<const std::optional<Sighting>>());
+    if (timed && tracking) {
+      result.estimator_seconds +=
+          std::chrono::duration<double>(Clock::now() - step_start).count();
+      for (int j = 0; j < objects; ++j) {
+        result.track_steps += bank.track(j).initialized() && !bank.frozen(j);
+      }
+    }
+    if (!stepped.ok()) {
+      Fail(result, stepped);
       break;
     }
     for (int j = 0; j < objects; ++j) {
@@ -155,6 +168,7 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
       step.updated = bank.updated_flags();
       step.frozen = bank.frozen_flags();
       if (measured) step.sightings = sightings;
+      step.tracking = tracking;
       step.obstacle_beliefs = &beliefs;
       step.destination_belief = destination_belief;
       step.decision = closed_loop && !destination_reached ? &decision : nullptr;
@@ -198,8 +212,14 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
         SegmentDistance(scenario.destination, uav.position, next.position));
 
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
-    if (Status s = bank.Predict(k, UavMotion{uav, acceleration, dt}); !s.ok()) {
-      Fail(result, s);
+    const auto predict_start = timed ? Clock::now() : Clock::time_point{};
+    const Status predicted = bank.Predict(k, UavMotion{uav, acceleration, dt});
+    if (timed && !bank.stopped()) {
+      result.estimator_seconds +=
+          std::chrono::duration<double>(Clock::now() - predict_start).count();
+    }
+    if (!predicted.ok()) {
+      Fail(result, predicted);
       break;
     }
     uav = next;

@@ -17,6 +17,7 @@
 #include "plant/scenario.h"
 #include "sim/config.h"
 #include "sim/measurement_source.h"
+#include "sim/metrics/track_series.h"
 
 namespace avoidlab {
 
@@ -53,6 +54,18 @@ struct EpisodeResult {
   std::string track_failure_reason;
   // When the UAV came inside sim.arrival_radius (NaN if it never did).
   double arrival_time = std::numeric_limits<double>::quiet_NaN();
+
+  // With metrics.enabled: the per-run track metrics as one ordered list of
+  // named values (runs.csv columns), and the per-step series, which the
+  // Monte Carlo layer folds into its aggregates in run order and releases.
+  RunMetrics metrics;
+  std::shared_ptr<RunSeries> series;
+  // Wall time of the run on its worker thread, and of its estimator calls
+  // (track bank Step and Predict) with the number of track-steps they
+  // served. Not deterministic: written to timing.csv, never to runs.csv.
+  double run_seconds = 0.0;
+  double estimator_seconds = 0.0;
+  long long track_steps = 0;
 };
 
 // Receives every step of an episode (for `avoidlab run` traces).
@@ -70,6 +83,7 @@ struct EpisodeStep {
   // This step's bearings, one slot per object (empty span: no measurement
   // instant, or tracking has stopped).
   std::span<const std::optional<Sighting>> sightings;
+  bool tracking = false;  // the tracks still run (not arrived, not truth)
   const std::vector<ObstacleBelief>* obstacle_beliefs = nullptr;
   Eigen::Vector3d destination_belief = Eigen::Vector3d::Zero();
   const GuidanceDecision* decision = nullptr;  // null during the pre-run

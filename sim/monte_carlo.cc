@@ -1,10 +1,13 @@
 #include "sim/monte_carlo.h"
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
 #include <thread>
+
+#include "sim/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
 
@@ -15,23 +18,36 @@ int ResolveThreadCount(int requested) {
 }
 
 std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
-                                         const MonteCarloCallbacks& callbacks) {
+                                         const MonteCarloCallbacks& callbacks,
+                                         long long first_run) {
   const long long runs = config.monte_carlo.runs;
   const auto seed = static_cast<std::uint64_t>(config.monte_carlo.seed);
   std::vector<EpisodeResult> results(runs);
+  std::vector<char> finished(static_cast<std::size_t>(runs), 0);
   std::atomic<long long> next{0};
   std::mutex mutex;
   long long done = 0;
+  long long next_in_order = 0;
 
   auto worker = [&] {
     for (long long i = next++; i < runs; i = next++) {
+      const auto run = static_cast<std::uint64_t>(first_run + i);
       EpisodeResult result;
+      const auto start = std::chrono::steady_clock::now();
       try {
-        result = RunEpisode(config, seed, static_cast<std::uint64_t>(i));
+        if (config.metrics.enabled) {
+          TrackMetricsRecorder recorder(config);
+          result = RunEpisode(config, seed, run, &recorder);
+          result.metrics = recorder.TakeMetrics();
+          result.series = std::make_shared<RunSeries>(recorder.TakeSeries());
+        } else {
+          result = RunEpisode(config, seed, run);
+        }
       } catch (const std::exception& e) {
         result = EpisodeResult{};
-        result.run = static_cast<std::uint64_t>(i);
+        result.run = run;
         result.status = RunStatus::kFailed;
+        result.failure_code = FailureCode::kException;
         result.reason = std::string("exception: ") + e.what();
         result.obstacles.resize(config.scenario.obstacles);
         for (ObstacleOutcome& o : result.obstacles) {
@@ -42,16 +58,27 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
         result.prerun_range_error.assign(config.scenario.obstacles + 1,
                                          std::nan(""));
       }
+      result.run_seconds = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - start)
+                               .count();
       results[i] = std::move(result);
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
+      finished[static_cast<std::size_t>(i)] = 1;
       if (callbacks.on_run_done) callbacks.on_run_done(results[i]);
+      while (next_in_order < runs &&
+             finished[static_cast<std::size_t>(next_in_order)]) {
+        if (callbacks.on_run_in_order) {
+          callbacks.on_run_in_order(results[next_in_order]);
+        }
+        ++next_in_order;
+      }
       if (callbacks.on_progress) callbacks.on_progress(done, runs);
     }
   };
-  const int n = std::max(1, std::min<int>(ResolveThreadCount(threads),
-                                          static_cast<int>(std::min<long long>(
-                                              runs, 1 << 20))));
+  const int n = std::max(
+      1, std::min<int>(ResolveThreadCount(threads),
+                       static_cast<int>(std::min<long long>(runs, 1 << 20))));
   std::vector<std::jthread> pool;
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);
   worker();

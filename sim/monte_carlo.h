@@ -15,14 +15,21 @@ namespace avoidlab {
 struct MonteCarloCallbacks {
   // Called (serialised) as each run completes, in completion order.
   std::function<void(const EpisodeResult&)> on_run_done;
+  // Called (serialised) for each run in run-index order, as soon as every
+  // earlier run is done: for aggregates whose sums must not depend on the
+  // thread count. It may release the result's per-step series.
+  std::function<void(EpisodeResult&)> on_run_in_order;
   // Called (serialised) with runs done so far and the total.
   std::function<void(long long done, long long total)> on_progress;
 };
 
 // Runs config.monte_carlo.runs episodes on `threads` workers (0 = all
-// cores). An exception inside one run marks that run as failed.
+// cores), from run index `first_run` on. An exception inside one run marks
+// that run as failed. With metrics.enabled every run carries its track
+// metrics (EpisodeResult::metrics, ::series).
 std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
-                                         const MonteCarloCallbacks& callbacks);
+                                         const MonteCarloCallbacks& callbacks,
+                                         long long first_run = 0);
 
 int ResolveThreadCount(int requested);
 

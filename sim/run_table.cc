@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "common/fields.h"
+#include "sim/metrics/track_metrics_recorder.h"
 #include "sim/success_bands.h"
 
 namespace avoidlab {
@@ -19,7 +22,7 @@ std::string CsvQuote(const std::string& s) {
 
 }  // namespace
 
-std::string RunsCsvHeader(int obstacles) {
+std::string RunsCsvHeader(int obstacles, bool with_metrics) {
   std::string h = "run,status,final_time_s,steps,destination_miss_m";
   for (int i = 1; i <= obstacles; ++i) {
     h += fmt::format(
@@ -32,14 +35,19 @@ std::string RunsCsvHeader(int obstacles) {
   }
   h += ",prerun_range_err_destination";
   for (int i = 1; i <= obstacles; ++i) {
-    for (int b = 1; b <= kBandCount; ++b) h += fmt::format(",S{}_obstacle{}", b, i);
+    for (int b = 1; b <= kBandCount; ++b)
+      h += fmt::format(",S{}_obstacle{}", b, i);
   }
   for (int b = 1; b <= kBandCount; ++b) h += fmt::format(",S{}_all", b);
-  h += ",saturated_steps,track_failures,reason,track_failure_reason\n";
-  return h;
+  h += ",saturated_steps,track_failures,reason,track_failure_reason";
+  if (with_metrics) {
+    h += ",failure_code";
+    for (const std::string& name : RunMetricNames(obstacles)) h += "," + name;
+  }
+  return h + "\n";
 }
 
-std::string RunsCsvRow(const EpisodeResult& r) {
+std::string RunsCsvRow(const EpisodeResult& r, bool with_metrics) {
   std::string row = fmt::format(
       "{},{},{},{},{}", r.run, kRunStatusNames[static_cast<int>(r.status)],
       FormatReal(r.final_time), r.steps, FormatReal(r.destination_miss));
@@ -53,20 +61,36 @@ std::string RunsCsvRow(const EpisodeResult& r) {
   const std::size_t objects = r.obstacles.size() + 1;
   for (std::size_t j = 0; j < objects; ++j) {
     row += ",";
-    if (j < r.prerun_range_error.size()) row += FormatReal(r.prerun_range_error[j]);
+    if (j < r.prerun_range_error.size())
+      row += FormatReal(r.prerun_range_error[j]);
   }
   for (std::size_t i = 0; i < r.obstacles.size(); ++i) {
     for (int b = 1; b <= kBandCount; ++b) {
       row += BandSuccess(r, b, static_cast<int>(i)) ? ",1" : ",0";
     }
   }
-  for (int b = 1; b <= kBandCount; ++b) row += BandSuccess(r, b, -1) ? ",1" : ",0";
-  row += fmt::format(",{},{},{},{}\n", r.saturated_steps, r.track_failures,
-                     r.reason.empty() ? "" : CsvQuote(r.reason),
-                     r.track_failure_reason.empty()
-                         ? ""
-                         : CsvQuote(r.track_failure_reason));
-  return row;
+  for (int b = 1; b <= kBandCount; ++b)
+    row += BandSuccess(r, b, -1) ? ",1" : ",0";
+  row += fmt::format(
+      ",{},{},{},{}", r.saturated_steps, r.track_failures,
+      r.reason.empty() ? "" : CsvQuote(r.reason),
+      r.track_failure_reason.empty() ? "" : CsvQuote(r.track_failure_reason));
+  if (with_metrics) {
+    row += ",";
+    if (r.status == RunStatus::kFailed) {
+      row += kFailureCodeNames[static_cast<std::size_t>(r.failure_code)];
+    }
+    // A run without metrics (an exception) writes empty cells.
+    const std::size_t columns =
+        RunMetricNames(static_cast<int>(r.obstacles.size())).size();
+    for (std::size_t c = 0; c < columns; ++c) {
+      row += ",";
+      if (c < r.metrics.size() && std::isfinite(r.metrics[c].value)) {
+        row += FormatReal(r.metrics[c].value);
+      }
+    }
+  }
+  return row + "\n";
 }
 
 }  // namespace avoidlab

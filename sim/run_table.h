@@ -10,7 +10,9 @@
 
 namespace avoidlab {
 
-std::string RunsCsvHeader(int obstacles);
-std::string RunsCsvRow(const EpisodeResult& result);
+// `with_metrics` (metrics.enabled) appends the failure code and the track
+// metrics (RunMetricNames) after today's columns, which stay unchanged.
+std::string RunsCsvHeader(int obstacles, bool with_metrics = false);
+std::string RunsCsvRow(const EpisodeResult& result, bool with_metrics = false);
 
 }  // namespace avoidlab

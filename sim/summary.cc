@@ -74,8 +74,8 @@ std::string ReasonClass(const std::string& reason) {
          std::isdigit(static_cast<unsigned char>(text[i + 1])) &&
          (i == 0 || text[i - 1] == ' '));
     const bool continues_number =
-        in_number && (std::isdigit(static_cast<unsigned char>(c)) ||
-                      c == '.' || c == 'e' || c == '+' || c == '-');
+        in_number && (std::isdigit(static_cast<unsigned char>(c)) || c == '.' ||
+                      c == 'e' || c == '+' || c == '-');
     if (continues_number) continue;
     in_number = starts_number;
     out += starts_number ? '#' : c;
@@ -84,8 +84,10 @@ std::string ReasonClass(const std::string& reason) {
 }
 
 nlohmann::json ToJson(const Proportion& p) {
-  return {{"successes", p.successes}, {"runs", p.trials},
-          {"percent", p.percent},     {"wilson95_lo", p.lo},
+  return {{"successes", p.successes},
+          {"runs", p.trials},
+          {"percent", p.percent},
+          {"wilson95_lo", p.lo},
           {"wilson95_hi", p.hi}};
 }
 
@@ -93,9 +95,8 @@ nlohmann::json ToJson(const Distribution& d) {
   auto num = [](double v) -> nlohmann::json {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
-  return {{"min", num(d.min)},       {"p05", num(d.p05)},
-          {"p25", num(d.p25)},       {"median", num(d.median)},
-          {"p75", num(d.p75)},       {"p95", num(d.p95)},
+  return {{"min", num(d.min)},       {"p05", num(d.p05)},  {"p25", num(d.p25)},
+          {"median", num(d.median)}, {"p75", num(d.p75)},  {"p95", num(d.p95)},
           {"max", num(d.max)},       {"mean", num(d.mean)}};
 }
 
@@ -117,19 +118,26 @@ StudySummary Summarize(const std::vector<EpisodeResult>& results) {
   std::array<long long, kBandCount> all_hits{};
   for (const EpisodeResult& r : results) {
     switch (r.status) {
-      case RunStatus::kOk: ++s.ok; break;
+      case RunStatus::kOk:
+        ++s.ok;
+        break;
       case RunStatus::kFailed:
         ++s.failed;
         ++s.failure_reasons[ReasonClass(r.reason)];
+        ++s.failure_codes[std::string(
+            kFailureCodeNames[static_cast<std::size_t>(r.failure_code)])];
         break;
-      case RunStatus::kTimeout: ++s.timeouts; break;
+      case RunStatus::kTimeout:
+        ++s.timeouts;
+        break;
     }
     if (r.track_failures > 0) {
       ++s.runs_with_track_failures;
       ++s.track_failure_reasons[ReasonClass(r.track_failure_reason)];
     }
     for (int b = 0; b < kBandCount; ++b) {
-      for (int i = 0; i < obstacles; ++i) band_hits[i][b] += BandSuccess(r, b + 1, i);
+      for (int i = 0; i < obstacles; ++i)
+        band_hits[i][b] += BandSuccess(r, b + 1, i);
       all_hits[b] += BandSuccess(r, b + 1, -1);
     }
     if (r.status == RunStatus::kFailed) continue;
@@ -143,7 +151,9 @@ StudySummary Summarize(const std::vector<EpisodeResult>& results) {
       est_err[i].push_back(o.estimate_error_at_closest);
       range_err[i].push_back(o.range_error_at_closest);
     }
-    for (int j = 0; j < objects && j < static_cast<int>(r.prerun_range_error.size()); ++j) {
+    for (int j = 0;
+         j < objects && j < static_cast<int>(r.prerun_range_error.size());
+         ++j) {
       prerun[j].push_back(r.prerun_range_error[j]);
     }
   }
@@ -159,7 +169,22 @@ StudySummary Summarize(const std::vector<EpisodeResult>& results) {
     s.all[b] = WilsonProportion(all_hits[b], s.runs);
   }
   s.destination_miss = Describe(miss);
-  for (int j = 0; j < objects; ++j) s.prerun_range_error.push_back(Describe(prerun[j]));
+  for (int j = 0; j < objects; ++j)
+    s.prerun_range_error.push_back(Describe(prerun[j]));
+  // The named per-run values, whatever they are, from the first run that
+  // has them (every run with metrics has the same names in the same order).
+  for (const EpisodeResult& r : results) {
+    if (r.metrics.empty()) continue;
+    for (std::size_t c = 0; c < r.metrics.size(); ++c) {
+      std::vector<double> values;
+      values.reserve(results.size());
+      for (const EpisodeResult& other : results) {
+        if (c < other.metrics.size()) values.push_back(other.metrics[c].value);
+      }
+      s.run_metrics.emplace_back(r.metrics[c].name, Describe(values));
+    }
+    break;
+  }
   return s;
 }
 
@@ -196,9 +221,16 @@ nlohmann::json SummaryToJson(const StudySummary& s) {
   }
   j["destination_miss_m"] = ToJson(s.destination_miss);
   nlohmann::json prerun = nlohmann::json::array();
-  for (const Distribution& d : s.prerun_range_error) prerun.push_back(ToJson(d));
+  for (const Distribution& d : s.prerun_range_error)
+    prerun.push_back(ToJson(d));
   j["prerun_relative_range_error"] = prerun;
   j["prerun_relative_range_error_order"] = "obstacles..., destination";
+  j["failure_codes"] = s.failure_codes;
+  if (!s.run_metrics.empty()) {
+    nlohmann::json m = nlohmann::json::object();
+    for (const auto& [name, d] : s.run_metrics) m[name] = ToJson(d);
+    j["run_metrics"] = m;
+  }
   return j;
 }
 

@@ -37,18 +37,22 @@ struct StudySummary {
   long long failed = 0;
   long long timeouts = 0;
   std::map<std::string, long long> failure_reasons;  // reason class -> count
+  std::map<std::string, long long> failure_codes;    // FailureCode name
   // sim.on_track_failure = freeze_track: runs in which a track froze.
   long long runs_with_track_failures = 0;
   std::map<std::string, long long> track_failure_reasons;
   // bands[i][k]: obstacle i, band S-(k+1); `all` = every obstacle at once.
   std::vector<std::array<Proportion, kBandCount>> bands;
   std::array<Proportion, kBandCount> all;
-  std::vector<Distribution> closest_approach_ratio;  // D_i / d
+  std::vector<Distribution> closest_approach_ratio;                // D_i / d
   std::vector<std::vector<long long>> closest_approach_histogram;  // 10 % bins
   Distribution destination_miss;
-  std::vector<Distribution> prerun_range_error;  // per object, relative
+  std::vector<Distribution> prerun_range_error;         // per object, relative
   std::vector<Distribution> estimate_error_at_closest;  // per obstacle, m
   std::vector<Distribution> range_error_at_closest;     // per obstacle, m
+  // metrics.enabled: every named per-run value (RunMetricNames order),
+  // described over the runs that have it (NaN cells excluded).
+  std::vector<std::pair<std::string, Distribution>> run_metrics;
 };
 
 // Histogram bins of D/d: [0, 0.1), [0.1, 0.2), ..., [1.9, 2.0), >= 2.0.

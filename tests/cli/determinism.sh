@@ -28,5 +28,18 @@ if cmp -s "$tmp/t2b/runs.csv" "$tmp/t2c/runs.csv"; then
 else
   echo "FAIL two-obstacle runs.csv differs"; failures=$((failures + 1))
 fi
-echo "$((3 - failures)) passed, $failures failed"
+# With the track metrics on: runs.csv and the per-step aggregates (summed in
+# run order) are byte-identical on 1 and 2 threads.
+for t in 1 2; do
+  "$bin" mc --runs 40 --seed 7 --threads $t --quiet --out "$tmp/m$t" \
+    --set metrics.enabled=true --set scenario.obstacles=2 >/dev/null
+done
+for f in runs.csv series_time.csv series_tgo.csv; do
+  if cmp -s "$tmp/m1/$f" "$tmp/m2/$f"; then
+    echo "ok   metrics $f identical with 1 and 2 threads"
+  else
+    echo "FAIL metrics $f differs between 1 and 2 threads"; failures=$((failures + 1))
+  fi
+done
+echo "$((6 - failures)) passed, $failures failed"
 [[ $failures -eq 0 ]]

@@ -41,32 +41,37 @@ def fmt(v):
 
 
 class FakeTrack:
-    """Native-coordinate errors as AR(1) processes whose stationary spread
-    follows a made-up sigma(t): the range is unobservable until the UAV has
-    flown some parallax, the angles settle within a second."""
+    """Native-coordinate errors sigma(t) * z(t), z a unit AR(1) process per
+    component, with a made-up sigma(t): the range is unobservable until the
+    UAV has flown some parallax, the angles settle within a second."""
 
     def __init__(self, rng, range0, inflation):
         self.rng, self.range0, self.inflation = rng, range0, inflation
-        self.reset(0.0, rng.uniform(-0.4, 0.4) * range0)
+        self.reset(0.0)
         self.smooth = None
 
-    def reset(self, t, range_error):
+    def reset(self, t):
         self.t0 = t
-        spread = 0.3 if t == 0.0 else 0.01  # the restart from the pre-run average knows the bearing
-        self.err = [range_error, self.rng.gauss(0, spread), self.rng.gauss(0, spread)]
+        self.z = [self.rng.gauss(0, 1) for _ in range(3)]
 
     def sigmas(self, t, r):
+        """(filter sigmas, spread of the actual errors): the restart at the
+        end of the pre-run resets P to P0 but starts from the averaged
+        estimate, whose bearing is already good."""
         s = t - self.t0
-        sr = 0.5 * self.range0 / math.sqrt(3) / (1 + (s / 14.0) ** 4) + 0.004 * r + 0.3
-        sa = 0.59 * math.exp(-s / 0.15) + 0.006 + 0.015 * min(1.0, r / 300.0)
-        return sr, sa, sa
+        transient = 0.59 * math.exp(-s / 0.15)
+        sr = 0.5 * self.range0 / math.sqrt(3) / (1 + (s / 8.0) ** 4) + 0.004 * r + 0.3
+        sa = 0.006 + 0.015 * min(1.0, r / 300.0)
+        restart = 0.0 if self.t0 == 0.0 else 1.0
+        spread = (sr * (1 - 0.5 * restart), sa + transient * (1 - restart), sa + transient * (1 - restart))
+        return (sr, sa + transient, sa + transient), spread
 
     def step(self, t, truth):
-        sig = self.sigmas(t, truth[0])
-        for i, rho in enumerate((0.998, 0.97, 0.97)):
-            self.err[i] = rho * self.err[i] + math.sqrt(1 - rho * rho) * self.inflation * sig[i] * self.rng.gauss(0, 1)
-        est = [truth[0] + self.err[0], wrap(truth[1] + self.err[1]), truth[2] + self.err[2]]
-        est[0] = max(est[0], 1.0)
+        sig, spread = self.sigmas(t, truth[0])
+        for i, rho in enumerate((0.995, 0.97, 0.97)):
+            self.z[i] = rho * self.z[i] + math.sqrt(1 - rho * rho) * self.rng.gauss(0, 1)
+        err = [self.inflation * s * z for s, z in zip(spread, self.z)]
+        est = [max(1.0, truth[0] + err[0]), wrap(truth[1] + err[1]), truth[2] + err[2]]
         nerr = [est[0] - truth[0], wrap(est[1] - truth[1]), est[2] - truth[2]]
         return est, [s * s for s in sig], nerr
 
@@ -93,7 +98,7 @@ def write_trace(path, rng):
         closed = t >= PRERUN - 1e-9
         if closed and objects[0][2].t0 == 0.0:
             for _, _, track in objects:  # paper Steps 5-6: restart from the pre-run average
-                track.reset(t, track.err[0] * 0.3)
+                track.reset(t)
                 track.smooth = None
         row = [t, "closed_loop" if closed else "prerun", *pos, *vel, *acc]
         smoothed = {}
@@ -181,8 +186,9 @@ def wilson(successes, n):
 
 
 VARIANTS = {  # name: (D/d mean, D/d spread, inertial NEES inflation, RMSE factor)
+    # (the bound differs a little between variants: their flights differ)
     "spherical_ekf": (1.02, 0.28, 6.0, 1.0),
-    "cartesian_ekf": (0.97, 0.16, 1.6, 0.7),
+    "cartesian_ekf": (0.97, 0.16, 1.6, 0.8),
 }
 
 
@@ -201,9 +207,8 @@ def write_compare(root, rng, runs=60):
             bands = [int(not failed and abs(ratio - 1) <= 0.1 * k and miss < 10) for k in range(1, 6)]
             table.append({
                 "run": run, "status": "failed" if failed else "ok", "final_time_s": fmt(flight),
-                "steps": int(flight / DT), "destination_miss_m": "" if failed else fmt(miss),
-                "D1_m": "" if failed else fmt(ratio * SAFETY), "D1_over_d": "" if failed else fmt(ratio),
-                "t_closest1_s": "" if failed else fmt(flight * 0.62),
+                "steps": int(flight / DT), "destination_miss_m": fmt(miss),
+                "D1_m": fmt(ratio * SAFETY), "D1_over_d": fmt(ratio), "t_closest1_s": fmt(flight * 0.62),
                 **{f"S{k}_obstacle1": b for k, b in enumerate(bands, 1)},
                 **{f"S{k}_all": b for k, b in enumerate(bands, 1)},
                 "saturated_steps": 0, "track_failures": 0,
@@ -241,7 +246,9 @@ def write_compare(root, rng, runs=60):
     stat_cols = ["rmse_m", "crlb_root_trace_m", "crlb_range_sigma_m", "anees_inertial", "anees_native", "anis",
                  "nees_lo", "nees_hi", "nis_lo", "nis_hi"]
     for name, x, rows in (("series_time.csv", "t", time_rows), ("series_tgo.csv", "tgo", tgo_rows)):
-        rows.sort(key=lambda r: (r[0], r[1], float(r[2])))
+        # Variants in the order of VARIANTS (the baseline first, as in
+        # bands.csv), the obstacles before the destination.
+        rows.sort(key=lambda r: (list(VARIANTS).index(r[0]), r[1] != "obstacle1", float(r[2])))
         with open(root / name, "w", newline="") as f:
             w = csv.writer(f, lineterminator="\n")
             w.writerow(["variant", "object", x, "runs"] + stat_cols)
@@ -252,12 +259,12 @@ def stats(rng, n, t, tgo, scale, inflation, rmse_factor, singular):
     if n == 0:
         return [""] * 10
     # The bound falls as the parallax grows toward the closest approach.
-    crlb_range = 0.5 * scale / math.sqrt(3) / (1 + (30 / (tgo + 2)) ** 1.5 / 3) + 0.02 * tgo
-    crlb_trace = math.sqrt(crlb_range ** 2 + 2 * (0.01 * tgo * 12) ** 2)
+    crlb_range = (0.5 * scale / math.sqrt(3) / (1 + (30 / (tgo + 2)) ** 1.5 / 3) + 0.02 * tgo) * (1.4 - rmse_factor / 2)
+    crlb_trace = math.sqrt(crlb_range ** 2 + 2 * (0.004 * (tgo + 3) * 12 * 30) ** 2)
     rmse = rmse_factor * crlb_trace * (1.4 + 0.3 * rng.gauss(0, 1) / math.sqrt(n)) + 0.3
     anees_in = 3 * inflation * (1 + 2 / (tgo + 1)) * math.exp(rng.gauss(0, 1.5 / math.sqrt(n)))
     anees_nat = 3 * (1 + 0.25 * inflation / 6) * math.exp(rng.gauss(0, 1.0 / math.sqrt(n)))
-    anis = 2 * (1 + rng.gauss(0, 1) / math.sqrt(n))
+    anis = 2 * math.exp(rng.gauss(0, 0.7 / math.sqrt(n)))
     nees = [chi2_quantile(3 * n, -Z95) / n, chi2_quantile(3 * n, Z95) / n]
     nis = [chi2_quantile(2 * n, -Z95) / n, chi2_quantile(2 * n, Z95) / n]
     crlb = ["", ""] if singular else [fmt(crlb_trace), fmt(crlb_range)]

@@ -1,0 +1,217 @@
+#include "sim/metrics/track_metrics_recorder.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "plant/spherical.h"
+
+namespace avoidlab {
+namespace {
+
+constexpr double kNaN = TrackSample::kNaN;
+
+std::string Prefix(int j, int obstacles) {
+  return j == obstacles ? std::string("dest") : fmt::format("ob{}", j + 1);
+}
+
+// x^T P^-1 x, NaN when P is not positive definite.
+template <int N>
+double Mahalanobis(const Eigen::Matrix<double, N, 1>& x,
+                   const Eigen::Matrix<double, N, N>& P) {
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(P);
+  if (llt.info() != Eigen::Success || !x.allFinite()) return kNaN;
+  return x.dot(llt.solve(x));
+}
+
+// The per-run values of one track, in RunMetricNames order.
+constexpr const char* kFields[] = {"rmse_m",
+                                   "err_prerun_end_m",
+                                   "err_tgo5_m",
+                                   "err_closest_m",
+                                   "crlb_prerun_end_m",
+                                   "crlb_tgo5_m",
+                                   "crlb_closest_m",
+                                   "anees",
+                                   "anees_native",
+                                   "anis",
+                                   "diverged"};
+
+// The sample nearest time `t` (NaN-valued sample when none within dt).
+const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
+                           double dt) {
+  const TrackSample* best = nullptr;
+  for (const TrackSample& s : samples) {
+    if (!best || std::abs(s.t - t) < std::abs(best->t - t)) best = &s;
+  }
+  if (best && std::abs(best->t - t) > 0.5 * dt + 1e-9) return nullptr;
+  return best;
+}
+
+double RootOr(double variance) {
+  return std::isfinite(variance) ? std::sqrt(variance) : kNaN;
+}
+
+}  // namespace
+
+std::vector<std::string> RunMetricNames(int obstacles) {
+  std::vector<std::string> names;
+  for (int j = 0; j <= obstacles; ++j) {
+    const std::string p = Prefix(j, obstacles);
+    for (const char* f : kFields) names.push_back(fmt::format("{}_{}", p, f));
+    for (int kappa = 1; kappa <= 3; ++kappa) {
+      for (int c = 0; c < 3; ++c) {
+        names.push_back(fmt::format("{}_within{}sigma_x{}", p, kappa, c));
+      }
+    }
+  }
+  return names;
+}
+
+TrackMetricsRecorder::TrackMetricsRecorder(const Config& config)
+    : config_(config) {}
+
+void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
+  const Scenario& scenario = *step.scenario;
+  const int objects = scenario.object_count();
+  if (series_.samples.empty()) {
+    series_.samples.resize(static_cast<std::size_t>(objects));
+    information_.assign(static_cast<std::size_t>(objects), {});
+    seen_.assign(static_cast<std::size_t>(objects), 0);
+  }
+  if (!step.tracking) return;
+  const UavState& uav = *step.uav;
+  for (int j = 0; j < objects; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    const Eigen::Vector3d object = scenario.ObjectPosition(j);
+    const Eigen::Vector3d relative = object - uav.position;
+    // Cramér-Rao bound: the eq 19 prior at the first sighting stands for
+    // the first bearing and the range prior; every later bearing adds
+    // H^T R^-1 H at the truth with the world's own sigma.
+    if (ju < step.sightings.size() && step.sightings[ju]) {
+      if (!seen_[ju]) {
+        seen_[ju] = 1;
+        static_cast<void>(information_[ju].AddPrior(InertialPriorCovariance(
+            config_.estimator, scenario.range_guesses[ju],
+            CartesianToSpherical<double>(relative))));
+      } else {
+        information_[ju].AddBearing(relative, step.sightings[ju]->sigma);
+      }
+    }
+    const Track& track = (*step.tracks)[ju];
+    if (!track.initialized() || (ju < step.frozen.size() && step.frozen[ju])) {
+      continue;
+    }
+    const Estimator& estimator = track.estimator();
+    TrackSample s;
+    s.t = step.t;
+    s.closed_loop = track.phase() == Track::Phase::kClosedLoop;
+    const Eigen::Vector3d e = estimator.InertialPosition(uav) - object;
+    const Eigen::Vector3d u = relative.normalized();
+    s.error = e.norm();
+    s.error_los = e.dot(u);
+    s.error_cross = (e - s.error_los * u).norm();
+    const Eigen::Matrix3d P = estimator.InertialCovariance(uav);
+    s.nees_inertial = Mahalanobis<3>(e, P);
+    s.reported_sigma = std::sqrt(std::max(0.0, P.trace()));
+    const NativeEstimate native = estimator.Native();
+    const Eigen::Vector3d en = NativeError(estimator, uav, object);
+    s.nees_native = Mahalanobis<3>(en, native.P);
+    for (int c = 0; c < 3; ++c) {
+      const double var = native.P(c, c);
+      s.sigma_ratio[c] = var > 0.0 ? std::abs(en(c)) / std::sqrt(var) : kNaN;
+    }
+    const Innovation& innovation = estimator.LastInnovation();
+    if (ju < step.updated.size() && step.updated[ju] && innovation.valid) {
+      s.nis = Mahalanobis<2>(innovation.nu, innovation.S);
+    }
+    if (const auto bound = information_[ju].Bound()) {
+      s.crlb_trace = bound->trace();
+      s.crlb_range_variance = u.dot(*bound * u);
+    }
+    series_.samples[ju].push_back(s);
+  }
+}
+
+void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
+  const int obstacles = static_cast<int>(result.obstacles.size());
+  const int objects = obstacles + 1;
+  series_.samples.resize(static_cast<std::size_t>(objects));
+  series_.reference_time.assign(static_cast<std::size_t>(objects),
+                                result.final_time);
+  for (int i = 0; i < obstacles; ++i) {
+    series_.reference_time[static_cast<std::size_t>(i)] =
+        result.obstacles[static_cast<std::size_t>(i)].time_of_closest_approach;
+  }
+  const double dt = config_.sim.dt;
+  const double prerun_end = config_.track.prerun_duration;
+  metrics_.clear();
+  const std::vector<std::string> names = RunMetricNames(obstacles);
+  std::size_t name = 0;
+  auto put = [&](double value) { metrics_.push_back({names[name++], value}); };
+  for (int j = 0; j < objects; ++j) {
+    const auto& samples = series_.samples[static_cast<std::size_t>(j)];
+    const double reference =
+        series_.reference_time[static_cast<std::size_t>(j)];
+    double sum_sq = 0.0, nees = 0.0, nees_native = 0.0, nis = 0.0;
+    long long n = 0, n_nees = 0, n_native = 0, n_nis = 0, n_ratio[3] = {};
+    long long within[3][3] = {};
+    for (const TrackSample& s : samples) {
+      if (!s.closed_loop) continue;
+      sum_sq += s.error * s.error;
+      ++n;
+      if (std::isfinite(s.nees_inertial)) nees += s.nees_inertial, ++n_nees;
+      if (std::isfinite(s.nees_native))
+        nees_native += s.nees_native, ++n_native;
+      if (std::isfinite(s.nis)) nis += s.nis, ++n_nis;
+      for (int c = 0; c < 3; ++c) {
+        if (!std::isfinite(s.sigma_ratio[c])) continue;
+        ++n_ratio[c];
+        for (int kappa = 1; kappa <= 3; ++kappa) {
+          within[kappa - 1][c] += s.sigma_ratio[c] <= kappa;
+        }
+      }
+    }
+    auto mean = [](double sum, long long count) {
+      return count > 0 ? sum / static_cast<double>(count) : kNaN;
+    };
+    const TrackSample* at_prerun = Nearest(samples, prerun_end, dt);
+    const TrackSample* at_tgo5 = Nearest(samples, reference - 5.0, dt);
+    const TrackSample* at_closest =
+        samples.empty() ? nullptr : Nearest(samples, reference, dt);
+    if (!at_closest && !samples.empty() && j == obstacles) {
+      at_closest = &samples.back();  // the destination: its last estimate
+    }
+    auto error_at = [](const TrackSample* s) { return s ? s->error : kNaN; };
+    auto bound_at = [](const TrackSample* s) {
+      return s ? RootOr(s->crlb_trace) : kNaN;
+    };
+    put(n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : kNaN);
+    put(error_at(at_prerun));
+    put(error_at(at_tgo5));
+    put(error_at(at_closest));
+    put(bound_at(at_prerun));
+    put(bound_at(at_tgo5));
+    put(bound_at(at_closest));
+    put(mean(nees, n_nees));
+    put(mean(nees_native, n_native));
+    put(mean(nis, n_nis));
+    // Divergence: the run failed, or the final error is beyond the stated
+    // multiple of the track's own sigma sqrt(trace P) at its last step.
+    double diverged = result.status == RunStatus::kFailed ? 1.0 : 0.0;
+    if (diverged == 0.0 && !samples.empty()) {
+      const TrackSample& last = samples.back();
+      diverged = !(last.error <=
+                   config_.metrics.divergence_sigmas * last.reported_sigma);
+    }
+    put(diverged);
+    for (int kappa = 1; kappa <= 3; ++kappa) {
+      for (int c = 0; c < 3; ++c) {
+        put(mean(static_cast<double>(within[kappa - 1][c]), n_ratio[c]));
+      }
+    }
+  }
+}
+
+}  // namespace avoidlab

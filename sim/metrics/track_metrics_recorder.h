@@ -1,0 +1,43 @@
+#pragma once
+
+// The episode observer behind metrics.enabled: at every step, for every
+// running track, the position error (norm, along the line of sight, cross
+// range), NEES in the inertial frame and in the estimator's native
+// coordinates, NIS of this step's update, the sigma-bound ratios of the
+// paper's Figs 11-12, and the Cramér-Rao bound of the bearings received so
+// far. At the end of the run it condenses them into named per-run values.
+// Only sim sees the truth; this observer is where it meets the estimates.
+
+#include <vector>
+
+#include "sim/config.h"
+#include "sim/episode.h"
+#include "sim/metrics/cramer_rao.h"
+#include "sim/metrics/track_series.h"
+
+namespace avoidlab {
+
+class TrackMetricsRecorder final : public EpisodeObserver {
+ public:
+  explicit TrackMetricsRecorder(const Config& config);
+
+  void OnStep(const EpisodeStep& step) override;
+  void OnEnd(const EpisodeResult& result) override;
+
+  // After OnEnd: the named per-run values and the per-step series.
+  RunMetrics TakeMetrics() { return std::move(metrics_); }
+  RunSeries TakeSeries() { return std::move(series_); }
+
+ private:
+  const Config& config_;
+  RunSeries series_;
+  RunMetrics metrics_;
+  std::vector<BearingFisherInformation> information_;
+  std::vector<char> seen_;
+};
+
+// The names of the per-run values for `obstacles` obstacles, in order (the
+// runs.csv columns; a run without metrics writes empty cells).
+std::vector<std::string> RunMetricNames(int obstacles);
+
+}  // namespace avoidlab

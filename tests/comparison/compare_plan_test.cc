@@ -1,0 +1,580 @@
+#include "comparison/compare_plan.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <string>
+
+#include "sim/config_io.h"
+
+namespace avoidlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh directory per test for the plan and its overlays.
+class ComparePlanTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string id = std::string(info->test_suite_name()) + "_" + info->name();
+    for (char& c : id) {
+      if (c == '/') c = '_';
+    }
+    dir_ = fs::temp_directory_path() / ("avoidlab_compare_plan_" + id);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    fs::create_directories(path.parent_path());
+    std::ofstream(path) << text;
+    return path.string();
+  }
+
+  Status Load(const std::string& text, ComparePlan& plan,
+              const std::function<Status(Config&)>& customize = nullptr) {
+    return LoadComparePlan(Write("plan.toml", text), customize, plan);
+  }
+
+  fs::path dir_;
+};
+
+constexpr const char* kTwoVariants = R"(
+[compare]
+baseline = "a"
+
+[[compare.variant]]
+name = "a"
+
+[[compare.variant]]
+name = "b"
+set = { "guidance.law" = "ngg" }
+)";
+
+TEST_F(ComparePlanTest, LoadsVariantsInOrderWithTheirSettings) {
+  Write("overlays/tuned.toml", "[estimator]\nq_azimuth = 0.01\n");
+  ComparePlan plan;
+  const Status s = Load(R"(
+[guidance]
+n_g = 6.0
+
+[monte_carlo]
+runs = 50
+seed = 3
+
+[compare]
+baseline = "spherical_dgg"
+
+[[compare.variant]]
+name = "cartesian-ngg"
+set = { "guidance.law" = "ngg", "estimator.obstacles" = "cartesian_ekf", "estimator.q_range" = 0.5 }
+
+[[compare.variant]]
+name = "spherical_dgg"
+description = """
+the paper's filter
+and law"""
+overlays = ["overlays/tuned.toml"]
+
+[camera]
+m0 = 15.0
+)",
+                        plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_EQ(plan.source, (dir_ / "plan.toml").string());
+  EXPECT_EQ(plan.mode, CompareMode::kClosedLoop);
+  EXPECT_EQ(plan.baseline, "spherical_dgg");
+  EXPECT_EQ(plan.baseline_index, 1);
+  ASSERT_EQ(plan.variants.size(), 2u);
+  const CompareVariant& a = plan.variants[0];
+  const CompareVariant& b = plan.variants[1];
+  EXPECT_EQ(a.name, "cartesian-ngg");
+  EXPECT_EQ(b.name, "spherical_dgg");
+  EXPECT_EQ(a.description, "");
+  EXPECT_EQ(b.description, "the paper's filter\nand law");
+
+  EXPECT_EQ(a.config.guidance.law, GuidanceLawKind::kNgg);
+  EXPECT_EQ(b.config.guidance.law, GuidanceLawKind::kDgg);
+  EXPECT_EQ(a.config.estimator.obstacles, EstimatorKind::kCartesianEkf);
+  EXPECT_EQ(b.config.estimator.obstacles, EstimatorKind::kSphericalEkf);
+  EXPECT_DOUBLE_EQ(a.config.estimator.q_range, 0.5);
+  EXPECT_DOUBLE_EQ(b.config.estimator.q_range, Config{}.estimator.q_range);
+  EXPECT_DOUBLE_EQ(b.config.estimator.q_azimuth, 0.01);
+  EXPECT_DOUBLE_EQ(a.config.estimator.q_azimuth, Config{}.estimator.q_azimuth);
+  EXPECT_TRUE(a.overlays.empty());
+  ASSERT_EQ(b.overlays.size(), 1u);
+  EXPECT_EQ(b.overlays[0], (dir_ / "overlays" / "tuned.toml").string());
+  ASSERT_EQ(a.sets.size(), 3u);
+  EXPECT_EQ(a.sets[0], "guidance.law=\"ngg\"");
+  EXPECT_EQ(a.sets[1], "estimator.obstacles=\"cartesian_ekf\"");
+  EXPECT_EQ(a.sets[2], "estimator.q_range=0.5");
+  EXPECT_TRUE(b.sets.empty());
+
+  // Base keys before and after [compare] reach the base and every variant.
+  for (const Config* c :
+       std::initializer_list<const Config*>{&plan.base, &a.config, &b.config}) {
+    EXPECT_DOUBLE_EQ(c->guidance.n_g, 6.0);
+    EXPECT_DOUBLE_EQ(c->camera.m0, 15.0);
+    EXPECT_EQ(c->monte_carlo.runs, 50);
+    EXPECT_EQ(c->monte_carlo.seed, 3);
+    EXPECT_EQ(c->sim.belief, BeliefSource::kEstimated);
+  }
+  EXPECT_EQ(plan.base.guidance.law, GuidanceLawKind::kDgg);
+  EXPECT_FALSE(plan.sequential.enabled);
+  EXPECT_EQ(plan.sequential.batch, 250);
+}
+
+TEST_F(ComparePlanTest, OverlaysApplyInOrderThenSets) {
+  Write("one.toml", "[estimator]\nq_range = 1.0\nq_azimuth = 0.5\n");
+  const std::string absolute =
+      Write("sub/two.toml", "[estimator]\nq_azimuth = 0.25\n");
+  ComparePlan plan;
+  const Status s = Load(R"(
+[compare]
+baseline = "x"
+[[compare.variant]]
+name = "x"
+overlays = ["one.toml", ")" +
+                            absolute + R"("]
+set = { "guidance.n_g" = 5, "estimator.q_range" = 2.0, "monte_carlo.seed" = 1 }
+)",
+                        plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  const CompareVariant& x = plan.variants[0];
+  EXPECT_DOUBLE_EQ(x.config.estimator.q_range, 2.0);     // set beats overlay
+  EXPECT_DOUBLE_EQ(x.config.estimator.q_azimuth, 0.25);  // later overlay
+  EXPECT_DOUBLE_EQ(x.config.guidance.n_g, 5.0);
+  ASSERT_EQ(x.overlays.size(), 2u);
+  EXPECT_EQ(x.overlays[0], (dir_ / "one.toml").string());
+  EXPECT_EQ(x.overlays[1], absolute);
+  // Written order, floats kept floats; the seed is set to its own value.
+  ASSERT_EQ(x.sets.size(), 3u);
+  EXPECT_EQ(x.sets[0], "guidance.n_g=5");
+  EXPECT_EQ(x.sets[1], "estimator.q_range=2.0");
+  EXPECT_EQ(x.sets[2], "monte_carlo.seed=1");
+}
+
+TEST_F(ComparePlanTest, CustomizeBaseReachesEveryVariantBeforeItsSets) {
+  ComparePlan plan;
+  int calls = 0;
+  const Status s = Load(R"(
+[monte_carlo]
+runs = 50
+[compare]
+baseline = "a"
+[[compare.variant]]
+name = "a"
+set = { "guidance.n_g" = 5.0 }
+[[compare.variant]]
+name = "b"
+)",
+                        plan, [&calls](Config& c) {
+                          ++calls;
+                          EXPECT_EQ(c.monte_carlo.runs, 50);  // file first
+                          c.monte_carlo.runs = 7;
+                          c.monte_carlo.seed = 9;
+                          c.monte_carlo.threads = 2;
+                          return ApplySetting("guidance.n_g=3", c);
+                        });
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_EQ(calls, 1);
+  for (const Config* c :
+       {&plan.base, &plan.variants[0].config, &plan.variants[1].config}) {
+    EXPECT_EQ(c->monte_carlo.runs, 7);
+    EXPECT_EQ(c->monte_carlo.seed, 9);
+    EXPECT_EQ(c->monte_carlo.threads, 2);
+  }
+  EXPECT_DOUBLE_EQ(plan.base.guidance.n_g, 3.0);
+  EXPECT_DOUBLE_EQ(plan.variants[0].config.guidance.n_g, 5.0);
+  EXPECT_DOUBLE_EQ(plan.variants[1].config.guidance.n_g, 3.0);
+}
+
+TEST_F(ComparePlanTest, CustomizeBaseErrorIsReturned) {
+  ComparePlan plan;
+  const Status s = Load(kTwoVariants, plan, [](Config&) {
+    return Status::Error("--runs: must be positive");
+  });
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.reason(), "--runs: must be positive");
+}
+
+TEST_F(ComparePlanTest, OpenLoopSetsTheBeliefOfEveryVariant) {
+  ComparePlan plan;
+  const Status s = Load(R"(
+[compare]
+baseline = "b"
+mode = "open_loop"
+[[compare.variant]]
+name = "a"
+[[compare.variant]]
+name = "b"
+set = { "estimator.obstacles" = "batch_smoother" }
+)",
+                        plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_EQ(plan.mode, CompareMode::kOpenLoop);
+  EXPECT_EQ(plan.baseline_index, 1);
+  for (const CompareVariant& v : plan.variants) {
+    EXPECT_EQ(v.config.sim.belief, BeliefSource::kTruthWithTracks) << v.name;
+  }
+  EXPECT_EQ(plan.base.sim.belief, BeliefSource::kEstimated);
+  EXPECT_EQ(plan.variants[1].config.estimator.obstacles,
+            EstimatorKind::kBatchSmoother);
+}
+
+TEST_F(ComparePlanTest, OpenLoopAcceptsTruthWithTracksInTheBase) {
+  ComparePlan plan;
+  const Status ok = Load(R"(
+[sim]
+belief = "truth_with_tracks"
+[compare]
+baseline = "a"
+mode = "open_loop"
+[[compare.variant]]
+name = "a"
+)",
+                         plan);
+  ASSERT_TRUE(ok.ok()) << ok.reason();
+  EXPECT_EQ(plan.variants[0].config.sim.belief, BeliefSource::kTruthWithTracks);
+}
+
+TEST_F(ComparePlanTest, ReadsSequentialOptions) {
+  ComparePlan plan;
+  const Status s = Load(std::string(kTwoVariants) + R"(
+[compare.sequential]
+enabled = true
+batch = 100
+max_runs = 100
+width = 5
+)",
+                        plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_TRUE(plan.sequential.enabled);
+  EXPECT_EQ(plan.sequential.batch, 100);
+  EXPECT_EQ(plan.sequential.max_runs, 100);
+  EXPECT_DOUBLE_EQ(plan.sequential.width, 5.0);
+}
+
+TEST_F(ComparePlanTest, BaseErrorsKeepTheFileLineNumbers) {
+  ComparePlan plan;
+  // Line 12 holds the bad value, after the [compare] tables.
+  const Status s = Load(R"([compare]
+baseline = "a"
+[[compare.variant]]
+name = "a"
+description = """
+two
+lines"""
+set = { "guidance.n_g" = 5.0 }
+
+[sim]
+arrival_radius = 5.0
+dt = -1.0
+)",
+                        plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find((dir_ / "plan.toml").string() + ":12: sim.dt"),
+            std::string::npos)
+      << s.reason();
+}
+
+TEST_F(ComparePlanTest, AcceptsInlineDottedAndSubTableForms) {
+  ComparePlan plan;
+  const Status s = Load(R"(compare.baseline = "b"
+compare.variant = [ { name = "a", set = { "guidance.law" = "ngg" } } ]
+[sim]
+arrival_radius = 5.0
+[[compare.variant]]
+name = "b"
+[compare.variant.set]
+"guidance.n_g" = 4.0
+)",
+                        plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  ASSERT_EQ(plan.variants.size(), 2u);
+  EXPECT_EQ(plan.baseline_index, 1);
+  EXPECT_EQ(plan.variants[0].config.guidance.law, GuidanceLawKind::kNgg);
+  EXPECT_DOUBLE_EQ(plan.variants[1].config.guidance.n_g, 4.0);
+  EXPECT_DOUBLE_EQ(plan.variants[1].config.sim.arrival_radius, 5.0);
+
+  // The same layout keeps the file's line numbers in base messages.
+  const Status bad = Load(R"(compare = { baseline = "a", variant = [
+  { name = "a" },
+] }
+[sim]
+dt = -1.0
+)",
+                          plan);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.reason().find("plan.toml:5: sim.dt"), std::string::npos)
+      << bad.reason();
+}
+
+TEST_F(ComparePlanTest, UnknownBaseKeyIsRejectedLikeConfig) {
+  ComparePlan plan;
+  const Status s =
+      Load(std::string("[sim]\ncolour = 1\n") + kTwoVariants, plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find(":2: unknown key 'sim.colour'"), std::string::npos)
+      << s.reason();
+}
+
+TEST_F(ComparePlanTest, MissingFileNamesThePath) {
+  ComparePlan plan;
+  const std::string path = (dir_ / "absent.toml").string();
+  const Status s = LoadComparePlan(path, nullptr, plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find(path), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find("cannot open"), std::string::npos) << s.reason();
+}
+
+TEST_F(ComparePlanTest, SyntaxErrorNamesThePathAndLine) {
+  ComparePlan plan;
+  const Status s = Load("[compare]\nbaseline = \"a\nmode = 1\n", plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find((dir_ / "plan.toml").string() + ":2"),
+            std::string::npos)
+      << s.reason();
+  EXPECT_NE(s.reason().find("TOML syntax error"), std::string::npos)
+      << s.reason();
+}
+
+TEST_F(ComparePlanTest, PlanIsUnchangedOnError) {
+  ComparePlan plan;
+  plan.source = "before";
+  plan.baseline = "kept";
+  const Status s = Load(R"(
+[compare]
+baseline = "a"
+[[compare.variant]]
+name = "a"
+[[compare.variant]]
+name = "b"
+set = { "estimator.q_range" = -1.0 }
+)",
+                        plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(plan.source, "before");
+  EXPECT_EQ(plan.baseline, "kept");
+  EXPECT_TRUE(plan.variants.empty());
+}
+
+TEST(VariantName, AllowsOnlyDirectorySafeNames) {
+  EXPECT_TRUE(IsValidVariantName("spherical_dgg"));
+  EXPECT_TRUE(IsValidVariantName("v1.2-b"));
+  EXPECT_FALSE(IsValidVariantName(""));
+  EXPECT_FALSE(IsValidVariantName("."));
+  EXPECT_FALSE(IsValidVariantName(".."));
+  EXPECT_FALSE(IsValidVariantName("a/b"));
+  EXPECT_FALSE(IsValidVariantName("a b"));
+}
+
+// A bad plan (and optionally an overlay "over.toml" beside it) and a piece
+// of the message it must give.
+struct BadPlan {
+  std::string name;
+  std::string plan;
+  std::string expected;
+  std::string overlay = "";
+};
+
+std::string Variants(const std::string& a_extra, const std::string& b_extra) {
+  return "[[compare.variant]]\nname = \"a\"\n" + a_extra +
+         "\n[[compare.variant]]\nname = \"b\"\n" + b_extra + "\n";
+}
+
+const std::string kHead = "[compare]\nbaseline = \"a\"\n";
+
+class BadComparePlanTest : public ComparePlanTest,
+                           public ::testing::WithParamInterface<BadPlan> {};
+
+TEST_P(BadComparePlanTest, FailsNamingTheKey) {
+  const BadPlan& bad = GetParam();
+  if (!bad.overlay.empty()) Write("over.toml", bad.overlay);
+  ComparePlan plan;
+  const Status s = Load(bad.plan, plan);
+  ASSERT_FALSE(s.ok()) << bad.plan;
+  EXPECT_NE(s.reason().find(bad.expected), std::string::npos)
+      << "message: " << s.reason() << "\nexpected: " << bad.expected;
+  EXPECT_NE(s.reason().find((dir_ / "plan.toml").string()), std::string::npos)
+      << s.reason();
+  EXPECT_TRUE(plan.variants.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ComparePlan, BadComparePlanTest,
+    ::testing::Values(
+        BadPlan{"NoCompareSection", "[sim]\ndt = 0.02\n",
+                "compare: no [compare] section"},
+        BadPlan{"CompareNotATable", "compare = 3\n",
+                "compare: expected a table, got an integer"},
+        BadPlan{"UnknownCompareKey",
+                kHead + "colour = \"red\"\n" + Variants("", ""),
+                "compare: unknown key \"colour\""},
+        BadPlan{"NoVariants", kHead, "compare: no [[compare.variant]] given"},
+        BadPlan{"EmptyVariantArray", kHead + "variant = []\n",
+                "compare: no [[compare.variant]] given"},
+        BadPlan{"VariantNotAnArray",
+                kHead + "[compare.variant]\nname = \"a\"\n",
+                "compare.variant: expected an array of tables"},
+        BadPlan{"VariantNotATable", kHead + "variant = [1]\n",
+                "compare.variant[0]: expected a table, got an integer"},
+        BadPlan{"MissingBaseline", "[compare]\n" + Variants("", ""),
+                "compare.baseline: required"},
+        BadPlan{"BaselineNotAString",
+                "[compare]\nbaseline = 1\n" + Variants("", ""),
+                "compare.baseline: expected a string, got an integer"},
+        BadPlan{"UnknownBaseline",
+                "[compare]\nbaseline = \"y\"\n" + Variants("", ""),
+                "compare.baseline: no variant named \"y\" (variants: a, b)"},
+        BadPlan{"UnknownMode", kHead + "mode = \"x\"\n" + Variants("", ""),
+                "compare.mode: must be closed_loop | open_loop, got \"x\""},
+        BadPlan{"ModeNotAString", kHead + "mode = true\n" + Variants("", ""),
+                "compare.mode: expected a string, got a boolean"},
+        BadPlan{"ClosedLoopOnTruth",
+                "[sim]\nbelief = \"truth\"\n" + kHead + Variants("", ""),
+                "compare.mode: closed_loop"},
+        BadPlan{"OpenLoopOnTruth",
+                "[sim]\nbelief = \"truth\"\n" + kHead +
+                    "mode = \"open_loop\"\n" + Variants("", ""),
+                "compare.mode: open_loop"},
+        BadPlan{"WidthZero",
+                kHead + Variants("", "") + "[compare.sequential]\nwidth = 0\n",
+                "compare.sequential.width: must be in (0, 100], got 0"},
+        BadPlan{
+            "WidthAbove100",
+            kHead + Variants("", "") + "[compare.sequential]\nwidth = 100.5\n",
+            "compare.sequential.width: must be in (0, 100], got 100.5"},
+        BadPlan{
+            "WidthNotANumber",
+            kHead + Variants("", "") + "[compare.sequential]\nwidth = \"10\"\n",
+            "compare.sequential.width: expected a number, got a string"},
+        BadPlan{"BatchZero",
+                kHead + Variants("", "") + "[compare.sequential]\nbatch = 0\n",
+                "compare.sequential.batch: must be >= 1, got 0"},
+        BadPlan{"MaxRunsBelowBatch",
+                kHead + Variants("", "") +
+                    "[compare.sequential]\nbatch = 300\nmax_runs = 299\n",
+                "compare.sequential.max_runs: must be >= "
+                "compare.sequential.batch (300), got 299"},
+        BadPlan{
+            "BatchNotAnInteger",
+            kHead + Variants("", "") + "[compare.sequential]\nbatch = 2.5\n",
+            "compare.sequential.batch: expected an integer, got a float"},
+        BadPlan{"EnabledNotABoolean",
+                kHead + Variants("", "") +
+                    "[compare.sequential]\nenabled = \"yes\"\n",
+                "compare.sequential.enabled: expected true or false"},
+        BadPlan{"UnknownSequentialKey",
+                kHead + Variants("", "") + "[compare.sequential]\nsteps = 3\n",
+                "compare.sequential: unknown key \"steps\""},
+        BadPlan{"SequentialNotATable",
+                kHead + "sequential = true\n" + Variants("", ""),
+                "compare.sequential: expected a table, got a boolean"},
+        BadPlan{"UnknownVariantKey",
+                kHead + Variants("", "") +
+                    "[[compare.variant]]\nname = \"c\"\n"
+                    "[[compare.variant]]\nname = \"d\"\ncolour = \"red\"\n",
+                "compare.variant[3]: unknown key \"colour\""},
+        BadPlan{"DuplicateName",
+                kHead + Variants("", "") +
+                    "[[compare.variant]]\nname = "
+                    "\"a\"\n",
+                "compare.variant[2].name: duplicate variant name \"a\""},
+        BadPlan{"MissingName",
+                kHead + "[[compare.variant]]\ndescription = \"x\"\n",
+                "compare.variant[0].name: required"},
+        BadPlan{"NameNotAString", kHead + "[[compare.variant]]\nname = 3\n",
+                "compare.variant[0].name: expected a string, got an integer"},
+        BadPlan{"NameWithSlash",
+                "[compare]\nbaseline = \"../a\"\n[[compare.variant]]\nname = "
+                "\"../a\"\n",
+                "compare.variant[0].name: \"../a\" is not a valid name"},
+        BadPlan{"NameDotDot",
+                "[compare]\nbaseline = \"..\"\n[[compare.variant]]\nname = "
+                "\"..\"\n",
+                "compare.variant[0].name: \"..\" is not a valid name"},
+        BadPlan{"EmptyName", kHead + "[[compare.variant]]\nname = \"\"\n",
+                "compare.variant[0].name: \"\" is not a valid name"},
+        BadPlan{"DescriptionNotAString",
+                kHead + Variants("description = 1", ""),
+                "compare.variant[0].description: expected a string"},
+        BadPlan{"SetOutOfRange",
+                kHead + Variants("", "set = { \"estimator.q_range\" = -1 }"),
+                "compare.variant[1].set.estimator.q_range: value -1 is out "
+                "of range"},
+        BadPlan{"SetUnknownKey",
+                kHead + Variants("set = { \"guidance.lw\" = \"ngg\" }", ""),
+                "compare.variant[0].set.guidance.lw: unknown key "
+                "'guidance.lw'"},
+        BadPlan{"SetBadChoice",
+                kHead + Variants("set = { \"guidance.law\" = \"zzz\" }", ""),
+                "compare.variant[0].set.guidance.law: \"zzz\" is not "
+                "allowed"},
+        BadPlan{"SetWrongType",
+                kHead + Variants("set = { \"guidance.latch\" = 1 }", ""),
+                "compare.variant[0].set.guidance.latch: expected true or "
+                "false, got an integer"},
+        BadPlan{
+            "SetArrayValue",
+            kHead + Variants("set = { \"estimator.q_range\" = [1, 2] }", ""),
+            "compare.variant[0].set.estimator.q_range: expected a "
+            "string, number or boolean, got an array"},
+        BadPlan{"SetTableValue",
+                kHead + Variants("set = { guidance.law = \"ngg\" }", ""),
+                "compare.variant[0].set.guidance: expected a string, number "
+                "or boolean, got a table"},
+        BadPlan{"SetNotATable", kHead + Variants("set = \"x=1\"", ""),
+                "compare.variant[0].set: expected a table"},
+        BadPlan{"OverlayMissing",
+                kHead + Variants("overlays = [\"none.toml\"]", ""),
+                "compare.variant[0].overlays[0]: cannot read overlay file"},
+        BadPlan{"OverlayIsADirectory",
+                kHead + Variants("overlays = [\".\"]", ""),
+                "compare.variant[0].overlays[0]: cannot read overlay file"},
+        BadPlan{"OverlayBadKey",
+                kHead + Variants("", "overlays = [\"over.toml\"]"),
+                "compare.variant[1].overlays[0]: ", "[guidance]\nlw = 1\n"},
+        BadPlan{"OverlaysNotAnArray",
+                kHead + Variants("overlays = \"over.toml\"", ""),
+                "compare.variant[0].overlays: expected an array of strings"},
+        BadPlan{"OverlayNotAString", kHead + Variants("overlays = [1]", ""),
+                "compare.variant[0].overlays[0]: expected a string"},
+        BadPlan{"SetChangesSeed",
+                kHead + Variants("", "set = { \"monte_carlo.seed\" = 7 }"),
+                "all variants run the same run indices (common random "
+                "numbers): compare.variant[1] changes monte_carlo.seed"},
+        BadPlan{"OverlayChangesRuns",
+                kHead + Variants("overlays = [\"over.toml\"]", ""),
+                "all variants run the same run indices (common random "
+                "numbers): compare.variant[0] changes monte_carlo.runs",
+                "[monte_carlo]\nruns = 3\n"},
+        BadPlan{"SetChangesBelief",
+                kHead + Variants("set = { \"sim.belief\" = \"truth\" }", ""),
+                "compare.variant[0] changes sim.belief"},
+        BadPlan{"OpenLoopVariantChangesBelief",
+                kHead + "mode = \"open_loop\"\n" +
+                    Variants("",
+                             "set = { \"sim.belief\" = "
+                             "\"truth_with_tracks\" }"),
+                "compare.variant[1] changes sim.belief"},
+        BadPlan{"VariantFailsValidation",
+                kHead + Variants("", "set = { \"camera.rate_hz\" = 7.0 }"),
+                "compare.variant[1]: variant \"b\": camera.rate_hz"},
+        BadPlan{"BaseBadValue",
+                "[guidance]\nlaw = \"zzz\"\n" + kHead + Variants("", ""),
+                ":2: guidance.law: \"zzz\" is not allowed"},
+        BadPlan{"BaseFailsValidation",
+                "[camera]\nrate_hz = 7.0\n" + kHead + Variants("", ""),
+                "the base config: camera.rate_hz"}),
+    [](const ::testing::TestParamInfo<BadPlan>& info) {
+      return info.param.name;
+    });
+
+}  // namespace
+}  // namespace avoidlab
