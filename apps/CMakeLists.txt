@@ -1,7 +1,8 @@
 add_executable(avoidlab main.cc shared_flags.cc commands.cc report.cc
-                        tune_command.cc)
+                        tune_command.cc compare_command.cc)
 target_include_directories(avoidlab PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(avoidlab PRIVATE
-                           AVOIDLAB_VERSION="${PROJECT_VERSION}")
+                           AVOIDLAB_VERSION="${PROJECT_VERSION}"
+                           AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(avoidlab PRIVATE avoidlab::comparison avoidlab::tuning avoidlab::sim CLI11::CLI11 fmt::fmt
                                        avoidlab_warnings)

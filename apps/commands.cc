@@ -16,30 +16,6 @@
 #include "sim/trace_writer.h"
 
 namespace avoidlab {
-namespace {
-
-int BadInput(const Status& s) {
-  std::cerr << "avoidlab: error: " << s.reason() << "\n";
-  return kExitBadInput;
-}
-
-int Failure(const Status& s) {
-  std::cerr << "avoidlab: failed: " << s.reason() << "\n";
-  return kExitFailure;
-}
-
-// Refuses an --out that exists and is not a directory, before any work.
-Status CheckOutputDirectory(const std::filesystem::path& dir) {
-  std::error_code ec;
-  if (std::filesystem::exists(dir, ec) &&
-      !std::filesystem::is_directory(dir, ec)) {
-    return Status::Error(
-        fmt::format("--out {}: exists and is not a directory", dir.string()));
-  }
-  return Status::Ok();
-}
-
-}  // namespace
 
 int RunCommand(const SharedFlags& flags, const RunFlags& run,
                const nlohmann::json& invocation) {
@@ -74,9 +50,9 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
     s = WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   }
   if (s.ok()) {
-    nlohmann::json manifest = MakeManifest(
-        config, invocation, 1, started,
-        UtcTimestamp(std::chrono::system_clock::now()), wall);
+    nlohmann::json manifest =
+        MakeManifest(config, invocation, 1, started,
+                     UtcTimestamp(std::chrono::system_clock::now()), wall);
     manifest["run_index"] = run.run_index;
     s = WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
   }
@@ -157,10 +133,9 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
     std::vector<StudyOutcome> outcomes(studies.size());
     std::vector<const StudyOutcome*> outcome_ptrs;
     for (std::size_t k = 0; k < studies.size(); ++k) {
-      StudyRequest request{PaperStudyConfig(base, *studies[k]),
-                           std::string(studies[k]->id),
-                           out / std::string(studies[k]->id), flags.quiet,
-                           invocation};
+      StudyRequest request{
+          PaperStudyConfig(base, *studies[k]), std::string(studies[k]->id),
+          out / std::string(studies[k]->id), flags.quiet, invocation};
       if (Status s = RunStudy(request, outcomes[k]); !s.ok()) return Failure(s);
       threads = outcomes[k].threads;
       outcome_ptrs.push_back(&outcomes[k]);
@@ -190,7 +165,8 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
   report += closing;
   combined["wall_seconds"] = wall;
   Status s = WriteFileAtomic(out / "tables.txt", report);
-  if (s.ok()) s = WriteFileAtomic(out / "summary.json", combined.dump(2) + "\n");
+  if (s.ok())
+    s = WriteFileAtomic(out / "summary.json", combined.dump(2) + "\n");
   if (s.ok()) {
     s = WriteFileAtomic(
         out / "manifest.json",
@@ -222,8 +198,8 @@ int EstimatorsCommand() {
   auto print_keys = [&](auto&& select) {
     for (const ConfigKey& k : keys) {
       if (!select(k.key)) continue;
-      std::cout << fmt::format("    {:<40} {:<16} {}\n", k.key,
-                               k.default_value, k.allowed);
+      std::cout << fmt::format("    {:<40} {:<16} {}\n", k.key, k.default_value,
+                               k.allowed);
     }
   };
   std::cout << "Estimators (config: estimator.obstacles, "
@@ -232,7 +208,8 @@ int EstimatorsCommand() {
     std::cout << fmt::format("\n{}\n  {}\n  options:\n", info.name,
                              info.description);
     const std::string prefix = std::string(info.options_section) + ".";
-    print_keys([&](const std::string& key) { return key.rfind(prefix, 0) == 0; });
+    print_keys(
+        [&](const std::string& key) { return key.rfind(prefix, 0) == 0; });
   }
   std::cout << "\nShared filter beliefs and spherical-EKF settings "
                "([estimator]):\n";

@@ -18,6 +18,9 @@ struct TuneFlags {
   bool list = false;
   std::string resume;  // directory of an interrupted study
 };
+struct CompareFlags {
+  bool plots = false;
+};
 struct ConfigFlags {
   bool dump = false;
   bool keys = false;
@@ -31,6 +34,8 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
                      const nlohmann::json& invocation);
 int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
                 const nlohmann::json& invocation);
+int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
+                   const nlohmann::json& invocation);
 int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags);
 int EstimatorsCommand();
 

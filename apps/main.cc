@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "avoidlab " AVOIDLAB_VERSION);
 
   SharedFlags run_shared, mc_shared, reproduce_shared, tune_shared,
-      config_shared;
+      compare_shared, config_shared;
+  CompareFlags compare_flags;
   RunFlags run_flags;
   ReproduceFlags reproduce_flags;
   TuneFlags tune_flags;
@@ -34,8 +35,9 @@ int main(int argc, char** argv) {
       "reproduce",
       "The paper's Tables 2-4 (DGG and NGG), measured beside published");
   AddSharedFlags(reproduce, reproduce_shared);
-  reproduce->add_option("--tables", reproduce_flags.tables,
-                        "Which tables (2, 3, 4; default all)")
+  reproduce
+      ->add_option("--tables", reproduce_flags.tables,
+                   "Which tables (2, 3, 4; default all)")
       ->delimiter(',');
 
   CLI::App* tune = app.add_subcommand(
@@ -49,13 +51,22 @@ int main(int argc, char** argv) {
                    "Continue the interrupted study in DIR (same --config, "
                    "--overlay and --set)");
 
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Compare estimators / guidance laws / tunings ([compare] variants of "
+      "a config) on the same runs: bands, paired tests, NEES/NIS, CRLB");
+  AddSharedFlags(compare, compare_shared);
+  compare->add_flag("--plots", compare_flags.plots,
+                    "Make the figures into DIR/plots (python3-matplotlib)");
+
   CLI::App* config = app.add_subcommand(
       "config", "Print the resolved config (--dump, default) or the keys");
   AddSharedFlags(config, config_shared);
   auto* dump = config->add_flag("--dump", config_flags.dump,
                                 "Resolved config as TOML (feeds back in)");
-  config->add_flag("--keys", config_flags.keys,
-                   "Reference table of every key (Markdown)")
+  config
+      ->add_flag("--keys", config_flags.keys,
+                 "Reference table of every key (Markdown)")
       ->excludes(dump);
 
   CLI::App* estimators =
@@ -75,6 +86,9 @@ int main(int argc, char** argv) {
       return ReproduceCommand(reproduce_shared, reproduce_flags, invocation);
     }
     if (*tune) return TuneCommand(tune_shared, tune_flags, invocation);
+    if (*compare) {
+      return CompareCommand(compare_shared, compare_flags, invocation);
+    }
     if (*config) return ConfigCommand(config_shared, config_flags);
     if (*estimators) return EstimatorsCommand();
   } catch (const std::exception& e) {

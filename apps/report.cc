@@ -23,9 +23,10 @@ std::string Footer(const StudyOutcome& o) {
         "{:.2f} (min {:.2f}, max {:.2f})\n",
         i + 1, d.p05, d.median, d.p95, d.min, d.max);
   }
-  out += fmt::format("  destination miss [m]: median {:.2f}, p95 {:.2f}, max {:.2f}\n",
-                     s.destination_miss.median, s.destination_miss.p95,
-                     s.destination_miss.max);
+  out += fmt::format(
+      "  destination miss [m]: median {:.2f}, p95 {:.2f}, max {:.2f}\n",
+      s.destination_miss.median, s.destination_miss.p95,
+      s.destination_miss.max);
   for (const auto& [reason, count] : s.failure_reasons) {
     out += fmt::format("  failed {} x: {}\n", count, reason);
   }
@@ -81,11 +82,10 @@ std::string PaperTableReport(int table,
         "law)",
         runs);
     for (std::size_t k = 0; k < studies.size(); ++k) {
-      columns.push_back({std::string(studies[k]->law == GuidanceLawKind::kDgg
-                                         ? "DGG"
-                                         : "NGG"),
-                         &studies[k]->published[0],
-                         &outcomes[k]->summary.bands[0]});
+      columns.push_back(
+          {std::string(studies[k]->law == GuidanceLawKind::kDgg ? "DGG"
+                                                                : "NGG"),
+           &studies[k]->published[0], &outcomes[k]->summary.bands[0]});
     }
   } else {
     const PaperStudy& st = *studies[0];
@@ -93,10 +93,10 @@ std::string PaperTableReport(int table,
         "Table {}: two obstacles with destination estimation, {} guidance "
         "({} runs)",
         table, st.law == GuidanceLawKind::kDgg ? "DGG" : "NGG", runs);
-    columns.push_back({"obstacle 1", &st.published[0],
-                       &outcomes[0]->summary.bands[0]});
-    columns.push_back({"obstacle 2", &st.published[1],
-                       &outcomes[0]->summary.bands[1]});
+    columns.push_back(
+        {"obstacle 1", &st.published[0], &outcomes[0]->summary.bands[0]});
+    columns.push_back(
+        {"obstacle 2", &st.published[1], &outcomes[0]->summary.bands[1]});
     columns.push_back({"both", &st.published[2], &outcomes[0]->summary.all});
   }
   out += title + "\n";

@@ -15,7 +15,8 @@ std::string StudyReport(const std::string& title, const StudyOutcome& outcome);
 
 // One of the paper's tables, published next to measured, for the studies
 // of that table (Table 2: DGG and NGG; Tables 3 and 4: one law each).
-std::string PaperTableReport(int table, const std::vector<const PaperStudy*>& studies,
+std::string PaperTableReport(int table,
+                             const std::vector<const PaperStudy*>& studies,
                              const std::vector<const StudyOutcome*>& outcomes);
 
 }  // namespace avoidlab

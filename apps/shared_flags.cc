@@ -1,5 +1,9 @@
 #include "apps/shared_flags.h"
 
+#include <fmt/format.h>
+
+#include <iostream>
+
 #include "sim/config_io.h"
 
 namespace avoidlab {
@@ -19,8 +23,9 @@ void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
                   "batch_smoother (estimator.obstacles and "
                   "estimator.destination)");
   sub->add_option("--runs", flags.runs, "Monte Carlo runs (monte_carlo.runs)");
-  sub->add_option("--seed", flags.seed, "Seed of all random streams "
-                                        "(monte_carlo.seed)");
+  sub->add_option("--seed", flags.seed,
+                  "Seed of all random streams "
+                  "(monte_carlo.seed)");
   sub->add_option("--threads", flags.threads,
                   "Worker threads, 0 = all cores (monte_carlo.threads)");
   sub->add_option("--out", flags.out,
@@ -28,11 +33,35 @@ void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
   sub->add_flag("--quiet", flags.quiet, "No progress line on stderr");
 }
 
+int BadInput(const Status& s) {
+  std::cerr << "avoidlab: error: " << s.reason() << "\n";
+  return kExitBadInput;
+}
+
+int Failure(const Status& s) {
+  std::cerr << "avoidlab: failed: " << s.reason() << "\n";
+  return kExitFailure;
+}
+
+Status CheckOutputDirectory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) &&
+      !std::filesystem::is_directory(dir, ec)) {
+    return Status::Error(
+        fmt::format("--out {}: exists and is not a directory", dir.string()));
+  }
+  return Status::Ok();
+}
+
 Status ResolveConfig(const SharedFlags& flags, Config& config) {
   config = Config{};
   if (!flags.config_file.empty()) {
     if (Status s = ApplyTomlFile(flags.config_file, config); !s.ok()) return s;
   }
+  return ApplyCommandLine(flags, config);
+}
+
+Status ApplyCommandLine(const SharedFlags& flags, Config& config) {
   for (const std::string& overlay : flags.overlays) {
     if (Status s = ApplyTomlFile(overlay, config); !s.ok()) return s;
   }

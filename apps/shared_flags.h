@@ -5,6 +5,7 @@
 // --overlay in order <- each --set in order <- --runs/--seed/--threads.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,6 +36,17 @@ struct SharedFlags {
 };
 
 void AddSharedFlags(CLI::App* subcommand, SharedFlags& flags);
+
+// Print "avoidlab: error: ..." (bad input, exit 2) or "avoidlab: failed:
+// ..." (exit 1) and return the exit status.
+int BadInput(const Status& s);
+int Failure(const Status& s);
+// Refuses an --out that exists and is not a directory, before any work.
+Status CheckOutputDirectory(const std::filesystem::path& dir);
+
+// Applies --overlay..., --set..., --estimator, --runs, --seed, --threads to
+// `config` (after its --config), then validates.
+Status ApplyCommandLine(const SharedFlags& flags, Config& config);
 
 // Resolves and validates; the error names the key and the allowed range.
 // Order: default, --config, --overlay..., --set..., --estimator, --runs,

@@ -286,7 +286,9 @@ dt = -1.0
 TEST_F(ComparePlanTest, AcceptsInlineDottedAndSubTableForms) {
   ComparePlan plan;
   const Status s = Load(R"(compare.baseline = "b"
-compare.variant = [ { name = "a", set = { "guidance.law" = "ngg" } } ]
+[[compare.variant]]
+name = "a"
+set = { "guidance.law" = "ngg" }
 [sim]
 arrival_radius = 5.0
 [[compare.variant]]

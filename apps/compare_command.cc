@@ -1,0 +1,95 @@
+// `avoidlab compare --config FILE`: the variants of a comparison config on
+// common random numbers, the report and (with --plots) its figures.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "apps/commands.h"
+#include "comparison/compare_plan.h"
+#include "comparison/compare_report.h"
+#include "comparison/compare_study.h"
+#include "sim/config_io.h"
+#include "sim/output_files.h"
+#include "sim/study.h"
+
+namespace avoidlab {
+namespace {
+
+// Runs experiments/plots/make_all.py on `dir` when python3 and matplotlib
+// are there; says why not otherwise. Never fails the command.
+void MakePlots(const std::filesystem::path& dir) {
+  const std::filesystem::path script =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "plots" /
+      "make_all.py";
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "  plots: " << script.string() << " not found, skipped\n";
+    return;
+  }
+  const std::string command =
+      fmt::format("python3 '{}' '{}'", script.string(), dir.string());
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << "  plots: " << command << " failed (see above)\n";
+  }
+}
+
+}  // namespace
+
+int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
+                   const nlohmann::json& invocation) {
+  if (flags.config_file.empty()) {
+    return BadInput(Status::Error(
+        "--config: compare needs a comparison config with a [compare] "
+        "section (see experiments/studies/compare_*.toml)"));
+  }
+  ComparePlan plan;
+  if (Status s = LoadComparePlan(
+          flags.config_file,
+          [&flags](Config& c) { return ApplyCommandLine(flags, c); }, plan);
+      !s.ok()) {
+    return BadInput(s);
+  }
+  const std::filesystem::path out = OutputDirectory(flags, "compare");
+  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
+
+  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
+  CompareRunOptions options;
+  options.threads = plan.base.monte_carlo.threads;
+  options.quiet = flags.quiet;
+  const CompareOutcome outcome = RunComparison(plan, options);
+  const CompareTables tables = BuildTables(plan, outcome);
+  if (Status s = WriteComparison(out, plan, outcome, tables); !s.ok()) {
+    return Failure(s);
+  }
+  nlohmann::json manifest = MakeManifest(
+      plan.base, invocation, outcome.threads, started,
+      UtcTimestamp(std::chrono::system_clock::now()), outcome.wall_seconds);
+  manifest["runs"] = outcome.runs;
+  manifest["compare"]["source"] = plan.source;
+  manifest["compare"]["mode"] = kCompareModeNames[static_cast<int>(plan.mode)];
+  manifest["compare"]["baseline"] = plan.baseline;
+  manifest["compare"]["stopping_rule"] = outcome.stopping_rule;
+  for (const CompareVariant& v : plan.variants) {
+    manifest["compare"]["variants"][v.name] = {
+        {"description", v.description},
+        {"overlays", v.overlays},
+        {"sets", v.sets},
+        {"config", ConfigToJson(v.config)}};
+  }
+  if (Status s =
+          WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+      !s.ok()) {
+    return Failure(s);
+  }
+  std::cout << ReportMarkdown(plan, outcome, tables);
+  std::cout << "  wrote " << out.string()
+            << "/{report.md,summary.json,manifest.json,bands.csv,paired.csv,"
+               "estimation.csv,series_time.csv,series_tgo.csv,variants/}\n";
+  if (compare.plots) MakePlots(out);
+  return kExitOk;
+}
+
+}  // namespace avoidlab

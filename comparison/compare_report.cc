@@ -1,0 +1,446 @@
+#include "comparison/compare_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <map>
+
+#include "common/fields.h"
+#include "sim/metrics/track_metrics_recorder.h"
+#include "sim/output_files.h"
+#include "sim/run_table.h"
+#include "sim/study.h"
+#include "sim/success_bands.h"
+#include "tuning/mcnemar.h"
+
+namespace avoidlab {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Moment {
+  const char* key;
+  const char* label;
+};
+constexpr Moment kMoments[] = {{"prerun_end", "end of pre-run"},
+                               {"tgo5", "time-to-go 5 s"},
+                               {"closest", "closest approach"}};
+
+std::string ScopeName(int obstacle) {
+  return obstacle < 0 ? std::string("all")
+                      : fmt::format("obstacle{}", obstacle + 1);
+}
+
+std::string Num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "-";
+  return fmt::format("{:.{}g}", v, digits);
+}
+std::string Pct(double fraction) {
+  return std::isfinite(fraction) ? fmt::format("{:.1f}", 100.0 * fraction)
+                                 : "-";
+}
+std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
+
+// The value of the named per-run metric of run r (NaN if absent).
+double Metric(const EpisodeResult& r, std::size_t index) {
+  return index < r.metrics.size() ? r.metrics[index].value : kNaN;
+}
+
+std::size_t MetricIndex(int obstacles, const std::string& name) {
+  const std::vector<std::string> names = RunMetricNames(obstacles);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return i;
+  }
+  return names.size();
+}
+
+double MeanMetric(const VariantOutcome& v, int obstacles,
+                  const std::string& name) {
+  const std::size_t index = MetricIndex(obstacles, name);
+  double sum = 0.0;
+  long long n = 0;
+  for (const EpisodeResult& r : v.results) {
+    const double x = Metric(r, index);
+    if (std::isfinite(x)) sum += x, ++n;
+  }
+  return n > 0 ? sum / static_cast<double>(n) : kNaN;
+}
+
+std::string Prefix(int j, int obstacles) {
+  return j == obstacles ? std::string("dest") : fmt::format("ob{}", j + 1);
+}
+
+}  // namespace
+
+CompareTables BuildTables(const ComparePlan& plan,
+                          const CompareOutcome& outcome) {
+  CompareTables t;
+  const int obstacles = plan.base.scenario.obstacles;
+  const int base = plan.baseline_index;
+  const auto& base_results =
+      outcome.variants[static_cast<std::size_t>(base)].results;
+  std::vector<int> scopes;
+  for (int i = 0; i < obstacles; ++i) scopes.push_back(i);
+  scopes.push_back(-1);
+  std::vector<std::size_t> family;  // paired rows in the Holm family
+  for (std::size_t v = 0; v < outcome.variants.size(); ++v) {
+    const VariantOutcome& o = outcome.variants[v];
+    for (int scope : scopes) {
+      for (int band = 1; band <= kBandCount; ++band) {
+        const std::vector<bool> hits = BandIndicators(o.results, band, scope);
+        const long long k = std::count(hits.begin(), hits.end(), true);
+        t.bands.push_back(
+            {o.name, ScopeName(scope), band,
+             WilsonProportion(k, static_cast<long long>(hits.size()))});
+        if (static_cast<int>(v) == base) continue;
+        PairedRow row;
+        row.variant = o.name;
+        row.scope = ScopeName(scope);
+        row.band = band;
+        row.counts =
+            CountPairs(BandIndicators(base_results, band, scope), hits);
+        row.difference = NewcombePairedDifference(row.counts);
+        row.p = ExactMcNemarPValue(row.counts.only_baseline,
+                                   row.counts.only_variant);
+        row.p_holm = kNaN;
+        if (scope < 0) family.push_back(t.paired.size());
+        t.paired.push_back(row);
+      }
+    }
+    // Accuracy against the bound at the stated moments.
+    for (int j = 0; j <= obstacles; ++j) {
+      const std::string p = Prefix(j, obstacles);
+      for (const Moment& m : kMoments) {
+        const std::size_t err =
+            MetricIndex(obstacles, p + "_err_" + m.key + "_m");
+        const std::size_t crlb =
+            MetricIndex(obstacles, p + "_crlb_" + m.key + "_m");
+        double se = 0.0, sb = 0.0;
+        long long n = 0;
+        for (const EpisodeResult& r : o.results) {
+          const double e = Metric(r, err), b = Metric(r, crlb);
+          if (!std::isfinite(e) || !std::isfinite(b)) continue;
+          se += e * e;
+          sb += b * b;
+          ++n;
+        }
+        MomentRow row{
+            o.name, ObjectLabel(j, obstacles + 1), m.label, n, kNaN, kNaN,
+            kNaN};
+        if (n > 0) {
+          row.rmse = std::sqrt(se / static_cast<double>(n));
+          row.bound = std::sqrt(sb / static_cast<double>(n));
+          row.efficiency = row.rmse / row.bound;
+        }
+        t.moments.push_back(row);
+      }
+    }
+  }
+  std::vector<double> p;
+  for (std::size_t i : family) p.push_back(t.paired[i].p);
+  const std::vector<double> adjusted = HolmAdjust(p);
+  for (std::size_t i = 0; i < family.size(); ++i) {
+    t.paired[family[i]].p_holm = adjusted[i];
+  }
+  return t;
+}
+
+std::string BandsCsv(const CompareTables& t) {
+  std::string csv = "variant,scope,band,successes,trials,percent,lo,hi\n";
+  for (const BandRow& r : t.bands) {
+    csv +=
+        fmt::format("{},{},{},{},{},{},{},{}\n", r.variant, r.scope, r.band,
+                    r.proportion.successes, r.proportion.trials,
+                    FormatReal(r.proportion.percent),
+                    FormatReal(r.proportion.lo), FormatReal(r.proportion.hi));
+  }
+  return csv;
+}
+
+std::string PairedCsv(const CompareTables& t) {
+  std::string csv =
+      "variant,scope,band,both,only_baseline,only_variant,neither,"
+      "difference_percent,lo,hi,p,p_holm\n";
+  for (const PairedRow& r : t.paired) {
+    csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{}\n", r.variant, r.scope, r.band,
+        r.counts.both, r.counts.only_baseline, r.counts.only_variant,
+        r.counts.neither, FormatReal(100.0 * r.difference.difference),
+        FormatReal(100.0 * r.difference.lo),
+        FormatReal(100.0 * r.difference.hi), FormatReal(r.p), Cell(r.p_holm));
+  }
+  return csv;
+}
+
+std::string EstimationCsv(const CompareTables& t) {
+  std::string csv =
+      "variant,object,moment,runs,rmse_m,crlb_root_mean_m,efficiency\n";
+  for (const MomentRow& r : t.moments) {
+    csv += fmt::format("{},{},{},{},{},{},{}\n", r.variant, r.object, r.moment,
+                       r.runs, Cell(r.rmse), Cell(r.bound), Cell(r.efficiency));
+  }
+  return csv;
+}
+
+std::string ReportMarkdown(const ComparePlan& plan,
+                           const CompareOutcome& outcome,
+                           const CompareTables& t) {
+  const int obstacles = plan.base.scenario.obstacles;
+  const std::string& baseline = plan.baseline;
+  std::string md = fmt::format("# Comparison: {}\n\n", plan.source);
+  md += fmt::format(
+      "- Mode: **{}** ({}).\n- Runs per variant: {} (run indices 0..{} of "
+      "seed {}, the same for every variant: common random numbers).\n"
+      "- Stopping rule: {}.\n- Baseline: `{}`. Wall time {:.1f} s on {} "
+      "threads.\n\n",
+      kCompareModeNames[static_cast<int>(plan.mode)],
+      plan.mode == CompareMode::kOpenLoop
+          ? "guidance flies on the truth, every estimator runs on the same "
+            "bearings of an identical trajectory"
+          : "each variant flies on its own estimates",
+      outcome.runs, outcome.runs - 1, plan.base.monte_carlo.seed,
+      outcome.stopping_rule, baseline, outcome.wall_seconds, outcome.threads);
+
+  md += "## Variants\n\n| variant | description | overrides |\n|---|---|---|\n";
+  for (const CompareVariant& v : plan.variants) {
+    std::string sets;
+    for (const std::string& o : v.overlays)
+      sets += fmt::format("overlay `{}`; ", o);
+    for (const std::string& s : v.sets) sets += fmt::format("`{}`; ", s);
+    md += fmt::format("| `{}` | {} | {} |\n", v.name, v.description,
+                      sets.empty() ? "(base config)" : sets);
+  }
+
+  md +=
+      "\n## Success bands, all obstacles (% of runs, 95 % Wilson interval)\n\n"
+      "| variant | S-1 | S-2 | S-3 | S-4 | S-5 |\n|---|---|---|---|---|---|\n";
+  for (const VariantOutcome& o : outcome.variants) {
+    md += fmt::format("| `{}` |", o.name);
+    for (const BandRow& r : t.bands) {
+      if (r.variant != o.name || r.scope != "all") continue;
+      md += fmt::format(" {:.1f} [{:.1f}, {:.1f}] |", r.proportion.percent,
+                        r.proportion.lo, r.proportion.hi);
+    }
+    md += "\n";
+  }
+  if (obstacles > 1) {
+    md +=
+        "\nPer obstacle (S-1 and S-5):\n\n| variant | obstacle | S-1 | S-5 |\n"
+        "|---|---|---|---|\n";
+    for (const VariantOutcome& o : outcome.variants) {
+      for (int i = 0; i < obstacles; ++i) {
+        std::string s1, s5;
+        for (const BandRow& r : t.bands) {
+          if (r.variant != o.name || r.scope != ScopeName(i)) continue;
+          const std::string c =
+              fmt::format("{:.1f} [{:.1f}, {:.1f}]", r.proportion.percent,
+                          r.proportion.lo, r.proportion.hi);
+          if (r.band == 1) s1 = c;
+          if (r.band == 5) s5 = c;
+        }
+        md += fmt::format("| `{}` | {} | {} | {} |\n", o.name, i + 1, s1, s5);
+      }
+    }
+  }
+
+  md += fmt::format(
+      "\n## Paired differences against `{}` (all obstacles)\n\n"
+      "Difference of success percentages on the same runs (variant minus "
+      "baseline) with Newcombe's hybrid score interval; the exact McNemar "
+      "test on the discordant runs; p adjusted by Holm over the {} "
+      "comparisons (every variant x S-1..S-5).\n\n"
+      "| variant | band | difference [95 % CI] (points) | only baseline / "
+      "only variant | p | p (Holm) |\n|---|---|---|---|---|---|\n",
+      baseline, (outcome.variants.size() - 1) * kBandCount);
+  for (const PairedRow& r : t.paired) {
+    if (r.scope != "all") continue;
+    md += fmt::format(
+        "| `{}` | S-{} | {:+.1f} [{:+.1f}, {:+.1f}] | {} / {} | "
+        "{:.2g} | {:.2g} |\n",
+        r.variant, r.band, 100.0 * r.difference.difference,
+        100.0 * r.difference.lo, 100.0 * r.difference.hi,
+        r.counts.only_baseline, r.counts.only_variant, r.p, r.p_holm);
+  }
+
+  md +=
+      "\n## Consistency after the pre-run\n\n"
+      "ANEES (3 degrees of freedom, inertial frame and the estimator's "
+      "native coordinates) and ANIS (2) are averaged over the runs at "
+      "each time step; *in band* is the fraction of post-pre-run steps "
+      "whose average lies inside the two-sided 95 % chi-square band for "
+      "that step's number of runs (a consistent filter: about 95 %). "
+      "*mean* is the mean over those steps.\n\n"
+      "| variant | object | ANEES mean | in band % | native ANEES mean | "
+      "in band % | ANIS mean | in band % "
+      "|\n|---|---|---|---|---|---|---|---|\n";
+  for (const VariantOutcome& o : outcome.variants) {
+    for (int j = 0; j <= obstacles; ++j) {
+      const ConsistencySummary c = o.aggregate->Consistency(j);
+      md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} |\n", o.name,
+                        ObjectLabel(j, obstacles + 1), Num(c.mean_anees),
+                        Pct(c.anees_in_band), Num(c.mean_anees_native),
+                        Pct(c.anees_native_in_band), Num(c.mean_anis),
+                        Pct(c.anis_in_band));
+    }
+  }
+
+  md +=
+      "\n## Sigma-bound test, obstacle 1 (Figs 11-12)\n\n"
+      "Mean over runs of the fraction of post-pre-run steps with "
+      "|e_i| <= k sqrt(P_ii), per native component x0, x1, x2 (for the "
+      "spherical EKF r, theta, phi; for the Cartesian EKF and the "
+      "smoother x, y, z). Gaussian and consistent: 68.3, 95.4, 99.7 %.\n\n"
+      "| variant | 1 sigma | 2 sigma | 3 sigma |\n|---|---|---|---|\n";
+  for (const VariantOutcome& o : outcome.variants) {
+    md += fmt::format("| `{}` |", o.name);
+    for (int k = 1; k <= 3; ++k) {
+      std::string cell;
+      for (int c = 0; c < 3; ++c) {
+        cell += (c ? " / " : "") +
+                Pct(MeanMetric(o, obstacles,
+                               fmt::format("ob1_within{}sigma_x{}", k, c)));
+      }
+      md += " " + cell + " |";
+    }
+    md += "\n";
+  }
+
+  md +=
+      "\n## Accuracy against the Cramér-Rao bound\n\n"
+      "RMSE of the inertial position error of the estimate over the runs "
+      "that reached the moment, the root mean bound sqrt(mean trace "
+      "CRLB) of the bearings each run actually received (world's true "
+      "noise, eq 19 prior) along its own trajectory, and their ratio "
+      "(efficiency; 1 = as good as possible).\n\n"
+      "| variant | object | moment | runs | RMSE [m] | sqrt CRLB [m] | "
+      "RMSE / sqrt CRLB |\n|---|---|---|---|---|---|---|\n";
+  for (const MomentRow& r : t.moments) {
+    md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", r.variant,
+                      r.object, r.moment, r.runs, Num(r.rmse, 4),
+                      Num(r.bound, 4), Num(r.efficiency, 3));
+  }
+
+  md += fmt::format(
+      "\n## Divergence, failures and cost\n\n"
+      "A track diverged when its run failed or its final position error "
+      "exceeds {} of its own sigma sqrt(trace P). Time: wall time per run "
+      "on one worker thread, and per track-step of the estimator calls "
+      "(measurement step + time update).\n\n"
+      "| variant | failed % | timeouts | diverged ob1 % | failure codes | "
+      "ms per run | us per track-step |\n|---|---|---|---|---|---|---|\n",
+      plan.base.metrics.divergence_sigmas);
+  for (const VariantOutcome& o : outcome.variants) {
+    std::string codes;
+    for (const auto& [code, n] : o.summary.failure_codes) {
+      codes += fmt::format("{} {}; ", code, n);
+    }
+    double run_s = 0.0, est_s = 0.0;
+    long long track_steps = 0;
+    for (const EpisodeResult& r : o.results) {
+      run_s += r.run_seconds;
+      est_s += r.estimator_seconds;
+      track_steps += r.track_steps;
+    }
+    md += fmt::format(
+        "| `{}` | {:.1f} | {} | {} | {} | {:.1f} | {:.2f} |\n", o.name,
+        100.0 * o.summary.failed / std::max<long long>(1, o.summary.runs),
+        o.summary.timeouts, Pct(MeanMetric(o, obstacles, "ob1_diverged")),
+        codes.empty() ? "-" : codes,
+        1e3 * run_s / std::max<std::size_t>(1, o.results.size()),
+        track_steps > 0 ? 1e6 * est_s / track_steps : 0.0);
+  }
+  md +=
+      "\n## Files\n\n`bands.csv`, `paired.csv`, `estimation.csv`, "
+      "`series_time.csv` (every 0.1 s), `series_tgo.csv` (time-to-go bins), "
+      "`summary.json`, `manifest.json`, `variants/<name>/runs.csv` and "
+      "`timing.csv` (timings are not deterministic, so never in runs.csv). "
+      "Plots: `experiments/plots/make_all.py DIR`.\n";
+  return md;
+}
+
+nlohmann::json CompareSummaryJson(const ComparePlan& plan,
+                                  const CompareOutcome& outcome,
+                                  const CompareTables& t) {
+  nlohmann::json j;
+  j["mode"] = kCompareModeNames[static_cast<int>(plan.mode)];
+  j["baseline"] = plan.baseline;
+  j["runs_per_variant"] = outcome.runs;
+  j["seed"] = plan.base.monte_carlo.seed;
+  j["batches"] = outcome.batches;
+  j["stopping_rule"] = outcome.stopping_rule;
+  j["widest_interval_points"] = outcome.widest_interval;
+  j["wall_seconds"] = outcome.wall_seconds;
+  j["threads"] = outcome.threads;
+  auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  for (const VariantOutcome& o : outcome.variants) {
+    nlohmann::json v;
+    v["study"] = SummaryToJson(o.summary);
+    v["consistency"] = ConsistencyToJson(*o.aggregate);
+    v["wall_seconds"] = o.wall_seconds;
+    j["variants"][o.name] = v;
+  }
+  for (const PairedRow& r : t.paired) {
+    j["paired"].push_back({{"variant", r.variant},
+                           {"scope", r.scope},
+                           {"band", r.band},
+                           {"only_baseline", r.counts.only_baseline},
+                           {"only_variant", r.counts.only_variant},
+                           {"difference", r.difference.difference},
+                           {"lo", r.difference.lo},
+                           {"hi", r.difference.hi},
+                           {"p", r.p},
+                           {"p_holm", num(r.p_holm)}});
+  }
+  for (const MomentRow& r : t.moments) {
+    j["accuracy"].push_back({{"variant", r.variant},
+                             {"object", r.object},
+                             {"moment", r.moment},
+                             {"runs", r.runs},
+                             {"rmse_m", num(r.rmse)},
+                             {"crlb_root_mean_m", num(r.bound)},
+                             {"efficiency", num(r.efficiency)}});
+  }
+  return j;
+}
+
+Status WriteComparison(const std::filesystem::path& dir,
+                       const ComparePlan& plan, const CompareOutcome& outcome,
+                       const CompareTables& t) {
+  if (Status s = EnsureDirectory(dir); !s.ok()) return s;
+  const int obstacles = plan.base.scenario.obstacles;
+  std::string time_series = SeriesCsvHeader(false);
+  std::string tgo_series = SeriesCsvHeader(true);
+  for (std::size_t i = 0; i < outcome.variants.size(); ++i) {
+    const VariantOutcome& o = outcome.variants[i];
+    const std::filesystem::path vdir = dir / "variants" / o.name;
+    if (Status s = EnsureDirectory(vdir); !s.ok()) return s;
+    std::string csv = RunsCsvHeader(obstacles, true);
+    for (const EpisodeResult& r : o.results) csv += RunsCsvRow(r, true);
+    if (Status s = WriteFileAtomic(vdir / "runs.csv", csv); !s.ok()) return s;
+    if (Status s = WriteFileAtomic(vdir / "timing.csv", TimingCsv(o.results));
+        !s.ok()) {
+      return s;
+    }
+    const int stride =
+        std::max(1, static_cast<int>(std::lround(
+                        kSeriesTimeStride / plan.variants[i].config.sim.dt)));
+    time_series += SeriesCsvRows(o.name, *o.aggregate, false, stride);
+    tgo_series += SeriesCsvRows(o.name, *o.aggregate, true, stride);
+  }
+  const std::pair<const char*, std::string> files[] = {
+      {"bands.csv", BandsCsv(t)},
+      {"paired.csv", PairedCsv(t)},
+      {"estimation.csv", EstimationCsv(t)},
+      {"series_time.csv", time_series},
+      {"series_tgo.csv", tgo_series},
+      {"summary.json", CompareSummaryJson(plan, outcome, t).dump(2) + "\n"},
+      {"report.md", ReportMarkdown(plan, outcome, t)}};
+  for (const auto& [name, content] : files) {
+    if (Status s = WriteFileAtomic(dir / name, content); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,72 @@
+#pragma once
+
+// The files of `avoidlab compare --out DIR`: report.md (the tables a
+// reviewer reads), summary.json (the same numbers), bands.csv, paired.csv,
+// estimation.csv, series_time.csv, series_tgo.csv, and per variant
+// variants/<name>/runs.csv and timing.csv. manifest.json is written by the
+// command. Every number comes from the CompareOutcome.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "comparison/compare_plan.h"
+#include "comparison/compare_study.h"
+#include "comparison/paired_statistics.h"
+#include "sim/summary.h"
+
+namespace avoidlab {
+
+// One success band of one variant: scope "obstacle1", "obstacle2", "all".
+struct BandRow {
+  std::string variant, scope;
+  int band = 1;
+  Proportion proportion;
+};
+
+// A variant against the baseline on the same runs: exact McNemar, the
+// Newcombe interval of the difference, Holm-adjusted p over the family of
+// every variant x S-1..S-5 for all obstacles (NaN outside the family).
+struct PairedRow {
+  std::string variant, scope;
+  int band = 1;
+  PairedCounts counts;
+  PairedDifference difference;  // proportions, variant - baseline
+  double p = 1.0;
+  double p_holm = 1.0;
+};
+
+// Accuracy at a stated moment over the runs that reached it: RMSE of the
+// inertial position error, the root mean Cramér-Rao bound and their ratio.
+struct MomentRow {
+  std::string variant, object, moment;
+  long long runs = 0;
+  double rmse = 0.0, bound = 0.0, efficiency = 0.0;
+};
+
+struct CompareTables {
+  std::vector<BandRow> bands;
+  std::vector<PairedRow> paired;
+  std::vector<MomentRow> moments;
+};
+
+CompareTables BuildTables(const ComparePlan& plan,
+                          const CompareOutcome& outcome);
+
+std::string BandsCsv(const CompareTables& tables);
+std::string PairedCsv(const CompareTables& tables);
+std::string EstimationCsv(const CompareTables& tables);
+std::string ReportMarkdown(const ComparePlan& plan,
+                           const CompareOutcome& outcome,
+                           const CompareTables& tables);
+nlohmann::json CompareSummaryJson(const ComparePlan& plan,
+                                  const CompareOutcome& outcome,
+                                  const CompareTables& tables);
+
+// Writes every file above into `dir` (atomically, file by file).
+Status WriteComparison(const std::filesystem::path& dir,
+                       const ComparePlan& plan, const CompareOutcome& outcome,
+                       const CompareTables& tables);
+
+}  // namespace avoidlab

@@ -1,0 +1,58 @@
+#pragma once
+
+// `avoidlab compare`: every variant of a plan on the same run indices
+// (common random numbers), optionally in sequential batches until every
+// interval of interest is narrow enough or the run budget is spent; then
+// the statistics of the report (comparison/compare_report.h).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "comparison/compare_plan.h"
+#include "sim/episode.h"
+#include "sim/metrics/series_aggregate.h"
+#include "sim/summary.h"
+
+namespace avoidlab {
+
+struct VariantOutcome {
+  std::string name;
+  std::vector<EpisodeResult> results;  // run order; per-step series released
+  std::optional<SeriesAggregate> aggregate;
+  StudySummary summary;
+  double wall_seconds = 0.0;
+};
+
+struct CompareOutcome {
+  std::vector<VariantOutcome> variants;  // plan order
+  long long runs = 0;                    // per variant
+  int batches = 0;
+  int threads = 1;
+  // Why the study stopped: "fixed run count", "every interval narrower than
+  // W points after N runs", "run budget of N spent (widest interval W)".
+  std::string stopping_rule;
+  double widest_interval = 0.0;  // percentage points, at the stop
+  double wall_seconds = 0.0;
+};
+
+struct CompareRunOptions {
+  int threads = 0;
+  bool quiet = false;
+};
+
+CompareOutcome RunComparison(const ComparePlan& plan,
+                             const CompareRunOptions& options);
+
+// The success indicators of band `band` (1..5) for obstacle `obstacle`
+// (-1 = all obstacles) over the runs, in run order.
+std::vector<bool> BandIndicators(const std::vector<EpisodeResult>& results,
+                                 int band, int obstacle);
+
+// The widest interval of interest in percentage points: every variant's
+// Wilson interval of S-1..S-5 (all obstacles) and every paired difference
+// against the baseline.
+double WidestIntervalOfInterest(const std::vector<VariantOutcome>& variants,
+                                int baseline);
+
+}  // namespace avoidlab
