@@ -68,6 +68,7 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
       plan.base, invocation, outcome.threads, started,
       UtcTimestamp(std::chrono::system_clock::now()), outcome.wall_seconds);
   manifest["runs"] = outcome.runs;
+  manifest["baseline"] = plan.baseline;
   manifest["compare"]["source"] = plan.source;
   manifest["compare"]["mode"] = kCompareModeNames[static_cast<int>(plan.mode)];
   manifest["compare"]["baseline"] = plan.baseline;

@@ -403,7 +403,10 @@ class PlanParser {
                       key, belief(base.sim.belief), belief(config.sim.belief)));
     }
     if (mode == CompareMode::kOpenLoop) {
+      // Identical trajectories: a failing track freezes (and counts as
+      // diverged) instead of ending the flight.
       config.sim.belief = BeliefSource::kTruthWithTracks;
+      config.sim.on_track_failure = TrackFailurePolicy::kFreezeTrack;
     }
     if (Status s = config.Validate(); !s.ok()) {
       return Fail(

@@ -33,7 +33,8 @@ namespace avoidlab {
 
 // closed_loop: each variant flies its own estimates. open_loop: every
 // variant flies on the truth while its tracks run on the same bearings
-// (sim.belief = truth_with_tracks), so the trajectories are identical.
+// (sim.belief = truth_with_tracks, sim.on_track_failure = freeze_track), so
+// the trajectories are identical.
 enum class CompareMode { kClosedLoop = 0, kOpenLoop = 1 };
 inline constexpr std::array<std::string_view, 2> kCompareModeNames = {
     "closed_loop", "open_loop"};

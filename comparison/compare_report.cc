@@ -196,7 +196,8 @@ std::string ReportMarkdown(const ComparePlan& plan,
       kCompareModeNames[static_cast<int>(plan.mode)],
       plan.mode == CompareMode::kOpenLoop
           ? "guidance flies on the truth, every estimator runs on the same "
-            "bearings of an identical trajectory"
+            "bearings of an identical trajectory; a track that fails "
+            "numerically freezes and counts as diverged"
           : "each variant flies on its own estimates",
       outcome.runs, outcome.runs - 1, plan.base.monte_carlo.seed,
       outcome.stopping_rule, baseline, outcome.wall_seconds, outcome.threads);
@@ -322,7 +323,8 @@ std::string ReportMarkdown(const ComparePlan& plan,
 
   md += fmt::format(
       "\n## Divergence, failures and cost\n\n"
-      "A track diverged when its run failed or its final position error "
+      "A track diverged when its run failed, it froze after a failure, or "
+      "its final position error "
       "exceeds {} of its own sigma sqrt(trace P). Time: wall time per run "
       "on one worker thread, and per track-step of the estimator calls "
       "(measurement step + time update).\n\n"

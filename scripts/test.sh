@@ -4,7 +4,7 @@
 # address + undefined-behaviour sanitizers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh
+scripts/install-deps.sh --plots  # matplotlib: the plot scripts are tested too
 jobs="$(nproc)"
 
 echo "== Release build and full test suite"

@@ -25,7 +25,8 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
                                 : fmt::format("ob{}", j + 1);
       csv_ += fmt::format(
           ",{0}_true_x,{0}_true_y,{0}_true_z,{0}_est_x,{0}_est_y,{0}_est_z,"
-          "{0}_smooth_x,{0}_smooth_y,{0}_smooth_z,{0}_P00,{0}_P11,{0}_P22",
+          "{0}_smooth_x,{0}_smooth_y,{0}_smooth_z,{0}_P00,{0}_P11,{0}_P22,"
+          "{0}_nerr0,{0}_nerr1,{0}_nerr2",
           p);
     }
     csv_ +=
@@ -53,8 +54,11 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
       csv_ += fmt::format(",{},{},{}", FormatReal(native.P(0, 0)),
                           FormatReal(native.P(1, 1)),
                           FormatReal(native.P(2, 2)));
+      // Native estimate minus native truth, angles wrapped (Figs 11-12).
+      AppendVector(csv_, NativeError(track.estimator(), uav,
+                                     scenario.ObjectPosition(j)));
     } else {
-      csv_ += ",,,,,,,,,,,,";
+      csv_ += ",,,,,,,,,,,,,,,";
     }
   }
   if (step.decision) {

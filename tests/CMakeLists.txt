@@ -25,10 +25,14 @@ if(TARGET avoidlab)
   # Command-line tests: exit codes, messages, no partial output, determinism,
   # `tune` (bad input, kill and Ctrl-C with --resume, threads, overlay), and
   # runs.csv byte-identical to the recorded pre-refactor episode.
-  foreach(name config_errors determinism outputs tune golden_runs)
+  foreach(name config_errors determinism outputs tune golden_runs compare)
     add_test(NAME cli.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh
                      $<TARGET_FILE:avoidlab>)
     set_tests_properties(cli.${name} PROPERTIES LABELS cli)
   endforeach()
+  # The plot scripts on synthetic outputs (skips without matplotlib).
+  add_test(NAME cli.plots
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/plots.sh)
+  set_tests_properties(cli.plots PROPERTIES LABELS cli)
 endif()

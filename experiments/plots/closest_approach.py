@@ -28,11 +28,11 @@ def read_ratios(path):
     return ratios, len(rows)
 
 
-def main():
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs_csv", nargs="+", type=pathlib.Path)
     parser.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("closest_approach.png"))
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
 
     fig, axes = plt.subplots(1, len(args.runs_csv), figsize=(5 * len(args.runs_csv), 4), squeeze=False)
     for ax, path in zip(axes[0], args.runs_csv):

@@ -10,8 +10,9 @@ namespace avoidlab {
 
 struct MetricsOptions {
   bool enabled = false;
-  // A track has diverged when its final inertial position error exceeds
-  // this many of its own reported sigma, sqrt(trace P) (or its run failed).
+  // A track has diverged when its run failed, it froze after a failure,
+  // or its final inertial position error exceeds this many of its own
+  // reported sigma sqrt(trace P).
   double divergence_sigmas = 3.0;
   double tgo_bin = 0.5;   // s, width of the time-to-go bins
   double tgo_max = 40.0;  // s, time-to-go bins cover [0, tgo_max)
@@ -23,8 +24,9 @@ struct MetricsOptions {
                "adds their columns to runs.csv (compare turns it on)."},
               enabled);
     v.Real({"divergence_sigmas", Positive(), "",
-            "A track diverged when its final position error exceeds this "
-            "many of its reported sigma sqrt(trace P), or its run failed."},
+            "A track diverged when its run failed, it froze after a failure, "
+            "or its final position error exceeds this many of its reported "
+            "sigma sqrt(trace P)."},
            divergence_sigmas);
     v.Real({"tgo_bin", Positive(), "s",
             "Width of the time-to-go bins of the per-step aggregates."},

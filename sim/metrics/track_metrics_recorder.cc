@@ -79,6 +79,10 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     series_.samples.resize(static_cast<std::size_t>(objects));
     information_.assign(static_cast<std::size_t>(objects), {});
     seen_.assign(static_cast<std::size_t>(objects), 0);
+    frozen_.assign(static_cast<std::size_t>(objects), 0);
+  }
+  for (std::size_t j = 0; j < step.frozen.size() && j < frozen_.size(); ++j) {
+    frozen_[j] = frozen_[j] || step.frozen[j];
   }
   if (!step.tracking) return;
   const UavState& uav = *step.uav;
@@ -197,9 +201,13 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     put(mean(nees, n_nees));
     put(mean(nees_native, n_native));
     put(mean(nis, n_nis));
-    // Divergence: the run failed, or the final error is beyond the stated
-    // multiple of the track's own sigma sqrt(trace P) at its last step.
-    double diverged = result.status == RunStatus::kFailed ? 1.0 : 0.0;
+    // Divergence: the run failed or the track froze after a failure, or the
+    // final error is beyond the stated multiple of the track's own sigma
+    // sqrt(trace P) at its last step.
+    const bool froze =
+        static_cast<std::size_t>(j) < frozen_.size() && frozen_[j];
+    double diverged =
+        result.status == RunStatus::kFailed || froze ? 1.0 : 0.0;
     if (diverged == 0.0 && !samples.empty()) {
       const TrackSample& last = samples.back();
       diverged = !(last.error <=

@@ -34,6 +34,7 @@ class TrackMetricsRecorder final : public EpisodeObserver {
   RunMetrics metrics_;
   std::vector<BearingFisherInformation> information_;
   std::vector<char> seen_;
+  std::vector<char> frozen_;  // froze after a failure (freeze_track)
 };
 
 // The names of the per-run values for `obstacles` obstacles, in order (the

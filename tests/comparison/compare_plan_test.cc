@@ -221,6 +221,8 @@ set = { "estimator.obstacles" = "batch_smoother" }
   EXPECT_EQ(plan.baseline_index, 1);
   for (const CompareVariant& v : plan.variants) {
     EXPECT_EQ(v.config.sim.belief, BeliefSource::kTruthWithTracks) << v.name;
+    EXPECT_EQ(v.config.sim.on_track_failure, TrackFailurePolicy::kFreezeTrack)
+        << v.name;
   }
   EXPECT_EQ(plan.base.sim.belief, BeliefSource::kEstimated);
   EXPECT_EQ(plan.variants[1].config.estimator.obstacles,

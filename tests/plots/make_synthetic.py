@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Synthetic inputs for the plot scripts, in the layout avoidlab writes:
+"""Synthetic inputs for the plot scripts, in the layout avoidlab writes.
+
 DIR/run/trace.csv (one obstacle and the destination, about 40 s at 0.02 s)
 and DIR/compare/ (bands.csv, series_time.csv, series_tgo.csv and
 variants/<variant>/runs.csv for two variants). Standard library only; the
@@ -84,13 +85,15 @@ def write_trace(path, rng):
     side = [c / math.hypot(side[0], side[1]) for c in side]
     obstacle = [300 * direction[i] + 6.0 * side[i] + (2.0 if i == 2 else 0.0) for i in range(3)]
     destination = [480 * direction[i] + (3.0 if i == 1 else -2.0 if i == 2 else 0.0) for i in range(3)]
-    objects = [("ob1", obstacle, FakeTrack(rng, 300.0, 1.15)), ("dest", destination, FakeTrack(rng, 480.0, 1.3))]
+    objects = [("ob1", obstacle, FakeTrack(rng, 300.0, 1.15)),
+               ("dest", destination, FakeTrack(rng, 480.0, 1.3))]
 
     header = ["t", "phase", "x", "y", "z", "u", "v", "w", "a_y", "a_z"]
     for p, _, _ in objects:
         header += [f"{p}_{k}_{c}" for k in ("true", "est", "smooth") for c in "xyz"]
         header += [f"{p}_P00", f"{p}_P11", f"{p}_P22", f"{p}_nerr0", f"{p}_nerr1", f"{p}_nerr2"]
-    header += ["critical_obstacle", "side", "aim_x", "aim_y", "aim_z", "cone_a", "cone_b", "coasting", "saturated"]
+    header += ["critical_obstacle", "side", "aim_x", "aim_y", "aim_z", "cone_a", "cone_b",
+               "coasting", "saturated"]
 
     pos, vel, acc = [0.0, 0.0, 0.0], list(velocity), [0.0, 0.0]
     rows, t, arrived, chosen_side = [], 0.0, False, None
@@ -165,7 +168,8 @@ def write_trace(path, rng):
         w = csv.writer(f, lineterminator="\n")
         w.writerow(header)
         for row in rows:
-            w.writerow([c if isinstance(c, str) else "" if c is None else int(c) if isinstance(c, int) else fmt(c) for c in row])
+            w.writerow([c if isinstance(c, str) else "" if c is None
+                        else int(c) if isinstance(c, int) else fmt(c) for c in row])
     return len(rows)
 
 
@@ -230,21 +234,22 @@ def write_compare(root, rng, runs=60):
             for i in range(0, 470):
                 t = i * 0.1
                 n = sum(1 for f in flights if f >= t)
-                time_rows.append([variant, obj, fmt(t), n] + stats(rng, n, t, max(0.5, 0.62 * 40 - t if obj == "obstacle1" else 40 - t),
-                                                                  scale, inflation, rmse_factor, singular=i < 3))
+                tgo = max(0.5, (0.62 * 40 if obj == "obstacle1" else 40) - t)
+                time_rows.append([variant, obj, fmt(t), n]
+                                 + stats(rng, n, tgo, scale, inflation, rmse_factor, singular=i < 3))
             # Against time to go: runs of shorter flights have no early bins;
             # a few steps after the closest approach remain (tgo < 0).
             for i in range(0, 67):
                 tgo = 30.0 - 0.5 * i
                 n = sum(1 for f in flights if f * t_closest >= tgo and (tgo >= 0 or obj == "obstacle1"))
-                tgo_rows.append([variant, obj, fmt(tgo), n] + stats(rng, n, None, max(0.3, tgo), scale, inflation, rmse_factor,
-                                                                   singular=False))
+                tgo_rows.append([variant, obj, fmt(tgo), n]
+                                + stats(rng, n, max(0.3, tgo), scale, inflation, rmse_factor, singular=False))
     with open(root / "bands.csv", "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["variant", "scope", "band", "successes", "trials", "percent", "lo", "hi"])
         w.writerows(band_rows)
-    stat_cols = ["rmse_m", "crlb_root_trace_m", "crlb_range_sigma_m", "anees_inertial", "anees_native", "anis",
-                 "nees_lo", "nees_hi", "nis_lo", "nis_hi"]
+    stat_cols = ["rmse_m", "crlb_root_trace_m", "crlb_range_sigma_m", "anees_inertial", "anees_native",
+                 "anis", "nees_lo", "nees_hi", "nis_lo", "nis_hi"]
     for name, x, rows in (("series_time.csv", "t", time_rows), ("series_tgo.csv", "tgo", tgo_rows)):
         # Variants in the order of VARIANTS (the baseline first, as in
         # bands.csv), the obstacles before the destination.
@@ -255,11 +260,13 @@ def write_compare(root, rng, runs=60):
             w.writerows(rows)
 
 
-def stats(rng, n, t, tgo, scale, inflation, rmse_factor, singular):
+def stats(rng, n, tgo, scale, inflation, rmse_factor, singular):
+    """The statistic cells of one series row, shaped like real ones."""
     if n == 0:
         return [""] * 10
     # The bound falls as the parallax grows toward the closest approach.
-    crlb_range = (0.5 * scale / math.sqrt(3) / (1 + (30 / (tgo + 2)) ** 1.5 / 3) + 0.02 * tgo) * (1.4 - rmse_factor / 2)
+    crlb_range = (0.5 * scale / math.sqrt(3) / (1 + (30 / (tgo + 2)) ** 1.5 / 3) + 0.02 * tgo)
+    crlb_range *= 1.4 - rmse_factor / 2
     crlb_trace = math.sqrt(crlb_range ** 2 + 2 * (0.004 * (tgo + 3) * 12 * 30) ** 2)
     rmse = rmse_factor * crlb_trace * (1.4 + 0.3 * rng.gauss(0, 1) / math.sqrt(n)) + 0.3
     anees_in = 3 * inflation * (1 + 2 / (tgo + 1)) * math.exp(rng.gauss(0, 1.5 / math.sqrt(n)))

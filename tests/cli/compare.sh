@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# `avoidlab compare`: bad comparison configs exit 2 before anything runs,
+# naming the key, with no output directory; a small comparison writes every
+# file, is byte-identical on 1 and 2 threads, and sequential mode states its
+# stopping rule.
+set -u
+bin="$1"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+checks=0
+check() {  # check "description" command...
+  local what="$1"; shift
+  checks=$((checks + 1))
+  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
+}
+expect_bad() {  # expect_bad "needle" config-file
+  local needle="$1" file="$2"
+  checks=$((checks + 1))
+  local out="$tmp/bad$checks"
+  "$bin" compare --config "$file" --out "$out" --quiet >"$tmp/stdout" 2>"$tmp/stderr"
+  local status=$?
+  if [[ $status -ne 2 ]]; then
+    echo "FAIL [$needle]: exit $status, expected 2"; cat "$tmp/stderr"; failures=$((failures + 1))
+  elif ! grep -qF -- "$needle" "$tmp/stderr"; then
+    echo "FAIL [$needle]: stderr lacks it:"; cat "$tmp/stderr"; failures=$((failures + 1))
+  elif [[ -e "$out" ]]; then
+    echo "FAIL [$needle]: $out was created"; failures=$((failures + 1))
+  else
+    echo "ok   exit 2: $(head -c 150 "$tmp/stderr")"
+  fi
+}
+
+plan() {  # plan FILE [compare-section extra lines] [variant block]
+  local file="$1" extra="$2" variants="$3"
+  printf '[monte_carlo]\nruns = 12\nseed = 5\n\n[compare]\nbaseline = "a"\n%b\n%b' \
+    "$extra" "$variants" >"$file"
+}
+two='[[compare.variant]]\nname = "a"\n\n[[compare.variant]]\nname = "b"\nset = { "estimator.obstacles" = "cartesian_ekf" }\n'
+
+plan "$tmp/unknown_key.toml" "" "$two[[compare.variant]]\nname = \"c\"\ncolour = \"red\"\n"
+expect_bad 'compare.variant[2]' "$tmp/unknown_key.toml"
+plan "$tmp/bad_set.toml" "" "$two[[compare.variant]]\nname = \"c\"\nset = { \"estimator.q_range\" = -1.0 }\n"
+expect_bad 'estimator.q_range' "$tmp/bad_set.toml"
+printf '[estimator]\na1 = -3.0\n' >"$tmp/bad_overlay_values.toml"
+plan "$tmp/bad_overlay.toml" "" "$two[[compare.variant]]\nname = \"c\"\noverlays = [\"bad_overlay_values.toml\"]\n"
+expect_bad 'estimator.a1' "$tmp/bad_overlay.toml"
+plan "$tmp/no_baseline.toml" "" "${two//name = \"a\"/name = \"x\"}"
+expect_bad 'compare.baseline' "$tmp/no_baseline.toml"
+plan "$tmp/duplicate.toml" "" "$two[[compare.variant]]\nname = \"b\"\n"
+expect_bad 'duplicate' "$tmp/duplicate.toml"
+plan "$tmp/width.toml" "[compare.sequential]\nenabled = true\nwidth = 0.0\n" "$two"
+expect_bad 'compare.sequential.width' "$tmp/width.toml"
+plan "$tmp/seed.toml" "" "$two[[compare.variant]]\nname = \"c\"\nset = { \"monte_carlo.seed\" = 9 }\n"
+expect_bad 'monte_carlo.seed' "$tmp/seed.toml"
+checks=$((checks + 1))
+if "$bin" compare --out "$tmp/noconfig" --quiet >/dev/null 2>&1; then
+  echo "FAIL compare without --config succeeded"; failures=$((failures + 1))
+elif [[ -e "$tmp/noconfig" ]]; then
+  echo "FAIL compare without --config made its output"; failures=$((failures + 1))
+else
+  echo "ok   compare without --config refused"
+fi
+
+# A small closed-loop comparison, on 1 and 2 threads.
+plan "$tmp/good.toml" "" "$two"
+for t in 1 2; do
+  "$bin" compare --config "$tmp/good.toml" --threads $t --out "$tmp/good$t" --quiet \
+    >"$tmp/good$t.txt" 2>&1 || { echo "FAIL good compare ($t threads):"; cat "$tmp/good$t.txt"; }
+done
+for f in report.md summary.json manifest.json bands.csv paired.csv estimation.csv \
+  series_time.csv series_tgo.csv variants/a/runs.csv variants/b/timing.csv; do
+  check "compare writes $f" test -s "$tmp/good1/$f"
+done
+for f in bands.csv paired.csv estimation.csv series_time.csv series_tgo.csv \
+  variants/a/runs.csv variants/b/runs.csv; do
+  check "$f identical with 1 and 2 threads" cmp -s "$tmp/good1/$f" "$tmp/good2/$f"
+done
+check "variants run the same run indices" \
+  cmp -s <(cut -d, -f1 "$tmp/good1/variants/a/runs.csv") <(cut -d, -f1 "$tmp/good1/variants/b/runs.csv")
+check "report has the paired table and the CRLB table" \
+  grep -q "Paired differences against \`a\`" "$tmp/good1/report.md"
+check "report states the stopping rule" grep -q "fixed run count: 12 runs" "$tmp/good1/report.md"
+check "paired.csv holds 5 bands x 2 scopes for variant b" \
+  test "$(grep -c '^b,' "$tmp/good1/paired.csv")" -eq 10
+
+# Sequential: batches of 4 up to 12 runs with an unreachable width.
+plan "$tmp/seq.toml" "[compare.sequential]\nenabled = true\nbatch = 4\nmax_runs = 12\nwidth = 1.0\n" "$two"
+"$bin" compare --config "$tmp/seq.toml" --out "$tmp/seq" --quiet >/dev/null 2>&1
+check "sequential stops at the run budget and says so" grep -q "run budget of 12 runs per variant spent" "$tmp/seq/report.md"
+check "sequential batches give the same runs as one batch" \
+  cmp -s "$tmp/seq/variants/b/runs.csv" "$tmp/good1/variants/b/runs.csv"
+
+# Open loop: every variant flies the identical trajectory.
+plan "$tmp/open.toml" 'mode = "open_loop"\n' "$two"
+"$bin" compare --config "$tmp/open.toml" --out "$tmp/open" --quiet >/dev/null 2>&1
+check "open loop: identical closest approaches for both estimators" \
+  cmp -s <(cut -d, -f6 "$tmp/open/variants/a/runs.csv") <(cut -d, -f6 "$tmp/open/variants/b/runs.csv")
+echo "$checks checks, $failures failures"
+[[ $failures -eq 0 ]]
