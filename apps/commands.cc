@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "apps/plot_scripts.h"
 #include "apps/report.h"
 #include "estimators/registry.h"
 #include "sim/config_io.h"
@@ -78,6 +79,9 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
         best ? fmt::format("inside S-{}", best) : std::string("outside S-5"));
   }
   std::cout << "  wrote " << (out / "trace.csv").string() << "\n";
+  if (flags.plots) {
+    RunPlotScript("make_all.py", {"--trace", (out / "trace.csv").string()});
+  }
   return kExitOk;
 }
 
@@ -98,6 +102,18 @@ int MonteCarloCommand(const SharedFlags& flags,
       outcome);
   std::cout << "  wrote " << out.string() << "/{runs.csv,summary.json,"
             << "manifest.json}\n";
+  if (flags.plots) {
+    const std::string plots = (out / "plots").string();
+    if (Status s = EnsureDirectory(out / "plots"); !s.ok()) return Failure(s);
+    RunPlotScript("closest_approach.py", {(out / "runs.csv").string(), "-o",
+                                          plots + "/closest_approach.png"});
+    if (config.metrics.enabled) {
+      RunPlotScript("consistency.py", {(out / "series_time.csv").string(), "-o",
+                                       plots + "/consistency_time.png"});
+      RunPlotScript("rmse_crlb.py", {(out / "series_tgo.csv").string(), "-o",
+                                     plots + "/rmse_crlb.png"});
+    }
+  }
   return kExitOk;
 }
 

@@ -18,9 +18,7 @@ struct TuneFlags {
   bool list = false;
   std::string resume;  // directory of an interrupted study
 };
-struct CompareFlags {
-  bool plots = false;
-};
+struct CompareFlags {};
 struct ConfigFlags {
   bool dump = false;
   bool keys = false;

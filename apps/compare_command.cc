@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "apps/commands.h"
+#include "apps/plot_scripts.h"
 #include "comparison/compare_plan.h"
 #include "comparison/compare_report.h"
 #include "comparison/compare_study.h"
@@ -17,28 +18,7 @@
 #include "sim/study.h"
 
 namespace avoidlab {
-namespace {
-
-// Runs experiments/plots/make_all.py on `dir` when python3 and matplotlib
-// are there; says why not otherwise. Never fails the command.
-void MakePlots(const std::filesystem::path& dir) {
-  const std::filesystem::path script =
-      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "plots" /
-      "make_all.py";
-  if (!std::filesystem::exists(script)) {
-    std::cerr << "  plots: " << script.string() << " not found, skipped\n";
-    return;
-  }
-  const std::string command =
-      fmt::format("python3 '{}' '{}'", script.string(), dir.string());
-  if (std::system(command.c_str()) != 0) {
-    std::cerr << "  plots: " << command << " failed (see above)\n";
-  }
-}
-
-}  // namespace
-
-int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
+int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
                    const nlohmann::json& invocation) {
   if (flags.config_file.empty()) {
     return BadInput(Status::Error(
@@ -89,7 +69,7 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
   std::cout << "  wrote " << out.string()
             << "/{report.md,summary.json,manifest.json,bands.csv,paired.csv,"
                "estimation.csv,series_time.csv,series_tgo.csv,variants/}\n";
-  if (compare.plots) MakePlots(out);
+  if (flags.plots) RunPlotScript("make_all.py", {out.string()});
   return kExitOk;
 }
 

@@ -56,8 +56,14 @@ int main(int argc, char** argv) {
       "Compare estimators / guidance laws / tunings ([compare] variants of "
       "a config) on the same runs: bands, paired tests, NEES/NIS, CRLB");
   AddSharedFlags(compare, compare_shared);
-  compare->add_flag("--plots", compare_flags.plots,
+  compare->add_flag("--plots", compare_shared.plots,
                     "Make the figures into DIR/plots (python3-matplotlib)");
+  run->add_flag("--plots", run_shared.plots,
+                "Trajectory 3-D/XY/XZ, accelerations and sigma bounds next "
+                "to trace.csv (python3-matplotlib)");
+  mc->add_flag("--plots", mc_shared.plots,
+               "Closest-approach histogram (and with metrics.enabled the "
+               "ANEES/ANIS and RMSE-vs-CRLB plots) in DIR/plots");
 
   CLI::App* config = app.add_subcommand(
       "config", "Print the resolved config (--dump, default) or the keys");

@@ -32,6 +32,7 @@ struct SharedFlags {
   std::string estimator;  // sets estimator.obstacles and .destination
   std::string out;
   bool quiet = false;
+  bool plots = false;       // --plots (run, mc, compare)
   CLI::App* app = nullptr;  // the subcommand these flags belong to
 };
 

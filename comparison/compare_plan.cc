@@ -7,6 +7,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <initializer_list>
 #include <optional>
 #include <set>
@@ -376,9 +377,10 @@ class PlanParser {
     auto unchanged = [&](std::string_view field, std::string from,
                          std::string to) {
       return FailAt(table,
-                    fmt::format("all variants run the same run indices (common "
-                                "random numbers): {} changes {} (from {} to "
-                                "{}); set it outside [compare] instead",
+                    fmt::format("all variants run the same runs of the same "
+                                "world (common random numbers): {} changes {} "
+                                "(from {} to {}); set it outside [compare] "
+                                "instead",
                                 key, field, from, to));
     };
     if (config.monte_carlo.runs != base.monte_carlo.runs) {
@@ -390,6 +392,29 @@ class PlanParser {
       return unchanged("monte_carlo.seed",
                        std::to_string(base.monte_carlo.seed),
                        std::to_string(config.monte_carlo.seed));
+    }
+    // The world (scenario, camera, truth process noise, UAV, time grid) is
+    // the same for every variant, or the noise streams of (object, step)
+    // would describe different encounters and the paired tests would pair
+    // nothing. Variants change the filter, the track and guidance only.
+    {
+      const nlohmann::json from = ConfigToJson(base);
+      const nlohmann::json to = ConfigToJson(config);
+      for (const char* section :
+           {"scenario", "camera", "process_noise", "uav"}) {
+        for (const auto& [field, value] : from[section].items()) {
+          if (to[section][field] != value) {
+            return unchanged(fmt::format("{}.{}", section, field), value.dump(),
+                             to[section][field].dump());
+          }
+        }
+      }
+      for (const char* field : {"dt", "time_limit", "arrival_radius"}) {
+        if (to["sim"][field] != from["sim"][field]) {
+          return unchanged(fmt::format("sim.{}", field),
+                           from["sim"][field].dump(), to["sim"][field].dump());
+        }
+      }
     }
     if (config.sim.belief != base.sim.belief) {
       auto belief = [](BeliefSource b) {

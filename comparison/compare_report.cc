@@ -6,6 +6,7 @@
 #include <map>
 
 #include "common/fields.h"
+#include "sim/config_io.h"
 #include "sim/metrics/track_metrics_recorder.h"
 #include "sim/output_files.h"
 #include "sim/run_table.h"
@@ -103,7 +104,15 @@ CompareTables BuildTables(const ComparePlan& plan,
         row.p = ExactMcNemarPValue(row.counts.only_baseline,
                                    row.counts.only_variant);
         row.p_holm = kNaN;
-        if (scope < 0) family.push_back(t.paired.size());
+        // Open loop: a variant with the baseline's guidance flies the
+        // baseline's trajectory, so its bands equal the baseline's by
+        // construction; such rows stay out of the Holm family.
+        const bool same_flight =
+            plan.mode == CompareMode::kOpenLoop &&
+            ConfigToJson(plan.variants[v].config)["guidance"] ==
+                ConfigToJson(plan.variants[static_cast<std::size_t>(base)]
+                                 .config)["guidance"];
+        if (scope < 0 && !same_flight) family.push_back(t.paired.size());
         t.paired.push_back(row);
       }
     }
@@ -195,9 +204,10 @@ std::string ReportMarkdown(const ComparePlan& plan,
       "threads.\n\n",
       kCompareModeNames[static_cast<int>(plan.mode)],
       plan.mode == CompareMode::kOpenLoop
-          ? "guidance flies on the truth, every estimator runs on the same "
-            "bearings of an identical trajectory; a track that fails "
-            "numerically freezes and counts as diverged"
+          ? "guidance flies on the truth, so the variants with the same "
+            "guidance law fly identical trajectories and their estimators "
+            "see the same bearings; a track that fails numerically freezes "
+            "and counts as diverged"
           : "each variant flies on its own estimates",
       outcome.runs, outcome.runs - 1, plan.base.monte_carlo.seed,
       outcome.stopping_rule, baseline, outcome.wall_seconds, outcome.threads);
@@ -249,10 +259,15 @@ std::string ReportMarkdown(const ComparePlan& plan,
       "Difference of success percentages on the same runs (variant minus "
       "baseline) with Newcombe's hybrid score interval; the exact McNemar "
       "test on the discordant runs; p adjusted by Holm over the {} "
-      "comparisons (every variant x S-1..S-5).\n\n"
+      "comparisons of every variant x S-1..S-5 (in open loop without the "
+      "variants that fly the baseline's guidance, whose bands equal the "
+      "baseline's by construction: their Holm p is '-').\n\n"
       "| variant | band | difference [95 % CI] (points) | only baseline / "
       "only variant | p | p (Holm) |\n|---|---|---|---|---|---|\n",
-      baseline, (outcome.variants.size() - 1) * kBandCount);
+      baseline,
+      std::count_if(t.paired.begin(), t.paired.end(), [](const PairedRow& r) {
+        return r.scope == "all" && std::isfinite(r.p_holm);
+      }));
   for (const PairedRow& r : t.paired) {
     if (r.scope != "all") continue;
     md += fmt::format(
@@ -270,17 +285,19 @@ std::string ReportMarkdown(const ComparePlan& plan,
       "each time step; *in band* is the fraction of post-pre-run steps "
       "whose average lies inside the two-sided 95 % chi-square band for "
       "that step's number of runs (a consistent filter: about 95 %). "
-      "*mean* is the mean over those steps.\n\n"
-      "| variant | object | ANEES mean | in band % | native ANEES mean | "
-      "in band % | ANIS mean | in band % "
+      "*median* is the median over those steps of the per-step average "
+      "(expected 3, 3 and 2; the means, which a few steps with a nearly "
+      "singular P can dominate, are in summary.json).\n\n"
+      "| variant | object | ANEES median | in band % | native ANEES median | "
+      "in band % | ANIS median | in band % "
       "|\n|---|---|---|---|---|---|---|---|\n";
   for (const VariantOutcome& o : outcome.variants) {
     for (int j = 0; j <= obstacles; ++j) {
       const ConsistencySummary c = o.aggregate->Consistency(j);
       md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} |\n", o.name,
-                        ObjectLabel(j, obstacles + 1), Num(c.mean_anees),
-                        Pct(c.anees_in_band), Num(c.mean_anees_native),
-                        Pct(c.anees_native_in_band), Num(c.mean_anis),
+                        ObjectLabel(j, obstacles + 1), Num(c.median_anees),
+                        Pct(c.anees_in_band), Num(c.median_anees_native),
+                        Pct(c.anees_native_in_band), Num(c.median_anis),
                         Pct(c.anis_in_band));
     }
   }

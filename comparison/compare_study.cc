@@ -81,8 +81,8 @@ CompareOutcome RunComparison(const ComparePlan& plan,
         progress.Update(n, of);
       };
       const auto v0 = std::chrono::steady_clock::now();
-      std::vector<EpisodeResult> results =
-          RunMonteCarlo(config, out.threads, callbacks, done);
+      std::vector<EpisodeResult> results = RunMonteCarlo(
+          config, out.threads, callbacks, done, &plan.base.estimator);
       o.wall_seconds +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - v0)
               .count();

@@ -22,9 +22,9 @@ struct Config {
   SimOptions sim;
   ScenarioOptions scenario;
   UavOptions uav;
-  CameraOptions camera;              // the world's camera
+  CameraOptions camera;               // the world's camera
   ProcessNoiseOptions process_noise;  // the world's truth process noise
-  EstimatorOptions estimator;     // the filter's own beliefs
+  EstimatorOptions estimator;         // the filter's own beliefs
   TrackOptions track;
   GuidanceOptions guidance;
   MonteCarloOptions monte_carlo;

@@ -1,6 +1,7 @@
 #include "sim/config_io.h"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <array>
@@ -9,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace avoidlab {
 namespace {
@@ -23,13 +23,20 @@ std::string JoinKey(const std::vector<std::string>& path,
 
 std::string_view TypeName(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -86,9 +93,9 @@ class TomlReadVisitor final : public FieldVisitor {
       Fail(*node, fmt::format("{}: value is NaN; allowed range {}",
                               Key(field.name), field.range.ToString()));
     } else if (!field.range.Contains(x)) {
-      Fail(*node, fmt::format("{}: value {} is out of range; allowed range {}",
-                              Key(field.name), FormatReal(x),
-                              field.range.ToString()));
+      Fail(*node,
+           fmt::format("{}: value {} is out of range; allowed range {}",
+                       Key(field.name), FormatReal(x), field.range.ToString()));
     } else {
       value = x;
     }
@@ -99,10 +106,10 @@ class TomlReadVisitor final : public FieldVisitor {
     if (!node) return;
     auto i = node->as_integer();
     if (!i) {
-      Fail(*node, fmt::format("{}: expected an integer, got {}; allowed range "
-                              "[{}, {}]",
-                              Key(field.name), TypeName(*node), field.lo,
-                              field.hi));
+      Fail(*node,
+           fmt::format("{}: expected an integer, got {}; allowed range "
+                       "[{}, {}]",
+                       Key(field.name), TypeName(*node), field.lo, field.hi));
       return;
     }
     const long long x = i->get();
@@ -143,9 +150,9 @@ class TomlReadVisitor final : public FieldVisitor {
         return;
       }
     }
-    Fail(*node, fmt::format("{}: \"{}\" is not allowed; allowed: {}",
-                            Key(field.name), s->get(),
-                            JoinChoices(field.choices)));
+    Fail(*node,
+         fmt::format("{}: \"{}\" is not allowed; allowed: {}", Key(field.name),
+                     s->get(), JoinChoices(field.choices)));
   }
 
   void Text(const TextField& field, std::string& value) override {
@@ -227,17 +234,17 @@ class TomlReadVisitor final : public FieldVisitor {
   void Fail(const toml::node& node, std::string message) {
     if (!error_.ok()) return;
     const auto line = node.source().begin.line;
-    error_ = Status::Error(line > 0 ? fmt::format("{}:{}: {}", source_, line,
-                                                  message)
-                                    : fmt::format("{}: {}", source_, message));
+    error_ = Status::Error(
+        line > 0 ? fmt::format("{}:{}: {}", source_, line, message)
+                 : fmt::format("{}: {}", source_, message));
   }
 
   void ReadBounds(const toml::table& table, const std::string& field_key,
                   const std::string& prefix, BoundsOverrides& out) {
-    static constexpr std::array<std::string_view, 3> kRecordKeys = {
-        "lo", "hi", "scale"};
-    const bool record = table.contains("lo") || table.contains("hi") ||
-                        table.contains("scale");
+    static constexpr std::array<std::string_view, 3> kRecordKeys = {"lo", "hi",
+                                                                    "scale"};
+    const bool record =
+        table.contains("lo") || table.contains("hi") || table.contains("scale");
     if (!record) {
       if (table.empty() && !prefix.empty()) {
         Fail(table, fmt::format("{}.{}: empty table; expected lo, hi or scale",
@@ -245,9 +252,9 @@ class TomlReadVisitor final : public FieldVisitor {
       }
       for (auto&& [k, node] : table) {
         if (!error_.ok()) return;
-        const std::string key =
-            prefix.empty() ? std::string(k.str())
-                           : prefix + "." + std::string(k.str());
+        const std::string key = prefix.empty()
+                                    ? std::string(k.str())
+                                    : prefix + "." + std::string(k.str());
         if (!node.is_table()) {
           Fail(node, fmt::format("{}.{}: expected lo, hi or scale (or the "
                                  "table of a longer key path), got {}",
@@ -261,10 +268,12 @@ class TomlReadVisitor final : public FieldVisitor {
     BoundsOverride& entry = out[prefix];
     for (auto&& [k, node] : table) {
       if (!error_.ok()) return;
-      const std::string at = fmt::format("{}.{}.{}", field_key, prefix, k.str());
+      const std::string at =
+          fmt::format("{}.{}.{}", field_key, prefix, k.str());
       if (std::find(kRecordKeys.begin(), kRecordKeys.end(), k.str()) ==
           kRecordKeys.end()) {
-        Fail(node, fmt::format("unknown key '{}' (expected lo, hi, scale)", at));
+        Fail(node,
+             fmt::format("unknown key '{}' (expected lo, hi, scale)", at));
         return;
       }
       if (k.str() == "scale") {
@@ -285,8 +294,8 @@ class TomlReadVisitor final : public FieldVisitor {
       } else if (auto f = node.as_floating_point()) {
         x = f->get();
       } else {
-        Fail(node, fmt::format("{}: expected a number, got {}", at,
-                               TypeName(node)));
+        Fail(node,
+             fmt::format("{}: expected a number, got {}", at, TypeName(node)));
         return;
       }
       if (std::isnan(x)) {
@@ -375,15 +384,23 @@ class FlatVisitor final : public FieldVisitor {
     path_.pop_back();
   }
   void Real(const RealField& f, double& value) override {
-    ConfigKey k{JoinKey(path_, f.name), "real", FormatReal(value),
-                f.range.ToString(), std::string(f.unit), std::string(f.doc),
+    ConfigKey k{JoinKey(path_, f.name),
+                "real",
+                FormatReal(value),
+                f.range.ToString(),
+                std::string(f.unit),
+                std::string(f.doc),
                 f.range};
     AddTunable(k, f.tunable, f.when);
     emit_(k);
   }
   void Integer(const IntegerField& f, long long& value) override {
-    ConfigKey k{JoinKey(path_, f.name), "integer", std::to_string(value),
-                fmt::format("[{}, {}]", f.lo, f.hi), "", std::string(f.doc),
+    ConfigKey k{JoinKey(path_, f.name),
+                "integer",
+                std::to_string(value),
+                fmt::format("[{}, {}]", f.lo, f.hi),
+                "",
+                std::string(f.doc),
                 Closed(static_cast<double>(f.lo), static_cast<double>(f.hi))};
     AddTunable(k, f.tunable, f.when);
     emit_(k);
@@ -473,7 +490,8 @@ class JsonVisitor final : public FieldVisitor {
       if (b.lo) entry["lo"] = *b.lo;
       if (b.hi) entry["hi"] = *b.hi;
       if (b.scale) {
-        entry["scale"] = std::string(kSearchScaleNames[static_cast<int>(*b.scale)]);
+        entry["scale"] =
+            std::string(kSearchScaleNames[static_cast<int>(*b.scale)]);
       }
       table[key] = entry;
     }
@@ -517,7 +535,8 @@ Status ApplyTomlText(std::string_view text, std::string_view source,
 
 Status ApplyTomlFile(const std::string& path, Config& config) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(fmt::format("{}: cannot open config file", path));
+  if (!in)
+    return Status::Error(fmt::format("{}: cannot open config file", path));
   std::stringstream buffer;
   buffer << in.rdbuf();
   return ApplyTomlText(buffer.str(), path, config);
@@ -527,8 +546,7 @@ Status ApplySetting(std::string_view assignment, Config& config) {
   const auto eq = assignment.find('=');
   const std::string source = fmt::format("--set {}", assignment);
   if (eq == std::string_view::npos || eq == 0) {
-    return Status::Error(
-        fmt::format("{}: expected key.path=value", source));
+    return Status::Error(fmt::format("{}: expected key.path=value", source));
   }
   const std::string key(assignment.substr(0, eq));
   const std::string value(assignment.substr(eq + 1));
@@ -560,10 +578,10 @@ std::string DumpConfigToml(const Config& config) {
   std::string section;
   FlatVisitor visitor(
       [&](const ConfigKey& k) {
-        std::string note = k.unit.empty() ? k.allowed
-                                          : k.allowed + ", " + k.unit;
-        out += fmt::format("# {} ({})\n{} = {}\n", k.doc, note,
-                           LeafName(k.key), k.default_value);
+        std::string note =
+            k.unit.empty() ? k.allowed : k.allowed + ", " + k.unit;
+        out += fmt::format("# {} ({})\n{} = {}\n", k.doc, note, LeafName(k.key),
+                           k.default_value);
       },
       [&](const std::string& key, std::string_view doc) {
         out += fmt::format("\n[{}]\n# {}\n", key, doc);
@@ -599,10 +617,10 @@ std::string ConfigKeysMarkdown(const Config& config) {
       allowed.replace(pos, 3, ", ");
     }
     std::string doc;  // a '|' would end the Markdown cell
-    for (char c : k.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
+    for (char c : k.doc)
+      doc += c == '|' ? std::string("\\|") : std::string(1, c);
     out += fmt::format("| `{}` | `{}` | {} | {} | {}{} |\n", k.key,
-                       k.default_value, allowed, k.unit, doc,
-                       TunableNote(k));
+                       k.default_value, allowed, k.unit, doc, TunableNote(k));
   }
   return out;
 }

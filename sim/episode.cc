@@ -129,15 +129,17 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
         result.track_steps += bank.track(j).initialized() && !bank.frozen(j);
       }
     }
-    if (!stepped.ok()) {
-      Fail(result, stepped);
-      break;
-    }
+    // Before a failure check: a later object failing at the pre-run's
+    // end leaves the earlier ones' re-initialisation errors recorded.
     for (int j = 0; j < objects; ++j) {
       if (!bank.finished_prerun(j)) continue;
       const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
       result.prerun_range_error[j] =
           ((bank.track(j).Current(uav) - uav.position).norm() - truth) / truth;
+    }
+    if (!stepped.ok()) {
+      Fail(result, stepped);
+      break;
     }
 
     // Guidance (Step 7.3-7.6) after the pre-run; straight flight before.

@@ -19,7 +19,8 @@ int ResolveThreadCount(int requested) {
 
 std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
                                          const MonteCarloCallbacks& callbacks,
-                                         long long first_run) {
+                                         long long first_run,
+                                         const EstimatorOptions* bound_prior) {
   const long long runs = config.monte_carlo.runs;
   const auto seed = static_cast<std::uint64_t>(config.monte_carlo.seed);
   std::vector<EpisodeResult> results(runs);
@@ -36,7 +37,7 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
       const auto start = std::chrono::steady_clock::now();
       try {
         if (config.metrics.enabled) {
-          TrackMetricsRecorder recorder(config);
+          TrackMetricsRecorder recorder(config, bound_prior);
           result = RunEpisode(config, seed, run, &recorder);
           result.metrics = recorder.TakeMetrics();
           result.series = std::make_shared<RunSeries>(recorder.TakeSeries());
@@ -57,6 +58,14 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
         result.destination_miss = std::nan("");
         result.prerun_range_error.assign(config.scenario.obstacles + 1,
                                          std::nan(""));
+        if (config.metrics.enabled) {
+          // No metrics were measured; the run counts as diverged.
+          for (std::string& name : RunMetricNames(config.scenario.obstacles)) {
+            const bool diverged = name.ends_with("_diverged");
+            result.metrics.push_back(
+                {std::move(name), diverged ? 1.0 : std::nan("")});
+          }
+        }
       }
       result.run_seconds = std::chrono::duration<double>(
                                std::chrono::steady_clock::now() - start)

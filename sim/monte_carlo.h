@@ -27,9 +27,10 @@ struct MonteCarloCallbacks {
 // cores), from run index `first_run` on. An exception inside one run marks
 // that run as failed. With metrics.enabled every run carries its track
 // metrics (EpisodeResult::metrics, ::series).
-std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
-                                         const MonteCarloCallbacks& callbacks,
-                                         long long first_run = 0);
+// `bound_prior`: see TrackMetricsRecorder (null: the config's own beliefs).
+std::vector<EpisodeResult> RunMonteCarlo(
+    const Config& config, int threads, const MonteCarloCallbacks& callbacks,
+    long long first_run = 0, const EstimatorOptions* bound_prior = nullptr);
 
 int ResolveThreadCount(int requested);
 

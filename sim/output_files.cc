@@ -37,9 +37,8 @@ Status WriteFileAtomic(const std::filesystem::path& path,
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    return Status::Error(fmt::format("cannot rename {} to {}: {}",
-                                     tmp.string(), path.string(),
-                                     ec.message()));
+    return Status::Error(fmt::format("cannot rename {} to {}: {}", tmp.string(),
+                                     path.string(), ec.message()));
   }
   return Status::Ok();
 }
@@ -74,7 +73,8 @@ Status PartialRunsFile::Open(const std::filesystem::path& path,
                              const std::string& header) {
   path_ = path;
   out_.open(path, std::ios::binary | std::ios::trunc);
-  if (!out_) return Status::Error(fmt::format("cannot write {}", path.string()));
+  if (!out_)
+    return Status::Error(fmt::format("cannot write {}", path.string()));
   out_ << header;
   out_.flush();
   return Status::Ok();

@@ -37,8 +37,10 @@ void MonteCarloOptions::DescribeFields(FieldVisitor& v) {
   v.Integer({"seed", 0, 9007199254740991LL,
              "Seed of all random streams; run i uses (seed, i) (--seed)."},
             seed);
-  IntegerMember(v, {"threads", 0, 1024, "Worker threads, 0 = all cores "
-                                        "(--threads)."},
+  IntegerMember(v,
+                {"threads", 0, 1024,
+                 "Worker threads, 0 = all cores "
+                 "(--threads)."},
                 threads);
 }
 

@@ -21,7 +21,7 @@ inline constexpr std::array<std::string_view, 2> kTrackFailurePolicyNames = {
     "fail_run", "freeze_track"};
 
 struct SimOptions {
-  double dt = 0.02;          // s, simulation and guidance step
+  double dt = 0.02;           // s, simulation and guidance step
   double time_limit = 300.0;  // s, a run still flying then is a timeout
   // Inside this true distance of the destination the mission has arrived:
   // estimation and guidance stop and the UAV coasts on until it passes the

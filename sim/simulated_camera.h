@@ -23,6 +23,12 @@ class SimulatedCamera final : public MeasurementSource {
         streams_(streams),
         period_steps_(period_steps) {}
 
+  // It keeps references: temporaries would dangle.
+  SimulatedCamera(Scenario&&, const CameraOptions&, const RandomStreams&,
+                  int) = delete;
+  SimulatedCamera(const Scenario&, const CameraOptions&, RandomStreams&&,
+                  int) = delete;
+
   bool Measure(long long k, const UavState& uav,
                std::span<std::optional<Sighting>> out) const override;
 

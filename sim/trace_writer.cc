@@ -51,9 +51,9 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
         csv_ += ",,,";
       }
       const NativeEstimate native = track.estimator().Native();
-      csv_ += fmt::format(",{},{},{}", FormatReal(native.P(0, 0)),
-                          FormatReal(native.P(1, 1)),
-                          FormatReal(native.P(2, 2)));
+      csv_ +=
+          fmt::format(",{},{},{}", FormatReal(native.P(0, 0)),
+                      FormatReal(native.P(1, 1)), FormatReal(native.P(2, 2)));
       // Native estimate minus native truth, angles wrapped (Figs 11-12).
       AppendVector(csv_, NativeError(track.estimator(), uav,
                                      scenario.ObjectPosition(j)));

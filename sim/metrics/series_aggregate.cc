@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,16 @@ namespace {
 
 constexpr double kNaN = TrackSample::kNaN;
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  const double upper = v[mid];
+  if (v.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(v.begin(),
+                                          v.begin() + static_cast<long>(mid)));
+}
+
 double Mean(double sum, long long n) {
   return n > 0 ? sum / static_cast<double>(n) : kNaN;
 }
@@ -22,6 +33,7 @@ std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
 }  // namespace
 
 void SeriesCell::Add(const TrackSample& s) {
+  if (!std::isfinite(s.error)) return;
   ++runs;
   sum_squared_error += s.error * s.error;
   if (std::isfinite(s.nees_inertial)) sum_nees += s.nees_inertial, ++nees_count;
@@ -69,19 +81,32 @@ void SeriesAggregate::Add(const RunSeries& series) {
   for (std::size_t j = 0; j < n; ++j) {
     const double reference =
         j < series.reference_time.size() ? series.reference_time[j] : kNaN;
-    // One sample per run in each time-to-go bin (the first to enter it), so
-    // a bin's count is a number of runs and its chi-square band holds.
-    std::size_t last_bin = by_tgo_[j].size();
-    for (const TrackSample& s : series.samples[j]) {
+    // One sample per run in each time-to-go bin, the one nearest the bin's
+    // centre (its label), so a bin's count is a number of runs and its
+    // chi-square band holds.
+    const auto& samples = series.samples[j];
+    nearest_.assign(by_tgo_[j].size(), -1);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const TrackSample& s = samples[i];
       const auto k = static_cast<std::size_t>(std::llround(s.t / dt_));
       if (k >= by_time_[j].size()) by_time_[j].resize(k + 1);
       by_time_[j][k].Add(s);
       const double tgo = reference - s.t;
       if (!(tgo >= 0.0 && tgo < tgo_max_)) continue;
       const auto bin = static_cast<std::size_t>(tgo / tgo_bin_);
-      if (bin < by_tgo_[j].size() && bin != last_bin) {
-        by_tgo_[j][bin].Add(s);
-        last_bin = bin;
+      if (bin >= nearest_.size()) continue;
+      const double centre = (static_cast<double>(bin) + 0.5) * tgo_bin_;
+      long long& best = nearest_[bin];
+      if (best < 0 ||
+          std::abs(tgo - centre) <
+              std::abs(reference - samples[static_cast<std::size_t>(best)].t -
+                       centre)) {
+        best = static_cast<long long>(i);
+      }
+    }
+    for (std::size_t bin = 0; bin < nearest_.size(); ++bin) {
+      if (nearest_[bin] >= 0) {
+        by_tgo_[j][bin].Add(samples[static_cast<std::size_t>(nearest_[bin])]);
       }
     }
   }
@@ -92,24 +117,28 @@ ConsistencySummary SeriesAggregate::Consistency(int j) const {
   long long in_nees = 0, in_native = 0, in_nis = 0;
   long long n_nees = 0, n_native = 0, n_nis = 0;
   double sum_nees = 0.0, sum_native = 0.0, sum_nis = 0.0;
+  std::vector<double> all_nees, all_native, all_nis;
   for (const SeriesCell& cell : by_time_[static_cast<std::size_t>(j)]) {
     if (!cell.closed_loop || cell.runs == 0) continue;
     ++c.steps;
     if (cell.nees_count > 0) {
       ++n_nees;
       sum_nees += cell.Anees();
+      all_nees.push_back(cell.Anees());
       in_nees +=
           AverageChiSquareBand(3, cell.nees_count).Contains(cell.Anees());
     }
     if (cell.native_count > 0) {
       ++n_native;
       sum_native += cell.AneesNative();
+      all_native.push_back(cell.AneesNative());
       in_native += AverageChiSquareBand(3, cell.native_count)
                        .Contains(cell.AneesNative());
     }
     if (cell.nis_count > 0) {
       ++n_nis;
       sum_nis += cell.Anis();
+      all_nis.push_back(cell.Anis());
       in_nis += AverageChiSquareBand(2, cell.nis_count).Contains(cell.Anis());
     }
   }
@@ -119,6 +148,9 @@ ConsistencySummary SeriesAggregate::Consistency(int j) const {
   c.mean_anees = Mean(sum_nees, n_nees);
   c.mean_anees_native = Mean(sum_native, n_native);
   c.mean_anis = Mean(sum_nis, n_nis);
+  c.median_anees = Median(std::move(all_nees));
+  c.median_anees_native = Median(std::move(all_native));
+  c.median_anis = Median(std::move(all_nis));
   return c;
 }
 
@@ -182,7 +214,10 @@ nlohmann::json ConsistencyToJson(const SeriesAggregate& aggregate) {
         {"anis_in_band_fraction", num(c.anis_in_band)},
         {"mean_anees", num(c.mean_anees)},
         {"mean_anees_native", num(c.mean_anees_native)},
-        {"mean_anis", num(c.mean_anis)}};
+        {"mean_anis", num(c.mean_anis)},
+        {"median_anees", num(c.median_anees)},
+        {"median_anees_native", num(c.median_anees_native)},
+        {"median_anis", num(c.median_anis)}};
   }
   return j;
 }

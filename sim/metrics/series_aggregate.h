@@ -39,6 +39,9 @@ struct ConsistencySummary {
   long long steps = 0;  // post-pre-run time steps with samples
   double anees_in_band = 0.0, anees_native_in_band = 0.0, anis_in_band = 0.0;
   double mean_anees = 0.0, mean_anees_native = 0.0, mean_anis = 0.0;
+  // Medians over the same steps: a few steps with a nearly singular P can
+  // make the mean astronomically large.
+  double median_anees = 0.0, median_anees_native = 0.0, median_anis = 0.0;
 };
 
 class SeriesAggregate {
@@ -57,6 +60,7 @@ class SeriesAggregate {
 
  private:
   std::vector<std::vector<SeriesCell>> by_time_, by_tgo_;
+  std::vector<long long> nearest_;  // per bin, scratch of Add
   double dt_, tgo_bin_, tgo_max_;
 };
 

@@ -41,6 +41,7 @@ constexpr const char* kFields[] = {"rmse_m",
 // The sample nearest time `t` (NaN-valued sample when none within dt).
 const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
                            double dt) {
+  if (!std::isfinite(t)) return nullptr;
   const TrackSample* best = nullptr;
   for (const TrackSample& s : samples) {
     if (!best || std::abs(s.t - t) < std::abs(best->t - t)) best = &s;
@@ -69,8 +70,10 @@ std::vector<std::string> RunMetricNames(int obstacles) {
   return names;
 }
 
-TrackMetricsRecorder::TrackMetricsRecorder(const Config& config)
-    : config_(config) {}
+TrackMetricsRecorder::TrackMetricsRecorder(const Config& config,
+                                           const EstimatorOptions* bound_prior)
+    : config_(config),
+      bound_prior_(bound_prior ? *bound_prior : config.estimator) {}
 
 void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
   const Scenario& scenario = *step.scenario;
@@ -96,9 +99,9 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     if (ju < step.sightings.size() && step.sightings[ju]) {
       if (!seen_[ju]) {
         seen_[ju] = 1;
-        static_cast<void>(information_[ju].AddPrior(InertialPriorCovariance(
-            config_.estimator, scenario.range_guesses[ju],
-            CartesianToSpherical<double>(relative))));
+        static_cast<void>(information_[ju].AddPrior(
+            InertialPriorCovariance(bound_prior_, scenario.range_guesses[ju],
+                                    CartesianToSpherical<double>(relative))));
       } else {
         information_[ju].AddBearing(relative, step.sightings[ju]->sigma);
       }
@@ -142,9 +145,17 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
   const int obstacles = static_cast<int>(result.obstacles.size());
   const int objects = obstacles + 1;
   series_.samples.resize(static_cast<std::size_t>(objects));
-  series_.reference_time.assign(static_cast<std::size_t>(objects),
-                                result.final_time);
-  for (int i = 0; i < obstacles; ++i) {
+  // What time-to-go counts down to: an obstacle's closest approach, the
+  // destination's arrival (tracks stop there) or else the end of the run.
+  // A failed run never reached them: NaN, so its samples stay out of the
+  // time-to-go bins and of the tgo 5 s and closest-approach moments.
+  const bool failed = result.status == RunStatus::kFailed;
+  series_.reference_time.assign(
+      static_cast<std::size_t>(objects),
+      failed ? kNaN
+             : (std::isfinite(result.arrival_time) ? result.arrival_time
+                                                   : result.final_time));
+  for (int i = 0; i < obstacles && !failed; ++i) {
     series_.reference_time[static_cast<std::size_t>(i)] =
         result.obstacles[static_cast<std::size_t>(i)].time_of_closest_approach;
   }
@@ -162,7 +173,7 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     long long n = 0, n_nees = 0, n_native = 0, n_nis = 0, n_ratio[3] = {};
     long long within[3][3] = {};
     for (const TrackSample& s : samples) {
-      if (!s.closed_loop) continue;
+      if (!s.closed_loop || !std::isfinite(s.error)) continue;
       sum_sq += s.error * s.error;
       ++n;
       if (std::isfinite(s.nees_inertial)) nees += s.nees_inertial, ++n_nees;
@@ -182,11 +193,7 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     };
     const TrackSample* at_prerun = Nearest(samples, prerun_end, dt);
     const TrackSample* at_tgo5 = Nearest(samples, reference - 5.0, dt);
-    const TrackSample* at_closest =
-        samples.empty() ? nullptr : Nearest(samples, reference, dt);
-    if (!at_closest && !samples.empty() && j == obstacles) {
-      at_closest = &samples.back();  // the destination: its last estimate
-    }
+    const TrackSample* at_closest = Nearest(samples, reference, dt);
     auto error_at = [](const TrackSample* s) { return s ? s->error : kNaN; };
     auto bound_at = [](const TrackSample* s) {
       return s ? RootOr(s->crlb_trace) : kNaN;
@@ -206,8 +213,8 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     // sqrt(trace P) at its last step.
     const bool froze =
         static_cast<std::size_t>(j) < frozen_.size() && frozen_[j];
-    double diverged =
-        result.status == RunStatus::kFailed || froze ? 1.0 : 0.0;
+    double diverged = result.status == RunStatus::kFailed || froze ? 1.0 : 0.0;
+    if (diverged == 0.0 && samples.empty()) diverged = kNaN;  // never ran
     if (diverged == 0.0 && !samples.empty()) {
       const TrackSample& last = samples.back();
       diverged = !(last.error <=

@@ -19,7 +19,11 @@ namespace avoidlab {
 
 class TrackMetricsRecorder final : public EpisodeObserver {
  public:
-  explicit TrackMetricsRecorder(const Config& config);
+  // `bound_prior`: the filter beliefs of the Cramér-Rao bound's eq 19 prior
+  // (null: the config's own); a comparison passes its base config's, so
+  // every variant is measured against the same bound.
+  explicit TrackMetricsRecorder(const Config& config,
+                                const EstimatorOptions* bound_prior = nullptr);
 
   void OnStep(const EpisodeStep& step) override;
   void OnEnd(const EpisodeResult& result) override;
@@ -30,6 +34,7 @@ class TrackMetricsRecorder final : public EpisodeObserver {
 
  private:
   const Config& config_;
+  const EstimatorOptions& bound_prior_;
   RunSeries series_;
   RunMetrics metrics_;
   std::vector<BearingFisherInformation> information_;

@@ -551,12 +551,21 @@ INSTANTIATE_TEST_SUITE_P(
                 "compare.variant[0].overlays[0]: expected a string"},
         BadPlan{"SetChangesSeed",
                 kHead + Variants("", "set = { \"monte_carlo.seed\" = 7 }"),
-                "all variants run the same run indices (common random "
-                "numbers): compare.variant[1] changes monte_carlo.seed"},
+                "all variants run the same runs of the same world (common "
+                "random numbers): compare.variant[1] changes monte_carlo.seed"},
+        BadPlan{"SetChangesTheWorldsCamera",
+                kHead + Variants("", "set = { \"camera.m0\" = 10.0 }"),
+                "compare.variant[1] changes camera.m0"},
+        BadPlan{"SetChangesTheScenario",
+                kHead + Variants("", "set = { \"scenario.obstacles\" = 2 }"),
+                "compare.variant[1] changes scenario.obstacles"},
+        BadPlan{"SetChangesTheTimeStep",
+                kHead + Variants("set = { \"sim.dt\" = 0.01 }", ""),
+                "compare.variant[0] changes sim.dt"},
         BadPlan{"OverlayChangesRuns",
                 kHead + Variants("overlays = [\"over.toml\"]", ""),
-                "all variants run the same run indices (common random "
-                "numbers): compare.variant[0] changes monte_carlo.runs",
+                "all variants run the same runs of the same world (common "
+                "random numbers): compare.variant[0] changes monte_carlo.runs",
                 "[monte_carlo]\nruns = 3\n"},
         BadPlan{"SetChangesBelief",
                 kHead + Variants("set = { \"sim.belief\" = \"truth\" }", ""),
@@ -568,8 +577,10 @@ INSTANTIATE_TEST_SUITE_P(
                              "\"truth_with_tracks\" }"),
                 "compare.variant[1] changes sim.belief"},
         BadPlan{"VariantFailsValidation",
-                kHead + Variants("", "set = { \"camera.rate_hz\" = 7.0 }"),
-                "compare.variant[1]: variant \"b\": camera.rate_hz"},
+                kHead + Variants("",
+                                 "set = { \"track.prerun_duration\" = "
+                                 "400.0 }"),
+                "compare.variant[1]: variant \"b\": track.prerun_duration"},
         BadPlan{"BaseBadValue",
                 "[guidance]\nlaw = \"zzz\"\n" + kHead + Variants("", ""),
                 ":2: guidance.law: \"zzz\" is not allowed"},
