@@ -326,10 +326,16 @@ std::string ReportMarkdown(const ComparePlan& plan,
   md +=
       "\n## Accuracy against the Cramér-Rao bound\n\n"
       "RMSE of the inertial position error of the estimate over the runs "
-      "that reached the moment, the root mean bound sqrt(mean trace "
-      "CRLB) of the bearings each run actually received (world's true "
-      "noise, eq 19 prior) along its own trajectory, and their ratio "
-      "(efficiency; 1 = as good as possible).\n\n"
+      "that reached the moment without failing, the root mean bound "
+      "sqrt(mean trace CRLB) along each run's own trajectory, and their "
+      "ratio (efficiency; 1 = as good as possible). The bound's "
+      "information: the eq 19 prior at the first sighting (the base "
+      "config's filter beliefs and the run's range guess, the same for "
+      "every variant; it stands for the first bearing and the range "
+      "prior), plus every later bearing the camera delivered, at the true "
+      "geometry with the world's true noise. Where the prior dominates "
+      "(the end of the pre-run) a ratio below 1 means the eq 19 prior is "
+      "wider than the actual spread of the range guesses.\n\n"
       "| variant | object | moment | runs | RMSE [m] | sqrt CRLB [m] | "
       "RMSE / sqrt CRLB |\n|---|---|---|---|---|---|---|\n";
   for (const MomentRow& r : t.moments) {

@@ -181,7 +181,7 @@ std::string SeriesCsvRows(const std::string& variant,
       // A time-to-go bin is labelled by its centre.
       const double x =
           by_tgo ? (k + 0.5) * aggregate.tgo_bin() : k * aggregate.dt();
-      std::string nees = ",,", nis = ",,";
+      std::string nees = ",", nis = ",";  // two empty cells each
       if (c.nees_count > 0) {
         const ChiSquareBand b = AverageChiSquareBand(3, c.nees_count);
         nees = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));

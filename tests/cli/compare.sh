@@ -76,6 +76,12 @@ for f in bands.csv paired.csv estimation.csv series_time.csv series_tgo.csv \
   variants/a/runs.csv variants/b/runs.csv; do
   check "$f identical with 1 and 2 threads" cmp -s "$tmp/good1/$f" "$tmp/good2/$f"
 done
+for f in series_time.csv series_tgo.csv bands.csv paired.csv estimation.csv variants/a/runs.csv; do
+  check "$f: every row has the header's number of cells" python3 -c "
+import csv, sys
+rows = list(csv.reader(open('$tmp/good1/$f')))
+sys.exit(0 if len(rows) > 1 and all(len(r) == len(rows[0]) for r in rows) else 1)"
+done
 check "variants run the same run indices" \
   cmp -s <(cut -d, -f1 "$tmp/good1/variants/a/runs.csv") <(cut -d, -f1 "$tmp/good1/variants/b/runs.csv")
 check "report has the paired table and the CRLB table" \
