@@ -348,11 +348,11 @@ std::string ReportMarkdown(const ComparePlan& plan,
       "\n## Divergence, failures and cost\n\n"
       "A track diverged when its run failed, it froze after a failure, or "
       "its final position error "
-      "exceeds {} of its own sigma sqrt(trace P). Time: wall time per run "
-      "on one worker thread, and per track-step of the estimator calls "
-      "(measurement step + time update).\n\n"
+      "exceeds {} of its own sigma sqrt(trace P). Cost: CPU time per run "
+      "on its worker thread, and wall time per track-step of the estimator "
+      "calls (measurement step + time update).\n\n"
       "| variant | failed % | timeouts | diverged ob1 % | failure codes | "
-      "ms per run | us per track-step |\n|---|---|---|---|---|---|---|\n",
+      "CPU ms per run | us per track-step |\n|---|---|---|---|---|---|---|\n",
       plan.base.metrics.divergence_sigmas);
   for (const VariantOutcome& o : outcome.variants) {
     std::string codes;
@@ -362,7 +362,7 @@ std::string ReportMarkdown(const ComparePlan& plan,
     double run_s = 0.0, est_s = 0.0;
     long long track_steps = 0;
     for (const EpisodeResult& r : o.results) {
-      run_s += r.run_seconds;
+      run_s += r.run_cpu_seconds;
       est_s += r.estimator_seconds;
       track_steps += r.track_steps;
     }

@@ -60,10 +60,12 @@ struct EpisodeResult {
   // Monte Carlo layer folds into its aggregates in run order and releases.
   RunMetrics metrics;
   std::shared_ptr<RunSeries> series;
-  // Wall time of the run on its worker thread, and of its estimator calls
-  // (track bank Step and Predict) with the number of track-steps they
-  // served. Not deterministic: written to timing.csv, never to runs.csv.
-  double run_seconds = 0.0;
+  // CPU time of the run on its worker thread, the wall time of its
+  // estimator calls (track bank Step and Predict, timed with the steady
+  // clock, which costs far less than a CPU-clock read per call) and the
+  // number of track-steps they served. Not deterministic: written to
+  // timing.csv, never to runs.csv.
+  double run_cpu_seconds = 0.0;
   double estimator_seconds = 0.0;
   long long track_steps = 0;
 };

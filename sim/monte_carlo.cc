@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -10,6 +11,16 @@
 #include "sim/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
+namespace {
+
+// CPU time of the calling thread (the run's own cost, whatever else runs).
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
 
 int ResolveThreadCount(int requested) {
   if (requested > 0) return requested;
@@ -34,7 +45,7 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
     for (long long i = next++; i < runs; i = next++) {
       const auto run = static_cast<std::uint64_t>(first_run + i);
       EpisodeResult result;
-      const auto start = std::chrono::steady_clock::now();
+      const double cpu_start = ThreadCpuSeconds();
       try {
         if (config.metrics.enabled) {
           TrackMetricsRecorder recorder(config, bound_prior);
@@ -67,9 +78,7 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
           }
         }
       }
-      result.run_seconds = std::chrono::duration<double>(
-                               std::chrono::steady_clock::now() - start)
-                               .count();
+      result.run_cpu_seconds = ThreadCpuSeconds() - cpu_start;
       results[i] = std::move(result);
       std::lock_guard<std::mutex> lock(mutex);
       ++done;

@@ -36,11 +36,11 @@ nlohmann::json MakeManifest(const Config& config,
 
 std::string TimingCsv(const std::vector<EpisodeResult>& results) {
   std::string csv =
-      "run,run_s,estimator_s,track_steps,estimator_us_per_track_step\n";
+      "run,run_cpu_s,estimator_s,track_steps,estimator_us_per_track_step\n";
   for (const EpisodeResult& r : results) {
     const double per_step =
         r.track_steps > 0 ? 1e6 * r.estimator_seconds / r.track_steps : 0.0;
-    csv += fmt::format("{},{:.6f},{:.6f},{},{:.4f}\n", r.run, r.run_seconds,
+    csv += fmt::format("{},{:.6f},{:.6f},{},{:.4f}\n", r.run, r.run_cpu_seconds,
                        r.estimator_seconds, r.track_steps, per_step);
   }
   return csv;

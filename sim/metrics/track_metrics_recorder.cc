@@ -38,7 +38,7 @@ constexpr const char* kFields[] = {"rmse_m",
                                    "anis",
                                    "diverged"};
 
-// The sample nearest time `t` (NaN-valued sample when none within dt).
+// The sample nearest time `t` (null when none is that close).
 const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
                            double dt) {
   if (!std::isfinite(t)) return nullptr;
@@ -46,7 +46,9 @@ const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
   for (const TrackSample& s : samples) {
     if (!best || std::abs(s.t - t) < std::abs(best->t - t)) best = &s;
   }
-  if (best && std::abs(best->t - t) > 0.5 * dt + 1e-9) return nullptr;
+  // Within a step and a half: the destination's track stops one step
+  // before its arrival time.
+  if (best && std::abs(best->t - t) > 1.5 * dt + 1e-9) return nullptr;
   return best;
 }
 
