@@ -591,5 +591,28 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.name;
     });
 
+TEST(ShippedComparisonStudies, LoadWithSixVariantsOnTheSameRuns) {
+  const std::filesystem::path dir =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
+  int studies = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with("compare_") || entry.path().extension() != ".toml") {
+      continue;
+    }
+    ComparePlan plan;
+    const Status s = LoadComparePlan(entry.path().string(), {}, plan);
+    ASSERT_TRUE(s.ok()) << s.reason();
+    EXPECT_EQ(plan.variants.size(), 6u) << name;
+    EXPECT_EQ(plan.baseline, "spherical_dgg") << name;
+    EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
+    EXPECT_EQ(plan.mode == CompareMode::kOpenLoop,
+              name.find("open_loop") != std::string::npos)
+        << name;
+    ++studies;
+  }
+  EXPECT_EQ(studies, 4);
+}
+
 }  // namespace
 }  // namespace avoidlab
