@@ -7,38 +7,20 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
 
 #include "sim/config_io.h"
+#include "sim/toml_type_name.h"
 
 namespace avoidlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string_view TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    default:
-      return "a date/time";
-  }
-}
 
 std::string Quoted(std::string_view s) { return fmt::format("\"{}\"", s); }
 
@@ -222,8 +204,9 @@ class PlanParser {
     if (!node) return Status::Ok();
     auto s = node->as_string();
     if (!s) {
-      return Fail(*node, key,
-                  fmt::format("expected a string, got {}", TypeName(*node)));
+      return Fail(
+          *node, key,
+          fmt::format("expected a string, got {}", TomlTypeName(*node)));
     }
     out = s->get();
     return Status::Ok();
@@ -237,7 +220,7 @@ class PlanParser {
     if (!b) {
       return Fail(
           *node, key,
-          fmt::format("expected true or false, got {}", TypeName(*node)));
+          fmt::format("expected true or false, got {}", TomlTypeName(*node)));
     }
     out = b->get();
     return Status::Ok();
@@ -249,8 +232,9 @@ class PlanParser {
     if (!node) return Status::Ok();
     auto i = node->as_integer();
     if (!i) {
-      return Fail(*node, key,
-                  fmt::format("expected an integer, got {}", TypeName(*node)));
+      return Fail(
+          *node, key,
+          fmt::format("expected an integer, got {}", TomlTypeName(*node)));
     }
     out = i->get();
     return Status::Ok();
@@ -265,8 +249,9 @@ class PlanParser {
     } else if (auto f = node->as_floating_point()) {
       out = f->get();
     } else {
-      return Fail(*node, key,
-                  fmt::format("expected a number, got {}", TypeName(*node)));
+      return Fail(
+          *node, key,
+          fmt::format("expected a number, got {}", TomlTypeName(*node)));
     }
     return Status::Ok();
   }
@@ -295,7 +280,7 @@ class PlanParser {
     auto table = node->as_table();
     if (!table) {
       return Fail(*node, key,
-                  fmt::format("expected a table, got {}", TypeName(*node)));
+                  fmt::format("expected a table, got {}", TomlTypeName(*node)));
     }
     if (Status s =
             CheckKeys(*table, key, {"enabled", "batch", "max_runs", "width"});
@@ -450,9 +435,9 @@ class PlanParser {
     if (!node) return Status::Ok();
     auto array = node->as_array();
     if (!array) {
-      return Fail(
-          *node, key + ".overlays",
-          fmt::format("expected an array of strings, got {}", TypeName(*node)));
+      return Fail(*node, key + ".overlays",
+                  fmt::format("expected an array of strings, got {}",
+                              TomlTypeName(*node)));
     }
     const fs::path dir = fs::path(source_).parent_path();
     for (std::size_t j = 0; j < array->size(); ++j) {
@@ -460,8 +445,9 @@ class PlanParser {
       const std::string at = fmt::format("{}.overlays[{}]", key, j);
       auto s = item.as_string();
       if (!s) {
-        return Fail(item, at,
-                    fmt::format("expected a string, got {}", TypeName(item)));
+        return Fail(
+            item, at,
+            fmt::format("expected a string, got {}", TomlTypeName(item)));
       }
       if (s->get().empty()) return Fail(item, at, "empty path");
       fs::path path(s->get());
@@ -490,7 +476,7 @@ class PlanParser {
       return Fail(*node, key + ".set",
                   fmt::format("expected a table of \"key.path\" = value, got "
                               "{}",
-                              TypeName(*node)));
+                              TomlTypeName(*node)));
     }
     // toml++ keeps keys sorted; apply them in the order written.
     std::vector<std::pair<const toml::key*, const toml::node*>> entries;
@@ -510,7 +496,7 @@ class PlanParser {
                     fmt::format("expected a string, number or boolean, got "
                                 "{} (quote a dotted key: \"a.b\" = value; "
                                 "put arrays and tables in an overlay)",
-                                TypeName(*value)));
+                                TomlTypeName(*value)));
       }
       const std::string assignment = setting + "=" + *text;
       if (Status s = ApplySetting(assignment, variant.config); !s.ok()) {
@@ -590,7 +576,7 @@ Status LoadComparePlan(const std::string& path,
   if (!compare) {
     return parser.Fail(
         *compare_node, "compare",
-        fmt::format("expected a table, got {}", TypeName(*compare_node)));
+        fmt::format("expected a table, got {}", TomlTypeName(*compare_node)));
   }
 
   toml::table rest = doc;
@@ -643,7 +629,7 @@ Status LoadComparePlan(const std::string& path,
     return parser.Fail(*variants, "compare.variant",
                        fmt::format("expected an array of tables "
                                    "([[compare.variant]]), got {}",
-                                   TypeName(*variants)));
+                                   TomlTypeName(*variants)));
   }
   if (array->empty()) {
     return parser.Fail(*variants, "compare", "no [[compare.variant]] given");
@@ -656,7 +642,7 @@ Status LoadComparePlan(const std::string& path,
     if (!table) {
       return parser.Fail(
           item, fmt::format("compare.variant[{}]", index),
-          fmt::format("expected a table, got {}", TypeName(item)));
+          fmt::format("expected a table, got {}", TomlTypeName(item)));
     }
     CompareVariant variant;
     if (Status s = parser.Variant(*table, index, result.base, result.mode,

@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include "sim/toml_type_name.h"
+
 namespace avoidlab {
 namespace {
 
@@ -19,25 +21,6 @@ std::string JoinKey(const std::vector<std::string>& path,
   std::string key;
   for (const auto& p : path) key += p + ".";
   return key + std::string(name);
-}
-
-std::string_view TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    default:
-      return "a date/time";
-  }
 }
 
 std::string JoinChoices(std::span<const std::string_view> choices) {
@@ -63,7 +46,7 @@ class TomlReadVisitor final : public FieldVisitor {
     const toml::node* node = current_ ? current_->get(name) : nullptr;
     if (node && !node->is_table()) {
       Fail(*node, fmt::format("{}: expected a table, got {}",
-                              JoinKey(path_, name), TypeName(*node)));
+                              JoinKey(path_, name), TomlTypeName(*node)));
       return;
     }
     const toml::table* saved = current_;
@@ -85,7 +68,7 @@ class TomlReadVisitor final : public FieldVisitor {
     } else {
       Fail(*node, fmt::format("{}: expected a number, got {}; allowed "
                               "range {}",
-                              Key(field.name), TypeName(*node),
+                              Key(field.name), TomlTypeName(*node),
                               field.range.ToString()));
       return;
     }
@@ -106,10 +89,10 @@ class TomlReadVisitor final : public FieldVisitor {
     if (!node) return;
     auto i = node->as_integer();
     if (!i) {
-      Fail(*node,
-           fmt::format("{}: expected an integer, got {}; allowed range "
-                       "[{}, {}]",
-                       Key(field.name), TypeName(*node), field.lo, field.hi));
+      Fail(*node, fmt::format("{}: expected an integer, got {}; allowed range "
+                              "[{}, {}]",
+                              Key(field.name), TomlTypeName(*node), field.lo,
+                              field.hi));
       return;
     }
     const long long x = i->get();
@@ -128,7 +111,7 @@ class TomlReadVisitor final : public FieldVisitor {
     auto b = node->as_boolean();
     if (!b) {
       Fail(*node, fmt::format("{}: expected true or false, got {}",
-                              Key(field.name), TypeName(*node)));
+                              Key(field.name), TomlTypeName(*node)));
       return;
     }
     value = b->get();
@@ -140,7 +123,7 @@ class TomlReadVisitor final : public FieldVisitor {
     auto s = node->as_string();
     if (!s) {
       Fail(*node, fmt::format("{}: expected a string, got {}; allowed: {}",
-                              Key(field.name), TypeName(*node),
+                              Key(field.name), TomlTypeName(*node),
                               JoinChoices(field.choices)));
       return;
     }
@@ -161,7 +144,7 @@ class TomlReadVisitor final : public FieldVisitor {
     auto s = node->as_string();
     if (!s) {
       Fail(*node, fmt::format("{}: expected a string, got {}", Key(field.name),
-                              TypeName(*node)));
+                              TomlTypeName(*node)));
       return;
     }
     value = s->get();
@@ -174,7 +157,7 @@ class TomlReadVisitor final : public FieldVisitor {
     auto array = node->as_array();
     if (!array) {
       Fail(*node, fmt::format("{}: expected an array of strings, got {}",
-                              Key(field.name), TypeName(*node)));
+                              Key(field.name), TomlTypeName(*node)));
       return;
     }
     std::vector<std::string> items;
@@ -183,7 +166,7 @@ class TomlReadVisitor final : public FieldVisitor {
       if (!s) {
         Fail(item, fmt::format("{}: expected an array of strings, got an "
                                "element that is {}",
-                               Key(field.name), TypeName(item)));
+                               Key(field.name), TomlTypeName(item)));
         return;
       }
       items.push_back(s->get());
@@ -200,7 +183,7 @@ class TomlReadVisitor final : public FieldVisitor {
     if (!node) return;
     if (!node->is_table()) {
       Fail(*node, fmt::format("{}: expected a table of key paths, got {}",
-                              Key(field.name), TypeName(*node)));
+                              Key(field.name), TomlTypeName(*node)));
       return;
     }
     BoundsOverrides merged = value;
@@ -258,7 +241,7 @@ class TomlReadVisitor final : public FieldVisitor {
         if (!node.is_table()) {
           Fail(node, fmt::format("{}.{}: expected lo, hi or scale (or the "
                                  "table of a longer key path), got {}",
-                                 field_key, key, TypeName(node)));
+                                 field_key, key, TomlTypeName(node)));
           return;
         }
         ReadBounds(*node.as_table(), field_key, key, out);
@@ -294,8 +277,8 @@ class TomlReadVisitor final : public FieldVisitor {
       } else if (auto f = node.as_floating_point()) {
         x = f->get();
       } else {
-        Fail(node,
-             fmt::format("{}: expected a number, got {}", at, TypeName(node)));
+        Fail(node, fmt::format("{}: expected a number, got {}", at,
+                               TomlTypeName(node)));
         return;
       }
       if (std::isnan(x)) {
