@@ -19,8 +19,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from plot_common import (SERIES_X, label_log_axis, object_rows, pretty_object,  # noqa: E402
-                         select_variants, series_table, variant_colours)
+from plot_common import (SERIES_X, add_series_arguments, label_log_axis,  # noqa: E402
+                         object_rows, pretty_object, series_table, variant_curves)
 
 # column, panel title, band columns, degrees of freedom (the expected value)
 STATISTICS = (
@@ -60,12 +60,9 @@ def main(argv=None):
     parser.add_argument("--x", choices=tuple(SERIES_X), default="t",
                         help="t: against time (series_time.csv, default); "
                              "tgo: against time to go (series_tgo.csv)")
-    parser.add_argument("--object", default="obstacle1", help="obstacle1 (default), obstacle2 or destination")
-    parser.add_argument("--variants", help="comma-separated variants to draw, in this order (default: all)")
     parser.add_argument("--yscale", choices=("auto", "log", "linear"), default="auto",
                         help="auto (default): log where a panel spans more than a factor 10")
-    parser.add_argument("--min-runs", type=int, default=1,
-                        help="leave out points averaged over fewer runs (default 1)")
+    add_series_arguments(parser)
     args = parser.parse_args(argv)
 
     table, x = series_table(args.input, args.x)
@@ -73,16 +70,8 @@ def main(argv=None):
     stats = [s for s in STATISTICS if s[0] in rows]
     if not stats:
         raise SystemExit(f"error: {table.path}: none of the columns {', '.join(s[0] for s in STATISTICS)}")
-    colours = variant_colours(rows)
-    curves = []
-    for variant in select_variants(rows, args.variants):
-        v = rows.where(rows["variant"] == variant)
-        order = np.argsort(v[x], kind="stable")
-        enough = v["runs"][order] >= max(args.min_runs, 1)
-        curve = {"name": variant, "colour": colours[variant], "x": v[x][order], "runs": v["runs"][order]}
-        for name in {c for s in stats for c in (s[0], *s[2])} & set(v.columns):
-            curve[name] = np.where(enough, v[name][order], np.nan)
-        curves.append(curve)
+    curves = variant_curves(rows, x, args.variants, args.min_runs,
+                            {c for s in stats for c in (s[0], *s[2])})
 
     fig, axes = plt.subplots(len(stats) + 1, 1, figsize=(10, 2.8 * len(stats) + 2), sharex=True,
                              gridspec_kw={"height_ratios": [3] * len(stats) + [1.2]})

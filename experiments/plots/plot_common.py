@@ -197,6 +197,31 @@ def select_variants(table, wanted=None):
     return names
 
 
+def add_series_arguments(parser):
+    """The options every series plot takes: --object, --variants, --min-runs."""
+    parser.add_argument("--object", default="obstacle1", help="obstacle1 (default), obstacle2 or destination")
+    parser.add_argument("--variants", help="comma-separated variants to draw, in this order (default: all)")
+    parser.add_argument("--min-runs", type=int, default=1,
+                        help="leave out points averaged over fewer runs (default 1)")
+
+
+def variant_curves(rows, x, wanted, min_runs, columns):
+    """One curve per selected variant of one object's series rows: its name,
+    colour, x and runs sorted by x, and each of `columns` present, NaN where
+    fewer than `min_runs` runs contribute."""
+    colours = variant_colours(rows)
+    curves = []
+    for variant in select_variants(rows, wanted):
+        v = rows.where(rows["variant"] == variant)
+        order = np.argsort(v[x], kind="stable")
+        enough = v["runs"][order] >= max(min_runs, 1)
+        curve = {"name": variant, "colour": colours[variant], "x": v[x][order], "runs": v["runs"][order]}
+        for name in set(columns) & set(v.columns):
+            curve[name] = np.where(enough, v[name][order], np.nan)
+        curves.append(curve)
+    return curves
+
+
 def variant_colours(table):
     """Colour of each variant by its place in the whole file, so a variant
     keeps its colour in every plot and in any --variants selection."""

@@ -17,8 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from plot_common import (SERIES_X, label_log_axis, object_rows, pretty_object,  # noqa: E402
-                         select_variants, series_table, variant_colours)
+from plot_common import (SERIES_X, add_series_arguments, label_log_axis,  # noqa: E402
+                         object_rows, pretty_object, series_table, variant_curves)
 
 LINES = (  # column, style, legend text
     ("rmse_m", "-", "RMSE of the estimate"),
@@ -44,10 +44,7 @@ def main(argv=None):
     parser.add_argument("--x", choices=tuple(SERIES_X), default="tgo",
                         help="tgo: against time to go (series_tgo.csv, default); "
                              "t: against time (series_time.csv)")
-    parser.add_argument("--object", default="obstacle1", help="obstacle1 (default), obstacle2 or destination")
-    parser.add_argument("--variants", help="comma-separated variants to draw, in this order (default: all)")
-    parser.add_argument("--min-runs", type=int, default=1,
-                        help="leave out points averaged over fewer runs (default 1)")
+    add_series_arguments(parser)
     parser.add_argument("--linear", action="store_true", help="linear y axis (default: log)")
     args = parser.parse_args(argv)
 
@@ -57,17 +54,11 @@ def main(argv=None):
     if not lines:
         raise SystemExit(f"error: {table.path}: none of the columns {', '.join(line[0] for line in LINES)}")
 
-    colours = variant_colours(rows)
-    curves = []
-    for variant in select_variants(rows, args.variants):
-        v = rows.where(rows["variant"] == variant)
-        order = np.argsort(v[x], kind="stable")
-        enough = v["runs"][order] >= max(args.min_runs, 1)
-        curve = {"name": variant, "colour": colours[variant], "x": v[x][order], "runs": v["runs"][order]}
-        for column, _, _ in lines:
-            y = np.where(enough, v[column][order], np.nan)
-            curve[column] = y if args.linear else np.where(y > 0, y, np.nan)
-        curves.append(curve)
+    curves = variant_curves(rows, x, args.variants, args.min_runs, [c for c, _, _ in lines])
+    if not args.linear:
+        for curve in curves:
+            for column, _, _ in lines:
+                curve[column] = np.where(curve[column] > 0, curve[column], np.nan)
     # The bound depends on the flown trajectories only; when every variant
     # has the same, draw it once in black.
     bounds = [c for c, _, _ in lines if c != "rmse_m"]
