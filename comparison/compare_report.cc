@@ -67,10 +67,6 @@ double MeanMetric(const VariantOutcome& v, int obstacles,
   return n > 0 ? sum / static_cast<double>(n) : kNaN;
 }
 
-std::string Prefix(int j, int obstacles) {
-  return j == obstacles ? std::string("dest") : fmt::format("ob{}", j + 1);
-}
-
 }  // namespace
 
 CompareTables BuildTables(const ComparePlan& plan,
@@ -118,7 +114,7 @@ CompareTables BuildTables(const ComparePlan& plan,
     }
     // Accuracy against the bound at the stated moments.
     for (int j = 0; j <= obstacles; ++j) {
-      const std::string p = Prefix(j, obstacles);
+      const std::string p = RunMetricPrefix(j, obstacles);
       for (const Moment& m : kMoments) {
         const std::size_t err =
             MetricIndex(obstacles, p + "_err_" + m.key + "_m");

@@ -12,10 +12,6 @@ namespace {
 
 constexpr double kNaN = TrackSample::kNaN;
 
-std::string Prefix(int j, int obstacles) {
-  return j == obstacles ? std::string("dest") : fmt::format("ob{}", j + 1);
-}
-
 // x^T P^-1 x, NaN when P is not positive definite.
 template <int N>
 double Mahalanobis(const Eigen::Matrix<double, N, 1>& x,
@@ -58,10 +54,15 @@ double RootOr(double variance) {
 
 }  // namespace
 
+std::string RunMetricPrefix(int object, int obstacles) {
+  return object == obstacles ? std::string("dest")
+                             : fmt::format("ob{}", object + 1);
+}
+
 std::vector<std::string> RunMetricNames(int obstacles) {
   std::vector<std::string> names;
   for (int j = 0; j <= obstacles; ++j) {
-    const std::string p = Prefix(j, obstacles);
+    const std::string p = RunMetricPrefix(j, obstacles);
     for (const char* f : kFields) names.push_back(fmt::format("{}_{}", p, f));
     for (int kappa = 1; kappa <= 3; ++kappa) {
       for (int c = 0; c < 3; ++c) {

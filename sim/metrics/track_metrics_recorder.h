@@ -45,5 +45,7 @@ class TrackMetricsRecorder final : public EpisodeObserver {
 // The names of the per-run values for `obstacles` obstacles, in order (the
 // runs.csv columns; a run without metrics writes empty cells).
 std::vector<std::string> RunMetricNames(int obstacles);
+// The prefix of object j's values: "ob1", "ob2", ..., "dest".
+std::string RunMetricPrefix(int object, int obstacles);
 
 }  // namespace avoidlab
