@@ -7,13 +7,8 @@ set -u
 bin="$1"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-failures=0
-checks=0
-check() {  # check "description" command...
-  local what="$1"; shift
-  checks=$((checks + 1))
-  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
-}
+# shellcheck source=check.sh
+source "$(dirname "$0")/check.sh"
 expect_bad() {  # expect_bad "needle" config-file
   local needle="$1" file="$2"
   checks=$((checks + 1))
@@ -102,5 +97,4 @@ plan "$tmp/open.toml" 'mode = "open_loop"\n' "$two"
 "$bin" compare --config "$tmp/open.toml" --out "$tmp/open" --quiet >/dev/null 2>&1
 check "open loop: identical closest approaches for both estimators" \
   cmp -s <(cut -d, -f6 "$tmp/open/variants/a/runs.csv") <(cut -d, -f6 "$tmp/open/variants/b/runs.csv")
-echo "$checks checks, $failures failures"
-[[ $failures -eq 0 ]]
+checks_done

@@ -5,13 +5,8 @@ set -eu
 bin="$1"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-failures=0
-checks=0
-check() {  # check "description" command...
-  local what="$1"; shift
-  checks=$((checks + 1))
-  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
-}
+# shellcheck source=check.sh
+source "$(dirname "$0")/check.sh"
 
 "$bin" run --run-index 3 --out "$tmp/run" >"$tmp/run.txt"
 for f in trace.csv runs.csv summary.json manifest.json; do
@@ -39,5 +34,4 @@ check "reproduce prints Table 2 with the published 51.3" grep -q "51.3" "$tmp/re
 check "reproduce writes tables.txt" test -s "$tmp/rep/tables.txt"
 check "reproduce writes one folder per study" test -s "$tmp/rep/table2_ngg/runs.csv"
 check "--help exits 0" "$bin" --help >/dev/null
-echo "$((checks - failures)) passed, $failures failed"
-[[ $failures -eq 0 ]]
+checks_done

@@ -18,13 +18,8 @@ else
   out="$(mktemp -d)"
   trap 'rm -rf "$out"' EXIT
 fi
-failures=0
-checks=0
-check() {  # check "description" command...
-  local what="$1"; shift
-  checks=$((checks + 1))
-  if "$@"; then echo "ok   $what"; else echo "FAIL $what"; failures=$((failures + 1)); fi
-}
+# shellcheck source=../cli/check.sh
+source "$here/../cli/check.sh"
 run() {  # run LOG command...: quiet unless it fails
   local log="$1"; shift
   if "$@" >"$log" 2>&1; then return 0; else cat "$log"; return 1; fi
@@ -98,6 +93,5 @@ check "make_all.py without matplotlib exits 0" test "$rc" -eq 0
 check "make_all.py without matplotlib prints one line" test "$(wc -l <"$out/log")" -eq 1
 check "make_all.py without matplotlib makes nothing" test ! -e "$out/empty_compare/plots"
 
-echo "$((checks - failures)) of $checks checks passed"
 if [ $# -ge 1 ]; then echo "plots in $png, $compare/plots and $out/data/run"; fi
-[ "$failures" -eq 0 ]
+checks_done
