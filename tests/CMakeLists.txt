@@ -35,4 +35,11 @@ if(TARGET avoidlab)
   add_test(NAME cli.plots
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/plots.sh)
   set_tests_properties(cli.plots PROPERTIES LABELS cli)
+  # Structured fuzzing of the command line (tests/fuzz/README.md): a fixed
+  # sample of generated cases against the exit-status and output oracle
+  # (about 1 minute on 2 cores with other tests running).
+  add_test(NAME cli.fuzz
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_cli.py
+                   $<TARGET_FILE:avoidlab> --cases 400 --seed 1)
+  set_tests_properties(cli.fuzz PROPERTIES LABELS cli TIMEOUT 300)
 endif()
