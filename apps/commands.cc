@@ -6,13 +6,17 @@
 #include <filesystem>
 #include <iostream>
 
+#include "apps/output_flags.h"
 #include "apps/plot_scripts.h"
 #include "apps/report.h"
 #include "estimators/registry.h"
 #include "sim/config_io.h"
+#include "sim/memory_estimate.h"
+#include "sim/output_directory.h"
 #include "sim/output_files.h"
 #include "sim/paper_reproduction.h"
 #include "sim/run_table.h"
+#include "sim/stop_signal.h"
 #include "sim/study.h"
 #include "sim/trace_writer.h"
 
@@ -25,8 +29,17 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   if (run.run_index < 0) {
     return BadInput(Status::Error("--run-index must be >= 0"));
   }
+  if (Status s = CheckMemory(config, 1, /*with_trace=*/true); !s.ok()) {
+    return BadInput(s);
+  }
   const std::filesystem::path out = OutputDirectory(flags, "run");
-  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
+  if (Status s = PrepareOut(flags, out, "run",
+                            {"trace.csv", "runs.csv", "summary.json",
+                             "manifest.json", "plots"});
+      !s.ok()) {
+    return BadInput(s);
+  }
+  InstallStopHandlers("avoidlab run");
 
   const std::string started = UtcTimestamp(std::chrono::system_clock::now());
   const auto t0 = std::chrono::steady_clock::now();
@@ -37,26 +50,29 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
           .count();
+  if (StopRequested()) {
+    std::cerr << "avoidlab run: interrupted; nothing written\n";
+    return StopExitStatus();
+  }
 
   if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
   const int obstacles = static_cast<int>(result.obstacles.size());
-  Status s = WriteFileAtomic(out / "trace.csv", trace.csv());
+  nlohmann::json summary = SummaryToJson(Summarize({result}));
+  summary["run_index"] = run.run_index;
+  nlohmann::json manifest =
+      MakeManifest(config, invocation, 1, started,
+                   UtcTimestamp(std::chrono::system_clock::now()), wall);
+  manifest["run_index"] = run.run_index;
+  manifest["status"] = "complete";
+  StagedFiles files;
+  Status s = files.Stage(out / "trace.csv", trace.csv());
   if (s.ok()) {
-    s = WriteFileAtomic(out / "runs.csv",
-                        RunsCsvHeader(obstacles) + RunsCsvRow(result));
+    s = files.Stage(out / "runs.csv",
+                    RunsCsvHeader(obstacles) + RunsCsvRow(result));
   }
-  if (s.ok()) {
-    nlohmann::json summary = SummaryToJson(Summarize({result}));
-    summary["run_index"] = run.run_index;
-    s = WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  }
-  if (s.ok()) {
-    nlohmann::json manifest =
-        MakeManifest(config, invocation, 1, started,
-                     UtcTimestamp(std::chrono::system_clock::now()), wall);
-    manifest["run_index"] = run.run_index;
-    s = WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-  }
+  if (s.ok()) s = files.Stage(out / "summary.json", summary.dump(2) + "\n");
+  if (s.ok()) s = files.Stage(out / "manifest.json", manifest.dump(2) + "\n");
+  if (s.ok()) s = files.Commit();
   if (!s.ok()) return Failure(s);
 
   std::cout << fmt::format(
@@ -89,17 +105,47 @@ int MonteCarloCommand(const SharedFlags& flags,
                       const nlohmann::json& invocation) {
   Config config;
   if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
-  const std::filesystem::path out = OutputDirectory(flags, "mc");
-  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
-  StudyRequest request{config, "mc", out, flags.quiet, invocation};
+  const bool resume = !flags.resume.empty();
+  const std::filesystem::path out =
+      resume ? std::filesystem::path(flags.resume)
+             : std::filesystem::path(OutputDirectory(flags, "mc"));
+  if (resume) {
+    if (Status s = CheckResumeDirectory(flags, out, "mc"); !s.ok()) {
+      return BadInput(s);
+    }
+  } else if (Status s = PrepareOut(flags, out, "mc", StudyOutputEntries());
+             !s.ok()) {
+    return BadInput(s);
+  }
+  InstallStopHandlers("avoidlab mc");
+  StudyRequest request{config, "mc", out, flags.quiet, invocation, resume, {}};
   StudyOutcome outcome;
-  if (Status s = RunStudy(request, outcome); !s.ok()) return Failure(s);
-  std::cout << StudyReport(
+  bool bad_input = false;
+  if (Status s = RunStudy(request, outcome, &bad_input); !s.ok()) {
+    return bad_input ? BadInput(s) : Failure(s);
+  }
+  const std::string title =
       fmt::format("Monte Carlo: {} obstacle(s), {} guidance, {} runs, seed {}",
                   config.scenario.obstacles,
                   kGuidanceLawNames[static_cast<int>(config.guidance.law)],
-                  config.monte_carlo.runs, config.monte_carlo.seed),
-      outcome);
+                  config.monte_carlo.runs, config.monte_carlo.seed);
+  if (outcome.interrupted) {
+    std::cout << StudyReport(title + " - INTERRUPTED", outcome);
+    std::cerr << fmt::format(
+        "avoidlab mc: interrupted after {} of {} runs; wrote {}/"
+        "{{runs.partial.csv,summary.json,manifest.json}} (status "
+        "interrupted); continue with --resume {} (same --config, --overlay, "
+        "--set)\n",
+        outcome.results.size(), config.monte_carlo.runs, out.string(),
+        out.string());
+    return StopExitStatus();
+  }
+  if (outcome.resumed_runs > 0) {
+    std::cerr << fmt::format("avoidlab mc: resumed {} finished runs, ran {}\n",
+                             outcome.resumed_runs,
+                             config.monte_carlo.runs - outcome.resumed_runs);
+  }
+  std::cout << StudyReport(title, outcome);
   std::cout << "  wrote " << out.string() << "/{runs.csv,summary.json,"
             << "manifest.json}\n";
   if (flags.plots) {
@@ -127,11 +173,39 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
           fmt::format("--tables: {} is not one of 2, 3, 4", table)));
     }
   }
-  const std::filesystem::path out = OutputDirectory(flags, "reproduce");
-  if (Status s = CheckOutputDirectory(out); !s.ok()) return BadInput(s);
+  const bool resume = !flags.resume.empty();
+  const std::filesystem::path out =
+      resume ? std::filesystem::path(flags.resume)
+             : std::filesystem::path(OutputDirectory(flags, "reproduce"));
+  std::vector<std::string> owned = {"tables.txt", "summary.json",
+                                    "manifest.json"};
+  for (const PaperStudy& st : kPaperStudies) owned.emplace_back(st.id);
+  if (resume) {
+    if (Status s = CheckResumeDirectory(flags, out, "reproduce"); !s.ok()) {
+      return BadInput(s);
+    }
+  } else if (Status s = PrepareOut(flags, out, "reproduce", owned); !s.ok()) {
+    return BadInput(s);
+  }
+  InstallStopHandlers("avoidlab reproduce");
 
   const std::string started = UtcTimestamp(std::chrono::system_clock::now());
   const auto t0 = std::chrono::steady_clock::now();
+  auto manifest = [&](const std::string& status, int threads) {
+    nlohmann::json m = MakeManifest(
+        base, invocation, threads, started,
+        UtcTimestamp(std::chrono::system_clock::now()),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+            .count());
+    m["status"] = status;
+    return m.dump(2) + "\n";
+  };
+  if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
+  // First, so an interrupted or killed reproduction is recognised.
+  if (Status s = WriteFileAtomic(out / "manifest.json", manifest("running", 1));
+      !s.ok()) {
+    return Failure(s);
+  }
   std::string report;
   nlohmann::json combined;
   combined["runs_per_study"] = base.monte_carlo.runs;
@@ -149,10 +223,29 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
     std::vector<StudyOutcome> outcomes(studies.size());
     std::vector<const StudyOutcome*> outcome_ptrs;
     for (std::size_t k = 0; k < studies.size(); ++k) {
-      StudyRequest request{
-          PaperStudyConfig(base, *studies[k]), std::string(studies[k]->id),
-          out / std::string(studies[k]->id), flags.quiet, invocation};
-      if (Status s = RunStudy(request, outcomes[k]); !s.ok()) return Failure(s);
+      StudyRequest request{PaperStudyConfig(base, *studies[k]),
+                           std::string(studies[k]->id),
+                           out / std::string(studies[k]->id),
+                           flags.quiet,
+                           invocation,
+                           resume,
+                           {}};
+      bool bad_input = false;
+      if (Status s = RunStudy(request, outcomes[k], &bad_input); !s.ok()) {
+        return bad_input ? BadInput(s) : Failure(s);
+      }
+      if (outcomes[k].interrupted) {
+        const Status s = WriteFileAtomic(out / "manifest.json",
+                                         manifest("interrupted", threads));
+        std::cerr << fmt::format(
+            "avoidlab reproduce: interrupted in study {} ({} of {} runs); "
+            "finished studies and that study's runs.partial.csv are in {}; "
+            "continue with --resume {}{}\n",
+            studies[k]->id, outcomes[k].results.size(),
+            request.config.monte_carlo.runs, out.string(), out.string(),
+            s.ok() ? "" : " (" + s.reason() + ")");
+        return StopExitStatus();
+      }
       threads = outcomes[k].threads;
       outcome_ptrs.push_back(&outcomes[k]);
       nlohmann::json entry = SummaryToJson(outcomes[k].summary);
@@ -180,17 +273,11 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
   std::cout << closing;
   report += closing;
   combined["wall_seconds"] = wall;
-  Status s = WriteFileAtomic(out / "tables.txt", report);
-  if (s.ok())
-    s = WriteFileAtomic(out / "summary.json", combined.dump(2) + "\n");
-  if (s.ok()) {
-    s = WriteFileAtomic(
-        out / "manifest.json",
-        MakeManifest(base, invocation, threads, started,
-                     UtcTimestamp(std::chrono::system_clock::now()), wall)
-                .dump(2) +
-            "\n");
-  }
+  StagedFiles files;
+  Status s = files.Stage(out / "tables.txt", report);
+  if (s.ok()) s = files.Stage(out / "summary.json", combined.dump(2) + "\n");
+  if (s.ok()) s = files.Stage(out / "manifest.json", manifest("complete", threads));
+  if (s.ok()) s = files.Commit();
   if (!s.ok()) return Failure(s);
   std::cout << "Wrote " << out.string() << "/{tables.txt,summary.json,"
             << "manifest.json} and one folder per study.\n";

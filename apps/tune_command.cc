@@ -15,28 +15,13 @@
 #include "apps/commands.h"
 #include "sim/config_io.h"
 #include "sim/progress_line.h"
+#include "sim/stop_signal.h"
 #include "tuning/parameter_space.h"
 #include "tuning/tuning_plan.h"
 #include "tuning/tuning_study.h"
 
 namespace avoidlab {
 namespace {
-
-std::atomic<bool> g_stop_requested{false};
-
-// First Ctrl-C: finish the evaluation in flight, then stop with the journal
-// intact. A second one ends the process at once (the default action).
-extern "C" void OnInterrupt(int) {
-  const int saved_errno = errno;  // write() may change it
-  g_stop_requested = true;
-  static const char kMessage[] =
-      "\navoidlab tune: stopping after the current evaluation (Ctrl-C again "
-      "to abort at once)\n";
-  [[maybe_unused]] const auto n =
-      write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
-  std::signal(SIGINT, SIG_DFL);
-  errno = saved_errno;
-}
 
 int PrintTunables(const Config& config) {
   ParameterSpace space;
@@ -175,7 +160,7 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
     }
     runs_line->Update(done, total);
   };
-  cb.stop_requested = [] { return g_stop_requested.load(); };
+  cb.stop_requested = [] { return StopRequested(); };
 
   TuningStudy study(std::move(request));
   bool bad_input = false;
@@ -184,11 +169,11 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
               << s.reason() << "\n";
     return bad_input ? kExitBadInput : kExitFailure;
   }
-  g_stop_requested = false;
-  auto* previous = std::signal(SIGINT, OnInterrupt);
+  // Ctrl-C or SIGTERM: the evaluation in flight finishes, the journal
+  // stays intact, the partial report is written (exit 130 / 143).
+  InstallStopHandlers("avoidlab tune");
   TuneOutcome outcome;
   const Status s = study.Run(outcome);
-  std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (!s.ok()) {
     std::cerr << "avoidlab: failed: " << s.reason() << "\n"
               << "  the journal in " << out.string()
@@ -206,7 +191,7 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
         "avoidlab tune: interrupted after {} evaluations; continue with "
         "--resume {} (same --config/--overlay/--set)\n",
         outcome.evaluations, out.string());
-    return kExitInterrupted;
+    return StopExitStatus();
   }
   return kExitOk;
 }

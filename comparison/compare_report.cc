@@ -444,9 +444,7 @@ Status WriteComparison(const std::filesystem::path& dir,
         !s.ok()) {
       return s;
     }
-    const int stride =
-        std::max(1, static_cast<int>(std::lround(
-                        kSeriesTimeStride / plan.variants[i].config.sim.dt)));
+    const int stride = SeriesTimeStride(plan.variants[i].config.sim.dt);
     time_series += SeriesCsvRows(o.name, *o.aggregate, false, stride);
     tgo_series += SeriesCsvRows(o.name, *o.aggregate, true, stride);
   }

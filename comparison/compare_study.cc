@@ -80,12 +80,17 @@ CompareOutcome RunComparison(const ComparePlan& plan,
       callbacks.on_progress = [&](long long n, long long of) {
         progress.Update(n, of);
       };
+      callbacks.stop_requested = options.stop_requested;
       const auto v0 = std::chrono::steady_clock::now();
       std::vector<EpisodeResult> results = RunMonteCarlo(
           config, out.threads, callbacks, done, &plan.base.estimator);
       o.wall_seconds +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - v0)
               .count();
+      if (static_cast<long long>(results.size()) < batch) {
+        out.interrupted = true;
+        return out;
+      }
       for (EpisodeResult& r : results) o.results.push_back(std::move(r));
     }
     done += batch;

@@ -5,6 +5,7 @@
 // interval of interest is narrow enough or the run budget is spent; then
 // the statistics of the report (comparison/compare_report.h).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,11 +35,15 @@ struct CompareOutcome {
   std::string stopping_rule;
   double widest_interval = 0.0;  // percentage points, at the stop
   double wall_seconds = 0.0;
+  // Stopped by stop_requested: the variants ran unequal numbers of runs,
+  // so nothing paired can be reported.
+  bool interrupted = false;
 };
 
 struct CompareRunOptions {
   int threads = 0;
   bool quiet = false;
+  std::function<bool()> stop_requested;  // read before each run starts
 };
 
 CompareOutcome RunComparison(const ComparePlan& plan,

@@ -51,7 +51,7 @@ void CvodeOptions::DescribeFields(FieldVisitor& v) {
                  "5); capped at the method's maximum."},
                 max_order);
   IntegerMember(v,
-                {"max_steps", 1, 1000000000,
+                {"max_steps", 1, 100000,
                  "Internal steps per prediction interval before "
                  "CV_TOO_MUCH_WORK."},
                 max_steps);

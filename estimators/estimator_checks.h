@@ -31,6 +31,12 @@ inline Status CheckRangeGuess(std::string_view estimator, double range_guess,
   if (std::isfinite(range_guess) && range_guess >= min_range) {
     return Status::Ok();
   }
+  if (!std::isfinite(range_guess)) {
+    return Status::Error(
+        FailureCode::kNonFinite,
+        fmt::format("{}: range guess {} m is not finite", estimator,
+                    FormatReal(range_guess)));
+  }
   return Status::Error(
       FailureCode::kRangeBelowMinimum,
       fmt::format("{}: range guess {} m is below min_range {} m", estimator,

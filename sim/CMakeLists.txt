@@ -3,6 +3,8 @@ add_library(avoidlab_sim sim_options.cc config.cc config_io.cc episode.cc
                          output_files.cc trace_writer.cc study.cc
                          tuning_options.cc config_access.cc progress_line.cc
                          simulated_camera.cc track_bank.cc
+                         memory_estimate.cc stop_signal.cc output_directory.cc
+                         runs_csv_reader.cc estimator_fault_seam.cc
                          metrics/chi_square_band.cc metrics/cramer_rao.cc
                          metrics/track_metrics_recorder.cc
                          metrics/series_aggregate.cc)

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "sim/memory_estimate.h"
+
 namespace avoidlab {
 
 void Config::DescribeFields(FieldVisitor& v) {
@@ -50,7 +52,24 @@ Status Config::Validate() const {
     return s;
   }
   if (Status s = scenario.Validate(); !s.ok()) return s;
+  // Every count derived from a real value must fit its integer type before
+  // any code rounds it: steps per run, camera period, bins.
+  const double steps = sim.time_limit / sim.dt;
+  if (!(steps <= kMaxStepsPerRun)) {
+    return Status::Error(fmt::format(
+        "sim.time_limit / sim.dt = {} / {} = {:.6g} steps: at most {} steps "
+        "per run (raise sim.dt or lower sim.time_limit)",
+        FormatReal(sim.time_limit), FormatReal(sim.dt), steps,
+        kMaxStepsPerRun));
+  }
   const double period = 1.0 / (camera.rate_hz * sim.dt);
+  if (!(period <= kMaxStepsPerRun)) {
+    return Status::Error(fmt::format(
+        "camera.rate_hz = {}: the camera period 1/(camera.rate_hz * sim.dt) "
+        "= {:.6g} steps is above {} (sim.dt = {})",
+        FormatReal(camera.rate_hz), period, kMaxStepsPerRun,
+        FormatReal(sim.dt)));
+  }
   if (period < 1.0 - 1e-9 || std::abs(period - std::round(period)) > 1e-6) {
     return Status::Error(fmt::format(
         "camera.rate_hz = {}: 1/(camera.rate_hz * sim.dt) = {} must be a "
@@ -68,7 +87,7 @@ Status Config::Validate() const {
         "time-to-go bins",
         FormatReal(metrics.tgo_max), FormatReal(metrics.tgo_bin)));
   }
-  return Status::Ok();
+  return CheckMemory(*this);
 }
 
 }  // namespace avoidlab

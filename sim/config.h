@@ -18,6 +18,10 @@
 
 namespace avoidlab {
 
+// Steps of one run (sim.time_limit / sim.dt) and the camera period are
+// counted in int; this bounds both (2e4 s of flight at the 0.02 s step).
+inline constexpr long long kMaxStepsPerRun = 1000000;
+
 struct Config {
   SimOptions sim;
   ScenarioOptions scenario;

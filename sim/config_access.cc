@@ -55,7 +55,8 @@ class KeyAccessVisitor final : public FieldVisitor {
           "{}: expected an integer, got {}; allowed range "
           "[{}, {}]",
           key_, FormatReal(x), f.lo, f.hi);
-    } else if (x < static_cast<double>(f.lo) || x > static_cast<double>(f.hi)) {
+    } else if (x < static_cast<double>(f.lo) || x > static_cast<double>(f.hi) ||
+               std::abs(x) >= 0x1p63) {  // the cast below must be defined
       error_ = fmt::format(
           "{}: value {} is out of range; allowed range [{}, "
           "{}]",

@@ -80,7 +80,7 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   const int objects = scenario.object_count();
   const int obstacles = scenario.destination_index();
 
-  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario));
+  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), run);
   // With the truth belief source guidance is tested alone: no tracks run.
   if (config.sim.belief == BeliefSource::kTruth) bank.Stop();
   Guidance guidance(config.guidance);
@@ -99,6 +99,18 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
         (scenario.obstacles[i].position - uav.position).norm();
   }
   result.destination_miss = (scenario.destination - uav.position).norm();
+  if (observer) observer->OnStart(scenario);
+  for (int j = 0; j < objects; ++j) {
+    if (!scenario.ObjectPosition(j).allFinite() || !uav.position.allFinite() ||
+        !uav.velocity.allFinite()) {
+      Fail(result, Status::Error(FailureCode::kNonFinite,
+                                 "the drawn scenario is not finite (extreme "
+                                 "scenario ranges)"));
+      result.final_time = 0.0;
+      if (observer) observer->OnEnd(result);
+      return result;
+    }
+  }
 
   // With metrics on, the estimators' share of the run is timed (timing.csv).
   using Clock = std::chrono::steady_clock;
@@ -193,6 +205,15 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     UavState next = PropagateUav(uav, acceleration, dt);
     next.position += process_sigma.cwiseProduct(
         streams.Normal3(Stream::kProcessNoise, 0, k));
+    // Extreme but legal speeds or gains can overflow the kinematics.
+    if (!next.position.allFinite() || !next.velocity.allFinite()) {
+      Fail(result, Status::Error(
+                       FailureCode::kNonFinite,
+                       fmt::format("UAV state not finite at t={:.2f}s (speed "
+                                   "or acceleration overflow)",
+                                   t)));
+      break;
+    }
     for (int i = 0; i < obstacles; ++i) {
       ObstacleOutcome& o = result.obstacles[i];
       const double d = SegmentDistance(scenario.obstacles[i].position,

@@ -94,6 +94,8 @@ struct EpisodeStep {
 class EpisodeObserver {
  public:
   virtual ~EpisodeObserver() = default;
+  // Before the first step (also when the run fails before it).
+  virtual void OnStart(const Scenario& /*scenario*/) {}
   virtual void OnStep(const EpisodeStep& step) = 0;
   // After the last step, with the run's result.
   virtual void OnEnd(const EpisodeResult& /*result*/) {}

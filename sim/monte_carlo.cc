@@ -32,18 +32,38 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
                                          const MonteCarloCallbacks& callbacks,
                                          long long first_run,
                                          const EstimatorOptions* bound_prior) {
-  const long long runs = config.monte_carlo.runs;
+  std::vector<std::uint64_t> indices(
+      static_cast<std::size_t>(config.monte_carlo.runs));
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    indices[i] = static_cast<std::uint64_t>(first_run) + i;
+  }
+  return RunMonteCarloRuns(config, threads, callbacks, indices, bound_prior);
+}
+
+std::vector<EpisodeResult> RunMonteCarloRuns(
+    const Config& config, int threads, const MonteCarloCallbacks& callbacks,
+    const std::vector<std::uint64_t>& indices,
+    const EstimatorOptions* bound_prior) {
+  const auto runs = static_cast<long long>(indices.size());
   const auto seed = static_cast<std::uint64_t>(config.monte_carlo.seed);
-  std::vector<EpisodeResult> results(runs);
-  std::vector<char> finished(static_cast<std::size_t>(runs), 0);
+  std::vector<EpisodeResult> results(indices.size());
+  std::vector<char> finished(indices.size(), 0);
   std::atomic<long long> next{0};
+  std::atomic<bool> stopped{false};
   std::mutex mutex;
   long long done = 0;
   long long next_in_order = 0;
+  auto stop = [&] {
+    if (stopped.load()) return true;
+    if (callbacks.stop_requested && callbacks.stop_requested()) {
+      stopped = true;
+    }
+    return stopped.load();
+  };
 
   auto worker = [&] {
-    for (long long i = next++; i < runs; i = next++) {
-      const auto run = static_cast<std::uint64_t>(first_run + i);
+    for (long long i = next++; i < runs && !stop(); i = next++) {
+      const auto run = indices[static_cast<std::size_t>(i)];
       EpisodeResult result;
       const double cpu_start = ThreadCpuSeconds();
       try {
@@ -101,6 +121,13 @@ std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);
   worker();
   pool.clear();  // joins
+  if (stopped.load()) {
+    std::vector<EpisodeResult> kept;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (finished[i]) kept.push_back(std::move(results[i]));
+    }
+    return kept;
+  }
   return results;
 }
 

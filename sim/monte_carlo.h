@@ -4,6 +4,7 @@
 // its randomness from (seed, i), and results are kept in run order, so the
 // output is bit-identical for any thread count.
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct MonteCarloCallbacks {
   std::function<void(EpisodeResult&)> on_run_in_order;
   // Called (serialised) with runs done so far and the total.
   std::function<void(long long done, long long total)> on_progress;
+  // Read before each run starts: once true, no new run starts, the runs in
+  // flight finish, and only the finished runs come back (Ctrl-C, SIGTERM,
+  // a failed write of the partial file).
+  std::function<bool()> stop_requested;
 };
 
 // Runs config.monte_carlo.runs episodes on `threads` workers (0 = all
@@ -31,6 +36,14 @@ struct MonteCarloCallbacks {
 std::vector<EpisodeResult> RunMonteCarlo(
     const Config& config, int threads, const MonteCarloCallbacks& callbacks,
     long long first_run = 0, const EstimatorOptions* bound_prior = nullptr);
+
+// The same for the given run indices only (a resumed study's missing
+// runs), in the order given; on_run_in_order follows that order. With a
+// stop, the result holds the finished runs only, in that order.
+std::vector<EpisodeResult> RunMonteCarloRuns(
+    const Config& config, int threads, const MonteCarloCallbacks& callbacks,
+    const std::vector<std::uint64_t>& runs,
+    const EstimatorOptions* bound_prior = nullptr);
 
 int ResolveThreadCount(int requested);
 

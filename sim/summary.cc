@@ -83,6 +83,14 @@ std::string ReasonClass(const std::string& reason) {
   return out;
 }
 
+// Bin of D/d in the 10 % histogram (the last bin holds >= 2 d), or -1 for
+// NaN. Compared in double before the cast, so no ratio overflows an int.
+int ClosestApproachBin(double q) {
+  if (std::isnan(q)) return -1;
+  const double bin = std::floor(std::max(q, 0.0) * 10.0);
+  return bin >= kHistogramBins - 1 ? kHistogramBins - 1 : static_cast<int>(bin);
+}
+
 nlohmann::json ToJson(const Proportion& p) {
   return {{"successes", p.successes},
           {"runs", p.trials},
@@ -146,8 +154,9 @@ StudySummary Summarize(const std::vector<EpisodeResult>& results) {
       const ObstacleOutcome& o = r.obstacles[i];
       const double q = o.closest_approach / o.safety_radius;
       ratio[i].push_back(q);
-      const int bin = std::min(kHistogramBins - 1, static_cast<int>(q * 10.0));
-      ++s.closest_approach_histogram[i][bin];
+      if (const int bin = ClosestApproachBin(q); bin >= 0) {
+        ++s.closest_approach_histogram[i][bin];
+      }
       est_err[i].push_back(o.estimate_error_at_closest);
       range_err[i].push_back(o.range_error_at_closest);
     }

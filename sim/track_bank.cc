@@ -5,11 +5,12 @@
 #include <cmath>
 
 #include "estimators/registry.h"
+#include "sim/estimator_fault_seam.h"
 
 namespace avoidlab {
 
 TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
-                     std::vector<std::string> object_names)
+                     std::vector<std::string> object_names, std::uint64_t run)
     : range_guesses_(std::move(range_guesses)),
       names_(std::move(object_names)),
       dt_(config.sim.dt),
@@ -21,7 +22,12 @@ TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
   for (int j = 0; j < objects; ++j) {
     const EstimatorKind kind = j == destination ? config.estimator.destination
                                                 : config.estimator.obstacles;
-    tracks_.emplace_back(MakeEstimator(kind, config.estimator), config.track);
+    std::unique_ptr<Estimator> estimator =
+        MakeEstimator(kind, config.estimator);
+    if (const EstimatorWrapper& wrap = EstimatorWrapperForTesting(); wrap) {
+      estimator = wrap(std::move(estimator), run, j);
+    }
+    tracks_.emplace_back(std::move(estimator), config.track);
   }
   frozen_.assign(range_guesses_.size(), 0);
   updated_.assign(range_guesses_.size(), 0);
@@ -57,6 +63,13 @@ Status TrackBank::Step(long long k, const UavState& uav,
     } else {
       s = track.Initialize(uav, sighting->bearing, range_guesses_[Index(j)],
                            k < prerun_steps_);
+    }
+    // An estimator that reports success but holds NaN is caught here,
+    // before its estimate reaches guidance.
+    if (s.ok() && !track.Current(uav).allFinite()) {
+      s = Status::Error(FailureCode::kNonFinite,
+                        fmt::format("{}: estimate is not finite",
+                                    track.estimator().name()));
     }
     if (!s.ok()) {
       updated_[Index(j)] = 0;

@@ -6,6 +6,7 @@
 // smoothing window (Step 7.2), and what a numerical failure does
 // (sim.on_track_failure: fail the run, or freeze the track).
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,8 +22,9 @@ class TrackBank {
  public:
   // `range_guesses`: the prior range of each object at its first sighting
   // (eq 18); `object_names` label failures ("obstacle 1", "destination").
+  // `run` is only passed to the test seam (sim/estimator_fault_seam.h).
   TrackBank(const Config& config, std::vector<double> range_guesses,
-            std::vector<std::string> object_names);
+            std::vector<std::string> object_names, std::uint64_t run = 0);
 
   // Step k at UAV state `uav`: the measurement update with this step's
   // bearings (Steps 4.5-4.7; a first bearing initialises the track), then

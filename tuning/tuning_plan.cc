@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "sim/config_io.h"
+#include "sim/memory_estimate.h"
 
 namespace avoidlab {
 
@@ -76,6 +77,12 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
     return Status::Error("tuning.search_settings: " + s.reason());
   }
 
+  // The validation re-evaluates the baseline and the best point.
+  Config validation = config;
+  validation.monte_carlo.runs = t.validation_runs;
+  if (Status s = CheckMemory(validation, 2); !s.ok()) {
+    return Status::Error("tuning.validation_runs: " + s.reason());
+  }
   if (t.validation_seed == config.monte_carlo.seed) {
     return Status::Error(fmt::format(
         "tuning.validation_seed = {} equals monte_carlo.seed: the validation "
