@@ -1,10 +1,101 @@
 // avoidlab: the command line of the framework. See README.md.
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "apps/commands.h"
+#include "apps/flag_parsing.h"
 #include "apps/shared_flags.h"
+#include "sim/config_io.h"
+
+namespace {
+
+using avoidlab::Status;
+
+// `--tables 2,3 --tables 4`: every item is 2, 3 or 4, spelt so.
+Status ParseTables(const std::vector<std::string>& lists,
+                   std::vector<int>& tables) {
+  constexpr std::string_view kExpected = "a comma-separated list of 2, 3, 4";
+  std::vector<int> parsed;
+  for (const std::string& list : lists) {
+    const std::string quoted = avoidlab::QuoteFlagText(list);
+    if (list.empty()) {
+      return Status::Error(
+          fmt::format("--tables '': empty value; expected {}", kExpected));
+    }
+    std::string_view rest = list;
+    while (true) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view item = rest.substr(0, comma);
+      if (item.empty()) {
+        return Status::Error(fmt::format("--tables {}: empty item; expected {}",
+                                         quoted, kExpected));
+      }
+      if (item != "2" && item != "3" && item != "4") {
+        return Status::Error(
+            fmt::format("--tables {}: {} is not one of 2, 3, 4", quoted,
+                        avoidlab::QuoteFlagText(item)));
+      }
+      parsed.push_back(item[0] - '0');
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
+  }
+  tables = parsed;
+  return Status::Ok();
+}
+
+// `avoidlab bogus`: CLI11 would only say that a subcommand is required.
+Status CheckSubcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return Status::Ok();  // "A subcommand is required"
+  const std::string_view first = argv[1];
+  if (!first.empty() && first.front() == '-') return Status::Ok();
+  std::string names;
+  for (const CLI::App* sub :
+       app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->check_name(std::string(first))) return Status::Ok();
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return Status::Error(fmt::format("unknown subcommand {}; expected one of: {}",
+                                   avoidlab::QuoteFlagText(first), names));
+}
+
+// "--out=" as "--out ''": CLI11 would take the next argument as the value
+// ("--config= --quiet" reads a file named --quiet). Only options that take
+// a value are split; anything else is left to CLI11.
+std::vector<std::string> SplitEmptyValues(const CLI::App& app, int argc,
+                                          char** argv) {
+  std::vector<std::string> args;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool empty_value = i > 0 && arg.size() > 3 && arg.starts_with("--") &&
+                             arg.find('=') == arg.size() - 1;
+    bool takes_value = false;
+    if (empty_value) {
+      const std::string name = arg.substr(0, arg.size() - 1);
+      for (const CLI::App* sub :
+           app.get_subcommands([](const CLI::App*) { return true; })) {
+        const CLI::Option* option = sub->get_option_no_throw(name);
+        if (option && option->get_expected_min() > 0) takes_value = true;
+      }
+    }
+    if (takes_value) {
+      args.push_back(arg.substr(0, arg.size() - 1));
+      args.emplace_back();
+    } else {
+      args.push_back(arg);
+    }
+  }
+  return args;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace avoidlab;
@@ -13,6 +104,8 @@ int main(int argc, char** argv) {
       "(Padhi & Gupta 2012) - estimators, guidance, Monte Carlo."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "avoidlab " AVOIDLAB_VERSION);
+  // Before the subcommands, which copy it: "avoidlab: error: ..." (exit 2).
+  app.failure_message(FlagErrorMessage);
 
   SharedFlags run_shared, mc_shared, reproduce_shared, tune_shared,
       compare_shared, config_shared;
@@ -25,8 +118,11 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand(
       "run", "One closed-loop episode with a per-step trace (trace.csv)");
   AddSharedFlags(run, run_shared);
-  run->add_option("--run-index", run_flags.run_index,
-                  "Which run of the seed to fly (same as run i of `mc`)");
+  // Any run of the seed: the streams take the index as an unsigned 64-bit
+  // counter, so every long long >= 0 names a distinct episode.
+  AddIntegerOption(run, "--run-index", run_flags.run_index, 0,
+                   std::numeric_limits<long long>::max(), "",
+                   "Which run of the seed to fly (same as run i of `mc`)");
 
   CLI::App* mc = app.add_subcommand("mc", "Monte Carlo study of the config");
   AddSharedFlags(mc, mc_shared);
@@ -35,10 +131,14 @@ int main(int argc, char** argv) {
       "reproduce",
       "The paper's Tables 2-4 (DGG and NGG), measured beside published");
   AddSharedFlags(reproduce, reproduce_shared);
-  reproduce
-      ->add_option("--tables", reproduce_flags.tables,
-                   "Which tables (2, 3, 4; default all)")
-      ->delimiter(',');
+  reproduce->add_option_function<std::vector<std::string>>(
+      "--tables",
+      [&reproduce_flags](const std::vector<std::string>& lists) {
+        if (Status s = ParseTables(lists, reproduce_flags.tables); !s.ok()) {
+          throw CLI::ValidationError(s.reason());
+        }
+      },
+      "Which tables (2, 3, 4, comma-separated; default all)");
 
   CLI::App* tune = app.add_subcommand(
       "tune",
@@ -47,9 +147,9 @@ int main(int argc, char** argv) {
   AddSharedFlags(tune, tune_shared);
   tune->add_flag("--list", tune_flags.list,
                  "Print the tunable parameters of the config and exit");
-  tune->add_option("--resume", tune_flags.resume,
-                   "Continue the interrupted study in DIR (same --config, "
-                   "--overlay and --set)");
+  AddTextOption(tune, "--resume", tune_flags.resume, "a directory",
+                "Continue the interrupted study in DIR (same --config, "
+                "--overlay and --set)");
 
   CLI::App* compare = app.add_subcommand(
       "compare",
@@ -78,8 +178,16 @@ int main(int argc, char** argv) {
   CLI::App* estimators =
       app.add_subcommand("estimators", "List the estimators and their options");
 
+  if (Status s = CheckSubcommand(app, argc, argv); !s.ok()) {
+    std::cerr << "avoidlab: error: " << s.reason()
+              << "\nRun with --help for more information.\n";
+    return kExitBadInput;
+  }
+  const std::vector<std::string> args = SplitEmptyValues(app, argc, argv);
+  std::vector<const char*> arg_pointers;
+  for (const std::string& arg : args) arg_pointers.push_back(arg.c_str());
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(arg_pointers.size()), arg_pointers.data());
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
@@ -93,6 +201,13 @@ int main(int argc, char** argv) {
     }
     if (*tune) return TuneCommand(tune_shared, tune_flags, invocation);
     if (*compare) {
+      // The comparison plan parses its --config itself: the same limits on
+      // the file first (sim/config_io.h).
+      if (!compare_shared.config_file.empty()) {
+        if (Status s = CheckConfigFile(compare_shared.config_file); !s.ok()) {
+          return BadInput(s);
+        }
+      }
       return CompareCommand(compare_shared, compare_flags, invocation);
     }
     if (*config) return ConfigCommand(config_shared, config_flags);

@@ -3,33 +3,169 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 
+#include "apps/flag_parsing.h"
 #include "sim/config_io.h"
 
 namespace avoidlab {
 
+namespace {
+
+// Finds one integer field by its key path.
+class IntegerRangeFinder final : public FieldVisitor {
+ public:
+  explicit IntegerRangeFinder(std::string_view key) : key_(key) {}
+
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
+    path_ += std::string(name) + ".";
+    fields(*this);
+    path_.resize(path_.size() - name.size() - 1);
+  }
+  void Integer(const IntegerField& field, long long&) override {
+    if (path_ + std::string(field.name) == key_) range_ = {field.lo, field.hi};
+  }
+  void Real(const RealField&, double&) override {}
+  void Boolean(const BooleanField&, bool&) override {}
+  void Choice(const ChoiceField&, int&) override {}
+  void Text(const TextField&, std::string&) override {}
+  void TextList(const TextListField&, std::vector<std::string>&) override {}
+  void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
+
+  const std::optional<IntegerRange>& range() const { return range_; }
+
+ private:
+  std::string key_;
+  std::string path_;
+  std::optional<IntegerRange> range_;
+};
+
+// A refused flag value: CLI11 stops parsing and main prints the message.
+[[noreturn]] void Refuse(const Status& s) {
+  throw CLI::ValidationError(s.reason());
+}
+
+// A repeatable option (one value each time), every value non-empty.
+void AddTextListOption(CLI::App* sub, const std::string& name,
+                       std::vector<std::string>& target,
+                       const std::string& expected,
+                       const std::string& description) {
+  sub->add_option_function<std::vector<std::string>>(
+         name,
+         [&target, name, expected](const std::vector<std::string>& texts) {
+           for (const std::string& text : texts) {
+             if (Status s = RequireNonEmptyFlag(name, text, expected);
+                 !s.ok()) {
+               Refuse(s);
+             }
+           }
+           target = texts;
+         },
+         description)
+      ->allow_extra_args(false);
+}
+
+std::string EstimatorChoices() {
+  for (const ConfigKey& k : ListConfigKeys(Config{})) {
+    if (k.key == "estimator.obstacles") return k.allowed;
+  }
+  return "an estimator name";
+}
+
+}  // namespace
+
+IntegerRange IntegerKeyRange(std::string_view key) {
+  Config defaults;
+  IntegerRangeFinder finder(key);
+  defaults.DescribeFields(finder);
+  if (!finder.range()) {
+    throw std::logic_error(fmt::format("no integer config key '{}'", key));
+  }
+  return *finder.range();
+}
+
+CLI::Option* AddIntegerOption(CLI::App* sub, const std::string& name,
+                              long long& target, long long lo, long long hi,
+                              std::string_view key,
+                              const std::string& description) {
+  return sub
+      ->add_option_function<std::string>(
+          name,
+          [&target, name, lo, hi,
+           key = std::string(key)](const std::string& text) {
+            if (Status s = ParseIntegerFlag(name, text, lo, hi, key, target);
+                !s.ok()) {
+              Refuse(s);
+            }
+          },
+          description)
+      ->type_name("INT");
+}
+
+CLI::Option* AddTextOption(CLI::App* sub, const std::string& name,
+                           std::string& target, const std::string& expected,
+                           const std::string& description) {
+  return sub->add_option_function<std::string>(
+      name,
+      [&target, name, expected](const std::string& text) {
+        if (Status s = RequireNonEmptyFlag(name, text, expected); !s.ok()) {
+          Refuse(s);
+        }
+        target = text;
+      },
+      description);
+}
+
+std::string FlagErrorMessage(const CLI::App*, const CLI::Error& e) {
+  std::string message = fmt::format("avoidlab: error: {}\n", e.what());
+  // A refused value says what is expected; CLI11's own errors get a hint.
+  if (e.get_name() != "ValidationError") {
+    message += "Run with --help for more information.\n";
+  }
+  return message;
+}
+
 void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
   flags.app = sub;
-  sub->add_option("--config", flags.config_file,
-                  "TOML config file (default: the built-in paper setup)");
-  sub->add_option("--overlay", flags.overlays,
-                  "TOML overlay applied after --config (repeatable, in order)")
-      ->allow_extra_args(false);
-  sub->add_option("--set", flags.sets,
-                  "Override one key: --set key.path=value (repeatable)")
-      ->allow_extra_args(false);
-  sub->add_option("--estimator", flags.estimator,
-                  "Estimator of every track: spherical_ekf | cartesian_ekf | "
-                  "batch_smoother (estimator.obstacles and "
-                  "estimator.destination)");
-  sub->add_option("--runs", flags.runs, "Monte Carlo runs (monte_carlo.runs)");
-  sub->add_option("--seed", flags.seed,
-                  "Seed of all random streams "
-                  "(monte_carlo.seed)");
-  sub->add_option("--threads", flags.threads,
-                  "Worker threads, 0 = all cores (monte_carlo.threads)");
-  sub->add_option("--out", flags.out,
-                  "Output directory (default: results/<command>)");
+  AddTextOption(sub, "--config", flags.config_file, "a TOML config file",
+                "TOML config file (default: the built-in paper setup)");
+  AddTextListOption(sub, "--overlay", flags.overlays, "a TOML config file",
+                    "TOML overlay applied after --config (repeatable, in "
+                    "order)");
+  AddTextListOption(sub, "--set", flags.sets, "key.path=value",
+                    "Override one key: --set key.path=value (repeatable)");
+  AddTextOption(sub, "--estimator", flags.estimator,
+                "one of " + EstimatorChoices(),
+                "Estimator of every track: spherical_ekf | cartesian_ekf | "
+                "batch_smoother (estimator.obstacles and "
+                "estimator.destination)");
+  const IntegerRange runs = IntegerKeyRange("monte_carlo.runs");
+  AddIntegerOption(sub, "--runs", flags.runs, runs.lo, runs.hi,
+                   "monte_carlo.runs", "Monte Carlo runs (monte_carlo.runs)");
+  const IntegerRange seed = IntegerKeyRange("monte_carlo.seed");
+  AddIntegerOption(sub, "--seed", flags.seed, seed.lo, seed.hi,
+                   "monte_carlo.seed",
+                   "Seed of all random streams (monte_carlo.seed)");
+  const IntegerRange threads = IntegerKeyRange("monte_carlo.threads");
+  sub->add_option_function<std::string>(
+         "--threads",
+         [&flags, threads](const std::string& text) {
+           long long n = 0;
+           if (Status s =
+                   ParseIntegerFlag("--threads", text, threads.lo, threads.hi,
+                                    "monte_carlo.threads", n);
+               !s.ok()) {
+             Refuse(s);
+           }
+           flags.threads = static_cast<int>(n);  // within the field's int range
+         },
+         "Worker threads, 0 = all cores (monte_carlo.threads)")
+      ->type_name("INT");
+  AddTextOption(sub, "--out", flags.out, "a directory",
+                "Output directory (default: results/<command>)");
   sub->add_flag("--quiet", flags.quiet, "No progress line on stderr");
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/status.h"
@@ -36,7 +37,34 @@ struct SharedFlags {
   CLI::App* app = nullptr;  // the subcommand these flags belong to
 };
 
+// Every value is checked when CLI11 parses it (apps/flag_parsing.h): an
+// empty --config, --overlay, --estimator or --out, and a --runs, --seed or
+// --threads that is not a decimal integer in the range of its config key
+// (monte_carlo.runs, .seed, .threads, read from the field declarations) are
+// refused with a message quoting the text given (exit 2).
 void AddSharedFlags(CLI::App* subcommand, SharedFlags& flags);
+
+// An option holding a decimal integer in [lo, hi] (ParseIntegerFlag);
+// `key` names the config key it sets, "" for none.
+CLI::Option* AddIntegerOption(CLI::App* subcommand, const std::string& name,
+                              long long& target, long long lo, long long hi,
+                              std::string_view key,
+                              const std::string& description);
+// An option holding a non-empty text; `expected` says what it takes ("a
+// directory") in the message for an empty one.
+CLI::Option* AddTextOption(CLI::App* subcommand, const std::string& name,
+                           std::string& target, const std::string& expected,
+                           const std::string& description);
+// The allowed range of an integer config key ("monte_carlo.runs"), from its
+// field declaration.
+struct IntegerRange {
+  long long lo;
+  long long hi;
+};
+IntegerRange IntegerKeyRange(std::string_view key);
+
+// How a command-line parse error is printed: "avoidlab: error: ...".
+std::string FlagErrorMessage(const CLI::App* app, const CLI::Error& e);
 
 // Print "avoidlab: error: ..." (bad input, exit 2) or "avoidlab: failed:
 // ..." (exit 1) and return the exit status.

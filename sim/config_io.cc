@@ -1,15 +1,18 @@
 #include "sim/config_io.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
+#include <system_error>
 
 #include "sim/toml_type_name.h"
 
@@ -36,8 +39,11 @@ std::string JoinChoices(std::span<const std::string_view> choices) {
 // the rest of the table can be checked for unknown keys afterwards.
 class TomlReadVisitor final : public FieldVisitor {
  public:
-  TomlReadVisitor(const toml::table& root, std::string_view source)
-      : current_(&root), source_(source) {}
+  // `with_lines`: messages are "SOURCE:LINE: ..." (a file) rather than
+  // "SOURCE: ..." (a one-line --set).
+  TomlReadVisitor(const toml::table& root, std::string_view source,
+                  bool with_lines)
+      : current_(&root), source_(source), with_lines_(with_lines) {}
 
   void Section(std::string_view name, std::string_view,
                const std::function<void(FieldVisitor&)>& fields,
@@ -217,9 +223,10 @@ class TomlReadVisitor final : public FieldVisitor {
   void Fail(const toml::node& node, std::string message) {
     if (!error_.ok()) return;
     const auto line = node.source().begin.line;
-    error_ = Status::Error(
-        line > 0 ? fmt::format("{}:{}: {}", source_, line, message)
-                 : fmt::format("{}: {}", source_, message));
+    error_ =
+        Status::Error(with_lines_ && line > 0
+                          ? fmt::format("{}:{}: {}", source_, line, message)
+                          : fmt::format("{}: {}", source_, message));
   }
 
   void ReadBounds(const toml::table& table, const std::string& field_key,
@@ -291,6 +298,7 @@ class TomlReadVisitor final : public FieldVisitor {
 
   const toml::table* current_;
   std::string source_;
+  bool with_lines_;
   std::vector<std::string> path_;
   std::set<std::string> known_;
   std::set<std::string> opaque_;  // keys whose sub-tables are data
@@ -298,9 +306,9 @@ class TomlReadVisitor final : public FieldVisitor {
 };
 
 Status ApplyTable(const toml::table& table, std::string_view source,
-                  Config& config) {
+                  bool with_lines, Config& config) {
   Config candidate = config;
-  TomlReadVisitor reader(table, source);
+  TomlReadVisitor reader(table, source, with_lines);
   candidate.DescribeFields(reader);
   reader.CheckUnknownKeys(table, "");
   if (!reader.error().ok()) return reader.error();
@@ -315,6 +323,15 @@ std::string TomlString(std::string_view s) {
     out += c;
   }
   return out + "\"";
+}
+
+// FormatReal, except that a negative zero is "-0.0": TOML reads "-0" as
+// the integer 0, which would lose the sign. Every other text FormatReal
+// gives reads back as the same double: the shortest round-trip digits, or
+// an integer below 1e16, which converts exactly.
+std::string TomlReal(double value) {
+  if (value == 0.0 && std::signbit(value)) return "-0.0";
+  return FormatReal(value);
 }
 
 std::string TomlStringList(const std::vector<std::string>& items) {
@@ -333,8 +350,8 @@ std::string TomlBounds(const BoundsOverrides& bounds) {
     auto add = [&inner](const std::string& item) {
       inner += (inner.empty() ? " " : ", ") + item;
     };
-    if (b.lo) add("lo = " + FormatReal(*b.lo));
-    if (b.hi) add("hi = " + FormatReal(*b.hi));
+    if (b.lo) add("lo = " + TomlReal(*b.lo));
+    if (b.hi) add("hi = " + TomlReal(*b.hi));
     if (b.scale) {
       add("scale = " +
           TomlString(kSearchScaleNames[static_cast<int>(*b.scale)]));
@@ -369,7 +386,7 @@ class FlatVisitor final : public FieldVisitor {
   void Real(const RealField& f, double& value) override {
     ConfigKey k{JoinKey(path_, f.name),
                 "real",
-                FormatReal(value),
+                TomlReal(value),
                 f.range.ToString(),
                 std::string(f.unit),
                 std::string(f.doc),
@@ -502,10 +519,186 @@ std::string LeafName(const std::string& key) {
   return key.substr(key.rfind('.') + 1);
 }
 
+// Index of the last byte of the string that opens at text[i] (a basic or
+// literal string, single- or multi-line); counts the newlines inside. An
+// unterminated single-line string ends before its newline (the parser
+// reports it), an unterminated multi-line one at the end of the text.
+std::size_t SkipString(std::string_view text, std::size_t i,
+                       std::size_t& line) {
+  const char quote = text[i];
+  const bool basic = quote == '"';
+  const bool multi =
+      i + 2 < text.size() && text[i + 1] == quote && text[i + 2] == quote;
+  std::size_t j = i + (multi ? 3 : 1);
+  while (j < text.size()) {
+    const char c = text[j];
+    if (c == '\n') {
+      if (!multi) return j - 1;
+      ++line;
+    } else if (basic && c == '\\' && j + 1 < text.size()) {
+      if (text[j + 1] == '\n') {  // a line-ending backslash
+        if (!multi) return j;
+        ++line;
+      }
+      ++j;  // the escaped byte
+    } else if (c == quote) {
+      if (!multi) return j;
+      std::size_t run = 1;
+      while (j + run < text.size() && text[j + run] == quote) ++run;
+      // Up to two quotes before the closing three belong to the content.
+      if (run >= 3) return j + std::min<std::size_t>(run, 5) - 1;
+      j += run - 1;
+    }
+    ++j;
+  }
+  return text.size() - 1;
+}
+
+struct LimitViolation {
+  std::size_t line;
+  std::string message;
+};
+
+// The scan behind CheckTomlLimits. It follows only what decides where keys
+// are: strings and comments are skipped; a key is read at the start of a
+// top-level line, after a table header's '[' and after '{' or ',' in an
+// inline table, and ends at '='. Any '[' or '{' counts toward the nesting,
+// valid TOML or not, so whatever the parser builds is within the limits.
+std::optional<LimitViolation> ScanTomlLimits(std::string_view text) {
+  std::size_t line = 1;
+  // '[' an array, '{' an inline table, 'h' the bracket of a table header.
+  std::vector<char> open;
+  bool in_key = true;
+  int parts = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    switch (c) {
+      case '\n':
+        ++line;
+        while (!open.empty() && open.back() == 'h') open.pop_back();
+        if (open.empty()) {
+          in_key = true;
+          parts = 1;
+        }
+        break;
+      case '#':
+        while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        break;
+      case '"':
+      case '\'':
+        i = SkipString(text, i, line);
+        break;
+      case '[':
+      case '{': {
+        const bool header =
+            c == '[' && in_key && (open.empty() || open.back() == 'h');
+        open.push_back(header ? 'h' : c);
+        if (open.size() > static_cast<std::size_t>(kMaxTomlNesting)) {
+          return LimitViolation{
+              line, fmt::format("arrays and inline tables nested more than "
+                                "{} deep (the limit is {})",
+                                kMaxTomlNesting, kMaxTomlNesting)};
+        }
+        in_key = c == '{' || header;
+        parts = 1;
+        break;
+      }
+      case ']':
+      case '}':
+        if (!open.empty()) open.pop_back();
+        in_key = false;
+        break;
+      case ',':
+        if (!open.empty() && open.back() == '{') {
+          in_key = true;
+          parts = 1;
+        }
+        break;
+      case '.':
+        if (in_key && ++parts > kMaxTomlKeyParts) {
+          return LimitViolation{
+              line, fmt::format("a dotted key or table header with more "
+                                "than {} parts (the limit is {})",
+                                kMaxTomlKeyParts, kMaxTomlKeyParts)};
+        }
+        break;
+      case '=':
+        in_key = false;
+        break;
+      default:
+        break;
+    }
+  }
+  return std::nullopt;
+}
+
+// "a directory", "a FIFO", ...: what a path that is not a regular file is.
+std::string_view FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
+}
+
+std::string ErrnoText(int error) {
+  return std::error_code(error, std::generic_category()).message();
+}
+
+Status NotRegular(const std::string& path, mode_t mode) {
+  return Status::Error(
+      fmt::format("{}: not a regular file ({})", path, FileKind(mode)));
+}
+
+Status TooLarge(const std::string& path, std::string_view size) {
+  return Status::Error(
+      fmt::format("{}: {} bytes; a config file may have at most {} bytes "
+                  "(4 MiB)",
+                  path, size, kMaxConfigFileBytes));
+}
+static_assert(kMaxConfigFileBytes == 4 * 1024 * 1024, "the message says 4 MiB");
+
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd) : fd_(fd) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
+
+// "--set KEY=VALUE", cut when it is too long to repeat in every message.
+std::string SettingSource(std::string_view assignment) {
+  constexpr std::size_t kMax = 160;
+  constexpr std::size_t kCut = 120;
+  if (assignment.size() <= kMax) return fmt::format("--set {}", assignment);
+  std::size_t cut = kCut;
+  while (cut > 0 &&
+         (static_cast<unsigned char>(assignment[cut]) & 0xC0) == 0x80) {
+    --cut;
+  }
+  return fmt::format("--set {}... ({} bytes)", assignment.substr(0, cut),
+                     assignment.size());
+}
+
 }  // namespace
+
+Status CheckTomlLimits(std::string_view text, std::string_view source) {
+  if (const auto v = ScanTomlLimits(text)) {
+    return Status::Error(fmt::format("{}:{}: {}", source, v->line, v->message));
+  }
+  return Status::Ok();
+}
 
 Status ApplyTomlText(std::string_view text, std::string_view source,
                      Config& config) {
+  if (Status s = CheckTomlLimits(text, source); !s.ok()) return s;
   toml::table table;
   try {
     table = toml::parse(text, source);
@@ -513,21 +706,72 @@ Status ApplyTomlText(std::string_view text, std::string_view source,
     return Status::Error(fmt::format("{}:{}: TOML syntax error: {}", source,
                                      e.source().begin.line, e.description()));
   }
-  return ApplyTable(table, source, config);
+  return ApplyTable(table, source, /*with_lines=*/true, config);
+}
+
+Status ReadConfigFile(const std::string& path, std::string& text) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    return Status::Error(fmt::format("{}: cannot open config file ({})", path,
+                                     ErrnoText(errno)));
+  }
+  if (!S_ISREG(info.st_mode)) return NotRegular(path, info.st_mode);
+  if (static_cast<unsigned long long>(info.st_size) > kMaxConfigFileBytes) {
+    return TooLarge(path, std::to_string(info.st_size));
+  }
+  // O_NONBLOCK: should the path have become a FIFO since the stat, opening
+  // it does not wait for a writer, and the fstat below refuses it.
+  FileDescriptor fd(
+      ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK));
+  if (fd.get() < 0) {
+    return Status::Error(fmt::format("{}: cannot open config file ({})", path,
+                                     ErrnoText(errno)));
+  }
+  if (::fstat(fd.get(), &info) != 0) {
+    return Status::Error(fmt::format("{}: cannot read config file ({})", path,
+                                     ErrnoText(errno)));
+  }
+  if (!S_ISREG(info.st_mode)) return NotRegular(path, info.st_mode);
+  // At most one byte past the limit: a file that grew is still refused.
+  std::string buffer;
+  constexpr std::size_t kChunk = 64 * 1024;
+  while (buffer.size() <= kMaxConfigFileBytes) {
+    const std::size_t old_size = buffer.size();
+    const std::size_t want =
+        std::min(kChunk, kMaxConfigFileBytes + 1 - old_size);
+    buffer.resize(old_size + want);
+    const ssize_t got = ::read(fd.get(), buffer.data() + old_size, want);
+    if (got < 0) {
+      buffer.resize(old_size);
+      if (errno == EINTR) continue;
+      return Status::Error(fmt::format("{}: cannot read config file ({})", path,
+                                       ErrnoText(errno)));
+    }
+    buffer.resize(old_size + static_cast<std::size_t>(got));
+    if (got == 0) break;
+  }
+  if (buffer.size() > kMaxConfigFileBytes) {
+    return TooLarge(path, fmt::format("more than {}", kMaxConfigFileBytes));
+  }
+  text = std::move(buffer);
+  return Status::Ok();
+}
+
+Status CheckConfigFile(const std::string& path) {
+  std::string text;
+  if (Status s = ReadConfigFile(path, text); !s.ok()) return s;
+  return CheckTomlLimits(text, path);
 }
 
 Status ApplyTomlFile(const std::string& path, Config& config) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return Status::Error(fmt::format("{}: cannot open config file", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ApplyTomlText(buffer.str(), path, config);
+  std::string text;
+  if (Status s = ReadConfigFile(path, text); !s.ok()) return s;
+  return ApplyTomlText(text, path, config);
 }
 
 Status ApplySetting(std::string_view assignment, Config& config) {
   const auto eq = assignment.find('=');
-  const std::string source = fmt::format("--set {}", assignment);
+  const std::string source = SettingSource(assignment);
   if (eq == std::string_view::npos || eq == 0) {
     return Status::Error(fmt::format("{}: expected key.path=value", source));
   }
@@ -536,12 +780,23 @@ Status ApplySetting(std::string_view assignment, Config& config) {
   for (char c : key) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
           c == '.')) {
-      return Status::Error(fmt::format("{}: invalid key '{}'", source, key));
+      return Status::Error(fmt::format(
+          "{}: invalid key{}", source,
+          key.size() <= 160 ? fmt::format(" '{}'", key) : std::string()));
     }
+  }
+  if (std::count(key.begin(), key.end(), '.') >= kMaxTomlKeyParts) {
+    return Status::Error(
+        fmt::format("{}: a key with more than {} parts (the limit is {})",
+                    source, kMaxTomlKeyParts, kMaxTomlKeyParts));
+  }
+  const std::string text = key + " = " + value;
+  if (const auto v = ScanTomlLimits(text)) {
+    return Status::Error(fmt::format("{}: {}", source, v->message));
   }
   toml::table table;
   try {
-    table = toml::parse(key + " = " + value, source);
+    table = toml::parse(text, source);
   } catch (const toml::parse_error&) {
     // A bare word is taken as a string: --set guidance.law=ngg.
     try {
@@ -551,7 +806,7 @@ Status ApplySetting(std::string_view assignment, Config& config) {
           fmt::format("{}: cannot parse value: {}", source, e.description()));
     }
   }
-  return ApplyTable(table, source, config);
+  return ApplyTable(table, source, /*with_lines=*/false, config);
 }
 
 std::string DumpConfigToml(const Config& config) {
