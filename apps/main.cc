@@ -164,6 +164,20 @@ int main(int argc, char** argv) {
   mc->add_flag("--plots", mc_shared.plots,
                "Closest-approach histogram (and with metrics.enabled the "
                "ANEES/ANIS and RMSE-vs-CRLB plots) in DIR/plots");
+  // The --out policy (README "Output directories") and resumption.
+  for (auto [sub, shared] : {std::pair{run, &run_shared},
+                             {mc, &mc_shared},
+                             {reproduce, &reproduce_shared},
+                             {compare, &compare_shared}}) {
+    sub->add_flag("--force", shared->force,
+                  "Write into a non-empty --out that is not an output of "
+                  "this command (its own files there are replaced)");
+  }
+  AddTextOption(mc, "--resume", mc_shared.resume, "a directory",
+                "Continue the interrupted study in DIR: only its missing runs "
+                "are run (same --config, --overlay, --set, --runs, --seed)");
+  AddTextOption(reproduce, "--resume", reproduce_shared.resume, "a directory",
+                "Continue the interrupted reproduction in DIR (same flags)");
 
   CLI::App* config = app.add_subcommand(
       "config", "Print the resolved config (--dump, default) or the keys");

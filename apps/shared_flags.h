@@ -34,6 +34,8 @@ struct SharedFlags {
   std::string out;
   bool quiet = false;
   bool plots = false;       // --plots (run, mc, compare)
+  bool force = false;       // --force: write into any --out (see PrepareOut)
+  std::string resume;       // --resume DIR (mc, reproduce)
   CLI::App* app = nullptr;  // the subcommand these flags belong to
 };
 
