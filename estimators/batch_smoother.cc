@@ -2,12 +2,15 @@
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -32,9 +35,11 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
           "machine: keep 0 for reproducible studies."},
          max_solve_time);
   IntegerMember(v,
-                {"window", 0, 100000000,
+                {"window", 0, 100000,
                  "Sliding window: residuals of the last window bearings only "
-                 "(0 = all bearings; the buffer then grows with the flight)."},
+                 "(0 = all bearings; the buffer then grows with the flight). "
+                 "The window is allocated when the track starts, about 0.5 kB "
+                 "per bearing."},
                 window);
   v.Boolean({"marginal_prior",
              "Fold each bearing that leaves the window into a Gaussian prior "
@@ -89,6 +94,29 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kMinInverseRange = 1e-8;  // 1 / m
 // Relative sigma change below which another weight-refresh pass is skipped.
 constexpr double kWeightRefreshTolerance = 1e-3;
+
+// Ceres logs through glog (Debian's libceres links libgoogle-glog), and
+// part of it ignores Solver::Options::logging_type = SILENT: WARNING for a
+// non-finite residual or Jacobian (residual_block.cc, "Error in evaluating
+// the ResidualBlock", some 30 lines each; e.g. estimator.m0 = 1e-300), and
+// ERROR for every solve that fails (trust_region_minimizer.cc,
+// "Terminating: ...") and inside a failing line search (polynomial.cc; e.g.
+// at speeds of 1e150 m/s). The smoother reads the outcome from
+// Solver::Summary and handles it itself (a retry, a counted non-converged
+// solve, or a Status with Ceres' message), so these lines add nothing, come
+// once per solve and break --quiet. Only FATAL (which aborts) still prints,
+// unless GLOG_minloglevel is set in the environment (GLOG_minloglevel=0
+// shows everything again). Once per process, before the first solve of any
+// thread: each thread constructs its smoother, and so passes this
+// call_once, before it calls Ceres.
+void QuietCeresLogging() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("GLOG_minloglevel") == nullptr) {
+      FLAGS_minloglevel = google::GLOG_FATAL;
+    }
+  });
+}
 
 // One stored bearing: the UAV position it was taken from, the measured
 // angles and 1 / sigma_k, frozen for the duration of a solve.
@@ -277,6 +305,7 @@ struct BatchSmoother::Impl {
 
 BatchSmoother::Impl::Impl(const EstimatorOptions& o)
     : options(o), window(std::max(0, o.smoother.window)) {
+  QuietCeresLogging();
   BatchSmootherOptions& s = options.smoother;
   s.cadence = std::max(1, s.cadence);
   s.weight_refresh = std::max(1, s.weight_refresh);

@@ -20,6 +20,28 @@ std::string CsvQuote(const std::string& s) {
   return out + "\"";
 }
 
+// A run that ended in an exception measured nothing: monte_carlo.cc fills
+// its quantities with NaN or leaves them 0.
+bool Measured(const EpisodeResult& r) {
+  return !(r.status == RunStatus::kFailed &&
+           r.failure_code == FailureCode::kException);
+}
+
+// A quantity of the true trajectory, which every measured run has: written
+// as computed, so a nan or inf here really came out of the arithmetic.
+std::string Measurement(bool measured, double v) {
+  return measured ? FormatReal(v) : std::string();
+}
+
+// A quantity of an estimate, which may not exist: NaN marks "does not
+// exist" (no re-initialisation after a pre-run, no estimate at the closest
+// approach) and is an empty cell. Such a value is never a computed NaN:
+// it is computed only from finite estimates (the track bank fails a track
+// whose estimate is not finite) and from true ranges far from zero.
+std::string EstimateQuantity(bool measured, double v) {
+  return measured && !std::isnan(v) ? FormatReal(v) : std::string();
+}
+
 }  // namespace
 
 std::string RunsCsvHeader(int obstacles, bool with_metrics) {
@@ -40,29 +62,34 @@ std::string RunsCsvHeader(int obstacles, bool with_metrics) {
   }
   for (int b = 1; b <= kBandCount; ++b) h += fmt::format(",S{}_all", b);
   h += ",saturated_steps,track_failures,reason,track_failure_reason";
+  h += ",failure_code";
   if (with_metrics) {
-    h += ",failure_code";
     for (const std::string& name : RunMetricNames(obstacles)) h += "," + name;
   }
   return h + "\n";
 }
 
 std::string RunsCsvRow(const EpisodeResult& r, bool with_metrics) {
-  std::string row = fmt::format(
-      "{},{},{},{},{}", r.run, kRunStatusNames[static_cast<int>(r.status)],
-      FormatReal(r.final_time), r.steps, FormatReal(r.destination_miss));
+  // Empty cells for what does not exist; steps and the counts stay integers
+  // (0 in a run that ended in an exception).
+  const bool measured = Measured(r);
+  std::string row = fmt::format("{},{},{},{},{}", r.run,
+                                kRunStatusNames[static_cast<int>(r.status)],
+                                Measurement(measured, r.final_time), r.steps,
+                                Measurement(measured, r.destination_miss));
   for (const ObstacleOutcome& o : r.obstacles) {
-    row += fmt::format(",{},{},{},{},{}", FormatReal(o.closest_approach),
-                       FormatReal(o.closest_approach / o.safety_radius),
-                       FormatReal(o.time_of_closest_approach),
-                       FormatReal(o.estimate_error_at_closest),
-                       FormatReal(o.range_error_at_closest));
+    row += fmt::format(
+        ",{},{},{},{},{}", Measurement(measured, o.closest_approach),
+        Measurement(measured, o.closest_approach / o.safety_radius),
+        Measurement(measured, o.time_of_closest_approach),
+        EstimateQuantity(measured, o.estimate_error_at_closest),
+        EstimateQuantity(measured, o.range_error_at_closest));
   }
   const std::size_t objects = r.obstacles.size() + 1;
   for (std::size_t j = 0; j < objects; ++j) {
     row += ",";
     if (j < r.prerun_range_error.size())
-      row += FormatReal(r.prerun_range_error[j]);
+      row += EstimateQuantity(measured, r.prerun_range_error[j]);
   }
   for (std::size_t i = 0; i < r.obstacles.size(); ++i) {
     for (int b = 1; b <= kBandCount; ++b) {
@@ -75,11 +102,11 @@ std::string RunsCsvRow(const EpisodeResult& r, bool with_metrics) {
       ",{},{},{},{}", r.saturated_steps, r.track_failures,
       r.reason.empty() ? "" : CsvQuote(r.reason),
       r.track_failure_reason.empty() ? "" : CsvQuote(r.track_failure_reason));
+  row += ",";
+  if (r.status == RunStatus::kFailed) {
+    row += kFailureCodeNames[static_cast<std::size_t>(r.failure_code)];
+  }
   if (with_metrics) {
-    row += ",";
-    if (r.status == RunStatus::kFailed) {
-      row += kFailureCodeNames[static_cast<std::size_t>(r.failure_code)];
-    }
     // A run without metrics (an exception) writes empty cells.
     const std::size_t columns =
         RunMetricNames(static_cast<int>(r.obstacles.size())).size();

@@ -2,7 +2,9 @@
 
 // runs.csv: one row per run, every per-run metric, and the failure reason.
 // Numbers are printed in their shortest round-trip form, so the file is
-// byte-identical whenever the results are bit-identical.
+// byte-identical whenever the results are bit-identical. A value that does
+// not exist is an empty cell; nan or inf only where the arithmetic produced
+// one (README.md, `runs.csv`, says which column is which).
 
 #include <string>
 

@@ -2,6 +2,19 @@
 # The closed-loop numbers must not move: every invocation listed in
 # tests/data/golden_runs/commands.txt gives a runs.csv byte-identical to the
 # recorded one (on 2 threads; determinism.sh covers the thread count).
+#
+# The recorded files were edited once, mechanically and never regenerated,
+# when runs.csv started writing a value that does not exist as an empty cell
+# instead of nan (README: runs.csv): only truth_belief.csv had such cells
+# (its prerun_range_err_* columns: no tracks run with sim.belief = truth),
+# and they were emptied by
+#   sed -E -i ':a; s/(^|,)nan(,|$)/\1\2/g; ta' tests/data/golden_runs/*.csv
+# The rerun output was then checked equal to the edited files, so every
+# closed-loop number is still the recorded one. A second mechanical edit
+# followed when every runs.csv gained its failure_code column: each file
+# was checked to be the previous one with exactly ",failure_code" appended
+# to the header and ",<code>" to each row (empty unless the run failed, a
+# known code if it did), then replaced by the rerun output.
 set -eu
 bin="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"

@@ -34,4 +34,45 @@ check "reproduce prints Table 2 with the published 51.3" grep -q "51.3" "$tmp/re
 check "reproduce writes tables.txt" test -s "$tmp/rep/tables.txt"
 check "reproduce writes one folder per study" test -s "$tmp/rep/table2_ngg/runs.csv"
 check "--help exits 0" "$bin" --help >/dev/null
+
+# Output hygiene (README: runs.csv, trace.csv): a value that does not exist
+# is an empty cell, so no cell of a successful run is nan or inf; JSON has
+# null, never NaN; and under --quiet nothing but avoidlab's own lines
+# reaches stderr, even where Ceres (glog) complains in the batch smoother.
+ok_rows_finite() {  # ok_rows_finite runs.csv: no nan/inf cell in an ok row
+  [[ -s "$1" ]] && ! awk -F, 'NR > 1 && $2 == "ok"' "$1" |
+    grep -qiE '(^|,)-?(nan|inf)(,|$)'
+}
+json_strict() {  # json_strict FILE: parses without NaN or Infinity
+  python3 -c "import json,sys
+def bad(c): raise ValueError(c)
+json.load(open(sys.argv[1]), parse_constant=bad)" "$1"
+}
+only_own_stderr() {  # only_own_stderr FILE: every stderr line is avoidlab's
+  ! grep -qv '^avoidlab' "$1"
+}
+hyg=0
+while read -r name args; do
+  hyg=$((hyg + 1))
+  # shellcheck disable=SC2086
+  "$bin" mc $args --seed 7 --quiet --out "$tmp/hyg$hyg" >/dev/null 2>"$tmp/hyg$hyg.err" || true
+  check "$name: ok rows of runs.csv have no nan" ok_rows_finite "$tmp/hyg$hyg/runs.csv"
+  check "$name: summary.json has no NaN" json_strict "$tmp/hyg$hyg/summary.json"
+  check "$name: nothing else on stderr under --quiet" only_own_stderr "$tmp/hyg$hyg.err"
+done <<'EOF_CONFIGS'
+truth-belief --runs 6 --set sim.belief=truth
+no-prerun --runs 6 --set track.prerun_duration=0
+metrics --runs 6 --set metrics.enabled=true --set track.prerun_duration=0
+smoother-two-obstacles --runs 6 --estimator batch_smoother --set scenario.obstacles=2 --set track.prerun_duration=0
+smoother-ceres-warnings --runs 4 --estimator batch_smoother --set estimator.m0=1e-300
+smoother-ceres-errors --runs 4 --estimator batch_smoother --set scenario.speed_u_min=1e150 --set scenario.speed_u_max=1e151
+EOF_CONFIGS
+check "metrics: series and timing CSVs have no nan" \
+  bash -c '! grep -qiE "(^|,)-?(nan|inf)(,|$)" "$1"/series_*.csv "$1"/timing.csv' _ "$tmp/hyg3"
+check "run: trace.csv has no nan" \
+  bash -c '! grep -qiE "(^|,)-?(nan|inf)(,|$)" "$1"' _ "$tmp/run/trace.csv"
+check "run: no cone where no obstacle is critical" python3 -c "
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['critical_obstacle'] == '0']
+sys.exit(0 if rows and all(r['cone_a'] == r['cone_b'] == '' for r in rows) else 1)" "$tmp/run/trace.csv"
 checks_done

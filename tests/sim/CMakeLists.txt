@@ -3,6 +3,7 @@ avoidlab_test(test_sim
           monte_carlo_test.cc paper_configs_test.cc
           chi_square_band_test.cc cramer_rao_test.cc truth_with_tracks_test.cc
           series_aggregate_test.cc config_io_limits_test.cc
+          fault_injection_test.cc
   LIBS avoidlab::sim)
 target_compile_definitions(test_sim PRIVATE
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -17,3 +18,8 @@ avoidlab_test(test_closed_loop
 avoidlab_test(test_flag_parsing
   SOURCES flag_parsing_test.cc ${PROJECT_SOURCE_DIR}/apps/flag_parsing.cc
   LIBS avoidlab::common)
+
+# runs.csv cells: empty where a value does not exist, nan only where computed.
+avoidlab_test(test_run_table
+  SOURCES run_table_test.cc
+  LIBS avoidlab::sim)
