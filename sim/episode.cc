@@ -97,6 +97,9 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     result.obstacles[i].safety_radius = scenario.obstacles[i].safety_radius;
     result.obstacles[i].closest_approach =
         (scenario.obstacles[i].position - uav.position).norm();
+    // No estimate there until a track has one (sim.belief = truth: never).
+    result.obstacles[i].estimate_error_at_closest = std::nan("");
+    result.obstacles[i].range_error_at_closest = std::nan("");
   }
   result.destination_miss = (scenario.destination - uav.position).norm();
   if (observer) observer->OnStart(scenario);

@@ -14,7 +14,11 @@
 # followed when every runs.csv gained its failure_code column: each file
 # was checked to be the previous one with exactly ",failure_code" appended
 # to the header and ",<code>" to each row (empty unless the run failed, a
-# known code if it did), then replaced by the rerun output.
+# known code if it did), then replaced by the rerun output. A third: the
+# estimate errors at the closest approach became empty where no estimate
+# existed; only truth_belief.csv changed, its est_err_at_closest1_m and
+# range_err_at_closest1_m cells going from 0 to empty, every other cell
+# checked unchanged.
 set -eu
 bin="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
