@@ -87,6 +87,12 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
     std::cerr << "avoidlab: error: " << s.reason() << "\n";
     return kExitBadInput;
   }
+  if (tune.list && !tune.resume.empty()) {
+    std::cerr << "avoidlab: error: --list prints the tunables and runs "
+                 "nothing; drop --resume "
+              << tune.resume << "\n";
+    return kExitBadInput;
+  }
   if (tune.list) return PrintTunables(config);
 
   auto bad = [](const std::string& message) {

@@ -424,6 +424,7 @@ class Builder:
         self.layers_src: list = []               # ("file", rel) | ("set", text) | ("value", path, v)
         self.cli_expect: list[tuple[str, str]] = []
         self.labels: list[str] = []
+        self.int_mutated: set[str] = set()  # flags given a mutated integer
         self.hints: list[str] = []
         self.runs_flag: str | None = None        # value text of --runs
         self.runs_mutated = False
@@ -901,6 +902,11 @@ class Builder:
         kind = r.choice(kinds)
         if kind == "int":
             f = r.choice(int_flags)
+            # A second mutation of the same flag would replace the first
+            # value but keep its expectation: mutate each flag once.
+            if f in self.int_mutated:
+                return
+            self.int_mutated.add(f)
             v, exp = self.int_flag_value(f)
             self.set_int_flag(f, v)
             self.expect(exp, f"{f} {v!r}")
@@ -1218,8 +1224,10 @@ class Builder:
             elif m == "missing_overlay":
                 v[2].append("missing.toml")
             elif m == "runs_key":
-                v[1][r.choice(["monte_carlo.runs", "monte_carlo.seed", "sim.belief"])] = (
-                    2 if "runs" in why else 3)
+                # A value no base of a case has (runs <= 3, small seeds): a
+                # variant may repeat the base's runs or seed, not change it.
+                key = r.choice(["monte_carlo.runs", "monte_carlo.seed", "sim.belief"])
+                v[1][key] = 7 if key == "monte_carlo.runs" else 999983
                 v[1] = {k: ("truth" if k == "sim.belief" else x) for k, x in v[1].items()}
             elif m == "empty_set":
                 exp = "any"
