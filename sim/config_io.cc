@@ -316,11 +316,24 @@ Status ApplyTable(const toml::table& table, std::string_view source,
   return Status::Ok();
 }
 
+// A basic TOML string: quotes, backslashes and control characters escaped
+// (a value may hold a newline, which a basic string may not).
 std::string TomlString(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\u{:04X}", u);
+    } else {
+      out += c;
+    }
   }
   return out + "\"";
 }

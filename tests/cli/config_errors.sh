@@ -236,6 +236,9 @@ done
 check "-0.0 is dumped as -0.0 (TOML -0 is the integer 0)" \
   grep -qx 'arrival_radius = -0.0' <("$bin" config --dump --set sim.arrival_radius=-0.0)
 check "estimator.q_range=5e-324 reads back" round_trip estimator.q_range 5e-324
+# Text values with a newline, a tab and a control character are escaped.
+check "a text value with control characters reads back" \
+  round_trip tuning.local_algorithm "$(printf '"a\\nb\\tc\\u0001"')"
 
 echo "$((cases - bad_failures)) of $cases error cases passed"
 checks_done && [[ $bad_failures -eq 0 ]]
