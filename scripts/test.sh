@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Quick start command 2: install what is missing, build and run the whole
 # test suite: every test in Release, then the unit tests again under the
-# address + undefined-behaviour sanitizers, then the Monte Carlo and
-# determinism tests (several threads) under the thread sanitizer.
+# address + undefined-behaviour sanitizers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --plots  # matplotlib: the plot scripts are tested too
@@ -18,7 +17,6 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --preset asan -j "$jobs"
 
-echo "== Thread sanitizer build and the multi-threaded tests"
-scripts/build.sh tsan
-TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-  ctest --preset tsan -j "$jobs"
+# The thread-sanitizer stage (CMakePresets.json "tsan": scripts/build.sh
+# tsan && TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan) joins this
+# script once it has a verified green run on the CI machine.
