@@ -1468,7 +1468,8 @@ class Builder:
         args = [_fit_arg(x) for x in args]
         out = self.out
         if not self.out_flag:
-            out = None
+            # A repeated --out left alone is then the only one given.
+            out = "{CASE}/out2" if "{CASE}/out2" in self.flags else None
         if cmd == "reproduce" and self.tables is None and expect in ("accept", "any"):
             self.tables = [2, 3, 4]
         for a in args:
