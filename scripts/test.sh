@@ -17,6 +17,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --preset asan -j "$jobs"
 
-# The thread-sanitizer stage (CMakePresets.json "tsan": scripts/build.sh
-# tsan && TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan) joins this
-# script once it has a verified green run on the CI machine.
+# The thread-sanitizer preset (scripts/build.sh tsan &&
+# TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan) is run by hand: its ~7
+# minutes from a clean clone do not fit the suite's 30-minute budget
+# (README, Development).

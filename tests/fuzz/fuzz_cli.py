@@ -1849,7 +1849,9 @@ def check_outputs(ctx: Ctx, case: Case, case_dir: str, out_dir: str, stdout: str
         if not stdout.strip():
             findings.append(("empty_stdout", f"{cmd} printed nothing"))
         if case.check_dump and stdout.strip():
-            check_dump(ctx, case_dir, stdout, findings, timeout)
+            # The whole dump, not the 64 KiB head kept for the report.
+            full = _head(os.path.join(case_dir, ".stdout"), MAX_CONFIG_BYTES)
+            check_dump(ctx, case_dir, full, findings, timeout)
         return
     if cmd not in REQUIRED:
         findings.append(("unexpected_exit0", f"{cmd} exited 0"))
