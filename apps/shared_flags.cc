@@ -139,9 +139,8 @@ void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
                     "Override one key: --set key.path=value (repeatable)");
   AddTextOption(sub, "--estimator", flags.estimator,
                 "one of " + EstimatorChoices(),
-                "Estimator of every track: spherical_ekf | cartesian_ekf | "
-                "batch_smoother (estimator.obstacles and "
-                "estimator.destination)");
+                "Estimator of every track: " + EstimatorChoices() +
+                    " (estimator.obstacles and estimator.destination)");
   const IntegerRange runs = IntegerKeyRange("monte_carlo.runs");
   AddIntegerOption(sub, "--runs", flags.runs, runs.lo, runs.hi,
                    "monte_carlo.runs", "Monte Carlo runs (monte_carlo.runs)");

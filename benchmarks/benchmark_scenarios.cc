@@ -6,7 +6,7 @@
 #include <random>
 
 #include "estimators/cvode_propagator.h"
-#include "estimators/spherical_ekf.h"
+#include "estimators/relative_ekf.h"
 #include "plant/bearing.h"
 
 namespace avoidlab::bench {
@@ -130,7 +130,7 @@ double RelativeCovarianceError(const Eigen::Matrix3d& P,
   return e;
 }
 
-double MaxCovarianceError(SphericalPropagator& propagator,
+double MaxCovarianceError(RelativePropagator& propagator,
                           const std::vector<Interval>& intervals) {
   const std::vector<Eigen::Matrix3d>& P_ref = ReferenceCovariances(intervals);
   double worst = 0.0;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "estimators/estimator.h"
-#include "estimators/spherical_propagator.h"
+#include "estimators/relative_propagator.h"
 
 namespace avoidlab::bench {
 
@@ -46,7 +46,7 @@ double RelativeCovarianceError(const Eigen::Matrix3d& P,
 
 // Largest RelativeCovarianceError of `propagator` over `intervals` (each
 // interval started from its recorded input); negative if it failed.
-double MaxCovarianceError(SphericalPropagator& propagator,
+double MaxCovarianceError(RelativePropagator& propagator,
                           const std::vector<Interval>& intervals);
 
 }  // namespace avoidlab::bench

@@ -1,6 +1,7 @@
 // (b) One spherical-EKF predict (eq 22-23) + update (eq 24-26) per 0.02 s
 // step with each propagator, along the straight 10 s pre-run with noisy
-// bearings; the median of 5 repetitions is the reported figure.
+// bearings, and the same for the inverse-depth EKF; the median of 5
+// repetitions is the reported figure.
 
 #include <benchmark/benchmark.h>
 
@@ -8,7 +9,7 @@
 #include <vector>
 
 #include "benchmarks/benchmark_scenarios.h"
-#include "estimators/spherical_ekf.h"
+#include "estimators/relative_ekf.h"
 #include "plant/bearing.h"
 
 namespace avoidlab::bench {
@@ -51,11 +52,12 @@ const Flight& PrerunFlight() {
   return flight;
 }
 
-void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind) {
+template <class Ekf>
+void EkfStep(benchmark::State& state, PropagatorKind kind) {
   const Flight& f = PrerunFlight();
   EstimatorOptions options;
   options.propagator = kind;
-  SphericalEkf ekf(options);
+  Ekf ekf(options);
   std::size_t k = 0;
   auto restart = [&] {
     if (!ekf.Initialize(f.start, f.first, f.range_guess).ok()) {
@@ -76,18 +78,25 @@ void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind) {
   }
 }
 
-BENCHMARK_CAPTURE(BM_SphericalEkfStep, rk4, PropagatorKind::kRk4)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true)
-    ->MinTime(0.2);
-BENCHMARK_CAPTURE(BM_SphericalEkfStep, cvode, PropagatorKind::kCvode)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true)
-    ->MinTime(0.2);
-BENCHMARK_CAPTURE(BM_SphericalEkfStep, discrete, PropagatorKind::kDiscrete)
-    ->Repetitions(5)
-    ->ReportAggregatesOnly(true)
-    ->MinTime(0.2);
+void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<SphericalEkf>(state, kind);
+}
+void BM_InverseDepthEkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<InverseDepthEkf>(state, kind);
+}
+
+#define AVOIDLAB_EKF_STEP(function, label, kind) \
+  BENCHMARK_CAPTURE(function, label, kind)       \
+      ->Repetitions(5)                           \
+      ->ReportAggregatesOnly(true)               \
+      ->MinTime(0.2)
+
+AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, rk4, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, cvode, PropagatorKind::kCvode);
+AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, discrete, PropagatorKind::kDiscrete);
+AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, rk4, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, cvode, PropagatorKind::kCvode);
+AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, discrete, PropagatorKind::kDiscrete);
 
 }  // namespace
 }  // namespace avoidlab::bench

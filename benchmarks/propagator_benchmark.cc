@@ -19,13 +19,13 @@
 namespace avoidlab::bench {
 namespace {
 
-using Factory = std::function<std::unique_ptr<SphericalPropagator>()>;
+using Factory = std::function<std::unique_ptr<RelativePropagator>()>;
 
 void RunPropagator(benchmark::State& state, const Factory& make,
                    const std::vector<Interval>* timed) {
   const std::vector<Interval>& intervals = *timed;
   const Eigen::Matrix3d Q = DefaultQ();
-  std::unique_ptr<SphericalPropagator> propagator = make();
+  std::unique_ptr<RelativePropagator> propagator = make();
   std::size_t i = 0;
   for (auto _ : state) {
     const Interval& in = intervals[i];

@@ -1,6 +1,6 @@
 add_library(avoidlab_estimators
   estimator.cc estimator_options.cc registry.cc
-  spherical_model.cc spherical_ekf.cc track.cc
+  spherical_model.cc inverse_depth_model.cc relative_ekf.cc track.cc
   propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
   discrete_propagator.cc
   cartesian_ekf.cc

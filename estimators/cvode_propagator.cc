@@ -14,7 +14,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "estimators/spherical_model.h"
+#include "estimators/relative_coordinates.h"
 
 namespace avoidlab {
 
@@ -118,18 +118,22 @@ Eigen::Matrix3d UnpackCovariance(CvodeCovariance kind, const double* p) {
 
 // x' = f(x, v_rel) (eq 22) and P' = A P + P A^T + Q_c (eq 23).
 // Returns false when the state is outside the model's domain.
-bool JointRhs(CvodeCovariance kind, const double* y,
-              const Eigen::Vector3d& v_rel, const Eigen::Matrix3d& Q_c,
-              double* y_dot) {
+bool JointRhs(CvodeCovariance kind, RelativeCoordinates coordinates,
+              const double* y, const Eigen::Vector3d& v_rel,
+              const Eigen::Matrix3d& Q_c, double* y_dot) {
   const Eigen::Vector3d x(y[0], y[1], y[2]);
-  if (!(x(0) > 0.0) || !x.allFinite()) return false;
+  if (!InModelDomain(coordinates, x)) return false;
   const Eigen::Matrix3d P = UnpackCovariance(kind, y + 3);
-  const Eigen::Matrix3d A = SphericalDynamicsJacobian(x, v_rel);
-  // eq 8-10 from the entries of A (docs/NOTES.md §5: A21 = -f2/r, A31 = -f3/r,
-  // and A33 = -f1/r), which saves the model's second set of sines and cosines;
-  // the tests check it against SphericalDynamics.
-  const Eigen::Vector3d x_dot(-x(0) * A(2, 2), -x(0) * A(1, 0),
-                              -x(0) * A(2, 0));
+  const Eigen::Matrix3d A = RelativeDynamicsJacobian(coordinates, x, v_rel);
+  // Spherical: eq 8-10 from the entries of A (docs/NOTES.md §5: A21 = -f2/r,
+  // A31 = -f3/r and A33 = -f1/r), which saves the model's second set of sines
+  // and cosines; inverse depth: theta' and phi' are A13 and A23, and
+  // rho' = rho A33 / 2. The tests check both against the models.
+  const Eigen::Vector3d x_dot =
+      coordinates == RelativeCoordinates::kSpherical
+          ? Eigen::Vector3d(-x(0) * A(2, 2), -x(0) * A(1, 0), -x(0) * A(2, 0))
+          : Eigen::Vector3d(x(2) * A(0, 2), x(2) * A(1, 2),
+                            0.5 * x(2) * A(2, 2));
   Eigen::Matrix3d P_dot;
   P_dot.noalias() = A * P;
   P_dot += P_dot.transpose().eval() + Q_c;
@@ -232,9 +236,10 @@ struct NumTraits<avoidlab::Dual<T>> {
 namespace avoidlab {
 namespace {
 
-// A = df/dx and dA/dx_k of eq 11 at (x, v_rel).
-void ModelDerivatives(const Eigen::Vector3d& x, const Eigen::Vector3d& v_rel,
-                      Eigen::Matrix3d& A, std::array<Eigen::Matrix3d, 3>& dA) {
+// A = df/dx and dA/dx_k of eq 11 (or its inverse-depth form) at (x, v_rel).
+void ModelDerivatives(RelativeCoordinates coordinates, const Eigen::Vector3d& x,
+                      const Eigen::Vector3d& v_rel, Eigen::Matrix3d& A,
+                      std::array<Eigen::Matrix3d, 3>& dA) {
   using D1 = Dual<double>;
   using D2 = Dual<D1>;
   Vector3<D2> xd, vd;
@@ -244,7 +249,7 @@ void ModelDerivatives(const Eigen::Vector3d& x, const Eigen::Vector3d& v_rel,
     xd(j).d[j].v = 1.0;    // outer seed: d/dx_j
     vd(j).v.v = v_rel(j);  // constants
   }
-  const Vector3<D2> f = SphericalDynamics<D2>(xd, vd);
+  const Vector3<D2> f = RelativeDynamics<D2>(coordinates, xd, vd);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       A(i, j) = f(i).v.d[j];
@@ -254,13 +259,14 @@ void ModelDerivatives(const Eigen::Vector3d& x, const Eigen::Vector3d& v_rel,
 }
 
 // d(y')/dy of the joint system, column major into J (n x n).
-void JointJacobian(CvodeCovariance kind, const double* y,
-                   const Eigen::Vector3d& v_rel, double* J, int n) {
+void JointJacobian(CvodeCovariance kind, RelativeCoordinates coordinates,
+                   const double* y, const Eigen::Vector3d& v_rel, double* J,
+                   int n) {
   const Eigen::Vector3d x(y[0], y[1], y[2]);
   const Eigen::Matrix3d P = UnpackCovariance(kind, y + 3);
   Eigen::Matrix3d A;
   std::array<Eigen::Matrix3d, 3> dA;
-  ModelDerivatives(x, v_rel, A, dA);
+  ModelDerivatives(coordinates, x, v_rel, A, dA);
   std::fill(J, J + n * n, 0.0);
   auto column = [&](int c) { return J + static_cast<std::ptrdiff_t>(c) * n; };
   // dx'/dx = A; dx'/dP = 0.
@@ -564,6 +570,7 @@ std::string FlagName(int flag) {
 struct CvodePropagator::Impl {
   CvodeOptions options;
   CvodeCovariance kind = CvodeCovariance::kSymmetric;
+  RelativeCoordinates coordinates = RelativeCoordinates::kSpherical;
   int n = 9;  // length of y
   Status construction;
 
@@ -607,8 +614,9 @@ struct CvodePropagator::Impl {
     Impl& self = *static_cast<Impl*>(data);
     ++self.stats.rhs_evaluations;
     // A recoverable failure (1) lets CVODE retry with a smaller step.
-    return JointRhs(self.kind, N_VGetArrayPointer(y), self.RelativeVelocity(t),
-                    self.Q_c, N_VGetArrayPointer(y_dot))
+    return JointRhs(self.kind, self.coordinates, N_VGetArrayPointer(y),
+                    self.RelativeVelocity(t), self.Q_c,
+                    N_VGetArrayPointer(y_dot))
                ? 0
                : 1;
   }
@@ -617,8 +625,9 @@ struct CvodePropagator::Impl {
                       void* data, N_Vector, N_Vector, N_Vector) {
     Impl& self = *static_cast<Impl*>(data);
     const double* yp = N_VGetArrayPointer(y);
-    if (!(yp[0] > 0.0)) return 1;
-    JointJacobian(self.kind, yp, self.RelativeVelocity(t),
+    if (!InModelDomain(self.coordinates, Eigen::Vector3d(yp[0], yp[1], yp[2])))
+      return 1;
+    JointJacobian(self.kind, self.coordinates, yp, self.RelativeVelocity(t),
                   SUNDenseMatrix_Data(J), self.n);
     return 0;
   }
@@ -629,8 +638,9 @@ struct CvodePropagator::Impl {
     const double* yp = N_VGetArrayPointer(y);
     double* w = N_VGetArrayPointer(ewt);
     const double rtol = self.options.rtol, atol = self.options.atol;
-    w[0] = 1.0 / (rtol * std::abs(yp[0]) + atol);
-    w[1] = w[2] = 1.0 / (rtol + atol);
+    const CoordinateLayout layout = LayoutOf(self.coordinates);
+    w[layout.depth] = 1.0 / (rtol * std::abs(yp[layout.depth]) + atol);
+    w[layout.azimuth] = w[layout.elevation] = 1.0 / (rtol + atol);
     const double* p = yp + 3;
     const std::array<double, 3> diag =
         self.kind == CvodeCovariance::kSymmetric
@@ -832,9 +842,11 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
   return Status::Ok();
 }
 
-CvodePropagator::CvodePropagator(const CvodeOptions& options)
+CvodePropagator::CvodePropagator(const CvodeOptions& options,
+                                 RelativeCoordinates coordinates)
     : impl_(std::make_unique<Impl>()) {
   impl_->options = options;
+  impl_->coordinates = coordinates;
   impl_->construction = impl_->Setup();
 }
 
@@ -854,11 +866,11 @@ CvodePropagator::Stats CvodePropagator::stats() const { return impl_->stats; }
 
 Eigen::VectorXd CvodeJointRhs(const Eigen::VectorXd& y,
                               const Eigen::Vector3d& v_rel,
-                              const Eigen::Matrix3d& Q_c,
-                              CvodeCovariance kind) {
+                              const Eigen::Matrix3d& Q_c, CvodeCovariance kind,
+                              RelativeCoordinates coordinates) {
   Eigen::VectorXd y_dot(3 + CovarianceSize(kind));
   if (y.size() != y_dot.size() ||
-      !JointRhs(kind, y.data(), v_rel, Q_c, y_dot.data())) {
+      !JointRhs(kind, coordinates, y.data(), v_rel, Q_c, y_dot.data())) {
     y_dot.setConstant(std::nan(""));
   }
   return y_dot;
@@ -866,14 +878,15 @@ Eigen::VectorXd CvodeJointRhs(const Eigen::VectorXd& y,
 
 Eigen::MatrixXd CvodeJointJacobian(const Eigen::VectorXd& y,
                                    const Eigen::Vector3d& v_rel,
-                                   CvodeCovariance kind) {
+                                   CvodeCovariance kind,
+                                   RelativeCoordinates coordinates) {
   const int n = 3 + CovarianceSize(kind);
   Eigen::MatrixXd J(n, n);
   if (y.size() != n) {
     J.setConstant(std::nan(""));
     return J;
   }
-  JointJacobian(kind, y.data(), v_rel, J.data(), n);
+  JointJacobian(kind, coordinates, y.data(), v_rel, J.data(), n);
   return J;
 }
 

@@ -9,13 +9,16 @@
 #include <memory>
 
 #include "estimators/cvode_options.h"
-#include "estimators/spherical_propagator.h"
+#include "estimators/relative_coordinates.h"
+#include "estimators/relative_propagator.h"
 
 namespace avoidlab {
 
-class CvodePropagator final : public SphericalPropagator {
+class CvodePropagator final : public RelativePropagator {
  public:
-  explicit CvodePropagator(const CvodeOptions& options = CvodeOptions());
+  explicit CvodePropagator(
+      const CvodeOptions& options = CvodeOptions(),
+      RelativeCoordinates coordinates = RelativeCoordinates::kSpherical);
   ~CvodePropagator() override;
   CvodePropagator(const CvodePropagator&) = delete;
   CvodePropagator& operator=(const CvodePropagator&) = delete;
@@ -43,14 +46,16 @@ class CvodePropagator final : public SphericalPropagator {
 };
 
 // The joint right-hand side and its analytic Jacobian in the layout CVODE
-// integrates: y = (r, theta, phi, P) with P as its 6 unique entries
+// integrates: y = (x, P), x in `coordinates`, with P as its 6 unique entries
 // (P00 P01 P02 P11 P12 P22) or all 9 (row major). Exposed for the
 // Jacobian check in the tests; not used in the per-step path.
-Eigen::VectorXd CvodeJointRhs(const Eigen::VectorXd& y,
-                              const Eigen::Vector3d& v_rel,
-                              const Eigen::Matrix3d& Q_c, CvodeCovariance kind);
-Eigen::MatrixXd CvodeJointJacobian(const Eigen::VectorXd& y,
-                                   const Eigen::Vector3d& v_rel,
-                                   CvodeCovariance kind);
+Eigen::VectorXd CvodeJointRhs(
+    const Eigen::VectorXd& y, const Eigen::Vector3d& v_rel,
+    const Eigen::Matrix3d& Q_c, CvodeCovariance kind,
+    RelativeCoordinates coordinates = RelativeCoordinates::kSpherical);
+Eigen::MatrixXd CvodeJointJacobian(
+    const Eigen::VectorXd& y, const Eigen::Vector3d& v_rel,
+    CvodeCovariance kind,
+    RelativeCoordinates coordinates = RelativeCoordinates::kSpherical);
 
 }  // namespace avoidlab

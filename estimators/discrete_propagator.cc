@@ -57,7 +57,7 @@ Status DiscretePropagator::Propagate(const UavMotion& motion,
   if (!P.allFinite())
     return Status::Error(FailureCode::kPropagator,
                          "discrete: non-finite covariance");
-  if (!(x(0) > 0.0))
+  if (!InModelDomain(coordinates_, x))
     return Status::Error(FailureCode::kPropagator,
                          "discrete: non-positive range");
   if (dt == 0.0) {
@@ -70,16 +70,20 @@ Status DiscretePropagator::Propagate(const UavMotion& motion,
   auto displacement = [&](double tau) -> Eigen::Vector3d {
     return V0 * tau + 0.5 * acc * tau * tau;
   };
-  const Eigen::Vector3d c0 = SphericalToCartesian<double>(x);
-  const Eigen::Vector3d x_mid = SphericalNear(c0 - displacement(0.5 * dt), x);
-  const Eigen::Vector3d x_end = SphericalNear(c0 - displacement(dt), x);
-  if (!x_end.allFinite() || !(x_end(0) > 0.0) || !(x_mid(0) > 0.0)) {
+  const Eigen::Vector3d s0 = ToSpherical(coordinates_, x);
+  const Eigen::Vector3d c0 = SphericalToCartesian<double>(s0);
+  const Eigen::Vector3d x_mid = FromSpherical(
+      coordinates_, SphericalNear(c0 - displacement(0.5 * dt), s0));
+  const Eigen::Vector3d x_end =
+      FromSpherical(coordinates_, SphericalNear(c0 - displacement(dt), s0));
+  if (!InModelDomain(coordinates_, x_end) ||
+      !InModelDomain(coordinates_, x_mid)) {
     return Status::Error(FailureCode::kPropagator,
                          "discrete: range became non-positive");
   }
   // A of eq 23 frozen at the midpoint, v_rel = -V (eq 2).
-  const Eigen::Matrix3d A =
-      SphericalDynamicsJacobian(x_mid, -motion.VelocityAt(0.5 * dt));
+  const Eigen::Matrix3d A = RelativeDynamicsJacobian(
+      coordinates_, x_mid, -motion.VelocityAt(0.5 * dt));
   Eigen::Matrix3d Phi, Q_d;
   if (scheme_ == DiscreteScheme::kVanLoan) {
     // Van Loan: expm([-A Q; 0 A^T] dt) = [. G12; 0 G22], Phi = G22^T,

@@ -10,21 +10,25 @@
 //   kFirstOrder: Phi = I + A dt, Q_d = Q dt.
 // The EKF's discrete Q interpretation passes Q_c = 0 and adds Q after.
 
-#include "estimators/spherical_propagator.h"
+#include "estimators/relative_coordinates.h"
+#include "estimators/relative_propagator.h"
 
 namespace avoidlab {
 
 enum class DiscreteScheme { kVanLoan = 0, kFirstOrder = 1 };
 
-class DiscretePropagator final : public SphericalPropagator {
+class DiscretePropagator final : public RelativePropagator {
  public:
-  explicit DiscretePropagator(DiscreteScheme scheme = DiscreteScheme::kVanLoan)
-      : scheme_(scheme) {}
+  explicit DiscretePropagator(
+      DiscreteScheme scheme = DiscreteScheme::kVanLoan,
+      RelativeCoordinates coordinates = RelativeCoordinates::kSpherical)
+      : scheme_(scheme), coordinates_(coordinates) {}
   Status Propagate(const UavMotion& motion, const Eigen::Matrix3d& Q_c,
                    Eigen::Vector3d& x, Eigen::Matrix3d& P) override;
 
  private:
   DiscreteScheme scheme_;
+  RelativeCoordinates coordinates_;
 };
 
 }  // namespace avoidlab

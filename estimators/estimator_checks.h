@@ -32,10 +32,9 @@ inline Status CheckRangeGuess(std::string_view estimator, double range_guess,
     return Status::Ok();
   }
   if (!std::isfinite(range_guess)) {
-    return Status::Error(
-        FailureCode::kNonFinite,
-        fmt::format("{}: range guess {} m is not finite", estimator,
-                    FormatReal(range_guess)));
+    return Status::Error(FailureCode::kNonFinite,
+                         fmt::format("{}: range guess {} m is not finite",
+                                     estimator, FormatReal(range_guess)));
   }
   return Status::Error(
       FailureCode::kRangeBelowMinimum,

@@ -22,9 +22,8 @@ Eigen::Matrix3d EstimatorOptions::CartesianPrior(
 void EstimatorOptions::DescribeFields(FieldVisitor& v) {
   // Search bounds (tuning): several decades around the paper's values on a
   // log scale; the world's camera and process noise are never searched.
-  const AppliesWhen spherical{"a track uses spherical_ekf", [this] {
-                                return Uses(EstimatorKind::kSphericalEkf);
-                              }};
+  const AppliesWhen spherical{"a track uses spherical_ekf or inverse_depth_ekf",
+                              [this] { return UsesPropagator(); }};
   EnumMember(v, "obstacles", kEstimatorNames,
              "Estimator of every obstacle track (see `avoidlab estimators`).",
              obstacles);
@@ -82,7 +81,8 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
           "and 28 (paper: 120)."},
          width_of_view_deg);
   EnumMember(v, "propagator", kPropagatorNames,
-             "Spherical EKF: integrator of eq 22-23 over each prediction "
+             "Spherical and inverse-depth EKF: integrator of eq 22-23 over "
+             "each prediction "
              "interval (rk4: joint (x, P) Runge-Kutta; cvode: SUNDIALS "
              "CVODE; discrete: first-order / Van Loan step).",
              propagator);

@@ -23,12 +23,14 @@ namespace avoidlab {
 enum class EstimatorKind {
   kSphericalEkf = 0,
   kCartesianEkf = 1,
-  kBatchSmoother = 2
+  kBatchSmoother = 2,
+  kInverseDepthEkf = 3
 };
-inline constexpr std::array<std::string_view, 3> kEstimatorNames = {
-    "spherical_ekf", "cartesian_ekf", "batch_smoother"};
+inline constexpr std::array<std::string_view, 4> kEstimatorNames = {
+    "spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf"};
 
-// How the spherical EKF integrates eq 22-23 between measurements.
+// How the spherical and inverse-depth EKFs integrate eq 22-23 between
+// measurements.
 enum class PropagatorKind { kRk4 = 0, kCvode = 1, kDiscrete = 2 };
 inline constexpr std::array<std::string_view, 3> kPropagatorNames = {
     "rk4", "cvode", "discrete"};
@@ -40,7 +42,8 @@ struct EstimatorOptions {
   EstimatorKind obstacles = EstimatorKind::kSphericalEkf;
   EstimatorKind destination = EstimatorKind::kSphericalEkf;
 
-  // Q of eq 30 (range, azimuth, elevation).
+  // Q of eq 30 (range, azimuth, elevation); the inverse-depth EKF maps it
+  // into its coordinates.
   double q_range = 0.2;        // m^2/s (continuous) or m^2 per step
   double q_azimuth = 0.025;    // rad^2/s or rad^2 per step
   double q_elevation = 0.025;  // rad^2/s or rad^2 per step
@@ -63,6 +66,12 @@ struct EstimatorOptions {
   // Whether the obstacle or the destination track uses `kind`.
   bool Uses(EstimatorKind kind) const {
     return obstacles == kind || destination == kind;
+  }
+  // Whether a track uses an EKF with the propagator (spherical or inverse
+  // depth).
+  bool UsesPropagator() const {
+    return Uses(EstimatorKind::kSphericalEkf) ||
+           Uses(EstimatorKind::kInverseDepthEkf);
   }
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;

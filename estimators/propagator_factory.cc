@@ -6,16 +6,17 @@
 
 namespace avoidlab {
 
-std::unique_ptr<SphericalPropagator> MakeSphericalPropagator(
-    const EstimatorOptions& options) {
+std::unique_ptr<RelativePropagator> MakeRelativePropagator(
+    const EstimatorOptions& options, RelativeCoordinates coordinates) {
   switch (options.propagator) {
     case PropagatorKind::kRk4:
-      return std::make_unique<Rk4Propagator>(options.rk4_substeps);
+      return std::make_unique<Rk4Propagator>(options.rk4_substeps, coordinates);
     case PropagatorKind::kCvode:
       // A construction failure comes back from the first Propagate.
-      return std::make_unique<CvodePropagator>(options.cvode);
+      return std::make_unique<CvodePropagator>(options.cvode, coordinates);
     case PropagatorKind::kDiscrete:
-      return std::make_unique<DiscretePropagator>(DiscreteScheme::kVanLoan);
+      return std::make_unique<DiscretePropagator>(DiscreteScheme::kVanLoan,
+                                                  coordinates);
   }
   return nullptr;
 }

@@ -4,12 +4,12 @@
 
 #include "estimators/batch_smoother.h"
 #include "estimators/cartesian_ekf.h"
-#include "estimators/spherical_ekf.h"
+#include "estimators/relative_ekf.h"
 
 namespace avoidlab {
 
 std::span<const EstimatorInfo> RegisteredEstimators() {
-  static constexpr std::array<EstimatorInfo, 3> kInfo = {{
+  static constexpr std::array<EstimatorInfo, 4> kInfo = {{
       {EstimatorKind::kSphericalEkf, "spherical_ekf",
        "The paper's EKF on (r, theta, phi) relative to the UAV (eq 18-30); "
        "propagator rk4 | cvode | discrete",
@@ -22,6 +22,11 @@ std::span<const EstimatorInfo> RegisteredEstimators() {
        "Nonlinear least squares (Ceres) on the inertial position from the "
        "stored bearings, sliding window with marginal prior",
        "estimator.smoother"},
+      {EstimatorKind::kInverseDepthEkf, "inverse_depth_ekf",
+       "EKF on (theta, phi, rho = 1/r) relative to the UAV: modified "
+       "spherical / inverse-depth coordinates, eq 19 prior and Q mapped; "
+       "propagator rk4 | cvode | discrete",
+       "estimator.cvode"},
   }};
   return kInfo;
 }
@@ -35,6 +40,8 @@ std::unique_ptr<Estimator> MakeEstimator(EstimatorKind kind,
       return std::make_unique<CartesianEkf>(options);
     case EstimatorKind::kBatchSmoother:
       return std::make_unique<BatchSmoother>(options);
+    case EstimatorKind::kInverseDepthEkf:
+      return std::make_unique<InverseDepthEkf>(options);
   }
   return nullptr;
 }

@@ -1,4 +1,4 @@
-#include "estimators/spherical_ekf.h"
+#include "estimators/relative_ekf.h"
 
 #include <fmt/format.h>
 
@@ -14,21 +14,27 @@ namespace avoidlab {
 
 namespace {
 
+constexpr bool IsSpherical(RelativeCoordinates c) {
+  return c == RelativeCoordinates::kSpherical;
+}
+
 // C of eq 5 and eq 24: the bearing picks (theta, phi) out of the state.
-Eigen::Matrix<double, 2, 3> MeasurementMatrix() {
-  Eigen::Matrix<double, 2, 3> C;
-  C << 0.0, 1.0, 0.0,  //
-      0.0, 0.0, 1.0;
+Eigen::Matrix<double, 2, 3> MeasurementMatrix(const CoordinateLayout& layout) {
+  Eigen::Matrix<double, 2, 3> C = Eigen::Matrix<double, 2, 3>::Zero();
+  C(0, layout.azimuth) = 1.0;
+  C(1, layout.elevation) = 1.0;
   return C;
 }
 
 }  // namespace
 
-SphericalEkf::SphericalEkf(const EstimatorOptions& options)
-    : SphericalEkf(options, MakeSphericalPropagator(options)) {}
+template <RelativeCoordinates C>
+RelativeEkf<C>::RelativeEkf(const EstimatorOptions& options)
+    : RelativeEkf(options, MakeRelativePropagator(options, C)) {}
 
-SphericalEkf::SphericalEkf(const EstimatorOptions& options,
-                           std::unique_ptr<SphericalPropagator> propagator)
+template <RelativeCoordinates C>
+RelativeEkf<C>::RelativeEkf(const EstimatorOptions& options,
+                            std::unique_ptr<RelativePropagator> propagator)
     : options_(options), propagator_(std::move(propagator)) {
   // Q of eq 30. For the continuous interpretation it is the spectral density
   // of eq 23. For the discrete one it is the per-interval covariance: Predict
@@ -39,11 +45,32 @@ SphericalEkf::SphericalEkf(const EstimatorOptions& options,
              .asDiagonal();
 }
 
-Eigen::Matrix3d SphericalEkf::InitialCovariance() const {
-  return options_.SphericalPrior(e_r_);  // eq 19
+template <RelativeCoordinates C>
+std::string_view RelativeEkf<C>::name() const {
+  return IsSpherical(C) ? "spherical_ekf" : "inverse_depth_ekf";
 }
 
-Eigen::Matrix2d SphericalEkf::MeasurementCovariance(double range) const {
+template <RelativeCoordinates C>
+Eigen::Matrix3d RelativeEkf<C>::FromSphericalCovariance(
+    const Eigen::Matrix3d& M, const Eigen::Vector3d& s) {
+  if constexpr (IsSpherical(C)) {
+    return M;
+  } else {
+    const Eigen::Matrix3d G = FromSphericalJacobian(C, s);
+    const Eigen::Matrix3d mapped = G * M * G.transpose();
+    return 0.5 * (mapped + mapped.transpose());
+  }
+}
+
+template <RelativeCoordinates C>
+Eigen::Matrix3d RelativeEkf<C>::InitialCovariance() const {
+  // eq 19; inverse depth: var(rho) = a1 e_R^2 / r^4 at the current range.
+  return FromSphericalCovariance(options_.SphericalPrior(e_r_),
+                                 ToSpherical(C, x_));
+}
+
+template <RelativeCoordinates C>
+Eigen::Matrix2d RelativeEkf<C>::MeasurementCovariance(double range) const {
   // eq 28 with m_k of eq 16 at the filter's own range estimate
   // (docs/NOTES.md §5).
   const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
@@ -51,20 +78,36 @@ Eigen::Matrix2d SphericalEkf::MeasurementCovariance(double range) const {
   return Eigen::Matrix2d::Identity() * (sigma * sigma);
 }
 
-Status SphericalEkf::Initialize(const UavState& /*uav*/, const Bearing& first,
-                                double range_guess) {
+template <RelativeCoordinates C>
+Status RelativeEkf<C>::CheckDepth(const Eigen::Vector3d& x,
+                                  const char* when) const {
+  if constexpr (!IsSpherical(C)) {
+    // rho <= 0 puts the object at or beyond infinity: no range to report.
+    if (!(x(kLayout.depth) > 0.0)) {
+      return Status::Error(
+          FailureCode::kInvalidState,
+          fmt::format("{}: inverse depth {} 1/m not positive {}", name(),
+                      FormatReal(x(kLayout.depth)), when));
+    }
+  }
+  return CheckRangeEstimate(name(), ToSpherical(C, x)(0), options_.min_range,
+                            when);
+}
+
+template <RelativeCoordinates C>
+Status RelativeEkf<C>::Initialize(const UavState& /*uav*/, const Bearing& first,
+                                  double range_guess) {
   if (!propagator_)
     return Status::Error(FailureCode::kInvalidState,
-                         "spherical_ekf: no propagator");
-  if (Status s = CheckFiniteBearing("spherical_ekf", first, "first bearing");
-      !s.ok())
+                         fmt::format("{}: no propagator", name()));
+  if (Status s = CheckFiniteBearing(name(), first, "first bearing"); !s.ok())
     return s;
-  if (Status s =
-          CheckRangeGuess("spherical_ekf", range_guess, options_.min_range);
+  if (Status s = CheckRangeGuess(name(), range_guess, options_.min_range);
       !s.ok())
     return s;
   // eq 18: range from the prior, angles from the first bearing.
-  x_ = Eigen::Vector3d(range_guess, WrapAngle(first.azimuth), first.elevation);
+  x_ = FromSpherical(C, Eigen::Vector3d(range_guess, WrapAngle(first.azimuth),
+                                        first.elevation));
   e_r_ = options_.e_r_fraction * range_guess;
   P_ = InitialCovariance();  // eq 19
   initialized_ = true;
@@ -72,107 +115,110 @@ Status SphericalEkf::Initialize(const UavState& /*uav*/, const Bearing& first,
   return Status::Ok();
 }
 
-Status SphericalEkf::Predict(const UavMotion& motion) {
-  if (!initialized_) return NotInitialized("spherical_ekf");
+template <RelativeCoordinates C>
+Status RelativeEkf<C>::Predict(const UavMotion& motion) {
+  if (!initialized_) return NotInitialized(name());
   const bool discrete =
       options_.q_interpretation == NoiseInterpretation::kDiscrete;
-  const Eigen::Matrix3d Q_c = discrete ? Eigen::Matrix3d::Zero().eval() : Q_c_;
+  // Q of eq 30 in these coordinates, at the interval's start.
+  const Eigen::Matrix3d Q = FromSphericalCovariance(Q_c_, ToSpherical(C, x_));
+  const Eigen::Matrix3d Q_c = discrete ? Eigen::Matrix3d::Zero().eval() : Q;
   // Work on copies so a failed step leaves the last good estimate in place.
   Eigen::Vector3d x = x_;
   Eigen::Matrix3d P = P_;
   if (Status s = propagator_->Propagate(motion, Q_c, x, P); !s.ok()) return s;
-  if (discrete && motion.dt > 0.0) P += Q_c_;
-  if (Status s = CheckRangeEstimate("spherical_ekf", x(0), options_.min_range,
-                                    "after predict");
-      !s.ok()) {
-    return s;
-  }
-  x(1) = WrapAngle(x(1));
+  if (discrete && motion.dt > 0.0) P += Q;
+  if (Status s = CheckDepth(x, "after predict"); !s.ok()) return s;
+  x(kLayout.azimuth) = WrapAngle(x(kLayout.azimuth));
   x_ = x;
   P_ = P;
   return Status::Ok();
 }
 
-Status SphericalEkf::Update(const UavState& /*uav*/,
-                            const Bearing& measurement) {
-  if (!initialized_) return NotInitialized("spherical_ekf");
-  if (Status s =
-          CheckFiniteBearing("spherical_ekf", measurement, "measurement");
+template <RelativeCoordinates C>
+Status RelativeEkf<C>::Update(const UavState& /*uav*/,
+                              const Bearing& measurement) {
+  if (!initialized_) return NotInitialized(name());
+  if (Status s = CheckFiniteBearing(name(), measurement, "measurement");
       !s.ok())
     return s;
-  const Eigen::Matrix<double, 2, 3> C = MeasurementMatrix();
-  const Eigen::Matrix2d R = MeasurementCovariance(x_(0));  // eq 28
+  const Eigen::Matrix<double, 2, 3> H = MeasurementMatrix(kLayout);
+  const Eigen::Matrix2d R = MeasurementCovariance(Range());  // eq 28
   // Innovation Y_k - h(x^-) of eq 25, azimuth wrapped to (-pi, pi].
-  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - x_(1)),
-                           measurement.elevation - x_(2));
+  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - x_(kLayout.azimuth)),
+                           measurement.elevation - x_(kLayout.elevation));
   // eq 24: K = P^- C^T S^-1 with S = C P^- C^T + R, by Cholesky; since S and
   // P are symmetric, K^T = S^-1 (C P^-).
-  const Eigen::Matrix2d S = C * P_ * C.transpose() + R;
+  const Eigen::Matrix2d S = H * P_ * H.transpose() + R;
   innovation_ = {nu, S, true, false};
   const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
   if (S_llt.info() != Eigen::Success) {
-    return NotPositiveDefinite("spherical_ekf", "innovation covariance");
+    return NotPositiveDefinite(name(), "innovation covariance");
   }
-  const Eigen::Matrix<double, 3, 2> K = S_llt.solve(C * P_).transpose();
+  const Eigen::Matrix<double, 3, 2> K = S_llt.solve(H * P_).transpose();
   Eigen::Vector3d x = x_ + K * nu;  // eq 25
   // eq 26, Joseph form.
-  const Eigen::Matrix3d I_KC = Eigen::Matrix3d::Identity() - K * C;
+  const Eigen::Matrix3d I_KC = Eigen::Matrix3d::Identity() - K * H;
   Eigen::Matrix3d P = I_KC * P_ * I_KC.transpose() + K * R * K.transpose();
   P = 0.5 * (P + P.transpose()).eval();
   if (!x.allFinite() || !P.allFinite()) {
-    return NonFinite("spherical_ekf", "state after update");
+    return NonFinite(name(), "state after update");
   }
   if (Eigen::LLT<Eigen::Matrix3d>(P).info() != Eigen::Success) {
     return Status::Error(
         FailureCode::kNotPositiveDefinite,
-        "spherical_ekf: covariance not positive definite after update");
+        fmt::format("{}: covariance not positive definite after update",
+                    name()));
   }
-  if (Status s = CheckRangeEstimate("spherical_ekf", x(0), options_.min_range,
-                                    "after update");
-      !s.ok()) {
-    return s;
-  }
-  x(1) = WrapAngle(x(1));
+  if (Status s = CheckDepth(x, "after update"); !s.ok()) return s;
+  x(kLayout.azimuth) = WrapAngle(x(kLayout.azimuth));
   x_ = x;
   P_ = P;
   innovation_.applied = true;
   return Status::Ok();
 }
 
-Status SphericalEkf::Reinitialize(const UavState& uav,
-                                  const Eigen::Vector3d& inertial_point) {
-  if (!initialized_) return NotInitialized("spherical_ekf");
+template <RelativeCoordinates C>
+Status RelativeEkf<C>::Reinitialize(const UavState& uav,
+                                    const Eigen::Vector3d& inertial_point) {
+  if (!initialized_) return NotInitialized(name());
   if (!inertial_point.allFinite()) {
-    return NonFinite("spherical_ekf", "re-initialisation point");
+    return NonFinite(name(), "re-initialisation point");
   }
   // eq 21: back to F_U, then to spherical coordinates.
-  const Eigen::Vector3d x =
+  const Eigen::Vector3d s =
       CartesianToSpherical<double>(inertial_point - uav.position);
-  if (Status s =
-          CheckReinitializationRange("spherical_ekf", x(0), options_.min_range);
-      !s.ok()) {
-    return s;
+  if (Status st = CheckReinitializationRange(name(), s(0), options_.min_range);
+      !st.ok()) {
+    return st;
   }
-  x_ = x;
+  x_ = FromSpherical(C, s);
   P_ = InitialCovariance();  // Step 6: eq 19 with the e_R of Initialize
   return Status::Ok();
 }
 
-Eigen::Vector3d SphericalEkf::NativeOf(const UavState& uav,
-                                       const Eigen::Vector3d& object) const {
-  return CartesianToSpherical<double>(object - uav.position);  // eq 6
+template <RelativeCoordinates C>
+Eigen::Vector3d RelativeEkf<C>::NativeOf(const UavState& uav,
+                                         const Eigen::Vector3d& object) const {
+  return FromSpherical(C, CartesianToSpherical<double>(object - uav.position));
 }
 
-Eigen::Vector3d SphericalEkf::InertialPosition(const UavState& uav) const {
-  return uav.position + SphericalToCartesian<double>(x_);  // eq 20
+template <RelativeCoordinates C>
+Eigen::Vector3d RelativeEkf<C>::InertialPosition(const UavState& uav) const {
+  return uav.position + SphericalToCartesian<double>(ToSpherical(C, x_));
 }
 
-Eigen::Matrix3d SphericalEkf::InertialCovariance(
+template <RelativeCoordinates C>
+Eigen::Matrix3d RelativeEkf<C>::InertialCovariance(
     const UavState& /*uav*/) const {
-  // J = d(eq 7)/d(r, theta, phi); the UAV position is known exactly.
-  const Eigen::Matrix3d J = SphericalToCartesianJacobian(x_);
+  // J = d(eq 7)/d(state); the UAV position is known exactly.
+  Eigen::Matrix3d J = SphericalToCartesianJacobian(ToSpherical(C, x_));
+  if constexpr (!IsSpherical(C)) J = J * InverseDepthToSphericalJacobian(x_);
   const Eigen::Matrix3d cov = J * P_ * J.transpose();
   return 0.5 * (cov + cov.transpose());
 }
+
+template class RelativeEkf<RelativeCoordinates::kSpherical>;
+template class RelativeEkf<RelativeCoordinates::kInverseDepth>;
 
 }  // namespace avoidlab

@@ -1,26 +1,39 @@
 #pragma once
 
-// The paper's spherical-coordinate EKF (eq 18-30, Appendix Steps 1-7):
-// state (r, theta, phi) of the object relative to the UAV, linear bearing
-// measurement C = [0 1 0; 0 0 1], R_k from the filter's own range estimate
-// and its own m0, delta (eq 28), P0 by eq 19, Joseph-form update (eq 26).
+// EKFs on bearing-aligned coordinates of the object relative to the UAV
+// (relative_coordinates.h), one class for both parametrisations:
+//   SphericalEkf    (spherical_ekf): the paper's filter (eq 18-30, Appendix
+//                   Steps 1-7), state (r, theta, phi);
+//   InverseDepthEkf (inverse_depth_ekf): state (theta, phi, rho = 1/r),
+//                   modified spherical / inverse-depth coordinates
+//                   (docs/estimators.md).
+// Both measure the bearing linearly (C picks the two angles, eq 5 and 24),
+// take R_k from their own range estimate and their own m0, delta (eq 28),
+// start from the eq 19 prior mapped into their coordinates, and use the
+// Joseph-form update (eq 26). The spherical instance is the paper's filter
+// operation for operation; the inverse-depth one differs only where its
+// coordinates do (prior and Q mapped by the Jacobian of rho = 1/r).
 
 #include <memory>
-#include <numbers>
+#include <string_view>
 
 #include "estimators/estimator.h"
 #include "estimators/estimator_options.h"
-#include "estimators/spherical_propagator.h"
+#include "estimators/relative_coordinates.h"
+#include "estimators/relative_propagator.h"
 
 namespace avoidlab {
 
-class SphericalEkf final : public Estimator {
+template <RelativeCoordinates C>
+class RelativeEkf final : public Estimator {
  public:
-  explicit SphericalEkf(const EstimatorOptions& options);
-  SphericalEkf(const EstimatorOptions& options,
-               std::unique_ptr<SphericalPropagator> propagator);
+  static constexpr CoordinateLayout kLayout = LayoutOf(C);
 
-  std::string_view name() const override { return "spherical_ekf"; }
+  explicit RelativeEkf(const EstimatorOptions& options);
+  RelativeEkf(const EstimatorOptions& options,
+              std::unique_ptr<RelativePropagator> propagator);
+
+  std::string_view name() const override;
   Status Initialize(const UavState& uav, const Bearing& first,
                     double range_guess) override;
   Status Predict(const UavMotion& motion) override;
@@ -30,26 +43,41 @@ class SphericalEkf final : public Estimator {
   Eigen::Vector3d InertialPosition(const UavState& uav) const override;
   Eigen::Matrix3d InertialCovariance(const UavState& uav) const override;
   NativeEstimate Native() const override {
-    return {x_, P_, {false, true, false}};
+    return {x_, P_, AngleComponents(C)};
   }
   Eigen::Vector3d NativeOf(const UavState& uav,
                            const Eigen::Vector3d& object) const override;
   const Innovation& LastInnovation() const override { return innovation_; }
 
-  // P0 of eq 19 for the current e_R.
+  // P0 of eq 19 for the current e_R, in these coordinates at the current
+  // state (for the spherical filter it does not depend on the state).
   Eigen::Matrix3d InitialCovariance() const;
   // R_k of eq 28 at range estimate r.
   Eigen::Matrix2d MeasurementCovariance(double range) const;
+  // The range the state stands for: r, or 1/rho.
+  double Range() const { return ToSpherical(C, x_)(0); }
 
  private:
+  // The spherical matrix M (P0 or Q) in these coordinates at spherical
+  // state s, G M G^T with G = d x / d(r, theta, phi).
+  static Eigen::Matrix3d FromSphericalCovariance(const Eigen::Matrix3d& M,
+                                                 const Eigen::Vector3d& s);
+  Status CheckDepth(const Eigen::Vector3d& x, const char* when) const;
+
   EstimatorOptions options_;
-  std::unique_ptr<SphericalPropagator> propagator_;
-  Eigen::Matrix3d Q_c_;  // continuous-time Q used by eq 23
+  std::unique_ptr<RelativePropagator> propagator_;
+  Eigen::Matrix3d Q_c_;  // Q of eq 30 in (r, theta, phi)
   double e_r_ = 0.0;     // e_R of eq 19 [m]
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();
   bool initialized_ = false;  // Initialize has succeeded
   Innovation innovation_;
 };
+
+using SphericalEkf = RelativeEkf<RelativeCoordinates::kSpherical>;
+using InverseDepthEkf = RelativeEkf<RelativeCoordinates::kInverseDepth>;
+
+extern template class RelativeEkf<RelativeCoordinates::kSpherical>;
+extern template class RelativeEkf<RelativeCoordinates::kInverseDepth>;
 
 }  // namespace avoidlab

@@ -1,18 +1,17 @@
 #include "estimators/rk4_propagator.h"
 
-#include "estimators/spherical_model.h"
-
 namespace avoidlab {
 
 namespace {
 
 // Right-hand side of the joint system: x' = f(x, v_rel) (eq 22) and
 // P' = A P + P A^T + Q_c (eq 23).
-void JointDerivative(const Eigen::Vector3d& x, const Eigen::Matrix3d& P,
-                     const Eigen::Vector3d& v_rel, const Eigen::Matrix3d& Q_c,
-                     Eigen::Vector3d& x_dot, Eigen::Matrix3d& P_dot) {
-  x_dot = SphericalDynamics<double>(x, v_rel);
-  const Eigen::Matrix3d A = SphericalDynamicsJacobian(x, v_rel);
+void JointDerivative(RelativeCoordinates c, const Eigen::Vector3d& x,
+                     const Eigen::Matrix3d& P, const Eigen::Vector3d& v_rel,
+                     const Eigen::Matrix3d& Q_c, Eigen::Vector3d& x_dot,
+                     Eigen::Matrix3d& P_dot) {
+  x_dot = RelativeDynamics<double>(c, x, v_rel);
+  const Eigen::Matrix3d A = RelativeDynamicsJacobian(c, x, v_rel);
   P_dot.noalias() = A * P;
   P_dot += P_dot.transpose().eval() + Q_c;
 }
@@ -34,12 +33,12 @@ Status Rk4Propagator::Propagate(const UavMotion& motion,
     const Eigen::Vector3d v0 = -motion.VelocityAt(tau);
     const Eigen::Vector3d v_half = -motion.VelocityAt(tau + 0.5 * h);
     const Eigen::Vector3d v1 = -motion.VelocityAt(tau + h);
-    JointDerivative(x, P, v0, Q_c, k1x, k1P);
-    JointDerivative(x + 0.5 * h * k1x, P + 0.5 * h * k1P, v_half, Q_c, k2x,
-                    k2P);
-    JointDerivative(x + 0.5 * h * k2x, P + 0.5 * h * k2P, v_half, Q_c, k3x,
-                    k3P);
-    JointDerivative(x + h * k3x, P + h * k3P, v1, Q_c, k4x, k4P);
+    JointDerivative(coordinates_, x, P, v0, Q_c, k1x, k1P);
+    JointDerivative(coordinates_, x + 0.5 * h * k1x, P + 0.5 * h * k1P, v_half,
+                    Q_c, k2x, k2P);
+    JointDerivative(coordinates_, x + 0.5 * h * k2x, P + 0.5 * h * k2P, v_half,
+                    Q_c, k3x, k3P);
+    JointDerivative(coordinates_, x + h * k3x, P + h * k3P, v1, Q_c, k4x, k4P);
     x += (h / 6.0) * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
     P += (h / 6.0) * (k1P + 2.0 * k2P + 2.0 * k3P + k4P);
     if (!x.allFinite())
@@ -47,9 +46,11 @@ Status Rk4Propagator::Propagate(const UavMotion& motion,
     if (!P.allFinite())
       return Status::Error(FailureCode::kPropagator,
                            "rk4: non-finite covariance");
-    if (x(0) <= 0.0)
+    if (!InModelDomain(coordinates_, x))
       return Status::Error(FailureCode::kPropagator,
-                           "rk4: range became non-positive");
+                           coordinates_ == RelativeCoordinates::kSpherical
+                               ? "rk4: range became non-positive"
+                               : "rk4: inverse depth became non-positive");
   }
   P = 0.5 * (P + P.transpose()).eval();
   return Status::Ok();

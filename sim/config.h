@@ -5,7 +5,7 @@
 // the paper's setup (Table 2 scenario, DGG).
 
 #include "common/fields.h"
-#include "estimators/spherical_ekf.h"
+#include "estimators/relative_ekf.h"
 #include "estimators/track.h"
 #include "guidance/guidance.h"
 #include "plant/camera.h"

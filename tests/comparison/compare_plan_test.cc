@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <string>
 
+#include "estimators/registry.h"
 #include "sim/config_io.h"
 
 namespace avoidlab {
@@ -591,7 +592,9 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.name;
     });
 
-TEST(ShippedComparisonStudies, LoadWithSixVariantsOnTheSameRuns) {
+// Every registered estimator under both guidance laws, so a new estimator
+// joins the shipped studies.
+TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
   const std::filesystem::path dir =
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
   int studies = 0;
@@ -603,7 +606,8 @@ TEST(ShippedComparisonStudies, LoadWithSixVariantsOnTheSameRuns) {
     ComparePlan plan;
     const Status s = LoadComparePlan(entry.path().string(), {}, plan);
     ASSERT_TRUE(s.ok()) << s.reason();
-    EXPECT_EQ(plan.variants.size(), 6u) << name;
+    EXPECT_EQ(plan.variants.size(), 2 * RegisteredEstimators().size())
+        << name;
     EXPECT_EQ(plan.baseline, "spherical_dgg") << name;
     EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
     EXPECT_EQ(plan.mode == CompareMode::kOpenLoop,

@@ -21,9 +21,9 @@
 #include "estimators/estimator_options.h"
 #include "estimators/pseudo_linear.h"
 #include "plant/bearing.h"
-#include "tests/estimators/estimator_test_support.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"
+#include "tests/estimators/estimator_test_support.h"
 
 namespace avoidlab {
 namespace {

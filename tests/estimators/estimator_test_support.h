@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -45,6 +47,21 @@ inline ::testing::AssertionResult IsSpd(const Eigen::Matrix3d& P) {
     return ::testing::AssertionFailure() << "not positive definite:\n" << P;
   }
   return ::testing::AssertionSuccess();
+}
+
+// Largest |P_ij - R_ij| / sqrt(R_ii R_jj): a covariance error in units of
+// the reference's standard deviations, so range and angle entries count
+// alike.
+inline double CovarianceError(const Eigen::Matrix3d& P,
+                              const Eigen::Matrix3d& R) {
+  double e = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      e = std::max(e,
+                   std::abs(P(i, j) - R(i, j)) / std::sqrt(R(i, i) * R(j, j)));
+    }
+  }
+  return e;
 }
 
 // Noise-free bearing of `object` seen from `origin`.

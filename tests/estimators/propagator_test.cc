@@ -31,8 +31,8 @@
 #include "estimators/discrete_propagator.h"
 #include "estimators/estimator_options.h"
 #include "estimators/propagator_factory.h"
+#include "estimators/relative_ekf.h"
 #include "estimators/rk4_propagator.h"
-#include "estimators/spherical_ekf.h"
 #include "estimators/spherical_model.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
@@ -43,6 +43,7 @@ namespace avoidlab {
 namespace {
 
 using testing_support::CloseManoeuvre;
+using testing_support::CovarianceError;
 using testing_support::SomeCovariance;
 
 constexpr double kDt = 0.02;  // s
@@ -59,17 +60,6 @@ constexpr double kDt = 0.02;  // s
 Eigen::Matrix3d DefaultQ() {
   const EstimatorOptions o;
   return Eigen::Vector3d(o.q_range, o.q_azimuth, o.q_elevation).asDiagonal();
-}
-
-double CovError(const Eigen::Matrix3d& P, const Eigen::Matrix3d& R) {
-  double e = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      e = std::max(e,
-                   std::abs(P(i, j) - R(i, j)) / std::sqrt(R(i, i) * R(j, j)));
-    }
-  }
-  return e;
 }
 
 CvodeOptions Tight(double rtol) {
@@ -154,7 +144,7 @@ const std::vector<Interval>& ClosePass() {
 
 // Largest covariance error of `p` against `reference` over the intervals,
 // each started from its recorded input.
-double MaxError(SphericalPropagator& p, SphericalPropagator& reference,
+double MaxError(RelativePropagator& p, RelativePropagator& reference,
                 const std::vector<Interval>& intervals) {
   double worst = 0.0;
   for (const Interval& in : intervals) {
@@ -163,7 +153,7 @@ double MaxError(SphericalPropagator& p, SphericalPropagator& reference,
     const Status s = p.Propagate(in.motion, DefaultQ(), x, P);
     EXPECT_TRUE(s.ok()) << s.reason();
     EXPECT_TRUE(reference.Propagate(in.motion, DefaultQ(), x_ref, P_ref).ok());
-    worst = std::max(worst, CovError(P, P_ref));
+    worst = std::max(worst, CovarianceError(P, P_ref));
   }
   return worst;
 }
@@ -386,8 +376,8 @@ TEST(PropagatorAgreementTest, WholePrerunWithNoiseFreeUpdates) {
   const auto discrete = RunPrerun(PropagatorKind::kDiscrete, {}, true);
   double e_rk4 = 0.0, e_discrete = 0.0;
   for (std::size_t k = 0; k < rk4.size(); ++k) {
-    e_rk4 = std::max(e_rk4, CovError(rk4[k], cvode[k]));
-    e_discrete = std::max(e_discrete, CovError(discrete[k], cvode[k]));
+    e_rk4 = std::max(e_rk4, CovarianceError(rk4[k], cvode[k]));
+    e_discrete = std::max(e_discrete, CovarianceError(discrete[k], cvode[k]));
   }
   EXPECT_LT(e_rk4, 1e-4);
   EXPECT_LT(e_discrete, 1e-4);
@@ -397,8 +387,8 @@ TEST(PropagatorAgreementTest, WholePrerunWithoutMeasurements) {
   const auto rk4 = RunPrerun(PropagatorKind::kRk4, {}, false);
   const auto cvode = RunPrerun(PropagatorKind::kCvode, Tight(1e-10), false);
   const auto discrete = RunPrerun(PropagatorKind::kDiscrete, {}, false);
-  EXPECT_LT(CovError(rk4.back(), cvode.back()), 1e-3);
-  EXPECT_LT(CovError(discrete.back(), cvode.back()), 1e-3);
+  EXPECT_LT(CovarianceError(rk4.back(), cvode.back()), 1e-3);
+  EXPECT_LT(CovarianceError(discrete.back(), cvode.back()), 1e-3);
   // P grows by Q dt every step; no update shrinks it.
   EXPECT_GT(cvode.back()(1, 1), cvode.front()(1, 1));
 }
@@ -415,7 +405,7 @@ TEST(PropagatorAgreementTest, HalvingTheStepBarelyChangesRk4At10m) {
     ASSERT_TRUE(
         rk4.Propagate(CloseManoeuvre(kDt), DefaultQ(), x, P_by[i]).ok());
   }
-  EXPECT_LT(CovError(P_by[0], P_by[1]), 1e-3);
+  EXPECT_LT(CovarianceError(P_by[0], P_by[1]), 1e-3);
   EXPECT_LT((P_by[0] - P_by[1]).norm() / P_by[1].norm(), 1e-3);
 }
 
@@ -544,7 +534,7 @@ TEST(CvodePropagatorTest, ReusedObjectMatchesAFreshObjectPerInterval) {
       CvodePropagator fresh(options);
       ASSERT_TRUE(
           fresh.Propagate(in.motion, DefaultQ(), x_fresh, P_fresh).ok());
-      worst = std::max(worst, CovError(P, P_fresh));
+      worst = std::max(worst, CovarianceError(P, P_fresh));
       EXPECT_LT((x - x_fresh).cwiseAbs().maxCoeff(), 1e-9 * x_fresh(0));
     }
     EXPECT_LT(worst, 1e-12) << static_cast<int>(nls);
@@ -575,9 +565,9 @@ TEST(CvodePropagatorTest, ContinuesWithoutRestartWhenNothingChanged) {
     ASSERT_TRUE(fresh.Propagate(motion, DefaultQ(), x_f, P_f).ok());
     ASSERT_TRUE(reference.Propagate(motion, DefaultQ(), x_ref, P_ref).ok());
     uav = PropagateUav(uav, accel, kDt);
-    worst = std::max(worst, CovError(P, P_r));
-    e_continuing = std::max(e_continuing, CovError(P, P_ref));
-    e_restarting = std::max(e_restarting, CovError(P_r, P_ref));
+    worst = std::max(worst, CovarianceError(P, P_r));
+    e_continuing = std::max(e_continuing, CovarianceError(P, P_ref));
+    e_restarting = std::max(e_restarting, CovarianceError(P_r, P_ref));
   }
 
   EXPECT_EQ(continuing.stats().reinits, 1);
@@ -648,7 +638,7 @@ TEST(CvodePropagatorTest, EkfWithCvodeTracksTheRk4Ekf) {
     ASSERT_TRUE(cvode.Predict(in.motion).ok());
     EXPECT_LT((rk4.Native().x - cvode.Native().x).cwiseAbs().maxCoeff(),
               1e-8 * in.x(0));
-    EXPECT_LT(CovError(cvode.Native().P, rk4.Native().P), 1e-7);
+    EXPECT_LT(CovarianceError(cvode.Native().P, rk4.Native().P), 1e-7);
   }
 }
 
@@ -696,7 +686,7 @@ TEST(DiscretePropagatorTest, VanLoanIsSecondOrderFirstOrderIsFirst) {
     EXPECT_TRUE(p.Propagate(CloseManoeuvre(dt), DefaultQ(), x, P).ok());
     EXPECT_TRUE(
         reference.Propagate(CloseManoeuvre(dt), DefaultQ(), x_ref, P_ref).ok());
-    return CovError(P, P_ref);
+    return CovarianceError(P, P_ref);
   };
   // Local errors: O(dt^3) for Van Loan at the midpoint, O(dt^2) first
   // order; halving dt divides them by ~8 and ~4.
@@ -739,16 +729,15 @@ TEST(DiscretePropagatorTest, ZeroIntervalChangesNothing) {
 TEST(PropagatorFactoryTest, BuildsEveryKind) {
   EstimatorOptions options;
   options.propagator = PropagatorKind::kRk4;
-  EXPECT_NE(
-      dynamic_cast<Rk4Propagator*>(MakeSphericalPropagator(options).get()),
-      nullptr);
+  EXPECT_NE(dynamic_cast<Rk4Propagator*>(MakeRelativePropagator(options).get()),
+            nullptr);
   options.propagator = PropagatorKind::kCvode;
   EXPECT_NE(
-      dynamic_cast<CvodePropagator*>(MakeSphericalPropagator(options).get()),
+      dynamic_cast<CvodePropagator*>(MakeRelativePropagator(options).get()),
       nullptr);
   options.propagator = PropagatorKind::kDiscrete;
   EXPECT_NE(
-      dynamic_cast<DiscretePropagator*>(MakeSphericalPropagator(options).get()),
+      dynamic_cast<DiscretePropagator*>(MakeRelativePropagator(options).get()),
       nullptr);
 }
 

@@ -2,8 +2,6 @@
 // Kalman filter, covariance health under noise, noise-free convergence,
 // re-initialisation and the inertial covariance.
 
-#include "estimators/spherical_ekf.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -14,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "estimators/relative_ekf.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
 #include "plant/uav.h"

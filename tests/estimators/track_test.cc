@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "estimators/spherical_ekf.h"
+#include "estimators/relative_ekf.h"
 #include "plant/bearing.h"
 #include "plant/uav.h"
 
