@@ -1,7 +1,7 @@
 // (b) One spherical-EKF predict (eq 22-23) + update (eq 24-26) per 0.02 s
 // step with each propagator, along the straight 10 s pre-run with noisy
-// bearings, and the same for the inverse-depth EKF; the median of 5
-// repetitions is the reported figure.
+// bearings, and the same for the inverse-depth and iterated EKFs; the median of
+// 5 repetitions is the reported figure.
 
 #include <benchmark/benchmark.h>
 
@@ -84,6 +84,9 @@ void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind) {
 void BM_InverseDepthEkfStep(benchmark::State& state, PropagatorKind kind) {
   EkfStep<InverseDepthEkf>(state, kind);
 }
+void BM_IteratedEkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<IteratedEkf>(state, kind);
+}
 
 #define AVOIDLAB_EKF_STEP(function, label, kind) \
   BENCHMARK_CAPTURE(function, label, kind)       \
@@ -97,6 +100,8 @@ AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, discrete, PropagatorKind::kDiscrete);
 AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, cvode, PropagatorKind::kCvode);
 AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, discrete, PropagatorKind::kDiscrete);
+AVOIDLAB_EKF_STEP(BM_IteratedEkfStep, rk4, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_IteratedEkfStep, cvode, PropagatorKind::kCvode);
 
 }  // namespace
 }  // namespace avoidlab::bench

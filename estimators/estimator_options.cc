@@ -81,8 +81,8 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
           "and 28 (paper: 120)."},
          width_of_view_deg);
   EnumMember(v, "propagator", kPropagatorNames,
-             "Spherical and inverse-depth EKF: integrator of eq 22-23 over "
-             "each prediction "
+             "Spherical, inverse-depth and iterated EKF: integrator of eq "
+             "22-23 over each prediction "
              "interval (rk4: joint (x, P) Runge-Kutta; cvode: SUNDIALS "
              "CVODE; discrete: first-order / Van Loan step).",
              propagator);
@@ -101,6 +101,10 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
             [this](FieldVisitor& s) { cartesian.DescribeFields(s); },
             {"a track uses cartesian_ekf",
              [this] { return Uses(EstimatorKind::kCartesianEkf); }});
+  v.Section("iterated", "Iterated spherical EKF.",
+            [this](FieldVisitor& s) { iterated.DescribeFields(s); },
+            {"a track uses iterated_ekf",
+             [this] { return Uses(EstimatorKind::kIteratedEkf); }});
   v.Section("smoother", "Batch Ceres smoother.",
             [this](FieldVisitor& s) { smoother.DescribeFields(s); },
             {"a track uses batch_smoother",

@@ -15,6 +15,7 @@
 #include "estimators/batch_smoother_options.h"
 #include "estimators/cartesian_ekf_options.h"
 #include "estimators/cvode_options.h"
+#include "estimators/iterated_ekf_options.h"
 #include "plant/process_noise.h"
 
 namespace avoidlab {
@@ -24,10 +25,12 @@ enum class EstimatorKind {
   kSphericalEkf = 0,
   kCartesianEkf = 1,
   kBatchSmoother = 2,
-  kInverseDepthEkf = 3
+  kInverseDepthEkf = 3,
+  kIteratedEkf = 4
 };
-inline constexpr std::array<std::string_view, 4> kEstimatorNames = {
-    "spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf"};
+inline constexpr std::array<std::string_view, 5> kEstimatorNames = {
+    "spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf",
+    "iterated_ekf"};
 
 // How the spherical and inverse-depth EKFs integrate eq 22-23 between
 // measurements.
@@ -67,11 +70,12 @@ struct EstimatorOptions {
   bool Uses(EstimatorKind kind) const {
     return obstacles == kind || destination == kind;
   }
-  // Whether a track uses an EKF with the propagator (spherical or inverse
-  // depth).
+  // Whether a track uses an EKF with the propagator (spherical, inverse
+  // depth or iterated).
   bool UsesPropagator() const {
     return Uses(EstimatorKind::kSphericalEkf) ||
-           Uses(EstimatorKind::kInverseDepthEkf);
+           Uses(EstimatorKind::kInverseDepthEkf) ||
+           Uses(EstimatorKind::kIteratedEkf);
   }
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
@@ -79,6 +83,7 @@ struct EstimatorOptions {
   // Options of the individual estimators and propagators.
   CvodeOptions cvode;
   CartesianEkfOptions cartesian;
+  IteratedEkfOptions iterated;
   BatchSmootherOptions smoother;
 
   // P0 of eq 19 in (r, theta, phi) for e_R = e_r (w_v in radians).

@@ -9,7 +9,7 @@
 namespace avoidlab {
 
 std::span<const EstimatorInfo> RegisteredEstimators() {
-  static constexpr std::array<EstimatorInfo, 4> kInfo = {{
+  static constexpr std::array<EstimatorInfo, 5> kInfo = {{
       {EstimatorKind::kSphericalEkf, "spherical_ekf",
        "The paper's EKF on (r, theta, phi) relative to the UAV (eq 18-30); "
        "propagator rk4 | cvode | discrete",
@@ -27,6 +27,11 @@ std::span<const EstimatorInfo> RegisteredEstimators() {
        "spherical / inverse-depth coordinates, eq 19 prior and Q mapped; "
        "propagator rk4 | cvode | discrete",
        "estimator.cvode"},
+      {EstimatorKind::kIteratedEkf, "iterated_ekf",
+       "The spherical EKF with Gauss-Newton iterations in the measurement "
+       "update (R_k re-evaluated at each iterate); propagator rk4 | cvode | "
+       "discrete",
+       "estimator.iterated"},
   }};
   return kInfo;
 }
@@ -42,6 +47,8 @@ std::unique_ptr<Estimator> MakeEstimator(EstimatorKind kind,
       return std::make_unique<BatchSmoother>(options);
     case EstimatorKind::kInverseDepthEkf:
       return std::make_unique<InverseDepthEkf>(options);
+    case EstimatorKind::kIteratedEkf:
+      return std::make_unique<IteratedEkf>(options);
   }
   return nullptr;
 }

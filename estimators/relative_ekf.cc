@@ -28,13 +28,14 @@ Eigen::Matrix<double, 2, 3> MeasurementMatrix(const CoordinateLayout& layout) {
 
 }  // namespace
 
-template <RelativeCoordinates C>
-RelativeEkf<C>::RelativeEkf(const EstimatorOptions& options)
+template <RelativeCoordinates C, bool kIterated>
+RelativeEkf<C, kIterated>::RelativeEkf(const EstimatorOptions& options)
     : RelativeEkf(options, MakeRelativePropagator(options, C)) {}
 
-template <RelativeCoordinates C>
-RelativeEkf<C>::RelativeEkf(const EstimatorOptions& options,
-                            std::unique_ptr<RelativePropagator> propagator)
+template <RelativeCoordinates C, bool kIterated>
+RelativeEkf<C, kIterated>::RelativeEkf(
+    const EstimatorOptions& options,
+    std::unique_ptr<RelativePropagator> propagator)
     : options_(options), propagator_(std::move(propagator)) {
   // Q of eq 30. For the continuous interpretation it is the spectral density
   // of eq 23. For the discrete one it is the per-interval covariance: Predict
@@ -45,13 +46,14 @@ RelativeEkf<C>::RelativeEkf(const EstimatorOptions& options,
              .asDiagonal();
 }
 
-template <RelativeCoordinates C>
-std::string_view RelativeEkf<C>::name() const {
+template <RelativeCoordinates C, bool kIterated>
+std::string_view RelativeEkf<C, kIterated>::name() const {
+  if constexpr (kIterated) return "iterated_ekf";
   return IsSpherical(C) ? "spherical_ekf" : "inverse_depth_ekf";
 }
 
-template <RelativeCoordinates C>
-Eigen::Matrix3d RelativeEkf<C>::FromSphericalCovariance(
+template <RelativeCoordinates C, bool kIterated>
+Eigen::Matrix3d RelativeEkf<C, kIterated>::FromSphericalCovariance(
     const Eigen::Matrix3d& M, const Eigen::Vector3d& s) {
   if constexpr (IsSpherical(C)) {
     return M;
@@ -62,15 +64,16 @@ Eigen::Matrix3d RelativeEkf<C>::FromSphericalCovariance(
   }
 }
 
-template <RelativeCoordinates C>
-Eigen::Matrix3d RelativeEkf<C>::InitialCovariance() const {
+template <RelativeCoordinates C, bool kIterated>
+Eigen::Matrix3d RelativeEkf<C, kIterated>::InitialCovariance() const {
   // eq 19; inverse depth: var(rho) = a1 e_R^2 / r^4 at the current range.
   return FromSphericalCovariance(options_.SphericalPrior(e_r_),
                                  ToSpherical(C, x_));
 }
 
-template <RelativeCoordinates C>
-Eigen::Matrix2d RelativeEkf<C>::MeasurementCovariance(double range) const {
+template <RelativeCoordinates C, bool kIterated>
+Eigen::Matrix2d RelativeEkf<C, kIterated>::MeasurementCovariance(
+    double range) const {
   // eq 28 with m_k of eq 16 at the filter's own range estimate
   // (docs/NOTES.md §5).
   const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
@@ -78,9 +81,9 @@ Eigen::Matrix2d RelativeEkf<C>::MeasurementCovariance(double range) const {
   return Eigen::Matrix2d::Identity() * (sigma * sigma);
 }
 
-template <RelativeCoordinates C>
-Status RelativeEkf<C>::CheckDepth(const Eigen::Vector3d& x,
-                                  const char* when) const {
+template <RelativeCoordinates C, bool kIterated>
+Status RelativeEkf<C, kIterated>::CheckDepth(const Eigen::Vector3d& x,
+                                             const char* when) const {
   if constexpr (!IsSpherical(C)) {
     // rho <= 0 puts the object at or beyond infinity: no range to report.
     if (!(x(kLayout.depth) > 0.0)) {
@@ -94,9 +97,10 @@ Status RelativeEkf<C>::CheckDepth(const Eigen::Vector3d& x,
                             when);
 }
 
-template <RelativeCoordinates C>
-Status RelativeEkf<C>::Initialize(const UavState& /*uav*/, const Bearing& first,
-                                  double range_guess) {
+template <RelativeCoordinates C, bool kIterated>
+Status RelativeEkf<C, kIterated>::Initialize(const UavState& /*uav*/,
+                                             const Bearing& first,
+                                             double range_guess) {
   if (!propagator_)
     return Status::Error(FailureCode::kInvalidState,
                          fmt::format("{}: no propagator", name()));
@@ -115,8 +119,8 @@ Status RelativeEkf<C>::Initialize(const UavState& /*uav*/, const Bearing& first,
   return Status::Ok();
 }
 
-template <RelativeCoordinates C>
-Status RelativeEkf<C>::Predict(const UavMotion& motion) {
+template <RelativeCoordinates C, bool kIterated>
+Status RelativeEkf<C, kIterated>::Predict(const UavMotion& motion) {
   if (!initialized_) return NotInitialized(name());
   const bool discrete =
       options_.q_interpretation == NoiseInterpretation::kDiscrete;
@@ -135,9 +139,9 @@ Status RelativeEkf<C>::Predict(const UavMotion& motion) {
   return Status::Ok();
 }
 
-template <RelativeCoordinates C>
-Status RelativeEkf<C>::Update(const UavState& /*uav*/,
-                              const Bearing& measurement) {
+template <RelativeCoordinates C, bool kIterated>
+Status RelativeEkf<C, kIterated>::Update(const UavState& /*uav*/,
+                                         const Bearing& measurement) {
   if (!initialized_) return NotInitialized(name());
   if (Status s = CheckFiniteBearing(name(), measurement, "measurement");
       !s.ok())
@@ -155,11 +159,36 @@ Status RelativeEkf<C>::Update(const UavState& /*uav*/,
   if (S_llt.info() != Eigen::Success) {
     return NotPositiveDefinite(name(), "innovation covariance");
   }
-  const Eigen::Matrix<double, 3, 2> K = S_llt.solve(H * P_).transpose();
+  Eigen::Matrix<double, 3, 2> K = S_llt.solve(H * P_).transpose();
   Eigen::Vector3d x = x_ + K * nu;  // eq 25
+  last_iterations_ = 1;
+  Eigen::Matrix2d R_used = R;
+  if constexpr (kIterated) {
+    // Gauss-Newton on the MAP cost |x - x^-|^2_{P^-} + |z - C x|^2_{R(x)}.
+    // C is linear, so each step is x^- + K_i nu with K_i from R_k at the
+    // previous iterate's range (eq 28); stop when the range settles, when
+    // an iterate leaves min_range (R_k is not defined there), or at the
+    // step limit.
+    for (int i = 1; i < options_.iterated.max_iterations; ++i) {
+      const double range = ToSpherical(C, x)(0);
+      if (!(range >= options_.min_range)) break;
+      const Eigen::Matrix2d R_i = MeasurementCovariance(range);
+      const Eigen::LLT<Eigen::Matrix2d> llt(H * P_ * H.transpose() + R_i);
+      if (llt.info() != Eigen::Success) {
+        return NotPositiveDefinite(name(), "iterated innovation covariance");
+      }
+      K = llt.solve(H * P_).transpose();
+      const Eigen::Vector3d next = x_ + K * nu;
+      R_used = R_i;
+      ++last_iterations_;
+      const double change = std::abs(ToSpherical(C, next)(0) - range);
+      x = next;
+      if (change <= options_.iterated.range_tolerance * range) break;
+    }
+  }
   // eq 26, Joseph form.
   const Eigen::Matrix3d I_KC = Eigen::Matrix3d::Identity() - K * H;
-  Eigen::Matrix3d P = I_KC * P_ * I_KC.transpose() + K * R * K.transpose();
+  Eigen::Matrix3d P = I_KC * P_ * I_KC.transpose() + K * R_used * K.transpose();
   P = 0.5 * (P + P.transpose()).eval();
   if (!x.allFinite() || !P.allFinite()) {
     return NonFinite(name(), "state after update");
@@ -178,9 +207,9 @@ Status RelativeEkf<C>::Update(const UavState& /*uav*/,
   return Status::Ok();
 }
 
-template <RelativeCoordinates C>
-Status RelativeEkf<C>::Reinitialize(const UavState& uav,
-                                    const Eigen::Vector3d& inertial_point) {
+template <RelativeCoordinates C, bool kIterated>
+Status RelativeEkf<C, kIterated>::Reinitialize(
+    const UavState& uav, const Eigen::Vector3d& inertial_point) {
   if (!initialized_) return NotInitialized(name());
   if (!inertial_point.allFinite()) {
     return NonFinite(name(), "re-initialisation point");
@@ -197,19 +226,20 @@ Status RelativeEkf<C>::Reinitialize(const UavState& uav,
   return Status::Ok();
 }
 
-template <RelativeCoordinates C>
-Eigen::Vector3d RelativeEkf<C>::NativeOf(const UavState& uav,
-                                         const Eigen::Vector3d& object) const {
+template <RelativeCoordinates C, bool kIterated>
+Eigen::Vector3d RelativeEkf<C, kIterated>::NativeOf(
+    const UavState& uav, const Eigen::Vector3d& object) const {
   return FromSpherical(C, CartesianToSpherical<double>(object - uav.position));
 }
 
-template <RelativeCoordinates C>
-Eigen::Vector3d RelativeEkf<C>::InertialPosition(const UavState& uav) const {
+template <RelativeCoordinates C, bool kIterated>
+Eigen::Vector3d RelativeEkf<C, kIterated>::InertialPosition(
+    const UavState& uav) const {
   return uav.position + SphericalToCartesian<double>(ToSpherical(C, x_));
 }
 
-template <RelativeCoordinates C>
-Eigen::Matrix3d RelativeEkf<C>::InertialCovariance(
+template <RelativeCoordinates C, bool kIterated>
+Eigen::Matrix3d RelativeEkf<C, kIterated>::InertialCovariance(
     const UavState& /*uav*/) const {
   // J = d(eq 7)/d(state); the UAV position is known exactly.
   Eigen::Matrix3d J = SphericalToCartesianJacobian(ToSpherical(C, x_));
@@ -220,5 +250,6 @@ Eigen::Matrix3d RelativeEkf<C>::InertialCovariance(
 
 template class RelativeEkf<RelativeCoordinates::kSpherical>;
 template class RelativeEkf<RelativeCoordinates::kInverseDepth>;
+template class RelativeEkf<RelativeCoordinates::kSpherical, true>;
 
 }  // namespace avoidlab

@@ -6,7 +6,9 @@
 //                   Steps 1-7), state (r, theta, phi);
 //   InverseDepthEkf (inverse_depth_ekf): state (theta, phi, rho = 1/r),
 //                   modified spherical / inverse-depth coordinates
-//                   (docs/estimators.md).
+//                   (docs/estimators.md);
+//   IteratedEkf     (iterated_ekf): the spherical filter with Gauss-Newton
+//                   iterations in the update (estimator.iterated).
 // Both measure the bearing linearly (C picks the two angles, eq 5 and 24),
 // take R_k from their own range estimate and their own m0, delta (eq 28),
 // start from the eq 19 prior mapped into their coordinates, and use the
@@ -24,7 +26,7 @@
 
 namespace avoidlab {
 
-template <RelativeCoordinates C>
+template <RelativeCoordinates C, bool kIterated = false>
 class RelativeEkf final : public Estimator {
  public:
   static constexpr CoordinateLayout kLayout = LayoutOf(C);
@@ -54,6 +56,8 @@ class RelativeEkf final : public Estimator {
   Eigen::Matrix3d InitialCovariance() const;
   // R_k of eq 28 at range estimate r.
   Eigen::Matrix2d MeasurementCovariance(double range) const;
+  // Gauss-Newton steps the last update took (1 for the plain EKF).
+  int last_iterations() const { return last_iterations_; }
   // The range the state stands for: r, or 1/rho.
   double Range() const { return ToSpherical(C, x_)(0); }
 
@@ -72,12 +76,15 @@ class RelativeEkf final : public Estimator {
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();
   bool initialized_ = false;  // Initialize has succeeded
   Innovation innovation_;
+  int last_iterations_ = 0;
 };
 
 using SphericalEkf = RelativeEkf<RelativeCoordinates::kSpherical>;
 using InverseDepthEkf = RelativeEkf<RelativeCoordinates::kInverseDepth>;
+using IteratedEkf = RelativeEkf<RelativeCoordinates::kSpherical, true>;
 
 extern template class RelativeEkf<RelativeCoordinates::kSpherical>;
 extern template class RelativeEkf<RelativeCoordinates::kInverseDepth>;
+extern template class RelativeEkf<RelativeCoordinates::kSpherical, true>;
 
 }  // namespace avoidlab

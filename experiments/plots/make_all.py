@@ -28,6 +28,7 @@ NATIVE_COMPONENTS = {
     "cartesian_ekf": "x [m],y [m],z [m]",
     "batch_smoother": "x [m],y [m],z [m]",
     "inverse_depth_ekf": "theta [rad],phi [rad],rho [1/m]",
+    "iterated_ekf": "r [m],theta [rad],phi [rad]",
 }
 
 

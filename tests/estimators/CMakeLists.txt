@@ -11,3 +11,5 @@ avoidlab_test(test_estimator_conformance SOURCES conformance_test.cc
               LIBS avoidlab::estimators)
 avoidlab_test(test_inverse_depth_ekf SOURCES inverse_depth_ekf_test.cc
               LIBS avoidlab::estimators)
+avoidlab_test(test_iterated_ekf SOURCES iterated_ekf_test.cc
+              LIBS avoidlab::estimators)

@@ -67,6 +67,16 @@ struct Traits<SphericalEkf> {
   static constexpr int kSpdRuns = 20;
 };
 
+// The iterated EKF is the spherical filter with a different update: its
+// iterate re-evaluates R_k at the posterior range, so a single hand-written
+// Kalman step matches it only with zero innovation (iterated_ekf_test.cc
+// checks its fixed point with a non-zero one).
+template <>
+struct Traits<IteratedEkf> : Traits<SphericalEkf> {
+  static constexpr EstimatorKind kKind = EstimatorKind::kIteratedEkf;
+  static constexpr bool kExactKalmanStep = false;
+};
+
 template <>
 struct Traits<InverseDepthEkf> {
   static constexpr EstimatorKind kKind = EstimatorKind::kInverseDepthEkf;
@@ -181,8 +191,9 @@ bool SymmetricPositiveDefinite(const Eigen::Matrix3d& P) {
 template <class E>
 class EstimatorConformance : public ::testing::Test {};
 
-using AllEstimators = ::testing::Types<SphericalEkf, CartesianEkf,
-                                       BatchSmoother, InverseDepthEkf>;
+using AllEstimators =
+    ::testing::Types<SphericalEkf, CartesianEkf, BatchSmoother, InverseDepthEkf,
+                     IteratedEkf>;
 class EstimatorNames {
  public:
   template <class E>

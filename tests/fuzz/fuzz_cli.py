@@ -42,7 +42,8 @@ CONFIG_COMMANDS = SIM_COMMANDS + ["config"]
 FLAGS = ["--config", "--overlay", "--set", "--estimator", "--runs", "--seed",
          "--threads", "--out", "--quiet", "--run-index", "--plots", "--tables",
          "--list", "--resume", "--dump", "--keys", "--help", "--version"]
-ESTIMATORS = ["spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf"]
+ESTIMATORS = ["spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf",
+              "iterated_ekf"]
 MAX_CONFIG_BYTES = 4 << 20          # kMaxConfigFileBytes
 MAX_KEY_PARTS = 32                  # kMaxTomlKeyParts
 MAX_NESTING = 32                    # kMaxTomlNesting
