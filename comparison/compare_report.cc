@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "common/fields.h"
 #include "sim/config_io.h"
@@ -65,6 +67,32 @@ double MeanMetric(const VariantOutcome& v, int obstacles,
     if (std::isfinite(x)) sum += x, ++n;
   }
   return n > 0 ? sum / static_cast<double>(n) : kNaN;
+}
+
+// The named per-run metric over the runs where it is finite: its median,
+// and the fraction of them above zero.
+struct MetricSpread {
+  long long runs = 0;
+  double median = kNaN, positive = kNaN;
+};
+MetricSpread SpreadOfMetric(const VariantOutcome& v, int obstacles,
+                            const std::string& name) {
+  const std::size_t index = MetricIndex(obstacles, name);
+  std::vector<double> x;
+  for (const EpisodeResult& r : v.results) {
+    const double value = Metric(r, index);
+    if (std::isfinite(value)) x.push_back(value);
+  }
+  MetricSpread s;
+  s.runs = static_cast<long long>(x.size());
+  if (x.empty()) return s;
+  std::sort(x.begin(), x.end());
+  const std::size_t mid = x.size() / 2;
+  s.median = x.size() % 2 ? x[mid] : 0.5 * (x[mid - 1] + x[mid]);
+  s.positive = static_cast<double>(std::count_if(
+                   x.begin(), x.end(), [](double e) { return e > 0.0; })) /
+               static_cast<double>(x.size());
+  return s;
 }
 
 }  // namespace
@@ -338,6 +366,43 @@ std::string ReportMarkdown(const ComparePlan& plan,
     md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", r.variant,
                       r.object, r.moment, r.runs, Num(r.rmse, 4),
                       Num(r.bound, 4), Num(r.efficiency, 3));
+  }
+
+  md +=
+      "\n## Range bias\n\n"
+      "Signed relative range error (r_hat - r) / r of the estimate at 5 s "
+      "to go and at the closest approach: the median over the runs that "
+      "reached the moment, and the share of them with the object estimated "
+      "too far. At 5 s to go, the signed range error r_hat - r [m] split by "
+      "where it came from (docs/estimators.md): the track's start (its "
+      "error at the first sample plus the Step 5 re-initialisation), the "
+      "measurement updates since, and the predictions beyond the true range "
+      "change; medians over runs (a range estimate near infinity makes "
+      "means meaningless), with the share of runs in which the updates "
+      "moved the estimate outwards. An unbiased filter has medians near 0 "
+      "and shares near 50 %.\n\n"
+      "| variant | object | runs | (r_hat-r)/r tgo 5 s | too far % | "
+      "(r_hat-r)/r closest | too far % | r_hat-r tgo 5 s [m] | start [m] | "
+      "updates [m] | outwards % | prediction excess [m] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const VariantOutcome& o : outcome.variants) {
+    for (int j = 0; j <= obstacles; ++j) {
+      const std::string p = RunMetricPrefix(j, obstacles);
+      auto spread = [&](const char* field) {
+        return SpreadOfMetric(o, obstacles, p + "_" + field);
+      };
+      const MetricSpread tgo5 = spread("range_err_rel_tgo5");
+      const MetricSpread closest = spread("range_err_rel_closest");
+      const MetricSpread updates = spread("range_by_updates_tgo5_m");
+      md += fmt::format(
+          "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+          o.name, ObjectLabel(j, obstacles + 1), tgo5.runs, Num(tgo5.median, 3),
+          Pct(tgo5.positive), Num(closest.median, 3), Pct(closest.positive),
+          Num(spread("range_err_tgo5_m").median, 4),
+          Num(spread("range_start_tgo5_m").median, 4), Num(updates.median, 4),
+          Pct(updates.positive),
+          Num(spread("range_prediction_excess_tgo5_m").median, 3));
+    }
   }
 
   md += fmt::format(

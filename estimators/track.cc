@@ -46,11 +46,24 @@ Status Track::Initialize(const UavState& uav, const Bearing& first,
   prerun_count_ = 0;
   bearings_since_init_ = 0;
   last_bearing_used_ = false;
+  range_changes_ = {};
+  last_range_ = RangeEstimate(uav);
   window_next_ = 0;
   window_count_ = 0;
   last_estimate_ = estimator_->InertialPosition(uav);
   phase_ = in_prerun ? Phase::kPrerun : Phase::kClosedLoop;
   return Status::Ok();
+}
+
+double Track::RangeEstimate(const UavState& uav) const {
+  return (estimator_->InertialPosition(uav) - uav.position).norm();
+}
+
+Track::RangeChanges Track::range_changes(const UavState& uav) const {
+  RangeChanges changes = range_changes_;
+  // The predictions since the last accounted change, at the UAV now.
+  if (initialized()) changes.by_prediction += RangeEstimate(uav) - last_range_;
+  return changes;
 }
 
 Status Track::Predict(const UavMotion& motion) {
@@ -64,7 +77,13 @@ Status Track::Update(const UavState& uav, const Bearing& measurement) {
   last_bearing_used_ =
       bearings_since_init_ % std::max(1, options_.update_every) == 0;
   if (!last_bearing_used_) return Status::Ok();
-  return estimator_->Update(uav, measurement);
+  const double before = RangeEstimate(uav);
+  range_changes_.by_prediction += before - last_range_;
+  last_range_ = before;
+  if (Status s = estimator_->Update(uav, measurement); !s.ok()) return s;
+  last_range_ = RangeEstimate(uav);
+  range_changes_.by_updates += last_range_ - before;
+  return Status::Ok();
 }
 
 void Track::Record(const UavState& uav) {
@@ -90,7 +109,12 @@ Status Track::FinishPrerun(const UavState& uav) {
     // eq 21: restart at the average of the pre-run estimates (Step 5); the
     // estimator resets P0 (Step 6).
     const Eigen::Vector3d mean = prerun_sum_ / prerun_count_;
+    const double before = RangeEstimate(uav);
+    range_changes_.by_prediction += before - last_range_;
+    last_range_ = before;
     if (Status s = estimator_->Reinitialize(uav, mean); !s.ok()) return s;
+    last_range_ = RangeEstimate(uav);
+    range_changes_.by_reinitialization += last_range_ - before;
     last_estimate_ = mean;
   } else {
     last_estimate_ = estimator_->InertialPosition(uav);

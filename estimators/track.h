@@ -62,7 +62,22 @@ class Track {
   // when update_every skipped it).
   bool last_bearing_used() const { return last_bearing_used_; }
 
+  // Where the range estimate |p_hat - X| went since Initialize, split by
+  // cause (the range-bias diagnostic, docs/estimators.md): the changes made
+  // by the measurement updates, by the re-initialisation of Step 5, and
+  // between them (the predictions, with the UAV where it is when the next
+  // update or this call comes). With the range estimate at Initialize they
+  // add up to the one at `uav`, the UAV now.
+  struct RangeChanges {
+    double by_prediction = 0.0;
+    double by_updates = 0.0;
+    double by_reinitialization = 0.0;
+  };
+  RangeChanges range_changes(const UavState& uav) const;
+
  private:
+  double RangeEstimate(const UavState& uav) const;
+
   std::unique_ptr<Estimator> estimator_;
   TrackOptions options_;
   Phase phase_ = Phase::kUninitialized;
@@ -70,6 +85,8 @@ class Track {
   int prerun_count_ = 0;
   long long bearings_since_init_ = 0;  // for update_every
   bool last_bearing_used_ = false;
+  RangeChanges range_changes_;
+  double last_range_ = 0.0;  // range estimate after the last accounted change
   std::vector<Eigen::Vector3d> window_;  // ring buffer, allocated once
   int window_next_ = 0;
   int window_count_ = 0;

@@ -47,6 +47,13 @@ void SeriesCell::Add(const TrackSample& s) {
     sum_crlb_range_variance += s.crlb_range_variance;
     ++crlb_count;
   }
+  if (std::isfinite(s.range_error_rel) && std::isfinite(s.range_by_updates) &&
+      std::isfinite(s.range_prediction_excess)) {
+    sum_range_error_rel += s.range_error_rel;
+    sum_range_by_updates += s.range_by_updates;
+    sum_range_prediction_excess += s.range_prediction_excess;
+    ++range_count;
+  }
   closed_loop = closed_loop || s.closed_loop;
 }
 
@@ -64,6 +71,15 @@ double SeriesCell::RootMeanBound() const {
 }
 double SeriesCell::RootMeanRangeBound() const {
   return std::sqrt(Mean(sum_crlb_range_variance, crlb_count));
+}
+double SeriesCell::MeanRangeErrorRel() const {
+  return Mean(sum_range_error_rel, range_count);
+}
+double SeriesCell::MeanRangeByUpdates() const {
+  return Mean(sum_range_by_updates, range_count);
+}
+double SeriesCell::MeanRangePredictionExcess() const {
+  return Mean(sum_range_prediction_excess, range_count);
 }
 
 SeriesAggregate::SeriesAggregate(int objects, const Config& config)
@@ -162,7 +178,9 @@ std::string ObjectLabel(int j, int objects) {
 std::string SeriesCsvHeader(bool by_tgo) {
   return fmt::format(
       "variant,object,{},runs,rmse_m,crlb_root_trace_m,crlb_range_sigma_m,"
-      "anees_inertial,anees_native,anis,nees_lo,nees_hi,nis_lo,nis_hi\n",
+      "anees_inertial,anees_native,anis,nees_lo,nees_hi,nis_lo,nis_hi,"
+      "range_err_rel_mean,range_by_updates_mean_m,"
+      "range_prediction_excess_mean_m\n",
       by_tgo ? "tgo" : "t");
 }
 
@@ -190,11 +208,12 @@ std::string SeriesCsvRows(const std::string& variant,
         const ChiSquareBand b = AverageChiSquareBand(2, c.nis_count);
         nis = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
       }
-      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", variant,
-                         label, FormatReal(x), c.runs, Cell(c.Rmse()),
-                         Cell(c.RootMeanBound()), Cell(c.RootMeanRangeBound()),
-                         Cell(c.Anees()), Cell(c.AneesNative()), Cell(c.Anis()),
-                         nees, nis);
+      out += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", variant, label,
+          FormatReal(x), c.runs, Cell(c.Rmse()), Cell(c.RootMeanBound()),
+          Cell(c.RootMeanRangeBound()), Cell(c.Anees()), Cell(c.AneesNative()),
+          Cell(c.Anis()), nees, nis, Cell(c.MeanRangeErrorRel()),
+          Cell(c.MeanRangeByUpdates()), Cell(c.MeanRangePredictionExcess()));
     }
   }
   return out;

@@ -21,6 +21,11 @@ struct SeriesCell {
   long long nees_count = 0, native_count = 0, nis_count = 0, crlb_count = 0;
   double sum_nees = 0.0, sum_nees_native = 0.0, sum_nis = 0.0;
   double sum_crlb_trace = 0.0, sum_crlb_range_variance = 0.0;
+  // The range-bias diagnostic (TrackSample): sums over the samples with a
+  // finite split.
+  long long range_count = 0;
+  double sum_range_error_rel = 0.0, sum_range_by_updates = 0.0;
+  double sum_range_prediction_excess = 0.0;
   bool closed_loop = false;  // some sample is after its pre-run
 
   void Add(const TrackSample& s);
@@ -30,6 +35,9 @@ struct SeriesCell {
   double Anis() const;
   double RootMeanBound() const;       // sqrt(mean trace CRLB) [m]
   double RootMeanRangeBound() const;  // sqrt(mean LOS variance bound) [m]
+  double MeanRangeErrorRel() const;   // mean (r_hat - r) / r
+  double MeanRangeByUpdates() const;  // [m]
+  double MeanRangePredictionExcess() const;  // [m]
 };
 
 // The consistency verdict of one track class over the post-pre-run steps:

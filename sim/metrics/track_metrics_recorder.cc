@@ -32,7 +32,13 @@ constexpr const char* kFields[] = {"rmse_m",
                                    "anees",
                                    "anees_native",
                                    "anis",
-                                   "diverged"};
+                                   "diverged",
+                                   "range_err_rel_tgo5",
+                                   "range_err_rel_closest",
+                                   "range_err_tgo5_m",
+                                   "range_start_tgo5_m",
+                                   "range_by_updates_tgo5_m",
+                                   "range_prediction_excess_tgo5_m"};
 
 // The sample nearest time `t` (null when none is that close).
 const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
@@ -86,6 +92,7 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     information_.assign(static_cast<std::size_t>(objects), {});
     seen_.assign(static_cast<std::size_t>(objects), 0);
     frozen_.assign(static_cast<std::size_t>(objects), 0);
+    range_origin_.assign(static_cast<std::size_t>(objects), {});
   }
   for (std::size_t j = 0; j < step.frozen.size() && j < frozen_.size(); ++j) {
     frozen_[j] = frozen_[j] || step.frozen[j];
@@ -136,6 +143,20 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     if (ju < step.updated.size() && step.updated[ju] && innovation.valid) {
       s.nis = Mahalanobis<2>(innovation.nu, innovation.S);
     }
+    const double range = relative.norm();
+    const Track::RangeChanges changes = track.range_changes(uav);
+    RangeOrigin& origin = range_origin_[ju];
+    if (!origin.set) origin = {true, range, changes};
+    const Eigen::Vector3d estimate_relative =
+        estimator.InertialPosition(uav) - uav.position;
+    s.range_error = estimate_relative.norm() - range;
+    s.range_error_rel = s.range_error / range;
+    s.range_by_updates = changes.by_updates - origin.changes.by_updates;
+    s.range_prediction_excess =
+        (changes.by_prediction - origin.changes.by_prediction) -
+        (range - origin.range);
+    s.range_by_reinitialization =
+        changes.by_reinitialization - origin.changes.by_reinitialization;
     if (const auto bound = information_[ju].Bound()) {
       s.crlb_trace = bound->trace();
       s.crlb_range_variance = u.dot(*bound * u);
@@ -224,6 +245,19 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
                    config_.metrics.divergence_sigmas * last.reported_sigma);
     }
     put(diverged);
+    // The range-bias diagnostic: the relative error at the stated moments,
+    // and at 5 s to go the signed error [m] split into where the track
+    // started (its first sample's error plus the Step 5 re-initialisation),
+    // what the updates added and what the predictions added beyond the
+    // true range change.
+    put(at_tgo5 ? at_tgo5->range_error_rel : kNaN);
+    put(at_closest ? at_closest->range_error_rel : kNaN);
+    put(at_tgo5 ? at_tgo5->range_error : kNaN);
+    put(at_tgo5 && !samples.empty()
+            ? samples.front().range_error + at_tgo5->range_by_reinitialization
+            : kNaN);
+    put(at_tgo5 ? at_tgo5->range_by_updates : kNaN);
+    put(at_tgo5 ? at_tgo5->range_prediction_excess : kNaN);
     for (int kappa = 1; kappa <= 3; ++kappa) {
       for (int c = 0; c < 3; ++c) {
         put(mean(static_cast<double>(within[kappa - 1][c]), n_ratio[c]));

@@ -40,6 +40,14 @@ class TrackMetricsRecorder final : public EpisodeObserver {
   std::vector<BearingFisherInformation> information_;
   std::vector<char> seen_;
   std::vector<char> frozen_;  // froze after a failure (freeze_track)
+  // Per object, at its track's first sample: the true range and the
+  // track's range changes, the origin of the range-bias split.
+  struct RangeOrigin {
+    bool set = false;
+    double range = 0.0;
+    Track::RangeChanges changes;
+  };
+  std::vector<RangeOrigin> range_origin_;
 };
 
 // The names of the per-run values for `obstacles` obstacles, in order (the

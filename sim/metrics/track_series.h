@@ -33,6 +33,16 @@ struct TrackSample {
   double crlb_trace = kNaN, crlb_range_variance = kNaN;
   // |native error_i| / sqrt(P_ii), per native component.
   double sigma_ratio[3] = {kNaN, kNaN, kNaN};
+  // The range-bias diagnostic (docs/estimators.md): the signed relative
+  // range error (r_hat - r) / r, and how the range estimate moved since the
+  // track's first sample, split by cause [m]: the measurement updates, and
+  // the predictions minus the true range change (the model's own error),
+  // and the Step 5 re-initialisation. With the error at the first sample
+  // they add up to r_hat - r.
+  double range_error = kNaN;  // r_hat - r [m]
+  double range_error_rel = kNaN;
+  double range_by_updates = kNaN, range_prediction_excess = kNaN;
+  double range_by_reinitialization = kNaN;
 };
 
 struct RunSeries {

@@ -2,6 +2,7 @@ avoidlab_test(test_sim
   SOURCES config_io_test.cc success_bands_test.cc summary_test.cc
           monte_carlo_test.cc paper_configs_test.cc
           chi_square_band_test.cc cramer_rao_test.cc truth_with_tracks_test.cc
+          range_bias_test.cc
           series_aggregate_test.cc config_io_limits_test.cc
           fault_injection_test.cc
   LIBS avoidlab::sim)
