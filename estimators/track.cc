@@ -59,6 +59,18 @@ double Track::RangeEstimate(const UavState& uav) const {
   return (estimator_->InertialPosition(uav) - uav.position).norm();
 }
 
+template <class Change>
+Status Track::BookRangeChange(const UavState& uav, double RangeChanges::*part,
+                              Change&& change) {
+  const double before = RangeEstimate(uav);
+  range_changes_.by_prediction += before - last_range_;
+  last_range_ = before;
+  if (Status s = change(); !s.ok()) return s;
+  last_range_ = RangeEstimate(uav);
+  range_changes_.*part += last_range_ - before;
+  return Status::Ok();
+}
+
 Track::RangeChanges Track::range_changes(const UavState& uav) const {
   RangeChanges changes = range_changes_;
   // The predictions since the last accounted change, at the UAV now.
@@ -77,13 +89,8 @@ Status Track::Update(const UavState& uav, const Bearing& measurement) {
   last_bearing_used_ =
       bearings_since_init_ % std::max(1, options_.update_every) == 0;
   if (!last_bearing_used_) return Status::Ok();
-  const double before = RangeEstimate(uav);
-  range_changes_.by_prediction += before - last_range_;
-  last_range_ = before;
-  if (Status s = estimator_->Update(uav, measurement); !s.ok()) return s;
-  last_range_ = RangeEstimate(uav);
-  range_changes_.by_updates += last_range_ - before;
-  return Status::Ok();
+  return BookRangeChange(uav, &RangeChanges::by_updates,
+                         [&] { return estimator_->Update(uav, measurement); });
 }
 
 void Track::Record(const UavState& uav) {
@@ -109,12 +116,12 @@ Status Track::FinishPrerun(const UavState& uav) {
     // eq 21: restart at the average of the pre-run estimates (Step 5); the
     // estimator resets P0 (Step 6).
     const Eigen::Vector3d mean = prerun_sum_ / prerun_count_;
-    const double before = RangeEstimate(uav);
-    range_changes_.by_prediction += before - last_range_;
-    last_range_ = before;
-    if (Status s = estimator_->Reinitialize(uav, mean); !s.ok()) return s;
-    last_range_ = RangeEstimate(uav);
-    range_changes_.by_reinitialization += last_range_ - before;
+    if (Status s = BookRangeChange(
+            uav, &RangeChanges::by_reinitialization,
+            [&] { return estimator_->Reinitialize(uav, mean); });
+        !s.ok()) {
+      return s;
+    }
     last_estimate_ = mean;
   } else {
     last_estimate_ = estimator_->InertialPosition(uav);

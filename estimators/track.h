@@ -77,6 +77,12 @@ class Track {
 
  private:
   double RangeEstimate(const UavState& uav) const;
+  // Runs `change` (an update or the re-initialisation) and books how it
+  // moved the range estimate into `part`; what moved since the last
+  // booking goes to the predictions.
+  template <class Change>
+  Status BookRangeChange(const UavState& uav, double RangeChanges::*part,
+                         Change&& change);
 
   std::unique_ptr<Estimator> estimator_;
   TrackOptions options_;
