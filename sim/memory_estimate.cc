@@ -21,9 +21,9 @@ namespace {
 constexpr double kSmootherBytesPerBearing = 512.0;
 constexpr double kTraceBytesPerStep = 256.0;
 constexpr double kTraceBytesPerObjectStep = 384.0;
-constexpr double kResultBytes = 512.0;             // status, reasons, rows
+constexpr double kResultBytes = 512.0;  // status, reasons, rows
 constexpr double kResultBytesPerObstacle = 64.0;
-constexpr double kResultBytesPerMetric = 96.0;     // name and value
+constexpr double kResultBytesPerMetric = 96.0;  // name and value
 
 std::string Gigabytes(double bytes) {
   return fmt::format("{:.1f} GB", bytes / 1e9);
@@ -44,9 +44,8 @@ MemoryEstimate EstimateMemory(const Config& config, int studies,
   // A window is allocated in full when the track starts; window 0 grows.
   const double window = s.window > 0 ? s.window : bearings;
   const int smoother_tracks =
-      (config.estimator.obstacles == EstimatorKind::kBatchSmoother
-           ? obstacles
-           : 0) +
+      (config.estimator.obstacles == EstimatorKind::kBatchSmoother ? obstacles
+                                                                   : 0) +
       (config.estimator.destination == EstimatorKind::kBatchSmoother ? 1 : 0);
   smoother = 2.0 * smoother_tracks * window * kSmootherBytesPerBearing;
   const double series = config.metrics.enabled
@@ -54,19 +53,23 @@ MemoryEstimate EstimateMemory(const Config& config, int studies,
                             : 0.0;
   m.per_run_bytes = smoother + series;
 
+  // With metrics: the named per-run values, and one (r_hat - r) / r per
+  // time-to-go bin and object kept for the bins' quantiles.
+  const double tgo_bins =
+      std::ceil(config.metrics.tgo_max / config.metrics.tgo_bin);
   const double metrics =
       config.metrics.enabled
           ? static_cast<double>(RunMetricNames(obstacles).size()) *
-                kResultBytesPerMetric
+                    kResultBytesPerMetric +
+                objects * tgo_bins * sizeof(double)
           : 0.0;
-  m.results_bytes = static_cast<double>(studies) *
-                    static_cast<double>(config.monte_carlo.runs) *
-                    (kResultBytes + obstacles * kResultBytesPerObstacle +
-                     metrics);
+  m.results_bytes =
+      static_cast<double>(studies) *
+      static_cast<double>(config.monte_carlo.runs) *
+      (kResultBytes + obstacles * kResultBytesPerObstacle + metrics);
   if (with_trace) {
     m.trace_bytes =
-        2.0 * steps *
-        (kTraceBytesPerStep + objects * kTraceBytesPerObjectStep);
+        2.0 * steps * (kTraceBytesPerStep + objects * kTraceBytesPerObjectStep);
   }
   const int threads = ResolveThreadCount(config.monte_carlo.threads);
   const double in_flight =
@@ -78,11 +81,11 @@ MemoryEstimate EstimateMemory(const Config& config, int studies,
         "the per-step trace of sim.time_limit / sim.dt = {:.3g} steps",
         steps - 1.0);
   } else if (m.results_bytes >= in_flight) {
-    m.largest_part = fmt::format(
-        "the results of monte_carlo.runs = {} runs{}{}",
-        config.monte_carlo.runs,
-        studies > 1 ? fmt::format(" x {} variants", studies) : "",
-        config.metrics.enabled ? " with metrics" : "");
+    m.largest_part =
+        fmt::format("the results of monte_carlo.runs = {} runs{}{}",
+                    config.monte_carlo.runs,
+                    studies > 1 ? fmt::format(" x {} variants", studies) : "",
+                    config.metrics.enabled ? " with metrics" : "");
   } else if (smoother >= series) {
     m.largest_part = fmt::format(
         "{} batch-smoother track(s) holding {:.3g} bearings each "
@@ -110,7 +113,8 @@ double MemoryBudgetBytes() {
   if (limit >> text && text != "max") {
     char* end = nullptr;
     const double bytes = std::strtod(text.c_str(), &end);
-    if (end && *end == '\0' && bytes > 0.0) physical = std::min(physical, bytes);
+    if (end && *end == '\0' && bytes > 0.0)
+      physical = std::min(physical, bytes);
   }
   return 0.8 * physical;
 }

@@ -70,6 +70,7 @@ def compare_jobs(compare_dir, baseline_name):
     import closest_approach
     import band_bars
     import consistency
+    import range_bias
     import rmse_crlb
     from plot_common import Table
 
@@ -90,6 +91,10 @@ def compare_jobs(compare_dir, baseline_name):
                       "-o", str(out / f"consistency_tgo_{obj}.png")]))
         jobs.append((f"rmse_crlb {obj}", rmse_crlb.main,
                      [str(compare_dir), "--object", obj, "-o", str(out / f"rmse_crlb_{obj}.png")]))
+        if "range_err_rel_median" in series["tgo"].columns:
+            jobs.append((f"range_bias {obj}", range_bias.main,
+                         [str(compare_dir), "--object", obj, "--symlog",
+                          "-o", str(out / f"range_bias_{obj}.png")]))
     runs = compare_dir / "variants" / baseline / "runs.csv"
     if not runs.is_file():
         notes.append(f"no closest-approach plot: {runs} not found (baseline '{baseline}', {source})")

@@ -81,6 +81,16 @@ double SeriesCell::MeanRangeByUpdates() const {
 double SeriesCell::MeanRangePredictionExcess() const {
   return Mean(sum_range_prediction_excess, range_count);
 }
+double SeriesCell::RangeErrorRelQuantile(double q) const {
+  if (range_error_rel_values.empty()) return kNaN;
+  std::vector<double> v = range_error_rel_values;
+  std::sort(v.begin(), v.end());
+  const double position = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  const double w = position - static_cast<double>(below);
+  return (1.0 - w) * v[below] + w * v[above];
+}
 
 SeriesAggregate::SeriesAggregate(int objects, const Config& config)
     : by_time_(static_cast<std::size_t>(objects)),
@@ -122,7 +132,12 @@ void SeriesAggregate::Add(const RunSeries& series) {
     }
     for (std::size_t bin = 0; bin < nearest_.size(); ++bin) {
       if (nearest_[bin] >= 0) {
-        by_tgo_[j][bin].Add(samples[static_cast<std::size_t>(nearest_[bin])]);
+        const TrackSample& s = samples[static_cast<std::size_t>(nearest_[bin])];
+        SeriesCell& cell = by_tgo_[j][bin];
+        cell.Add(s);
+        if (std::isfinite(s.range_error_rel)) {
+          cell.range_error_rel_values.push_back(s.range_error_rel);
+        }
       }
     }
   }
@@ -180,7 +195,8 @@ std::string SeriesCsvHeader(bool by_tgo) {
       "variant,object,{},runs,rmse_m,crlb_root_trace_m,crlb_range_sigma_m,"
       "anees_inertial,anees_native,anis,nees_lo,nees_hi,nis_lo,nis_hi,"
       "range_err_rel_mean,range_by_updates_mean_m,"
-      "range_prediction_excess_mean_m\n",
+      "range_prediction_excess_mean_m,range_err_rel_p25,"
+      "range_err_rel_median,range_err_rel_p75\n",
       by_tgo ? "tgo" : "t");
 }
 
@@ -209,11 +225,14 @@ std::string SeriesCsvRows(const std::string& variant,
         nis = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
       }
       out += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", variant, label,
-          FormatReal(x), c.runs, Cell(c.Rmse()), Cell(c.RootMeanBound()),
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", variant,
+          label, FormatReal(x), c.runs, Cell(c.Rmse()), Cell(c.RootMeanBound()),
           Cell(c.RootMeanRangeBound()), Cell(c.Anees()), Cell(c.AneesNative()),
           Cell(c.Anis()), nees, nis, Cell(c.MeanRangeErrorRel()),
-          Cell(c.MeanRangeByUpdates()), Cell(c.MeanRangePredictionExcess()));
+          Cell(c.MeanRangeByUpdates()), Cell(c.MeanRangePredictionExcess()),
+          Cell(c.RangeErrorRelQuantile(0.25)),
+          Cell(c.RangeErrorRelQuantile(0.5)),
+          Cell(c.RangeErrorRelQuantile(0.75)));
     }
   }
   return out;

@@ -27,6 +27,9 @@ struct SeriesCell {
   double sum_range_error_rel = 0.0, sum_range_by_updates = 0.0;
   double sum_range_prediction_excess = 0.0;
   bool closed_loop = false;  // some sample is after its pre-run
+  // Time-to-go cells only: each run's (r_hat - r) / r, for its quantiles
+  // (runs x bins x objects values; the per-step cells keep none).
+  std::vector<double> range_error_rel_values;
 
   void Add(const TrackSample& s);
   double Rmse() const;
@@ -38,6 +41,9 @@ struct SeriesCell {
   double MeanRangeErrorRel() const;   // mean (r_hat - r) / r
   double MeanRangeByUpdates() const;  // [m]
   double MeanRangePredictionExcess() const;  // [m]
+  // Quantile q in [0, 1] of range_error_rel_values (linear between order
+  // statistics), NaN without values.
+  double RangeErrorRelQuantile(double q) const;
 };
 
 // The consistency verdict of one track class over the post-pre-run steps:

@@ -249,7 +249,9 @@ def write_compare(root, rng, runs=60):
         w.writerow(["variant", "scope", "band", "successes", "trials", "percent", "lo", "hi"])
         w.writerows(band_rows)
     stat_cols = ["rmse_m", "crlb_root_trace_m", "crlb_range_sigma_m", "anees_inertial", "anees_native",
-                 "anis", "nees_lo", "nees_hi", "nis_lo", "nis_hi"]
+                 "anis", "nees_lo", "nees_hi", "nis_lo", "nis_hi", "range_err_rel_mean",
+                 "range_by_updates_mean_m", "range_prediction_excess_mean_m", "range_err_rel_p25",
+                 "range_err_rel_median", "range_err_rel_p75"]
     for name, x, rows in (("series_time.csv", "t", time_rows), ("series_tgo.csv", "tgo", tgo_rows)):
         # Variants in the order of VARIANTS (the baseline first, as in
         # bands.csv), the obstacles before the destination.
@@ -263,7 +265,7 @@ def write_compare(root, rng, runs=60):
 def stats(rng, n, tgo, scale, inflation, rmse_factor, singular):
     """The statistic cells of one series row, shaped like real ones."""
     if n == 0:
-        return [""] * 10
+        return [""] * 16
     # The bound falls as the parallax grows toward the closest approach.
     crlb_range = (0.5 * scale / math.sqrt(3) / (1 + (30 / (tgo + 2)) ** 1.5 / 3) + 0.02 * tgo)
     crlb_range *= 1.4 - rmse_factor / 2
@@ -275,7 +277,12 @@ def stats(rng, n, tgo, scale, inflation, rmse_factor, singular):
     nees = [chi2_quantile(3 * n, -Z95) / n, chi2_quantile(3 * n, Z95) / n]
     nis = [chi2_quantile(2 * n, -Z95) / n, chi2_quantile(2 * n, Z95) / n]
     crlb = ["", ""] if singular else [fmt(crlb_trace), fmt(crlb_range)]
-    return [fmt(rmse), *crlb, fmt(anees_in), fmt(anees_nat), fmt(anis), *map(fmt, nees), *map(fmt, nis)]
+    # Range bias: an outward drift growing toward the closest approach.
+    bias = inflation * 0.3 / (1 + tgo / 10) + 0.05 * rng.gauss(0, 1) / math.sqrt(n)
+    spread = 0.2 + 0.1 * inflation
+    range_bias = [bias, 40 * bias, 0.1 * rng.gauss(0, 1), bias - spread, bias, bias + 1.5 * spread]
+    return [fmt(rmse), *crlb, fmt(anees_in), fmt(anees_nat), fmt(anis), *map(fmt, nees), *map(fmt, nis),
+            *map(fmt, range_bias)]
 
 
 def main(argv=None):

@@ -51,6 +51,10 @@ check "rmse_crlb.py" run "$out/log" "$plots/rmse_crlb.py" "$compare" -o "$png/rm
 check "rmse_crlb.py destination --min-runs 10" \
   run "$out/log" "$plots/rmse_crlb.py" "$compare/series_tgo.csv" --object destination --min-runs 10 \
   -o "$png/rmse_crlb_dest.png"
+check "range_bias.py" run "$out/log" "$plots/range_bias.py" "$compare" -o "$png/range_bias.png"
+check "range_bias.py destination --symlog" \
+  run "$out/log" "$plots/range_bias.py" "$compare/series_tgo.csv" --object destination --symlog \
+  -o "$png/range_bias_dest.png"
 check "band_bars.py" run "$out/log" "$plots/band_bars.py" "$compare/bands.csv" -o "$png/band_bars.png"
 grep -v ',all,' "$compare/bands.csv" >"$out/bands_obstacle1.csv"
 check "band_bars.py falls back to obstacle1 without scope all" \
@@ -58,13 +62,15 @@ check "band_bars.py falls back to obstacle1 without scope all" \
 check "closest_approach.py" \
   run "$out/log" "$plots/closest_approach.py" "$compare"/variants/*/runs.csv -o "$png/closest_approach.png"
 for f in trajectory3d trajectory3d_equal accelerations sigma_ob1 sigma_dest_log sigma_closed consistency_t \
-         consistency_tgo_dest consistency_file rmse_crlb rmse_crlb_dest band_bars band_bars_ob1 closest_approach; do
+         consistency_tgo_dest consistency_file rmse_crlb rmse_crlb_dest range_bias range_bias_dest band_bars \
+         band_bars_ob1 closest_approach; do
   check "$f.png exists and is not empty" test -s "$png/$f.png"
 done
 
 check "make_all.py compare DIR" run "$out/log" "$plots/make_all.py" "$compare"
 for f in band_bars consistency_time_obstacle1 consistency_tgo_obstacle1 consistency_time_destination \
-         consistency_tgo_destination rmse_crlb_obstacle1 rmse_crlb_destination closest_approach_spherical_ekf; do
+         consistency_tgo_destination rmse_crlb_obstacle1 rmse_crlb_destination range_bias_obstacle1 \
+         range_bias_destination closest_approach_spherical_ekf; do
   check "make_all.py wrote plots/$f.png" test -s "$compare/plots/$f.png"
 done
 check "make_all.py --trace" run "$out/log" "$plots/make_all.py" --trace "$trace"

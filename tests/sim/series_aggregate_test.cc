@@ -110,3 +110,37 @@ TEST(SeriesAggregate, OneSamplePerRunInEachTimeToGoBin) {
 
 }  // namespace
 }  // namespace avoidlab
+
+namespace avoidlab {
+namespace {
+
+// The time-to-go cells keep each run's signed relative range error for its
+// quantiles; the per-step cells keep none.
+TEST(SeriesAggregate, TimeToGoCellsGiveRangeErrorQuantiles) {
+  Config config;
+  SeriesAggregate aggregate(2, config);
+  for (int run = 0; run < 5; ++run) {
+    RunSeries series;
+    series.samples.resize(2);
+    series.reference_time = {10.0, 10.0};
+    TrackSample s;
+    s.t = 10.0 - 0.25;  // the centre of the first 0.5 s bin
+    s.error = 1.0;
+    s.range_error_rel = 0.1 * run;  // 0, 0.1, ..., 0.4
+    series.samples[0].push_back(s);
+    aggregate.Add(series);
+  }
+  const SeriesCell& bin = aggregate.by_tgo(0)[0];
+  ASSERT_EQ(bin.runs, 5);
+  EXPECT_DOUBLE_EQ(bin.RangeErrorRelQuantile(0.5), 0.2);
+  EXPECT_DOUBLE_EQ(bin.RangeErrorRelQuantile(0.25), 0.1);
+  EXPECT_DOUBLE_EQ(bin.RangeErrorRelQuantile(0.75), 0.3);
+  EXPECT_NEAR(bin.RangeErrorRelQuantile(0.9), 0.36, 1e-15);  // interpolated
+  const auto step =
+      static_cast<std::size_t>(std::llround(9.75 / config.sim.dt));
+  EXPECT_TRUE(aggregate.by_time(0)[step].range_error_rel_values.empty());
+  EXPECT_TRUE(std::isnan(aggregate.by_tgo(0)[1].RangeErrorRelQuantile(0.5)));
+}
+
+}  // namespace
+}  // namespace avoidlab
