@@ -31,6 +31,24 @@ struct NoisyFlight {
   }
 };
 
+// Initialises 300 m out and predicts 0.5 s of lateral acceleration, which
+// builds a range-angle correlation, so a bearing innovation moves r; `uav`
+// ends where the prediction did.
+::testing::AssertionResult StartWithCorrelation(IteratedEkf& ekf,
+                                                UavState& uav) {
+  uav = UavState{};
+  uav.velocity = {15.0, 0.0, 0.0};
+  if (!ekf.Initialize(uav, {0.1, -0.05}, 300.0).ok()) {
+    return ::testing::AssertionFailure() << "initialize failed";
+  }
+  const UavMotion m{uav, Eigen::Vector3d(0.0, 4.0, -1.0), 0.5};
+  if (Status s = ekf.Predict(m); !s.ok()) {
+    return ::testing::AssertionFailure() << s.reason();
+  }
+  uav = PropagateUav(uav, m.acceleration, 0.5);
+  return ::testing::AssertionSuccess();
+}
+
 TEST(IteratedEkfTest, OneStepIsTheSphericalEkfBitForBit) {
   EstimatorOptions options;
   options.propagator = PropagatorKind::kRk4;
@@ -62,12 +80,7 @@ TEST(IteratedEkfTest, ReachesTheGaussNewtonFixedPoint) {
   options.iterated.range_tolerance = 1e-14;
   IteratedEkf ekf(options);
   UavState uav;
-  uav.velocity = {15.0, 0.0, 0.0};
-  ASSERT_TRUE(ekf.Initialize(uav, {0.1, -0.05}, 300.0).ok());
-  // Build a range-angle correlation, so the bearing innovation moves r.
-  const UavMotion m{uav, Eigen::Vector3d(0.0, 4.0, -1.0), 0.5};
-  ASSERT_TRUE(ekf.Predict(m).ok());
-  uav = PropagateUav(uav, m.acceleration, 0.5);
+  ASSERT_TRUE(StartWithCorrelation(ekf, uav));
   const NativeEstimate prior = ekf.Native();
   ASSERT_GT(std::abs(prior.P(0, 1)), 1e-3);
   const Eigen::Vector2d nu(0.02, -0.01);
@@ -100,11 +113,7 @@ TEST(IteratedEkfTest, StopsAtTheStepLimit) {
   options.iterated.range_tolerance = 1e-300;
   IteratedEkf ekf(options);
   UavState uav;
-  uav.velocity = {15.0, 0.0, 0.0};
-  ASSERT_TRUE(ekf.Initialize(uav, {0.1, -0.05}, 300.0).ok());
-  const UavMotion m{uav, Eigen::Vector3d(0.0, 4.0, -1.0), 0.5};
-  ASSERT_TRUE(ekf.Predict(m).ok());
-  uav = PropagateUav(uav, m.acceleration, 0.5);
+  ASSERT_TRUE(StartWithCorrelation(ekf, uav));
   const Eigen::Vector3d x = ekf.Native().x;
   ASSERT_TRUE(ekf.Update(uav, {x(1) + 0.02, x(2) - 0.01}).ok());
   EXPECT_EQ(ekf.last_iterations(), 2);
