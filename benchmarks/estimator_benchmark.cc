@@ -1,7 +1,9 @@
 // (b) One spherical-EKF predict (eq 22-23) + update (eq 24-26) per 0.02 s
 // step with each propagator, along the straight 10 s pre-run with noisy
-// bearings, and the same for the inverse-depth and iterated EKFs; the median of
-// 5 repetitions is the reported figure.
+// bearings, and the same for the inverse-depth and iterated EKFs, the
+// Cartesian EKF and the three UKFs (their sigma points go through RK4 with
+// estimator.rk4_substeps, whatever the propagator); the median of 5
+// repetitions is the reported figure.
 
 #include <benchmark/benchmark.h>
 
@@ -9,7 +11,9 @@
 #include <vector>
 
 #include "benchmarks/benchmark_scenarios.h"
+#include "estimators/cartesian_ekf.h"
 #include "estimators/relative_ekf.h"
+#include "estimators/unscented_kf.h"
 #include "plant/bearing.h"
 
 namespace avoidlab::bench {
@@ -88,6 +92,19 @@ void BM_IteratedEkfStep(benchmark::State& state, PropagatorKind kind) {
   EkfStep<IteratedEkf>(state, kind);
 }
 
+void BM_CartesianEkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<CartesianEkf>(state, kind);
+}
+void BM_SphericalUkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<SphericalUkf>(state, kind);
+}
+void BM_InverseDepthUkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<InverseDepthUkf>(state, kind);
+}
+void BM_CartesianUkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<CartesianUkf>(state, kind);
+}
+
 #define AVOIDLAB_EKF_STEP(function, label, kind) \
   BENCHMARK_CAPTURE(function, label, kind)       \
       ->Repetitions(5)                           \
@@ -102,6 +119,11 @@ AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, cvode, PropagatorKind::kCvode);
 AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, discrete, PropagatorKind::kDiscrete);
 AVOIDLAB_EKF_STEP(BM_IteratedEkfStep, rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_IteratedEkfStep, cvode, PropagatorKind::kCvode);
+// The propagator option does not apply to these: one row each.
+AVOIDLAB_EKF_STEP(BM_CartesianEkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_SphericalUkfStep, sigma_rk4, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_InverseDepthUkfStep, sigma_rk4, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_CartesianUkfStep, exact, PropagatorKind::kRk4);
 
 }  // namespace
 }  // namespace avoidlab::bench

@@ -3,7 +3,7 @@ add_library(avoidlab_estimators
   spherical_model.cc inverse_depth_model.cc relative_ekf.cc track.cc
   propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
   discrete_propagator.cc
-  cartesian_ekf.cc
+  cartesian_ekf.cc unscented_kf.cc
   batch_smoother.cc pseudo_linear.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators

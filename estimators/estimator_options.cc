@@ -22,8 +22,10 @@ Eigen::Matrix3d EstimatorOptions::CartesianPrior(
 void EstimatorOptions::DescribeFields(FieldVisitor& v) {
   // Search bounds (tuning): several decades around the paper's values on a
   // log scale; the world's camera and process noise are never searched.
-  const AppliesWhen spherical{"a track uses spherical_ekf or inverse_depth_ekf",
-                              [this] { return UsesPropagator(); }};
+  const AppliesWhen spherical{
+      "a track uses Q of eq 30 (spherical, inverse-depth or iterated EKF, "
+      "spherical or inverse-depth UKF)",
+      [this] { return UsesSphericalQ(); }};
   EnumMember(v, "obstacles", kEstimatorNames,
              "Estimator of every obstacle track (see `avoidlab estimators`).",
              obstacles);
@@ -89,7 +91,8 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
   IntegerMember(v,
                 {"rk4_substeps", 1, 1000,
                  "Equal RK4 sub-steps per prediction interval (docs/NOTES.md "
-                 "§6: one is enough at dt <= 0.1 s)."},
+                 "§6: one is enough at dt <= 0.1 s); also the spherical and "
+                 "inverse-depth UKFs' sigma-point integrator."},
                 rk4_substeps);
   v.Real({"min_range", Positive(), "m",
           "A range estimate below this is reported as a numerical failure "
@@ -97,14 +100,19 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
          min_range);
   v.Section("cvode", "CVODE propagator of the spherical EKF.",
             [this](FieldVisitor& s) { cvode.DescribeFields(s); });
-  v.Section("cartesian", "Cartesian EKF.",
+  v.Section("cartesian", "Cartesian EKF and Cartesian UKF.",
             [this](FieldVisitor& s) { cartesian.DescribeFields(s); },
-            {"a track uses cartesian_ekf",
-             [this] { return Uses(EstimatorKind::kCartesianEkf); }});
+            {"a track uses cartesian_ekf or ukf_cartesian", [this] {
+               return Uses(EstimatorKind::kCartesianEkf) ||
+                      Uses(EstimatorKind::kCartesianUkf);
+             }});
   v.Section("iterated", "Iterated spherical EKF.",
             [this](FieldVisitor& s) { iterated.DescribeFields(s); },
             {"a track uses iterated_ekf",
              [this] { return Uses(EstimatorKind::kIteratedEkf); }});
+  v.Section("ukf", "Unscented Kalman filters (scaled unscented transform).",
+            [this](FieldVisitor& s) { ukf.DescribeFields(s); },
+            {"a track uses a UKF", [this] { return UsesUkf(); }});
   v.Section("smoother", "Batch Ceres smoother.",
             [this](FieldVisitor& s) { smoother.DescribeFields(s); },
             {"a track uses batch_smoother",

@@ -16,6 +16,7 @@
 #include "estimators/cartesian_ekf_options.h"
 #include "estimators/cvode_options.h"
 #include "estimators/iterated_ekf_options.h"
+#include "estimators/ukf_options.h"
 #include "plant/process_noise.h"
 
 namespace avoidlab {
@@ -26,11 +27,14 @@ enum class EstimatorKind {
   kCartesianEkf = 1,
   kBatchSmoother = 2,
   kInverseDepthEkf = 3,
-  kIteratedEkf = 4
+  kIteratedEkf = 4,
+  kSphericalUkf = 5,
+  kInverseDepthUkf = 6,
+  kCartesianUkf = 7
 };
-inline constexpr std::array<std::string_view, 5> kEstimatorNames = {
-    "spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf",
-    "iterated_ekf"};
+inline constexpr std::array<std::string_view, 8> kEstimatorNames = {
+    "spherical_ekf", "cartesian_ekf", "batch_smoother",    "inverse_depth_ekf",
+    "iterated_ekf",  "ukf_spherical", "ukf_inverse_depth", "ukf_cartesian"};
 
 // How the spherical and inverse-depth EKFs integrate eq 22-23 between
 // measurements.
@@ -45,8 +49,8 @@ struct EstimatorOptions {
   EstimatorKind obstacles = EstimatorKind::kSphericalEkf;
   EstimatorKind destination = EstimatorKind::kSphericalEkf;
 
-  // Q of eq 30 (range, azimuth, elevation); the inverse-depth EKF maps it
-  // into its coordinates.
+  // Q of eq 30 (range, azimuth, elevation); the inverse-depth filters map
+  // it into their coordinates.
   double q_range = 0.2;        // m^2/s (continuous) or m^2 per step
   double q_azimuth = 0.025;    // rad^2/s or rad^2 per step
   double q_elevation = 0.025;  // rad^2/s or rad^2 per step
@@ -77,6 +81,17 @@ struct EstimatorOptions {
            Uses(EstimatorKind::kInverseDepthEkf) ||
            Uses(EstimatorKind::kIteratedEkf);
   }
+  // Whether a track uses Q of eq 30 (the EKFs with the propagator and the
+  // spherical and inverse-depth UKFs).
+  bool UsesSphericalQ() const {
+    return UsesPropagator() || Uses(EstimatorKind::kSphericalUkf) ||
+           Uses(EstimatorKind::kInverseDepthUkf);
+  }
+  bool UsesUkf() const {
+    return Uses(EstimatorKind::kSphericalUkf) ||
+           Uses(EstimatorKind::kInverseDepthUkf) ||
+           Uses(EstimatorKind::kCartesianUkf);
+  }
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
   }
@@ -85,6 +100,7 @@ struct EstimatorOptions {
   CartesianEkfOptions cartesian;
   IteratedEkfOptions iterated;
   BatchSmootherOptions smoother;
+  UkfOptions ukf;
 
   // P0 of eq 19 in (r, theta, phi) for e_R = e_r (w_v in radians).
   Eigen::Matrix3d SphericalPrior(double e_r) const;

@@ -5,11 +5,12 @@
 #include "estimators/batch_smoother.h"
 #include "estimators/cartesian_ekf.h"
 #include "estimators/relative_ekf.h"
+#include "estimators/unscented_kf.h"
 
 namespace avoidlab {
 
 std::span<const EstimatorInfo> RegisteredEstimators() {
-  static constexpr std::array<EstimatorInfo, 5> kInfo = {{
+  static constexpr std::array<EstimatorInfo, 8> kInfo = {{
       {EstimatorKind::kSphericalEkf, "spherical_ekf",
        "The paper's EKF on (r, theta, phi) relative to the UAV (eq 18-30); "
        "propagator rk4 | cvode | discrete",
@@ -32,6 +33,19 @@ std::span<const EstimatorInfo> RegisteredEstimators() {
        "update (R_k re-evaluated at each iterate); propagator rk4 | cvode | "
        "discrete",
        "estimator.iterated"},
+      {EstimatorKind::kSphericalUkf, "ukf_spherical",
+       "Unscented Kalman filter on (r, theta, phi) relative to the UAV: "
+       "sigma points through eq 11 (RK4), angle-aware means, eq 30 Q",
+       "estimator.ukf"},
+      {EstimatorKind::kInverseDepthUkf, "ukf_inverse_depth",
+       "Unscented Kalman filter on (theta, phi, rho = 1/r) relative to the "
+       "UAV: sigma points through the inverse-depth dynamics (RK4)",
+       "estimator.ukf"},
+      {EstimatorKind::kCartesianUkf, "ukf_cartesian",
+       "Unscented Kalman filter on the Cartesian position (frame and "
+       "q_position of estimator.cartesian) with the bearing measurement "
+       "through the sigma points",
+       "estimator.ukf"},
   }};
   return kInfo;
 }
@@ -49,6 +63,12 @@ std::unique_ptr<Estimator> MakeEstimator(EstimatorKind kind,
       return std::make_unique<InverseDepthEkf>(options);
     case EstimatorKind::kIteratedEkf:
       return std::make_unique<IteratedEkf>(options);
+    case EstimatorKind::kSphericalUkf:
+      return std::make_unique<SphericalUkf>(options);
+    case EstimatorKind::kInverseDepthUkf:
+      return std::make_unique<InverseDepthUkf>(options);
+    case EstimatorKind::kCartesianUkf:
+      return std::make_unique<CartesianUkf>(options);
   }
   return nullptr;
 }

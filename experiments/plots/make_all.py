@@ -29,6 +29,9 @@ NATIVE_COMPONENTS = {
     "batch_smoother": "x [m],y [m],z [m]",
     "inverse_depth_ekf": "theta [rad],phi [rad],rho [1/m]",
     "iterated_ekf": "r [m],theta [rad],phi [rad]",
+    "ukf_spherical": "r [m],theta [rad],phi [rad]",
+    "ukf_inverse_depth": "theta [rad],phi [rad],rho [1/m]",
+    "ukf_cartesian": "x [m],y [m],z [m]",
 }
 
 

@@ -13,3 +13,4 @@ avoidlab_test(test_inverse_depth_ekf SOURCES inverse_depth_ekf_test.cc
               LIBS avoidlab::estimators)
 avoidlab_test(test_iterated_ekf SOURCES iterated_ekf_test.cc
               LIBS avoidlab::estimators)
+avoidlab_test(test_ukf SOURCES ukf_test.cc LIBS avoidlab::estimators)

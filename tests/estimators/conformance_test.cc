@@ -17,6 +17,7 @@
 #include "estimators/registry.h"
 #include "estimators/relative_ekf.h"
 #include "estimators/spherical_model.h"
+#include "estimators/unscented_kf.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
 
@@ -64,6 +65,7 @@ struct Traits<SphericalEkf> {
     return s;
   }
   static constexpr bool kExactKalmanStep = true;
+  static constexpr bool kLinearisedUpdate = true;
   static constexpr int kSpdRuns = 20;
 };
 
@@ -112,7 +114,20 @@ struct Traits<InverseDepthEkf> {
     return SphericalToInverseDepth(s);
   }
   static constexpr bool kExactKalmanStep = true;
+  static constexpr bool kLinearisedUpdate = true;
   static constexpr int kSpdRuns = 20;
+};
+
+// The spherical and inverse-depth UKFs measure linearly (C picks the
+// angles), so their unscented update is the Kalman update to rounding; the
+// models and Jacobians are the EKFs' (the UKFs use only the models).
+template <>
+struct Traits<SphericalUkf> : Traits<SphericalEkf> {
+  static constexpr EstimatorKind kKind = EstimatorKind::kSphericalUkf;
+};
+template <>
+struct Traits<InverseDepthUkf> : Traits<InverseDepthEkf> {
+  static constexpr EstimatorKind kKind = EstimatorKind::kInverseDepthUkf;
 };
 
 // The two Cartesian-position estimators share the bearing model of p - X.
@@ -132,6 +147,7 @@ struct InertialPositionTraits {
                                              const UavState& u) {
     return u.position + SphericalToCartesian<double>(s);
   }
+  static constexpr bool kLinearisedUpdate = true;
 };
 
 template <>
@@ -155,6 +171,19 @@ struct Traits<BatchSmoother> : InertialPositionTraits {
   // (P0^-1 + H^T R^-1 H)^-1 exactly (information form).
   static constexpr bool kExactKalmanStep = false;
   static constexpr int kSpdRuns = 5;  // a solve per step: fewer runs
+};
+
+// The Cartesian UKF sends the sigma points through the nonlinear bearing:
+// its predicted bearing is their weighted mean, not h at the mean, and its
+// update is not the linearised step (ukf_test.cc checks that it tends to
+// it as P shrinks).
+template <>
+struct Traits<CartesianUkf> : InertialPositionTraits {
+  static constexpr EstimatorKind kKind = EstimatorKind::kCartesianUkf;
+  static EstimatorOptions Options() { return EstimatorOptions{}; }
+  static constexpr bool kExactKalmanStep = false;
+  static constexpr bool kLinearisedUpdate = false;
+  static constexpr int kSpdRuns = 20;
 };
 
 // The flight used throughout: 10 s straight at 15 m/s, then 20 s weaving
@@ -193,7 +222,7 @@ class EstimatorConformance : public ::testing::Test {};
 
 using AllEstimators =
     ::testing::Types<SphericalEkf, CartesianEkf, BatchSmoother, InverseDepthEkf,
-                     IteratedEkf>;
+                     IteratedEkf, SphericalUkf, InverseDepthUkf, CartesianUkf>;
 class EstimatorNames {
  public:
   template <class E>
@@ -261,7 +290,9 @@ TYPED_TEST(EstimatorConformance, CovarianceSymmetricPositiveDefiniteEveryStep) {
     ASSERT_TRUE(e->Initialize(uav, noisy(rel), rel.norm() * guess(rng)).ok());
     for (int k = 0; k < 1000; ++k) {
       const Eigen::Vector3d a = Flight::Acceleration(k);
-      ASSERT_TRUE(e->Predict({uav, a, Flight::kDt}).ok()) << "run " << run;
+      const Status predicted = e->Predict({uav, a, Flight::kDt});
+      ASSERT_TRUE(predicted.ok()) << "run " << run << " step " << k << ": "
+                                  << predicted.reason();
       uav = PropagateUav(uav, a, Flight::kDt);
       ASSERT_TRUE(SymmetricPositiveDefinite(e->Native().P)) << "run " << run;
       rel = flight.obstacle - uav.position;
@@ -358,10 +389,13 @@ TYPED_TEST(EstimatorConformance, NativeTruthMapAndInnovationReport) {
   ASSERT_TRUE(e->Update(uav, b).ok());
   const Innovation& in = e->LastInnovation();
   ASSERT_TRUE(in.valid);
-  // nu = bearing - predicted bearing from the state before the update.
-  const Eigen::Vector2d predicted = BearingOf<double>(before - uav.position);
-  EXPECT_NEAR(in.nu(0), WrapAngle(b.azimuth - predicted(0)), 1e-9);
-  EXPECT_NEAR(in.nu(1), b.elevation - predicted(1), 1e-9);
+  // nu = bearing - predicted bearing from the state before the update (h
+  // at the state for the linearised filters).
+  if constexpr (T::kLinearisedUpdate) {
+    const Eigen::Vector2d predicted = BearingOf<double>(before - uav.position);
+    EXPECT_NEAR(in.nu(0), WrapAngle(b.azimuth - predicted(0)), 1e-9);
+    EXPECT_NEAR(in.nu(1), b.elevation - predicted(1), 1e-9);
+  }
   EXPECT_LT((in.S - in.S.transpose()).norm(), 1e-12 * in.S.norm());
   EXPECT_EQ(Eigen::LLT<Eigen::Matrix2d>(in.S).info(), Eigen::Success);
   // A non-finite bearing fails with the shared failure code.
@@ -375,6 +409,9 @@ TYPED_TEST(EstimatorConformance, NativeTruthMapAndInnovationReport) {
 // noise model at its prior range (eq 24-28).
 TYPED_TEST(EstimatorConformance, LinearisedStepMatchesHandWrittenKalmanUpdate) {
   using T = Traits<TypeParam>;
+  if constexpr (!T::kLinearisedUpdate) {
+    GTEST_SKIP() << "not a linearised update (see the estimator's own test)";
+  }
   const EstimatorOptions options = T::Options();
   auto e = MakeEstimator(T::kKind, options);
   UavState uav = Flight::Start();

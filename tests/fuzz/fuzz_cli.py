@@ -43,7 +43,7 @@ FLAGS = ["--config", "--overlay", "--set", "--estimator", "--runs", "--seed",
          "--threads", "--out", "--quiet", "--run-index", "--plots", "--tables",
          "--list", "--resume", "--dump", "--keys", "--help", "--version"]
 ESTIMATORS = ["spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf",
-              "iterated_ekf"]
+              "iterated_ekf", "ukf_spherical", "ukf_inverse_depth", "ukf_cartesian"]
 MAX_CONFIG_BYTES = 4 << 20          # kMaxConfigFileBytes
 MAX_KEY_PARTS = 32                  # kMaxTomlKeyParts
 MAX_NESTING = 32                    # kMaxTomlNesting
