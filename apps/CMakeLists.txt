@@ -1,6 +1,7 @@
 add_executable(avoidlab main.cc shared_flags.cc flag_parsing.cc commands.cc
                         report.cc tune_command.cc compare_command.cc
-                        plot_scripts.cc output_flags.cc)
+                        plot_scripts.cc output_flags.cc
+                        replay_command.cc)
 target_include_directories(avoidlab PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(avoidlab PRIVATE
                            AVOIDLAB_VERSION="${PROJECT_VERSION}"

@@ -10,8 +10,10 @@
 #include "apps/plot_scripts.h"
 #include "apps/report.h"
 #include "estimators/registry.h"
+#include "sim/bearing_log_recorder.h"
 #include "sim/config_io.h"
 #include "sim/memory_estimate.h"
+#include "sim/observer_fan_out.h"
 #include "sim/output_directory.h"
 #include "sim/output_files.h"
 #include "sim/paper_reproduction.h"
@@ -21,6 +23,26 @@
 #include "sim/trace_writer.h"
 
 namespace avoidlab {
+namespace {
+
+// --record-log FILE: a file (not a directory) in an existing directory,
+// checked before the episode runs.
+Status CheckRecordLogPath(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return Status::Error(
+        fmt::format("--record-log {}: is a directory", path.string()));
+  }
+  const std::filesystem::path parent =
+      path.has_parent_path() ? path.parent_path() : ".";
+  if (!std::filesystem::is_directory(parent, ec)) {
+    return Status::Error(fmt::format("--record-log {}: no directory {}",
+                                     path.string(), parent.string()));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
 
 int RunCommand(const SharedFlags& flags, const RunFlags& run,
                const nlohmann::json& invocation) {
@@ -31,6 +53,11 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   }
   if (Status s = CheckMemory(config, 1, /*with_trace=*/true); !s.ok()) {
     return BadInput(s);
+  }
+  if (!run.record_log.empty()) {
+    if (Status s = CheckRecordLogPath(run.record_log); !s.ok()) {
+      return BadInput(s);
+    }
   }
   const std::filesystem::path out = OutputDirectory(flags, "run");
   if (Status s = PrepareOut(flags, out, "run",
@@ -44,9 +71,11 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   const std::string started = UtcTimestamp(std::chrono::system_clock::now());
   const auto t0 = std::chrono::steady_clock::now();
   TraceWriter trace;
+  BearingLogRecorder log(config.sim.dt);
+  ObserverFanOut observers{&trace, run.record_log.empty() ? nullptr : &log};
   const EpisodeResult result =
       RunEpisode(config, static_cast<std::uint64_t>(config.monte_carlo.seed),
-                 static_cast<std::uint64_t>(run.run_index), &trace);
+                 static_cast<std::uint64_t>(run.run_index), &observers);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
           .count();
@@ -66,6 +95,9 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   manifest["status"] = "complete";
   StagedFiles files;
   Status s = files.Stage(out / "trace.csv", trace.csv());
+  if (s.ok() && !run.record_log.empty()) {
+    s = files.Stage(run.record_log, log.csv());
+  }
   if (s.ok()) {
     s = files.Stage(out / "runs.csv",
                     RunsCsvHeader(obstacles) + RunsCsvRow(result));
@@ -95,6 +127,9 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
         best ? fmt::format("inside S-{}", best) : std::string("outside S-5"));
   }
   std::cout << "  wrote " << (out / "trace.csv").string() << "\n";
+  if (!run.record_log.empty()) {
+    std::cout << "  wrote the bearing log " << run.record_log << "\n";
+  }
   if (flags.plots) {
     RunPlotScript("make_all.py", {"--trace", (out / "trace.csv").string()});
   }

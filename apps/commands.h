@@ -2,7 +2,9 @@
 
 // The subcommands of `avoidlab`. Each returns the process exit status.
 
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "apps/shared_flags.h"
 
@@ -10,6 +12,13 @@ namespace avoidlab {
 
 struct RunFlags {
   long long run_index = 0;
+  std::string record_log;  // --record-log FILE: the episode as a bearing log
+};
+struct ReplayFlags {
+  std::string log;  // the bearing log (docs/replay.md)
+  // --range-guess: the range guess [m] of a first sighting without one
+  // (NaN: such a sighting is an error).
+  double range_guess = std::numeric_limits<double>::quiet_NaN();
 };
 struct ReproduceFlags {
   std::vector<int> tables = {2, 3, 4};
@@ -26,6 +35,8 @@ struct ConfigFlags {
 
 int RunCommand(const SharedFlags& flags, const RunFlags& run,
                const nlohmann::json& invocation);
+int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
+                  const nlohmann::json& invocation);
 int MonteCarloCommand(const SharedFlags& flags,
                       const nlohmann::json& invocation);
 int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -48,6 +50,21 @@ Status ParseTables(const std::vector<std::string>& lists,
     }
   }
   tables = parsed;
+  return Status::Ok();
+}
+
+// `--range-guess 300`: a finite range > 0 [m], the whole text a number.
+Status ParseRangeGuess(const std::string& text, double& value) {
+  const std::string quoted = avoidlab::QuoteFlagText(text);
+  const char* end = text.data() + text.size();
+  double parsed = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), end, parsed);
+  if (text.empty() || ec != std::errc() || ptr != end ||
+      !std::isfinite(parsed) || parsed <= 0.0) {
+    return Status::Error(fmt::format(
+        "--range-guess {}: expected a finite range > 0 in metres", quoted));
+  }
+  value = parsed;
   return Status::Ok();
 }
 
@@ -108,9 +125,10 @@ int main(int argc, char** argv) {
   app.failure_message(FlagErrorMessage);
 
   SharedFlags run_shared, mc_shared, reproduce_shared, tune_shared,
-      compare_shared, config_shared;
+      compare_shared, config_shared, replay_shared;
   CompareFlags compare_flags;
   RunFlags run_flags;
+  ReplayFlags replay_flags;
   ReproduceFlags reproduce_flags;
   TuneFlags tune_flags;
   ConfigFlags config_flags;
@@ -123,6 +141,9 @@ int main(int argc, char** argv) {
   AddIntegerOption(run, "--run-index", run_flags.run_index, 0,
                    std::numeric_limits<long long>::max(), "",
                    "Which run of the seed to fly (same as run i of `mc`)");
+  AddTextOption(run, "--record-log", run_flags.record_log, "a file",
+                "Also write the episode as a bearing log to FILE, the input "
+                "of `avoidlab replay` (docs/replay.md)");
 
   CLI::App* mc = app.add_subcommand("mc", "Monte Carlo study of the config");
   AddSharedFlags(mc, mc_shared);
@@ -192,6 +213,40 @@ int main(int argc, char** argv) {
   CLI::App* estimators =
       app.add_subcommand("estimators", "List the estimators and their options");
 
+  CLI::App* replay = app.add_subcommand(
+      "replay",
+      "Run the configured estimators open loop over a recorded bearing log "
+      "(docs/replay.md); writes trace.csv, runs.csv with track metrics");
+  AddSharedFlags(replay, replay_shared);
+  replay
+      ->add_option_function<std::string>(
+          "log",
+          [&replay_flags](const std::string& text) {
+            if (Status s = RequireNonEmptyFlag("LOG", text, "a bearing log");
+                !s.ok()) {
+              throw CLI::ValidationError(s.reason());
+            }
+            replay_flags.log = text;
+          },
+          "The bearing log (CSV, docs/replay.md)")
+      ->required()
+      ->type_name("LOG");
+  replay
+      ->add_option_function<std::string>(
+          "--range-guess",
+          [&replay_flags](const std::string& text) {
+            if (Status s = ParseRangeGuess(text, replay_flags.range_guess);
+                !s.ok()) {
+              throw CLI::ValidationError(s.reason());
+            }
+          },
+          "Range guess [m] of a first sighting whose row has no range_guess "
+          "(default: such a row is an error)")
+      ->type_name("M");
+  replay->add_flag("--force", replay_shared.force,
+                   "Write into a non-empty --out that is not an output of "
+                   "this command (its own files there are replaced)");
+
   if (Status s = CheckSubcommand(app, argc, argv); !s.ok()) {
     std::cerr << "avoidlab: error: " << s.reason()
               << "\nRun with --help for more information.\n";
@@ -226,6 +281,7 @@ int main(int argc, char** argv) {
     }
     if (*config) return ConfigCommand(config_shared, config_flags);
     if (*estimators) return EstimatorsCommand();
+    if (*replay) return ReplayCommand(replay_shared, replay_flags, invocation);
   } catch (const std::exception& e) {
     std::cerr << "avoidlab: failed: " << e.what() << "\n";
     return kExitFailure;

@@ -5,6 +5,9 @@ add_library(avoidlab_sim sim_options.cc config.cc config_io.cc episode.cc
                          simulated_camera.cc track_bank.cc
                          memory_estimate.cc stop_signal.cc output_directory.cc
                          runs_csv_reader.cc estimator_fault_seam.cc
+                         bearing_log.cc bearing_log_recorder.cc
+                         logged_measurements.cc encounter_outcome.cc
+                         replay.cc
                          metrics/chi_square_band.cc metrics/cramer_rao.cc
                          metrics/track_metrics_recorder.cc
                          metrics/series_aggregate.cc)

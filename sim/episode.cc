@@ -6,23 +6,13 @@
 #include <cmath>
 
 #include "plant/random_streams.h"
-#include "sim/geometry.h"
+#include "sim/encounter_outcome.h"
 #include "sim/simulated_camera.h"
 #include "sim/success_bands.h"
 #include "sim/track_bank.h"
 
 namespace avoidlab {
 namespace {
-
-std::vector<std::string> ObjectNames(const Scenario& s) {
-  std::vector<std::string> names;
-  for (int j = 0; j < s.object_count(); ++j) {
-    names.push_back(j == s.destination_index()
-                        ? std::string("destination")
-                        : fmt::format("obstacle {}", j + 1));
-  }
-  return names;
-}
 
 // What guidance steers on at this step: the smoothed track estimates, or
 // the truth (sim.belief = truth, truth_with_tracks). Returns the number of
@@ -90,18 +80,8 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
 
   EpisodeResult result;
   result.run = run;
-  result.obstacles.resize(obstacles);
-  result.prerun_range_error.assign(objects, std::nan(""));
   UavState uav = scenario.uav;
-  for (int i = 0; i < obstacles; ++i) {
-    result.obstacles[i].safety_radius = scenario.obstacles[i].safety_radius;
-    result.obstacles[i].closest_approach =
-        (scenario.obstacles[i].position - uav.position).norm();
-    // No estimate there until a track has one (sim.belief = truth: never).
-    result.obstacles[i].estimate_error_at_closest = std::nan("");
-    result.obstacles[i].range_error_at_closest = std::nan("");
-  }
-  result.destination_miss = (scenario.destination - uav.position).norm();
+  StartOutcome(scenario, uav, result);
   if (observer) observer->OnStart(scenario);
   for (int j = 0; j < objects; ++j) {
     if (!scenario.ObjectPosition(j).allFinite() || !uav.position.allFinite() ||
@@ -146,12 +126,7 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     }
     // Before a failure check: a later object failing at the pre-run's
     // end leaves the earlier ones' re-initialisation errors recorded.
-    for (int j = 0; j < objects; ++j) {
-      if (!bank.finished_prerun(j)) continue;
-      const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
-      result.prerun_range_error[j] =
-          ((bank.track(j).Current(uav) - uav.position).norm() - truth) / truth;
-    }
+    RecordPrerunRangeErrors(scenario, bank, uav, result);
     if (!stepped.ok()) {
       Fail(result, stepped);
       break;
@@ -217,25 +192,7 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
                                    t)));
       break;
     }
-    for (int i = 0; i < obstacles; ++i) {
-      ObstacleOutcome& o = result.obstacles[i];
-      const double d = SegmentDistance(scenario.obstacles[i].position,
-                                       uav.position, next.position);
-      if (d < o.closest_approach) {
-        o.closest_approach = d;
-        o.time_of_closest_approach = t;
-        if (bank.track(i).initialized()) {
-          const Eigen::Vector3d estimate = bank.track(i).Smoothed();
-          const Eigen::Vector3d truth = scenario.obstacles[i].position;
-          o.estimate_error_at_closest = (estimate - truth).norm();
-          o.range_error_at_closest =
-              (estimate - uav.position).norm() - (truth - uav.position).norm();
-        }
-      }
-    }
-    result.destination_miss = std::min(
-        result.destination_miss,
-        SegmentDistance(scenario.destination, uav.position, next.position));
+    RecordMove(scenario, bank, uav, next.position, t, result);
 
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
     const auto predict_start = timed ? Clock::now() : Clock::time_point{};

@@ -12,6 +12,16 @@ void AppendVector(std::string& out, const Eigen::Vector3d& v) {
                      FormatReal(v.z()));
 }
 
+// A quantity of the truth, which a replayed log may lack: empty cells then.
+void AppendTruthQuantity(std::string& out, bool truth_known,
+                         const Eigen::Vector3d& v) {
+  if (truth_known) {
+    AppendVector(out, v);
+  } else {
+    out += ",,,";
+  }
+}
+
 }  // namespace
 
 void TraceWriter::OnStart(const Scenario& scenario) {
@@ -43,7 +53,8 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
   csv_ += fmt::format(",{},{}", FormatReal(step.acceleration.y()),
                       FormatReal(step.acceleration.z()));
   for (int j = 0; j < objects; ++j) {
-    AppendVector(csv_, scenario.ObjectPosition(j));
+    const bool truth_known = scenario.ObjectPosition(j).allFinite();
+    AppendTruthQuantity(csv_, truth_known, scenario.ObjectPosition(j));
     const Track& track = (*step.tracks)[j];
     if (track.initialized()) {
       AppendVector(csv_, track.Current(uav));
@@ -57,8 +68,9 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
           fmt::format(",{},{},{}", FormatReal(native.P(0, 0)),
                       FormatReal(native.P(1, 1)), FormatReal(native.P(2, 2)));
       // Native estimate minus native truth, angles wrapped (Figs 11-12).
-      AppendVector(csv_, NativeError(track.estimator(), uav,
-                                     scenario.ObjectPosition(j)));
+      AppendTruthQuantity(
+          csv_, truth_known,
+          NativeError(track.estimator(), uav, scenario.ObjectPosition(j)));
     } else {
       csv_ += ",,,,,,,,,,,,,,,";
     }

@@ -3,7 +3,8 @@
 // Per-step trace of one episode as CSV (`avoidlab run`): the true and
 // estimated positions of every object, the native covariance diagonal, the
 // command and the aiming decision. A value that does not exist (no estimate
-// yet, no decision in the pre-run, no collision cone) is an empty cell.
+// yet, no decision in the pre-run, no collision cone, no truth of an object
+// in a replayed log) is an empty cell.
 
 #include <string>
 

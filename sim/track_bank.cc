@@ -9,6 +9,16 @@
 
 namespace avoidlab {
 
+std::vector<std::string> ObjectNames(const Scenario& scenario) {
+  std::vector<std::string> names;
+  for (int j = 0; j < scenario.object_count(); ++j) {
+    names.push_back(j == scenario.destination_index()
+                        ? std::string("destination")
+                        : fmt::format("obstacle {}", j + 1));
+  }
+  return names;
+}
+
 TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
                      std::vector<std::string> object_names, std::uint64_t run)
     : range_guesses_(std::move(range_guesses)),

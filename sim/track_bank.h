@@ -13,10 +13,15 @@
 #include <vector>
 
 #include "estimators/track.h"
+#include "plant/scenario.h"
 #include "sim/config.h"
 #include "sim/measurement_source.h"
 
 namespace avoidlab {
+
+// The labels of a scenario's objects in failure messages: "obstacle 1",
+// ..., "destination".
+std::vector<std::string> ObjectNames(const Scenario& scenario);
 
 class TrackBank {
  public:

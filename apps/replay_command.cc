@@ -1,0 +1,128 @@
+// `avoidlab replay LOG`: the configured estimators open loop over a
+// recorded bearing log (docs/replay.md); trace.csv as `avoidlab run`
+// writes it, runs.csv with the track metrics (errors only where the log
+// has the truth), manifest.json.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "apps/output_flags.h"
+#include "sim/bearing_log.h"
+#include "sim/metrics/track_metrics_recorder.h"
+#include "sim/observer_fan_out.h"
+#include "sim/output_files.h"
+#include "sim/replay.h"
+#include "sim/run_table.h"
+#include "sim/stop_signal.h"
+#include "sim/study.h"
+#include "sim/trace_writer.h"
+
+namespace avoidlab {
+namespace {
+
+// "3 rows skipped (a real camera drops such frames): 2 with a non-finite
+// bearing (first at line 12), 1 with a non-finite sigma (line 40)".
+std::string SkippedText(const SkippedRows& skipped) {
+  if (skipped.total() == 0) return "no rows skipped";
+  std::string text = fmt::format("{} row(s) skipped:", skipped.total());
+  std::string sep = " ";
+  if (skipped.bearing_not_finite > 0) {
+    text += fmt::format(
+        "{}{} with a non-finite azimuth or elevation (first "
+        "at line {})",
+        sep, skipped.bearing_not_finite, skipped.first_bearing_line);
+    sep = ", ";
+  }
+  if (skipped.sigma_not_finite > 0) {
+    text += fmt::format("{}{} with a non-finite sigma (first at line {})", sep,
+                        skipped.sigma_not_finite, skipped.first_sigma_line);
+  }
+  return text;
+}
+
+nlohmann::json SkippedJson(const SkippedRows& skipped) {
+  return {{"bearing_not_finite", skipped.bearing_not_finite},
+          {"sigma_not_finite", skipped.sigma_not_finite}};
+}
+
+}  // namespace
+
+int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
+                  const nlohmann::json& invocation) {
+  Config config;
+  if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
+  // The whole log is checked before the output directory is touched.
+  BearingLogOptions options;
+  options.dt = config.sim.dt;
+  options.obstacles = config.scenario.obstacles;
+  options.default_range_guess = replay.range_guess;
+  options.max_step = kMaxStepsPerRun;
+  BearingLog log;
+  if (Status s = ReadBearingLog(replay.log, options, log); !s.ok()) {
+    return BadInput(s);
+  }
+  const std::filesystem::path out = OutputDirectory(flags, "replay");
+  if (Status s = PrepareOut(flags, out, "replay",
+                            {"trace.csv", "runs.csv", "manifest.json"});
+      !s.ok()) {
+    return BadInput(s);
+  }
+  InstallStopHandlers("avoidlab replay");
+
+  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
+  const auto t0 = std::chrono::steady_clock::now();
+  TraceWriter trace;
+  TrackMetricsRecorder metrics(config);
+  ObserverFanOut observers{&trace, &metrics};
+  EpisodeResult result = ReplayLog(config, log, &observers);
+  result.metrics = metrics.TakeMetrics();
+  DropMetricsWithoutTruth(log, result.metrics);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+  if (StopRequested()) {
+    std::cerr << "avoidlab replay: interrupted; nothing written\n";
+    return StopExitStatus();
+  }
+
+  if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
+  const int obstacles = static_cast<int>(result.obstacles.size());
+  nlohmann::json manifest =
+      MakeManifest(config, invocation, 1, started,
+                   UtcTimestamp(std::chrono::system_clock::now()), wall);
+  manifest["log"] = replay.log;
+  manifest["log_steps"] = log.steps.size();
+  manifest["skipped_rows"] = SkippedJson(log.skipped);
+  manifest["status"] = "complete";
+  StagedFiles files;
+  Status s = files.Stage(out / "trace.csv", trace.csv());
+  if (s.ok()) {
+    s = files.Stage(out / "runs.csv",
+                    RunsCsvHeader(obstacles, /*with_metrics=*/true) +
+                        RunsCsvRow(result, /*with_metrics=*/true));
+  }
+  if (s.ok()) s = files.Stage(out / "manifest.json", manifest.dump(2) + "\n");
+  if (s.ok()) s = files.Commit();
+  if (!s.ok()) return Failure(s);
+
+  int with_truth = 0;
+  for (const auto& truth : log.truth) with_truth += truth.has_value();
+  std::cout << fmt::format(
+      "replay of {}: {} steps, t = {} .. {} s; {}\n  {}{}; truth for {} of "
+      "{} objects\n",
+      replay.log, log.steps.size(), log.steps.front().k * config.sim.dt,
+      log.steps.back().k * config.sim.dt, SkippedText(log.skipped),
+      kRunStatusNames[static_cast<int>(result.status)],
+      result.reason.empty() ? "" : " (" + result.reason + ")", with_truth,
+      log.object_count());
+  std::cout << "  wrote " << out.string()
+            << "/{trace.csv,runs.csv,manifest.json}\n";
+  return kExitOk;
+}
+
+}  // namespace avoidlab
