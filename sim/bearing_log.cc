@@ -158,13 +158,12 @@ class LogParser {
     return ObjectRow(n, t);
   }
 
-  Status Finish(long long lines) {
+  Status Finish() {
     if (!has_header()) {
       return Status::Error(fmt::format("{}: no header line", name_));
     }
     if (log_.steps.empty()) {
-      return Status::Error(
-          fmt::format("{}: no data rows ({} lines)", name_, lines));
+      return Status::Error(fmt::format("{}: no data rows", name_));
     }
     return Status::Ok();
   }
@@ -391,7 +390,7 @@ Status ParseBearingLog(std::string_view text, const std::string& name,
                                    : parser.Header(content, n);
     if (!s.ok()) return s;
   }
-  return parser.Finish(n);
+  return parser.Finish();
 }
 
 Status ReadBearingLog(const std::filesystem::path& path,

@@ -4,7 +4,7 @@ avoidlab_test(test_sim
           chi_square_band_test.cc cramer_rao_test.cc truth_with_tracks_test.cc
           range_bias_test.cc
           series_aggregate_test.cc config_io_limits_test.cc
-          fault_injection_test.cc
+          fault_injection_test.cc bearing_log_test.cc replay_test.cc
   LIBS avoidlab::sim)
 target_compile_definitions(test_sim PRIVATE
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
