@@ -25,9 +25,10 @@ if(TARGET avoidlab)
   # Command-line tests: exit codes, messages, no partial output, determinism,
   # `tune` (bad input, kill and Ctrl-C with --resume, threads, overlay), and
   # runs.csv byte-identical to the recorded pre-refactor episode; signals,
-  # kill and --resume, the --out policy and a full disk (interruptions).
+  # kill and --resume, the --out policy and a full disk (interruptions);
+  # a recorded run replayed bit for bit, and malformed logs (replay).
   foreach(name config_errors determinism outputs tune golden_runs compare
-               interruptions)
+               interruptions replay)
     add_test(NAME cli.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh
                      $<TARGET_FILE:avoidlab>)
