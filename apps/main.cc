@@ -143,7 +143,8 @@ int main(int argc, char** argv) {
                    "Which run of the seed to fly (same as run i of `mc`)");
   AddTextOption(run, "--record-log", run_flags.record_log, "a file",
                 "Also write the episode as a bearing log to FILE, the input "
-                "of `avoidlab replay` (docs/replay.md)");
+                "of `avoidlab replay` (docs/replay.md)")
+      ->type_name("FILE");
 
   CLI::App* mc = app.add_subcommand("mc", "Monte Carlo study of the config");
   AddSharedFlags(mc, mc_shared);
