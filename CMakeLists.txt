@@ -20,7 +20,31 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 # Used privately: SUNDIALS only in the CVODE propagator, Ceres only in the
 # batch smoother (DESIGN: one small adapter each).
-find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvode)
+# SUNDIALS: the -O2 build of Debian's own source that
+# scripts/build-sundials.sh puts in .deps/ is preferred; Debian's package is
+# compiled without optimisation and is the fallback (README, Performance).
+option(AVOIDLAB_LOCAL_SUNDIALS
+       "Prefer the optimised SUNDIALS in .deps/ (scripts/build-sundials.sh)" ON)
+file(GLOB _avoidlab_local_sundials
+     "${CMAKE_SOURCE_DIR}/.deps/sundials-*/lib/cmake/sundials")
+if(AVOIDLAB_LOCAL_SUNDIALS AND _avoidlab_local_sundials)
+  list(GET _avoidlab_local_sundials -1 _avoidlab_local_sundials)
+  # Set, not searched: a build directory configured before keeps its
+  # SUNDIALS_DIR in the cache otherwise.
+  set(SUNDIALS_DIR "${_avoidlab_local_sundials}" CACHE PATH
+      "SUNDIALS package configuration directory" FORCE)
+  find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvode)
+  message(STATUS "SUNDIALS ${SUNDIALS_VERSION}: the optimised local build "
+                 "(${SUNDIALS_DIR})")
+else()
+  if(SUNDIALS_DIR MATCHES "/\\.deps/")
+    unset(SUNDIALS_DIR CACHE)  # the local build is gone or not wanted
+  endif()
+  find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS cvode)
+  message(STATUS "SUNDIALS ${SUNDIALS_VERSION}: the system library "
+                 "(${SUNDIALS_DIR}; unoptimised in Debian 12, "
+                 "scripts/build-sundials.sh builds a faster one)")
+endif()
 find_package(Ceres 2.1 REQUIRED)
 # NLopt only in tuning/ (the C API; the C-only build is enough), Boost.Math
 # (headers) for the exact McNemar test.

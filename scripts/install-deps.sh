@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages avoidlab needs (docs/NOTES.md §7). Idempotent: it
+# Installs the Debian 12 packages avoidlab needs (docs/NOTES.md §7), then
+# builds the optimised SUNDIALS (scripts/build-sundials.sh). Idempotent: it
 # asks apt only for what is missing, and does nothing when all is present.
 #   scripts/install-deps.sh            build + test dependencies
 #   scripts/install-deps.sh --plots    also python3-matplotlib, python3-numpy
@@ -21,13 +22,14 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-if ((${#missing[@]} == 0)); then
-  exit 0
+if ((${#missing[@]} > 0)); then
+  echo "install-deps: installing ${missing[*]}" >&2
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-echo "install-deps: installing ${missing[*]}" >&2
-SUDO=""
-if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# SUNDIALS from Debian's source at -O2 into .deps/ (once; about 25 s).
+"$(dirname "$0")/build-sundials.sh"
