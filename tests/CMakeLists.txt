@@ -46,3 +46,19 @@ if(TARGET avoidlab)
                    $<TARGET_FILE:avoidlab> --cases 400 --seed 1)
   set_tests_properties(cli.fuzz PROPERTIES LABELS cli TIMEOUT 300)
 endif()
+
+# The numpy baseline of the EKF-step benchmark
+# (benchmarks/python_ekf_baseline.py): its --check and a short Python-only
+# timing, a second or so; skipped (exit 77) without numpy. Debian's python3
+# has numpy; a pyenv python3 first on PATH may not.
+if(EXISTS /usr/bin/python3)
+  set(_avoidlab_numpy_python /usr/bin/python3)
+else()
+  set(_avoidlab_numpy_python python3)
+endif()
+add_test(NAME cli.python_ekf_baseline
+         COMMAND ${_avoidlab_numpy_python}
+                 ${PROJECT_SOURCE_DIR}/benchmarks/python_ekf_baseline.py
+                 --check --steps 200 --repetitions 1 --no-cpp)
+set_tests_properties(cli.python_ekf_baseline PROPERTIES
+                     LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 60)
