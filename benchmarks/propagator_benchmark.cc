@@ -79,6 +79,10 @@ Factory Cvode(const CvodeOptions& options) {
 
 int RegisterAll() {
   Register("rk4/substeps:1", [] { return std::make_unique<Rk4Propagator>(1); });
+  Register("rk4/transition/substeps:1", [] {
+    return std::make_unique<Rk4Propagator>(1, RelativeCoordinates::kSpherical,
+                                           Rk4Covariance::kTransition);
+  });
   Register("discrete/van_loan", [] {
     return std::make_unique<DiscretePropagator>(DiscreteScheme::kVanLoan);
   });

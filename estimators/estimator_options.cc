@@ -94,6 +94,12 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
                  "§6: one is enough at dt <= 0.1 s); also the spherical and "
                  "inverse-depth UKFs' sigma-point integrator."},
                 rk4_substeps);
+  EnumMember(v, "rk4_covariance", kRk4CovarianceNames,
+             "rk4 propagator: joint (RK4 on the (x, P) system of eq 22-23) "
+             "or transition (RK4 on x, Phi' = A Phi and the noise part S' = "
+             "A S + S A^T + Q from 0, then P = Phi P Phi^T + S: the "
+             "congruence keeps P positive definite).",
+             rk4_covariance);
   v.Real({"min_range", Positive(), "m",
           "A range estimate below this is reported as a numerical failure "
           "of the run."},

@@ -42,6 +42,13 @@ enum class PropagatorKind { kRk4 = 0, kCvode = 1, kDiscrete = 2 };
 inline constexpr std::array<std::string_view, 3> kPropagatorNames = {
     "rk4", "cvode", "discrete"};
 
+// How the RK4 propagator carries P (rk4_propagator.h): RK4 on the joint
+// (x, P) system, or through the transition matrix (positive definite by
+// construction).
+enum class Rk4Covariance { kJoint = 0, kTransition = 1 };
+inline constexpr std::array<std::string_view, 2> kRk4CovarianceNames = {
+    "joint", "transition"};
+
 // The filter's beliefs. They are the filter's own copies: tuning changes
 // these, never the world's camera or process noise.
 struct EstimatorOptions {
@@ -67,6 +74,7 @@ struct EstimatorOptions {
   // How eq 22-23 are integrated.
   PropagatorKind propagator = PropagatorKind::kCvode;
   int rk4_substeps = 1;
+  Rk4Covariance rk4_covariance = Rk4Covariance::kTransition;
   // A range estimate below this is reported as a numerical failure.
   double min_range = 0.1;
 

@@ -10,7 +10,8 @@ std::unique_ptr<RelativePropagator> MakeRelativePropagator(
     const EstimatorOptions& options, RelativeCoordinates coordinates) {
   switch (options.propagator) {
     case PropagatorKind::kRk4:
-      return std::make_unique<Rk4Propagator>(options.rk4_substeps, coordinates);
+      return std::make_unique<Rk4Propagator>(options.rk4_substeps, coordinates,
+                                             options.rk4_covariance);
     case PropagatorKind::kCvode:
       // A construction failure comes back from the first Propagate.
       return std::make_unique<CvodePropagator>(options.cvode, coordinates);

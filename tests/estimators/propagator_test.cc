@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -432,6 +433,57 @@ TEST(PropagatorAgreementTest, DefaultCvodeIsNoWorseThanRk4) {
   EXPECT_LE(e_cvode, e_rk4) << "cvode " << e_cvode << " rk4 " << e_rk4;
   // Both far inside the docs/NOTES.md §6 budget.
   EXPECT_LT(e_rk4, 1e-6);
+}
+
+// The transition form carries P as Phi P Phi^T + Q_d (a congruence plus a
+// positively weighted sum): as accurate as the joint form's budget over
+// the flight envelope, converging with sub-steps, and positive definite
+// from a nearly singular P where a step of the joint form is not.
+TEST(PropagatorAgreementTest, Rk4TransitionFormIsAccurate) {
+  CvodePropagator reference(Tight(1e-12));
+  Rk4Propagator transition(1, RelativeCoordinates::kSpherical,
+                           Rk4Covariance::kTransition);
+  Rk4Propagator transition4(4, RelativeCoordinates::kSpherical,
+                            Rk4Covariance::kTransition);
+  const double e1 = std::max(MaxError(transition, reference, Prerun()),
+                             MaxError(transition, reference, ClosePass()));
+  const double e4 = std::max(MaxError(transition4, reference, Prerun()),
+                             MaxError(transition4, reference, ClosePass()));
+  ::testing::Test::RecordProperty("error_1_substep", std::to_string(e1));
+  EXPECT_LT(e1, 1e-6);
+  EXPECT_LT(e4, e1);
+}
+
+TEST(PropagatorAgreementTest, Rk4TransitionFormKeepsANearlySingularPDefinite) {
+  // Range and azimuth almost perfectly correlated (smallest eigenvalue
+  // ~1e-12 of the largest) at 10 m under the close manoeuvre, no Q.
+  int joint_indefinite = 0, transition_indefinite = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double c = 1.0 - std::pow(10.0, -6.0 - 0.03 * trial);
+    Eigen::Matrix3d P0;
+    P0 << 100.0, 10.0 * c * 0.1, 0.0,  //
+        10.0 * c * 0.1, 0.01, 0.0,     //
+        0.0, 0.0, 0.01;
+    for (const Rk4Covariance form :
+         {Rk4Covariance::kJoint, Rk4Covariance::kTransition}) {
+      Rk4Propagator rk4(1, RelativeCoordinates::kSpherical, form);
+      Eigen::Vector3d x(10.0, 0.3, -0.1);
+      Eigen::Matrix3d P = P0;
+      ASSERT_TRUE(
+          rk4.Propagate(CloseManoeuvre(kDt), Eigen::Matrix3d::Zero(), x, P)
+              .ok());
+      const bool definite =
+          Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success &&
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P)
+                  .eigenvalues()
+                  .minCoeff() > 0.0;
+      (form == Rk4Covariance::kJoint ? joint_indefinite
+                                     : transition_indefinite) += !definite;
+    }
+  }
+  EXPECT_EQ(transition_indefinite, 0);
+  ::testing::Test::RecordProperty("joint_indefinite",
+                                  std::to_string(joint_indefinite));
 }
 
 TEST(PropagatorAgreementTest, CvodeSettingsAgreeWithEachOther) {
