@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include "benchmarks/benchmark_budget.h"
 #include "guidance/guidance.h"
 #include "sim/config.h"
 #include "sim/episode.h"
@@ -29,7 +30,7 @@ void BM_GuidanceStep(benchmark::State& state) {
     benchmark::DoNotOptimize(d);
   }
 }
-BENCHMARK(BM_GuidanceStep);
+BENCHMARK(BM_GuidanceStep)->Apply(DefaultBudget);
 
 // One episode of the default study (seed 1), a different run index per
 // iteration; `steps` is the mean number of 0.02 s steps per episode and
@@ -53,14 +54,18 @@ void BM_Episode(benchmark::State& state, int propagator) {
       static_cast<double>(failed) / static_cast<double>(state.iterations());
 }
 BENCHMARK_CAPTURE(BM_Episode, default_config, -1)
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Apply(DefaultBudget);
 BENCHMARK_CAPTURE(BM_Episode, rk4, static_cast<int>(PropagatorKind::kRk4))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Apply(DefaultBudget);
 BENCHMARK_CAPTURE(BM_Episode, cvode, static_cast<int>(PropagatorKind::kCvode))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Apply(DefaultBudget);
 BENCHMARK_CAPTURE(BM_Episode, discrete,
                   static_cast<int>(PropagatorKind::kDiscrete))
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->Apply(DefaultBudget);
 
 // Monte Carlo of 16 runs of the default study on 1 thread.
 void BM_MonteCarloThroughput(benchmark::State& state) {
@@ -79,7 +84,7 @@ void BM_MonteCarloThroughput(benchmark::State& state) {
 BENCHMARK(BM_MonteCarloThroughput)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
-    ->MinTime(1.0);
+    ->Apply(Budget1s);
 
 }  // namespace
 }  // namespace avoidlab::bench

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "benchmarks/benchmark_budget.h"
 #include "benchmarks/benchmark_scenarios.h"
 #include "estimators/cartesian_ekf.h"
 #include "estimators/relative_ekf.h"
@@ -106,10 +107,7 @@ void BM_CartesianUkfStep(benchmark::State& state, PropagatorKind kind) {
 }
 
 #define AVOIDLAB_EKF_STEP(function, label, kind) \
-  BENCHMARK_CAPTURE(function, label, kind)       \
-      ->Repetitions(5)                           \
-      ->ReportAggregatesOnly(true)               \
-      ->MinTime(0.2)
+  BENCHMARK_CAPTURE(function, label, kind)->Apply(Budget5x200ms)
 
 AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, cvode, PropagatorKind::kCvode);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "benchmarks/benchmark_budget.h"
 #include "benchmarks/benchmark_scenarios.h"
 #include "estimators/cvode_propagator.h"
 #include "estimators/discrete_propagator.h"
@@ -69,7 +70,7 @@ void Register(const std::string& name, const Factory& make) {
         [make, intervals = intervals](benchmark::State& state) {
           RunPropagator(state, make, intervals);
         })
-        ->MinTime(0.2);
+        ->Apply(Budget200ms);
   }
 }
 

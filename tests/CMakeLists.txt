@@ -62,3 +62,17 @@ add_test(NAME cli.python_ekf_baseline
                  --check --steps 200 --repetitions 1 --no-cpp)
 set_tests_properties(cli.python_ekf_baseline PROPERTIES
                      LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+# Every benchmark for one iteration (benchmarks/benchmark_budget.h): the
+# suite must run and compute its counters; its speed is never asserted.
+if(TARGET avoidlab_benchmarks)
+  add_test(NAME benchmarks.smoke COMMAND avoidlab_benchmarks)
+  set_tests_properties(benchmarks.smoke PROPERTIES
+                       ENVIRONMENT AVOIDLAB_BENCHMARK_SMOKE=1
+                       LABELS benchmark TIMEOUT 120)
+  add_test(NAME benchmarks.perf_report
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/perf_report.sh
+                   $<TARGET_FILE:avoidlab_benchmarks> ${_avoidlab_numpy_python})
+  set_tests_properties(benchmarks.perf_report PROPERTIES
+                       LABELS benchmark TIMEOUT 120)
+endif()
