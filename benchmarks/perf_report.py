@@ -24,6 +24,7 @@ import platform
 import re
 import subprocess
 import sys
+import tempfile
 import time
 
 START = "<!-- perf-report:start -->"
@@ -92,19 +93,19 @@ def propagator_table(rows):
 
 
 def thread_speedup(avoidlab, runs):
-    out = {}
-    for threads in (1, 2):
-        d = pathlib.Path(f"/tmp/perf_report_mc_{os.getpid()}_{threads}")
-        cmd = [avoidlab, "mc", "--runs", str(runs), "--seed", "1", "--threads",
-               str(threads), "--out", str(d), "--force", "--quiet"]
-        start = time.perf_counter()
-        done = subprocess.run(cmd, stdout=subprocess.DEVNULL, check=False)
-        seconds = time.perf_counter() - start
-        if done.returncode != 0:
-            fail(f"{' '.join(cmd)} exited with {done.returncode}")
-        out[threads] = (seconds, d / "runs.csv")
-    same = out[1][1].read_bytes() == out[2][1].read_bytes()
-    return out[1][0], out[2][0], same
+    seconds, tables = {}, {}
+    with tempfile.TemporaryDirectory(prefix="perf_report_") as tmp:
+        for threads in (1, 2):
+            d = pathlib.Path(tmp) / f"threads{threads}"
+            cmd = [avoidlab, "mc", "--runs", str(runs), "--seed", "1", "--threads",
+                   str(threads), "--out", str(d), "--quiet"]
+            start = time.perf_counter()
+            done = subprocess.run(cmd, stdout=subprocess.DEVNULL, check=False)
+            seconds[threads] = time.perf_counter() - start
+            if done.returncode != 0:
+                fail(f"{' '.join(cmd)} exited with {done.returncode}")
+            tables[threads] = (d / "runs.csv").read_bytes()
+    return seconds[1], seconds[2], tables[1] == tables[2]
 
 
 def machine():

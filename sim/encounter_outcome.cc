@@ -58,4 +58,19 @@ void RecordMove(const Scenario& scenario, const TrackBank& bank,
                SegmentDistance(scenario.destination, from.position, to));
 }
 
+void MarkFailed(EpisodeResult& result, const Status& status) {
+  result.status = RunStatus::kFailed;
+  result.reason = status.reason();
+  result.failure_code = status.code();
+}
+
+void FinishRun(long long k, double dt, const TrackBank& bank,
+               EpisodeObserver* observer, EpisodeResult& result) {
+  result.steps = k;
+  result.final_time = k * dt;
+  result.track_failures = bank.failures();
+  result.track_failure_reason = bank.first_failure_reason();
+  if (observer) observer->OnEnd(result);
+}
+
 }  // namespace avoidlab

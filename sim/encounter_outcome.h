@@ -28,4 +28,12 @@ void RecordMove(const Scenario& scenario, const TrackBank& bank,
                 const UavState& from, const Eigen::Vector3d& to, double t,
                 EpisodeResult& result);
 
+// The run failed with `status` (its reason and failure code).
+void MarkFailed(EpisodeResult& result, const Status& status);
+
+// After the last step k: the step count, the final time, the track bank's
+// failure count and first reason; then the observer's OnEnd.
+void FinishRun(long long k, double dt, const TrackBank& bank,
+               EpisodeObserver* observer, EpisodeResult& result);
+
 }  // namespace avoidlab

@@ -35,12 +35,6 @@ bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
   return truth || bank.track(d).initialized();
 }
 
-void Fail(EpisodeResult& result, const Status& status) {
-  result.status = RunStatus::kFailed;
-  result.reason = status.reason();
-  result.failure_code = status.code();
-}
-
 }  // namespace
 
 bool BandSuccess(const EpisodeResult& result, int band, int obstacle) {
@@ -86,9 +80,10 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   for (int j = 0; j < objects; ++j) {
     if (!scenario.ObjectPosition(j).allFinite() || !uav.position.allFinite() ||
         !uav.velocity.allFinite()) {
-      Fail(result, Status::Error(FailureCode::kNonFinite,
-                                 "the drawn scenario is not finite (extreme "
-                                 "scenario ranges)"));
+      MarkFailed(result,
+                 Status::Error(FailureCode::kNonFinite,
+                               "the drawn scenario is not finite (extreme "
+                               "scenario ranges)"));
       result.final_time = 0.0;
       if (observer) observer->OnEnd(result);
       return result;
@@ -128,7 +123,7 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
     // end leaves the earlier ones' re-initialisation errors recorded.
     RecordPrerunRangeErrors(scenario, bank, uav, result);
     if (!stepped.ok()) {
-      Fail(result, stepped);
+      MarkFailed(result, stepped);
       break;
     }
 
@@ -185,11 +180,12 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
         streams.Normal3(Stream::kProcessNoise, 0, k));
     // Extreme but legal speeds or gains can overflow the kinematics.
     if (!next.position.allFinite() || !next.velocity.allFinite()) {
-      Fail(result, Status::Error(
-                       FailureCode::kNonFinite,
-                       fmt::format("UAV state not finite at t={:.2f}s (speed "
-                                   "or acceleration overflow)",
-                                   t)));
+      MarkFailed(
+          result,
+          Status::Error(FailureCode::kNonFinite,
+                        fmt::format("UAV state not finite at t={:.2f}s (speed "
+                                    "or acceleration overflow)",
+                                    t)));
       break;
     }
     RecordMove(scenario, bank, uav, next.position, t, result);
@@ -202,16 +198,12 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
           std::chrono::duration<double>(Clock::now() - predict_start).count();
     }
     if (!predicted.ok()) {
-      Fail(result, predicted);
+      MarkFailed(result, predicted);
       break;
     }
     uav = next;
   }
-  result.steps = k;
-  result.final_time = k * dt;
-  result.track_failures = bank.failures();
-  result.track_failure_reason = bank.first_failure_reason();
-  if (observer) observer->OnEnd(result);
+  FinishRun(k, dt, bank, observer, result);
   return result;
 }
 

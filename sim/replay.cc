@@ -85,9 +85,7 @@ EpisodeResult ReplayLog(const Config& config, const BearingLog& log,
                            : std::span<const std::optional<Sighting>>());
     RecordPrerunRangeErrors(scenario, bank, uav, result);
     if (!stepped.ok()) {
-      result.status = RunStatus::kFailed;
-      result.reason = stepped.reason();
-      result.failure_code = stepped.code();
+      MarkFailed(result, stepped);
       break;
     }
     if (observer) {
@@ -112,27 +110,22 @@ EpisodeResult ReplayLog(const Config& config, const BearingLog& log,
     const UavState next = next_is_logged ? log.steps[next_logged].uav
                                          : PropagateUav(uav, acceleration, dt);
     if (!next.position.allFinite() || !next.velocity.allFinite()) {
-      result.status = RunStatus::kFailed;
-      result.failure_code = FailureCode::kNonFinite;
-      result.reason = fmt::format(
-          "UAV state not finite at t={:.2f}s (propagated over a gap)", t);
+      MarkFailed(result,
+                 Status::Error(FailureCode::kNonFinite,
+                               fmt::format("UAV state not finite at t={:.2f}s "
+                                           "(propagated over a gap)",
+                                           t)));
       break;
     }
     RecordMove(scenario, bank, uav, next.position, t, result);
     const Status predicted = bank.Predict(k, UavMotion{uav, acceleration, dt});
     if (!predicted.ok()) {
-      result.status = RunStatus::kFailed;
-      result.reason = predicted.reason();
-      result.failure_code = predicted.code();
+      MarkFailed(result, predicted);
       break;
     }
     uav = next;
   }
-  result.steps = k;
-  result.final_time = k * dt;
-  result.track_failures = bank.failures();
-  result.track_failure_reason = bank.first_failure_reason();
-  if (observer) observer->OnEnd(result);
+  FinishRun(k, dt, bank, observer, result);
   return result;
 }
 

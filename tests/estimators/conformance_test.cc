@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <array>
 #include <random>
 
 #include "estimators/batch_smoother.h"
@@ -175,13 +176,13 @@ struct Traits<BatchSmoother> : InertialPositionTraits {
 
 // The Cartesian UKF sends the sigma points through the nonlinear bearing:
 // its predicted bearing is their weighted mean, not h at the mean, and its
-// update is not the linearised step (ukf_test.cc checks that it tends to
-// it as P shrinks).
+// update is the unscented one, checked against one written here
+// (ukf_test.cc checks that it tends to the EKF's as P shrinks).
 template <>
 struct Traits<CartesianUkf> : InertialPositionTraits {
   static constexpr EstimatorKind kKind = EstimatorKind::kCartesianUkf;
   static EstimatorOptions Options() { return EstimatorOptions{}; }
-  static constexpr bool kExactKalmanStep = false;
+  static constexpr bool kExactKalmanStep = true;  // exact unscented step
   static constexpr bool kLinearisedUpdate = false;
   static constexpr int kSpdRuns = 20;
 };
@@ -215,6 +216,47 @@ Bearing BearingFrom(const Eigen::Vector3d& relative,
 bool SymmetricPositiveDefinite(const Eigen::Matrix3d& P) {
   return P.allFinite() && (P - P.transpose()).norm() <= 1e-9 * P.norm() &&
          Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
+}
+
+// The unscented prediction of the bearing from N(x, P), written here with
+// the default weights (alpha 1, beta 2, kappa 0: n + lambda = 3, points at
+// x and x +- sqrt(3) L_i with L L^T = P, mean weights 0 and 1/6,
+// covariance weights 2 and 1/6), the azimuth averaged as the centre's plus
+// the mean wrapped difference. S excludes R.
+struct HandUnscentedBearing {
+  Eigen::Vector2d z_hat;
+  Eigen::Matrix2d S;
+  Eigen::Matrix<double, 3, 2> P_xz;
+};
+template <class T>
+HandUnscentedBearing UnscentedBearingByHand(const Eigen::Vector3d& x,
+                                            const Eigen::Matrix3d& P,
+                                            const UavState& uav) {
+  const Eigen::Matrix3d L = P.llt().matrixL();
+  std::array<Eigen::Vector3d, 7> chi;
+  chi[0] = x;
+  for (int i = 0; i < 3; ++i) {
+    chi[1 + i] = x + std::sqrt(3.0) * L.col(i);
+    chi[4 + i] = x - std::sqrt(3.0) * L.col(i);
+  }
+  std::array<Eigen::Vector2d, 7> z;
+  for (int i = 0; i < 7; ++i) z[i] = T::Measure(chi[i], uav);
+  auto residual = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return Eigen::Vector2d(WrapAngle(a(0) - b(0)), a(1) - b(1));
+  };
+  HandUnscentedBearing out;
+  out.z_hat = z[0];
+  for (int i = 1; i < 7; ++i) out.z_hat += residual(z[i], z[0]) / 6.0;
+  out.z_hat(0) = WrapAngle(out.z_hat(0));
+  out.S.setZero();
+  out.P_xz.setZero();
+  for (int i = 0; i < 7; ++i) {
+    const double w = i == 0 ? 2.0 : 1.0 / 6.0;
+    const Eigen::Vector2d dz = residual(z[i], out.z_hat);
+    out.S += w * dz * dz.transpose();
+    out.P_xz += w * (chi[i] - x) * dz.transpose();
+  }
+  return out;
 }
 
 template <class E>
@@ -291,8 +333,8 @@ TYPED_TEST(EstimatorConformance, CovarianceSymmetricPositiveDefiniteEveryStep) {
     for (int k = 0; k < 1000; ++k) {
       const Eigen::Vector3d a = Flight::Acceleration(k);
       const Status predicted = e->Predict({uav, a, Flight::kDt});
-      ASSERT_TRUE(predicted.ok()) << "run " << run << " step " << k << ": "
-                                  << predicted.reason();
+      ASSERT_TRUE(predicted.ok())
+          << "run " << run << " step " << k << ": " << predicted.reason();
       uav = PropagateUav(uav, a, Flight::kDt);
       ASSERT_TRUE(SymmetricPositiveDefinite(e->Native().P)) << "run " << run;
       rel = flight.obstacle - uav.position;
@@ -386,16 +428,19 @@ TYPED_TEST(EstimatorConformance, NativeTruthMapAndInnovationReport) {
   ASSERT_TRUE(e->Predict({uav, Eigen::Vector3d::Zero(), 0.02}).ok());
   uav = PropagateUav(uav, Eigen::Vector3d::Zero(), 0.02);
   const Eigen::Vector3d before = e->InertialPosition(uav);
+  const NativeEstimate prior = e->Native();
   ASSERT_TRUE(e->Update(uav, b).ok());
   const Innovation& in = e->LastInnovation();
   ASSERT_TRUE(in.valid);
-  // nu = bearing - predicted bearing from the state before the update (h
-  // at the state for the linearised filters).
-  if constexpr (T::kLinearisedUpdate) {
-    const Eigen::Vector2d predicted = BearingOf<double>(before - uav.position);
-    EXPECT_NEAR(in.nu(0), WrapAngle(b.azimuth - predicted(0)), 1e-9);
-    EXPECT_NEAR(in.nu(1), b.elevation - predicted(1), 1e-9);
+  // nu = bearing - predicted bearing from the state before the update: h at
+  // the state for the linearised filters, the sigma points' mean bearing
+  // for the Cartesian UKF.
+  Eigen::Vector2d predicted = BearingOf<double>(before - uav.position);
+  if constexpr (!T::kLinearisedUpdate) {
+    predicted = UnscentedBearingByHand<T>(prior.x, prior.P, uav).z_hat;
   }
+  EXPECT_NEAR(in.nu(0), WrapAngle(b.azimuth - predicted(0)), 1e-9);
+  EXPECT_NEAR(in.nu(1), b.elevation - predicted(1), 1e-9);
   EXPECT_LT((in.S - in.S.transpose()).norm(), 1e-12 * in.S.norm());
   EXPECT_EQ(Eigen::LLT<Eigen::Matrix2d>(in.S).info(), Eigen::Success);
   // A non-finite bearing fails with the shared failure code.
@@ -403,15 +448,14 @@ TYPED_TEST(EstimatorConformance, NativeTruthMapAndInnovationReport) {
   EXPECT_EQ(bad.code(), FailureCode::kNonFinite) << bad.reason();
 }
 
-// One measurement update from a known prior against a Kalman update written
-// here: K = P H^T (H P H^T + R)^-1, x+ = x + K nu, P+ = (I - K H) P, with H
-// the estimator's own Jacobian at the prior and R from the filter's own
-// noise model at its prior range (eq 24-28).
-TYPED_TEST(EstimatorConformance, LinearisedStepMatchesHandWrittenKalmanUpdate) {
+// One measurement update from a known prior against an update written
+// here with R from the filter's own noise model at its prior range (eq
+// 24-28). Linearised filters: the Kalman update K = P H^T (H P H^T + R)^-1,
+// x+ = x + K nu, P+ = (I - K H) P with H the estimator's own Jacobian at the
+// prior. The Cartesian UKF: the unscented update K = P_xz S^-1, x+ = x +
+// K (z - z_hat), P+ = P - K S K^T from the sigma points written above.
+TYPED_TEST(EstimatorConformance, SingleUpdateMatchesAHandWrittenOne) {
   using T = Traits<TypeParam>;
-  if constexpr (!T::kLinearisedUpdate) {
-    GTEST_SKIP() << "not a linearised update (see the estimator's own test)";
-  }
   const EstimatorOptions options = T::Options();
   auto e = MakeEstimator(T::kKind, options);
   UavState uav = Flight::Start();
@@ -441,11 +485,23 @@ TYPED_TEST(EstimatorConformance, LinearisedStepMatchesHandWrittenKalmanUpdate) {
   const Bearing z{predicted(0) + nu(0), predicted(1) + nu(1)};
   ASSERT_TRUE(e->Update(uav, z).ok());
 
-  const Eigen::Matrix2d S = H * prior.P * H.transpose() + R;
-  const Eigen::Matrix<double, 3, 2> K = prior.P * H.transpose() * S.inverse();
-  const Eigen::Vector3d x_expected = prior.x + K * nu;
-  const Eigen::Matrix3d P_expected =
-      (Eigen::Matrix3d::Identity() - K * H) * prior.P;
+  Eigen::Vector3d x_expected;
+  Eigen::Matrix3d P_expected;
+  if constexpr (T::kLinearisedUpdate) {
+    const Eigen::Matrix2d S = H * prior.P * H.transpose() + R;
+    const Eigen::Matrix<double, 3, 2> K = prior.P * H.transpose() * S.inverse();
+    x_expected = prior.x + K * nu;
+    P_expected = (Eigen::Matrix3d::Identity() - K * H) * prior.P;
+  } else {
+    const HandUnscentedBearing u =
+        UnscentedBearingByHand<T>(prior.x, prior.P, uav);
+    const Eigen::Matrix2d S = u.S + R;
+    const Eigen::Matrix<double, 3, 2> K = u.P_xz * S.inverse();
+    const Eigen::Vector2d innovation(WrapAngle(z.azimuth - u.z_hat(0)),
+                                     z.elevation - u.z_hat(1));
+    x_expected = prior.x + K * innovation;
+    P_expected = prior.P - K * S * K.transpose();
+  }
   const NativeEstimate posterior = e->Native();
   EXPECT_LT((posterior.x - x_expected).norm(), 1e-10 * x_expected.norm())
       << posterior.x.transpose() << " vs " << x_expected.transpose();
