@@ -105,6 +105,8 @@ const std::vector<Eigen::Matrix3d>& ReferenceCovariances(
   tight.rtol = 1e-12;
   tight.atol = 0.0;
   tight.nonlinear_convergence_coef = 0.1;
+  tight.first_step_reuse = 0;  // the reference is driven the classic way
+  tight.freeze_error_weights = false;
   CvodePropagator reference(tight);
   std::vector<Eigen::Matrix3d> P_ref;
   for (const Interval& in : intervals) {

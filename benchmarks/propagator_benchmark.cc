@@ -126,6 +126,14 @@ int RegisterAll() {
   variant("initial_step:0.02", [](CvodeOptions& o) { o.initial_step = 0.02; });
   variant("convergence_coef:0.1",
           [](CvodeOptions& o) { o.nonlinear_convergence_coef = 0.1; });
+  variant("first_step_reuse:0",
+          [](CvodeOptions& o) { o.first_step_reuse = 0; });
+  variant("per_step_error_weights",
+          [](CvodeOptions& o) { o.freeze_error_weights = false; });
+  variant("classic", [](CvodeOptions& o) {
+    o.first_step_reuse = 0;
+    o.freeze_error_weights = false;
+  });
   variant("serial_vector_kernels",
           [](CvodeOptions& o) { o.fast_vector_kernels = false; });
   return 0;

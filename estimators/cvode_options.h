@@ -6,10 +6,11 @@
 // every interval is a restart (CVodeReInit, order 1). The defaults were
 // chosen with the benchmark suite (benchmarks/propagator_benchmark.cc,
 // docs/NOTES.md §6): Adams with the fixed-point corrector and no linear solver,
-// the 6 unique entries of P, CVODE's own first-step estimate, one corrector
-// iteration per step, and rtol 1e-9, the loosest tolerance whose worst
-// covariance error over the flight envelope (the pre-run at ~400 m and a
-// manoeuvring pass at ~30-90 m) stays below RK4's worst one.
+// the 6 unique entries of P, CVODE's own first-step estimate at one restart
+// in 11 (reused in between), error weights computed once per interval, one
+// corrector iteration per step, and rtol 1e-9, the loosest tolerance whose
+// worst covariance error over the flight envelope (the pre-run at ~400 m and
+// a manoeuvring pass at ~30-90 m) stays below RK4's worst one.
 
 #include <array>
 #include <string_view>
@@ -52,6 +53,21 @@ struct CvodeOptions {
   // suits a restart), instead of initial_step. Saves the estimate's RHS
   // evaluations but the larger first step costs accuracy (benchmarks).
   bool reuse_step = false;
+  // With initial_step = 0 and reuse_step off: CVODE estimates the first
+  // step at one restart in first_step_reuse + 1 (the estimate costs 2-4
+  // RHS evaluations), and the restarts in between start with
+  // first_step_factor times that estimate. The factor is a margin for the
+  // dynamics speeding up as the range shrinks since the estimate. The local
+  // error test still accepts or shrinks every step, so this moves cost,
+  // not the error control. 0 = estimate at every restart.
+  int first_step_reuse = 10;
+  double first_step_factor = 0.7;
+  // Compute the error weights once per interval, at its start, instead of
+  // at every internal step (their scales |r| and sqrt(|P_ii P_jj|) change
+  // by well under 1 % over 0.02 s); they are computed again when |r| or a
+  // P_ii has moved by more than a factor of 2 (a pass that grazes the
+  // estimate).
+  bool freeze_error_weights = true;
   // Largest method order; 0 = the method's default (Adams 12, BDF 5).
   // Values above the method's maximum are capped at it.
   int max_order = 0;

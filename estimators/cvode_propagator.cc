@@ -46,6 +46,22 @@ void CvodeOptions::DescribeFields(FieldVisitor& v) {
              "instead of initial_step."},
             reuse_step);
   IntegerMember(v,
+                {"first_step_reuse", 0, 1000,
+                 "Restarts between two first-step estimates of CVODE (with "
+                 "initial_step = 0 and reuse_step off); the restarts in "
+                 "between start with first_step_factor times the latest "
+                 "estimate. 0 = estimate at every restart."},
+                first_step_reuse);
+  v.Real({"first_step_factor", OpenClosed(0.0, 1.0), "",
+          "Factor on the latest first-step estimate for the restarts that "
+          "reuse it (a margin for the dynamics speeding up since)."},
+         first_step_factor);
+  v.Boolean({"freeze_error_weights",
+             "Compute the error weights once per interval from its starting "
+             "state, again only if |r| or a diagonal entry of P moves by "
+             "more than 2x within it, instead of at every internal step."},
+            freeze_error_weights);
+  IntegerMember(v,
                 {"max_order", 0, 12,
                  "Largest method order; 0 = method default (adams 12, bdf "
                  "5); capped at the method's maximum."},
@@ -603,6 +619,19 @@ struct CvodePropagator::Impl {
   Eigen::Vector3d last_a = Eigen::Vector3d::Zero();
   long long steps_before = 0;  // CVODE's step counter at interval start
 
+  // first_step_reuse: CVODE's latest first-step estimate, and the
+  // restarts since it.
+  bool estimating_first_step = false;
+  bool have_first_step = false;
+  double first_step = 0.0;
+  int restarts_since_estimate = 0;
+
+  // freeze_error_weights: the weights in use (n <= 12) and the scales
+  // they were computed from (|depth|, |P_00|, |P_11|, |P_22|).
+  std::array<double, 12> frozen_weights{};
+  std::array<double, 4> frozen_scales{};
+  bool frozen_weights_valid = false;
+
   std::string error_message;  // last CVODE error text (allocates on error)
   Stats stats;
 
@@ -632,11 +661,41 @@ struct CvodePropagator::Impl {
     return 0;
   }
 
-  // Error weights 1 / (rtol s_i + atol), scales s_i of CvodeOptions::rtol.
+  // |depth| and the diagonal of P: what the error scales are made of.
+  std::array<double, 4> Scales(const double* yp) const {
+    const double* p = yp + 3;
+    const bool symmetric = kind == CvodeCovariance::kSymmetric;
+    return {std::abs(yp[LayoutOf(coordinates).depth]), std::abs(p[0]),
+            std::abs(symmetric ? p[3] : p[4]),
+            std::abs(symmetric ? p[5] : p[8])};
+  }
+
+  // With freeze_error_weights: whether the weights computed at the
+  // interval's start still hold, i.e. no scale has moved by more than a
+  // factor of 2 since (it moves by well under 1 % in a 0.02 s interval,
+  // by orders of magnitude when the trajectory grazes the estimate).
+  bool FrozenWeightsHold(const double* yp) const {
+    if (!frozen_weights_valid) return false;
+    const std::array<double, 4> now = Scales(yp);
+    for (int i = 0; i < 4; ++i) {
+      if (!(now[i] <= 2.0 * frozen_scales[i] &&
+            frozen_scales[i] <= 2.0 * now[i])) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Error weights 1 / (rtol s_i + atol), scales s_i of CvodeOptions::rtol;
+  // with freeze_error_weights, recomputed only when FrozenWeightsHold fails.
   static int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
-    const Impl& self = *static_cast<const Impl*>(data);
-    const double* yp = N_VGetArrayPointer(y);
+    Impl& self = *static_cast<Impl*>(data);
     double* w = N_VGetArrayPointer(ewt);
+    const double* yp = N_VGetArrayPointer(y);
+    if (self.FrozenWeightsHold(yp)) {
+      std::copy_n(self.frozen_weights.begin(), self.n, w);
+      return 0;
+    }
     const double rtol = self.options.rtol, atol = self.options.atol;
     const CoordinateLayout layout = LayoutOf(self.coordinates);
     w[layout.depth] = 1.0 / (rtol * std::abs(yp[layout.depth]) + atol);
@@ -655,6 +714,11 @@ struct CvodePropagator::Impl {
     }
     for (int i = 0; i < self.n; ++i) {
       if (!(w[i] > 0.0) || !std::isfinite(w[i])) return -1;
+    }
+    if (self.options.freeze_error_weights) {
+      std::copy_n(w, self.n, self.frozen_weights.begin());
+      self.frozen_scales = self.Scales(yp);
+      self.frozen_weights_valid = true;
     }
     return 0;
   }
@@ -761,7 +825,6 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
     return Status::Ok();
   }
   ++stats.intervals;
-  void* mem = cvode.get();
   // Continue without restart only if nothing changed since the last
   // interval ended: no measurement update, same Q, the UAV's velocity
   // model V0 + a tau carrying on.
@@ -770,6 +833,8 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
       Q == last_Q && motion.acceleration == last_a &&
       (motion.start.velocity - last_V_end).cwiseAbs().maxCoeff() <=
           1e-12 * (1.0 + last_V_end.cwiseAbs().maxCoeff());
+  frozen_weights_valid = false;
+  void* mem = cvode.get();
   double t_start = 0.0;
   int flag = CV_SUCCESS;
   if (carry_on) {
@@ -783,9 +848,20 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
     flag = CVodeReInit(mem, 0.0, y.get());
     if (flag != CV_SUCCESS) return Fail("CVodeReInit", flag, 0.0);
     // Every restart is at order 1; h = 0 lets CVODE estimate the first
-    // step (measured: as good as any reused step, see the benchmarks).
+    // step.
     double h = options.initial_step;
-    if (options.reuse_step && have_step) h = next_step;
+    estimating_first_step = false;
+    if (options.reuse_step) {
+      if (have_step) h = next_step;
+    } else if (h == 0.0 && options.first_step_reuse > 0) {
+      if (have_first_step &&
+          restarts_since_estimate < options.first_step_reuse) {
+        h = options.first_step_factor * first_step;
+        ++restarts_since_estimate;
+      } else {
+        estimating_first_step = true;
+      }
+    }
     flag = CVodeSetInitStep(mem, std::min(h, dt));
     if (flag != CV_SUCCESS) return Fail("CVodeSetInitStep", flag, 0.0);
     steps_before = 0;
@@ -813,6 +889,14 @@ Status CvodePropagator::Impl::Propagate(const UavMotion& motion,
     }
   } else {
     flag = CVode(mem, t_end, y.get(), &t_reached, CV_NORMAL);
+  }
+  if (estimating_first_step && flag >= 0) {
+    double h0 = 0.0;
+    if (CVodeGetActualInitStep(mem, &h0) == CV_SUCCESS && h0 > 0.0) {
+      first_step = h0;
+      have_first_step = true;
+      restarts_since_estimate = 0;
+    }
   }
   long int steps = 0;
   CVodeGetNumSteps(mem, &steps);

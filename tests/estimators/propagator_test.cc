@@ -68,6 +68,8 @@ CvodeOptions Tight(double rtol) {
   o.rtol = rtol;
   o.atol = 0.0;
   o.nonlinear_convergence_coef = 0.1;
+  o.first_step_reuse = 0;
+  o.freeze_error_weights = false;
   return o;
 }
 
@@ -224,7 +226,9 @@ TEST(CvodeOptionsTest, DescribesEveryField) {
   options.DescribeFields(c);
   EXPECT_EQ(c.names, (std::set<std::string>{
                          "method", "nonlinear_solver", "rtol", "atol",
-                         "initial_step", "reuse_step", "max_order", "max_steps",
+                         "initial_step", "reuse_step", "first_step_reuse",
+                         "first_step_factor", "freeze_error_weights",
+                         "max_order", "max_steps",
                          "covariance", "nonlinear_convergence_coef",
                          "continue_unchanged", "fast_vector_kernels"}));
 }
@@ -572,11 +576,13 @@ TEST(CvodePropagatorTest, ZeroIntervalChangesNothing) {
 
 TEST(CvodePropagatorTest, ReusedObjectMatchesAFreshObjectPerInterval) {
   // With an update before every interval each one is a restart: the
-  // re-used integrator gives what a fresh one gives.
+  // re-used integrator gives what a fresh one gives (when every restart
+  // estimates its own first step; first_step_reuse carries one over).
   for (CvodeNonlinearSolver nls :
        {CvodeNonlinearSolver::kFixedPoint, CvodeNonlinearSolver::kNewton}) {
     CvodeOptions options;
     options.nonlinear_solver = nls;
+    options.first_step_reuse = 0;
     CvodePropagator reused(options);
     double worst = 0.0;
     for (const Interval& in : Prerun()) {
@@ -599,6 +605,7 @@ TEST(CvodePropagatorTest, ContinuesWithoutRestartWhenNothingChanged) {
   // CVodeReInit), and agrees with a fresh object per interval to well
   // within the tolerance's effect on P.
   CvodeOptions options;
+  options.first_step_reuse = 0;  // restarts independent of each other
   CvodePropagator continuing(options);
   options.continue_unchanged = false;
   CvodePropagator restarting(options);
@@ -673,6 +680,46 @@ TEST(CvodePropagatorTest, ReuseStepAndInitialStepStayAccurate) {
   CvodePropagator a(reuse), b(fixed);
   EXPECT_LT(MaxError(a, reference, ClosePass()), 1e-7);
   EXPECT_LT(MaxError(b, reference, ClosePass()), 1e-7);
+}
+
+// The default's two economies (first steps reused between estimates,
+// error weights frozen per interval) against CVODE driven the classic way:
+// the same error to within the tolerance's own scatter, fewer RHS calls.
+TEST(CvodePropagatorTest, ReusedFirstStepsAndFrozenWeightsKeepTheError) {
+  CvodeOptions classic;
+  classic.first_step_reuse = 0;
+  classic.freeze_error_weights = false;
+  for (const std::vector<Interval>* intervals : {&Prerun(), &ClosePass()}) {
+    CvodePropagator economical(CvodeOptions{}), plain(classic);
+    CvodePropagator reference_a(Tight(1e-12)), reference_b(Tight(1e-12));
+    const double e_economical =
+        MaxError(economical, reference_a, *intervals);
+    const double e_plain = MaxError(plain, reference_b, *intervals);
+    EXPECT_LT(e_economical, 1e-8);
+    EXPECT_LT(e_plain, 1e-8);
+    EXPECT_LT(economical.stats().rhs_evaluations,
+              plain.stats().rhs_evaluations);
+  }
+}
+
+// A pass 2 cm from the estimate within one interval: P_11 grows 240-fold,
+// far beyond the frozen weights' scales, which must follow it (frozen for
+// the whole interval, CVODE ran out of steps here).
+TEST(CvodePropagatorTest, FrozenErrorWeightsFollowAGrazingPass) {
+  UavState uav;
+  uav.velocity = Eigen::Vector3d(20.0, 2.0, 0.0);  // miss 0.02 m at 10 ms
+  const UavMotion motion{uav, Eigen::Vector3d::Zero(), kDt};
+  const Eigen::Matrix3d P0 = Eigen::Vector3d(0.01, 1e-4, 1e-4).asDiagonal();
+  CvodeOptions live;
+  live.freeze_error_weights = false;
+  CvodePropagator frozen(CvodeOptions{}), per_step(live);
+  Eigen::Vector3d x(0.2, 0.0, 0.0), x_live = x;
+  Eigen::Matrix3d P = P0, P_live = P0;
+  const Status s = frozen.Propagate(motion, DefaultQ(), x, P);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  ASSERT_TRUE(per_step.Propagate(motion, DefaultQ(), x_live, P_live).ok());
+  EXPECT_GT(P(1, 1), 100.0 * P0(1, 1));
+  EXPECT_LT(CovarianceError(P, P_live), 1e-6);
 }
 
 TEST(CvodePropagatorTest, EkfWithCvodeTracksTheRk4Ekf) {
