@@ -51,6 +51,21 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 CONFIG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 option(AVOIDLAB_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+# MPI only in cluster/ (the executor that spreads runs over ranks); on when
+# found, and the build works without it.
+find_package(MPI COMPONENTS CXX QUIET)
+option(AVOIDLAB_MPI "Spread runs over MPI ranks (mpirun, srun)" ${MPI_CXX_FOUND})
+if(AVOIDLAB_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "AVOIDLAB_MPI=ON but MPI (CXX) was not found: install "
+                      "libopenmpi-dev openmpi-bin, or set AVOIDLAB_MPI=OFF")
+endif()
+if(AVOIDLAB_MPI)
+  message(STATUS "MPI: used (MPI ${MPI_CXX_VERSION}, ${MPI_CXX_LIB_NAMES}; "
+                 "launcher ${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "MPI: not used (one process; AVOIDLAB_MPI=OFF or MPI not "
+                 "found)")
+endif()
 
 # Warnings are attached per target through this interface library, never as
 # global flags.
@@ -82,6 +97,9 @@ add_subdirectory(guidance)
 add_subdirectory(sim)
 add_subdirectory(tuning)
 add_subdirectory(comparison)
+if(AVOIDLAB_MPI AND AVOIDLAB_BUILD_APPS)
+  add_subdirectory(cluster)
+endif()
 if(AVOIDLAB_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -8,3 +8,7 @@ target_compile_definitions(avoidlab PRIVATE
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(avoidlab PRIVATE avoidlab::comparison avoidlab::tuning avoidlab::sim CLI11::CLI11 fmt::fmt
                                        avoidlab_warnings)
+if(TARGET avoidlab_cluster)
+  target_link_libraries(avoidlab PRIVATE avoidlab::cluster)
+  target_compile_definitions(avoidlab PRIVATE AVOIDLAB_WITH_MPI)
+endif()

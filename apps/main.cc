@@ -15,6 +15,9 @@
 #include "apps/flag_parsing.h"
 #include "apps/shared_flags.h"
 #include "sim/config_io.h"
+#ifdef AVOIDLAB_WITH_MPI
+#include "cluster/mpi_runs.h"
+#endif
 
 namespace {
 
@@ -112,9 +115,7 @@ std::vector<std::string> SplitEmptyValues(const CLI::App& app, int argc,
   return args;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int RunCommandLine(int argc, char** argv) {
   using namespace avoidlab;
   CLI::App app{
       "avoidlab: vision-based reactive collision avoidance of UAVs "
@@ -123,6 +124,17 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "avoidlab " AVOIDLAB_VERSION);
   // Before the subcommands, which copy it: "avoidlab: error: ..." (exit 2).
   app.failure_message(FlagErrorMessage);
+#ifdef AVOIDLAB_WITH_MPI
+  app.footer(
+      "MPI: under `mpirun -np N` (or srun), mc, reproduce, compare and tune "
+      "spread their runs over the N ranks, --threads threads each; rank 0 "
+      "prints and writes every file, and runs.csv is byte-identical to one "
+      "process (README, Running on a cluster).");
+#else
+  app.footer(
+      "MPI: not built in (configure with MPI installed, AVOIDLAB_MPI=ON, to "
+      "spread runs over the ranks of `mpirun -np N`).");
+#endif
 
   SharedFlags run_shared, mc_shared, reproduce_shared, tune_shared,
       compare_shared, config_shared, replay_shared;
@@ -288,4 +300,18 @@ int main(int argc, char** argv) {
     return kExitFailure;
   }
   return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef AVOIDLAB_WITH_MPI
+  // Under mpirun or srun: rank 0 runs the command, the others serve it
+  // runs (docs/mpi.md). Without a launcher this only returns rank 0.
+  const avoidlab::MpiWorld world = avoidlab::StartMpi(argc, argv);
+  if (world.rank > 0) return avoidlab::ServeRuns();
+  return avoidlab::FinishMpi(RunCommandLine(argc, argv));
+#else
+  return RunCommandLine(argc, argv);
+#endif
 }

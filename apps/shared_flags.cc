@@ -161,7 +161,8 @@ void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
            }
            flags.threads = static_cast<int>(n);  // within the field's int range
          },
-         "Worker threads, 0 = all cores (monte_carlo.threads)")
+         "Worker threads (per MPI rank under mpirun), 0 = all cores (under "
+         "MPI: the node's cores / its ranks) (monte_carlo.threads)")
       ->type_name("INT");
   AddTextOption(sub, "--out", flags.out, "a directory",
                 "Output directory (default: results/<command>)");

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libsundials-dev
   libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libboost-dev
+  libopenmpi-dev openmpi-bin
 )
 if [[ "${1:-}" == "--plots" ]]; then
   packages+=(python3-matplotlib python3-numpy)

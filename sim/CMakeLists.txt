@@ -7,7 +7,7 @@ add_library(avoidlab_sim sim_options.cc config.cc config_io.cc episode.cc
                          runs_csv_reader.cc estimator_fault_seam.cc
                          bearing_log.cc bearing_log_recorder.cc
                          logged_measurements.cc encounter_outcome.cc
-                         replay.cc
+                         replay.cc episode_codec.cc
                          metrics/chi_square_band.cc metrics/cramer_rao.cc
                          metrics/track_metrics_recorder.cc
                          metrics/series_aggregate.cc)

@@ -1,9 +1,10 @@
 #include "sim/monte_carlo.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -20,12 +21,60 @@ double ThreadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+RunExecutor* g_executor = nullptr;
+
 }  // namespace
+
+void SetRunExecutor(RunExecutor* executor) { g_executor = executor; }
+
+int RunProcessCount() { return g_executor ? g_executor->processes() : 1; }
 
 int ResolveThreadCount(int requested) {
   if (requested > 0) return requested;
   const unsigned hw = std::thread::hardware_concurrency();
-  return hw == 0 ? 1 : static_cast<int>(hw);
+  const int per_node = g_executor ? g_executor->processes_per_node() : 1;
+  return std::max(1, (hw == 0 ? 1 : static_cast<int>(hw)) / per_node);
+}
+
+EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run,
+                                   const EstimatorOptions* bound_prior) {
+  const auto seed = static_cast<std::uint64_t>(config.monte_carlo.seed);
+  EpisodeResult result;
+  const double cpu_start = ThreadCpuSeconds();
+  try {
+    if (config.metrics.enabled) {
+      TrackMetricsRecorder recorder(config, bound_prior);
+      result = RunEpisode(config, seed, run, &recorder);
+      result.metrics = recorder.TakeMetrics();
+      result.series = std::make_shared<RunSeries>(recorder.TakeSeries());
+    } else {
+      result = RunEpisode(config, seed, run);
+    }
+  } catch (const std::exception& e) {
+    result = EpisodeResult{};
+    result.run = run;
+    result.status = RunStatus::kFailed;
+    result.failure_code = FailureCode::kException;
+    result.reason = std::string("exception: ") + e.what();
+    result.obstacles.resize(config.scenario.obstacles);
+    for (ObstacleOutcome& o : result.obstacles) {
+      o.safety_radius = config.scenario.safety_radius;
+      o.closest_approach = std::nan("");
+    }
+    result.destination_miss = std::nan("");
+    result.prerun_range_error.assign(config.scenario.obstacles + 1,
+                                     std::nan(""));
+    if (config.metrics.enabled) {
+      // No metrics were measured; the run counts as diverged.
+      for (std::string& name : RunMetricNames(config.scenario.obstacles)) {
+        const bool diverged = name.ends_with("_diverged");
+        result.metrics.push_back(
+            {std::move(name), diverged ? 1.0 : std::nan("")});
+      }
+    }
+  }
+  result.run_cpu_seconds = ThreadCpuSeconds() - cpu_start;
+  return result;
 }
 
 std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
@@ -44,8 +93,10 @@ std::vector<EpisodeResult> RunMonteCarloRuns(
     const Config& config, int threads, const MonteCarloCallbacks& callbacks,
     const std::vector<std::uint64_t>& indices,
     const EstimatorOptions* bound_prior) {
+  if (g_executor) {
+    return g_executor->Run(config, threads, callbacks, indices, bound_prior);
+  }
   const auto runs = static_cast<long long>(indices.size());
-  const auto seed = static_cast<std::uint64_t>(config.monte_carlo.seed);
   std::vector<EpisodeResult> results(indices.size());
   std::vector<char> finished(indices.size(), 0);
   std::atomic<long long> next{0};
@@ -64,42 +115,7 @@ std::vector<EpisodeResult> RunMonteCarloRuns(
   auto worker = [&] {
     for (long long i = next++; i < runs && !stop(); i = next++) {
       const auto run = indices[static_cast<std::size_t>(i)];
-      EpisodeResult result;
-      const double cpu_start = ThreadCpuSeconds();
-      try {
-        if (config.metrics.enabled) {
-          TrackMetricsRecorder recorder(config, bound_prior);
-          result = RunEpisode(config, seed, run, &recorder);
-          result.metrics = recorder.TakeMetrics();
-          result.series = std::make_shared<RunSeries>(recorder.TakeSeries());
-        } else {
-          result = RunEpisode(config, seed, run);
-        }
-      } catch (const std::exception& e) {
-        result = EpisodeResult{};
-        result.run = run;
-        result.status = RunStatus::kFailed;
-        result.failure_code = FailureCode::kException;
-        result.reason = std::string("exception: ") + e.what();
-        result.obstacles.resize(config.scenario.obstacles);
-        for (ObstacleOutcome& o : result.obstacles) {
-          o.safety_radius = config.scenario.safety_radius;
-          o.closest_approach = std::nan("");
-        }
-        result.destination_miss = std::nan("");
-        result.prerun_range_error.assign(config.scenario.obstacles + 1,
-                                         std::nan(""));
-        if (config.metrics.enabled) {
-          // No metrics were measured; the run counts as diverged.
-          for (std::string& name : RunMetricNames(config.scenario.obstacles)) {
-            const bool diverged = name.ends_with("_diverged");
-            result.metrics.push_back(
-                {std::move(name), diverged ? 1.0 : std::nan("")});
-          }
-        }
-      }
-      result.run_cpu_seconds = ThreadCpuSeconds() - cpu_start;
-      results[i] = std::move(result);
+      results[i] = RunMonteCarloEpisode(config, run, bound_prior);
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
       finished[static_cast<std::size_t>(i)] = 1;

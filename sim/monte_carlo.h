@@ -1,8 +1,9 @@
 #pragma once
 
-// Monte Carlo over runs 0..N-1 of a study on a thread pool. Run i draws all
+// Monte Carlo over runs 0..N-1 of a study on a thread pool, or across
+// processes through an installed RunExecutor (MPI ranks). Run i draws all
 // its randomness from (seed, i), and results are kept in run order, so the
-// output is bit-identical for any thread count.
+// output is bit-identical for any thread or process count.
 
 #include <cstdint>
 #include <functional>
@@ -45,6 +46,33 @@ std::vector<EpisodeResult> RunMonteCarloRuns(
     const std::vector<std::uint64_t>& runs,
     const EstimatorOptions* bound_prior = nullptr);
 
+// 0 = all cores of this process's share of the machine (the cores divided
+// by the executor's processes on this node).
 int ResolveThreadCount(int requested);
+
+// One run as the Monte Carlo layer runs it: an exception inside the run
+// comes back as a failed run (FailureCode::kException), with metrics.enabled
+// it carries its track metrics and series, and run_cpu_seconds is set.
+EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run,
+                                   const EstimatorOptions* bound_prior);
+
+// Where RunMonteCarloRuns sends its runs instead of this process's thread
+// pool: across the ranks of an MPI job (cluster/mpi_runs.h). Run() has
+// RunMonteCarloRuns' contract: results in the order given (the finished
+// ones only after a stop) and the callbacks serialised.
+class RunExecutor {
+ public:
+  virtual ~RunExecutor() = default;
+  virtual std::vector<EpisodeResult> Run(
+      const Config& config, int threads, const MonteCarloCallbacks& callbacks,
+      const std::vector<std::uint64_t>& runs,
+      const EstimatorOptions* bound_prior) = 0;
+  virtual int processes() const = 0;           // ranks in the job
+  virtual int processes_per_node() const = 0;  // ranks on this machine
+};
+// Installs the executor (null: the thread pool again). Not owned.
+void SetRunExecutor(RunExecutor* executor);
+// The processes the runs are spread over (1 without an executor).
+int RunProcessCount();
 
 }  // namespace avoidlab

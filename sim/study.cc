@@ -30,7 +30,8 @@ nlohmann::json MakeManifest(const Config& config,
   m["build"] = BuildAndHostInfo();
   m["seed"] = config.monte_carlo.seed;
   m["runs"] = config.monte_carlo.runs;
-  m["threads"] = threads;
+  m["threads"] = threads;  // per process
+  if (RunProcessCount() > 1) m["ranks"] = RunProcessCount();  // MPI
   m["started_utc"] = started;
   m["finished_utc"] = finished;
   m["wall_seconds"] = wall_seconds;

@@ -34,6 +34,19 @@ if(TARGET avoidlab)
                      $<TARGET_FILE:avoidlab>)
     set_tests_properties(cli.${name} PROPERTIES LABELS cli)
   endforeach()
+  # Under mpirun (docs/mpi.md): byte-identical to one process, config
+  # errors, Ctrl-C; skipped (77, with the reason) in a build without MPI.
+  # Label mpi: the sanitizer presets build no apps, so it never runs there.
+  if(AVOIDLAB_MPI)
+    set(_avoidlab_mpiexec ${MPIEXEC_EXECUTABLE})
+  else()
+    set(_avoidlab_mpiexec "")
+  endif()
+  add_test(NAME cli.mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh
+                   $<TARGET_FILE:avoidlab> "${_avoidlab_mpiexec}")
+  set_tests_properties(cli.mpi PROPERTIES LABELS "cli;mpi"
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
   # The plot scripts on synthetic outputs (skips without matplotlib).
   add_test(NAME cli.plots
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/plots.sh)

@@ -5,6 +5,7 @@ avoidlab_test(test_sim
           range_bias_test.cc
           series_aggregate_test.cc config_io_limits_test.cc
           fault_injection_test.cc bearing_log_test.cc replay_test.cc
+          episode_codec_test.cc
   LIBS avoidlab::sim)
 target_compile_definitions(test_sim PRIVATE
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,6 @@
+# The one place MPI is used (docs/mpi.md).
+add_library(avoidlab_cluster mpi_runs.cc)
+add_library(avoidlab::cluster ALIAS avoidlab_cluster)
+target_link_libraries(avoidlab_cluster
+  PUBLIC avoidlab::sim
+  PRIVATE MPI::MPI_CXX fmt::fmt avoidlab_warnings)
