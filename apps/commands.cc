@@ -301,10 +301,10 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
           .count();
   const std::string closing = fmt::format(
-      "Total wall time {:.1f} s on {} threads. Published numbers: Padhi & "
+      "Total wall time {:.1f} s on {}. Published numbers: Padhi & "
       "Gupta 2012, Tables 2-4 (1000 runs each). Choices the paper leaves "
       "open: experiments/paper/ASSUMPTIONS.md.\n",
-      wall, threads);
+      wall, ThreadsText(threads));
   std::cout << closing;
   report += closing;
   combined["wall_seconds"] = wall;

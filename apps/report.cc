@@ -4,6 +4,8 @@
 
 #include <string_view>
 
+#include "sim/monte_carlo.h"
+
 namespace avoidlab {
 namespace {
 
@@ -11,11 +13,22 @@ std::string Cell(const Proportion& p) {
   return fmt::format("{:5.1f} [{:4.1f}, {:4.1f}]", p.percent, p.lo, p.hi);
 }
 
+}  // namespace
+
+std::string ThreadsText(int threads) {
+  const int ranks = RunProcessCount();
+  return ranks > 1 ? fmt::format("{} ranks x {} threads", ranks, threads)
+                   : fmt::format("{} threads", threads);
+}
+
+namespace {
+
 std::string Footer(const StudyOutcome& o) {
   const StudySummary& s = o.summary;
   std::string out = fmt::format(
-      "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {} threads\n",
-      s.runs, s.ok, s.failed, s.timeouts, o.wall_seconds, o.threads);
+      "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {}\n",
+      s.runs, s.ok, s.failed, s.timeouts, o.wall_seconds,
+      ThreadsText(o.threads));
   for (std::size_t i = 0; i < s.closest_approach_ratio.size(); ++i) {
     const Distribution& d = s.closest_approach_ratio[i];
     out += fmt::format(

@@ -4,8 +4,8 @@
 # ranks x 1 thread, 2 ranks x 2 threads and 3 ranks (oversubscribed); a
 # small tune gives the same journal (up to the timings) and tuned.toml; a
 # config error is printed once, by rank 0, every rank exits 2 and nothing
-# is written; a run that throws is a failed run named with its rank; Ctrl-C
-# stops the job cleanly. Skipped (77) when avoidlab was built without MPI.
+# is written; a stop reaches every rank, and --resume under MPI completes
+# the study. Skipped (77) when avoidlab was built without MPI.
 #   tests/cli/mpi.sh AVOIDLAB MPIEXEC
 set -u
 bin="$1"
@@ -56,7 +56,10 @@ mpi 2 "${rep[@]}" --threads 1 --out "$tmp/r2" >"$tmp/r2.txt" 2>/dev/null
 for s in table2_dgg table2_ngg; do
   same "reproduce $s/runs.csv identical on 2 ranks" "$tmp/r1/$s/runs.csv" "$tmp/r2/$s/runs.csv"
 done
-same "reproduce prints the same tables" "$tmp/r1.txt" "$tmp/r2.txt"
+# The same tables and counts; the wall times and the output path differ.
+untimed() { grep -v -e 'wall' -e '^Wrote' "$1"; }
+check "reproduce prints the same tables" cmp -s <(untimed "$tmp/r1.txt") <(untimed "$tmp/r2.txt")
+check "reproduce names the ranks" grep -q "on 2 ranks x 1 threads" "$tmp/r2.txt"
 
 # compare: two variants (the bound prior goes across too).
 printf '[monte_carlo]\nruns = 20\nseed = 5\n\n[compare]\nbaseline = "a"\n\n[[compare.variant]]\nname = "a"\n\n[[compare.variant]]\nname = "b"\nset = { "estimator.obstacles" = "cartesian_ekf" }\n' >"$tmp/plan.toml"
@@ -92,21 +95,28 @@ check "config error under mpirun: exit 2" test $status -eq 2
 check "config error printed once" test "$(grep -c 'camera.delta: value 1.5 is out of range' "$tmp/bad.stderr")" -eq 1
 check "config error: no output directory" test ! -e "$tmp/bad"
 
-# Ctrl-C (mpirun passes it on to every rank as SIGTERM): rank 0 stops
-# handing out runs, the ranks finish theirs, the study is marked
-# interrupted and --resume completes it, byte-identical to one process.
-mpi 2 mc --runs 4000 --seed 7 --set scenario.obstacles=2 --threads 1 --quiet \
-  --out "$tmp/int" >/dev/null 2>"$tmp/int.stderr" &
+# A stop (SIGTERM to mpirun, as scancel sends; a background job of a
+# script ignores SIGINT, and mpirun then ignores it too): mpirun passes it
+# on to every rank, rank 0 stops handing out runs, the ranks finish theirs,
+# the study is marked interrupted, and --resume under MPI completes it
+# byte-identical to one process.
+long=(mc --runs 400 --seed 11 --quiet)
+"$bin" "${long[@]}" --threads 2 --out "$tmp/ref" >/dev/null
+# Not through mpi(): $! must be mpirun's own pid.
+"${launch[@]}" -np 2 "$bin" "${long[@]}" --threads 1 --out "$tmp/int" \
+  >/dev/null 2>"$tmp/int.stderr" &
 pid=$!
-for _ in $(seq 100); do
-  [[ -s "$tmp/int/runs.partial.csv" ]] && [[ $(wc -l <"$tmp/int/runs.partial.csv") -gt 5 ]] && break
-  sleep 0.1
+for _ in $(seq 200); do
+  [[ -f "$tmp/int/runs.partial.csv" ]] && [[ $(wc -l <"$tmp/int/runs.partial.csv") -gt 20 ]] && break
+  sleep 0.05
 done
-kill -INT $pid
+kill -TERM $pid
 wait $pid
-status=$?
-check "Ctrl-C under mpirun: exit 130 or 143 (got $status)" test $status -eq 130 -o $status -eq 143
-check "interrupted: manifest says so" grep -q '"status": "interrupted"' "$tmp/int/manifest.json"
-check "interrupted: no runs.csv" test ! -e "$tmp/int/runs.csv"
+check "stopped: rank 0 says so" grep -q "interrupted after" "$tmp/int.stderr"
+check "stopped: the manifest is marked interrupted" grep -q '"status": "interrupted"' "$tmp/int/manifest.json"
+check "stopped: no runs.csv yet" test ! -e "$tmp/int/runs.csv"
+mpi 2 "${long[@]}" --threads 1 --resume "$tmp/int" >/dev/null 2>&1
+check "--resume under mpirun exits 0" test $? -eq 0
+same "resumed runs.csv identical to one uninterrupted process" "$tmp/ref/runs.csv" "$tmp/int/runs.csv"
 
 checks_done
