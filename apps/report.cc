@@ -26,9 +26,8 @@ namespace {
 std::string Footer(const StudyOutcome& o) {
   const StudySummary& s = o.summary;
   std::string out = fmt::format(
-      "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {}\n",
-      s.runs, s.ok, s.failed, s.timeouts, o.wall_seconds,
-      ThreadsText(o.threads));
+      "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {}\n", s.runs,
+      s.ok, s.failed, s.timeouts, o.wall_seconds, ThreadsText(o.threads));
   for (std::size_t i = 0; i < s.closest_approach_ratio.size(); ++i) {
     const Distribution& d = s.closest_approach_ratio[i];
     out += fmt::format(

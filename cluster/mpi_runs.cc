@@ -65,9 +65,10 @@ void Check(int code, const char* call) {
   char text[MPI_MAX_ERROR_STRING];
   int length = 0;
   if (MPI_Error_string(code, text, &length) != MPI_SUCCESS) length = 0;
-  Fatal(fmt::format("MPI error in {}: {} (a tuning journal written so far "
-                    "stays resumable with --resume)",
-                    call, std::string_view(text, length)));
+  Fatal(
+      fmt::format("MPI error in {}: {} (a tuning journal written so far "
+                  "stays resumable with --resume)",
+                  call, std::string_view(text, length)));
 }
 
 class Buffer {
@@ -140,8 +141,8 @@ std::optional<Message> Poll(int from) {
   m.from = status.MPI_SOURCE;
   m.tag = status.MPI_TAG;
   m.bytes.resize(static_cast<std::size_t>(count));
-  Check(MPI_Recv(m.bytes.data(), count, MPI_BYTE, m.from, m.tag,
-                 MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+  Check(MPI_Recv(m.bytes.data(), count, MPI_BYTE, m.from, m.tag, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE),
         "MPI_Recv");
   return m;
 }
@@ -305,8 +306,8 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
         ended[static_cast<std::size_t>(m->from)] = 1;
         ++workers_ended;
       } else {
-        Fatal(fmt::format("unexpected message {} from rank {}", m->tag,
-                          m->from));
+        Fatal(
+            fmt::format("unexpected message {} from rank {}", m->tag, m->from));
       }
     }
     if (workers_ended == size_ - 1 && local_alive.load() == 0) {
@@ -437,8 +438,8 @@ std::optional<MpiRunExecutor> g_executor;
 
 // Set by mpirun (Open MPI), srun with PMIx or PMI2, and MPICH's hydra.
 bool LaunchedByMpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK",
-                           "PMI_SIZE"}) {
+  for (const char* name :
+       {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
     if (std::getenv(name)) return true;
   }
   return false;

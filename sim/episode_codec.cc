@@ -70,12 +70,12 @@ class Reader {
 void PutSample(Writer& w, const TrackSample& s) {
   w.Put(s.t);
   w.Put(static_cast<std::uint8_t>(s.closed_loop));
-  for (double v : {s.error, s.error_los, s.error_cross, s.nees_inertial,
-                   s.nees_native, s.nis, s.reported_sigma, s.crlb_trace,
-                   s.crlb_range_variance, s.sigma_ratio[0], s.sigma_ratio[1],
-                   s.sigma_ratio[2], s.range_error, s.range_error_rel,
-                   s.range_by_updates, s.range_prediction_excess,
-                   s.range_by_reinitialization}) {
+  for (double v :
+       {s.error, s.error_los, s.error_cross, s.nees_inertial, s.nees_native,
+        s.nis, s.reported_sigma, s.crlb_trace, s.crlb_range_variance,
+        s.sigma_ratio[0], s.sigma_ratio[1], s.sigma_ratio[2], s.range_error,
+        s.range_error_rel, s.range_by_updates, s.range_prediction_excess,
+        s.range_by_reinitialization}) {
     w.Put(v);
   }
 }
@@ -89,8 +89,7 @@ bool GetSample(Reader& r, TrackSample& s) {
                     &s.crlb_range_variance, &s.sigma_ratio[0],
                     &s.sigma_ratio[1], &s.sigma_ratio[2], &s.range_error,
                     &s.range_error_rel, &s.range_by_updates,
-                    &s.range_prediction_excess,
-                    &s.range_by_reinitialization}) {
+                    &s.range_prediction_excess, &s.range_by_reinitialization}) {
     if (!r.Get(*v)) return false;
   }
   return true;

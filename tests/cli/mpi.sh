@@ -5,7 +5,7 @@
 # small tune gives the same journal (up to the timings) and tuned.toml; a
 # config error is printed once, by rank 0, every rank exits 2 and nothing
 # is written; a stop reaches every rank, and --resume under MPI completes
-# the study. Skipped (77) when avoidlab was built without MPI.
+# the study; a killed rank ends the job and the tuning journal resumes. Skipped (77) when avoidlab was built without MPI.
 #   tests/cli/mpi.sh AVOIDLAB MPIEXEC
 set -u
 bin="$1"
@@ -87,6 +87,34 @@ check "tune journal identical on 2 ranks (up to the timings)" \
 check "the journal has 12 evaluations" test "$(grep -c '"objective"' "$tmp/t2/journal.jsonl")" -ge 12
 same "tune validation runs.csv identical on 2 ranks" \
   "$tmp/t1/validation/tuned/runs.csv" "$tmp/t2/validation/tuned/runs.csv"
+
+# A rank that dies (SIGKILL) ends the job, named by mpirun; the journal
+# rank 0 wrote so far resumes (here under MPI) to the same journal and
+# tuned.toml as the uninterrupted study.
+"${launch[@]}" -np 2 "$bin" "${small[@]}" --out "$tmp/k" >/dev/null 2>"$tmp/k.stderr" &
+pid=$!
+for _ in $(seq 400); do
+  [[ -f "$tmp/k/journal.jsonl" ]] && [[ $(wc -l <"$tmp/k/journal.jsonl") -ge 4 ]] && break
+  sleep 0.05
+done
+# Rank 1: the child of mpirun whose environment says so (Open MPI).
+worker=""
+for stat in /proc/[0-9]*/stat; do
+  read -r cpid comm _ ppid _ <"$stat" 2>/dev/null || continue
+  [[ $ppid == "$pid" && $comm == "(avoidlab)" ]] || continue
+  tr '\0' '\n' <"/proc/$cpid/environ" | grep -qx OMPI_COMM_WORLD_RANK=1 && worker=$cpid
+done
+check "found rank 1's process" test -n "$worker"
+kill -KILL "$worker"
+wait $pid
+status=$?
+check "a killed rank ends the job (exit $status)" test $status -ne 0
+check "mpirun names the killed rank" grep -q "rank 1" "$tmp/k.stderr"
+mpi 2 "${small[@]}" --resume "$tmp/k" >/dev/null 2>&1
+check "tune --resume after a killed rank exits 0" test $? -eq 0
+same "resumed tuned.toml identical" "$tmp/t1/tuned.toml" "$tmp/k/tuned.toml"
+check "resumed journal identical (up to the timings)" \
+  cmp -s <(strip_timing "$tmp/t1/journal.jsonl") <(strip_timing "$tmp/k/journal.jsonl")
 
 # A config error: rank 0 alone prints it, every rank exits 2, no output.
 mpi 2 mc --set camera.delta=1.5 --out "$tmp/bad" >"$tmp/bad.stdout" 2>"$tmp/bad.stderr"
