@@ -46,6 +46,9 @@ enum Tag : int {
 // receives, which spin a core in Open MPI.
 constexpr auto kIdlePoll = std::chrono::microseconds(200);
 
+// The most runs in one chunk.
+constexpr std::size_t kMaxChunk = 128;
+
 int g_rank = 0;
 int g_size = 1;
 bool g_initialised = false;
@@ -285,10 +288,14 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
         const std::size_t left = stopped ? 0 : n - next;
         // Guided: large chunks while much is left, single runs at the end
         // (failed runs stop early, so run times differ by 10x).
+        // At most kMaxChunk runs keeps the reply under the eager limit of
+        // the shared-memory transport (4 KiB), so this send never waits.
         const std::size_t chunk = std::min<std::size_t>(
-            left, std::clamp<std::size_t>(
-                      left / (2 * static_cast<std::size_t>(size_)), 1,
-                      2 * static_cast<std::size_t>(their_threads)));
+            left,
+            std::clamp<std::size_t>(
+                left / (2 * static_cast<std::size_t>(size_)), 1,
+                std::min<std::size_t>(
+                    kMaxChunk, 2 * static_cast<std::size_t>(their_threads))));
         b.Put(static_cast<std::uint64_t>(chunk));
         for (std::size_t i = 0; i < chunk; ++i, ++next) {
           b.Put(static_cast<std::uint64_t>(next)).Put(runs[next]);
