@@ -182,7 +182,11 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
     const EstimatorOptions* bound_prior) {
   const std::uint64_t job = ++job_;
   const std::size_t n = runs.size();
-  threads = ResolveThreadCount(threads);
+  // As the thread pool: no more threads than runs.
+  threads =
+      std::max(1, static_cast<int>(std::min<std::size_t>(
+                      static_cast<std::size_t>(ResolveThreadCount(threads)),
+                      std::max<std::size_t>(n, 1))));
   {
     Config bound = config;
     if (bound_prior) bound.estimator = *bound_prior;
