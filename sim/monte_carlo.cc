@@ -27,6 +27,8 @@ RunExecutor* g_executor = nullptr;
 
 void SetRunExecutor(RunExecutor* executor) { g_executor = executor; }
 
+RunExecutor* CurrentRunExecutor() { return g_executor; }
+
 int RunProcessCount() { return g_executor ? g_executor->processes() : 1; }
 
 int ResolveThreadCount(int requested) {

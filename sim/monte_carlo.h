@@ -72,6 +72,7 @@ class RunExecutor {
 };
 // Installs the executor (null: the thread pool again). Not owned.
 void SetRunExecutor(RunExecutor* executor);
+RunExecutor* CurrentRunExecutor();
 // The processes the runs are spread over (1 without an executor).
 int RunProcessCount();
 

@@ -47,6 +47,22 @@ if(TARGET avoidlab)
                    $<TARGET_FILE:avoidlab> "${_avoidlab_mpiexec}")
   set_tests_properties(cli.mpi PROPERTIES LABELS "cli;mpi"
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # The executor itself under mpirun with 2 and 3 ranks (a plain program:
+  # rank 0 checks, the others serve).
+  if(TARGET avoidlab_cluster)
+    add_executable(test_mpi_executor cluster/mpi_executor_test.cc)
+    target_link_libraries(test_mpi_executor PRIVATE avoidlab::cluster
+                                                    avoidlab_warnings)
+    foreach(np 2 3)
+      add_test(NAME mpi.executor_np${np}
+               COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${np}
+                       $<TARGET_FILE:test_mpi_executor>)
+      # Open MPI refuses root without these (harmless for other users).
+      set_tests_properties(mpi.executor_np${np} PROPERTIES LABELS mpi
+        TIMEOUT 120 ENVIRONMENT
+        "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    endforeach()
+  endif()
   # The plot scripts on synthetic outputs (skips without matplotlib).
   add_test(NAME cli.plots
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/plots.sh)
