@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/byte_stream.h"
 #include "sim/config_io.h"
 #include "sim/episode_codec.h"
 #include "sim/monte_carlo.h"
@@ -74,45 +75,25 @@ void Check(int code, const char* call) {
                   call, std::string_view(text, length)));
 }
 
-class Buffer {
- public:
-  template <typename T>
-  Buffer& Put(T v) {
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &v, sizeof(T));
-    data.append(bytes, sizeof(T));
-    return *this;
-  }
-  Buffer& Text(const std::string& s) {
-    Put(static_cast<std::uint64_t>(s.size()));
-    data += s;
-    return *this;
-  }
-  std::string data;
-};
-
+// A message being read: a short message ends the job.
 class Cursor {
  public:
   explicit Cursor(std::string_view in) : in_(in) {}
   template <typename T>
   T Get() {
-    if (in_.size() < sizeof(T)) Fatal("a truncated message");
-    T v;
-    std::memcpy(&v, in_.data(), sizeof(T));
-    in_.remove_prefix(sizeof(T));
+    T v{};
+    if (!in_.Get(v)) Fatal("a truncated message");
     return v;
   }
   std::string Text() {
-    const auto n = Get<std::uint64_t>();
-    if (n > in_.size()) Fatal("a truncated message");
-    std::string s(in_.substr(0, n));
-    in_.remove_prefix(n);
+    std::string s;
+    if (!in_.Text(s)) Fatal("a truncated message");
     return s;
   }
-  std::string_view rest() const { return in_; }
+  std::string_view rest() const { return in_.rest(); }
 
  private:
-  std::string_view in_;
+  ByteReader in_;
 };
 
 void Send(int to, Tag tag, const std::string& bytes) {
@@ -190,12 +171,13 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
   {
     Config bound = config;
     if (bound_prior) bound.estimator = *bound_prior;
-    Buffer b;
+    std::string bytes;
+    ByteWriter b(bytes);
     b.Put(job).Put(static_cast<std::int32_t>(threads));
     b.Text(DumpConfigToml(config));
     b.Put(static_cast<std::uint8_t>(bound_prior != nullptr));
     b.Text(bound_prior ? DumpConfigToml(bound) : std::string());
-    for (int k = 1; k < size_; ++k) Send(k, kJob, b.data);
+    for (int k = 1; k < size_; ++k) Send(k, kJob, bytes);
   }
 
   std::vector<EpisodeResult> results(n);
@@ -271,10 +253,11 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
         std::lock_guard<std::mutex> lock(mutex);
         stopped = true;
       }
-      Buffer b;
+      std::string bytes;
+      ByteWriter b(bytes);
       b.Put(job);
       for (int k = 1; k < size_; ++k) {
-        if (!ended[static_cast<std::size_t>(k)]) Send(k, kStop, b.data);
+        if (!ended[static_cast<std::size_t>(k)]) Send(k, kStop, bytes);
       }
       stop_sent = true;
     }
@@ -286,7 +269,8 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
       }
       if (m->tag == kRequest) {
         const int their_threads = std::max(1, c.Get<std::int32_t>());
-        Buffer b;
+        std::string bytes;
+        ByteWriter b(bytes);
         b.Put(job);
         std::lock_guard<std::mutex> lock(mutex);
         const std::size_t left = stopped ? 0 : n - next;
@@ -304,7 +288,7 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
         for (std::size_t i = 0; i < chunk; ++i, ++next) {
           b.Put(static_cast<std::uint64_t>(next)).Put(runs[next]);
         }
-        Send(m->from, kChunk, b.data);
+        Send(m->from, kChunk, bytes);
       } else if (m->tag == kResult) {
         const auto pos = static_cast<std::size_t>(c.Get<std::uint64_t>());
         std::string_view bytes = c.rest();
@@ -380,11 +364,12 @@ void ServeJob(const Message& job_message) {
       }
       const EpisodeResult r =
           RunMonteCarloEpisode(config, item.second, bound_prior);
-      Buffer b;
+      std::string bytes;
+      ByteWriter b(bytes);
       b.Put(job).Put(item.first);
-      EncodeEpisodeResult(r, b.data);
+      EncodeEpisodeResult(r, bytes);
       std::lock_guard<std::mutex> lock(mutex);
-      outbox.push_back(std::move(b.data));
+      outbox.push_back(std::move(bytes));
     }
     --alive;
   };
@@ -405,9 +390,10 @@ void ServeJob(const Message& job_message) {
     for (const std::string& s : sending) Send(0, kResult, s);
     busy = !sending.empty();
     if (want_more) {
-      Buffer b;
+      std::string bytes;
+      ByteWriter b(bytes);
       b.Put(job).Put(static_cast<std::int32_t>(threads));
-      Send(0, kRequest, b.data);
+      Send(0, kRequest, bytes);
       requested = true;
     }
     while (std::optional<Message> m = Poll(0)) {
@@ -440,9 +426,10 @@ void ServeJob(const Message& job_message) {
     if (!busy) std::this_thread::sleep_for(kIdlePoll);
   }
   pool.clear();
-  Buffer b;
+  std::string bytes;
+  ByteWriter b(bytes);
   b.Put(job);
-  Send(0, kJobEnd, b.data);
+  Send(0, kJobEnd, bytes);
 }
 
 std::optional<MpiRunExecutor> g_executor;
@@ -525,9 +512,10 @@ int FinishMpi(int status) {
   if (!g_initialised) return status;
   if (g_rank == 0) {
     SetRunExecutor(nullptr);
-    Buffer b;
+    std::string bytes;
+    ByteWriter b(bytes);
     b.Put(static_cast<std::int32_t>(status));
-    for (int k = 1; k < g_size; ++k) Send(k, kShutdown, b.data);
+    for (int k = 1; k < g_size; ++k) Send(k, kShutdown, bytes);
   }
   Check(MPI_Finalize(), "MPI_Finalize");
   return status;

@@ -5,6 +5,8 @@
 #include <memory>
 #include <type_traits>
 
+#include "common/byte_stream.h"
+
 namespace avoidlab {
 namespace {
 
@@ -15,57 +17,8 @@ constexpr std::uint32_t kFormatVersion = 1;
 static_assert(sizeof(ObstacleOutcome) == 5 * sizeof(double));
 static_assert(sizeof(TrackSample) == 19 * sizeof(double));  // 18 + the bool
 
-class Writer {
- public:
-  explicit Writer(std::string& out) : out_(out) {}
-  template <typename T>
-  void Put(T value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    out_.append(bytes, sizeof(T));
-  }
-  void Size(std::size_t n) { Put(static_cast<std::uint64_t>(n)); }
-  void Text(const std::string& s) {
-    Size(s.size());
-    out_.append(s);
-  }
-
- private:
-  std::string& out_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string_view in) : in_(in) {}
-  template <typename T>
-  bool Get(T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    if (in_.size() < sizeof(T)) return false;
-    std::memcpy(&value, in_.data(), sizeof(T));
-    in_.remove_prefix(sizeof(T));
-    return true;
-  }
-  // A count of items of at least `item_bytes` each, which must fit in what
-  // is left (a corrupt count cannot allocate more than the input).
-  bool Size(std::size_t& n, std::size_t item_bytes) {
-    std::uint64_t v = 0;
-    if (!Get(v) || v > in_.size() / item_bytes) return false;
-    n = static_cast<std::size_t>(v);
-    return true;
-  }
-  bool Text(std::string& s) {
-    std::size_t n = 0;
-    if (!Size(n, 1)) return false;
-    s.assign(in_.data(), n);
-    in_.remove_prefix(n);
-    return true;
-  }
-  std::string_view rest() const { return in_; }
-
- private:
-  std::string_view in_;
-};
+using Writer = ByteWriter;
+using Reader = ByteReader;
 
 void PutSample(Writer& w, const TrackSample& s) {
   w.Put(s.t);
