@@ -13,6 +13,7 @@
 #include "apps/commands.h"
 #include "apps/output_flags.h"
 #include "sim/bearing_log.h"
+#include "sim/config_io.h"
 #include "sim/metrics/track_metrics_recorder.h"
 #include "sim/observer_fan_out.h"
 #include "sim/output_files.h"
@@ -50,12 +51,68 @@ nlohmann::json SkippedJson(const SkippedRows& skipped) {
           {"sigma_not_finite", skipped.sigma_not_finite}};
 }
 
+// The config a log replays under: the log header's object count and time
+// step are the starting point, so a recorded log replays as it is; a
+// --config, --overlay or --set that says otherwise is an error naming both.
+Status ResolveReplayConfig(const SharedFlags& flags, const std::string& log,
+                           const BearingLogHeader& header, Config& config) {
+  Config start;
+  auto stated = [&](std::string_view key, const std::string& value) {
+    if (Status s = ApplySetting(fmt::format("{}={}", key, value), start);
+        !s.ok()) {
+      return Status::Error(
+          fmt::format("{}:1: the log header's {} = {}: {}", log, key, value,
+                      s.reason()));
+    }
+    return Status::Ok();
+  };
+  if (header.obstacles) {
+    if (Status s = stated("scenario.obstacles",
+                          std::to_string(*header.obstacles));
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (header.dt) {
+    if (Status s = stated("sim.dt", FormatReal(*header.dt)); !s.ok()) return s;
+  }
+  if (Status s = ResolveConfig(flags, start, config); !s.ok()) return s;
+  auto disagree = [&](std::string_view key, const std::string& logged,
+                      const std::string& configured) {
+    return Status::Error(fmt::format(
+        "{}: the log was recorded with {} = {} (its header, line 1), but the "
+        "config gives {} = {}; drop that setting to replay the log as "
+        "recorded, or make them agree",
+        log, key, logged, key, configured));
+  };
+  if (header.obstacles && config.scenario.obstacles != *header.obstacles) {
+    return disagree("scenario.obstacles", std::to_string(*header.obstacles),
+                    std::to_string(config.scenario.obstacles));
+  }
+  if (header.dt && config.sim.dt != *header.dt) {
+    return disagree("sim.dt", FormatReal(*header.dt),
+                    FormatReal(config.sim.dt));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
                   const nlohmann::json& invocation) {
+  std::string text;
+  if (Status s = ReadBearingLogText(replay.log, text); !s.ok()) {
+    return BadInput(s);
+  }
+  BearingLogHeader header;
+  if (Status s = ParseBearingLogHeader(text, replay.log, header); !s.ok()) {
+    return BadInput(s);
+  }
   Config config;
-  if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
+  if (Status s = ResolveReplayConfig(flags, replay.log, header, config);
+      !s.ok()) {
+    return BadInput(s);
+  }
   // The whole log is checked before the output directory is touched.
   BearingLogOptions options;
   options.dt = config.sim.dt;
@@ -63,7 +120,7 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
   options.default_range_guess = replay.range_guess;
   options.max_step = kMaxStepsPerRun;
   BearingLog log;
-  if (Status s = ReadBearingLog(replay.log, options, log); !s.ok()) {
+  if (Status s = ParseBearingLog(text, replay.log, options, log); !s.ok()) {
     return BadInput(s);
   }
   const std::filesystem::path out = OutputDirectory(flags, "replay");

@@ -190,7 +190,12 @@ Status CheckOutputDirectory(const std::filesystem::path& dir) {
 }
 
 Status ResolveConfig(const SharedFlags& flags, Config& config) {
-  config = Config{};
+  return ResolveConfig(flags, Config{}, config);
+}
+
+Status ResolveConfig(const SharedFlags& flags, const Config& start,
+                     Config& config) {
+  config = start;
   if (!flags.config_file.empty()) {
     if (Status s = ApplyTomlFile(flags.config_file, config); !s.ok()) return s;
   }

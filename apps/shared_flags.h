@@ -83,6 +83,10 @@ Status ApplyCommandLine(const SharedFlags& flags, Config& config);
 // Order: default, --config, --overlay..., --set..., --estimator, --runs,
 // --seed, --threads.
 Status ResolveConfig(const SharedFlags& flags, Config& config);
+// The same from `start` instead of the built-in default (replay: the values
+// a log's header states).
+Status ResolveConfig(const SharedFlags& flags, const Config& start,
+                     Config& config);
 
 // --out, or results/<command> when not given.
 std::string OutputDirectory(const SharedFlags& flags,

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/fields.h"
+
 namespace avoidlab {
 namespace {
 
@@ -374,6 +376,50 @@ std::string BearingLogObjectId(int object, int obstacles) {
                              : fmt::format("obstacle{}", object + 1);
 }
 
+std::string BearingLogHeaderLine(int obstacles, double dt) {
+  return fmt::format("{} (docs/replay.md): scenario.obstacles = {}, sim.dt = {}",
+                     kBearingLogHeaderPrefix, obstacles, FormatReal(dt));
+}
+
+Status ParseBearingLogHeader(std::string_view text, const std::string& name,
+                             BearingLogHeader& header) {
+  header = BearingLogHeader{};
+  const std::string_view line = Trim(text.substr(0, text.find('\n')));
+  if (!line.starts_with(kBearingLogHeaderPrefix)) return Status::Ok();
+  // "KEY = VALUE" after the key's first occurrence, up to a comma.
+  auto value_of = [&](std::string_view key) -> std::optional<std::string_view> {
+    const std::size_t at = line.find(key);
+    if (at == std::string_view::npos) return std::nullopt;
+    std::string_view rest = Trim(line.substr(at + key.size()));
+    if (!rest.starts_with('=')) return std::string_view();
+    rest = Trim(rest.substr(1));
+    return Trim(rest.substr(0, rest.find(',')));
+  };
+  auto bad = [&](std::string_view key, std::string_view value) {
+    return Status::Error(fmt::format(
+        "{}:1: the avoidlab log header's {} = '{}' is not {}", name, key, value,
+        key == "sim.dt" ? "a positive number" : "a whole number >= 0"));
+  };
+  if (const auto v = value_of("scenario.obstacles")) {
+    int obstacles = 0;
+    const auto [ptr, ec] =
+        std::from_chars(v->data(), v->data() + v->size(), obstacles);
+    if (v->empty() || ec != std::errc() || ptr != v->data() + v->size() ||
+        obstacles < 0) {
+      return bad("scenario.obstacles", *v);
+    }
+    header.obstacles = obstacles;
+  }
+  if (const auto v = value_of("sim.dt")) {
+    double dt = 0.0;
+    if (!ParseDouble(*v, dt) || !(dt > 0.0) || !std::isfinite(dt)) {
+      return bad("sim.dt", *v);
+    }
+    header.dt = dt;
+  }
+  return Status::Ok();
+}
+
 Status ParseBearingLog(std::string_view text, const std::string& name,
                        const BearingLogOptions& options, BearingLog& log) {
   LogParser parser(name, options, log);
@@ -393,8 +439,8 @@ Status ParseBearingLog(std::string_view text, const std::string& name,
   return parser.Finish();
 }
 
-Status ReadBearingLog(const std::filesystem::path& path,
-                      const BearingLogOptions& options, BearingLog& log) {
+Status ReadBearingLogText(const std::filesystem::path& path,
+                          std::string& text) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     return Status::Error(fmt::format("{}: no such file", path.string()));
@@ -403,12 +449,20 @@ Status ReadBearingLog(const std::filesystem::path& path,
     return Status::Error(fmt::format("{}: not a regular file", path.string()));
   }
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
   if (!in) {
     return Status::Error(fmt::format("{}: cannot be read", path.string()));
   }
-  return ParseBearingLog(text.str(), path.string(), options, log);
+  text = buffer.str();
+  return Status::Ok();
+}
+
+Status ReadBearingLog(const std::filesystem::path& path,
+                      const BearingLogOptions& options, BearingLog& log) {
+  std::string text;
+  if (Status s = ReadBearingLogText(path, text); !s.ok()) return s;
+  return ParseBearingLog(text, path.string(), options, log);
 }
 
 }  // namespace avoidlab

@@ -76,10 +76,31 @@ struct BearingLog {
   int object_count() const { return obstacles + 1; }
 };
 
+// What the first line of a log written by `avoidlab run --record-log` says
+// of the run that wrote it (BearingLogHeaderLine): its object count and
+// time step, so the log replays as it is. Each is empty when the log has no
+// such line (a log from another source).
+struct BearingLogHeader {
+  std::optional<int> obstacles;  // scenario.obstacles
+  std::optional<double> dt;      // sim.dt [s]
+};
+inline constexpr std::string_view kBearingLogHeaderPrefix =
+    "# avoidlab bearing log";
+// "# avoidlab bearing log (docs/replay.md): scenario.obstacles = 2, sim.dt =
+// 0.02" (shortest round-trip dt).
+std::string BearingLogHeaderLine(int obstacles, double dt);
+// Reads the header from the first line of `text`. A first line that starts
+// with kBearingLogHeaderPrefix but whose values do not parse is an error
+// "NAME:1: ..."; any other first line is no header.
+Status ParseBearingLogHeader(std::string_view text, const std::string& name,
+                             BearingLogHeader& header);
+
 // Parses the text of a log; `name` prefixes every message ("FILE:LINE: ").
 Status ParseBearingLog(std::string_view text, const std::string& name,
                        const BearingLogOptions& options, BearingLog& log);
-// Reads and parses the file `path` (a regular file).
+// The text of the file `path`, which must be a regular file.
+Status ReadBearingLogText(const std::filesystem::path& path, std::string& text);
+// ReadBearingLogText, then ParseBearingLog.
 Status ReadBearingLog(const std::filesystem::path& path,
                       const BearingLogOptions& options, BearingLog& log);
 

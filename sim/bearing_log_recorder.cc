@@ -17,10 +17,7 @@ void AppendVector(std::string& out, const Eigen::Vector3d& v) {
 }  // namespace
 
 void BearingLogRecorder::OnStart(const Scenario& scenario) {
-  csv_ = fmt::format(
-      "# avoidlab bearing log (docs/replay.md): scenario.obstacles = {}, "
-      "sim.dt = {}\n",
-      scenario.object_count() - 1, FormatReal(dt_));
+  csv_ = BearingLogHeaderLine(scenario.object_count() - 1, dt_) + "\n";
   for (std::size_t c = 0; c < kBearingLogColumns.size(); ++c) {
     csv_ += fmt::format("{}{}", c ? "," : "", kBearingLogColumns[c]);
   }

@@ -63,9 +63,31 @@ expect_rejected "$tmp/column.csv:2: unknown column 'uav_wz'" "$tmp/column.csv"
 { head -n 2 "$log"; sed -n '10p' "$log"; sed -n '3p' "$log"; } >"$tmp/backwards.csv"
 expect_rejected "$tmp/backwards.csv:4: time goes backwards" "$tmp/backwards.csv"
 expect_rejected "$tmp/missing.csv: no such file" "$tmp/missing.csv"
-# The default config has one obstacle: obstacle2 is unknown there.
-"$bin" replay "$log" --out "$tmp/rejected" >/dev/null 2>"$tmp/stderr"
-check "a two-obstacle log under scenario.obstacles = 1 is refused" \
+# The log's header (line 1) states scenario.obstacles = 2 and sim.dt: the
+# log replays as recorded with no --set, and gives the same estimates.
+"$bin" replay "$log" --out "$tmp/as_recorded" >/dev/null 2>"$tmp/stderr"
+check "a recorded two-obstacle log replays without --set" \
+  test -s "$tmp/as_recorded/trace.csv"
+check "... to the same trace as with --set scenario.obstacles=2" \
+  cmp -s "$tmp/as_recorded/trace.csv" "$tmp/replay_default/trace.csv"
+# A config that disagrees with the header is refused, naming both.
+"$bin" replay "$log" --set scenario.obstacles=1 --out "$tmp/rejected" \
+  >/dev/null 2>"$tmp/stderr"
+check "header vs --set scenario.obstacles: exit 2" test $? -eq 2
+check "header vs --set scenario.obstacles: names both" \
+  grep -qF "recorded with scenario.obstacles = 2 (its header, line 1), but the config gives scenario.obstacles = 1" "$tmp/stderr"
+check "header vs --set: nothing written" test ! -e "$tmp/rejected"
+"$bin" replay "$log" --set sim.dt=0.01 --out "$tmp/rejected" \
+  >/dev/null 2>"$tmp/stderr"
+check "header vs --set sim.dt: names both" \
+  grep -qF "recorded with sim.dt = 0.02 (its header, line 1), but the config gives sim.dt = 0.01" "$tmp/stderr"
+sed '1s/scenario.obstacles = 2/scenario.obstacles = two/' "$log" >"$tmp/bad_header.csv"
+expect_rejected "$tmp/bad_header.csv:1: the avoidlab log header's scenario.obstacles = 'two' is not a whole number" "$tmp/bad_header.csv"
+# Without the header line the config decides: under the default one
+# obstacle, obstacle2 is unknown.
+tail -n +2 "$log" >"$tmp/headerless.csv"
+"$bin" replay "$tmp/headerless.csv" --out "$tmp/rejected" >/dev/null 2>"$tmp/stderr"
+check "a headerless two-obstacle log under scenario.obstacles = 1 is refused" \
   grep -q "unknown object 'obstacle2'; expected obstacle1 or destination" "$tmp/stderr"
 
 # Skipped: a NaN azimuth is a dropped frame, counted in the summary.

@@ -216,5 +216,36 @@ TEST(BearingLog, AnEmptyLogIsRejected) {
   EXPECT_EQ(s.reason(), "log.csv: no data rows");
 }
 
+TEST(BearingLog, TheRecordersHeaderLineReadsBack) {
+  BearingLogHeader header;
+  const std::string text = BearingLogHeaderLine(2, 0.01) + "\n" + kHeader;
+  ASSERT_TRUE(ParseBearingLogHeader(text, "log.csv", header).ok());
+  EXPECT_EQ(header.obstacles, 2);
+  EXPECT_EQ(header.dt, 0.01);
+  // Any other first line is no header: the config decides.
+  ASSERT_TRUE(
+      ParseBearingLogHeader("# two obstacles\n" + std::string(kHeader),
+                            "log.csv", header)
+          .ok());
+  EXPECT_FALSE(header.obstacles.has_value());
+  EXPECT_FALSE(header.dt.has_value());
+  ASSERT_TRUE(ParseBearingLogHeader(kHeader, "log.csv", header).ok());
+  EXPECT_FALSE(header.obstacles.has_value());
+}
+
+TEST(BearingLog, AMalformedAvoidlabHeaderIsRejectedAtLineOne) {
+  BearingLogHeader header;
+  for (const char* line :
+       {"# avoidlab bearing log: scenario.obstacles = -1, sim.dt = 0.02",
+        "# avoidlab bearing log: scenario.obstacles = 2x, sim.dt = 0.02",
+        "# avoidlab bearing log: scenario.obstacles = 2, sim.dt = 0",
+        "# avoidlab bearing log: scenario.obstacles = 2, sim.dt = nan"}) {
+    const Status s = ParseBearingLogHeader(line, "log.csv", header);
+    EXPECT_FALSE(s.ok()) << line;
+    EXPECT_TRUE(s.reason().starts_with("log.csv:1: the avoidlab log header's"))
+        << s.reason();
+  }
+}
+
 }  // namespace
 }  // namespace avoidlab
