@@ -91,6 +91,7 @@ elseif(AVOIDLAB_GIT_DIRTY)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(record)
 add_subdirectory(plant)
 add_subdirectory(estimators)
 add_subdirectory(guidance)

@@ -10,6 +10,7 @@
 #include "apps/plot_scripts.h"
 #include "apps/report.h"
 #include "estimators/registry.h"
+#include "record/runs_csv.h"
 #include "sim/bearing_log_recorder.h"
 #include "sim/config_io.h"
 #include "sim/memory_estimate.h"
@@ -17,7 +18,6 @@
 #include "sim/output_directory.h"
 #include "sim/output_files.h"
 #include "sim/paper_reproduction.h"
-#include "sim/run_table.h"
 #include "sim/stop_signal.h"
 #include "sim/study.h"
 #include "sim/trace_writer.h"
@@ -60,9 +60,9 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
     }
   }
   const std::filesystem::path out = OutputDirectory(flags, "run");
-  if (Status s = PrepareOut(flags, out, "run",
-                            {"trace.csv", "runs.csv", "summary.json",
-                             "manifest.json", "plots"});
+  if (Status s = PrepareOut(
+          flags, out, "run",
+          {"trace.csv", "runs.csv", "summary.json", "manifest.json", "plots"});
       !s.ok()) {
     return BadInput(s);
   }
@@ -99,8 +99,7 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
     s = files.Stage(run.record_log, log.csv());
   }
   if (s.ok()) {
-    s = files.Stage(out / "runs.csv",
-                    RunsCsvHeader(obstacles) + RunsCsvRow(result));
+    s = files.Stage(out / "runs.csv", RunsCsv({result}, {obstacles, false}));
   }
   if (s.ok()) s = files.Stage(out / "summary.json", summary.dump(2) + "\n");
   if (s.ok()) s = files.Stage(out / "manifest.json", manifest.dump(2) + "\n");
@@ -311,7 +310,8 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
   StagedFiles files;
   Status s = files.Stage(out / "tables.txt", report);
   if (s.ok()) s = files.Stage(out / "summary.json", combined.dump(2) + "\n");
-  if (s.ok()) s = files.Stage(out / "manifest.json", manifest("complete", threads));
+  if (s.ok())
+    s = files.Stage(out / "manifest.json", manifest("complete", threads));
   if (s.ok()) s = files.Commit();
   if (!s.ok()) return Failure(s);
   std::cout << "Wrote " << out.string() << "/{tables.txt,summary.json,"

@@ -12,13 +12,13 @@
 
 #include "apps/commands.h"
 #include "apps/output_flags.h"
+#include "record/runs_csv.h"
 #include "sim/bearing_log.h"
 #include "sim/config_io.h"
 #include "sim/metrics/track_metrics_recorder.h"
 #include "sim/observer_fan_out.h"
 #include "sim/output_files.h"
 #include "sim/replay.h"
-#include "sim/run_table.h"
 #include "sim/stop_signal.h"
 #include "sim/study.h"
 #include "sim/trace_writer.h"
@@ -60,15 +60,14 @@ Status ResolveReplayConfig(const SharedFlags& flags, const std::string& log,
   auto stated = [&](std::string_view key, const std::string& value) {
     if (Status s = ApplySetting(fmt::format("{}={}", key, value), start);
         !s.ok()) {
-      return Status::Error(
-          fmt::format("{}:1: the log header's {} = {}: {}", log, key, value,
-                      s.reason()));
+      return Status::Error(fmt::format("{}:1: the log header's {} = {}: {}",
+                                       log, key, value, s.reason()));
     }
     return Status::Ok();
   };
   if (header.obstacles) {
-    if (Status s = stated("scenario.obstacles",
-                          std::to_string(*header.obstacles));
+    if (Status s =
+            stated("scenario.obstacles", std::to_string(*header.obstacles));
         !s.ok()) {
       return s;
     }
@@ -137,8 +136,8 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
   TrackMetricsRecorder metrics(config);
   ObserverFanOut observers{&trace, &metrics};
   EpisodeResult result = ReplayLog(config, log, &observers);
-  result.metrics = metrics.TakeMetrics();
-  DropMetricsWithoutTruth(log, result.metrics);
+  metrics.StoreMetrics(result);
+  DropMetricsWithoutTruth(log, result);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
           .count();
@@ -160,8 +159,7 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
   Status s = files.Stage(out / "trace.csv", trace.csv());
   if (s.ok()) {
     s = files.Stage(out / "runs.csv",
-                    RunsCsvHeader(obstacles, /*with_metrics=*/true) +
-                        RunsCsvRow(result, /*with_metrics=*/true));
+                    RunsCsv({result}, {obstacles, /*with_metrics=*/true}));
   }
   if (s.ok()) s = files.Stage(out / "manifest.json", manifest.dump(2) + "\n");
   if (s.ok()) s = files.Commit();

@@ -28,17 +28,19 @@ std::string Footer(const StudyOutcome& o) {
   std::string out = fmt::format(
       "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {}\n", s.runs,
       s.ok, s.failed, s.timeouts, o.wall_seconds, ThreadsText(o.threads));
-  for (std::size_t i = 0; i < s.closest_approach_ratio.size(); ++i) {
-    const Distribution& d = s.closest_approach_ratio[i];
+  for (std::size_t i = 0; i < s.bands.size(); ++i) {
+    const Distribution* d = s.Column(fmt::format("D{}_over_d", i + 1));
+    if (!d) continue;
     out += fmt::format(
         "  obstacle {} closest approach D/d: p05 {:.2f}, median {:.2f}, p95 "
         "{:.2f} (min {:.2f}, max {:.2f})\n",
-        i + 1, d.p05, d.median, d.p95, d.min, d.max);
+        i + 1, d->p05, d->median, d->p95, d->min, d->max);
   }
-  out += fmt::format(
-      "  destination miss [m]: median {:.2f}, p95 {:.2f}, max {:.2f}\n",
-      s.destination_miss.median, s.destination_miss.p95,
-      s.destination_miss.max);
+  if (const Distribution* d = s.Column("destination_miss_m")) {
+    out += fmt::format(
+        "  destination miss [m]: median {:.2f}, p95 {:.2f}, max {:.2f}\n",
+        d->median, d->p95, d->max);
+  }
   for (const auto& [reason, count] : s.failure_reasons) {
     out += fmt::format("  failed {} x: {}\n", count, reason);
   }

@@ -25,7 +25,7 @@
 
 #include "common/byte_stream.h"
 #include "sim/config_io.h"
-#include "sim/episode_codec.h"
+#include "record/record_codec.h"
 #include "sim/monte_carlo.h"
 
 namespace avoidlab {

@@ -4,16 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <vector>
 
 #include "common/fields.h"
+#include "record/runs_csv.h"
+#include "record/success_bands.h"
 #include "sim/config_io.h"
 #include "sim/metrics/track_metrics_recorder.h"
 #include "sim/output_files.h"
-#include "sim/run_table.h"
 #include "sim/study.h"
-#include "sim/success_bands.h"
 #include "tuning/mcnemar.h"
 
 namespace avoidlab {
@@ -22,12 +23,16 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Moment {
-  const char* key;
   const char* label;
+  double TrackMetrics::*error;
+  double TrackMetrics::*bound;
 };
-constexpr Moment kMoments[] = {{"prerun_end", "end of pre-run"},
-                               {"tgo5", "time-to-go 5 s"},
-                               {"closest", "closest approach"}};
+constexpr Moment kMoments[] = {
+    {"end of pre-run", &TrackMetrics::error_prerun_end,
+     &TrackMetrics::crlb_prerun_end},
+    {"time-to-go 5 s", &TrackMetrics::error_tgo5, &TrackMetrics::crlb_tgo5},
+    {"closest approach", &TrackMetrics::error_closest,
+     &TrackMetrics::crlb_closest}};
 
 std::string ScopeName(int obstacle) {
   return obstacle < 0 ? std::string("all")
@@ -44,26 +49,21 @@ std::string Pct(double fraction) {
 }
 std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
 
-// The value of the named per-run metric of run r (NaN if absent).
-double Metric(const EpisodeResult& r, std::size_t index) {
-  return index < r.metrics.size() ? r.metrics[index].value : kNaN;
+// Object j's value of a per-run track metric in run r (NaN without
+// metrics); `field` maps TrackMetrics to the value.
+template <class Field>
+double Metric(const EpisodeResult& r, int j, Field field) {
+  const auto ju = static_cast<std::size_t>(j);
+  return r.has_metrics && ju < r.tracks.size() ? field(r.tracks[ju].metrics)
+                                               : kNaN;
 }
 
-std::size_t MetricIndex(int obstacles, const std::string& name) {
-  const std::vector<std::string> names = RunMetricNames(obstacles);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return i;
-  }
-  return names.size();
-}
-
-double MeanMetric(const VariantOutcome& v, int obstacles,
-                  const std::string& name) {
-  const std::size_t index = MetricIndex(obstacles, name);
+template <class Field>
+double MeanMetric(const VariantOutcome& v, int j, Field field) {
   double sum = 0.0;
   long long n = 0;
   for (const EpisodeResult& r : v.results) {
-    const double x = Metric(r, index);
+    const double x = Metric(r, j, field);
     if (std::isfinite(x)) sum += x, ++n;
   }
   return n > 0 ? sum / static_cast<double>(n) : kNaN;
@@ -75,12 +75,11 @@ struct MetricSpread {
   long long runs = 0;
   double median = kNaN, positive = kNaN;
 };
-MetricSpread SpreadOfMetric(const VariantOutcome& v, int obstacles,
-                            const std::string& name) {
-  const std::size_t index = MetricIndex(obstacles, name);
+template <class Field>
+MetricSpread SpreadOfMetric(const VariantOutcome& v, int j, Field field) {
   std::vector<double> x;
   for (const EpisodeResult& r : v.results) {
-    const double value = Metric(r, index);
+    const double value = Metric(r, j, field);
     if (std::isfinite(value)) x.push_back(value);
   }
   MetricSpread s;
@@ -142,16 +141,12 @@ CompareTables BuildTables(const ComparePlan& plan,
     }
     // Accuracy against the bound at the stated moments.
     for (int j = 0; j <= obstacles; ++j) {
-      const std::string p = RunMetricPrefix(j, obstacles);
       for (const Moment& m : kMoments) {
-        const std::size_t err =
-            MetricIndex(obstacles, p + "_err_" + m.key + "_m");
-        const std::size_t crlb =
-            MetricIndex(obstacles, p + "_crlb_" + m.key + "_m");
         double se = 0.0, sb = 0.0;
         long long n = 0;
         for (const EpisodeResult& r : o.results) {
-          const double e = Metric(r, err), b = Metric(r, crlb);
+          const double e = Metric(r, j, std::mem_fn(m.error));
+          const double b = Metric(r, j, std::mem_fn(m.bound));
           if (!std::isfinite(e) || !std::isfinite(b)) continue;
           se += e * e;
           sb += b * b;
@@ -339,8 +334,9 @@ std::string ReportMarkdown(const ComparePlan& plan,
       std::string cell;
       for (int c = 0; c < 3; ++c) {
         cell += (c ? " / " : "") +
-                Pct(MeanMetric(o, obstacles,
-                               fmt::format("ob1_within{}sigma_x{}", k, c)));
+                Pct(MeanMetric(o, 0, [k, c](const TrackMetrics& m) {
+                  return m.within_sigma[k - 1][c];
+                }));
       }
       md += " " + cell + " |";
     }
@@ -387,21 +383,21 @@ std::string ReportMarkdown(const ComparePlan& plan,
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const VariantOutcome& o : outcome.variants) {
     for (int j = 0; j <= obstacles; ++j) {
-      const std::string p = RunMetricPrefix(j, obstacles);
-      auto spread = [&](const char* field) {
-        return SpreadOfMetric(o, obstacles, p + "_" + field);
+      auto spread = [&](double TrackMetrics::*field) {
+        return SpreadOfMetric(o, j, std::mem_fn(field));
       };
-      const MetricSpread tgo5 = spread("range_err_rel_tgo5");
-      const MetricSpread closest = spread("range_err_rel_closest");
-      const MetricSpread updates = spread("range_by_updates_tgo5_m");
+      const MetricSpread tgo5 = spread(&TrackMetrics::range_error_rel_tgo5);
+      const MetricSpread closest =
+          spread(&TrackMetrics::range_error_rel_closest);
+      const MetricSpread updates = spread(&TrackMetrics::range_by_updates_tgo5);
       md += fmt::format(
           "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
           o.name, ObjectLabel(j, obstacles + 1), tgo5.runs, Num(tgo5.median, 3),
           Pct(tgo5.positive), Num(closest.median, 3), Pct(closest.positive),
-          Num(spread("range_err_tgo5_m").median, 4),
-          Num(spread("range_start_tgo5_m").median, 4), Num(updates.median, 4),
-          Pct(updates.positive),
-          Num(spread("range_prediction_excess_tgo5_m").median, 3));
+          Num(spread(&TrackMetrics::range_error_tgo5).median, 4),
+          Num(spread(&TrackMetrics::range_start_tgo5).median, 4),
+          Num(updates.median, 4), Pct(updates.positive),
+          Num(spread(&TrackMetrics::range_prediction_excess_tgo5).median, 3));
     }
   }
 
@@ -430,7 +426,8 @@ std::string ReportMarkdown(const ComparePlan& plan,
     md += fmt::format(
         "| `{}` | {:.1f} | {} | {} | {} | {:.1f} | {:.2f} |\n", o.name,
         100.0 * o.summary.failed / std::max<long long>(1, o.summary.runs),
-        o.summary.timeouts, Pct(MeanMetric(o, obstacles, "ob1_diverged")),
+        o.summary.timeouts,
+        Pct(MeanMetric(o, 0, std::mem_fn(&TrackMetrics::diverged))),
         codes.empty() ? "-" : codes,
         1e3 * run_s / std::max<std::size_t>(1, o.results.size()),
         track_steps > 0 ? 1e6 * est_s / track_steps : 0.0);
@@ -502,8 +499,7 @@ Status WriteComparison(const std::filesystem::path& dir,
     const VariantOutcome& o = outcome.variants[i];
     const std::filesystem::path vdir = dir / "variants" / o.name;
     if (Status s = EnsureDirectory(vdir); !s.ok()) return s;
-    std::string csv = RunsCsvHeader(obstacles, true);
-    for (const EpisodeResult& r : o.results) csv += RunsCsvRow(r, true);
+    const std::string csv = RunsCsv(o.results, {obstacles, true});
     if (Status s = WriteFileAtomic(vdir / "runs.csv", csv); !s.ok()) return s;
     if (Status s = WriteFileAtomic(vdir / "timing.csv", TimingCsv(o.results));
         !s.ok()) {

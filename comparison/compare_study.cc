@@ -8,7 +8,7 @@
 #include "comparison/paired_statistics.h"
 #include "sim/monte_carlo.h"
 #include "sim/progress_line.h"
-#include "sim/success_bands.h"
+#include "record/success_bands.h"
 
 namespace avoidlab {
 

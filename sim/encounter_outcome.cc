@@ -11,8 +11,8 @@ void StartOutcome(const Scenario& scenario, const UavState& uav,
                   EpisodeResult& result) {
   const int obstacles = scenario.destination_index();
   result.obstacles.resize(static_cast<std::size_t>(obstacles));
-  result.prerun_range_error.assign(
-      static_cast<std::size_t>(scenario.object_count()), std::nan(""));
+  result.tracks.assign(static_cast<std::size_t>(scenario.object_count()),
+                       TrackOutcome{});
   for (int i = 0; i < obstacles; ++i) {
     result.obstacles[i].safety_radius = scenario.obstacles[i].safety_radius;
     result.obstacles[i].closest_approach =
@@ -29,7 +29,7 @@ void RecordPrerunRangeErrors(const Scenario& scenario, const TrackBank& bank,
   for (int j = 0; j < scenario.object_count(); ++j) {
     if (!bank.finished_prerun(j)) continue;
     const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
-    result.prerun_range_error[j] =
+    result.tracks[static_cast<std::size_t>(j)].prerun_range_error =
         ((bank.track(j).Current(uav) - uav.position).norm() - truth) / truth;
   }
 }

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "plant/random_streams.h"
+#include "record/success_bands.h"
 #include "sim/encounter_outcome.h"
 #include "sim/simulated_camera.h"
-#include "sim/success_bands.h"
 #include "sim/track_bank.h"
 
 namespace avoidlab {
@@ -36,19 +36,6 @@ bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
 }
 
 }  // namespace
-
-bool BandSuccess(const EpisodeResult& result, int band, int obstacle) {
-  if (result.status == RunStatus::kFailed) return false;
-  auto one = [&](const ObstacleOutcome& o) {
-    return InSuccessBand(band, o.closest_approach, o.safety_radius,
-                         result.destination_miss);
-  };
-  if (obstacle >= 0) return one(result.obstacles[obstacle]);
-  for (const ObstacleOutcome& o : result.obstacles) {
-    if (!one(o)) return false;
-  }
-  return true;
-}
 
 EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
                          std::uint64_t run, EpisodeObserver* observer) {

@@ -7,9 +7,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "record/run_record.h"
 #include "sim/config.h"
-#include "sim/metrics/track_metrics_recorder.h"
-#include "sim/metrics/track_series.h"
 #include "sim/monte_carlo.h"
 
 namespace avoidlab {
@@ -23,7 +22,6 @@ constexpr double kTraceBytesPerStep = 256.0;
 constexpr double kTraceBytesPerObjectStep = 384.0;
 constexpr double kResultBytes = 512.0;  // status, reasons, rows
 constexpr double kResultBytesPerObstacle = 64.0;
-constexpr double kResultBytesPerMetric = 96.0;  // name and value
 
 std::string Gigabytes(double bytes) {
   return fmt::format("{:.1f} GB", bytes / 1e9);
@@ -53,16 +51,13 @@ MemoryEstimate EstimateMemory(const Config& config, int studies,
                             : 0.0;
   m.per_run_bytes = smoother + series;
 
-  // With metrics: the named per-run values, and one (r_hat - r) / r per
-  // time-to-go bin and object kept for the bins' quantiles.
+  // Per object its track outcome (the metrics included), and with metrics
+  // one (r_hat - r) / r per time-to-go bin kept for the bins' quantiles.
   const double tgo_bins =
       std::ceil(config.metrics.tgo_max / config.metrics.tgo_bin);
   const double metrics =
-      config.metrics.enabled
-          ? static_cast<double>(RunMetricNames(obstacles).size()) *
-                    kResultBytesPerMetric +
-                objects * tgo_bins * sizeof(double)
-          : 0.0;
+      objects * static_cast<double>(sizeof(TrackOutcome)) +
+      (config.metrics.enabled ? objects * tgo_bins * sizeof(double) : 0.0);
   m.results_bytes =
       static_cast<double>(studies) *
       static_cast<double>(config.monte_carlo.runs) *

@@ -47,33 +47,15 @@ EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run,
     if (config.metrics.enabled) {
       TrackMetricsRecorder recorder(config, bound_prior);
       result = RunEpisode(config, seed, run, &recorder);
-      result.metrics = recorder.TakeMetrics();
+      recorder.StoreMetrics(result);
       result.series = std::make_shared<RunSeries>(recorder.TakeSeries());
     } else {
       result = RunEpisode(config, seed, run);
     }
   } catch (const std::exception& e) {
-    result = EpisodeResult{};
-    result.run = run;
-    result.status = RunStatus::kFailed;
-    result.failure_code = FailureCode::kException;
-    result.reason = std::string("exception: ") + e.what();
-    result.obstacles.resize(config.scenario.obstacles);
-    for (ObstacleOutcome& o : result.obstacles) {
-      o.safety_radius = config.scenario.safety_radius;
-      o.closest_approach = std::nan("");
-    }
-    result.destination_miss = std::nan("");
-    result.prerun_range_error.assign(config.scenario.obstacles + 1,
-                                     std::nan(""));
-    if (config.metrics.enabled) {
-      // No metrics were measured; the run counts as diverged.
-      for (std::string& name : RunMetricNames(config.scenario.obstacles)) {
-        const bool diverged = name.ends_with("_diverged");
-        result.metrics.push_back(
-            {std::move(name), diverged ? 1.0 : std::nan("")});
-      }
-    }
+    result = UnmeasuredRun(
+        run, config.scenario.obstacles, config.scenario.safety_radius,
+        config.metrics.enabled, std::string("exception: ") + e.what());
   }
   result.run_cpu_seconds = ThreadCpuSeconds() - cpu_start;
   return result;

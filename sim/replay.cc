@@ -129,12 +129,11 @@ EpisodeResult ReplayLog(const Config& config, const BearingLog& log,
   return result;
 }
 
-void DropMetricsWithoutTruth(const BearingLog& log, RunMetrics& metrics) {
+void DropMetricsWithoutTruth(const BearingLog& log, EpisodeResult& result) {
   for (int j = 0; j < log.object_count(); ++j) {
-    if (log.truth[static_cast<std::size_t>(j)]) continue;
-    const std::string prefix = RunMetricPrefix(j, log.obstacles) + "_";
-    for (NamedValue& value : metrics) {
-      if (value.name.starts_with(prefix)) value.value = std::nan("");
+    const auto ju = static_cast<std::size_t>(j);
+    if (!log.truth[ju] && ju < result.tracks.size()) {
+      result.tracks[ju].metrics = TrackMetrics{};
     }
   }
 }

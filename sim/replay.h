@@ -28,6 +28,6 @@ EpisodeResult ReplayLog(const Config& config, const BearingLog& log,
 
 // The per-run track metrics of objects without truth carry no error: set
 // to NaN (empty runs.csv cells), their "diverged" included.
-void DropMetricsWithoutTruth(const BearingLog& log, RunMetrics& metrics);
+void DropMetricsWithoutTruth(const BearingLog& log, EpisodeResult& result);
 
 }  // namespace avoidlab

@@ -10,12 +10,11 @@
 #include <mutex>
 #include <sstream>
 
+#include "record/runs_csv.h"
 #include "sim/config_io.h"
 #include "sim/monte_carlo.h"
 #include "sim/output_files.h"
 #include "sim/progress_line.h"
-#include "sim/run_table.h"
-#include "sim/runs_csv_reader.h"
 #include "sim/stop_signal.h"
 
 namespace avoidlab {
@@ -30,7 +29,7 @@ nlohmann::json MakeManifest(const Config& config,
   m["build"] = BuildAndHostInfo();
   m["seed"] = config.monte_carlo.seed;
   m["runs"] = config.monte_carlo.runs;
-  m["threads"] = threads;  // per process
+  m["threads"] = threads;                                     // per process
   if (RunProcessCount() > 1) m["ranks"] = RunProcessCount();  // MPI
   m["started_utc"] = started;
   m["finished_utc"] = finished;
@@ -46,26 +45,15 @@ nlohmann::json MakeManifest(const Config& config,
 int SeriesTimeStride(double dt) {
   // Bounded before the cast: dt is validated but may be tiny.
   const double steps = std::round(kSeriesTimeStride / dt);
-  return steps < 1.0 ? 1
-                     : static_cast<int>(std::min<double>(steps, kMaxStepsPerRun));
-}
-
-std::string TimingCsv(const std::vector<EpisodeResult>& results) {
-  std::string csv =
-      "run,run_cpu_s,estimator_s,track_steps,estimator_us_per_track_step\n";
-  for (const EpisodeResult& r : results) {
-    const double per_step =
-        r.track_steps > 0 ? 1e6 * r.estimator_seconds / r.track_steps : 0.0;
-    csv += fmt::format("{},{:.6f},{:.6f},{},{:.4f}\n", r.run, r.run_cpu_seconds,
-                       r.estimator_seconds, r.track_steps, per_step);
-  }
-  return csv;
+  return steps < 1.0
+             ? 1
+             : static_cast<int>(std::min<double>(steps, kMaxStepsPerRun));
 }
 
 std::vector<std::string> StudyOutputEntries() {
-  return {"manifest.json",   "runs.csv",       "runs.partial.csv",
-          "summary.json",    "series_time.csv", "series_tgo.csv",
-          "timing.csv",      "plots"};
+  return {
+      "manifest.json",   "runs.csv",       "runs.partial.csv", "summary.json",
+      "series_time.csv", "series_tgo.csv", "timing.csv",       "plots"};
 }
 
 namespace {
@@ -165,7 +153,8 @@ Status LoadResumeState(const std::filesystem::path& dir, const Config& config,
     }
     return Status::Ok();  // stopped before the first row
   }
-  return ReadRunsCsv(text, file.string(), config, rows);
+  return ReadRunsCsv(text, file.string(), {config.scenario.obstacles, false},
+                     config.monte_carlo.runs, rows);
 }
 
 }  // namespace
@@ -186,7 +175,8 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   outcome = StudyOutcome{};
   outcome.threads = ResolveThreadCount(config.monte_carlo.threads);
   if (metrics) outcome.aggregate.emplace(config.scenario.obstacles + 1, config);
-  const std::string header = RunsCsvHeader(config.scenario.obstacles, metrics);
+  const RunsCsvLayout layout{config.scenario.obstacles, metrics};
+  const std::string header = RunsCsvHeader(layout);
 
   // Resume: the runs already done, their rows kept byte for byte.
   RunsCsvRows done;
@@ -222,8 +212,8 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   if (write && !already_complete) {
     if (Status s = EnsureDirectory(dir); !s.ok()) return s;
     // First the manifest, so a killed study is recognised (and resumed).
-    if (Status s = WriteFileAtomic(dir / "manifest.json",
-                                   manifest_with("running", 0));
+    if (Status s =
+            WriteFileAtomic(dir / "manifest.json", manifest_with("running", 0));
         !s.ok()) {
       return s;
     }
@@ -237,7 +227,8 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
 
   std::vector<std::uint64_t> missing;
   for (long long i = 0; i < config.monte_carlo.runs; ++i) {
-    if (!done.rows.contains(i)) missing.push_back(static_cast<std::uint64_t>(i));
+    if (!done.rows.contains(i))
+      missing.push_back(static_cast<std::uint64_t>(i));
   }
   ProgressLine progress(request.label, request.quiet);
   std::mutex write_mutex;  // on_run_done is serialised; the flag is read
@@ -247,7 +238,7 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   if (write) {
     callbacks.on_run_done = [&](const EpisodeResult& r) {
       if (write_failed.load()) return;
-      if (Status s = partial.Append(RunsCsvRow(r, metrics)); !s.ok()) {
+      if (Status s = partial.Append(RunsCsvRow(r, layout)); !s.ok()) {
         std::lock_guard<std::mutex> lock(write_mutex);
         write_error = s;
         write_failed = true;
@@ -264,14 +255,14 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   callbacks.on_progress = [&](long long n, long long) {
     progress.Update(resumed + n, config.monte_carlo.runs);
   };
-  const std::function<bool()> stop =
-      request.stop_requested ? request.stop_requested
-                             : std::function<bool()>(StopRequested);
+  const std::function<bool()> stop = request.stop_requested
+                                         ? request.stop_requested
+                                         : std::function<bool()>(StopRequested);
   callbacks.stop_requested = [&] { return write_failed.load() || stop(); };
   std::vector<EpisodeResult> fresh =
-      missing.empty() ? std::vector<EpisodeResult>{}
-                      : RunMonteCarloRuns(config, outcome.threads, callbacks,
-                                          missing);
+      missing.empty()
+          ? std::vector<EpisodeResult>{}
+          : RunMonteCarloRuns(config, outcome.threads, callbacks, missing);
   partial.Close();
   if (write_failed.load()) {
     std::lock_guard<std::mutex> lock(write_mutex);
@@ -287,7 +278,7 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
     outcome.results.push_back(std::move(row.second));
   }
   for (EpisodeResult& r : fresh) {
-    rows.emplace(static_cast<long long>(r.run), RunsCsvRow(r, metrics));
+    rows.emplace(static_cast<long long>(r.run), RunsCsvRow(r, layout));
     outcome.results.push_back(std::move(r));
   }
   std::sort(outcome.results.begin(), outcome.results.end(),
@@ -345,7 +336,8 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   }
   if (s.ok()) s = files.Stage(dir / "summary.json", summary.dump(2) + "\n");
   if (s.ok()) {
-    s = files.Stage(dir / "manifest.json", manifest_with("complete", completed));
+    s = files.Stage(dir / "manifest.json",
+                    manifest_with("complete", completed));
   }
   if (s.ok()) s = files.Commit();
   if (!s.ok()) return s;

@@ -65,7 +65,6 @@ std::vector<std::string> StudyOutputEntries();
 inline constexpr double kSeriesTimeStride = 0.1;
 // kSeriesTimeStride in steps of `dt` (at least 1).
 int SeriesTimeStride(double dt);
-std::string TimingCsv(const std::vector<EpisodeResult>& results);
 
 // The manifest of a study (config, seeds, build, host, times).
 nlohmann::json MakeManifest(const Config& config,

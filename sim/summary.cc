@@ -5,6 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "record/column_values.h"
+
 namespace avoidlab {
 
 Proportion WilsonProportion(long long successes, long long trials) {
@@ -110,18 +112,21 @@ nlohmann::json ToJson(const Distribution& d) {
 
 }  // namespace
 
+const Distribution* StudySummary::Column(std::string_view name) const {
+  for (const auto& [column, d] : columns) {
+    if (column == name) return &d;
+  }
+  return nullptr;
+}
+
 StudySummary Summarize(const std::vector<EpisodeResult>& results) {
   StudySummary s;
   s.runs = static_cast<long long>(results.size());
   const int obstacles =
       results.empty() ? 0 : static_cast<int>(results[0].obstacles.size());
-  const int objects = obstacles + 1;
   s.bands.resize(obstacles);
   s.closest_approach_histogram.assign(obstacles,
                                       std::vector<long long>(kHistogramBins));
-  std::vector<std::vector<double>> ratio(obstacles), est_err(obstacles),
-      range_err(obstacles), prerun(objects);
-  std::vector<double> miss;
   std::vector<std::array<long long, kBandCount>> band_hits(obstacles);
   std::array<long long, kBandCount> all_hits{};
   for (const EpisodeResult& r : results) {
@@ -149,50 +154,22 @@ StudySummary Summarize(const std::vector<EpisodeResult>& results) {
       all_hits[b] += BandSuccess(r, b + 1, -1);
     }
     if (r.status == RunStatus::kFailed) continue;
-    miss.push_back(r.destination_miss);
     for (int i = 0; i < obstacles; ++i) {
       const ObstacleOutcome& o = r.obstacles[i];
-      const double q = o.closest_approach / o.safety_radius;
-      ratio[i].push_back(q);
-      if (const int bin = ClosestApproachBin(q); bin >= 0) {
-        ++s.closest_approach_histogram[i][bin];
-      }
-      est_err[i].push_back(o.estimate_error_at_closest);
-      range_err[i].push_back(o.range_error_at_closest);
-    }
-    for (int j = 0;
-         j < objects && j < static_cast<int>(r.prerun_range_error.size());
-         ++j) {
-      prerun[j].push_back(r.prerun_range_error[j]);
+      const int bin = ClosestApproachBin(o.closest_approach / o.safety_radius);
+      if (bin >= 0) ++s.closest_approach_histogram[i][bin];
     }
   }
   for (int i = 0; i < obstacles; ++i) {
     for (int b = 0; b < kBandCount; ++b) {
       s.bands[i][b] = WilsonProportion(band_hits[i][b], s.runs);
     }
-    s.closest_approach_ratio.push_back(Describe(ratio[i]));
-    s.estimate_error_at_closest.push_back(Describe(est_err[i]));
-    s.range_error_at_closest.push_back(Describe(range_err[i]));
   }
   for (int b = 0; b < kBandCount; ++b) {
     s.all[b] = WilsonProportion(all_hits[b], s.runs);
   }
-  s.destination_miss = Describe(miss);
-  for (int j = 0; j < objects; ++j)
-    s.prerun_range_error.push_back(Describe(prerun[j]));
-  // The named per-run values, whatever they are, from the first run that
-  // has them (every run with metrics has the same names in the same order).
-  for (const EpisodeResult& r : results) {
-    if (r.metrics.empty()) continue;
-    for (std::size_t c = 0; c < r.metrics.size(); ++c) {
-      std::vector<double> values;
-      values.reserve(results.size());
-      for (const EpisodeResult& other : results) {
-        if (c < other.metrics.size()) values.push_back(other.metrics[c].value);
-      }
-      s.run_metrics.emplace_back(r.metrics[c].name, Describe(values));
-    }
-    break;
+  for (ColumnValues& c : SummarizedColumnValues(results)) {
+    s.columns.emplace_back(std::move(c.name), Describe(std::move(c.values)));
   }
   return s;
 }
@@ -208,38 +185,31 @@ nlohmann::json SummaryToJson(const StudySummary& s) {
   j["frozen_track_reasons"] = s.track_failure_reasons;
   j["note"] =
       "Band percentages count every run; failed runs count as not "
-      "successful. Distributions exclude failed runs.";
+      "successful.";
   nlohmann::json obstacles = nlohmann::json::array();
   for (std::size_t i = 0; i < s.bands.size(); ++i) {
     nlohmann::json o;
     for (int b = 0; b < kBandCount; ++b) {
       o["bands"]["S-" + std::to_string(b + 1)] = ToJson(s.bands[i][b]);
     }
-    o["closest_approach_over_d"] = ToJson(s.closest_approach_ratio[i]);
     o["closest_approach_histogram"] = {
         {"bin_width_fraction_of_d", 0.1},
         {"counts", s.closest_approach_histogram[i]},
         {"last_bin", ">= 2.0 d"}};
-    o["estimate_error_at_closest_m"] = ToJson(s.estimate_error_at_closest[i]);
-    o["range_error_at_closest_m"] = ToJson(s.range_error_at_closest[i]);
     obstacles.push_back(o);
   }
   j["obstacles"] = obstacles;
   for (int b = 0; b < kBandCount; ++b) {
     j["all_obstacles"]["S-" + std::to_string(b + 1)] = ToJson(s.all[b]);
   }
-  j["destination_miss_m"] = ToJson(s.destination_miss);
-  nlohmann::json prerun = nlohmann::json::array();
-  for (const Distribution& d : s.prerun_range_error)
-    prerun.push_back(ToJson(d));
-  j["prerun_relative_range_error"] = prerun;
-  j["prerun_relative_range_error_order"] = "obstacles..., destination";
   j["failure_codes"] = s.failure_codes;
-  if (!s.run_metrics.empty()) {
-    nlohmann::json m = nlohmann::json::object();
-    for (const auto& [name, d] : s.run_metrics) m[name] = ToJson(d);
-    j["run_metrics"] = m;
-  }
+  nlohmann::json columns = nlohmann::json::object();
+  for (const auto& [name, d] : s.columns) columns[name] = ToJson(d);
+  j["columns"] = columns;
+  j["columns_note"] =
+      "Per runs.csv column: min, quantiles, max and mean of its finite "
+      "values, over the runs that did not fail (the track metrics: over "
+      "every run; docs/outputs.md says which).";
   return j;
 }
 

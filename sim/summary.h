@@ -8,10 +8,11 @@
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "record/success_bands.h"
 #include "sim/episode.h"
-#include "sim/success_bands.h"
 
 namespace avoidlab {
 
@@ -44,15 +45,14 @@ struct StudySummary {
   // bands[i][k]: obstacle i, band S-(k+1); `all` = every obstacle at once.
   std::vector<std::array<Proportion, kBandCount>> bands;
   std::array<Proportion, kBandCount> all;
-  std::vector<Distribution> closest_approach_ratio;                // D_i / d
   std::vector<std::vector<long long>> closest_approach_histogram;  // 10 % bins
-  Distribution destination_miss;
-  std::vector<Distribution> prerun_range_error;         // per object, relative
-  std::vector<Distribution> estimate_error_at_closest;  // per obstacle, m
-  std::vector<Distribution> range_error_at_closest;     // per obstacle, m
-  // metrics.enabled: every named per-run value (RunMetricNames order),
-  // described over the runs that have it (NaN cells excluded).
-  std::vector<std::pair<std::string, Distribution>> run_metrics;
+  // Every column the run record gives a statistic (RealColumn::statistic),
+  // described over the runs that statistic covers, by runs.csv column name,
+  // in runs.csv order.
+  std::vector<std::pair<std::string, Distribution>> columns;
+
+  // The distribution of column `name` ("D1_over_d"); null if not described.
+  const Distribution* Column(std::string_view name) const;
 };
 
 // Histogram bins of D/d: [0, 0.1), [0.1, 0.2), ..., [1.9, 2.0), >= 2.0.

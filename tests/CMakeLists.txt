@@ -14,6 +14,7 @@ function(avoidlab_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(record)
 add_subdirectory(plant)
 add_subdirectory(estimators)
 add_subdirectory(guidance)

@@ -41,9 +41,10 @@ nlohmann::json Details(long long seed,
         Counts(s.bands[i]);
   }
   nlohmann::json median = nlohmann::json::array();
-  for (const Distribution& q : s.closest_approach_ratio) {
-    median.push_back(std::isfinite(q.median) ? nlohmann::json(q.median)
-                                             : nlohmann::json(nullptr));
+  for (std::size_t i = 0; i < s.bands.size(); ++i) {
+    const Distribution* q = s.Column(fmt::format("D{}_over_d", i + 1));
+    median.push_back(q && std::isfinite(q->median) ? nlohmann::json(q->median)
+                                                   : nlohmann::json(nullptr));
   }
   d["closest_approach_over_d_median"] = median;
   if (keep_flags) {

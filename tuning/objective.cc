@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "common/fields.h"
-#include "sim/success_bands.h"
+#include "record/success_bands.h"
 
 namespace avoidlab {
 namespace {

@@ -5,7 +5,7 @@
 #include <map>
 
 #include "common/fields.h"
-#include "sim/success_bands.h"
+#include "record/success_bands.h"
 #include "sim/summary.h"
 #include "tuning/candidate.h"
 #include "tuning/mcnemar.h"

@@ -5,10 +5,10 @@
 #include <chrono>
 #include <optional>
 
+#include "record/runs_csv.h"
 #include "sim/config_io.h"
 #include "sim/monte_carlo.h"
 #include "sim/output_files.h"
-#include "sim/run_table.h"
 #include "sim/study.h"
 #include "tuning/candidate.h"
 #include "tuning/tuning_report.h"
@@ -187,8 +187,8 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
       if (!validation_dir.empty() && !results.empty()) {
         // Written before the journal line, so a recorded validation always
         // has its runs.csv.
-        std::string csv = RunsCsvHeader(base.scenario.obstacles);
-        for (const EpisodeResult& r : results) csv += RunsCsvRow(r);
+        const std::string csv =
+            RunsCsv(results, {base.scenario.obstacles, false});
         const std::filesystem::path dir = out / "validation" / validation_dir;
         if (Status s = EnsureDirectory(dir); !s.ok()) {
           throw std::runtime_error(s.reason());

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sim/config.h"
-#include "sim/metrics/track_series.h"
+#include "record/track_sample.h"
 
 namespace avoidlab {
 

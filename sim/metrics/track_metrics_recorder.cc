@@ -21,25 +21,6 @@ double Mahalanobis(const Eigen::Matrix<double, N, 1>& x,
   return x.dot(llt.solve(x));
 }
 
-// The per-run values of one track, in RunMetricNames order.
-constexpr const char* kFields[] = {"rmse_m",
-                                   "err_prerun_end_m",
-                                   "err_tgo5_m",
-                                   "err_closest_m",
-                                   "crlb_prerun_end_m",
-                                   "crlb_tgo5_m",
-                                   "crlb_closest_m",
-                                   "anees",
-                                   "anees_native",
-                                   "anis",
-                                   "diverged",
-                                   "range_err_rel_tgo5",
-                                   "range_err_rel_closest",
-                                   "range_err_tgo5_m",
-                                   "range_start_tgo5_m",
-                                   "range_by_updates_tgo5_m",
-                                   "range_prediction_excess_tgo5_m"};
-
 // The sample nearest time `t` (null when none is that close).
 const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
                            double dt) {
@@ -59,25 +40,6 @@ double RootOr(double variance) {
 }
 
 }  // namespace
-
-std::string RunMetricPrefix(int object, int obstacles) {
-  return object == obstacles ? std::string("dest")
-                             : fmt::format("ob{}", object + 1);
-}
-
-std::vector<std::string> RunMetricNames(int obstacles) {
-  std::vector<std::string> names;
-  for (int j = 0; j <= obstacles; ++j) {
-    const std::string p = RunMetricPrefix(j, obstacles);
-    for (const char* f : kFields) names.push_back(fmt::format("{}_{}", p, f));
-    for (int kappa = 1; kappa <= 3; ++kappa) {
-      for (int c = 0; c < 3; ++c) {
-        names.push_back(fmt::format("{}_within{}sigma_x{}", p, kappa, c));
-      }
-    }
-  }
-  return names;
-}
 
 TrackMetricsRecorder::TrackMetricsRecorder(const Config& config,
                                            const EstimatorOptions* bound_prior)
@@ -185,10 +147,7 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
   }
   const double dt = config_.sim.dt;
   const double prerun_end = config_.track.prerun_duration;
-  metrics_.clear();
-  const std::vector<std::string> names = RunMetricNames(obstacles);
-  std::size_t name = 0;
-  auto put = [&](double value) { metrics_.push_back({names[name++], value}); };
+  metrics_.assign(static_cast<std::size_t>(objects), TrackMetrics{});
   for (int j = 0; j < objects; ++j) {
     const auto& samples = series_.samples[static_cast<std::size_t>(j)];
     const double reference =
@@ -222,16 +181,17 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     auto bound_at = [](const TrackSample* s) {
       return s ? RootOr(s->crlb_trace) : kNaN;
     };
-    put(n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : kNaN);
-    put(error_at(at_prerun));
-    put(error_at(at_tgo5));
-    put(error_at(at_closest));
-    put(bound_at(at_prerun));
-    put(bound_at(at_tgo5));
-    put(bound_at(at_closest));
-    put(mean(nees, n_nees));
-    put(mean(nees_native, n_native));
-    put(mean(nis, n_nis));
+    TrackMetrics& m = metrics_[static_cast<std::size_t>(j)];
+    m.rmse = n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : kNaN;
+    m.error_prerun_end = error_at(at_prerun);
+    m.error_tgo5 = error_at(at_tgo5);
+    m.error_closest = error_at(at_closest);
+    m.crlb_prerun_end = bound_at(at_prerun);
+    m.crlb_tgo5 = bound_at(at_tgo5);
+    m.crlb_closest = bound_at(at_closest);
+    m.anees = mean(nees, n_nees);
+    m.anees_native = mean(nees_native, n_native);
+    m.anis = mean(nis, n_nis);
     // Divergence: the run failed or the track froze after a failure, or the
     // final error is beyond the stated multiple of the track's own sigma
     // sqrt(trace P) at its last step.
@@ -244,26 +204,37 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
       diverged = !(last.error <=
                    config_.metrics.divergence_sigmas * last.reported_sigma);
     }
-    put(diverged);
+    m.diverged = diverged;
     // The range-bias diagnostic: the relative error at the stated moments,
     // and at 5 s to go the signed error [m] split into where the track
     // started (its first sample's error plus the Step 5 re-initialisation),
     // what the updates added and what the predictions added beyond the
     // true range change.
-    put(at_tgo5 ? at_tgo5->range_error_rel : kNaN);
-    put(at_closest ? at_closest->range_error_rel : kNaN);
-    put(at_tgo5 ? at_tgo5->range_error : kNaN);
-    put(at_tgo5 && !samples.empty()
+    m.range_error_rel_tgo5 = at_tgo5 ? at_tgo5->range_error_rel : kNaN;
+    m.range_error_rel_closest = at_closest ? at_closest->range_error_rel : kNaN;
+    m.range_error_tgo5 = at_tgo5 ? at_tgo5->range_error : kNaN;
+    m.range_start_tgo5 =
+        at_tgo5 && !samples.empty()
             ? samples.front().range_error + at_tgo5->range_by_reinitialization
-            : kNaN);
-    put(at_tgo5 ? at_tgo5->range_by_updates : kNaN);
-    put(at_tgo5 ? at_tgo5->range_prediction_excess : kNaN);
+            : kNaN;
+    m.range_by_updates_tgo5 = at_tgo5 ? at_tgo5->range_by_updates : kNaN;
+    m.range_prediction_excess_tgo5 =
+        at_tgo5 ? at_tgo5->range_prediction_excess : kNaN;
     for (int kappa = 1; kappa <= 3; ++kappa) {
       for (int c = 0; c < 3; ++c) {
-        put(mean(static_cast<double>(within[kappa - 1][c]), n_ratio[c]));
+        m.within_sigma[kappa - 1][c] =
+            mean(static_cast<double>(within[kappa - 1][c]), n_ratio[c]);
       }
     }
   }
+}
+
+void TrackMetricsRecorder::StoreMetrics(EpisodeResult& result) const {
+  result.tracks.resize(metrics_.size());
+  for (std::size_t j = 0; j < metrics_.size(); ++j) {
+    result.tracks[j].metrics = metrics_[j];
+  }
+  result.has_metrics = true;
 }
 
 }  // namespace avoidlab

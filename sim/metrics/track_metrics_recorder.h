@@ -10,10 +10,10 @@
 
 #include <vector>
 
+#include "record/track_sample.h"
 #include "sim/config.h"
 #include "sim/episode.h"
 #include "sim/metrics/cramer_rao.h"
-#include "sim/metrics/track_series.h"
 
 namespace avoidlab {
 
@@ -28,15 +28,16 @@ class TrackMetricsRecorder final : public EpisodeObserver {
   void OnStep(const EpisodeStep& step) override;
   void OnEnd(const EpisodeResult& result) override;
 
-  // After OnEnd: the named per-run values and the per-step series.
-  RunMetrics TakeMetrics() { return std::move(metrics_); }
+  // After OnEnd: the per-run values of every track into `result` (its
+  // TrackOutcome::metrics; has_metrics set), and the per-step series.
+  void StoreMetrics(EpisodeResult& result) const;
   RunSeries TakeSeries() { return std::move(series_); }
 
  private:
   const Config& config_;
   const EstimatorOptions& bound_prior_;
   RunSeries series_;
-  RunMetrics metrics_;
+  std::vector<TrackMetrics> metrics_;  // per object
   std::vector<BearingFisherInformation> information_;
   std::vector<char> seen_;
   std::vector<char> frozen_;  // froze after a failure (freeze_track)
@@ -49,11 +50,5 @@ class TrackMetricsRecorder final : public EpisodeObserver {
   };
   std::vector<RangeOrigin> range_origin_;
 };
-
-// The names of the per-run values for `obstacles` obstacles, in order (the
-// runs.csv columns; a run without metrics writes empty cells).
-std::vector<std::string> RunMetricNames(int obstacles);
-// The prefix of object j's values: "ob1", "ob2", ..., "dest".
-std::string RunMetricPrefix(int object, int obstacles);
 
 }  // namespace avoidlab

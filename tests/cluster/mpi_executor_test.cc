@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "cluster/mpi_runs.h"
-#include "sim/episode_codec.h"
+#include "record/record_codec.h"
+#include "record/runs_csv.h"
 #include "sim/estimator_fault_seam.h"
 #include "sim/monte_carlo.h"
-#include "sim/run_table.h"
 
 namespace avoidlab {
 namespace {
@@ -140,7 +140,8 @@ void RunChecks(RunExecutor* executor) {
   bool subset = stopped.size() >= 6 && stopped.size() < 200;
   for (std::size_t i = 0; subset && i < stopped.size(); ++i) {
     subset = (i == 0 || stopped[i - 1].run < stopped[i].run) &&
-             RunsCsvRow(stopped[i]) == RunsCsvRow(whole[stopped[i].run]);
+             RunsCsvRow(stopped[i], {1, false}) ==
+                 RunsCsvRow(whole[stopped[i].run], {1, false});
   }
   Check(subset, "a stop returns the " + std::to_string(stopped.size()) +
                     " finished runs only, in order, unchanged");

@@ -5,7 +5,6 @@ avoidlab_test(test_sim
           range_bias_test.cc
           series_aggregate_test.cc config_io_limits_test.cc
           fault_injection_test.cc bearing_log_test.cc replay_test.cc
-          episode_codec_test.cc
   LIBS avoidlab::sim)
 target_compile_definitions(test_sim PRIVATE
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,8 +19,3 @@ avoidlab_test(test_closed_loop
 avoidlab_test(test_flag_parsing
   SOURCES flag_parsing_test.cc ${PROJECT_SOURCE_DIR}/apps/flag_parsing.cc
   LIBS avoidlab::common)
-
-# runs.csv cells: empty where a value does not exist, nan only where computed.
-avoidlab_test(test_run_table
-  SOURCES run_table_test.cc
-  LIBS avoidlab::sim)

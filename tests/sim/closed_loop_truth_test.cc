@@ -8,7 +8,7 @@
 
 #include "sim/config.h"
 #include "sim/episode.h"
-#include "sim/success_bands.h"
+#include "record/success_bands.h"
 
 namespace avoidlab {
 namespace {

@@ -15,10 +15,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "record/runs_csv.h"
 #include "sim/estimator_fault_seam.h"
 #include "sim/monte_carlo.h"
 #include "sim/output_files.h"
-#include "sim/run_table.h"
 #include "sim/study.h"
 
 namespace avoidlab {
@@ -97,8 +97,8 @@ class FaultInjection : public ::testing::TestWithParam<Fault> {
   void SetUp() override {
     SetEstimatorWrapperForTesting(
         [fault = GetParam()](std::unique_ptr<Estimator> inner,
-                             std::uint64_t run, int object)
-            -> std::unique_ptr<Estimator> {
+                             std::uint64_t run,
+                             int object) -> std::unique_ptr<Estimator> {
           if (run != kFaultyRun || object != 0) return inner;
           return std::make_unique<FaultyEstimator>(std::move(inner), fault,
                                                    600);
@@ -117,7 +117,9 @@ TEST_P(FaultInjection, OnlyThatRunFailsWithItsReasonAndTheStudyCompletes) {
   ASSERT_EQ(faulty.size(), 6u);
   for (std::size_t i = 0; i < faulty.size(); ++i) {
     if (i == kFaultyRun) continue;
-    EXPECT_EQ(RunsCsvRow(faulty[i]), RunsCsvRow(clean[i])) << "run " << i;
+    EXPECT_EQ(RunsCsvRow(faulty[i], {1, false}),
+              RunsCsvRow(clean[i], {1, false}))
+        << "run " << i;
   }
   const EpisodeResult& r = faulty[kFaultyRun];
   EXPECT_EQ(r.status, RunStatus::kFailed);
@@ -186,10 +188,11 @@ bool HasTemporaries(const std::filesystem::path& dir) {
 class StudyDirectory : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("avoidlab_fault_" +
-            std::string(
-                ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        std::filesystem::temp_directory_path() /
+        ("avoidlab_fault_" +
+         std::string(
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::remove_all(dir_);
     config_.monte_carlo.runs = 12;
     config_.monte_carlo.seed = 4;
@@ -283,7 +286,8 @@ TEST_F(StudyDirectory, AStopWritesAnInterruptedSummaryAndResumesBitIdentical) {
   EXPECT_EQ(ReadFile(dir / "runs.csv"), ReadFile(reference / "runs.csv"));
   // The summary counts the same runs the same way.
   nlohmann::json a = nlohmann::json::parse(ReadFile(dir / "summary.json"));
-  nlohmann::json b = nlohmann::json::parse(ReadFile(reference / "summary.json"));
+  nlohmann::json b =
+      nlohmann::json::parse(ReadFile(reference / "summary.json"));
   for (const char* key : {"wall_seconds", "threads"}) {
     a.erase(key);
     b.erase(key);

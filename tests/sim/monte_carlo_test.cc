@@ -4,15 +4,14 @@
 
 #include <Eigen/Cholesky>
 
-#include "sim/run_table.h"
+#include "record/record_codec.h"
+#include "record/runs_csv.h"
 
 namespace avoidlab {
 namespace {
 
 std::string Csv(const std::vector<EpisodeResult>& results) {
-  std::string csv;
-  for (const EpisodeResult& r : results) csv += RunsCsvRow(r);
-  return csv;
+  return RunsCsv(results, {1, false});
 }
 
 TEST(MonteCarlo, BitIdenticalForAnyThreadCount) {
@@ -31,7 +30,38 @@ TEST(MonteCarlo, RunIMatchesASingleEpisode) {
   config.monte_carlo.runs = 6;
   config.monte_carlo.seed = 5;
   const auto results = RunMonteCarlo(config, 2, {});
-  EXPECT_EQ(RunsCsvRow(results[4]), RunsCsvRow(RunEpisode(config, 5, 4)));
+  EXPECT_EQ(RunsCsvRow(results[4], {1, false}),
+            RunsCsvRow(RunEpisode(config, 5, 4), {1, false}));
+}
+
+// Real runs with metrics: the binary codec (MPI) and runs.csv both give the
+// record back.
+TEST(MonteCarlo, RealRunsWithMetricsRoundTripThroughCodecAndCsv) {
+  Config config;
+  config.metrics.enabled = true;
+  config.scenario.obstacles = 2;
+  const RunsCsvLayout layout{2, true};
+  for (std::uint64_t run : {0u, 3u}) {
+    const EpisodeResult r = RunMonteCarloEpisode(config, run, nullptr);
+    ASSERT_TRUE(r.has_metrics);
+    ASSERT_NE(r.series, nullptr);
+    ASSERT_FALSE(r.series->samples[0].empty());
+    std::string bytes;
+    EncodeEpisodeResult(r, bytes);
+    std::string_view in = bytes;
+    EpisodeResult back;
+    ASSERT_TRUE(DecodeEpisodeResult(in, back));
+    std::string again;
+    EncodeEpisodeResult(back, again);
+    EXPECT_EQ(again, bytes);
+    const std::string row = RunsCsvRow(r, layout);
+    EXPECT_EQ(RunsCsvRow(back, layout), row);
+    EpisodeResult read;
+    ASSERT_TRUE(ParseRunsCsvRow(std::string_view(row).substr(0, row.size() - 1),
+                                layout, read)
+                    .ok());
+    EXPECT_EQ(RunsCsvRow(read, layout), row);
+  }
 }
 
 // Common random numbers: the world (scenario, camera noise, process noise)

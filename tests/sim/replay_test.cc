@@ -51,13 +51,6 @@ BearingLog ParseOrDie(const std::string& text, const Config& config) {
   return log;
 }
 
-const NamedValue& Metric(const RunMetrics& metrics, const std::string& name) {
-  for (const NamedValue& v : metrics) {
-    if (v.name == name) return v;
-  }
-  throw std::runtime_error("no metric " + name);
-}
-
 TEST(Replay, ARecordedEpisodeReplaysToTheSameEstimates) {
   for (EstimatorKind kind :
        {EstimatorKind::kSphericalEkf, EstimatorKind::kCartesianEkf}) {
@@ -88,7 +81,11 @@ TEST(Replay, ARecordedEpisodeReplaysToTheSameEstimates) {
     for (std::size_t i = 0; i < b.size(); ++i) {
       ASSERT_EQ(Cells(a[i], columns), Cells(b[i], columns)) << "row " << i;
     }
-    EXPECT_EQ(replay.prerun_range_error, run.prerun_range_error);
+    ASSERT_EQ(replay.tracks.size(), run.tracks.size());
+    for (std::size_t j = 0; j < run.tracks.size(); ++j) {
+      EXPECT_EQ(replay.tracks[j].prerun_range_error,
+                run.tracks[j].prerun_range_error);
+    }
   }
 }
 
@@ -120,8 +117,7 @@ std::string GapLog(bool truth) {
 // Records the trace rows and the metrics of a replay.
 struct ReplayRecord {
   std::vector<std::string> trace;
-  RunMetrics metrics;
-  EpisodeResult result;
+  EpisodeResult result;  // with the track metrics
 };
 ReplayRecord Replay(const std::string& text, const Config& config) {
   const BearingLog log = ParseOrDie(text, config);
@@ -130,8 +126,8 @@ ReplayRecord Replay(const std::string& text, const Config& config) {
   ObserverFanOut both{&trace, &metrics};
   ReplayRecord r;
   r.result = ReplayLog(config, log, &both);
-  r.metrics = metrics.TakeMetrics();
-  DropMetricsWithoutTruth(log, r.metrics);
+  metrics.StoreMetrics(r.result);
+  DropMetricsWithoutTruth(log, r.result);
   r.trace = Lines(trace.csv());
   return r;
 }
@@ -170,10 +166,9 @@ TEST(Replay, WithoutTruthTheErrorsAreAbsent) {
   }
   EXPECT_TRUE(Cells(without.trace[5], 13).ends_with(",,,"));
   EXPECT_FALSE(Cells(with.trace[5], 13).ends_with(","));
-  for (const char* name : {"ob1_err_prerun_end_m", "dest_diverged"}) {
-    EXPECT_TRUE(std::isnan(Metric(without.metrics, name).value)) << name;
-  }
-  EXPECT_FALSE(std::isnan(Metric(with.metrics, "dest_diverged").value));
+  EXPECT_TRUE(std::isnan(without.result.tracks[0].metrics.error_prerun_end));
+  EXPECT_TRUE(std::isnan(without.result.tracks[1].metrics.diverged));
+  EXPECT_FALSE(std::isnan(with.result.tracks[1].metrics.diverged));
   EXPECT_TRUE(std::isnan(without.result.obstacles[0].closest_approach));
   EXPECT_TRUE(std::isfinite(with.result.obstacles[0].closest_approach));
 }

@@ -1,4 +1,4 @@
-#include "sim/success_bands.h"
+#include "record/success_bands.h"
 
 #include <gtest/gtest.h>
 

@@ -1,16 +1,17 @@
 #pragma once
 
-// A compact binary form of EpisodeResult, for sending a run's result from
+// A compact binary form of the run record, for sending a run's result from
 // the process that ran it to the one that writes the study (MPI ranks).
-// Every field goes across, the metrics and the per-step series included;
-// reals are copied bit for bit (NaN payloads and -0.0 too), so a decoded
-// result is bit-identical to the encoded one. Native byte order: every
-// process of a job runs on the same architecture.
+// Every stored column of the record's declaration goes across (timings
+// included), then the per-step series; reals are copied bit for bit (NaN
+// payloads and -0.0 too), so a decoded record is bit-identical to the
+// encoded one. Native byte order: every process of a job runs on the same
+// architecture.
 
 #include <string>
 #include <string_view>
 
-#include "sim/episode.h"
+#include "record/run_record.h"
 
 namespace avoidlab {
 

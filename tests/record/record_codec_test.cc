@@ -1,4 +1,4 @@
-#include "sim/episode_codec.h"
+#include "record/record_codec.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "sim/monte_carlo.h"
-#include "sim/run_table.h"
+#include "record/runs_csv.h"
 
 namespace avoidlab {
 namespace {
@@ -35,12 +34,16 @@ EpisodeResult Unusual() {
   r.obstacles = {{1.0, payload_nan, 2.5, -0.0, 1e-310},
                  {std::numeric_limits<double>::infinity(), 3, 4, 5, 6}};
   r.destination_miss = -std::numeric_limits<double>::infinity();
-  r.prerun_range_error = {payload_nan, 0.125};
+  r.tracks.resize(3);
+  r.tracks[0].prerun_range_error = payload_nan;
+  r.tracks[1].prerun_range_error = 0.125;
   r.saturated_steps = 7;
   r.track_failures = 2;
   r.track_failure_reason = "froze";
   r.arrival_time = 41.5;
-  r.metrics = {{"a", 1.0}, {"", payload_nan}};
+  r.has_metrics = true;
+  r.tracks[2].metrics.anees = payload_nan;
+  r.tracks[1].metrics.within_sigma[2][2] = -0.0;
   auto series = std::make_shared<RunSeries>();
   TrackSample s;
   s.t = 0.02;
@@ -72,8 +75,12 @@ TEST(EpisodeCodec, RoundTripIsBitExact) {
   EXPECT_EQ(Bits(back.obstacles[0].closest_approach),
             Bits(r.obstacles[0].closest_approach));
   EXPECT_EQ(Bits(back.obstacles[0].range_error_at_closest), Bits(1e-310));
-  EXPECT_EQ(Bits(back.prerun_range_error[0]), 0x7ff8'0000'dead'beefULL);
-  EXPECT_EQ(back.metrics[1].name, "");
+  EXPECT_EQ(Bits(back.tracks[0].prerun_range_error), 0x7ff8'0000'dead'beefULL);
+  EXPECT_TRUE(back.has_metrics);
+  EXPECT_EQ(Bits(back.tracks[2].metrics.anees), 0x7ff8'0000'dead'beefULL);
+  EXPECT_EQ(Bits(back.tracks[1].metrics.within_sigma[2][2]), Bits(-0.0));
+  EXPECT_EQ(back.arrival_time, 41.5);
+  EXPECT_EQ(back.run_cpu_seconds, 0.5);
   ASSERT_NE(back.series, nullptr);
   ASSERT_EQ(back.series->samples.size(), 2u);
   EXPECT_TRUE(back.series->samples[0][0].closed_loop);
@@ -97,21 +104,15 @@ TEST(EpisodeCodec, WithoutSeriesStaysWithout) {
   EXPECT_EQ(Encoded(back), bytes);
 }
 
-TEST(EpisodeCodec, RealRunsWithMetricsRoundTrip) {
-  Config config;
-  config.metrics.enabled = true;
-  config.scenario.obstacles = 2;
-  for (std::uint64_t run : {0u, 3u}) {
-    const EpisodeResult r = RunMonteCarloEpisode(config, run, nullptr);
-    ASSERT_NE(r.series, nullptr);
-    ASSERT_FALSE(r.series->samples[0].empty());
-    const std::string bytes = Encoded(r);
-    std::string_view in = bytes;
-    EpisodeResult back;
-    ASSERT_TRUE(DecodeEpisodeResult(in, back));
-    EXPECT_EQ(Encoded(back), bytes);
-    EXPECT_EQ(RunsCsvRow(back, true), RunsCsvRow(r, true));
-  }
+TEST(EpisodeCodec, WithoutMetricsStaysWithout) {
+  EpisodeResult r = Unusual();
+  r.has_metrics = false;
+  const std::string bytes = Encoded(r);
+  std::string_view in = bytes;
+  EpisodeResult back;
+  ASSERT_TRUE(DecodeEpisodeResult(in, back));
+  EXPECT_FALSE(back.has_metrics);
+  EXPECT_LT(bytes.size(), Encoded(Unusual()).size());
 }
 
 TEST(EpisodeCodec, ConsecutiveResultsDecodeInTurn) {
@@ -141,10 +142,11 @@ TEST(EpisodeCodec, TruncatedOrCorruptInputIsRefused) {
   std::string_view in = wrong_version;
   EpisodeResult back;
   EXPECT_FALSE(DecodeEpisodeResult(in, back));
-  // A huge element count cannot allocate beyond the input.
+  // A huge element count cannot allocate beyond the input: the obstacle
+  // count, after the version, run, status, final time, steps and miss.
   std::string huge_count = Encoded(EpisodeResult{});
-  const std::size_t reason_size_at = 4 + 8 + 4;
-  for (std::size_t i = 0; i < 8; ++i) huge_count[reason_size_at + i] = '\xff';
+  const std::size_t obstacles_at = 4 + 8 + 4 + 8 + 8 + 8;
+  for (std::size_t i = 0; i < 8; ++i) huge_count[obstacles_at + i] = '\xff';
   in = huge_count;
   EXPECT_FALSE(DecodeEpisodeResult(in, back));
 }

@@ -1,24 +1,16 @@
 #pragma once
 
-// What the track metrics keep of one run: the per-step samples of every
-// track (for the aggregates across runs) and the per-run named values (for
-// runs.csv and the summaries).
+// One step of one track, as the track metrics sample it, and a run's
+// series of them (for the per-step aggregates across runs). The fields are
+// listed once, by ForEachSampleField, which the binary codec uses.
 
 #include <limits>
-#include <string>
 #include <vector>
 
 namespace avoidlab {
 
-struct NamedValue {
-  std::string name;
-  double value = std::numeric_limits<double>::quiet_NaN();
-};
-// One ordered list per run; every run of a study has the same names.
-using RunMetrics = std::vector<NamedValue>;
-
-// One step of one track. NaN where not available (no update this step for
-// the NIS, a singular bound, a covariance that is not positive definite).
+// NaN where not available (no update this step for the NIS, a singular
+// bound, a covariance that is not positive definite).
 struct TrackSample {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double t = 0.0;
@@ -44,6 +36,26 @@ struct TrackSample {
   double range_by_updates = kNaN, range_prediction_excess = kNaN;
   double range_by_reinitialization = kNaN;
 };
+
+// Calls `real(double&)` for every real field and `flag(bool&)` for
+// closed_loop, in one fixed order. A new field goes here (the static_assert
+// below counts them).
+template <class Sample, class Real, class Flag>
+void ForEachSampleField(Sample& s, Real&& real, Flag&& flag) {
+  real(s.t);
+  flag(s.closed_loop);
+  for (auto* v : {&s.error, &s.error_los, &s.error_cross, &s.nees_inertial,
+                  &s.nees_native, &s.nis, &s.reported_sigma, &s.crlb_trace,
+                  &s.crlb_range_variance, &s.sigma_ratio[0], &s.sigma_ratio[1],
+                  &s.sigma_ratio[2], &s.range_error, &s.range_error_rel,
+                  &s.range_by_updates, &s.range_prediction_excess,
+                  &s.range_by_reinitialization}) {
+    real(*v);
+  }
+}
+inline constexpr int kSampleRealFields = 18;
+static_assert(sizeof(TrackSample) == (kSampleRealFields + 1) * sizeof(double),
+              "a new TrackSample field must be listed in ForEachSampleField");
 
 struct RunSeries {
   // samples[j]: object j (obstacles first, then the destination), in step

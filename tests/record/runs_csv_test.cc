@@ -1,0 +1,231 @@
+#include "record/runs_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace avoidlab {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<std::string> Split(std::string line) {
+  if (!line.empty() && line.back() == '\n') line.pop_back();
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+// Column name -> cell of one runs.csv row (reasons without commas only).
+std::map<std::string, std::string> Cells(const EpisodeResult& r,
+                                         bool with_metrics = false) {
+  const RunsCsvLayout layout{r.obstacle_count(), with_metrics};
+  const std::vector<std::string> names = Split(RunsCsvHeader(layout));
+  const std::vector<std::string> cells = Split(RunsCsvRow(r, layout));
+  EXPECT_EQ(names.size(), cells.size());
+  std::map<std::string, std::string> out;
+  for (std::size_t c = 0; c < names.size() && c < cells.size(); ++c) {
+    out[names[c]] = cells[c];
+  }
+  return out;
+}
+
+EpisodeResult OkRun() {
+  EpisodeResult r;
+  r.run = 3;
+  r.final_time = 40.5;
+  r.steps = 2025;
+  r.destination_miss = 0.25;
+  r.obstacles = {{20.0, 19.0, 30.0, 1.5, -0.5}};
+  r.tracks.resize(2);
+  r.tracks[0].prerun_range_error = -0.125;
+  r.tracks[1].prerun_range_error = 0.0625;
+  r.arrival_time = 39.0;
+  return r;
+}
+
+std::string Row(const EpisodeResult& r, bool with_metrics = false) {
+  return RunsCsvRow(r, {r.obstacle_count(), with_metrics});
+}
+
+TEST(RunTable, OkRunWritesEveryNumber) {
+  const auto cells = Cells(OkRun());
+  EXPECT_EQ(cells.at("status"), "ok");
+  EXPECT_EQ(cells.at("final_time_s"), "40.5");
+  EXPECT_EQ(cells.at("destination_miss_m"), "0.25");
+  EXPECT_EQ(cells.at("D1_over_d"), "0.95");
+  EXPECT_EQ(cells.at("est_err_at_closest1_m"), "1.5");
+  EXPECT_EQ(cells.at("range_err_at_closest1_m"), "-0.5");
+  EXPECT_EQ(cells.at("prerun_range_err_obstacle1"), "-0.125");
+  EXPECT_EQ(cells.at("prerun_range_err_destination"), "0.0625");
+}
+
+// No pre-run (or truth belief, or a run that ended before the pre-run did):
+// the re-initialisation errors do not exist. No estimate at the closest
+// approach: neither do its errors.
+TEST(RunTable, MissingEstimateQuantitiesAreEmptyCells) {
+  EpisodeResult r = OkRun();
+  for (TrackOutcome& t : r.tracks) t.prerun_range_error = kNaN;
+  r.obstacles[0].estimate_error_at_closest = kNaN;
+  r.obstacles[0].range_error_at_closest = kNaN;
+  r.arrival_time = kNaN;
+  const std::string row = Row(r);
+  EXPECT_EQ(row.find("nan"), std::string::npos) << row;
+  const auto cells = Cells(r);
+  EXPECT_EQ(cells.at("prerun_range_err_obstacle1"), "");
+  EXPECT_EQ(cells.at("prerun_range_err_destination"), "");
+  EXPECT_EQ(cells.at("est_err_at_closest1_m"), "");
+  EXPECT_EQ(cells.at("range_err_at_closest1_m"), "");
+  EXPECT_EQ(cells.at("arrival_time_s"), "");
+  EXPECT_EQ(cells.at("D1_m"), "19");
+  EXPECT_EQ(cells.at("d1_m"), "20");
+}
+
+// A run that threw (UnmeasuredRun, as the Monte Carlo layer records it):
+// nothing was measured, but the scenario's safety radius is known.
+TEST(RunTable, ExceptionRunHasNoMeasuredNumbers) {
+  const EpisodeResult r =
+      UnmeasuredRun(7, 2, 20.0, false, "exception: std::bad_alloc");
+  const std::string row = Row(r);
+  EXPECT_EQ(row.find("nan"), std::string::npos) << row;
+  const auto cells = Cells(r);
+  for (const char* name :
+       {"final_time_s", "destination_miss_m", "D1_m", "D1_over_d",
+        "t_closest1_s", "est_err_at_closest1_m", "range_err_at_closest1_m",
+        "D2_m", "prerun_range_err_obstacle2", "prerun_range_err_destination",
+        "arrival_time_s"}) {
+    EXPECT_EQ(cells.at(name), "") << name;
+  }
+  EXPECT_EQ(cells.at("status"), "failed");
+  EXPECT_EQ(cells.at("failure_code"), "exception");
+  EXPECT_EQ(cells.at("steps"), "0");
+  EXPECT_EQ(cells.at("S1_all"), "0");
+  EXPECT_EQ(cells.at("d2_m"), "20");
+  EXPECT_EQ(cells.at("reason"), "\"exception: std::bad_alloc\"");
+}
+
+// With metrics, such a run measured no metric and counts as diverged.
+TEST(RunTable, ExceptionRunWithMetricsCountsAsDiverged) {
+  const EpisodeResult r = UnmeasuredRun(7, 1, 20.0, true, "exception: x");
+  const auto cells = Cells(r, true);
+  EXPECT_EQ(cells.at("ob1_diverged"), "1");
+  EXPECT_EQ(cells.at("dest_diverged"), "1");
+  EXPECT_EQ(cells.at("ob1_rmse_m"), "");
+  EXPECT_EQ(cells.at("dest_within3sigma_x2"), "");
+}
+
+// A non-finite number of the true trajectory was computed (e.g. a drawn
+// scenario that is not finite): it is written, not hidden.
+TEST(RunTable, ComputedNonFiniteTrajectoryNumbersAreWritten) {
+  EpisodeResult r = OkRun();
+  r.status = RunStatus::kFailed;
+  r.failure_code = FailureCode::kNonFinite;
+  r.reason = "the drawn scenario is not finite";
+  r.destination_miss = std::numeric_limits<double>::infinity();
+  r.obstacles[0].closest_approach = kNaN;
+  const auto cells = Cells(r);
+  EXPECT_EQ(cells.at("destination_miss_m"), "inf");
+  EXPECT_EQ(cells.at("D1_m"), "nan");
+  EXPECT_EQ(cells.at("D1_over_d"), "nan");
+}
+
+// Columns that existed before the safety radius and the arrival time were
+// added keep their bytes and their places: the header of one obstacle is
+// the earlier one with the two new columns appended.
+TEST(RunTable, HeaderKeepsEveryEarlierColumnInPlace) {
+  EXPECT_EQ(
+      RunsCsvHeader({1, false}),
+      "run,status,final_time_s,steps,destination_miss_m,D1_m,D1_over_d,"
+      "t_closest1_s,est_err_at_closest1_m,range_err_at_closest1_m,"
+      "prerun_range_err_obstacle1,prerun_range_err_destination,S1_obstacle1,"
+      "S2_obstacle1,S3_obstacle1,S4_obstacle1,S5_obstacle1,S1_all,S2_all,"
+      "S3_all,S4_all,S5_all,saturated_steps,track_failures,reason,"
+      "track_failure_reason,failure_code,d1_m,arrival_time_s\n");
+  const std::string metrics = RunsCsvHeader({2, true});
+  EXPECT_NE(metrics.find(",d1_m,d2_m,arrival_time_s,ob1_rmse_m,"),
+            std::string::npos);
+  EXPECT_NE(metrics.find(",ob2_within3sigma_x2,dest_rmse_m,"),
+            std::string::npos);
+  EXPECT_TRUE(metrics.ends_with(",dest_within3sigma_x2\n")) << metrics;
+  EXPECT_EQ(RunsCsvColumnCount({2, true}), Split(metrics).size());
+}
+
+EpisodeResult WithEveryColumn() {
+  EpisodeResult r = OkRun();
+  r.obstacles.push_back({25.0, 30.5, 31.0, kNaN, 0.5});
+  r.tracks.resize(3);
+  r.tracks[1].prerun_range_error = kNaN;
+  r.status = RunStatus::kFailed;
+  r.failure_code = FailureCode::kSolver;
+  r.reason = "a \"quoted\", reason";
+  r.track_failures = 1;
+  r.track_failure_reason = "froze";
+  r.saturated_steps = 12;
+  r.has_metrics = true;
+  r.tracks[0].metrics.rmse = 1.25;
+  r.tracks[2].metrics.within_sigma[2][1] = 0.75;
+  r.tracks[1].metrics.diverged = 0.0;
+  return r;
+}
+
+// What RunsCsvRow writes, ParseRunsCsvRow reads back to the same record:
+// the same row again, and the same values.
+TEST(RunTable, RowsReadBackToTheSameRecord) {
+  for (const bool with_metrics : {false, true}) {
+    const EpisodeResult r = WithEveryColumn();
+    const RunsCsvLayout layout{2, with_metrics};
+    std::string row = RunsCsvRow(r, layout);
+    row.pop_back();
+    EpisodeResult back;
+    ASSERT_TRUE(ParseRunsCsvRow(row, layout, back).ok()) << row;
+    EXPECT_EQ(RunsCsvRow(back, layout), row + "\n");
+    EXPECT_EQ(back.reason, r.reason);
+    EXPECT_EQ(back.failure_code, FailureCode::kSolver);
+    EXPECT_EQ(back.obstacles[1].safety_radius, 25.0);
+    EXPECT_EQ(back.arrival_time, 39.0);
+    EXPECT_EQ(back.has_metrics, with_metrics);
+    if (with_metrics) {
+      EXPECT_EQ(back.tracks[0].metrics.rmse, 1.25);
+      EXPECT_EQ(back.tracks[2].metrics.within_sigma[2][1], 0.75);
+      EXPECT_EQ(back.tracks[1].metrics.diverged, 0.0);
+    }
+  }
+}
+
+TEST(RunTable, ABadCellIsRefusedNamingItsColumn) {
+  const RunsCsvLayout layout{1, false};
+  std::string row = RunsCsvRow(OkRun(), layout);
+  row.pop_back();
+  EpisodeResult back;
+  std::string bad = row;
+  bad.replace(bad.find("40.5"), 4, "4x.5");
+  Status s = ParseRunsCsvRow(bad, layout, back);
+  EXPECT_EQ(s.reason(), "column final_time_s: '4x.5' is not a number");
+  bad = row;
+  bad.replace(bad.find(",ok,"), 4, ",fine,");
+  s = ParseRunsCsvRow(bad, layout, back);
+  EXPECT_EQ(s.reason(), "column status: 'fine' is not one of its names");
+  s = ParseRunsCsvRow(row + ",1", layout, back);
+  EXPECT_EQ(s.reason(), "30 fields, expected 29");
+}
+
+TEST(RunTable, TimingCsvHasFixedDecimals) {
+  EpisodeResult r = OkRun();
+  r.run_cpu_seconds = 0.5;
+  r.estimator_seconds = 0.25;
+  r.track_steps = 1000;
+  EXPECT_EQ(TimingCsv({r}),
+            "run,run_cpu_s,estimator_s,track_steps,estimator_us_per_track_"
+            "step\n3,0.500000,0.250000,1000,250.0000\n");
+}
+
+}  // namespace
+}  // namespace avoidlab
