@@ -18,7 +18,11 @@
 # estimate errors at the closest approach became empty where no estimate
 # existed; only truth_belief.csv changed, its est_err_at_closest1_m and
 # range_err_at_closest1_m cells going from 0 to empty, every other cell
-# checked unchanged.
+# checked unchanged. A fourth: runs.csv gained the safety radius d{i}_m
+# (which --resume had re-drawn from the scenario stream) and arrival_time_s
+# after failure_code; the rerun output was checked to hold every earlier
+# column with every cell unchanged (scripts/same_columns.py OLD NEW, which
+# also names the added columns) and then replaced the files.
 set -eu
 bin="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
