@@ -6,7 +6,7 @@ target_include_directories(avoidlab PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(avoidlab PRIVATE
                            AVOIDLAB_VERSION="${PROJECT_VERSION}"
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(avoidlab PRIVATE avoidlab::comparison avoidlab::tuning avoidlab::sim CLI11::CLI11 fmt::fmt
+target_link_libraries(avoidlab PRIVATE avoidlab::comparison avoidlab::tuning avoidlab::study CLI11::CLI11 fmt::fmt
                                        avoidlab_warnings)
 if(TARGET avoidlab_cluster)
   target_link_libraries(avoidlab PRIVATE avoidlab::cluster)

@@ -9,18 +9,19 @@
 #include "apps/output_flags.h"
 #include "apps/plot_scripts.h"
 #include "apps/report.h"
+#include "config/config_io.h"
+#include "episode/bearing_log_recorder.h"
+#include "episode/episode.h"
+#include "episode/observer_fan_out.h"
+#include "episode/trace_writer.h"
 #include "estimators/registry.h"
-#include "record/runs_csv.h"
-#include "sim/bearing_log_recorder.h"
-#include "sim/config_io.h"
-#include "sim/memory_estimate.h"
-#include "sim/observer_fan_out.h"
-#include "sim/output_directory.h"
-#include "sim/output_files.h"
-#include "sim/paper_reproduction.h"
-#include "sim/stop_signal.h"
-#include "sim/study.h"
-#include "sim/trace_writer.h"
+#include "study/manifest.h"
+#include "study/memory_preflight.h"
+#include "study/monte_carlo.h"
+#include "study/paper_studies.h"
+#include "study/stop_signal.h"
+#include "study/study.h"
+#include "study/study_directory.h"
 
 namespace avoidlab {
 namespace {
@@ -51,7 +52,8 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   if (run.run_index < 0) {
     return BadInput(Status::Error("--run-index must be >= 0"));
   }
-  if (Status s = CheckMemory(config, 1, /*with_trace=*/true); !s.ok()) {
+  if (Status s = PreflightMemory(config, {1, 1, /*with_trace=*/true});
+      !s.ok()) {
     return BadInput(s);
   }
   if (!run.record_log.empty()) {
@@ -60,50 +62,36 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
     }
   }
   const std::filesystem::path out = OutputDirectory(flags, "run");
-  if (Status s = PrepareOut(
-          flags, out, "run",
-          {"trace.csv", "runs.csv", "summary.json", "manifest.json", "plots"});
-      !s.ok()) {
-    return BadInput(s);
-  }
+  StudyDirectory dir(out, OutputKind::kRun);
+  if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
   InstallStopHandlers("avoidlab run");
 
-  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
-  const auto t0 = std::chrono::steady_clock::now();
+  Manifest manifest(config, invocation);
+  manifest.extra()["run_index"] = run.run_index;
   TraceWriter trace;
   BearingLogRecorder log(config.sim.dt);
   ObserverFanOut observers{&trace, run.record_log.empty() ? nullptr : &log};
   const EpisodeResult result =
       RunEpisode(config, static_cast<std::uint64_t>(config.monte_carlo.seed),
                  static_cast<std::uint64_t>(run.run_index), &observers);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-          .count();
   if (StopRequested()) {
     std::cerr << "avoidlab run: interrupted; nothing written\n";
     return StopExitStatus();
   }
 
-  if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
-  const int obstacles = static_cast<int>(result.obstacles.size());
+  const int obstacles = result.obstacle_count();
   nlohmann::json summary = SummaryToJson(Summarize({result}));
   summary["run_index"] = run.run_index;
-  nlohmann::json manifest =
-      MakeManifest(config, invocation, 1, started,
-                   UtcTimestamp(std::chrono::system_clock::now()), wall);
-  manifest["run_index"] = run.run_index;
-  manifest["status"] = "complete";
-  StagedFiles files;
-  Status s = files.Stage(out / "trace.csv", trace.csv());
+  Status s = dir.Stage("trace.csv", trace.csv());
+  // The bearing log goes with the set: written together or not at all.
   if (s.ok() && !run.record_log.empty()) {
-    s = files.Stage(run.record_log, log.csv());
+    s = dir.Stage(std::filesystem::absolute(run.record_log).string(),
+                  log.csv());
   }
-  if (s.ok()) {
-    s = files.Stage(out / "runs.csv", RunsCsv({result}, {obstacles, false}));
-  }
-  if (s.ok()) s = files.Stage(out / "summary.json", summary.dump(2) + "\n");
-  if (s.ok()) s = files.Stage(out / "manifest.json", manifest.dump(2) + "\n");
-  if (s.ok()) s = files.Commit();
+  if (s.ok()) s = dir.StageRuns("runs.csv", {result}, {obstacles, false});
+  if (s.ok()) s = dir.Stage("summary.json", summary.dump(2) + "\n");
+  if (s.ok()) s = dir.StageManifest(manifest, "complete", 1);
+  if (s.ok()) s = dir.Commit();
   if (!s.ok()) return Failure(s);
 
   std::cout << fmt::format(
@@ -139,16 +127,19 @@ int MonteCarloCommand(const SharedFlags& flags,
                       const nlohmann::json& invocation) {
   Config config;
   if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
+  if (Status s = PreflightMemory(
+          config, {ResolveThreadCount(config.monte_carlo.threads)});
+      !s.ok()) {
+    return BadInput(s);
+  }
   const bool resume = !flags.resume.empty();
   const std::filesystem::path out =
       resume ? std::filesystem::path(flags.resume)
              : std::filesystem::path(OutputDirectory(flags, "mc"));
-  if (resume) {
-    if (Status s = CheckResumeDirectory(flags, out, "mc"); !s.ok()) {
-      return BadInput(s);
-    }
-  } else if (Status s = PrepareOut(flags, out, "mc", StudyOutputEntries());
-             !s.ok()) {
+  const StudyDirectory dir(out, OutputKind::kMc);
+  if (Status s =
+          resume ? CheckResumeDirectory(flags, dir) : PrepareOut(flags, dir);
+      !s.ok()) {
     return BadInput(s);
   }
   InstallStopHandlers("avoidlab mc");
@@ -207,37 +198,29 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
           fmt::format("--tables: {} is not one of 2, 3, 4", table)));
     }
   }
+  for (const PaperStudy& st : kPaperStudies) {
+    if (Status s =
+            PreflightMemory(PaperStudyConfig(base, st),
+                            {ResolveThreadCount(base.monte_carlo.threads)});
+        !s.ok()) {
+      return BadInput(s);
+    }
+  }
   const bool resume = !flags.resume.empty();
   const std::filesystem::path out =
       resume ? std::filesystem::path(flags.resume)
              : std::filesystem::path(OutputDirectory(flags, "reproduce"));
-  std::vector<std::string> owned = {"tables.txt", "summary.json",
-                                    "manifest.json"};
-  for (const PaperStudy& st : kPaperStudies) owned.emplace_back(st.id);
-  if (resume) {
-    if (Status s = CheckResumeDirectory(flags, out, "reproduce"); !s.ok()) {
-      return BadInput(s);
-    }
-  } else if (Status s = PrepareOut(flags, out, "reproduce", owned); !s.ok()) {
+  StudyDirectory dir(out, OutputKind::kReproduce);
+  if (Status s =
+          resume ? CheckResumeDirectory(flags, dir) : PrepareOut(flags, dir);
+      !s.ok()) {
     return BadInput(s);
   }
   InstallStopHandlers("avoidlab reproduce");
 
-  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
-  const auto t0 = std::chrono::steady_clock::now();
-  auto manifest = [&](const std::string& status, int threads) {
-    nlohmann::json m = MakeManifest(
-        base, invocation, threads, started,
-        UtcTimestamp(std::chrono::system_clock::now()),
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-            .count());
-    m["status"] = status;
-    return m.dump(2) + "\n";
-  };
-  if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
+  Manifest manifest(base, invocation);
   // First, so an interrupted or killed reproduction is recognised.
-  if (Status s = WriteFileAtomic(out / "manifest.json", manifest("running", 1));
-      !s.ok()) {
+  if (Status s = dir.WriteManifest(manifest, "running", 1); !s.ok()) {
     return Failure(s);
   }
   std::string report;
@@ -259,7 +242,7 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
     for (std::size_t k = 0; k < studies.size(); ++k) {
       StudyRequest request{PaperStudyConfig(base, *studies[k]),
                            std::string(studies[k]->id),
-                           out / std::string(studies[k]->id),
+                           dir.Study(std::string(studies[k]->id)).path(),
                            flags.quiet,
                            invocation,
                            resume,
@@ -269,8 +252,7 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
         return bad_input ? BadInput(s) : Failure(s);
       }
       if (outcomes[k].interrupted) {
-        const Status s = WriteFileAtomic(out / "manifest.json",
-                                         manifest("interrupted", threads));
+        const Status s = dir.WriteManifest(manifest, "interrupted", threads);
         std::cerr << fmt::format(
             "avoidlab reproduce: interrupted in study {} ({} of {} runs); "
             "finished studies and that study's runs.partial.csv are in {}; "
@@ -296,9 +278,7 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
     std::cout << text << "\n" << std::flush;
     report += text + "\n";
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-          .count();
+  const double wall = manifest.elapsed_seconds();
   const std::string closing = fmt::format(
       "Total wall time {:.1f} s on {}. Published numbers: Padhi & "
       "Gupta 2012, Tables 2-4 (1000 runs each). Choices the paper leaves "
@@ -307,12 +287,10 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
   std::cout << closing;
   report += closing;
   combined["wall_seconds"] = wall;
-  StagedFiles files;
-  Status s = files.Stage(out / "tables.txt", report);
-  if (s.ok()) s = files.Stage(out / "summary.json", combined.dump(2) + "\n");
-  if (s.ok())
-    s = files.Stage(out / "manifest.json", manifest("complete", threads));
-  if (s.ok()) s = files.Commit();
+  Status s = dir.Stage("tables.txt", report);
+  if (s.ok()) s = dir.Stage("summary.json", combined.dump(2) + "\n");
+  if (s.ok()) s = dir.StageManifest(manifest, "complete", threads);
+  if (s.ok()) s = dir.Commit();
   if (!s.ok()) return Failure(s);
   std::cout << "Wrote " << out.string() << "/{tables.txt,summary.json,"
             << "manifest.json} and one folder per study.\n";

@@ -14,11 +14,10 @@
 #include "comparison/compare_plan.h"
 #include "comparison/compare_report.h"
 #include "comparison/compare_study.h"
-#include "sim/config_io.h"
-#include "sim/output_directory.h"
-#include "sim/output_files.h"
-#include "sim/stop_signal.h"
-#include "sim/study.h"
+#include "config/config_io.h"
+#include "study/manifest.h"
+#include "study/stop_signal.h"
+#include "study/study_directory.h"
 
 namespace avoidlab {
 int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
@@ -35,18 +34,15 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
       !s.ok()) {
     return BadInput(s);
   }
-  const std::filesystem::path out = OutputDirectory(flags, "compare");
-  const std::vector<std::string> owned = {
-      "report.md",      "summary.json",    "manifest.json",
-      "bands.csv",      "paired.csv",      "estimation.csv",
-      "series_time.csv", "series_tgo.csv", "variants",
-      "plots"};
-  if (Status s = PrepareOut(flags, out, "compare", owned); !s.ok()) {
+  if (Status s = PreflightComparison(plan, plan.base.monte_carlo.threads);
+      !s.ok()) {
     return BadInput(s);
   }
+  StudyDirectory dir(OutputDirectory(flags, "compare"), OutputKind::kCompare);
+  if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
   InstallStopHandlers("avoidlab compare");
 
-  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
+  Manifest manifest(plan.base, invocation);
   CompareRunOptions options;
   options.threads = plan.base.monte_carlo.threads;
   options.quiet = flags.quiet;
@@ -60,37 +56,28 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
     return StopExitStatus();
   }
   const CompareTables tables = BuildTables(plan, outcome);
-  // A write that fails half-way removes the whole set: no report without
-  // its manifest is left to look complete.
-  auto failed = [&](const Status& s) {
-    RemoveEntries(out, owned);
-    return Failure(s);
-  };
-  if (Status s = WriteComparison(out, plan, outcome, tables); !s.ok()) {
-    return failed(s);
-  }
-  nlohmann::json manifest = MakeManifest(
-      plan.base, invocation, outcome.threads, started,
-      UtcTimestamp(std::chrono::system_clock::now()), outcome.wall_seconds);
-  manifest["status"] = "complete";
-  manifest["runs"] = outcome.runs;
-  manifest["baseline"] = plan.baseline;
-  manifest["compare"]["source"] = plan.source;
-  manifest["compare"]["mode"] = kCompareModeNames[static_cast<int>(plan.mode)];
-  manifest["compare"]["baseline"] = plan.baseline;
-  manifest["compare"]["stopping_rule"] = outcome.stopping_rule;
+  manifest.extra()["runs"] = outcome.runs;
+  manifest.extra()["baseline"] = plan.baseline;
+  nlohmann::json& compare = manifest.extra()["compare"];
+  compare["source"] = plan.source;
+  compare["mode"] = kCompareModeNames[static_cast<int>(plan.mode)];
+  compare["baseline"] = plan.baseline;
+  compare["stopping_rule"] = outcome.stopping_rule;
   for (const CompareVariant& v : plan.variants) {
-    manifest["compare"]["variants"][v.name] = {
-        {"description", v.description},
-        {"overlays", v.overlays},
-        {"sets", v.sets},
-        {"config", ConfigToJson(v.config)}};
+    compare["variants"][v.name] = {{"description", v.description},
+                                   {"overlays", v.overlays},
+                                   {"sets", v.sets},
+                                   {"config", ConfigToJson(v.config)}};
   }
-  if (Status s =
-          WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
-      !s.ok()) {
-    return failed(s);
+  // The report and its manifest appear together or not at all.
+  Status s = StageComparison(dir, plan, outcome, tables);
+  if (s.ok()) s = dir.StageManifest(manifest, "complete", outcome.threads);
+  if (s.ok()) s = dir.Commit();
+  if (!s.ok()) {
+    dir.RemoveEntries();  // what staging created (variant folders)
+    return Failure(s);
   }
+  const std::filesystem::path& out = dir.path();
   std::cout << ReportMarkdown(plan, outcome, tables);
   std::cout << "  wrote " << out.string()
             << "/{report.md,summary.json,manifest.json,bands.csv,paired.csv,"

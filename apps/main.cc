@@ -14,7 +14,7 @@
 #include "apps/commands.h"
 #include "apps/flag_parsing.h"
 #include "apps/shared_flags.h"
-#include "sim/config_io.h"
+#include "config/config_io.h"
 #ifdef AVOIDLAB_WITH_MPI
 #include "cluster/mpi_runs.h"
 #endif
@@ -284,7 +284,7 @@ int RunCommandLine(int argc, char** argv) {
     if (*tune) return TuneCommand(tune_shared, tune_flags, invocation);
     if (*compare) {
       // The comparison plan parses its --config itself: the same limits on
-      // the file first (sim/config_io.h).
+      // the file first (config/config_io.h).
       if (!compare_shared.config_file.empty()) {
         if (Status s = CheckConfigFile(compare_shared.config_file); !s.ok()) {
           return BadInput(s);

@@ -1,28 +1,24 @@
 #pragma once
 
-// --out, --force and --resume of the commands that write a directory
-// (run, mc, reproduce, compare): the policy of sim/output_directory.h
-// applied to the flags.
+// --out, --force and --resume of the commands that write a directory: the
+// policy of the study directory (study/study_directory.h) applied to the
+// flags.
 
 #include <filesystem>
-#include <string>
-#include <vector>
 
 #include "apps/shared_flags.h"
 #include "common/status.h"
+#include "study/study_directory.h"
 
 namespace avoidlab {
 
-// Refuses or clears `out` before any work (`owned`: the entries the
-// command writes there).
-Status PrepareOut(const SharedFlags& flags, const std::filesystem::path& out,
-                  const std::string& command,
-                  const std::vector<std::string>& owned);
+// Refuses or clears `dir` before any work (StudyDirectory::Prepare with
+// --force).
+Status PrepareOut(const SharedFlags& flags, const StudyDirectory& dir);
 
-// --resume DIR: DIR holds an output of `command` (any status), and --out,
-// if given, names the same directory.
+// --resume DIR: DIR holds an output of the command (any status), and --out,
+// if given, names the same directory; --force is not given.
 Status CheckResumeDirectory(const SharedFlags& flags,
-                            const std::filesystem::path& dir,
-                            const std::string& command);
+                            const StudyDirectory& dir);
 
 }  // namespace avoidlab

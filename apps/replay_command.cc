@@ -12,16 +12,16 @@
 
 #include "apps/commands.h"
 #include "apps/output_flags.h"
-#include "record/runs_csv.h"
-#include "sim/bearing_log.h"
-#include "sim/config_io.h"
-#include "sim/metrics/track_metrics_recorder.h"
-#include "sim/observer_fan_out.h"
-#include "sim/output_files.h"
-#include "sim/replay.h"
-#include "sim/stop_signal.h"
-#include "sim/study.h"
-#include "sim/trace_writer.h"
+#include "config/config_io.h"
+#include "episode/bearing_log.h"
+#include "episode/observer_fan_out.h"
+#include "episode/replay.h"
+#include "episode/trace_writer.h"
+#include "metrics/track_metrics_recorder.h"
+#include "study/manifest.h"
+#include "study/memory_preflight.h"
+#include "study/stop_signal.h"
+#include "study/study_directory.h"
 
 namespace avoidlab {
 namespace {
@@ -122,47 +122,37 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
   if (Status s = ParseBearingLog(text, replay.log, options, log); !s.ok()) {
     return BadInput(s);
   }
-  const std::filesystem::path out = OutputDirectory(flags, "replay");
-  if (Status s = PrepareOut(flags, out, "replay",
-                            {"trace.csv", "runs.csv", "manifest.json"});
+  if (Status s = PreflightMemory(config, {1, 1, /*with_trace=*/true});
       !s.ok()) {
     return BadInput(s);
   }
+  const std::filesystem::path out = OutputDirectory(flags, "replay");
+  StudyDirectory dir(out, OutputKind::kReplay);
+  if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
   InstallStopHandlers("avoidlab replay");
 
-  const std::string started = UtcTimestamp(std::chrono::system_clock::now());
-  const auto t0 = std::chrono::steady_clock::now();
+  Manifest manifest(config, invocation);
+  manifest.extra()["log"] = replay.log;
+  manifest.extra()["log_steps"] = log.steps.size();
+  manifest.extra()["skipped_rows"] = SkippedJson(log.skipped);
   TraceWriter trace;
   TrackMetricsRecorder metrics(config);
   ObserverFanOut observers{&trace, &metrics};
   EpisodeResult result = ReplayLog(config, log, &observers);
   metrics.StoreMetrics(result);
   DropMetricsWithoutTruth(log, result);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-          .count();
   if (StopRequested()) {
     std::cerr << "avoidlab replay: interrupted; nothing written\n";
     return StopExitStatus();
   }
 
-  if (Status s = EnsureDirectory(out); !s.ok()) return Failure(s);
-  const int obstacles = static_cast<int>(result.obstacles.size());
-  nlohmann::json manifest =
-      MakeManifest(config, invocation, 1, started,
-                   UtcTimestamp(std::chrono::system_clock::now()), wall);
-  manifest["log"] = replay.log;
-  manifest["log_steps"] = log.steps.size();
-  manifest["skipped_rows"] = SkippedJson(log.skipped);
-  manifest["status"] = "complete";
-  StagedFiles files;
-  Status s = files.Stage(out / "trace.csv", trace.csv());
+  Status s = dir.Stage("trace.csv", trace.csv());
   if (s.ok()) {
-    s = files.Stage(out / "runs.csv",
-                    RunsCsv({result}, {obstacles, /*with_metrics=*/true}));
+    s = dir.StageRuns("runs.csv", {result},
+                      {result.obstacle_count(), /*with_metrics=*/true});
   }
-  if (s.ok()) s = files.Stage(out / "manifest.json", manifest.dump(2) + "\n");
-  if (s.ok()) s = files.Commit();
+  if (s.ok()) s = dir.StageManifest(manifest, "complete", 1);
+  if (s.ok()) s = dir.Commit();
   if (!s.ok()) return Failure(s);
 
   int with_truth = 0;

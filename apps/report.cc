@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-#include "sim/monte_carlo.h"
+#include "study/monte_carlo.h"
 
 namespace avoidlab {
 namespace {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/paper_reproduction.h"
-#include "sim/study.h"
+#include "study/paper_studies.h"
+#include "study/study.h"
 
 namespace avoidlab {
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "apps/flag_parsing.h"
-#include "sim/config_io.h"
+#include "config/config_io.h"
 
 namespace avoidlab {
 

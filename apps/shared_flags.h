@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/status.h"
-#include "sim/config.h"
+#include "config/config.h"
 
 namespace avoidlab {
 

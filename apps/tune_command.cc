@@ -13,9 +13,9 @@
 #include <memory>
 
 #include "apps/commands.h"
-#include "sim/config_io.h"
-#include "sim/progress_line.h"
-#include "sim/stop_signal.h"
+#include "config/config_io.h"
+#include "study/progress_line.h"
+#include "study/stop_signal.h"
 #include "tuning/parameter_space.h"
 #include "tuning/tuning_plan.h"
 #include "tuning/tuning_study.h"

@@ -7,10 +7,10 @@
 #include <array>
 
 #include "benchmarks/benchmark_budget.h"
+#include "config/config.h"
+#include "episode/episode.h"
 #include "guidance/guidance.h"
-#include "sim/config.h"
-#include "sim/episode.h"
-#include "sim/monte_carlo.h"
+#include "study/monte_carlo.h"
 
 namespace avoidlab::bench {
 namespace {

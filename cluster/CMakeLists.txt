@@ -2,5 +2,5 @@
 add_library(avoidlab_cluster mpi_runs.cc)
 add_library(avoidlab::cluster ALIAS avoidlab_cluster)
 target_link_libraries(avoidlab_cluster
-  PUBLIC avoidlab::sim
+  PUBLIC avoidlab::study
   PRIVATE MPI::MPI_CXX fmt::fmt avoidlab_warnings)

@@ -24,9 +24,9 @@
 #include <vector>
 
 #include "common/byte_stream.h"
-#include "sim/config_io.h"
+#include "config/config_io.h"
 #include "record/record_codec.h"
-#include "sim/monte_carlo.h"
+#include "study/monte_carlo.h"
 
 namespace avoidlab {
 namespace {

@@ -1,8 +1,8 @@
 # Method comparison studies (`avoidlab compare`): variants of a base config on
 # common random numbers, paired statistics, the report.
-add_library(avoidlab_comparison paired_statistics.cc compare_plan.cc
+add_library(avoidlab_comparison compare_plan.cc
   compare_study.cc compare_report.cc)
 add_library(avoidlab::comparison ALIAS avoidlab_comparison)
 target_link_libraries(avoidlab_comparison
-  PUBLIC avoidlab::tuning avoidlab::sim nlohmann_json::nlohmann_json
+  PUBLIC avoidlab::study avoidlab::stats nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus Boost::headers fmt::fmt avoidlab_warnings)

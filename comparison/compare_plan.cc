@@ -14,9 +14,8 @@
 #include <sstream>
 #include <utility>
 
-#include "sim/config_io.h"
-#include "sim/memory_estimate.h"
-#include "sim/toml_type_name.h"
+#include "config/config_io.h"
+#include "config/toml_type_name.h"
 
 namespace avoidlab {
 namespace {
@@ -667,13 +666,6 @@ Status LoadComparePlan(const std::string& path,
                                    Quoted(*baseline), list));
   }
   result.baseline_index = static_cast<int>(found - result.variants.begin());
-  // Every variant's results are held until the paired report is written.
-  if (Status s = CheckMemory(result.variants[0].config,
-                             static_cast<int>(result.variants.size()));
-      !s.ok()) {
-    return Status::Error(fmt::format("{}: [[compare.variant]] x {}: {}", path,
-                                     result.variants.size(), s.reason()));
-  }
   plan = std::move(result);
   return Status::Ok();
 }

@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "common/fields.h"
+#include "config/config_io.h"
+#include "metrics/track_metrics_recorder.h"
 #include "record/runs_csv.h"
 #include "record/success_bands.h"
-#include "sim/config_io.h"
-#include "sim/metrics/track_metrics_recorder.h"
-#include "sim/output_files.h"
-#include "sim/study.h"
-#include "tuning/mcnemar.h"
+#include "stats/mcnemar.h"
+#include "study/atomic_files.h"
+#include "study/study.h"
 
 namespace avoidlab {
 namespace {
@@ -488,20 +488,20 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
   return j;
 }
 
-Status WriteComparison(const std::filesystem::path& dir,
-                       const ComparePlan& plan, const CompareOutcome& outcome,
-                       const CompareTables& t) {
-  if (Status s = EnsureDirectory(dir); !s.ok()) return s;
+Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
+                       const CompareOutcome& outcome, const CompareTables& t) {
   const int obstacles = plan.base.scenario.obstacles;
   std::string time_series = SeriesCsvHeader(false);
   std::string tgo_series = SeriesCsvHeader(true);
   for (std::size_t i = 0; i < outcome.variants.size(); ++i) {
     const VariantOutcome& o = outcome.variants[i];
-    const std::filesystem::path vdir = dir / "variants" / o.name;
-    if (Status s = EnsureDirectory(vdir); !s.ok()) return s;
-    const std::string csv = RunsCsv(o.results, {obstacles, true});
-    if (Status s = WriteFileAtomic(vdir / "runs.csv", csv); !s.ok()) return s;
-    if (Status s = WriteFileAtomic(vdir / "timing.csv", TimingCsv(o.results));
+    const std::string variant = "variants/" + o.name + "/";
+    if (Status s = dir.StageRuns(variant + "runs.csv", o.results,
+                                 {obstacles, /*with_metrics=*/true});
+        !s.ok()) {
+      return s;
+    }
+    if (Status s = dir.Stage(variant + "timing.csv", TimingCsv(o.results));
         !s.ok()) {
       return s;
     }
@@ -518,7 +518,7 @@ Status WriteComparison(const std::filesystem::path& dir,
       {"summary.json", CompareSummaryJson(plan, outcome, t).dump(2) + "\n"},
       {"report.md", ReportMarkdown(plan, outcome, t)}};
   for (const auto& [name, content] : files) {
-    if (Status s = WriteFileAtomic(dir / name, content); !s.ok()) return s;
+    if (Status s = dir.Stage(name, content); !s.ok()) return s;
   }
   return Status::Ok();
 }

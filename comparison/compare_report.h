@@ -13,8 +13,9 @@
 
 #include "comparison/compare_plan.h"
 #include "comparison/compare_study.h"
-#include "comparison/paired_statistics.h"
-#include "sim/summary.h"
+#include "stats/paired_statistics.h"
+#include "study/study_directory.h"
+#include "study/summary.h"
 
 namespace avoidlab {
 
@@ -64,9 +65,10 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
                                   const CompareOutcome& outcome,
                                   const CompareTables& tables);
 
-// Writes every file above into `dir` (atomically, file by file).
-Status WriteComparison(const std::filesystem::path& dir,
-                       const ComparePlan& plan, const CompareOutcome& outcome,
+// Stages every file above, and each variant's variants/NAME/runs.csv and
+// timing.csv, in the comparison's directory (committed with its manifest).
+Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
+                       const CompareOutcome& outcome,
                        const CompareTables& tables);
 
 }  // namespace avoidlab

@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <chrono>
 
-#include "comparison/paired_statistics.h"
-#include "sim/monte_carlo.h"
-#include "sim/progress_line.h"
 #include "record/success_bands.h"
+#include "stats/paired_statistics.h"
+#include "study/memory_preflight.h"
+#include "study/monte_carlo.h"
+#include "study/progress_line.h"
 
 namespace avoidlab {
 
@@ -41,6 +42,18 @@ double WidestIntervalOfInterest(const std::vector<VariantOutcome>& variants,
     }
   }
   return widest;
+}
+
+Status PreflightComparison(const ComparePlan& plan, int threads) {
+  const int n = static_cast<int>(plan.variants.size());
+  if (n == 0) return Status::Ok();
+  if (Status s = PreflightMemory(plan.variants[0].config,
+                                 {ResolveThreadCount(threads), n});
+      !s.ok()) {
+    return Status::Error(fmt::format("{}: [[compare.variant]] x {}: {}",
+                                     plan.source, n, s.reason()));
+  }
+  return Status::Ok();
 }
 
 CompareOutcome RunComparison(const ComparePlan& plan,

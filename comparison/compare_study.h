@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "comparison/compare_plan.h"
-#include "sim/episode.h"
-#include "sim/metrics/series_aggregate.h"
-#include "sim/summary.h"
+#include "metrics/series_aggregate.h"
+#include "record/run_record.h"
+#include "study/summary.h"
 
 namespace avoidlab {
 
@@ -45,6 +45,11 @@ struct CompareRunOptions {
   bool quiet = false;
   std::function<bool()> stop_requested;  // read before each run starts
 };
+
+// The runner's memory preflight (study/memory_preflight.h): every
+// variant's results are held until the paired report is written, on
+// `threads` workers (0 = all cores). Bad input when refused.
+Status PreflightComparison(const ComparePlan& plan, int threads);
 
 CompareOutcome RunComparison(const ComparePlan& plan,
                              const CompareRunOptions& options);

@@ -4,7 +4,8 @@
 
 #include <cmath>
 
-#include "sim/summary.h"
+#include "study/memory_preflight.h"
+#include "study/summary.h"
 
 namespace avoidlab {
 namespace {
@@ -64,7 +65,16 @@ Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
                              std::vector<EpisodeResult>* results_out) {
   Evaluation e;
   Config c = base;
-  if (Status s = plan.space.Apply(physical, c); !s.ok()) {
+  const int threads = ResolveThreadCount(runs.threads);
+  Status s = plan.space.Apply(physical, c);
+  // A candidate whose memory would not fit (a smoother window searched
+  // upwards) is invalid like one outside its ranges.
+  if (s.ok()) {
+    Config sized = c;
+    sized.monte_carlo.runs = runs.runs;
+    s = PreflightMemory(sized, {threads});
+  }
+  if (!s.ok()) {
     e.objective = plan.objective.Worst();
     for (const ObjectiveTerm& t : plan.objective.terms()) {
       e.terms.emplace_back(t.name, 1.0);
@@ -74,8 +84,7 @@ Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
   }
   c.monte_carlo.seed = runs.seed;
   c.monte_carlo.runs = runs.runs;
-  std::vector<EpisodeResult> results =
-      RunMonteCarlo(c, ResolveThreadCount(runs.threads), callbacks);
+  std::vector<EpisodeResult> results = RunMonteCarlo(c, threads, callbacks);
   const ObjectiveValue v = plan.objective.Evaluate(results);
   e.objective = v.value;
   e.terms = v.terms;

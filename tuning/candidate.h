@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/config.h"
-#include "sim/episode.h"
-#include "sim/monte_carlo.h"
+#include "config/config.h"
+#include "record/run_record.h"
+#include "study/monte_carlo.h"
 #include "tuning/search.h"
 #include "tuning/tuning_plan.h"
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "common/status.h"
-#include "sim/episode.h"
+#include "episode/episode.h"
 
 namespace avoidlab {
 

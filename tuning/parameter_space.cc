@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-#include "sim/config_access.h"
+#include "config/config_access.h"
 
 namespace avoidlab {
 

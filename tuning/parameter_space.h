@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "common/status.h"
-#include "sim/config.h"
-#include "sim/config_io.h"
+#include "config/config.h"
+#include "config/config_io.h"
 
 namespace avoidlab {
 

@@ -2,8 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "sim/config_io.h"
-#include "sim/memory_estimate.h"
+#include "config/config_io.h"
+#include "study/memory_preflight.h"
+#include "study/monte_carlo.h"
 
 namespace avoidlab {
 
@@ -80,7 +81,10 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
   // The validation re-evaluates the baseline and the best point.
   Config validation = config;
   validation.monte_carlo.runs = t.validation_runs;
-  if (Status s = CheckMemory(validation, 2); !s.ok()) {
+  // The untuned and the tuned validation studies are held at once.
+  if (Status s = PreflightMemory(
+          validation, {ResolveThreadCount(config.monte_carlo.threads), 2});
+      !s.ok()) {
     return Status::Error("tuning.validation_runs: " + s.reason());
   }
   if (t.validation_seed == config.monte_carlo.seed) {

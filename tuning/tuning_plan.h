@@ -6,7 +6,7 @@
 // bad input (exit status 2) and its message names the key.
 
 #include "common/status.h"
-#include "sim/config.h"
+#include "config/config.h"
 #include "tuning/objective.h"
 #include "tuning/parameter_space.h"
 #include "tuning/search.h"

@@ -6,9 +6,9 @@
 
 #include "common/fields.h"
 #include "record/success_bands.h"
-#include "sim/summary.h"
+#include "stats/mcnemar.h"
+#include "study/summary.h"
 #include "tuning/candidate.h"
-#include "tuning/mcnemar.h"
 
 namespace avoidlab {
 namespace {

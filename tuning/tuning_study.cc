@@ -5,11 +5,9 @@
 #include <chrono>
 #include <optional>
 
+#include "config/config_io.h"
 #include "record/runs_csv.h"
-#include "sim/config_io.h"
-#include "sim/monte_carlo.h"
-#include "sim/output_files.h"
-#include "sim/study.h"
+#include "study/monte_carlo.h"
 #include "tuning/candidate.h"
 #include "tuning/tuning_report.h"
 
@@ -68,12 +66,14 @@ std::string FirstDifference(const Config& recorded, const Config& now,
 
 }  // namespace
 
-TuningStudy::TuningStudy(TuneRequest request) : request_(std::move(request)) {}
+TuningStudy::TuningStudy(TuneRequest request)
+    : request_(std::move(request)),
+      dir_(request_.out_dir, OutputKind::kTune),
+      manifest_(request_.plan.config, request_.invocation) {}
 TuningStudy::~TuningStudy() = default;
 
 Status TuningStudy::Prepare(bool& bad_input) {
   bad_input = true;
-  started_utc_ = UtcTimestamp(std::chrono::system_clock::now());
   const std::filesystem::path journal = request_.out_dir / "journal.jsonl";
   std::error_code ec;
   const bool exists = std::filesystem::exists(journal, ec);
@@ -187,13 +187,10 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
       if (!validation_dir.empty() && !results.empty()) {
         // Written before the journal line, so a recorded validation always
         // has its runs.csv.
-        const std::string csv =
-            RunsCsv(results, {base.scenario.obstacles, false});
-        const std::filesystem::path dir = out / "validation" / validation_dir;
-        if (Status s = EnsureDirectory(dir); !s.ok()) {
-          throw std::runtime_error(s.reason());
-        }
-        if (Status s = WriteFileAtomic(dir / "runs.csv", csv); !s.ok()) {
+        if (Status s =
+                dir_.Write("validation/" + validation_dir + "/runs.csv",
+                           RunsCsv(results, {base.scenario.obstacles, false}));
+            !s.ok()) {
           throw std::runtime_error(s.reason());
         }
       }
@@ -323,20 +320,18 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   outcome.replayed = results.search.replayed;
   outcome.report = TuningReportMarkdown(results, out.string());
   nlohmann::json summary = TuningSummaryJson(results);
-  Status s = WriteFileAtomic(out / "report.md", outcome.report);
-  if (s.ok()) s = WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  if (s.ok())
-    s = WriteFileAtomic(out / "tuned.toml", TunedOverlayToml(results));
+  manifest_.extra()["resumed"] = request_.resume;
+  manifest_.extra()["evaluations_replayed"] = results.search.replayed;
+  manifest_.extra()["search_config_toml"] = DumpConfigToml(plan.search_config);
+  // The report, summary, overlay and manifest appear together.
+  Status s = dir_.Stage("report.md", outcome.report);
+  if (s.ok()) s = dir_.Stage("summary.json", summary.dump(2) + "\n");
+  if (s.ok()) s = dir_.Stage("tuned.toml", TunedOverlayToml(results));
   if (s.ok()) {
-    nlohmann::json manifest = MakeManifest(
-        plan.config, request_.invocation, threads, started_utc_,
-        UtcTimestamp(std::chrono::system_clock::now()), results.wall_seconds);
-    manifest["resumed"] = request_.resume;
-    manifest["evaluations_replayed"] = results.search.replayed;
-    manifest["search_config_toml"] = DumpConfigToml(plan.search_config);
-    s = WriteFileAtomic(out / "manifest.json", manifest.dump(2) + "\n");
+    s = dir_.StageManifest(
+        manifest_, results.interrupted ? "interrupted" : "complete", threads);
   }
-  return s;
+  return s.ok() ? dir_.Commit() : s;
 }
 
 }  // namespace avoidlab

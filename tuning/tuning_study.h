@@ -20,6 +20,8 @@
 #include <string>
 
 #include "common/status.h"
+#include "study/manifest.h"
+#include "study/study_directory.h"
 #include "tuning/journal.h"
 #include "tuning/tuning_plan.h"
 
@@ -71,7 +73,8 @@ class TuningStudy {
   TuneRequest request_;
   Journal journal_;
   std::vector<EvaluationRecord> recorded_;
-  std::string started_utc_;
+  StudyDirectory dir_;
+  Manifest manifest_;
 };
 
 }  // namespace avoidlab

@@ -15,10 +15,10 @@
 #include <vector>
 
 #include "cluster/mpi_runs.h"
+#include "episode/estimator_fault_seam.h"
 #include "record/record_codec.h"
 #include "record/runs_csv.h"
-#include "sim/estimator_fault_seam.h"
-#include "sim/monte_carlo.h"
+#include "study/monte_carlo.h"
 
 namespace avoidlab {
 namespace {

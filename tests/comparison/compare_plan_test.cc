@@ -7,8 +7,8 @@
 #include <initializer_list>
 #include <string>
 
+#include "config/config_io.h"
 #include "estimators/registry.h"
-#include "sim/config_io.h"
 
 namespace avoidlab {
 namespace {
@@ -606,8 +606,7 @@ TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
     ComparePlan plan;
     const Status s = LoadComparePlan(entry.path().string(), {}, plan);
     ASSERT_TRUE(s.ok()) << s.reason();
-    EXPECT_EQ(plan.variants.size(), 2 * RegisteredEstimators().size())
-        << name;
+    EXPECT_EQ(plan.variants.size(), 2 * RegisteredEstimators().size()) << name;
     EXPECT_EQ(plan.baseline, "spherical_dgg") << name;
     EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
     EXPECT_EQ(plan.mode == CompareMode::kOpenLoop,

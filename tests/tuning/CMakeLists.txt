@@ -1,6 +1,6 @@
 avoidlab_test(test_tuning
   SOURCES parameter_space_test.cc objective_test.cc search_test.cc
-          mcnemar_test.cc journal_test.cc tuning_plan_test.cc
+          journal_test.cc tuning_plan_test.cc
           candidate_test.cc tuning_study_test.cc
   LIBS avoidlab::tuning)
 target_compile_definitions(test_tuning PRIVATE

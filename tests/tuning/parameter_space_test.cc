@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "sim/config_access.h"
-#include "sim/config_io.h"
+#include "config/config_access.h"
+#include "config/config_io.h"
 #include "tests/tuning/test_support.h"
 
 namespace avoidlab {

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "sim/config_io.h"
+#include "config/config_io.h"
 
 namespace avoidlab {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-#include "sim/config_io.h"
+#include "config/config_io.h"
 #include "tests/tuning/test_support.h"
 
 namespace avoidlab {

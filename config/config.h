@@ -1,0 +1,48 @@
+#pragma once
+
+// The whole resolved configuration of a study: one section per component,
+// each an Options struct with documented defaults. The built-in default is
+// the paper's setup (Table 2 scenario, DGG).
+
+#include "common/fields.h"
+#include "config/metrics_options.h"
+#include "config/sim_options.h"
+#include "config/tuning_options.h"
+#include "estimators/relative_ekf.h"
+#include "estimators/track.h"
+#include "guidance/guidance.h"
+#include "plant/camera.h"
+#include "plant/process_noise.h"
+#include "plant/scenario.h"
+#include "plant/uav.h"
+
+namespace avoidlab {
+
+// Steps of one run (sim.time_limit / sim.dt) and the camera period are
+// counted in int; this bounds both (2e4 s of flight at the 0.02 s step).
+inline constexpr long long kMaxStepsPerRun = 1000000;
+
+struct Config {
+  SimOptions sim;
+  ScenarioOptions scenario;
+  UavOptions uav;
+  CameraOptions camera;               // the world's camera
+  ProcessNoiseOptions process_noise;  // the world's truth process noise
+  EstimatorOptions estimator;         // the filter's own beliefs
+  TrackOptions track;
+  GuidanceOptions guidance;
+  MonteCarloOptions monte_carlo;
+  MetricsOptions metrics;
+  TuningOptions tuning;  // read by `avoidlab tune` only
+
+  void DescribeFields(FieldVisitor& v);
+  // Ranges of every field, then the constraints between fields. Pure: no
+  // I/O, no machine state (what a config needs of the machine, its memory,
+  // is the runner's preflight: study/memory_preflight.h).
+  Status Validate() const;
+
+  // Camera period in simulation steps (camera.rate_hz * sim.dt must divide).
+  int CameraPeriodSteps() const;
+};
+
+}  // namespace avoidlab

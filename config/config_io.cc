@@ -1,0 +1,879 @@
+#include "config/config_io.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <system_error>
+
+#include "config/toml_type_name.h"
+
+namespace avoidlab {
+namespace {
+
+std::string JoinKey(const std::vector<std::string>& path,
+                    std::string_view name) {
+  std::string key;
+  for (const auto& p : path) key += p + ".";
+  return key + std::string(name);
+}
+
+std::string JoinChoices(std::span<const std::string_view> choices) {
+  std::string out;
+  for (auto c : choices) {
+    if (!out.empty()) out += " | ";
+    out += c;
+  }
+  return out;
+}
+
+// Reads the described fields from a TOML table; records every known key so
+// the rest of the table can be checked for unknown keys afterwards.
+class TomlReadVisitor final : public FieldVisitor {
+ public:
+  // `with_lines`: messages are "SOURCE:LINE: ..." (a file) rather than
+  // "SOURCE: ..." (a one-line --set).
+  TomlReadVisitor(const toml::table& root, std::string_view source,
+                  bool with_lines)
+      : current_(&root), source_(source), with_lines_(with_lines) {}
+
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
+    known_.insert(JoinKey(path_, name));
+    const toml::node* node = current_ ? current_->get(name) : nullptr;
+    if (node && !node->is_table()) {
+      Fail(*node, fmt::format("{}: expected a table, got {}",
+                              JoinKey(path_, name), TomlTypeName(*node)));
+      return;
+    }
+    const toml::table* saved = current_;
+    current_ = node ? node->as_table() : nullptr;
+    path_.emplace_back(name);
+    fields(*this);
+    path_.pop_back();
+    current_ = saved;
+  }
+
+  void Real(const RealField& field, double& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    double x;
+    if (auto i = node->as_integer()) {
+      x = static_cast<double>(i->get());
+    } else if (auto f = node->as_floating_point()) {
+      x = f->get();
+    } else {
+      Fail(*node, fmt::format("{}: expected a number, got {}; allowed "
+                              "range {}",
+                              Key(field.name), TomlTypeName(*node),
+                              field.range.ToString()));
+      return;
+    }
+    if (std::isnan(x)) {
+      Fail(*node, fmt::format("{}: value is NaN; allowed range {}",
+                              Key(field.name), field.range.ToString()));
+    } else if (!field.range.Contains(x)) {
+      Fail(*node,
+           fmt::format("{}: value {} is out of range; allowed range {}",
+                       Key(field.name), FormatReal(x), field.range.ToString()));
+    } else {
+      value = x;
+    }
+  }
+
+  void Integer(const IntegerField& field, long long& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto i = node->as_integer();
+    if (!i) {
+      Fail(*node, fmt::format("{}: expected an integer, got {}; allowed range "
+                              "[{}, {}]",
+                              Key(field.name), TomlTypeName(*node), field.lo,
+                              field.hi));
+      return;
+    }
+    const long long x = i->get();
+    if (x < field.lo || x > field.hi) {
+      Fail(*node, fmt::format("{}: value {} is out of range; allowed range "
+                              "[{}, {}]",
+                              Key(field.name), x, field.lo, field.hi));
+      return;
+    }
+    value = x;
+  }
+
+  void Boolean(const BooleanField& field, bool& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto b = node->as_boolean();
+    if (!b) {
+      Fail(*node, fmt::format("{}: expected true or false, got {}",
+                              Key(field.name), TomlTypeName(*node)));
+      return;
+    }
+    value = b->get();
+  }
+
+  void Choice(const ChoiceField& field, int& index) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto s = node->as_string();
+    if (!s) {
+      Fail(*node, fmt::format("{}: expected a string, got {}; allowed: {}",
+                              Key(field.name), TomlTypeName(*node),
+                              JoinChoices(field.choices)));
+      return;
+    }
+    for (std::size_t i = 0; i < field.choices.size(); ++i) {
+      if (field.choices[i] == s->get()) {
+        index = static_cast<int>(i);
+        return;
+      }
+    }
+    Fail(*node,
+         fmt::format("{}: \"{}\" is not allowed; allowed: {}", Key(field.name),
+                     s->get(), JoinChoices(field.choices)));
+  }
+
+  void Text(const TextField& field, std::string& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto s = node->as_string();
+    if (!s) {
+      Fail(*node, fmt::format("{}: expected a string, got {}", Key(field.name),
+                              TomlTypeName(*node)));
+      return;
+    }
+    value = s->get();
+  }
+
+  void TextList(const TextListField& field,
+                std::vector<std::string>& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto array = node->as_array();
+    if (!array) {
+      Fail(*node, fmt::format("{}: expected an array of strings, got {}",
+                              Key(field.name), TomlTypeName(*node)));
+      return;
+    }
+    std::vector<std::string> items;
+    for (const toml::node& item : *array) {
+      auto s = item.as_string();
+      if (!s) {
+        Fail(item, fmt::format("{}: expected an array of strings, got an "
+                               "element that is {}",
+                               Key(field.name), TomlTypeName(item)));
+        return;
+      }
+      items.push_back(s->get());
+    }
+    value = std::move(items);
+  }
+
+  // [<section>.bounds] <key.path> = { lo = .., hi = .., scale = ".." }: the
+  // nested tables down to a record of lo / hi / scale name the key path.
+  void BoundsTable(const BoundsTableField& field,
+                   BoundsOverrides& value) override {
+    const toml::node* node = Find(field.name);
+    opaque_.insert(Key(field.name));
+    if (!node) return;
+    if (!node->is_table()) {
+      Fail(*node, fmt::format("{}: expected a table of key paths, got {}",
+                              Key(field.name), TomlTypeName(*node)));
+      return;
+    }
+    BoundsOverrides merged = value;
+    ReadBounds(*node->as_table(), Key(field.name), "", merged);
+    if (error_.ok()) value = std::move(merged);
+  }
+
+  // After the walk: the first key of the document that no field claims.
+  void CheckUnknownKeys(const toml::table& table, const std::string& prefix) {
+    for (auto&& [k, node] : table) {
+      if (!error_.ok()) return;
+      const std::string key = prefix + std::string(k.str());
+      if (!known_.contains(key)) {
+        Fail(node, fmt::format("unknown key '{}'", key));
+        return;
+      }
+      if (opaque_.contains(key)) continue;
+      if (auto sub = node.as_table()) CheckUnknownKeys(*sub, key + ".");
+    }
+  }
+
+  const Status& error() const { return error_; }
+
+ private:
+  const toml::node* Find(std::string_view name) {
+    known_.insert(Key(name));
+    if (!error_.ok() || !current_) return nullptr;
+    return current_->get(name);
+  }
+  std::string Key(std::string_view name) const { return JoinKey(path_, name); }
+  void Fail(const toml::node& node, std::string message) {
+    if (!error_.ok()) return;
+    const auto line = node.source().begin.line;
+    error_ =
+        Status::Error(with_lines_ && line > 0
+                          ? fmt::format("{}:{}: {}", source_, line, message)
+                          : fmt::format("{}: {}", source_, message));
+  }
+
+  void ReadBounds(const toml::table& table, const std::string& field_key,
+                  const std::string& prefix, BoundsOverrides& out) {
+    static constexpr std::array<std::string_view, 3> kRecordKeys = {"lo", "hi",
+                                                                    "scale"};
+    const bool record =
+        table.contains("lo") || table.contains("hi") || table.contains("scale");
+    if (!record) {
+      if (table.empty() && !prefix.empty()) {
+        Fail(table, fmt::format("{}.{}: empty table; expected lo, hi or scale",
+                                field_key, prefix));
+      }
+      for (auto&& [k, node] : table) {
+        if (!error_.ok()) return;
+        const std::string key = prefix.empty()
+                                    ? std::string(k.str())
+                                    : prefix + "." + std::string(k.str());
+        if (!node.is_table()) {
+          Fail(node, fmt::format("{}.{}: expected lo, hi or scale (or the "
+                                 "table of a longer key path), got {}",
+                                 field_key, key, TomlTypeName(node)));
+          return;
+        }
+        ReadBounds(*node.as_table(), field_key, key, out);
+      }
+      return;
+    }
+    BoundsOverride& entry = out[prefix];
+    for (auto&& [k, node] : table) {
+      if (!error_.ok()) return;
+      const std::string at =
+          fmt::format("{}.{}.{}", field_key, prefix, k.str());
+      if (std::find(kRecordKeys.begin(), kRecordKeys.end(), k.str()) ==
+          kRecordKeys.end()) {
+        Fail(node,
+             fmt::format("unknown key '{}' (expected lo, hi, scale)", at));
+        return;
+      }
+      if (k.str() == "scale") {
+        auto s = node.as_string();
+        const std::string text = s ? s->get() : std::string();
+        if (text == "linear") {
+          entry.scale = SearchScale::kLinear;
+        } else if (text == "log") {
+          entry.scale = SearchScale::kLog;
+        } else {
+          Fail(node, fmt::format("{}: expected \"linear\" or \"log\"", at));
+        }
+        continue;
+      }
+      double x;
+      if (auto i = node.as_integer()) {
+        x = static_cast<double>(i->get());
+      } else if (auto f = node.as_floating_point()) {
+        x = f->get();
+      } else {
+        Fail(node, fmt::format("{}: expected a number, got {}", at,
+                               TomlTypeName(node)));
+        return;
+      }
+      if (std::isnan(x)) {
+        Fail(node, fmt::format("{}: value is NaN", at));
+        return;
+      }
+      (k.str() == "lo" ? entry.lo : entry.hi) = x;
+    }
+  }
+
+  const toml::table* current_;
+  std::string source_;
+  bool with_lines_;
+  std::vector<std::string> path_;
+  std::set<std::string> known_;
+  std::set<std::string> opaque_;  // keys whose sub-tables are data
+  Status error_;
+};
+
+Status ApplyTable(const toml::table& table, std::string_view source,
+                  bool with_lines, Config& config) {
+  Config candidate = config;
+  TomlReadVisitor reader(table, source, with_lines);
+  candidate.DescribeFields(reader);
+  reader.CheckUnknownKeys(table, "");
+  if (!reader.error().ok()) return reader.error();
+  config = candidate;
+  return Status::Ok();
+}
+
+// A basic TOML string: quotes, backslashes and control characters escaped
+// (a value may hold a newline, which a basic string may not).
+std::string TomlString(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\u{:04X}", u);
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// FormatReal, except that a negative zero is "-0.0": TOML reads "-0" as
+// the integer 0, which would lose the sign. Every other text FormatReal
+// gives reads back as the same double: the shortest round-trip digits, or
+// an integer below 1e16, which converts exactly.
+std::string TomlReal(double value) {
+  if (value == 0.0 && std::signbit(value)) return "-0.0";
+  return FormatReal(value);
+}
+
+std::string TomlStringList(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i ? ", " : "") + TomlString(items[i]);
+  }
+  return out + "]";
+}
+
+std::string TomlBounds(const BoundsOverrides& bounds) {
+  std::string out = "{";
+  bool first_key = true;
+  for (const auto& [key, b] : bounds) {
+    std::string inner;
+    auto add = [&inner](const std::string& item) {
+      inner += (inner.empty() ? " " : ", ") + item;
+    };
+    if (b.lo) add("lo = " + TomlReal(*b.lo));
+    if (b.hi) add("hi = " + TomlReal(*b.hi));
+    if (b.scale) {
+      add("scale = " +
+          TomlString(kSearchScaleNames[static_cast<int>(*b.scale)]));
+    }
+    out += fmt::format("{} {} = {{{} }}", first_key ? "" : ",", key, inner);
+    first_key = false;
+  }
+  return out + (bounds.empty() ? "}" : " }");
+}
+
+// Walks the fields and calls `emit` with the key, its TOML value text and
+// the field's metadata, including whether a tunable applies to this config
+// (every enclosing section's condition and the field's own hold).
+class FlatVisitor final : public FieldVisitor {
+ public:
+  using Emit = std::function<void(const ConfigKey&)>;
+  using OnSection =
+      std::function<void(const std::string& key, std::string_view doc)>;
+  FlatVisitor(Emit emit, OnSection on_section)
+      : emit_(std::move(emit)), on_section_(std::move(on_section)) {}
+
+  void Section(std::string_view name, std::string_view doc,
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen& when) override {
+    if (on_section_) on_section_(JoinKey(path_, name), doc);
+    path_.emplace_back(name);
+    conditions_.push_back(&when);
+    fields(*this);
+    conditions_.pop_back();
+    path_.pop_back();
+  }
+  void Real(const RealField& f, double& value) override {
+    ConfigKey k{JoinKey(path_, f.name),
+                "real",
+                TomlReal(value),
+                f.range.ToString(),
+                std::string(f.unit),
+                std::string(f.doc),
+                f.range};
+    AddTunable(k, f.tunable, f.when);
+    emit_(k);
+  }
+  void Integer(const IntegerField& f, long long& value) override {
+    ConfigKey k{JoinKey(path_, f.name),
+                "integer",
+                std::to_string(value),
+                fmt::format("[{}, {}]", f.lo, f.hi),
+                "",
+                std::string(f.doc),
+                Closed(static_cast<double>(f.lo), static_cast<double>(f.hi))};
+    AddTunable(k, f.tunable, f.when);
+    emit_(k);
+  }
+  void Boolean(const BooleanField& f, bool& value) override {
+    emit_({JoinKey(path_, f.name), "boolean", value ? "true" : "false",
+           "true | false", "", std::string(f.doc)});
+  }
+  void Choice(const ChoiceField& f, int& index) override {
+    emit_({JoinKey(path_, f.name), "choice",
+           TomlString(f.choices[static_cast<std::size_t>(index)]),
+           JoinChoices(f.choices), "", std::string(f.doc)});
+  }
+  void Text(const TextField& f, std::string& value) override {
+    emit_({JoinKey(path_, f.name), "text", TomlString(value), "string", "",
+           std::string(f.doc)});
+  }
+  void TextList(const TextListField& f,
+                std::vector<std::string>& value) override {
+    emit_({JoinKey(path_, f.name), "text list", TomlStringList(value),
+           "array of strings", "", std::string(f.doc)});
+  }
+  void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {
+    emit_({JoinKey(path_, f.name), "bounds table", TomlBounds(value),
+           "key.path = { lo, hi, scale }", "", std::string(f.doc)});
+  }
+
+ private:
+  void AddTunable(ConfigKey& k, const std::optional<Tunable>& tunable,
+                  const AppliesWhen& when) {
+    if (!tunable) return;
+    k.tunable = tunable;
+    std::vector<const AppliesWhen*> all = conditions_;
+    all.push_back(&when);
+    for (const AppliesWhen* c : all) {
+      if (!c->Holds()) k.applies = false;
+      if (c->description.empty()) continue;
+      if (!k.condition.empty()) k.condition += " and ";
+      k.condition += c->description;
+    }
+  }
+
+  Emit emit_;
+  OnSection on_section_;
+  std::vector<std::string> path_;
+  std::vector<const AppliesWhen*> conditions_;
+};
+
+// Builds the config as a JSON object from the typed values (no text round
+// trip, so every value validation accepted is written as it is).
+class JsonVisitor final : public FieldVisitor {
+ public:
+  explicit JsonVisitor(nlohmann::json& root) { nodes_.push_back(&root); }
+
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
+    nlohmann::json& sub = Leaf(name);
+    sub = nlohmann::json::object();
+    nodes_.push_back(&sub);
+    fields(*this);
+    nodes_.pop_back();
+  }
+  void Real(const RealField& f, double& value) override {
+    Leaf(f.name) = value;
+  }
+  void Integer(const IntegerField& f, long long& value) override {
+    Leaf(f.name) = value;
+  }
+  void Boolean(const BooleanField& f, bool& value) override {
+    Leaf(f.name) = value;
+  }
+  void Choice(const ChoiceField& f, int& index) override {
+    Leaf(f.name) = std::string(f.choices[static_cast<std::size_t>(index)]);
+  }
+  void Text(const TextField& f, std::string& value) override {
+    Leaf(f.name) = value;
+  }
+  void TextList(const TextListField& f,
+                std::vector<std::string>& value) override {
+    Leaf(f.name) = value;
+  }
+  void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {
+    nlohmann::json table = nlohmann::json::object();
+    for (const auto& [key, b] : value) {
+      nlohmann::json entry = nlohmann::json::object();
+      if (b.lo) entry["lo"] = *b.lo;
+      if (b.hi) entry["hi"] = *b.hi;
+      if (b.scale) {
+        entry["scale"] =
+            std::string(kSearchScaleNames[static_cast<int>(*b.scale)]);
+      }
+      table[key] = entry;
+    }
+    Leaf(f.name) = table;
+  }
+
+ private:
+  nlohmann::json& Leaf(std::string_view name) {
+    return (*nodes_.back())[std::string(name)];
+  }
+  std::vector<nlohmann::json*> nodes_;
+};
+
+// " *(tunable: log [1e-08, 0.1], when a track uses spherical_ekf)*".
+std::string TunableNote(const ConfigKey& k) {
+  if (!k.tunable) return "";
+  const Tunable& t = *k.tunable;
+  return fmt::format(" *(tunable{}: {}{})*",
+                     t.in_default_space ? "" : " on request",
+                     SearchBoundsText(t.lo, t.hi, t.scale, k.type == "integer"),
+                     k.condition.empty() ? "" : ", when " + k.condition);
+}
+
+std::string LeafName(const std::string& key) {
+  return key.substr(key.rfind('.') + 1);
+}
+
+// Index of the last byte of the string that opens at text[i] (a basic or
+// literal string, single- or multi-line); counts the newlines inside. An
+// unterminated single-line string ends before its newline (the parser
+// reports it), an unterminated multi-line one at the end of the text.
+std::size_t SkipString(std::string_view text, std::size_t i,
+                       std::size_t& line) {
+  const char quote = text[i];
+  const bool basic = quote == '"';
+  const bool multi =
+      i + 2 < text.size() && text[i + 1] == quote && text[i + 2] == quote;
+  std::size_t j = i + (multi ? 3 : 1);
+  while (j < text.size()) {
+    const char c = text[j];
+    if (c == '\n') {
+      if (!multi) return j - 1;
+      ++line;
+    } else if (basic && c == '\\' && j + 1 < text.size()) {
+      if (text[j + 1] == '\n') {  // a line-ending backslash
+        if (!multi) return j;
+        ++line;
+      }
+      ++j;  // the escaped byte
+    } else if (c == quote) {
+      if (!multi) return j;
+      std::size_t run = 1;
+      while (j + run < text.size() && text[j + run] == quote) ++run;
+      // Up to two quotes before the closing three belong to the content.
+      if (run >= 3) return j + std::min<std::size_t>(run, 5) - 1;
+      j += run - 1;
+    }
+    ++j;
+  }
+  return text.size() - 1;
+}
+
+struct LimitViolation {
+  std::size_t line;
+  std::string message;
+};
+
+// The scan behind CheckTomlLimits. It follows only what decides where keys
+// are: strings and comments are skipped; a key is read at the start of a
+// top-level line, after a table header's '[' and after '{' or ',' in an
+// inline table, and ends at '='. Any '[' or '{' counts toward the nesting,
+// valid TOML or not, so whatever the parser builds is within the limits.
+std::optional<LimitViolation> ScanTomlLimits(std::string_view text) {
+  std::size_t line = 1;
+  // '[' an array, '{' an inline table, 'h' the bracket of a table header.
+  std::vector<char> open;
+  bool in_key = true;
+  int parts = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    switch (c) {
+      case '\n':
+        ++line;
+        while (!open.empty() && open.back() == 'h') open.pop_back();
+        if (open.empty()) {
+          in_key = true;
+          parts = 1;
+        }
+        break;
+      case '#':
+        while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+        break;
+      case '"':
+      case '\'':
+        i = SkipString(text, i, line);
+        break;
+      case '[':
+      case '{': {
+        const bool header =
+            c == '[' && in_key && (open.empty() || open.back() == 'h');
+        open.push_back(header ? 'h' : c);
+        if (open.size() > static_cast<std::size_t>(kMaxTomlNesting)) {
+          return LimitViolation{
+              line, fmt::format("arrays and inline tables nested more than "
+                                "{} deep (the limit is {})",
+                                kMaxTomlNesting, kMaxTomlNesting)};
+        }
+        in_key = c == '{' || header;
+        parts = 1;
+        break;
+      }
+      case ']':
+      case '}':
+        if (!open.empty()) open.pop_back();
+        in_key = false;
+        break;
+      case ',':
+        if (!open.empty() && open.back() == '{') {
+          in_key = true;
+          parts = 1;
+        }
+        break;
+      case '.':
+        if (in_key && ++parts > kMaxTomlKeyParts) {
+          return LimitViolation{
+              line, fmt::format("a dotted key or table header with more "
+                                "than {} parts (the limit is {})",
+                                kMaxTomlKeyParts, kMaxTomlKeyParts)};
+        }
+        break;
+      case '=':
+        in_key = false;
+        break;
+      default:
+        break;
+    }
+  }
+  return std::nullopt;
+}
+
+// "a directory", "a FIFO", ...: what a path that is not a regular file is.
+std::string_view FileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a file";
+}
+
+std::string ErrnoText(int error) {
+  return std::error_code(error, std::generic_category()).message();
+}
+
+Status NotRegular(const std::string& path, mode_t mode) {
+  return Status::Error(
+      fmt::format("{}: not a regular file ({})", path, FileKind(mode)));
+}
+
+Status TooLarge(const std::string& path, std::string_view size) {
+  return Status::Error(
+      fmt::format("{}: {} bytes; a config file may have at most {} bytes "
+                  "(4 MiB)",
+                  path, size, kMaxConfigFileBytes));
+}
+static_assert(kMaxConfigFileBytes == 4 * 1024 * 1024, "the message says 4 MiB");
+
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd) : fd_(fd) {}
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  ~FileDescriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
+
+// "--set KEY=VALUE", cut when it is too long to repeat in every message.
+std::string SettingSource(std::string_view assignment) {
+  constexpr std::size_t kMax = 160;
+  constexpr std::size_t kCut = 120;
+  if (assignment.size() <= kMax) return fmt::format("--set {}", assignment);
+  std::size_t cut = kCut;
+  while (cut > 0 &&
+         (static_cast<unsigned char>(assignment[cut]) & 0xC0) == 0x80) {
+    --cut;
+  }
+  return fmt::format("--set {}... ({} bytes)", assignment.substr(0, cut),
+                     assignment.size());
+}
+
+}  // namespace
+
+Status CheckTomlLimits(std::string_view text, std::string_view source) {
+  if (const auto v = ScanTomlLimits(text)) {
+    return Status::Error(fmt::format("{}:{}: {}", source, v->line, v->message));
+  }
+  return Status::Ok();
+}
+
+Status ApplyTomlText(std::string_view text, std::string_view source,
+                     Config& config) {
+  if (Status s = CheckTomlLimits(text, source); !s.ok()) return s;
+  toml::table table;
+  try {
+    table = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    return Status::Error(fmt::format("{}:{}: TOML syntax error: {}", source,
+                                     e.source().begin.line, e.description()));
+  }
+  return ApplyTable(table, source, /*with_lines=*/true, config);
+}
+
+Status ReadConfigFile(const std::string& path, std::string& text) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    return Status::Error(fmt::format("{}: cannot open config file ({})", path,
+                                     ErrnoText(errno)));
+  }
+  if (!S_ISREG(info.st_mode)) return NotRegular(path, info.st_mode);
+  if (static_cast<unsigned long long>(info.st_size) > kMaxConfigFileBytes) {
+    return TooLarge(path, std::to_string(info.st_size));
+  }
+  // O_NONBLOCK: should the path have become a FIFO since the stat, opening
+  // it does not wait for a writer, and the fstat below refuses it.
+  FileDescriptor fd(
+      ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK));
+  if (fd.get() < 0) {
+    return Status::Error(fmt::format("{}: cannot open config file ({})", path,
+                                     ErrnoText(errno)));
+  }
+  if (::fstat(fd.get(), &info) != 0) {
+    return Status::Error(fmt::format("{}: cannot read config file ({})", path,
+                                     ErrnoText(errno)));
+  }
+  if (!S_ISREG(info.st_mode)) return NotRegular(path, info.st_mode);
+  // At most one byte past the limit: a file that grew is still refused.
+  std::string buffer;
+  constexpr std::size_t kChunk = 64 * 1024;
+  while (buffer.size() <= kMaxConfigFileBytes) {
+    const std::size_t old_size = buffer.size();
+    const std::size_t want =
+        std::min(kChunk, kMaxConfigFileBytes + 1 - old_size);
+    buffer.resize(old_size + want);
+    const ssize_t got = ::read(fd.get(), buffer.data() + old_size, want);
+    if (got < 0) {
+      buffer.resize(old_size);
+      if (errno == EINTR) continue;
+      return Status::Error(fmt::format("{}: cannot read config file ({})", path,
+                                       ErrnoText(errno)));
+    }
+    buffer.resize(old_size + static_cast<std::size_t>(got));
+    if (got == 0) break;
+  }
+  if (buffer.size() > kMaxConfigFileBytes) {
+    return TooLarge(path, fmt::format("more than {}", kMaxConfigFileBytes));
+  }
+  text = std::move(buffer);
+  return Status::Ok();
+}
+
+Status CheckConfigFile(const std::string& path) {
+  std::string text;
+  if (Status s = ReadConfigFile(path, text); !s.ok()) return s;
+  return CheckTomlLimits(text, path);
+}
+
+Status ApplyTomlFile(const std::string& path, Config& config) {
+  std::string text;
+  if (Status s = ReadConfigFile(path, text); !s.ok()) return s;
+  return ApplyTomlText(text, path, config);
+}
+
+Status ApplySetting(std::string_view assignment, Config& config) {
+  const auto eq = assignment.find('=');
+  const std::string source = SettingSource(assignment);
+  if (eq == std::string_view::npos || eq == 0) {
+    return Status::Error(fmt::format("{}: expected key.path=value", source));
+  }
+  const std::string key(assignment.substr(0, eq));
+  const std::string value(assignment.substr(eq + 1));
+  for (char c : key) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+          c == '.')) {
+      return Status::Error(fmt::format(
+          "{}: invalid key{}", source,
+          key.size() <= 160 ? fmt::format(" '{}'", key) : std::string()));
+    }
+  }
+  if (std::count(key.begin(), key.end(), '.') >= kMaxTomlKeyParts) {
+    return Status::Error(
+        fmt::format("{}: a key with more than {} parts (the limit is {})",
+                    source, kMaxTomlKeyParts, kMaxTomlKeyParts));
+  }
+  const std::string text = key + " = " + value;
+  if (const auto v = ScanTomlLimits(text)) {
+    return Status::Error(fmt::format("{}: {}", source, v->message));
+  }
+  toml::table table;
+  try {
+    table = toml::parse(text, source);
+  } catch (const toml::parse_error&) {
+    // A bare word is taken as a string: --set guidance.law=ngg.
+    try {
+      table = toml::parse(key + " = " + TomlString(value), source);
+    } catch (const toml::parse_error& e) {
+      return Status::Error(
+          fmt::format("{}: cannot parse value: {}", source, e.description()));
+    }
+  }
+  return ApplyTable(table, source, /*with_lines=*/false, config);
+}
+
+std::string DumpConfigToml(const Config& config) {
+  Config copy = config;
+  std::string out =
+      "# avoidlab configuration (every key; feed back with --config)\n";
+  std::string section;
+  FlatVisitor visitor(
+      [&](const ConfigKey& k) {
+        std::string note =
+            k.unit.empty() ? k.allowed : k.allowed + ", " + k.unit;
+        out += fmt::format("# {} ({})\n{} = {}\n", k.doc, note, LeafName(k.key),
+                           k.default_value);
+      },
+      [&](const std::string& key, std::string_view doc) {
+        out += fmt::format("\n[{}]\n# {}\n", key, doc);
+      });
+  copy.DescribeFields(visitor);
+  return out;
+}
+
+nlohmann::json ConfigToJson(const Config& config) {
+  Config copy = config;
+  nlohmann::json root = nlohmann::json::object();
+  JsonVisitor visitor(root);
+  copy.DescribeFields(visitor);
+  return root;
+}
+
+std::vector<ConfigKey> ListConfigKeys(const Config& config) {
+  Config copy = config;
+  std::vector<ConfigKey> keys;
+  FlatVisitor visitor([&](const ConfigKey& k) { keys.push_back(k); }, nullptr);
+  copy.DescribeFields(visitor);
+  return keys;
+}
+
+std::string ConfigKeysMarkdown(const Config& config) {
+  std::string out =
+      "| key | default | allowed | unit | meaning |\n"
+      "| --- | --- | --- | --- | --- |\n";
+  for (const ConfigKey& k : ListConfigKeys(config)) {
+    std::string allowed = k.allowed;
+    for (auto pos = allowed.find(" | "); pos != std::string::npos;
+         pos = allowed.find(" | ")) {
+      allowed.replace(pos, 3, ", ");
+    }
+    std::string doc;  // a '|' would end the Markdown cell
+    for (char c : k.doc)
+      doc += c == '|' ? std::string("\\|") : std::string(1, c);
+    out += fmt::format("| `{}` | `{}` | {} | {} | {}{} |\n", k.key,
+                       k.default_value, allowed, k.unit, doc, TunableNote(k));
+  }
+  return out;
+}
+
+}  // namespace avoidlab

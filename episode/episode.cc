@@ -1,0 +1,172 @@
+#include "episode/episode.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "episode/encounter_outcome.h"
+#include "episode/flight.h"
+#include "episode/simulated_camera.h"
+#include "episode/track_bank.h"
+#include "plant/random_streams.h"
+
+namespace avoidlab {
+namespace {
+
+// What guidance steers on at this step: the smoothed track estimates, or
+// the truth (sim.belief = truth, truth_with_tracks). Returns the number of
+// obstacle beliefs filled in and sets `destination`; false when guidance
+// has nothing to steer on yet (the destination is not tracked).
+bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
+                     BeliefSource source, std::vector<ObstacleBelief>& beliefs,
+                     int& count, Eigen::Vector3d& destination) {
+  const bool truth = source != BeliefSource::kEstimated;
+  count = 0;
+  for (int i = 0; i < static_cast<int>(scenario.obstacles.size()); ++i) {
+    if (!truth && !bank.track(i).initialized()) continue;
+    ObstacleBelief& b = beliefs[static_cast<std::size_t>(count++)];
+    b.position =
+        truth ? scenario.obstacles[i].position : bank.track(i).Smoothed();
+    b.safety_radius = scenario.obstacles[i].safety_radius;
+  }
+  const int d = scenario.destination_index();
+  destination = truth ? scenario.destination : bank.track(d).Smoothed();
+  return truth || bank.track(d).initialized();
+}
+
+// Guidance and the plant: the collision-cone guidance after the pre-run
+// (Steps 7.3-7.6, straight flight before), the UAV kinematics with the
+// truth process noise (Step 7.7), arrival and the end tests.
+class ClosedLoopPilot final : public Pilot {
+ public:
+  ClosedLoopPilot(const Config& config, const Scenario& scenario,
+                  const RandomStreams& streams)
+      : config_(config),
+        scenario_(scenario),
+        streams_(streams),
+        guidance_(config.guidance),
+        beliefs_(scenario.obstacles.size()),
+        max_steps_(std::llround(config.sim.time_limit / config.sim.dt)),
+        process_sigma_(config.process_noise.StepSigma(config.sim.dt)) {
+    guidance_.Reset(scenario.destination_index());
+  }
+
+  // Arrival: estimation and guidance are over; coast until passing.
+  void BeginStep(long long, double t, UavState& uav, TrackBank& bank,
+                 EpisodeResult& result) override {
+    if (!arrived_ && (scenario_.destination - uav.position).norm() <
+                         config_.sim.arrival_radius) {
+      arrived_ = true;
+      bank.Stop();
+      result.arrival_time = t;
+    }
+  }
+
+  Eigen::Vector3d Command(long long, bool closed_loop, const UavState& uav,
+                          const TrackBank& bank, EpisodeStep& step,
+                          EpisodeResult& result) override {
+    Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+    decision_ = GuidanceDecision{};
+    Eigen::Vector3d destination_belief = scenario_.destination;
+    const bool guided = closed_loop && !arrived_;
+    if (guided) {
+      int count = 0;
+      if (GuidanceBeliefs(scenario_, bank, config_.sim.belief, beliefs_, count,
+                          destination_belief)) {
+        decision_ = guidance_.Step(
+            uav, std::span<const ObstacleBelief>(beliefs_.data(), count),
+            destination_belief);
+        acceleration = LimitAcceleration(decision_.acceleration,
+                                         config_.uav.acceleration_limit);
+        if (decision_.saturated) ++result.saturated_steps;
+      }
+    }
+    step.obstacle_beliefs = &beliefs_;
+    step.destination_belief = destination_belief;
+    step.decision = guided ? &decision_ : nullptr;
+    return acceleration;
+  }
+
+  // Termination: the destination is passed (closing speed <= 0), or the
+  // time limit.
+  bool Done(long long k, bool closed_loop, const UavState& uav,
+            EpisodeResult& result) override {
+    if (closed_loop &&
+        (scenario_.destination - uav.position).dot(uav.velocity) <= 0.0) {
+      return true;
+    }
+    if (k >= max_steps_) {
+      result.status = RunStatus::kTimeout;
+      result.reason = fmt::format("destination not passed after {}s",
+                                  config_.sim.time_limit);
+      return true;
+    }
+    return false;
+  }
+
+  Status Next(long long k, double t, const UavState& uav,
+              const Eigen::Vector3d& acceleration, UavState& next) override {
+    next = PropagateUav(uav, acceleration, config_.sim.dt);
+    next.position += process_sigma_.cwiseProduct(
+        streams_.Normal3(Stream::kProcessNoise, 0, k));
+    // Extreme but legal speeds or gains can overflow the kinematics.
+    if (!next.position.allFinite() || !next.velocity.allFinite()) {
+      return Status::Error(
+          FailureCode::kNonFinite,
+          fmt::format("UAV state not finite at t={:.2f}s (speed or "
+                      "acceleration overflow)",
+                      t));
+    }
+    return Status::Ok();
+  }
+
+ private:
+  const Config& config_;
+  const Scenario& scenario_;
+  const RandomStreams& streams_;
+  Guidance guidance_;
+  std::vector<ObstacleBelief> beliefs_;
+  GuidanceDecision decision_;
+  long long max_steps_;
+  Eigen::Vector3d process_sigma_;
+  bool arrived_ = false;
+};
+
+}  // namespace
+
+EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
+                         std::uint64_t run, EpisodeObserver* observer) {
+  const RandomStreams streams(seed, run);
+  const Scenario scenario = DrawScenario(config.scenario, streams);
+  const SimulatedCamera camera(scenario, config.camera, streams,
+                               config.CameraPeriodSteps());
+  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), run);
+  // With the truth belief source guidance is tested alone: no tracks run.
+  if (config.sim.belief == BeliefSource::kTruth) bank.Stop();
+
+  EpisodeResult result;
+  result.run = run;
+  StartOutcome(scenario, scenario.uav, result);
+  if (observer) observer->OnStart(scenario);
+  const UavState& uav = scenario.uav;
+  for (int j = 0; j < scenario.object_count(); ++j) {
+    if (!scenario.ObjectPosition(j).allFinite() || !uav.position.allFinite() ||
+        !uav.velocity.allFinite()) {
+      MarkFailed(result,
+                 Status::Error(FailureCode::kNonFinite,
+                               "the drawn scenario is not finite (extreme "
+                               "scenario ranges)"));
+      result.final_time = 0.0;
+      if (observer) observer->OnEnd(result);
+      return result;
+    }
+  }
+  ClosedLoopPilot pilot(config, scenario, streams);
+  FlySteps(config, scenario, 0, scenario.uav, camera, pilot, bank, observer,
+           result);
+  return result;
+}
+
+}  // namespace avoidlab

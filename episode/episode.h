@@ -1,0 +1,21 @@
+#pragma once
+
+// One closed-loop episode (docs/design.md, data flow): scenario -> plant ->
+// camera -> one track per object -> guidance -> plant. Only this layer and
+// the metrics see the truth; metrics compare it with the estimates.
+
+#include <cstdint>
+
+#include "config/config.h"
+#include "episode/episode_step.h"
+#include "record/run_record.h"
+
+namespace avoidlab {
+
+// Runs episode `run` of the study with seed `seed`. Never throws for a
+// numerical failure: that comes back as RunStatus::kFailed with a reason.
+EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
+                         std::uint64_t run,
+                         EpisodeObserver* observer = nullptr);
+
+}  // namespace avoidlab

@@ -1,0 +1,52 @@
+#pragma once
+
+// The step view of an episode: what an observer (the trace, the track
+// metrics, a bearing-log recorder) sees at every step of a closed-loop
+// episode or a replay, and the observer interface. The metrics depend on
+// this view, not on the driver.
+
+#include <Eigen/Core>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "episode/measurement_source.h"
+#include "estimators/track.h"
+#include "guidance/guidance.h"
+#include "plant/scenario.h"
+#include "record/run_record.h"
+
+namespace avoidlab {
+
+// Receives every step of an episode (for `avoidlab run` traces).
+struct EpisodeStep {
+  double t = 0.0;
+  bool closed_loop = false;
+  const Scenario* scenario = nullptr;
+  const UavState* uav = nullptr;
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  const std::vector<Track>* tracks = nullptr;
+  // Per track: whether its estimator took a bearing at this step, and
+  // whether it froze after a failure (sim.on_track_failure = freeze_track).
+  std::span<const char> updated;
+  std::span<const char> frozen;
+  // This step's bearings, one slot per object (empty span: no measurement
+  // instant, or tracking has stopped).
+  std::span<const std::optional<Sighting>> sightings;
+  bool tracking = false;  // the tracks still run (not arrived, not truth)
+  const std::vector<ObstacleBelief>* obstacle_beliefs = nullptr;
+  Eigen::Vector3d destination_belief = Eigen::Vector3d::Zero();
+  const GuidanceDecision* decision = nullptr;  // null during the pre-run
+};
+
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  // Before the first step (also when the run fails before it).
+  virtual void OnStart(const Scenario& /*scenario*/) {}
+  virtual void OnStep(const EpisodeStep& step) = 0;
+  // After the last step, with the run's result.
+  virtual void OnEnd(const EpisodeResult& /*result*/) {}
+};
+
+}  // namespace avoidlab

@@ -1,0 +1,93 @@
+#include "episode/flight.h"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "episode/encounter_outcome.h"
+
+namespace avoidlab {
+
+void FlySteps(const Config& config, const Scenario& scenario,
+              long long first_step, UavState uav,
+              const MeasurementSource& source, Pilot& pilot, TrackBank& bank,
+              EpisodeObserver* observer, EpisodeResult& result) {
+  const double dt = config.sim.dt;
+  const long long prerun_steps =
+      std::llround(config.track.prerun_duration / dt);
+  const int objects = scenario.object_count();
+  std::vector<std::optional<Sighting>> sightings(objects);
+  // With metrics on, the estimators' share of the run is timed (timing.csv).
+  using Clock = std::chrono::steady_clock;
+  const bool timed = config.metrics.enabled;
+  auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  long long k = first_step;
+  for (;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    pilot.BeginStep(k, t, uav, bank, result);
+    // Measurements at this grid time, then the tracks' step (Steps 4-7.2).
+    const bool tracking = !bank.stopped();
+    const bool measured = tracking && source.Measure(k, uav, sightings);
+    const auto step_start = timed ? Clock::now() : Clock::time_point{};
+    const Status stepped =
+        bank.Step(k, uav,
+                  measured ? std::span<const std::optional<Sighting>>(sightings)
+                           : std::span<const std::optional<Sighting>>());
+    if (timed && tracking) {
+      result.estimator_seconds += seconds_since(step_start);
+      for (int j = 0; j < objects; ++j) {
+        result.track_steps += bank.track(j).initialized() && !bank.frozen(j);
+      }
+    }
+    // Before a failure check: a later object failing at the pre-run's
+    // end leaves the earlier ones' re-initialisation errors recorded.
+    RecordPrerunRangeErrors(scenario, bank, uav, result);
+    if (!stepped.ok()) {
+      MarkFailed(result, stepped);
+      break;
+    }
+
+    const bool closed_loop = k >= prerun_steps;
+    EpisodeStep step;
+    const Eigen::Vector3d acceleration =
+        pilot.Command(k, closed_loop, uav, bank, step, result);
+    if (observer) {
+      step.t = t;
+      step.closed_loop = closed_loop;
+      step.scenario = &scenario;
+      step.uav = &uav;
+      step.acceleration = acceleration;
+      step.tracks = &bank.tracks();
+      step.updated = bank.updated_flags();
+      step.frozen = bank.frozen_flags();
+      if (measured) step.sightings = sightings;
+      step.tracking = tracking;
+      observer->OnStep(step);
+    }
+    if (pilot.Done(k, closed_loop, uav, result)) break;
+
+    UavState next;
+    if (Status moved = pilot.Next(k, t, uav, acceleration, next); !moved.ok()) {
+      MarkFailed(result, moved);
+      break;
+    }
+    RecordMove(scenario, bank, uav, next.position, t, result);
+    // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
+    const auto predict_start = timed ? Clock::now() : Clock::time_point{};
+    const Status predicted = bank.Predict(k, UavMotion{uav, acceleration, dt});
+    if (timed && !bank.stopped()) {
+      result.estimator_seconds += seconds_since(predict_start);
+    }
+    if (!predicted.ok()) {
+      MarkFailed(result, predicted);
+      break;
+    }
+    uav = next;
+  }
+  FinishRun(k, dt, bank, observer, result);
+}
+
+}  // namespace avoidlab

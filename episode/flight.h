@@ -1,0 +1,54 @@
+#pragma once
+
+// The one driver of an episode's steps, for the closed loop and for the
+// replay of a log alike: at every step k the measurement source's
+// bearings, the track bank's step (Steps 4-7.2), the pilot's command,
+// the observers' step view, the end test, the UAV's next state, the
+// encounter's outcome and the tracks' time update (Steps 4.1-4.2). What
+// differs is the pilot: guidance and the plant fly the closed loop; the
+// log flies a replay.
+
+#include <Eigen/Core>
+
+#include "common/status.h"
+#include "config/config.h"
+#include "episode/episode_step.h"
+#include "episode/measurement_source.h"
+#include "episode/track_bank.h"
+#include "plant/scenario.h"
+#include "plant/uav.h"
+#include "record/run_record.h"
+
+namespace avoidlab {
+
+class Pilot {
+ public:
+  virtual ~Pilot() = default;
+  // Step k begins with the UAV at `uav` (a replay puts a logged state
+  // there); the closed loop's arrival stops the bank here.
+  virtual void BeginStep(long long k, double t, UavState& uav, TrackBank& bank,
+                         EpisodeResult& result) = 0;
+  // The acceleration over [t, t + dt], after the tracks' step, with the
+  // guidance part of the step view (decision, beliefs) when there is one.
+  virtual Eigen::Vector3d Command(long long k, bool closed_loop,
+                                  const UavState& uav, const TrackBank& bank,
+                                  EpisodeStep& step, EpisodeResult& result) = 0;
+  // True when the episode ends after step k (the destination passed, the
+  // time limit, the log's last step); a timeout sets its status here.
+  virtual bool Done(long long k, bool closed_loop, const UavState& uav,
+                    EpisodeResult& result) = 0;
+  // The UAV's state at step k + 1; an error fails the run.
+  virtual Status Next(long long k, double t, const UavState& uav,
+                      const Eigen::Vector3d& acceleration, UavState& next) = 0;
+};
+
+// Flies steps first_step, first_step + 1, ... from the UAV at `uav` until
+// the pilot is done or a track or the pilot fails, then finishes the
+// result (FinishRun). The caller has started the outcome (StartOutcome)
+// and told the observer (OnStart).
+void FlySteps(const Config& config, const Scenario& scenario,
+              long long first_step, UavState uav,
+              const MeasurementSource& source, Pilot& pilot, TrackBank& bank,
+              EpisodeObserver* observer, EpisodeResult& result);
+
+}  // namespace avoidlab

@@ -1,0 +1,87 @@
+#include "metrics/cramer_rao.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+
+#include "estimators/bearing_jacobian.h"
+#include "plant/spherical.h"
+
+namespace avoidlab {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+void BearingFisherInformation::Reset() {
+  information_.setZero();
+  bearings_ = 0;
+}
+
+bool BearingFisherInformation::AddPrior(const Eigen::Matrix3d& prior) {
+  if (!prior.allFinite()) return false;
+  const double scale = prior.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) ||
+      (prior - prior.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+    return false;
+  }
+  const Eigen::Matrix3d symmetric = 0.5 * (prior + prior.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(symmetric);
+  if (eigen.info() != Eigen::Success) return false;
+  const Eigen::Vector3d& variances = eigen.eigenvalues();  // ascending
+  if (!(variances(0) > kMinReciprocalCondition * variances(2))) return false;
+  // P0^-1 = V diag(1/lambda) V^T, symmetric by construction.
+  information_ += eigen.eigenvectors() * variances.cwiseInverse().asDiagonal() *
+                  eigen.eigenvectors().transpose();
+  return true;
+}
+
+void BearingFisherInformation::AddBearing(const Eigen::Vector3d& relative,
+                                          double sigma) {
+  if (!(sigma > 0.0) || !std::isfinite(sigma) || !relative.allFinite()) return;
+  if (relative.x() == 0.0 && relative.y() == 0.0) return;
+  const Eigen::Matrix<double, 2, 3> H = BearingJacobian<double>(relative);
+  // H^T R^-1 H with R = sigma^2 I_2 (eq 16-17).
+  information_.noalias() += H.transpose() * H / (sigma * sigma);
+  ++bearings_;
+}
+
+std::optional<Eigen::Matrix3d> BearingFisherInformation::Bound() const {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information_);
+  if (eigen.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Vector3d& lambda = eigen.eigenvalues();  // ascending
+  if (!(lambda(2) > 0.0) ||
+      !(lambda(0) > kMinReciprocalCondition * lambda(2))) {
+    return std::nullopt;
+  }
+  return Eigen::Matrix3d(eigen.eigenvectors() *
+                         lambda.cwiseInverse().asDiagonal() *
+                         eigen.eigenvectors().transpose());
+}
+
+double BearingFisherInformation::RootTraceBound() const {
+  const std::optional<Eigen::Matrix3d> bound = Bound();
+  return bound ? std::sqrt(bound->trace()) : kNaN;
+}
+
+double BearingFisherInformation::RangeSigmaBound(
+    const Eigen::Vector3d& relative) const {
+  const double norm = relative.norm();
+  if (!(norm > 0.0) || !std::isfinite(norm)) return kNaN;
+  const std::optional<Eigen::Matrix3d> bound = Bound();
+  if (!bound) return kNaN;
+  const Eigen::Vector3d u = relative / norm;
+  return std::sqrt(u.dot(*bound * u));
+}
+
+Eigen::Matrix3d InertialPriorCovariance(
+    const EstimatorOptions& options, double range_guess,
+    const Eigen::Vector3d& spherical_point) {
+  const double e_r = options.e_r_fraction * range_guess;  // e_R of eq 19
+  const Eigen::Matrix3d J = SphericalToCartesianJacobian(spherical_point);
+  const Eigen::Matrix3d cov = J * options.SphericalPrior(e_r) * J.transpose();
+  return 0.5 * (cov + cov.transpose());
+}
+
+}  // namespace avoidlab

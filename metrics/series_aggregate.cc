@@ -1,0 +1,263 @@
+#include "metrics/series_aggregate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "common/fields.h"
+#include "stats/chi_square_band.h"
+
+namespace avoidlab {
+namespace {
+
+constexpr double kNaN = TrackSample::kNaN;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  const double upper = v[mid];
+  if (v.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(v.begin(),
+                                          v.begin() + static_cast<long>(mid)));
+}
+
+double Mean(double sum, long long n) {
+  return n > 0 ? sum / static_cast<double>(n) : kNaN;
+}
+
+std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
+
+}  // namespace
+
+void SeriesCell::Add(const TrackSample& s) {
+  if (!std::isfinite(s.error)) return;
+  ++runs;
+  sum_squared_error += s.error * s.error;
+  if (std::isfinite(s.nees_inertial)) sum_nees += s.nees_inertial, ++nees_count;
+  if (std::isfinite(s.nees_native)) {
+    sum_nees_native += s.nees_native;
+    ++native_count;
+  }
+  if (std::isfinite(s.nis)) sum_nis += s.nis, ++nis_count;
+  if (std::isfinite(s.crlb_trace) && std::isfinite(s.crlb_range_variance)) {
+    sum_crlb_trace += s.crlb_trace;
+    sum_crlb_range_variance += s.crlb_range_variance;
+    ++crlb_count;
+  }
+  if (std::isfinite(s.range_error_rel) && std::isfinite(s.range_by_updates) &&
+      std::isfinite(s.range_prediction_excess)) {
+    sum_range_error_rel += s.range_error_rel;
+    sum_range_by_updates += s.range_by_updates;
+    sum_range_prediction_excess += s.range_prediction_excess;
+    ++range_count;
+  }
+  closed_loop = closed_loop || s.closed_loop;
+}
+
+double SeriesCell::Rmse() const {
+  return runs > 0 ? std::sqrt(sum_squared_error / static_cast<double>(runs))
+                  : kNaN;
+}
+double SeriesCell::Anees() const { return Mean(sum_nees, nees_count); }
+double SeriesCell::AneesNative() const {
+  return Mean(sum_nees_native, native_count);
+}
+double SeriesCell::Anis() const { return Mean(sum_nis, nis_count); }
+double SeriesCell::RootMeanBound() const {
+  return std::sqrt(Mean(sum_crlb_trace, crlb_count));
+}
+double SeriesCell::RootMeanRangeBound() const {
+  return std::sqrt(Mean(sum_crlb_range_variance, crlb_count));
+}
+double SeriesCell::MeanRangeErrorRel() const {
+  return Mean(sum_range_error_rel, range_count);
+}
+double SeriesCell::MeanRangeByUpdates() const {
+  return Mean(sum_range_by_updates, range_count);
+}
+double SeriesCell::MeanRangePredictionExcess() const {
+  return Mean(sum_range_prediction_excess, range_count);
+}
+double SeriesCell::RangeErrorRelQuantile(double q) const {
+  if (range_error_rel_values.empty()) return kNaN;
+  std::vector<double> v = range_error_rel_values;
+  std::sort(v.begin(), v.end());
+  const double position = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  const double w = position - static_cast<double>(below);
+  return (1.0 - w) * v[below] + w * v[above];
+}
+
+SeriesAggregate::SeriesAggregate(int objects, const Config& config)
+    : by_time_(static_cast<std::size_t>(objects)),
+      by_tgo_(static_cast<std::size_t>(objects)),
+      dt_(config.sim.dt),
+      tgo_bin_(config.metrics.tgo_bin),
+      tgo_max_(config.metrics.tgo_max) {
+  const auto bins = static_cast<std::size_t>(std::ceil(tgo_max_ / tgo_bin_));
+  for (auto& cells : by_tgo_) cells.resize(bins);
+}
+
+void SeriesAggregate::Add(const RunSeries& series) {
+  const std::size_t n = std::min(series.samples.size(), by_time_.size());
+  for (std::size_t j = 0; j < n; ++j) {
+    const double reference =
+        j < series.reference_time.size() ? series.reference_time[j] : kNaN;
+    // One sample per run in each time-to-go bin, the one nearest the bin's
+    // centre (its label), so a bin's count is a number of runs and its
+    // chi-square band holds.
+    const auto& samples = series.samples[j];
+    nearest_.assign(by_tgo_[j].size(), -1);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const TrackSample& s = samples[i];
+      const auto k = static_cast<std::size_t>(std::llround(s.t / dt_));
+      if (k >= by_time_[j].size()) by_time_[j].resize(k + 1);
+      by_time_[j][k].Add(s);
+      const double tgo = reference - s.t;
+      if (!(tgo >= 0.0 && tgo < tgo_max_)) continue;
+      const auto bin = static_cast<std::size_t>(tgo / tgo_bin_);
+      if (bin >= nearest_.size()) continue;
+      const double centre = (static_cast<double>(bin) + 0.5) * tgo_bin_;
+      long long& best = nearest_[bin];
+      if (best < 0 ||
+          std::abs(tgo - centre) <
+              std::abs(reference - samples[static_cast<std::size_t>(best)].t -
+                       centre)) {
+        best = static_cast<long long>(i);
+      }
+    }
+    for (std::size_t bin = 0; bin < nearest_.size(); ++bin) {
+      if (nearest_[bin] >= 0) {
+        const TrackSample& s = samples[static_cast<std::size_t>(nearest_[bin])];
+        SeriesCell& cell = by_tgo_[j][bin];
+        cell.Add(s);
+        if (std::isfinite(s.range_error_rel)) {
+          cell.range_error_rel_values.push_back(s.range_error_rel);
+        }
+      }
+    }
+  }
+}
+
+ConsistencySummary SeriesAggregate::Consistency(int j) const {
+  ConsistencySummary c;
+  long long in_nees = 0, in_native = 0, in_nis = 0;
+  long long n_nees = 0, n_native = 0, n_nis = 0;
+  double sum_nees = 0.0, sum_native = 0.0, sum_nis = 0.0;
+  std::vector<double> all_nees, all_native, all_nis;
+  for (const SeriesCell& cell : by_time_[static_cast<std::size_t>(j)]) {
+    if (!cell.closed_loop || cell.runs == 0) continue;
+    ++c.steps;
+    if (cell.nees_count > 0) {
+      ++n_nees;
+      sum_nees += cell.Anees();
+      all_nees.push_back(cell.Anees());
+      in_nees +=
+          AverageChiSquareBand(3, cell.nees_count).Contains(cell.Anees());
+    }
+    if (cell.native_count > 0) {
+      ++n_native;
+      sum_native += cell.AneesNative();
+      all_native.push_back(cell.AneesNative());
+      in_native += AverageChiSquareBand(3, cell.native_count)
+                       .Contains(cell.AneesNative());
+    }
+    if (cell.nis_count > 0) {
+      ++n_nis;
+      sum_nis += cell.Anis();
+      all_nis.push_back(cell.Anis());
+      in_nis += AverageChiSquareBand(2, cell.nis_count).Contains(cell.Anis());
+    }
+  }
+  c.anees_in_band = Mean(static_cast<double>(in_nees), n_nees);
+  c.anees_native_in_band = Mean(static_cast<double>(in_native), n_native);
+  c.anis_in_band = Mean(static_cast<double>(in_nis), n_nis);
+  c.mean_anees = Mean(sum_nees, n_nees);
+  c.mean_anees_native = Mean(sum_native, n_native);
+  c.mean_anis = Mean(sum_nis, n_nis);
+  c.median_anees = Median(std::move(all_nees));
+  c.median_anees_native = Median(std::move(all_native));
+  c.median_anis = Median(std::move(all_nis));
+  return c;
+}
+
+std::string ObjectLabel(int j, int objects) {
+  return j == objects - 1 ? std::string("destination")
+                          : fmt::format("obstacle{}", j + 1);
+}
+
+std::string SeriesCsvHeader(bool by_tgo) {
+  return fmt::format(
+      "variant,object,{},runs,rmse_m,crlb_root_trace_m,crlb_range_sigma_m,"
+      "anees_inertial,anees_native,anis,nees_lo,nees_hi,nis_lo,nis_hi,"
+      "range_err_rel_mean,range_by_updates_mean_m,"
+      "range_prediction_excess_mean_m,range_err_rel_p25,"
+      "range_err_rel_median,range_err_rel_p75\n",
+      by_tgo ? "tgo" : "t");
+}
+
+std::string SeriesCsvRows(const std::string& variant,
+                          const SeriesAggregate& aggregate, bool by_tgo,
+                          int time_stride) {
+  std::string out;
+  const int objects = aggregate.objects();
+  for (int j = 0; j < objects; ++j) {
+    const auto& cells = by_tgo ? aggregate.by_tgo(j) : aggregate.by_time(j);
+    const std::string label = ObjectLabel(j, objects);
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      if (!by_tgo && k % static_cast<std::size_t>(time_stride) != 0) continue;
+      const SeriesCell& c = cells[k];
+      if (c.runs == 0) continue;
+      // A time-to-go bin is labelled by its centre.
+      const double x =
+          by_tgo ? (k + 0.5) * aggregate.tgo_bin() : k * aggregate.dt();
+      std::string nees = ",", nis = ",";  // two empty cells each
+      if (c.nees_count > 0) {
+        const ChiSquareBand b = AverageChiSquareBand(3, c.nees_count);
+        nees = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
+      }
+      if (c.nis_count > 0) {
+        const ChiSquareBand b = AverageChiSquareBand(2, c.nis_count);
+        nis = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
+      }
+      out += fmt::format(
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", variant,
+          label, FormatReal(x), c.runs, Cell(c.Rmse()), Cell(c.RootMeanBound()),
+          Cell(c.RootMeanRangeBound()), Cell(c.Anees()), Cell(c.AneesNative()),
+          Cell(c.Anis()), nees, nis, Cell(c.MeanRangeErrorRel()),
+          Cell(c.MeanRangeByUpdates()), Cell(c.MeanRangePredictionExcess()),
+          Cell(c.RangeErrorRelQuantile(0.25)),
+          Cell(c.RangeErrorRelQuantile(0.5)),
+          Cell(c.RangeErrorRelQuantile(0.75)));
+    }
+  }
+  return out;
+}
+
+nlohmann::json ConsistencyToJson(const SeriesAggregate& aggregate) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int o = 0; o < aggregate.objects(); ++o) {
+    const ConsistencySummary c = aggregate.Consistency(o);
+    auto num = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    j[ObjectLabel(o, aggregate.objects())] = {
+        {"post_prerun_steps", c.steps},
+        {"anees_in_band_fraction", num(c.anees_in_band)},
+        {"anees_native_in_band_fraction", num(c.anees_native_in_band)},
+        {"anis_in_band_fraction", num(c.anis_in_band)},
+        {"mean_anees", num(c.mean_anees)},
+        {"mean_anees_native", num(c.mean_anees_native)},
+        {"mean_anis", num(c.mean_anis)},
+        {"median_anees", num(c.median_anees)},
+        {"median_anees_native", num(c.median_anees_native)},
+        {"median_anis", num(c.median_anis)}};
+  }
+  return j;
+}
+
+}  // namespace avoidlab

@@ -1,0 +1,54 @@
+#pragma once
+
+// The episode observer behind metrics.enabled: at every step, for every
+// running track, the position error (norm, along the line of sight, cross
+// range), NEES in the inertial frame and in the estimator's native
+// coordinates, NIS of this step's update, the sigma-bound ratios of the
+// paper's Figs 11-12, and the Cramér-Rao bound of the bearings received so
+// far. At the end of the run it condenses them into named per-run values.
+// Only sim sees the truth; this observer is where it meets the estimates.
+
+#include <vector>
+
+#include "config/config.h"
+#include "episode/episode_step.h"
+#include "metrics/cramer_rao.h"
+#include "record/track_sample.h"
+
+namespace avoidlab {
+
+class TrackMetricsRecorder final : public EpisodeObserver {
+ public:
+  // `bound_prior`: the filter beliefs of the Cramér-Rao bound's eq 19 prior
+  // (null: the config's own); a comparison passes its base config's, so
+  // every variant is measured against the same bound.
+  explicit TrackMetricsRecorder(const Config& config,
+                                const EstimatorOptions* bound_prior = nullptr);
+
+  void OnStep(const EpisodeStep& step) override;
+  void OnEnd(const EpisodeResult& result) override;
+
+  // After OnEnd: the per-run values of every track into `result` (its
+  // TrackOutcome::metrics; has_metrics set), and the per-step series.
+  void StoreMetrics(EpisodeResult& result) const;
+  RunSeries TakeSeries() { return std::move(series_); }
+
+ private:
+  const Config& config_;
+  const EstimatorOptions& bound_prior_;
+  RunSeries series_;
+  std::vector<TrackMetrics> metrics_;  // per object
+  std::vector<BearingFisherInformation> information_;
+  std::vector<char> seen_;
+  std::vector<char> frozen_;  // froze after a failure (freeze_track)
+  // Per object, at its track's first sample: the true range and the
+  // track's range changes, the origin of the range-bias split.
+  struct RangeOrigin {
+    bool set = false;
+    double range = 0.0;
+    Track::RangeChanges changes;
+  };
+  std::vector<RangeOrigin> range_origin_;
+};
+
+}  // namespace avoidlab

@@ -1,0 +1,8 @@
+# The statistics tuning and comparison share: Wilson intervals, sample
+# distributions, the exact McNemar test, Newcombe's paired interval and
+# Holm's correction, chi-square consistency bands.
+add_library(avoidlab_stats wilson.cc distribution.cc mcnemar.cc
+                           paired_statistics.cc chi_square_band.cc)
+add_library(avoidlab::stats ALIAS avoidlab_stats)
+target_link_libraries(avoidlab_stats PUBLIC avoidlab::common
+                      PRIVATE Boost::headers avoidlab_warnings)

@@ -1,0 +1,3 @@
+avoidlab_test(test_metrics
+  SOURCES cramer_rao_test.cc series_aggregate_test.cc range_bias_test.cc
+  LIBS avoidlab::metrics)
