@@ -2,6 +2,7 @@ add_library(avoidlab_estimators
   estimator.cc estimator_options.cc registry.cc
   spherical_model.cc inverse_depth_model.cc relative_ekf.cc track.cc
   propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
+  cvode_vector_kernels.cc
   discrete_propagator.cc
   cartesian_ekf.cc unscented_kf.cc
   batch_smoother.cc pseudo_linear.cc)
