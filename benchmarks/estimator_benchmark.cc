@@ -58,10 +58,12 @@ const Flight& PrerunFlight() {
 }
 
 template <class Ekf>
-void EkfStep(benchmark::State& state, PropagatorKind kind) {
+void EkfStep(benchmark::State& state, PropagatorKind kind,
+             bool fast_vector_kernels = true) {
   const Flight& f = PrerunFlight();
   EstimatorOptions options;
   options.propagator = kind;
+  options.cvode.fast_vector_kernels = fast_vector_kernels;
   Ekf ekf(options);
   std::size_t k = 0;
   auto restart = [&] {
@@ -83,8 +85,9 @@ void EkfStep(benchmark::State& state, PropagatorKind kind) {
   }
 }
 
-void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<SphericalEkf>(state, kind);
+void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind,
+                         bool fast_vector_kernels = true) {
+  EkfStep<SphericalEkf>(state, kind, fast_vector_kernels);
 }
 void BM_InverseDepthEkfStep(benchmark::State& state, PropagatorKind kind) {
   EkfStep<InverseDepthEkf>(state, kind);
@@ -106,11 +109,14 @@ void BM_CartesianUkfStep(benchmark::State& state, PropagatorKind kind) {
   EkfStep<CartesianUkf>(state, kind);
 }
 
-#define AVOIDLAB_EKF_STEP(function, label, kind) \
-  BENCHMARK_CAPTURE(function, label, kind)->Apply(Budget5x200ms)
+#define AVOIDLAB_EKF_STEP(function, label, ...) \
+  BENCHMARK_CAPTURE(function, label, __VA_ARGS__)->Apply(Budget5x200ms)
 
 AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, cvode, PropagatorKind::kCvode);
+// CVODE on SUNDIALS' own serial vector kernels (cvode_vector_kernels.cc).
+AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, cvode_serial_vector_kernels,
+                  PropagatorKind::kCvode, false);
 AVOIDLAB_EKF_STEP(BM_SphericalEkfStep, discrete, PropagatorKind::kDiscrete);
 AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_InverseDepthEkfStep, cvode, PropagatorKind::kCvode);
