@@ -84,8 +84,9 @@ struct CvodeOptions {
   // the UAV motion continuing the previous interval's), keep integrating
   // without CVodeReInit, keeping CVODE's step size and order history.
   bool continue_unchanged = true;
-  // Replace the serial vector's kernels by optimised loops (the system
-  // SUNDIALS library is built without optimisation; docs/NOTES.md §6 timings).
+  // Replace the serial vector's kernels by loops unrolled for n = 9 and 12
+  // (cvode_vector_kernels.cc: still about 25 % fewer instructions per EKF
+  // step than the optimised SUNDIALS' own; docs/NOTES.md §6).
   bool fast_vector_kernels = true;
 
   void DescribeFields(FieldVisitor& v);  // cvode_propagator.cc

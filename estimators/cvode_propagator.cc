@@ -88,9 +88,10 @@ void CvodeOptions::DescribeFields(FieldVisitor& v) {
              "in between, same Q, UAV motion continuing)."},
             continue_unchanged);
   v.Boolean({"fast_vector_kernels",
-             "Run CVODE's vector operations through optimised loops instead "
-             "of the serial N_Vector kernels of the system SUNDIALS build "
-             "(same arithmetic, several times faster for a 9-vector)."},
+             "Run CVODE's vector operations through loops unrolled for the "
+             "9- and 12-vectors instead of SUNDIALS' serial N_Vector "
+             "kernels (a quarter fewer instructions per EKF step; equal up "
+             "to rounding, not bit for bit: the golden runs use them)."},
             fast_vector_kernels);
 }
 
