@@ -34,6 +34,14 @@ class IntegerRangeFinder final : public FieldVisitor {
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
+  void SettingsTable(const SettingsTableField&, Settings&) override {}
+  // The fields of a list's elements as "name[].field".
+  void TableList(const TableListField& field, TableListAccess& list) override {
+    const std::size_t size = path_.size();
+    path_ += std::string(field.name) + "[].";
+    list.DescribeDefault(*this);
+    path_.resize(size);
+  }
 
   const std::optional<IntegerRange>& range() const { return range_; }
 

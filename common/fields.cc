@@ -34,6 +34,10 @@ std::string SearchBoundsText(double lo, double hi, SearchScale scale,
                      FormatReal(lo), FormatReal(hi), integer ? " integer" : "");
 }
 
+std::string ListElementName(std::string_view name, std::size_t index) {
+  return fmt::format("{}[{}]", name, index);
+}
+
 namespace {
 
 class RangeCheckVisitor final : public FieldVisitor {
@@ -92,6 +96,16 @@ class RangeCheckVisitor final : public FieldVisitor {
           return;
         }
       }
+    }
+  }
+
+  // Settings are checked when they are applied (ApplySetting).
+  void SettingsTable(const SettingsTableField&, Settings&) override {}
+  void TableList(const TableListField& field, TableListAccess& list) override {
+    for (std::size_t i = 0; i < list.Size() && first_error_.ok(); ++i) {
+      path_.push_back(ListElementName(field.name, i));
+      list.DescribeElement(i, *this);
+      path_.pop_back();
     }
   }
 

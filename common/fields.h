@@ -7,6 +7,7 @@
 // the README and the parameter space of the tuning layer.
 
 #include <array>
+#include <cstddef>
 #include <functional>
 #include <limits>
 #include <map>
@@ -131,6 +132,45 @@ struct BoundsTableField {
   std::string_view doc;
 };
 
+// One `"key.path" = value` entry of a settings table: the meaning of
+// `--set key.path=value`, kept as TOML scalar text ("\"ngg\"", "0.5",
+// "true") that ApplySetting accepts.
+struct Setting {
+  std::string key;
+  std::string value;
+  bool operator==(const Setting&) const = default;
+};
+using Settings = std::vector<Setting>;  // in the order written
+// A table of settings, inline or not: set = { "guidance.law" = "ngg" }.
+// Only scalar values; arrays and tables belong in an overlay file.
+struct SettingsTableField {
+  std::string_view name;
+  std::string_view doc;
+};
+
+class FieldVisitor;
+
+// A TOML array of tables ([[name]]): a list whose elements are options
+// structs with their own DescribeFields. The keys of element i are
+// "name[i].key" in messages (0-based, in the order written). Visitors reach
+// the elements through this interface; TableListMember adapts a vector.
+class TableListAccess {
+ public:
+  virtual std::size_t Size() const = 0;
+  // Shrinks, or grows with default elements.
+  virtual void Resize(std::size_t size) = 0;
+  virtual void DescribeElement(std::size_t index, FieldVisitor& v) = 0;
+  // The fields of a default element (the key listing names them once).
+  virtual void DescribeDefault(FieldVisitor& v) = 0;
+
+ protected:
+  ~TableListAccess() = default;
+};
+struct TableListField {
+  std::string_view name;
+  std::string_view doc;
+};
+
 class FieldVisitor {
  public:
   virtual ~FieldVisitor() = default;
@@ -152,6 +192,10 @@ class FieldVisitor {
                         std::vector<std::string>& value) = 0;
   virtual void BoundsTable(const BoundsTableField& field,
                            BoundsOverrides& value) = 0;
+  virtual void SettingsTable(const SettingsTableField& field,
+                             Settings& value) = 0;
+  virtual void TableList(const TableListField& field,
+                         TableListAccess& list) = 0;
 };
 
 // Adapters so options structs can keep natural member types.
@@ -172,8 +216,36 @@ void EnumMember(FieldVisitor& v, std::string_view name,
   value = static_cast<Enum>(index);
 }
 
+// A std::vector<T> member as a list of tables; T has DescribeFields.
+template <class T>
+void TableListMember(FieldVisitor& v, const TableListField& field,
+                     std::vector<T>& items) {
+  class VectorAccess final : public TableListAccess {
+   public:
+    explicit VectorAccess(std::vector<T>& items) : items_(items) {}
+    std::size_t Size() const override { return items_.size(); }
+    void Resize(std::size_t size) override { items_.resize(size); }
+    void DescribeElement(std::size_t index, FieldVisitor& visitor) override {
+      items_.at(index).DescribeFields(visitor);
+    }
+    void DescribeDefault(FieldVisitor& visitor) override {
+      T element{};
+      element.DescribeFields(visitor);
+    }
+
+   private:
+    std::vector<T>& items_;
+  };
+  VectorAccess access(items);
+  v.TableList(field, access);
+}
+
+// "variant[2]": the path part of element `index` of list of tables `name`.
+std::string ListElementName(std::string_view name, std::size_t index);
+
 // Checks every described field against its range; the message names the key
-// path (prefix + field) and the allowed range.
+// path (prefix + field, "compare.variant[2].name" in a list of tables) and
+// the allowed range.
 Status CheckFieldRanges(
     std::string_view prefix,
     const std::function<void(FieldVisitor&)>& describe_fields);

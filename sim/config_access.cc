@@ -80,6 +80,21 @@ class KeyAccessVisitor final : public FieldVisitor {
   void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {
     NotANumber(f.name, "a table");
   }
+  void SettingsTable(const SettingsTableField& f, Settings&) override {
+    NotANumber(f.name, "a table");
+  }
+  // "compare.variant[2].x": the field of element 2.
+  void TableList(const TableListField& f, TableListAccess& list) override {
+    NotANumber(f.name, "a list of tables");
+    for (std::size_t i = 0; i < list.Size(); ++i) {
+      path_.push_back(ListElementName(f.name, i));
+      const std::string prefix = Prefix();
+      if (key_.compare(0, prefix.size(), prefix) == 0) {
+        list.DescribeElement(i, *this);
+      }
+      path_.pop_back();
+    }
+  }
 
   Status Result() const {
     if (!found_) return Status::Error(fmt::format("unknown key '{}'", key_));

@@ -11,8 +11,10 @@
 #include <cerrno>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <system_error>
+#include <utility>
 
 #include "sim/toml_type_name.h"
 
@@ -33,6 +35,53 @@ std::string JoinChoices(std::span<const std::string_view> choices) {
     out += c;
   }
   return out;
+}
+
+// A basic TOML string: quotes, backslashes and control characters escaped
+// (a value may hold a newline, which a basic string may not).
+std::string TomlString(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\u{:04X}", u);
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// FormatReal, except that a negative zero is "-0.0": TOML reads "-0" as
+// the integer 0, which would lose the sign. Every other text FormatReal
+// gives reads back as the same double: the shortest round-trip digits, or
+// an integer below 1e16, which converts exactly.
+std::string TomlReal(double value) {
+  if (value == 0.0 && std::signbit(value)) return "-0.0";
+  return FormatReal(value);
+}
+
+// The TOML text of a scalar (a setting's value); nullopt for arrays,
+// tables, dates and times. A float stays a float ("20.0", not "20").
+std::optional<std::string> TomlScalarText(const toml::node& node) {
+  if (auto s = node.as_string()) return TomlString(s->get());
+  if (auto i = node.as_integer()) return std::to_string(i->get());
+  if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
+  if (auto f = node.as_floating_point()) {
+    std::string text = TomlReal(f->get());
+    if (text.find_first_not_of("+-0123456789") == std::string::npos) {
+      text += ".0";
+    }
+    return text;
+  }
+  return std::nullopt;
 }
 
 // Reads the described fields from a TOML table; records every known key so
@@ -197,6 +246,77 @@ class TomlReadVisitor final : public FieldVisitor {
     if (error_.ok()) value = std::move(merged);
   }
 
+  // <name> = { "key.path" = value, ... }, or the same as a [table]: the
+  // settings in the order written. toml++ keeps a table's keys sorted, so
+  // they are put back in the order of their source positions.
+  void SettingsTable(const SettingsTableField& field,
+                     Settings& value) override {
+    const toml::node* node = Find(field.name);
+    opaque_.insert(Key(field.name));
+    if (!node) return;
+    const toml::table* table = node->as_table();
+    if (!table) {
+      Fail(*node, fmt::format("{}: expected a table of \"key.path\" = value, "
+                              "got {}",
+                              Key(field.name), TomlTypeName(*node)));
+      return;
+    }
+    std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+    for (auto&& [k, item] : *table) entries.emplace_back(&k, &item);
+    std::stable_sort(
+        entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+          const auto& pa = a.first->source().begin;
+          const auto& pb = b.first->source().begin;
+          return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
+        });
+    Settings settings;
+    for (const auto& [k, item] : entries) {
+      const std::optional<std::string> text = TomlScalarText(*item);
+      if (!text) {
+        Fail(*item,
+             fmt::format("{}.{}: expected a string, number or boolean, "
+                         "got {} (quote a dotted key: \"a.b\" = value; "
+                         "put arrays and tables in an overlay)",
+                         Key(field.name), k->str(), TomlTypeName(*item)));
+        return;
+      }
+      settings.push_back({std::string(k->str()), *text});
+    }
+    value = std::move(settings);
+  }
+
+  // [[<name>]] tables (or an array of inline tables): the list written
+  // replaces the list, each element read onto a default one.
+  void TableList(const TableListField& field, TableListAccess& list) override {
+    const toml::node* node = Find(field.name);
+    lists_.insert(Key(field.name));
+    if (!node) return;
+    const toml::array* array = node->as_array();
+    if (!array) {
+      Fail(*node,
+           fmt::format("{}: expected an array of tables ([[{}]]), got {}",
+                       Key(field.name), Key(field.name), TomlTypeName(*node)));
+      return;
+    }
+    list.Resize(0);
+    list.Resize(array->size());
+    const toml::table* saved = current_;
+    for (std::size_t i = 0; i < array->size() && error_.ok(); ++i) {
+      const toml::node& item = *array->get(i);
+      const std::string element = ListElementName(field.name, i);
+      if (!item.is_table()) {
+        Fail(item, fmt::format("{}: expected a table, got {}",
+                               JoinKey(path_, element), TomlTypeName(item)));
+        break;
+      }
+      current_ = item.as_table();
+      path_.push_back(element);
+      list.DescribeElement(i, *this);
+      path_.pop_back();
+    }
+    current_ = saved;
+  }
+
   // After the walk: the first key of the document that no field claims.
   void CheckUnknownKeys(const toml::table& table, const std::string& prefix) {
     for (auto&& [k, node] : table) {
@@ -208,6 +328,13 @@ class TomlReadVisitor final : public FieldVisitor {
       }
       if (opaque_.contains(key)) continue;
       if (auto sub = node.as_table()) CheckUnknownKeys(*sub, key + ".");
+      const toml::array* array = node.as_array();
+      if (!array || !lists_.contains(key)) continue;
+      for (std::size_t i = 0; i < array->size(); ++i) {
+        if (auto element = array->get(i)->as_table()) {
+          CheckUnknownKeys(*element, ListElementName(key, i) + ".");
+        }
+      }
     }
   }
 
@@ -302,6 +429,7 @@ class TomlReadVisitor final : public FieldVisitor {
   std::vector<std::string> path_;
   std::set<std::string> known_;
   std::set<std::string> opaque_;  // keys whose sub-tables are data
+  std::set<std::string> lists_;   // keys of lists of tables
   Status error_;
 };
 
@@ -314,37 +442,6 @@ Status ApplyTable(const toml::table& table, std::string_view source,
   if (!reader.error().ok()) return reader.error();
   config = candidate;
   return Status::Ok();
-}
-
-// A basic TOML string: quotes, backslashes and control characters escaped
-// (a value may hold a newline, which a basic string may not).
-std::string TomlString(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (u < 0x20 || u == 0x7f) {
-      out += fmt::format("\\u{:04X}", u);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-// FormatReal, except that a negative zero is "-0.0": TOML reads "-0" as
-// the integer 0, which would lose the sign. Every other text FormatReal
-// gives reads back as the same double: the shortest round-trip digits, or
-// an integer below 1e16, which converts exactly.
-std::string TomlReal(double value) {
-  if (value == 0.0 && std::signbit(value)) return "-0.0";
-  return FormatReal(value);
 }
 
 std::string TomlStringList(const std::vector<std::string>& items) {
@@ -375,26 +472,71 @@ std::string TomlBounds(const BoundsOverrides& bounds) {
   return out + (bounds.empty() ? "}" : " }");
 }
 
+// The one scalar that TOML text stands for ("\"ngg\"", "0.5", "true"), as
+// the table { v = <it> }; nullopt when it is not exactly one scalar (a bare
+// word, an array). One line that opens no array or table, so the parser
+// cannot nest.
+std::optional<toml::table> ParseScalarText(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (text.find_first_of("\r\n") != std::string_view::npos ||
+      first == std::string_view::npos || text[first] == '[' ||
+      text[first] == '{') {
+    return std::nullopt;
+  }
+  try {
+    toml::table table = toml::parse("v = " + std::string(text));
+    const toml::node* v = table.get("v");
+    if (table.size() != 1 || !v || !TomlScalarText(*v)) return std::nullopt;
+    return table;
+  } catch (const toml::parse_error&) {
+    return std::nullopt;
+  }
+}
+
+// { "guidance.law" = "ngg", "estimator.q_range" = 0.5 }: the keys quoted,
+// each value as stored; a value that is not TOML scalar text is written as
+// a string, which ApplySetting reads the same way as the bare word.
+std::string TomlSettings(const Settings& settings) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    const Setting& s = settings[i];
+    const std::string value =
+        ParseScalarText(s.value) ? s.value : TomlString(s.value);
+    out += fmt::format("{} {} = {}", i ? "," : "", TomlString(s.key), value);
+  }
+  return out + (settings.empty() ? "}" : " }");
+}
+
 // Walks the fields and calls `emit` with the key, its TOML value text and
 // the field's metadata, including whether a tunable applies to this config
 // (every enclosing section's condition and the field's own hold).
+//
+// Lists of tables: with `open` / `close` (the dump) every element is walked
+// under the list's own key, bracketed like a section (`element` = true);
+// without them (the key listing) the list is one key, its value an array of
+// inline tables, followed by the keys of a default element, named once as
+// "compare.variant[].name".
 class FlatVisitor final : public FieldVisitor {
  public:
   using Emit = std::function<void(const ConfigKey&)>;
-  using OnSection =
-      std::function<void(const std::string& key, std::string_view doc)>;
-  FlatVisitor(Emit emit, OnSection on_section)
-      : emit_(std::move(emit)), on_section_(std::move(on_section)) {}
+  using Open = std::function<void(const std::string& key, std::string_view doc,
+                                  bool element)>;
+  using Close = std::function<void()>;
+  FlatVisitor(Emit emit, Open open, Close close)
+      : emit_(std::move(emit)),
+        open_(std::move(open)),
+        close_(std::move(close)) {}
 
   void Section(std::string_view name, std::string_view doc,
                const std::function<void(FieldVisitor&)>& fields,
                const AppliesWhen& when) override {
-    if (on_section_) on_section_(JoinKey(path_, name), doc);
+    if (open_) open_(JoinKey(path_, name), doc, false);
     path_.emplace_back(name);
     conditions_.push_back(&when);
     fields(*this);
     conditions_.pop_back();
     path_.pop_back();
+    if (close_) close_();
   }
   void Real(const RealField& f, double& value) override {
     ConfigKey k{JoinKey(path_, f.name),
@@ -440,8 +582,50 @@ class FlatVisitor final : public FieldVisitor {
     emit_({JoinKey(path_, f.name), "bounds table", TomlBounds(value),
            "key.path = { lo, hi, scale }", "", std::string(f.doc)});
   }
+  void SettingsTable(const SettingsTableField& f, Settings& value) override {
+    emit_({JoinKey(path_, f.name), "settings table", TomlSettings(value),
+           "\"key.path\" = value", "", std::string(f.doc)});
+  }
+  void TableList(const TableListField& f, TableListAccess& list) override {
+    const std::string key = JoinKey(path_, f.name);
+    emit_({key, "table list", InlineTables(list),
+           fmt::format("[[{}]] tables", key), "", std::string(f.doc)});
+    if (open_) {
+      for (std::size_t i = 0; i < list.Size(); ++i) {
+        open_(key, f.doc, true);
+        path_.emplace_back(f.name);
+        list.DescribeElement(i, *this);
+        path_.pop_back();
+        if (close_) close_();
+      }
+    } else if (list_defaults_) {
+      path_.push_back(std::string(f.name) + "[]");
+      list.DescribeDefault(*this);
+      path_.pop_back();
+    }
+  }
 
  private:
+  // [{ name = "a", set = { "guidance.law" = "ngg" } }, ...]: keys relative
+  // to the element (a sub-section's as dotted keys).
+  static std::string InlineTables(TableListAccess& list) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < list.Size(); ++i) {
+      std::string inner;
+      FlatVisitor element(
+          [&inner](const ConfigKey& k) {
+            inner += fmt::format("{}{} = {}", inner.empty() ? " " : ", ", k.key,
+                                 k.default_value);
+          },
+          nullptr, nullptr);
+      element.list_defaults_ = false;
+      list.DescribeElement(i, element);
+      out += fmt::format("{}{{{}{}}}", i ? ", " : "", inner,
+                         inner.empty() ? "" : " ");
+    }
+    return out + "]";
+  }
+
   void AddTunable(ConfigKey& k, const std::optional<Tunable>& tunable,
                   const AppliesWhen& when) {
     if (!tunable) return;
@@ -457,7 +641,9 @@ class FlatVisitor final : public FieldVisitor {
   }
 
   Emit emit_;
-  OnSection on_section_;
+  Open open_;
+  Close close_;
+  bool list_defaults_ = true;  // list a default element's keys
   std::vector<std::string> path_;
   std::vector<const AppliesWhen*> conditions_;
 };
@@ -510,8 +696,39 @@ class JsonVisitor final : public FieldVisitor {
     }
     Leaf(f.name) = table;
   }
+  // [{"key": "guidance.law", "value": "ngg"}, ...] in the order written; a
+  // value that is not a finite TOML scalar stays its text.
+  void SettingsTable(const SettingsTableField& f, Settings& value) override {
+    nlohmann::json list = nlohmann::json::array();
+    for (const Setting& s : value) {
+      list.push_back({{"key", s.key}, {"value", ScalarJson(s.value)}});
+    }
+    Leaf(f.name) = list;
+  }
+  void TableList(const TableListField& f, TableListAccess& list) override {
+    nlohmann::json& array = Leaf(f.name);
+    array = nlohmann::json::array();
+    for (std::size_t i = 0; i < list.Size(); ++i) {
+      array.push_back(nlohmann::json::object());
+      nodes_.push_back(&array.back());
+      list.DescribeElement(i, *this);
+      nodes_.pop_back();
+    }
+  }
 
  private:
+  static nlohmann::json ScalarJson(const std::string& text) {
+    const std::optional<toml::table> table = ParseScalarText(text);
+    if (!table) return text;
+    const toml::node& v = *table->get("v");
+    if (auto s = v.as_string()) return s->get();
+    if (auto i = v.as_integer()) return i->get();
+    if (auto b = v.as_boolean()) return b->get();
+    if (auto d = v.as_floating_point(); d && std::isfinite(d->get())) {
+      return d->get();
+    }
+    return text;
+  }
   nlohmann::json& Leaf(std::string_view name) {
     return (*nodes_.back())[std::string(name)];
   }
@@ -824,20 +1041,33 @@ Status ApplySetting(std::string_view assignment, Config& config) {
 
 std::string DumpConfigToml(const Config& config) {
   Config copy = config;
-  std::string out =
-      "# avoidlab configuration (every key; feed back with --config)\n";
-  std::string section;
+  // One block per table header, in the order the tables open; a key goes to
+  // the block of the innermost open table, so it lands under its own header
+  // even when declared after a sub-table.
+  std::vector<std::string> blocks = {
+      "# avoidlab configuration (every key; feed back with --config)\n"};
+  std::vector<std::size_t> open = {0};
   FlatVisitor visitor(
       [&](const ConfigKey& k) {
+        std::string& out = blocks[open.back()];
+        if (k.type == "table list" && k.default_value != "[]") {
+          out += fmt::format("# {} (the [[{}]] tables below)\n", k.doc, k.key);
+          return;
+        }
         std::string note =
             k.unit.empty() ? k.allowed : k.allowed + ", " + k.unit;
         out += fmt::format("# {} ({})\n{} = {}\n", k.doc, note, LeafName(k.key),
                            k.default_value);
       },
-      [&](const std::string& key, std::string_view doc) {
-        out += fmt::format("\n[{}]\n# {}\n", key, doc);
-      });
+      [&](const std::string& key, std::string_view doc, bool element) {
+        open.push_back(blocks.size());
+        blocks.push_back(element ? fmt::format("\n[[{}]]\n# {}\n", key, doc)
+                                 : fmt::format("\n[{}]\n# {}\n", key, doc));
+      },
+      [&] { open.pop_back(); });
   copy.DescribeFields(visitor);
+  std::string out;
+  for (const std::string& block : blocks) out += block;
   return out;
 }
 
@@ -852,7 +1082,8 @@ nlohmann::json ConfigToJson(const Config& config) {
 std::vector<ConfigKey> ListConfigKeys(const Config& config) {
   Config copy = config;
   std::vector<ConfigKey> keys;
-  FlatVisitor visitor([&](const ConfigKey& k) { keys.push_back(k); }, nullptr);
+  FlatVisitor visitor([&](const ConfigKey& k) { keys.push_back(k); }, nullptr,
+                      nullptr);
   copy.DescribeFields(visitor);
   return keys;
 }

@@ -57,14 +57,16 @@ Status CheckTomlLimits(std::string_view text, std::string_view source);
 Status CheckConfigFile(const std::string& path);
 
 // The resolved config as TOML that reads back to the same Config: every
-// real reads back bit-identical (a negative zero is written -0.0).
+// real reads back bit-identical (a negative zero is written -0.0); a list
+// of tables is written as [[name]] tables (an empty one as name = []).
 std::string DumpConfigToml(const Config& config);
 // The resolved config as a JSON object (for manifest.json).
 nlohmann::json ConfigToJson(const Config& config);
 
 struct ConfigKey {
   std::string key;  // "estimator.q_range"
-  // real, integer, boolean, choice, text, text list, bounds table
+  // real, integer, boolean, choice, text, text list, bounds table,
+  // settings table, table list
   std::string type;
   std::string default_value;  // the current value as TOML text
   std::string allowed;        // "[0, inf)", "dgg | ngg"
@@ -75,7 +77,10 @@ struct ConfigKey {
   bool applies = true;      // every condition on the tunable holds here
   std::string condition{};  // "a track uses spherical_ekf", "" = always
 };
-// Every key of the config with its current value as the default.
+// Every key of the config with its current value as the default. A list
+// of tables is one key (its value an array of inline tables), then the keys
+// of its elements once, as "compare.variant[].name", with the values of a
+// default element.
 std::vector<ConfigKey> ListConfigKeys(const Config& config);
 // The reference table (Markdown) of every key.
 std::string ConfigKeysMarkdown(const Config& config);

@@ -104,6 +104,8 @@ class FieldCollector final : public FieldVisitor {
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
+  void SettingsTable(const SettingsTableField&, Settings&) override {}
+  void TableList(const TableListField&, TableListAccess&) override {}
   std::set<std::string> all, tunable;
 };
 

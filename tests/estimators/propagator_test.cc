@@ -214,6 +214,8 @@ class NameCollector final : public FieldVisitor {
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
+  void SettingsTable(const SettingsTableField&, Settings&) override {}
+  void TableList(const TableListField&, TableListAccess&) override {}
   std::set<std::string> names;
 
  private:

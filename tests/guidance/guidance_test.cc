@@ -80,6 +80,8 @@ class TunableCollector final : public FieldVisitor {
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
+  void SettingsTable(const SettingsTableField&, Settings&) override {}
+  void TableList(const TableListField&, TableListAccess&) override {}
   std::vector<std::string> tunable;
   std::vector<std::string> all;
 };

@@ -308,6 +308,8 @@ class RealAccess final : public FieldVisitor {
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
+  void SettingsTable(const SettingsTableField&, Settings&) override {}
+  void TableList(const TableListField&, TableListAccess&) override {}
   bool found() const { return found_; }
 
  private:
