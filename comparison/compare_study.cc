@@ -51,11 +51,12 @@ CompareOutcome RunComparison(const ComparePlan& plan,
   const SequentialOptions& seq = plan.sequential;
   const long long total =
       seq.enabled ? seq.max_runs : plan.base.monte_carlo.runs;
+  // Built in place: moving a local outcome trips a false
+  // -Wmaybe-uninitialized of GCC 12 at -O3.
   for (const CompareVariant& v : plan.variants) {
-    VariantOutcome o;
+    VariantOutcome& o = out.variants.emplace_back();
     o.name = v.name;
     o.aggregate.emplace(v.config.scenario.obstacles + 1, v.config);
-    out.variants.push_back(std::move(o));
   }
   long long done = 0;
   while (done < total) {

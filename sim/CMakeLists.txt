@@ -1,7 +1,7 @@
 add_library(avoidlab_sim sim_options.cc config.cc config_io.cc episode.cc
                          summary.cc monte_carlo.cc run_table.cc
                          output_files.cc trace_writer.cc study.cc
-                         tuning_options.cc config_access.cc progress_line.cc
+                         tuning_options.cc compare_options.cc config_access.cc progress_line.cc
                          simulated_camera.cc track_bank.cc
                          memory_estimate.cc stop_signal.cc output_directory.cc
                          runs_csv_reader.cc estimator_fault_seam.cc

@@ -38,6 +38,11 @@ void Config::DescribeFields(FieldVisitor& v) {
             "`avoidlab tune`: parameters, objective, NLopt search, budget and "
             "held-out validation (other commands ignore it).",
             [this](FieldVisitor& s) { tuning.DescribeFields(s); });
+  v.Section("compare",
+            "`avoidlab compare`: the variants run on the same runs, the "
+            "baseline they are tested against, the mode and the sequential "
+            "stopping rule (other commands ignore it).",
+            [this](FieldVisitor& s) { compare.DescribeFields(s); });
 }
 
 int Config::CameraPeriodSteps() const {

@@ -12,6 +12,7 @@
 #include "plant/process_noise.h"
 #include "plant/scenario.h"
 #include "plant/uav.h"
+#include "sim/compare_options.h"
 #include "sim/metrics/metrics_options.h"
 #include "sim/sim_options.h"
 #include "sim/tuning_options.h"
@@ -33,7 +34,8 @@ struct Config {
   GuidanceOptions guidance;
   MonteCarloOptions monte_carlo;
   MetricsOptions metrics;
-  TuningOptions tuning;  // read by `avoidlab tune` only
+  TuningOptions tuning;    // read by `avoidlab tune` only
+  CompareOptions compare;  // read by `avoidlab compare` only
 
   void DescribeFields(FieldVisitor& v);
   // Ranges of every field, then the constraints between fields.

@@ -50,7 +50,9 @@ MAX_NESTING = 32                    # kMaxTomlNesting
 MAX_ARG = 100_000                   # below Linux MAX_ARG_STRLEN (128 KiB)
 RUNS_CAP = 3                        # runs of a "valid" case
 BUDGET_CAPS = {"monte_carlo.runs": RUNS_CAP, "tuning.max_evaluations": 3,
-               "tuning.validation_runs": 3, "tuning.starts": 3}
+               "tuning.validation_runs": 3, "tuning.starts": 3,
+               "compare.sequential.batch": RUNS_CAP,
+               "compare.sequential.max_runs": RUNS_CAP}
 TUNE_BUDGET = {"tuning.max_evaluations": "2", "tuning.validation_runs": "2"}
 CRASH_CODES = {128 + s: s for s in (4, 6, 7, 8, 11)}   # as a shell reports them
 NLOPT_OK = ["LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD", "LN_COBYLA", "LN_NEWUOA_BOUND",
@@ -81,7 +83,7 @@ class Key:
     path: str
     default: str
     allowed: str
-    kind: str = "string"        # float int bool enum string strings table
+    kind: str = "string"        # float int bool enum string strings table tables
     lo: float = -math.inf
     hi: float = math.inf
     lo_open: bool = False
@@ -106,7 +108,9 @@ def parse_keys(markdown: str) -> dict[str, Key]:
     keys: dict[str, Key] = {}
     for line in markdown.splitlines():
         m = ROW.match(line.strip())
-        if not m or m.group(1) == "key":
+        # The keys of a list's elements ("compare.variant[].name") are not
+        # paths of their own.
+        if not m or m.group(1) == "key" or "[]" in m.group(1):
             continue
         k = Key(path=m.group(1), default=m.group(2), allowed=m.group(3).strip())
         r = RANGE.match(k.allowed)
@@ -120,6 +124,8 @@ def parse_keys(markdown: str) -> dict[str, Key]:
             k.kind = "string"
         elif k.allowed.startswith("array of"):
             k.kind = "strings"
+        elif k.allowed.endswith("]] tables"):
+            k.kind = "tables"
         elif "{" in k.allowed:
             k.kind = "table"
         else:
@@ -241,6 +247,8 @@ def check_value(k: Key, v) -> str:
         return VALID if isinstance(v, list) and all(isinstance(s, str) for s in v) else INVALID
     if k.kind == "table":
         return VALID if isinstance(v, dict) else INVALID
+    if k.kind == "tables":
+        return VALID if isinstance(v, list) and all(isinstance(t, dict) for t in v) else INVALID
     return UNSURE
 
 
@@ -274,10 +282,12 @@ class Layers:
             node, pre = stack.pop()
             for k, v in node.items():
                 path = pre + k
+                if path == "compare" and pre == "" and self.cmd == "compare":
+                    continue   # the plan's own section: explicit expectations
                 if path in self.ctx.keys:
                     key = self.ctx.keys[path]
                     st = check_value(key, v)
-                    if key.kind == "table" and st == VALID and v:
+                    if key.kind in ("table", "tables") and st == VALID and v:
                         self.unsure.append(f"{where}: {path} contents")
                     self.history.setdefault(path, []).append(
                         (st, v, st == VALID and is_safe(key, v)))
@@ -286,8 +296,6 @@ class Layers:
                         stack.append((v, path + "."))
                     else:
                         self.invalid.append(f"{where}: {path} is a section")
-                elif path == "compare" and pre == "" and self.cmd == "compare":
-                    continue   # the plan's own section: explicit expectations
                 else:
                     self.invalid.append(f"{where}: unknown key {path[:60]}")
 
@@ -660,7 +668,9 @@ class Builder:
         """A TOML text: the dump with the edits (base) or only the edits (overlay)."""
         comments = self.rng.random() < 0.3
         if base:
-            secs = [[name, [list(x) for x in lines]] for name, lines in self.ctx.dump.sections]
+            # A compare case appends its own [compare] tables (compare_plan).
+            secs = [[name, [list(x) for x in lines]] for name, lines in self.ctx.dump.sections
+                    if self.cmd != "compare" or name.split(".")[0] != "compare"]
         else:
             secs = []
         top: list[str] = []

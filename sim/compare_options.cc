@@ -1,0 +1,79 @@
+#include "sim/compare_options.h"
+
+#include <fmt/format.h>
+
+namespace avoidlab {
+
+// A batch and the budget are run counts of every variant, so they have the
+// range of monte_carlo.runs.
+constexpr long long kMaxCompareRuns = 100000000;
+
+void SequentialOptions::DescribeFields(FieldVisitor& v) {
+  v.Boolean({"enabled",
+             "Add runs in batches until every interval of interest is "
+             "narrower than width, or max_runs are spent (instead of "
+             "monte_carlo.runs at once)."},
+            enabled);
+  v.Integer({"batch", 1, kMaxCompareRuns,
+             "Runs added to every variant per batch; run indices continue "
+             "from batch to batch."},
+            batch);
+  v.Integer({"max_runs", 1, kMaxCompareRuns,
+             "Run budget per variant; at least batch."},
+            max_runs);
+  v.Real({"width", OpenClosed(0.0, 100.0), "%",
+          "Stop when every interval of interest (the Wilson intervals of "
+          "S-1..S-5, the paired differences against the baseline) is "
+          "narrower than this, in percentage points."},
+         width);
+}
+
+void CompareVariantOptions::DescribeFields(FieldVisitor& v) {
+  v.Text({"name",
+          "The variant's name, unique, of letters, digits and _ . - (it "
+          "names the directory variants/NAME); required."},
+         name);
+  v.Text({"description", "What the variant is, for the report."}, description);
+  v.TextList({"overlays",
+              "TOML overlay files applied to the base in order, relative to "
+              "the comparison config's directory."},
+             overlays);
+  v.SettingsTable({"set",
+                   "Settings applied after the overlays, in the order "
+                   "written, with the meaning of --set: { \"guidance.law\" = "
+                   "\"ngg\" }."},
+                  set);
+}
+
+void CompareOptions::DescribeFields(FieldVisitor& v) {
+  v.Text({"baseline",
+          "The name of the variant every other one is tested against; "
+          "required."},
+         baseline);
+  EnumMember(v, "mode", kCompareModeNames,
+             "closed_loop: each variant flies on its own estimates; "
+             "open_loop: every variant flies on the truth (sim.belief = "
+             "truth_with_tracks) while its tracks run on the same bearings.",
+             mode);
+  v.Section("sequential",
+            "Optional sequential stopping: batches of runs until the "
+            "intervals are narrow enough.",
+            [this](FieldVisitor& s) { sequential.DescribeFields(s); });
+  TableListMember(v,
+                  {"variant",
+                   "The variants, each the base config with its overlays "
+                   "and settings; on the same runs (common random numbers)."},
+                  variants);
+}
+
+Status CompareOptions::Validate() const {
+  if (sequential.max_runs < sequential.batch) {
+    return Status::Error(
+        fmt::format("compare.sequential.max_runs: must be >= "
+                    "compare.sequential.batch ({}), got {}",
+                    sequential.batch, sequential.max_runs));
+  }
+  return Status::Ok();
+}
+
+}  // namespace avoidlab
