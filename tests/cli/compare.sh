@@ -9,11 +9,12 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=check.sh
 source "$(dirname "$0")/check.sh"
-expect_bad() {  # expect_bad "needle" config-file
+expect_bad() {  # expect_bad "needle" config-file [more flags]
   local needle="$1" file="$2"
+  shift 2
   checks=$((checks + 1))
   local out="$tmp/bad$checks"
-  "$bin" compare --config "$file" --out "$out" --quiet >"$tmp/stdout" 2>"$tmp/stderr"
+  "$bin" compare --config "$file" "$@" --out "$out" --quiet >"$tmp/stdout" 2>"$tmp/stderr"
   local status=$?
   if [[ $status -ne 2 ]]; then
     echo "FAIL [$needle]: exit $status, expected 2"; cat "$tmp/stderr"; failures=$((failures + 1))
@@ -48,6 +49,26 @@ plan "$tmp/width.toml" "[compare.sequential]\nenabled = true\nwidth = 0.0\n" "$t
 expect_bad 'compare.sequential.width' "$tmp/width.toml"
 plan "$tmp/seed.toml" "" "$two[[compare.variant]]\nname = \"c\"\nset = { \"monte_carlo.seed\" = 9 }\n"
 expect_bad 'monte_carlo.seed' "$tmp/seed.toml"
+printf '[monte_carlo]\nruns = 12\n[compare]\n%b' "$two" >"$tmp/no_baseline_key.toml"
+expect_bad 'no_baseline_key.toml: compare.baseline: required' "$tmp/no_baseline_key.toml"
+plan "$tmp/no_variants.toml" "" ""
+expect_bad 'no_variants.toml: compare.variant: none given' "$tmp/no_variants.toml"
+plan "$tmp/unknown_mode.toml" 'mode = "both"\n' "$two"
+expect_bad 'unknown_mode.toml:7: compare.mode: "both" is not allowed; allowed: closed_loop | open_loop' \
+  "$tmp/unknown_mode.toml"
+# Overlays are read like --overlay: regular files of at most 4 MiB.
+mkdir "$tmp/overlay_dir.toml"
+plan "$tmp/dir_overlay.toml" "" "$two[[compare.variant]]\nname = \"c\"\noverlays = [\"overlay_dir.toml\"]\n"
+expect_bad "compare.variant[2].overlays[0]: $tmp/overlay_dir.toml: not a regular file (a directory)" \
+  "$tmp/dir_overlay.toml"
+{ printf '#'; head -c $((4 * 1024 * 1024)) /dev/zero | tr '\0' x; echo; } >"$tmp/big_overlay.toml"
+plan "$tmp/big.toml" "" "$two[[compare.variant]]\nname = \"c\"\noverlays = [\"big_overlay.toml\"]\n"
+expect_bad "compare.variant[2].overlays[0]: $tmp/big_overlay.toml: 4194306 bytes; a config file may have at most 4194304 bytes (4 MiB)" \
+  "$tmp/big.toml"
+# [compare] is a declared section: --set reaches it.
+plan "$tmp/good.toml" "" "$two"
+expect_bad 'compare.baseline: no variant named "zz" (variants: a, b)' \
+  "$tmp/good.toml" --set compare.baseline=zz
 checks=$((checks + 1))
 if "$bin" compare --out "$tmp/noconfig" --quiet >/dev/null 2>&1; then
   echo "FAIL compare without --config succeeded"; failures=$((failures + 1))
@@ -57,8 +78,21 @@ else
   echo "ok   compare without --config refused"
 fi
 
+quietly() { "$@" >/dev/null 2>&1; }
+# Other commands accept [compare] and ignore it; config --dump writes it as
+# [[compare.variant]] tables that read back to the same config.
+check "mc accepts a comparison config" quietly \
+  "$bin" mc --config "$tmp/good.toml" --runs 2 --out "$tmp/mc_of_plan" --quiet
+printf '[monte_carlo]\nruns = 12\nseed = 5\n' >"$tmp/base.toml"
+"$bin" mc --config "$tmp/base.toml" --runs 2 --out "$tmp/mc_of_base" --quiet >/dev/null 2>&1
+check "mc ignores [compare]" cmp -s "$tmp/mc_of_plan/runs.csv" "$tmp/mc_of_base/runs.csv"
+"$bin" config --config "$tmp/good.toml" --dump >"$tmp/dump1.toml"
+"$bin" config --config "$tmp/dump1.toml" --dump >"$tmp/dump2.toml"
+check "config --dump writes [[compare.variant]] tables" \
+  test "$(grep -c '^\[\[compare.variant\]\]$' "$tmp/dump1.toml")" -eq 2
+check "config --dump of a comparison config reads back" cmp -s "$tmp/dump1.toml" "$tmp/dump2.toml"
+
 # A small closed-loop comparison, on 1 and 2 threads.
-plan "$tmp/good.toml" "" "$two"
 for t in 1 2; do
   "$bin" compare --config "$tmp/good.toml" --threads $t --out "$tmp/good$t" --quiet \
     >"$tmp/good$t.txt" 2>&1 || { echo "FAIL good compare ($t threads):"; cat "$tmp/good$t.txt"; }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "estimators/registry.h"
 #include "sim/config_io.h"
@@ -379,12 +380,13 @@ TEST(VariantName, AllowsOnlyDirectorySafeNames) {
   EXPECT_FALSE(IsValidVariantName("a b"));
 }
 
-// A bad plan (and optionally an overlay "over.toml" beside it) and a piece
-// of the message it must give.
+// A bad plan (and optionally an overlay "over.toml" beside it) and the
+// pieces of the message it must give; the loader's own messages give the
+// line (":3: ..."), the plan's checks the file.
 struct BadPlan {
   std::string name;
   std::string plan;
-  std::string expected;
+  std::vector<std::string> expected;
   std::string overlay = "";
 };
 
@@ -393,7 +395,10 @@ std::string Variants(const std::string& a_extra, const std::string& b_extra) {
          "\n[[compare.variant]]\nname = \"b\"\n" + b_extra + "\n";
 }
 
+// Lines 1-2; Variants("", "") then fills lines 3-8.
 const std::string kHead = "[compare]\nbaseline = \"a\"\n";
+const std::string kSequential =
+    kHead + Variants("", "") + "[compare.sequential]\n";  // line 9
 
 class BadComparePlanTest : public ComparePlanTest,
                            public ::testing::WithParamInterface<BadPlan> {};
@@ -404,9 +409,11 @@ TEST_P(BadComparePlanTest, FailsNamingTheKey) {
   ComparePlan plan;
   const Status s = Load(bad.plan, plan);
   ASSERT_FALSE(s.ok()) << bad.plan;
-  EXPECT_NE(s.reason().find(bad.expected), std::string::npos)
-      << "message: " << s.reason() << "\nexpected: " << bad.expected;
-  EXPECT_NE(s.reason().find((dir_ / "plan.toml").string()), std::string::npos)
+  for (const std::string& expected : bad.expected) {
+    EXPECT_NE(s.reason().find(expected), std::string::npos)
+        << "message: " << s.reason() << "\nexpected: " << expected;
+  }
+  EXPECT_TRUE(s.reason().starts_with((dir_ / "plan.toml").string() + ":"))
       << s.reason();
   EXPECT_TRUE(plan.variants.empty());
 }
@@ -414,183 +421,312 @@ TEST_P(BadComparePlanTest, FailsNamingTheKey) {
 INSTANTIATE_TEST_SUITE_P(
     ComparePlan, BadComparePlanTest,
     ::testing::Values(
-        BadPlan{"NoCompareSection", "[sim]\ndt = 0.02\n",
-                "compare: no [compare] section"},
-        BadPlan{"CompareNotATable", "compare = 3\n",
-                "compare: expected a table, got an integer"},
+        BadPlan{"NoCompareSection",
+                "[sim]\ndt = 0.02\n",
+                {"plan.toml: compare: the [compare] section is missing or "
+                 "empty"}},
+        BadPlan{"CompareNotATable",
+                "compare = 3\n",
+                {"plan.toml:1: compare: expected a table, got an integer"}},
         BadPlan{"UnknownCompareKey",
                 kHead + "colour = \"red\"\n" + Variants("", ""),
-                "compare: unknown key \"colour\""},
-        BadPlan{"NoVariants", kHead, "compare: no [[compare.variant]] given"},
-        BadPlan{"EmptyVariantArray", kHead + "variant = []\n",
-                "compare: no [[compare.variant]] given"},
+                {"plan.toml:3: unknown key 'compare.colour'"}},
+        BadPlan{
+            "NoVariants", kHead, {"plan.toml: compare.variant: none given"}},
+        BadPlan{"EmptyVariantArray",
+                kHead + "variant = []\n",
+                {"plan.toml: compare.variant: none given"}},
         BadPlan{"VariantNotAnArray",
                 kHead + "[compare.variant]\nname = \"a\"\n",
-                "compare.variant: expected an array of tables"},
-        BadPlan{"VariantNotATable", kHead + "variant = [1]\n",
-                "compare.variant[0]: expected a table, got an integer"},
-        BadPlan{"MissingBaseline", "[compare]\n" + Variants("", ""),
-                "compare.baseline: required"},
+                {"plan.toml:3: compare.variant: expected an array of tables "
+                 "([[compare.variant]]), got a table"}},
+        BadPlan{"VariantNotATable",
+                kHead + "variant = [1]\n",
+                {"plan.toml:3: compare.variant[0]: expected a table, got an "
+                 "integer"}},
+        BadPlan{"MissingBaseline",
+                "[compare]\n" + Variants("", ""),
+                {"plan.toml: compare.baseline: required"}},
         BadPlan{"BaselineNotAString",
                 "[compare]\nbaseline = 1\n" + Variants("", ""),
-                "compare.baseline: expected a string, got an integer"},
+                {"plan.toml:2: compare.baseline: expected a string, got an "
+                 "integer"}},
         BadPlan{"UnknownBaseline",
                 "[compare]\nbaseline = \"y\"\n" + Variants("", ""),
-                "compare.baseline: no variant named \"y\" (variants: a, b)"},
-        BadPlan{"UnknownMode", kHead + "mode = \"x\"\n" + Variants("", ""),
-                "compare.mode: must be closed_loop | open_loop, got \"x\""},
-        BadPlan{"ModeNotAString", kHead + "mode = true\n" + Variants("", ""),
-                "compare.mode: expected a string, got a boolean"},
+                {"plan.toml: compare.baseline: no variant named \"y\" "
+                 "(variants: a, b)"}},
+        BadPlan{"UnknownMode",
+                kHead + "mode = \"x\"\n" + Variants("", ""),
+                {"plan.toml:3: compare.mode: \"x\" is not allowed; allowed: "
+                 "closed_loop | open_loop"}},
+        BadPlan{"ModeNotAString",
+                kHead + "mode = true\n" + Variants("", ""),
+                {"plan.toml:3: compare.mode: expected a string, got a "
+                 "boolean"}},
         BadPlan{"ClosedLoopOnTruth",
                 "[sim]\nbelief = \"truth\"\n" + kHead + Variants("", ""),
-                "compare.mode: closed_loop"},
+                {"plan.toml: compare.mode: closed_loop"}},
         BadPlan{"OpenLoopOnTruth",
                 "[sim]\nbelief = \"truth\"\n" + kHead +
                     "mode = \"open_loop\"\n" + Variants("", ""),
-                "compare.mode: open_loop"},
+                {"plan.toml: compare.mode: open_loop"}},
         BadPlan{"WidthZero",
-                kHead + Variants("", "") + "[compare.sequential]\nwidth = 0\n",
-                "compare.sequential.width: must be in (0, 100], got 0"},
-        BadPlan{
-            "WidthAbove100",
-            kHead + Variants("", "") + "[compare.sequential]\nwidth = 100.5\n",
-            "compare.sequential.width: must be in (0, 100], got 100.5"},
-        BadPlan{
-            "WidthNotANumber",
-            kHead + Variants("", "") + "[compare.sequential]\nwidth = \"10\"\n",
-            "compare.sequential.width: expected a number, got a string"},
+                kSequential + "width = 0\n",
+                {"plan.toml:10: compare.sequential.width: value 0 is out of "
+                 "range; allowed range (0, 100]"}},
+        BadPlan{"WidthAbove100",
+                kSequential + "width = 100.5\n",
+                {"plan.toml:10: compare.sequential.width: value 100.5 is out "
+                 "of range; allowed range (0, 100]"}},
+        BadPlan{"WidthNotANumber",
+                kSequential + "width = \"10\"\n",
+                {"plan.toml:10: compare.sequential.width: expected a number, "
+                 "got a string"}},
         BadPlan{"BatchZero",
-                kHead + Variants("", "") + "[compare.sequential]\nbatch = 0\n",
-                "compare.sequential.batch: must be >= 1, got 0"},
+                kSequential + "batch = 0\n",
+                {"plan.toml:10: compare.sequential.batch: value 0 is out of "
+                 "range; allowed range [1, 100000000]"}},
         BadPlan{"MaxRunsBelowBatch",
-                kHead + Variants("", "") +
-                    "[compare.sequential]\nbatch = 300\nmax_runs = 299\n",
-                "compare.sequential.max_runs: must be >= "
-                "compare.sequential.batch (300), got 299"},
-        BadPlan{
-            "BatchNotAnInteger",
-            kHead + Variants("", "") + "[compare.sequential]\nbatch = 2.5\n",
-            "compare.sequential.batch: expected an integer, got a float"},
+                kSequential + "batch = 300\nmax_runs = 299\n",
+                {"plan.toml: compare.sequential.max_runs: must be >= "
+                 "compare.sequential.batch (300), got 299"}},
+        BadPlan{"BatchNotAnInteger",
+                kSequential + "batch = 2.5\n",
+                {"plan.toml:10: compare.sequential.batch: expected an "
+                 "integer, got a float"}},
         BadPlan{"EnabledNotABoolean",
-                kHead + Variants("", "") +
-                    "[compare.sequential]\nenabled = \"yes\"\n",
-                "compare.sequential.enabled: expected true or false"},
+                kSequential + "enabled = \"yes\"\n",
+                {"plan.toml:10: compare.sequential.enabled: expected true or "
+                 "false"}},
         BadPlan{"UnknownSequentialKey",
-                kHead + Variants("", "") + "[compare.sequential]\nsteps = 3\n",
-                "compare.sequential: unknown key \"steps\""},
+                kSequential + "steps = 3\n",
+                {"plan.toml:10: unknown key 'compare.sequential.steps'"}},
         BadPlan{"SequentialNotATable",
                 kHead + "sequential = true\n" + Variants("", ""),
-                "compare.sequential: expected a table, got a boolean"},
+                {"plan.toml:3: compare.sequential: expected a table, got a "
+                 "boolean"}},
         BadPlan{"UnknownVariantKey",
                 kHead + Variants("", "") +
                     "[[compare.variant]]\nname = \"c\"\n"
                     "[[compare.variant]]\nname = \"d\"\ncolour = \"red\"\n",
-                "compare.variant[3]: unknown key \"colour\""},
-        BadPlan{"DuplicateName",
-                kHead + Variants("", "") +
-                    "[[compare.variant]]\nname = "
-                    "\"a\"\n",
-                "compare.variant[2].name: duplicate variant name \"a\""},
+                {"plan.toml:13: unknown key 'compare.variant[3].colour'"}},
+        BadPlan{
+            "DuplicateName",
+            kHead + Variants("", "") + "[[compare.variant]]\nname = \"a\"\n",
+            {"plan.toml: compare.variant[2].name: duplicate variant name "
+             "\"a\""}},
         BadPlan{"MissingName",
                 kHead + "[[compare.variant]]\ndescription = \"x\"\n",
-                "compare.variant[0].name: required"},
-        BadPlan{"NameNotAString", kHead + "[[compare.variant]]\nname = 3\n",
-                "compare.variant[0].name: expected a string, got an integer"},
+                {"plan.toml: compare.variant[0].name: required"}},
+        BadPlan{"NameNotAString",
+                kHead + "[[compare.variant]]\nname = 3\n",
+                {"plan.toml:4: compare.variant[0].name: expected a string, "
+                 "got an integer"}},
         BadPlan{"NameWithSlash",
                 "[compare]\nbaseline = \"../a\"\n[[compare.variant]]\nname = "
                 "\"../a\"\n",
-                "compare.variant[0].name: \"../a\" is not a valid name"},
+                {"plan.toml: compare.variant[0].name: \"../a\" is not a valid "
+                 "name"}},
         BadPlan{"NameDotDot",
                 "[compare]\nbaseline = \"..\"\n[[compare.variant]]\nname = "
                 "\"..\"\n",
-                "compare.variant[0].name: \"..\" is not a valid name"},
-        BadPlan{"EmptyName", kHead + "[[compare.variant]]\nname = \"\"\n",
-                "compare.variant[0].name: \"\" is not a valid name"},
+                {"plan.toml: compare.variant[0].name: \"..\" is not a valid "
+                 "name"}},
+        BadPlan{"EmptyName",
+                kHead + "[[compare.variant]]\nname = \"\"\n",
+                {"plan.toml: compare.variant[0].name: required"}},
         BadPlan{"DescriptionNotAString",
                 kHead + Variants("description = 1", ""),
-                "compare.variant[0].description: expected a string"},
+                {"plan.toml:5: compare.variant[0].description: expected a "
+                 "string"}},
         BadPlan{"SetOutOfRange",
                 kHead + Variants("", "set = { \"estimator.q_range\" = -1 }"),
-                "compare.variant[1].set.estimator.q_range: value -1 is out "
-                "of range"},
+                {"plan.toml: compare.variant[1].set.estimator.q_range: value "
+                 "-1 is out of range"}},
         BadPlan{"SetUnknownKey",
                 kHead + Variants("set = { \"guidance.lw\" = \"ngg\" }", ""),
-                "compare.variant[0].set.guidance.lw: unknown key "
-                "'guidance.lw'"},
+                {"plan.toml: compare.variant[0].set.guidance.lw: unknown key "
+                 "'guidance.lw'"}},
         BadPlan{"SetBadChoice",
                 kHead + Variants("set = { \"guidance.law\" = \"zzz\" }", ""),
-                "compare.variant[0].set.guidance.law: \"zzz\" is not "
-                "allowed"},
+                {"plan.toml: compare.variant[0].set.guidance.law: \"zzz\" is "
+                 "not allowed"}},
         BadPlan{"SetWrongType",
                 kHead + Variants("set = { \"guidance.latch\" = 1 }", ""),
-                "compare.variant[0].set.guidance.latch: expected true or "
-                "false, got an integer"},
+                {"plan.toml: compare.variant[0].set.guidance.latch: expected "
+                 "true or false, got an integer"}},
         BadPlan{
             "SetArrayValue",
             kHead + Variants("set = { \"estimator.q_range\" = [1, 2] }", ""),
-            "compare.variant[0].set.estimator.q_range: expected a "
-            "string, number or boolean, got an array"},
+            {"plan.toml:5: compare.variant[0].set.estimator.q_range: expected "
+             "a string, number or boolean, got an array",
+             "quote a dotted key", "put arrays and tables in an overlay"}},
         BadPlan{"SetTableValue",
                 kHead + Variants("set = { guidance.law = \"ngg\" }", ""),
-                "compare.variant[0].set.guidance: expected a string, number "
-                "or boolean, got a table"},
-        BadPlan{"SetNotATable", kHead + Variants("set = \"x=1\"", ""),
-                "compare.variant[0].set: expected a table"},
+                {"plan.toml:5: compare.variant[0].set.guidance: expected a "
+                 "string, number or boolean, got a table",
+                 "quote a dotted key: \"a.b\" = value"}},
+        BadPlan{"SetNotATable",
+                kHead + Variants("set = \"x=1\"", ""),
+                {"plan.toml:5: compare.variant[0].set: expected a table"}},
+        BadPlan{"SetChangesCompare",
+                kHead + Variants("set = { \"compare.baseline\" = \"b\" }", ""),
+                {"plan.toml: compare.variant[0].set.compare.baseline: changes "
+                 "the compare section"}},
         BadPlan{"OverlayMissing",
                 kHead + Variants("overlays = [\"none.toml\"]", ""),
-                "compare.variant[0].overlays[0]: cannot read overlay file"},
+                {"plan.toml: compare.variant[0].overlays[0]: ",
+                 "none.toml: cannot open config file (No such file or "
+                 "directory)"}},
         BadPlan{"OverlayIsADirectory",
                 kHead + Variants("overlays = [\".\"]", ""),
-                "compare.variant[0].overlays[0]: cannot read overlay file"},
+                {"plan.toml: compare.variant[0].overlays[0]: ",
+                 ": not a regular file (a directory)"}},
+        BadPlan{"OverlayEmptyPath",
+                kHead + Variants("overlays = [\"\"]", ""),
+                {"plan.toml: compare.variant[0].overlays[0]: empty path"}},
         BadPlan{"OverlayBadKey",
                 kHead + Variants("", "overlays = [\"over.toml\"]"),
-                "compare.variant[1].overlays[0]: ", "[guidance]\nlw = 1\n"},
+                {"plan.toml: compare.variant[1].overlays[0]: ",
+                 "over.toml:2: unknown key 'guidance.lw'"},
+                "[guidance]\nlw = 1\n"},
+        BadPlan{"OverlayKeyWithTooManyParts",
+                kHead + Variants("", "overlays = [\"over.toml\"]"),
+                {"plan.toml: compare.variant[1].overlays[0]: ",
+                 "over.toml:2: a dotted key or table header with more than 32 "
+                 "parts (the limit is 32)"},
+                "[sim]\n" + std::string("a") +
+                    [] {
+                      std::string parts;
+                      for (int i = 0; i < 40; ++i) parts += ".a";
+                      return parts;
+                    }() +
+                    " = 1\n"},
+        BadPlan{"OverlaySetsCompare",
+                kHead + Variants("overlays = [\"over.toml\"]", ""),
+                {"plan.toml: compare.variant[0].overlays[0]: changes the "
+                 "compare section"},
+                "[compare]\nbaseline = \"b\"\n"},
         BadPlan{"OverlaysNotAnArray",
                 kHead + Variants("overlays = \"over.toml\"", ""),
-                "compare.variant[0].overlays: expected an array of strings"},
-        BadPlan{"OverlayNotAString", kHead + Variants("overlays = [1]", ""),
-                "compare.variant[0].overlays[0]: expected a string"},
+                {"plan.toml:5: compare.variant[0].overlays: expected an array "
+                 "of strings"}},
+        BadPlan{"OverlayNotAString",
+                kHead + Variants("overlays = [1]", ""),
+                {"plan.toml:5: compare.variant[0].overlays: expected an array "
+                 "of strings, got an element that is an integer"}},
         BadPlan{"SetChangesSeed",
                 kHead + Variants("", "set = { \"monte_carlo.seed\" = 7 }"),
-                "all variants run the same runs of the same world (common "
-                "random numbers): compare.variant[1] changes monte_carlo.seed"},
+                {"plan.toml: compare.variant[1]: changes monte_carlo.seed "
+                 "(from 1 to 7); all variants run the same runs of the same "
+                 "world (common random numbers)"}},
         BadPlan{"SetChangesTheWorldsCamera",
                 kHead + Variants("", "set = { \"camera.m0\" = 10.0 }"),
-                "compare.variant[1] changes camera.m0"},
+                {"plan.toml: compare.variant[1]: changes camera.m0"}},
         BadPlan{"SetChangesTheScenario",
                 kHead + Variants("", "set = { \"scenario.obstacles\" = 2 }"),
-                "compare.variant[1] changes scenario.obstacles"},
+                {"plan.toml: compare.variant[1]: changes scenario.obstacles"}},
         BadPlan{"SetChangesTheTimeStep",
                 kHead + Variants("set = { \"sim.dt\" = 0.01 }", ""),
-                "compare.variant[0] changes sim.dt"},
+                {"plan.toml: compare.variant[0]: changes sim.dt"}},
         BadPlan{"OverlayChangesRuns",
                 kHead + Variants("overlays = [\"over.toml\"]", ""),
-                "all variants run the same runs of the same world (common "
-                "random numbers): compare.variant[0] changes monte_carlo.runs",
+                {"plan.toml: compare.variant[0]: changes monte_carlo.runs "
+                 "(from 1000 to 3); all variants run the same runs"},
                 "[monte_carlo]\nruns = 3\n"},
         BadPlan{"SetChangesBelief",
                 kHead + Variants("set = { \"sim.belief\" = \"truth\" }", ""),
-                "compare.variant[0] changes sim.belief"},
+                {"plan.toml: compare.variant[0]: changes sim.belief"}},
         BadPlan{"OpenLoopVariantChangesBelief",
                 kHead + "mode = \"open_loop\"\n" +
                     Variants("",
                              "set = { \"sim.belief\" = "
                              "\"truth_with_tracks\" }"),
-                "compare.variant[1] changes sim.belief"},
+                {"plan.toml: compare.variant[1]: changes sim.belief"}},
         BadPlan{"VariantFailsValidation",
                 kHead + Variants("",
                                  "set = { \"track.prerun_duration\" = "
                                  "400.0 }"),
-                "compare.variant[1]: variant \"b\": track.prerun_duration"},
+                {"plan.toml: compare.variant[1]: variant \"b\": "
+                 "track.prerun_duration"}},
         BadPlan{"BaseBadValue",
                 "[guidance]\nlaw = \"zzz\"\n" + kHead + Variants("", ""),
-                ":2: guidance.law: \"zzz\" is not allowed"},
+                {"plan.toml:2: guidance.law: \"zzz\" is not allowed"}},
         BadPlan{"BaseFailsValidation",
                 "[camera]\nrate_hz = 7.0\n" + kHead + Variants("", ""),
-                "the base config: camera.rate_hz"}),
+                {"plan.toml: the base config: camera.rate_hz"}}),
     [](const ::testing::TestParamInfo<BadPlan>& info) {
       return info.param.name;
     });
+
+// An overlay is read like --overlay: at most 4 MiB (the limit itself is
+// read), and so is the comparison config.
+TEST_F(ComparePlanTest, OverlaysAndThePlanObeyTheConfigFileLimits) {
+  const std::string at_limit = "#" + std::string(kMaxConfigFileBytes - 2, 'x');
+  Write("at_limit.toml", at_limit + "\n");
+  Write("over_limit.toml", at_limit + "x\n");
+  const std::string plan_text =
+      kHead + Variants("overlays = [\"at_limit.toml\"]",
+                       "overlays = [\"over_limit.toml\"]");
+  ComparePlan plan;
+  Status s = Load(plan_text, plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.reason(), (dir_ / "plan.toml").string() +
+                            ": compare.variant[1].overlays[0]: " +
+                            (dir_ / "over_limit.toml").string() +
+                            ": 4194305 bytes; a config file may have at most "
+                            "4194304 bytes (4 MiB)");
+  // The same message as --overlay gives.
+  Config config;
+  EXPECT_NE(
+      s.reason().find(
+          ApplyTomlFile((dir_ / "over_limit.toml").string(), config).reason()),
+      std::string::npos);
+  ASSERT_TRUE(
+      Load(kHead + Variants("overlays = [\"at_limit.toml\"]", ""), plan).ok());
+
+  const std::string big = Write("big.toml", plan_text + "#" + at_limit + "\n");
+  s = LoadComparePlan(big, nullptr, plan);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find(big + ": "), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find("a config file may have at most"),
+            std::string::npos)
+      << s.reason();
+  s = LoadComparePlan(dir_.string(), nullptr, plan);
+  EXPECT_EQ(s.reason(), dir_.string() + ": not a regular file (a directory)");
+}
+
+TEST_F(ComparePlanTest, SetOnTheCommandLineReachesTheCompareSection) {
+  ComparePlan plan;
+  const Status s = Load(kTwoVariants, plan, [](Config& c) {
+    if (Status set = ApplySetting("compare.baseline=b", c); !set.ok()) {
+      return set;
+    }
+    return ApplySetting("compare.mode=open_loop", c);
+  });
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_EQ(plan.baseline, "b");
+  EXPECT_EQ(plan.baseline_index, 1);
+  EXPECT_EQ(plan.mode, CompareMode::kOpenLoop);
+  EXPECT_EQ(plan.base.compare.baseline, "b");
+}
+
+TEST_F(ComparePlanTest, TheBaseKeepsTheSectionAndVariantsDoNot) {
+  ComparePlan plan;
+  ASSERT_TRUE(Load(std::string(kTwoVariants) +
+                       "[compare.sequential]\nenabled = true\nbatch = 10\n",
+                   plan)
+                  .ok());
+  ASSERT_EQ(plan.base.compare.variants.size(), 2u);
+  EXPECT_EQ(plan.base.compare.variants[1].name, "b");
+  EXPECT_EQ(plan.base.compare.variants[1].set,
+            (Settings{{"guidance.law", "\"ngg\""}}));
+  EXPECT_EQ(plan.base.compare.sequential.batch, 10);
+  EXPECT_EQ(plan.sequential, plan.base.compare.sequential);
+  for (const CompareVariant& v : plan.variants) {
+    EXPECT_EQ(v.config.compare, CompareOptions{}) << v.name;
+  }
+}
 
 // Every registered estimator under both guidance laws, so a new estimator
 // joins the shipped studies.
