@@ -5,6 +5,7 @@
 // the paper's setup (Table 2 scenario, DGG).
 
 #include "common/fields.h"
+#include "config/compare_options.h"
 #include "config/metrics_options.h"
 #include "config/sim_options.h"
 #include "config/tuning_options.h"
@@ -33,7 +34,8 @@ struct Config {
   GuidanceOptions guidance;
   MonteCarloOptions monte_carlo;
   MetricsOptions metrics;
-  TuningOptions tuning;  // read by `avoidlab tune` only
+  TuningOptions tuning;    // read by `avoidlab tune` only
+  CompareOptions compare;  // read by `avoidlab compare` only
 
   void DescribeFields(FieldVisitor& v);
   // Ranges of every field, then the constraints between fields. Pure: no
