@@ -105,3 +105,17 @@ if(TARGET avoidlab_benchmarks)
   set_tests_properties(benchmarks.perf_report PROPERTIES
                        LABELS benchmark TIMEOUT 120)
 endif()
+
+# Every reference to a document resolves (tests/docs/check_references.py):
+# docs/*.md with its section or §N, citations of the Markdown files at the
+# root, and the relative links and anchors of the Markdown; a self-test first.
+if(EXISTS /usr/bin/python3)
+  set(_avoidlab_docs_python /usr/bin/python3)
+else()
+  set(_avoidlab_docs_python python3)
+endif()
+add_test(NAME docs.references
+         COMMAND ${_avoidlab_docs_python}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.references PROPERTIES LABELS cli TIMEOUT 60)
