@@ -11,9 +11,10 @@ their ns per interval and covariance error, the estimator steps, the
 episodes, Monte Carlo throughput and, with --avoidlab, the 1- and 2-thread
 `avoidlab mc` speed-up) and DIR/cost_accuracy.png (every propagator setting:
 time per interval against its worst covariance error, log-log).
---update-readme README.md replaces the text between the README's
+--update-doc docs/performance.md replaces the text between that file's
 `<!-- perf-report:start -->` and `<!-- perf-report:end -->` markers with
-the Markdown, so the README's section is this script's output.
+the Markdown, so its section is this script's output (--update-readme is
+the old name of --update-doc, kept as an alias).
 """
 
 import argparse
@@ -188,13 +189,13 @@ def plot(rows, path):
     return True
 
 
-def update_readme(readme, text):
-    content = pathlib.Path(readme).read_text()
+def update_doc(doc, text):
+    content = pathlib.Path(doc).read_text()
     if START not in content or END not in content:
-        fail(f"{readme}: no {START} ... {END} markers")
+        fail(f"{doc}: no {START} ... {END} markers")
     head, rest = content.split(START, 1)
     _, tail = rest.split(END, 1)
-    pathlib.Path(readme).write_text(head + START + "\n" + text + END + tail)
+    pathlib.Path(doc).write_text(head + START + "\n" + text + END + tail)
 
 
 def main():
@@ -206,7 +207,9 @@ def main():
     parser.add_argument("--avoidlab", help="avoidlab binary: measure the 1- and 2-thread mc speed-up")
     parser.add_argument("--runs", type=int, default=400, help="runs of that mc (default 400)")
     parser.add_argument("--out", required=True, help="output directory")
-    parser.add_argument("--update-readme", metavar="README", help="replace the README's marked section")
+    parser.add_argument("--update-doc", "--update-readme", dest="update_doc", metavar="FILE",
+                        help="replace the marked section of FILE (docs/performance.md); "
+                        "--update-readme is the old name")
     args = parser.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -228,8 +231,8 @@ def main():
     text = markdown(data, rows, command, speedup, args.runs)
     (out / "performance.md").write_text(text)
     made = plot(rows, out / "cost_accuracy.png")
-    if args.update_readme:
-        update_readme(args.update_readme, text)
+    if args.update_doc:
+        update_doc(args.update_doc, text)
     print(f"perf_report: wrote {out / 'performance.md'}"
           + (f" and {out / 'cost_accuracy.png'}" if made else ""), file=sys.stderr)
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # benchmarks/perf_report.py on the suite's own JSON (one iteration per
 # benchmark, AVOIDLAB_BENCHMARK_SMOKE): the Markdown names every propagator
-# setting and estimator step, the plot is drawn, --update-readme replaces
-# only the marked section, and bad input exits 2. Never a speed check.
+# setting and estimator step, the plot is drawn, --update-doc (and its old
+# name --update-readme) replaces only the marked section of a document such
+# as docs/performance.md, and bad input exits 2. Never a speed check.
 #   tests/cli/perf_report.sh BENCHMARK_BINARY PYTHON
 set -uo pipefail
 bench="$1"
@@ -26,11 +27,19 @@ check "Monte Carlo throughput" grep -q 'runs/s' "$md"
 if "$python" -c 'import matplotlib' 2>/dev/null; then
   check "the cost-accuracy plot" test -s "$tmp/out/cost_accuracy.png"
 fi
-printf 'before\n<!-- perf-report:start -->\nold\n<!-- perf-report:end -->\nafter\n' >"$tmp/R.md"
-"$python" "$script" --json "$tmp/b.json" --out "$tmp/out2" --update-readme "$tmp/R.md" 2>/dev/null
-check "--update-readme keeps the text around the markers" \
-  bash -c "head -1 '$tmp/R.md' | grep -qx before && tail -1 '$tmp/R.md' | grep -qx after"
-check "--update-readme replaces the section" bash -c "! grep -qx old '$tmp/R.md' && grep -q 'cvode/default' '$tmp/R.md'"
+for flag in --update-doc --update-readme; do
+  printf 'before\n<!-- perf-report:start -->\nold\n<!-- perf-report:end -->\nafter\n' >"$tmp/P.md"
+  "$python" "$script" --json "$tmp/b.json" --out "$tmp/out2" "$flag" "$tmp/P.md" 2>/dev/null
+  check "$flag keeps the text around the markers" \
+    bash -c "head -1 '$tmp/P.md' | grep -qx before && tail -1 '$tmp/P.md' | grep -qx after"
+  check "$flag replaces the section" bash -c "! grep -qx old '$tmp/P.md' && grep -q 'cvode/default' '$tmp/P.md'"
+done
+printf 'no markers\n' >"$tmp/N.md"
+"$python" "$script" --json "$tmp/b.json" --out "$tmp/out4" --update-doc "$tmp/N.md" 2>"$tmp/err4"
+check "a document without the markers exits 2" test $? -eq 2
+check "and is left as it was" grep -qx 'no markers' "$tmp/N.md"
+check "docs/performance.md has the markers" \
+  bash -c "grep -qx '<!-- perf-report:start -->' '$here/../../docs/performance.md' && grep -qx '<!-- perf-report:end -->' '$here/../../docs/performance.md'"
 echo '{"no": 1}' >"$tmp/bad.json"
 "$python" "$script" --json "$tmp/bad.json" --out "$tmp/out3" 2>"$tmp/err3"
 check "a file without benchmarks exits 2" test $? -eq 2
