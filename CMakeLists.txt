@@ -19,10 +19,10 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 # Used privately: SUNDIALS only in the CVODE propagator, Ceres only in the
-# batch smoother (DESIGN: one small adapter each).
+# batch smoother (docs/design.md, Third-party libraries).
 # SUNDIALS: the -O2 build of Debian's own source that
 # scripts/build-sundials.sh puts in .deps/ is preferred; Debian's package is
-# compiled without optimisation and is the fallback (README, Performance).
+# unoptimised and is the fallback (docs/performance.md, The optimised SUNDIALS).
 option(AVOIDLAB_LOCAL_SUNDIALS
        "Prefer the optimised SUNDIALS in .deps/ (scripts/build-sundials.sh)" ON)
 file(GLOB _avoidlab_local_sundials

@@ -1,4 +1,4 @@
-// avoidlab: the command line of the framework. See README.md.
+// avoidlab: the command line of the framework. See docs/cli.md.
 
 #include <fmt/format.h>
 
@@ -129,7 +129,7 @@ int RunCommandLine(int argc, char** argv) {
       "MPI: under `mpirun -np N` (or srun), mc, reproduce, compare and tune "
       "spread their runs over the N ranks, --threads threads each; rank 0 "
       "prints and writes every file, and runs.csv is byte-identical to one "
-      "process (README, Running on a cluster).");
+      "process (docs/mpi.md).");
 #else
   app.footer(
       "MPI: not built in (configure with MPI installed, AVOIDLAB_MPI=ON, to "
@@ -198,7 +198,7 @@ int RunCommandLine(int argc, char** argv) {
   mc->add_flag("--plots", mc_shared.plots,
                "Closest-approach histogram (and with metrics.enabled the "
                "ANEES/ANIS and RMSE-vs-CRLB plots) in DIR/plots");
-  // The --out policy (README "Output directories") and resumption.
+  // The --out policy (docs/cli.md, The --out policy) and resumption.
   for (auto [sub, shared] : {std::pair{run, &run_shared},
                              {mc, &mc_shared},
                              {reproduce, &reproduce_shared},

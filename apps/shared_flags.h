@@ -1,6 +1,6 @@
 #pragma once
 
-// The flags every subcommand takes (DESIGN Command line) and how they
+// The flags every subcommand takes (docs/cli.md, Shared flags) and how they
 // resolve into a validated Config: built-in default <- --config <- each
 // --overlay in order <- each --set in order <- --runs/--seed/--threads.
 

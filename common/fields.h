@@ -4,7 +4,7 @@
 // allowed range, unit and documentation, and for tunable fields their search
 // bounds, scale and when they apply. The same description drives range
 // validation, the TOML loader, `avoidlab config --dump`, the key reference in
-// the README and the parameter space of the tuning layer.
+// docs/config.md and the parameter space of the tuning layer.
 
 #include <array>
 #include <functional>

@@ -14,7 +14,7 @@
 //  - covariance (J^T W J)^-1 at the solution, with a rank check.
 // Cost per step is bounded by the solve cadence and a sliding window; the
 // bearings that leave the window can be folded into a Gaussian prior.
-// Ceres stays inside batch_smoother.cc (DESIGN: one small adapter).
+// Ceres stays inside batch_smoother.cc (docs/design.md, Third-party libraries).
 
 #include <Eigen/Core>
 #include <memory>

@@ -1,6 +1,6 @@
 #include "estimators/cvode_propagator.h"
 
-// SUNDIALS 6.4 stays inside this file (DESIGN: one small adapter).
+// SUNDIALS 6.4 stays inside this file (docs/design.md, Third-party libraries).
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>

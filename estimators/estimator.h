@@ -1,6 +1,6 @@
 #pragma once
 
-// The Estimator seam (DESIGN.md): one track's estimate of one stationary
+// Estimator (docs/design.md, The estimator interface): estimates one stationary
 // object (an obstacle or the destination) from bearings alone. It is given
 // only what a real vehicle has: the known UAV state and bearing measurements.
 // Numerical trouble comes back as a Status, never as an abort.

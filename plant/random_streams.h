@@ -1,6 +1,6 @@
 #pragma once
 
-// Counter-based random streams (DESIGN: common random numbers). Every draw is
+// Counter-based streams (docs/design.md, Common random numbers). Every draw is
 // a pure function of (seed, run, stream, object, step, index), so the noise
 // the world applies at step k of run i is the same whatever estimator,
 // guidance law, filter parameters or thread count is used, and no draw

@@ -2,7 +2,7 @@
 # Builds the SUNDIALS release that Debian 12 ships (libsundials-dev), from
 # Debian's own source package, with -O2, into the project-local prefix
 # .deps/sundials-<version>, which CMake prefers over the system library
-# (README, Performance). Debian compiles its package without optimisation;
+# (docs/performance.md, The optimised SUNDIALS). Debian's package is -O0;
 # the same source at -O2 gives the same arithmetic several times faster.
 # Only CVODE is built (it bundles the serial vector, the dense matrix and
 # linear solver, and the fixed-point and Newton nonlinear solvers).

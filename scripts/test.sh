@@ -20,4 +20,4 @@ UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 # The thread-sanitizer preset (scripts/build.sh tsan &&
 # TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan) is run by hand: its ~7
 # minutes from a clean clone do not fit the suite's 30-minute budget
-# (README, Development).
+# (docs/development.md, Presets).

@@ -1,6 +1,6 @@
 #pragma once
 
-// One closed-loop episode (DESIGN data flow): scenario -> plant -> camera ->
+// Episode (docs/design.md, One closed-loop step): scenario, plant -> camera ->
 // one track per object -> guidance -> plant. Only this layer sees the truth;
 // metrics compare the truth with the estimates.
 

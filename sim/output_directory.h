@@ -1,6 +1,6 @@
 #pragma once
 
-// The --out policy (README "Output directories"), checked before any work:
+// The --out policy (docs/cli.md, The --out policy), checked before any work:
 // - a missing or empty directory is used as it is;
 // - a finished output of the same command (its manifest.json says so) is
 //   replaced: the entries the command owns are removed first, any other

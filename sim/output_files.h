@@ -1,6 +1,6 @@
 #pragma once
 
-// Output files (DESIGN Outputs): atomic writes (temp file + rename), the
+// Output files (docs/design.md, Outputs): atomic writes (temp + rename), the
 // manifest with build and host information, UTC timestamps.
 
 #include <chrono>

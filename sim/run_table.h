@@ -4,7 +4,7 @@
 // Numbers are printed in their shortest round-trip form, so the file is
 // byte-identical whenever the results are bit-identical. A value that does
 // not exist is an empty cell; nan or inf only where the arithmetic produced
-// one (README.md, `runs.csv`, says which column is which).
+// one (docs/outputs.md, runs.csv, says which column is which).
 
 #include <string>
 

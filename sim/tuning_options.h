@@ -14,7 +14,7 @@
 
 namespace avoidlab {
 
-// Lower is better. Every term is a loss in [0, 1] (docs/tuning.md).
+// Lower is better. Every term is a loss in [0, 1] (docs/tuning.md, Objective).
 inline constexpr std::string_view kDefaultObjective =
     "3 s1 + s2 + s3 + s4 + s5 + 2 failure_rate + surrogate";
 

@@ -5,7 +5,7 @@
 #
 # The recorded files were edited once, mechanically and never regenerated,
 # when runs.csv started writing a value that does not exist as an empty cell
-# instead of nan (README: runs.csv): only truth_belief.csv had such cells
+# instead of nan (docs/outputs.md, Empty cells): only truth_belief.csv had them
 # (its prerun_range_err_* columns: no tracks run with sim.belief = truth),
 # and they were emptied by
 #   sed -E -i ':a; s/(^|,)nan(,|$)/\1\2/g; ta' tests/data/golden_runs/*.csv

@@ -35,7 +35,7 @@ check "reproduce writes tables.txt" test -s "$tmp/rep/tables.txt"
 check "reproduce writes one folder per study" test -s "$tmp/rep/table2_ngg/runs.csv"
 check "--help exits 0" "$bin" --help >/dev/null
 
-# Output hygiene (README: runs.csv, trace.csv): a value that does not exist
+# Output hygiene (docs/outputs.md, Empty cells): a value that does not exist
 # is an empty cell, so no cell of a successful run is nan or inf; JSON has
 # null, never NaN; and under --quiet nothing but avoidlab's own lines
 # reaches stderr, even where Ceres (glog) complains in the batch smoother.

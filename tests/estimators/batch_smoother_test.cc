@@ -522,7 +522,7 @@ TEST(BatchSmootherConsistencyTest, AllBearingsNoPriorIsConsistentToo) {
 // ---------------------------------------------------------------------------
 // Cost: a 60 s flight at 50 Hz with the defaults. The structural bounds are
 // asserted (residuals <= window, one solve per cadence updates); the wall
-// time is printed for the README, not asserted (machine dependent).
+// time is printed for docs/performance.md, not asserted (machine dependent).
 TEST(BatchSmootherCostTest, SixtySecondFlightAtFiftyHertz) {
   const EstimatorOptions o = FilterOptions();
   const Eigen::Vector3d object(600.0, 30.0, -10.0);

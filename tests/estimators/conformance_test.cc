@@ -1,4 +1,4 @@
-// One typed conformance suite over every estimator (DESIGN Testing habits):
+// One typed suite over every estimator (docs/design.md, Testing habits):
 // hand-written Jacobians against central differences, covariance symmetric
 // positive definite after every step, convergence with noise-free bearings
 // and parallax, re-initialisation at an inertial point, and a linearised

@@ -34,7 +34,7 @@ import time
 import tomllib
 
 # --------------------------------------------------------------------------
-# Constants of the interface under test (README.md, sim/config_io.h).
+# Constants of the interface under test (docs/cli.md, sim/config_io.h).
 
 SUBCOMMANDS = ["run", "mc", "reproduce", "tune", "compare", "config", "estimators"]
 SIM_COMMANDS = ["run", "mc", "reproduce", "tune", "compare"]
