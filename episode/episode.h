@@ -1,8 +1,8 @@
 #pragma once
 
-// One closed-loop episode (docs/design.md, data flow): scenario -> plant ->
-// camera -> one track per object -> guidance -> plant. Only this layer and
-// the metrics see the truth; metrics compare it with the estimates.
+// One closed-loop episode (docs/design.md, One closed-loop step):
+// scenario -> plant -> camera -> one track per object -> guidance -> plant.
+// Only this layer and the metrics see the truth.
 
 #include <cstdint>
 

@@ -1,7 +1,7 @@
 #include "estimators/cvode_propagator.h"
 
-// SUNDIALS 6.4 stays inside this file (DESIGN: one small adapter) and the
-// vector kernels it installs (cvode_vector_kernels.cc).
+// SUNDIALS 6.4 stays inside this file and the vector kernels it installs
+// (cvode_vector_kernels.cc): docs/design.md, Third-party libraries.
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
