@@ -15,6 +15,7 @@
 #include "episode/observer_fan_out.h"
 #include "episode/trace_writer.h"
 #include "estimators/registry.h"
+#include "record/column_table.h"
 #include "study/manifest.h"
 #include "study/memory_preflight.h"
 #include "study/monte_carlo.h"
@@ -52,19 +53,17 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
   if (run.run_index < 0) {
     return BadInput(Status::Error("--run-index must be >= 0"));
   }
-  if (Status s = PreflightMemory(config, {1, 1, /*with_trace=*/true});
-      !s.ok()) {
-    return BadInput(s);
-  }
   if (!run.record_log.empty()) {
     if (Status s = CheckRecordLogPath(run.record_log); !s.ok()) {
       return BadInput(s);
     }
   }
-  const std::filesystem::path out = OutputDirectory(flags, "run");
-  StudyDirectory dir(out, OutputKind::kRun);
-  if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
-  InstallStopHandlers("avoidlab run");
+  StudyDirectory dir;
+  if (Status s = StartSingleRunOutput(flags, config, OutputKind::kRun, dir);
+      !s.ok()) {
+    return BadInput(s);
+  }
+  const std::filesystem::path& out = dir.path();
 
   Manifest manifest(config, invocation);
   manifest.extra()["run_index"] = run.run_index;
@@ -302,6 +301,8 @@ int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags) {
   if (Status s = ResolveConfig(flags, config); !s.ok()) return BadInput(s);
   if (config_flags.keys) {
     std::cout << ConfigKeysMarkdown(config);
+  } else if (config_flags.columns) {
+    std::cout << RunColumnsMarkdown();
   } else {
     std::cout << DumpConfigToml(config);
   }

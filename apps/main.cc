@@ -214,14 +214,22 @@ int RunCommandLine(int argc, char** argv) {
                 "Continue the interrupted reproduction in DIR (same flags)");
 
   CLI::App* config = app.add_subcommand(
-      "config", "Print the resolved config (--dump, default) or the keys");
+      "config",
+      "Print the resolved config (--dump, default), the keys or the runs.csv "
+      "columns");
   AddSharedFlags(config, config_shared);
   auto* dump = config->add_flag("--dump", config_flags.dump,
                                 "Resolved config as TOML (feeds back in)");
+  auto* keys = config
+                   ->add_flag("--keys", config_flags.keys,
+                              "Reference table of every key (Markdown)")
+                   ->excludes(dump);
   config
-      ->add_flag("--keys", config_flags.keys,
-                 "Reference table of every key (Markdown)")
-      ->excludes(dump);
+      ->add_flag("--columns", config_flags.columns,
+                 "Reference table of every runs.csv and timing.csv column "
+                 "(Markdown)")
+      ->excludes(dump)
+      ->excludes(keys);
 
   CLI::App* estimators =
       app.add_subcommand("estimators", "List the estimators and their options");

@@ -2,10 +2,30 @@
 
 #include <fmt/format.h>
 
+#include "study/memory_preflight.h"
+#include "study/stop_signal.h"
+
 namespace avoidlab {
 
 Status PrepareOut(const SharedFlags& flags, const StudyDirectory& dir) {
   return dir.Prepare(flags.force);
+}
+
+Status StartSingleRunOutput(const SharedFlags& flags, const Config& config,
+                            OutputKind kind, StudyDirectory& dir) {
+  if (Status s = PreflightMemory(config, {1, 1, /*with_trace=*/true});
+      !s.ok()) {
+    return s;
+  }
+  dir = StudyDirectory(OutputDirectory(flags, std::string(OutputCommand(kind))),
+                       kind);
+  if (Status s = PrepareOut(flags, dir); !s.ok()) return s;
+  // The handlers keep the text: a literal, per kind.
+  constexpr const char* kStopLabels[] = {
+      "avoidlab run",  "avoidlab mc",      "avoidlab reproduce",
+      "avoidlab tune", "avoidlab compare", "avoidlab replay"};
+  InstallStopHandlers(kStopLabels[static_cast<int>(kind)]);
+  return Status::Ok();
 }
 
 Status CheckResumeDirectory(const SharedFlags& flags,

@@ -8,6 +8,7 @@
 
 #include "apps/shared_flags.h"
 #include "common/status.h"
+#include "config/config.h"
 #include "study/study_directory.h"
 
 namespace avoidlab {
@@ -15,6 +16,13 @@ namespace avoidlab {
 // Refuses or clears `dir` before any work (StudyDirectory::Prepare with
 // --force).
 Status PrepareOut(const SharedFlags& flags, const StudyDirectory& dir);
+
+// The start of a command that writes one run's files (run, replay): the
+// memory preflight with the per-step trace, then --out (default
+// results/<command>) under the policy, then the stop handlers. Errors are
+// bad input.
+Status StartSingleRunOutput(const SharedFlags& flags, const Config& config,
+                            OutputKind kind, StudyDirectory& dir);
 
 // --resume DIR: DIR holds an output of the command (any status), and --out,
 // if given, names the same directory; --force is not given.

@@ -122,14 +122,12 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
   if (Status s = ParseBearingLog(text, replay.log, options, log); !s.ok()) {
     return BadInput(s);
   }
-  if (Status s = PreflightMemory(config, {1, 1, /*with_trace=*/true});
+  StudyDirectory dir;
+  if (Status s = StartSingleRunOutput(flags, config, OutputKind::kReplay, dir);
       !s.ok()) {
     return BadInput(s);
   }
-  const std::filesystem::path out = OutputDirectory(flags, "replay");
-  StudyDirectory dir(out, OutputKind::kReplay);
-  if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
-  InstallStopHandlers("avoidlab replay");
+  const std::filesystem::path& out = dir.path();
 
   Manifest manifest(config, invocation);
   manifest.extra()["log"] = replay.log;

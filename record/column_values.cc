@@ -7,7 +7,7 @@ namespace {
 
 // Calls `take(name, value, statistic)` for every column with a statistic.
 template <class Take>
-class StatisticWalker final : public RecordVisitor {
+class StatisticWalker final : public ColumnWalker {
  public:
   explicit StatisticWalker(Take take) : take_(std::move(take)) {}
   void Integer(const IntegerColumn&, long long&) override {}
@@ -16,15 +16,6 @@ class StatisticWalker final : public RecordVisitor {
   void Choice(const ChoiceColumn&, int&, bool) override {}
   void DerivedReal(const RealColumn& c, double v) override { Take_(c, v); }
   void DerivedFlag(const FlagColumn&, bool) override {}
-  void Group(RecordGroup group, std::size_t size,
-             const std::function<void(std::size_t)>&,
-             const std::function<void(int)>& element) override {
-    for (std::size_t j = 0; j < size; ++j) {
-      namer_.Enter(group, static_cast<int>(j), static_cast<int>(size));
-      element(static_cast<int>(j));
-      namer_.Leave();
-    }
-  }
   void WithMetrics(bool& present,
                    const std::function<void()>& columns) override {
     if (present) columns();
@@ -33,11 +24,10 @@ class StatisticWalker final : public RecordVisitor {
  private:
   void Take_(const RealColumn& c, double v) {
     if (c.statistic != Statistic::kNone) {
-      take_(namer_.Expand(c.name), v, c.statistic);
+      take_(Name(c.name), v, c.statistic);
     }
   }
   Take take_;
-  ColumnNamer namer_;
 };
 
 template <class Take>

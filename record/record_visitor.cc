@@ -69,4 +69,20 @@ std::string ColumnNamer::Expand(std::string_view pattern) const {
   return out;
 }
 
+void ColumnWalker::Group(RecordGroup group, std::size_t size,
+                         const std::function<void(std::size_t)>& resize,
+                         const std::function<void(int)>& element) {
+  if (resize) {
+    if (const long long n = GroupSize(group); n >= 0) {
+      size = static_cast<std::size_t>(n);
+      resize(size);
+    }
+  }
+  for (std::size_t j = 0; j < size; ++j) {
+    namer_.Enter(group, static_cast<int>(j), static_cast<int>(size));
+    element(static_cast<int>(j));
+    namer_.Leave();
+  }
+}
+
 }  // namespace avoidlab

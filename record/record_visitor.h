@@ -182,4 +182,25 @@ class ColumnNamer {
   std::vector<Scope> scopes_;
 };
 
+// The base of the visitors that walk a record column by column: every
+// element of every group in order, with each column's expanded name.
+// GroupSize lets a reader or a filler size a group before its elements are
+// visited.
+class ColumnWalker : public RecordVisitor {
+ public:
+  void Group(RecordGroup group, std::size_t size,
+             const std::function<void(std::size_t)>& resize,
+             const std::function<void(int)>& element) override;
+
+ protected:
+  // The element count a resizable group is given; -1 keeps the record's.
+  virtual long long GroupSize(RecordGroup /*group*/) { return -1; }
+  std::string Name(std::string_view pattern) const {
+    return namer_.Expand(pattern);
+  }
+
+ private:
+  ColumnNamer namer_;
+};
+
 }  // namespace avoidlab

@@ -217,7 +217,7 @@ namespace {
 
 // Sets every measured, estimated and metric value to its column's
 // unmeasured value; the integers, texts and the scenario's values stay.
-class UnmeasuredFill final : public RecordVisitor {
+class UnmeasuredFill final : public ColumnWalker {
  public:
   explicit UnmeasuredFill(int obstacles) : obstacles_(obstacles) {}
   void Integer(const IntegerColumn&, long long&) override {}
@@ -228,22 +228,15 @@ class UnmeasuredFill final : public RecordVisitor {
   void Choice(const ChoiceColumn&, int&, bool) override {}
   void DerivedReal(const RealColumn&, double) override {}
   void DerivedFlag(const FlagColumn&, bool) override {}
-  void Group(RecordGroup group, std::size_t size,
-             const std::function<void(std::size_t)>& resize,
-             const std::function<void(int)>& element) override {
-    if (resize) {
-      size = static_cast<std::size_t>(
-          group == RecordGroup::kObject ? obstacles_ + 1 : obstacles_);
-      resize(size);
-    }
-    for (std::size_t j = 0; j < size; ++j) element(static_cast<int>(j));
-  }
   void WithMetrics(bool& present,
                    const std::function<void()>& columns) override {
     if (present) columns();
   }
 
  private:
+  long long GroupSize(RecordGroup group) override {
+    return group == RecordGroup::kObject ? obstacles_ + 1 : obstacles_;
+  }
   int obstacles_;
 };
 

@@ -80,28 +80,14 @@ std::string RealCell(const RealColumn& c, double v, bool measured) {
   return std::string();
 }
 
-// Walks the columns of one file: the groups' elements in order, the metric
-// columns only when the layout has them. `obstacles` >= 0 sizes the
-// groups (a reader); -1 keeps the record's sizes.
-class ColumnWalker : public RecordVisitor {
+// Walks the columns of one file, the metric columns only when the layout
+// has them. `obstacles` >= 0 sizes the groups (a reader); -1 keeps the
+// record's sizes.
+class FileWalker : public ColumnWalker {
  public:
-  ColumnWalker(ColumnFile file, bool with_metrics, int obstacles)
+  FileWalker(ColumnFile file, bool with_metrics, int obstacles)
       : file_(file), with_metrics_(with_metrics), obstacles_(obstacles) {}
 
-  void Group(RecordGroup group, std::size_t size,
-             const std::function<void(std::size_t)>& resize,
-             const std::function<void(int)>& element) override {
-    if (resize && obstacles_ >= 0) {
-      size = static_cast<std::size_t>(
-          group == RecordGroup::kObject ? obstacles_ + 1 : obstacles_);
-      resize(size);
-    }
-    for (std::size_t j = 0; j < size; ++j) {
-      namer_.Enter(group, static_cast<int>(j), static_cast<int>(size));
-      element(static_cast<int>(j));
-      namer_.Leave();
-    }
-  }
   void WithMetrics(bool& present,
                    const std::function<void()>& columns) override {
     if (!with_metrics_) return;
@@ -110,24 +96,24 @@ class ColumnWalker : public RecordVisitor {
   }
 
  protected:
+  long long GroupSize(RecordGroup group) override {
+    if (obstacles_ < 0) return -1;
+    return group == RecordGroup::kObject ? obstacles_ + 1 : obstacles_;
+  }
   bool InFile(ColumnFile file) const {
     return file == ColumnFile::kBoth || file == file_;
-  }
-  std::string Name(std::string_view pattern) const {
-    return namer_.Expand(pattern);
   }
 
  private:
   ColumnFile file_;
   bool with_metrics_;
   int obstacles_;
-  ColumnNamer namer_;
 };
 
-class HeaderWriter final : public ColumnWalker {
+class HeaderWriter final : public FileWalker {
  public:
   HeaderWriter(ColumnFile file, bool with_metrics)
-      : ColumnWalker(file, with_metrics, -1) {}
+      : FileWalker(file, with_metrics, -1) {}
   void Integer(const IntegerColumn& c, long long&) override {
     Add(c.name, c.file);
   }
@@ -157,10 +143,10 @@ class HeaderWriter final : public ColumnWalker {
   std::size_t columns_ = 0;
 };
 
-class RowWriter final : public ColumnWalker {
+class RowWriter final : public FileWalker {
  public:
   RowWriter(ColumnFile file, bool with_metrics, bool measured)
-      : ColumnWalker(file, with_metrics, -1), measured_(measured) {}
+      : FileWalker(file, with_metrics, -1), measured_(measured) {}
   void Integer(const IntegerColumn& c, long long& v) override {
     if (InFile(c.file)) Add(std::to_string(v));
   }
@@ -216,10 +202,10 @@ bool ParseInteger(const std::string& text, long long& value) {
   return !text.empty() && ec == std::errc() && ptr == text.data() + text.size();
 }
 
-class RowReader final : public ColumnWalker {
+class RowReader final : public FileWalker {
  public:
   RowReader(const std::vector<std::string>& cells, const RunsCsvLayout& layout)
-      : ColumnWalker(ColumnFile::kRuns, layout.with_metrics, layout.obstacles),
+      : FileWalker(ColumnFile::kRuns, layout.with_metrics, layout.obstacles),
         cells_(cells) {}
   void Integer(const IntegerColumn& c, long long& v) override {
     if (!InFile(c.file)) return;

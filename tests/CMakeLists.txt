@@ -71,7 +71,8 @@ if(TARGET avoidlab)
   endif()
   # The plot scripts on synthetic outputs (skips without matplotlib).
   add_test(NAME cli.plots
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/plots.sh)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/plots.sh
+                   $<TARGET_FILE:avoidlab>)
   set_tests_properties(cli.plots PROPERTIES LABELS cli)
   # Structured fuzzing of the command line (tests/fuzz/README.md): a fixed
   # sample of generated cases against the exit-status and output oracle

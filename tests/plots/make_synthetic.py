@@ -6,15 +6,20 @@ and DIR/compare/ (bands.csv, series_time.csv, series_tgo.csv and
 variants/<variant>/runs.csv for two variants). Standard library only; the
 numbers are made up but shaped like real runs (a 10 s pre-run, a range
 estimate that converges as parallax builds up, a sidestep of the safety
-sphere, an inconsistent inertial ANEES).
+sphere, an inconsistent inertial ANEES). The runs.csv columns are not
+listed here: they are the header of a real one-run study of the given
+avoidlab binary (the run record declares them), with the cells the plots
+read filled in and the others empty.
 
-    tests/plots/make_synthetic.py /tmp/plots-data
+    tests/plots/make_synthetic.py /tmp/plots-data --avoidlab build/release/apps/avoidlab
 """
 import argparse
 import csv
 import math
 import pathlib
 import random
+import subprocess
+import tempfile
 
 DT = 0.02
 PRERUN = 10.0
@@ -196,7 +201,16 @@ VARIANTS = {  # name: (D/d mean, D/d spread, inertial NEES inflation, RMSE facto
 }
 
 
-def write_compare(root, rng, runs=60):
+def runs_csv_header(avoidlab):
+    """The columns of a one-obstacle runs.csv with metrics, as avoidlab writes them."""
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([avoidlab, "mc", "--runs", "1", "--quiet", "--set", "metrics.enabled=true",
+                        "--out", tmp], check=True, stdout=subprocess.DEVNULL)
+        with open(pathlib.Path(tmp) / "runs.csv", newline="") as f:
+            return next(csv.reader(f))
+
+
+def write_compare(root, rng, header, runs=60):
     band_rows, time_rows, tgo_rows = [], [], []
     for variant, (mean, spread, inflation, rmse_factor) in VARIANTS.items():
         vdir = root / "variants" / variant
@@ -218,8 +232,11 @@ def write_compare(root, rng, runs=60):
                 "saturated_steps": 0, "track_failures": 0,
                 "reason": "numerical failure of track obstacle1" if failed else "",
             })
+        unknown = sorted(set(table[0]) - set(header))
+        if unknown:
+            raise SystemExit(f"make_synthetic.py: runs.csv has no column {', '.join(unknown)}")
         with open(vdir / "runs.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(table[0]), lineterminator="\n")
+            w = csv.DictWriter(f, fieldnames=header, restval="", lineterminator="\n")
             w.writeheader()
             w.writerows(table)
         for scope, column in (("obstacle1", "obstacle1"), ("all", "all")):
@@ -289,12 +306,13 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out_dir", type=pathlib.Path)
     parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--avoidlab", required=True, help="the avoidlab binary (its runs.csv columns)")
     args = parser.parse_args(argv)
     rng = random.Random(args.seed)
     (args.out_dir / "run").mkdir(parents=True, exist_ok=True)
     (args.out_dir / "compare").mkdir(parents=True, exist_ok=True)
     steps = write_trace(args.out_dir / "run" / "trace.csv", rng)
-    write_compare(args.out_dir / "compare", rng)
+    write_compare(args.out_dir / "compare", rng, runs_csv_header(args.avoidlab))
     print(f"wrote {args.out_dir}/run/trace.csv ({steps} steps) and {args.out_dir}/compare/")
 
 

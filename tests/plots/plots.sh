@@ -2,7 +2,8 @@
 # Every plot script of experiments/plots on synthetic inputs (make_synthetic.py):
 # each writes a non-empty PNG; make_all.py in both modes; make_all.py makes
 # nothing and exits 0 without matplotlib, and fails clearly on a missing input.
-#   tests/plots/plots.sh [OUT_DIR]   (default: a temporary directory, removed)
+#   tests/plots/plots.sh AVOIDLAB [OUT_DIR]   (default: a temporary directory,
+#   removed); AVOIDLAB is the binary whose runs.csv columns the inputs use.
 set -eu
 here="$(cd "$(dirname "$0")" && pwd)"
 plots="$here/../../experiments/plots"
@@ -11,6 +12,8 @@ if ! [ -x "$py" ] || ! "$py" -c "import matplotlib, numpy" 2>/dev/null; then
   echo "skip: python3-matplotlib not installed"
   exit 0
 fi
+bin="$1"
+shift
 if [ $# -ge 1 ]; then
   out="$1"
   mkdir -p "$out"
@@ -25,7 +28,7 @@ run() {  # run LOG command...: quiet unless it fails
   if "$@" >"$log" 2>&1; then return 0; else cat "$log"; return 1; fi
 }
 
-"$py" "$here/make_synthetic.py" "$out/data" >/dev/null
+"$py" "$here/make_synthetic.py" "$out/data" --avoidlab "$bin" >/dev/null
 trace="$out/data/run/trace.csv"
 compare="$out/data/compare"
 png="$out/png"
