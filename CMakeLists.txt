@@ -67,6 +67,15 @@ else()
                  "found)")
 endif()
 
+# Unity builds: each target's sources compiled in batches of 8, so the
+# heavy headers (Eigen, gtest, nlohmann::json, toml++, CLI11) are parsed and
+# their templates instantiated once per batch instead of once per file; the
+# asan build takes 281 s instead of 455 s (docs/development.md, Presets).
+# Sources stay one concept per file; names in a file's anonymous namespace
+# must not repeat within its library.
+option(AVOIDLAB_UNITY_BUILD "Compile each target's sources in batches" ON)
+set(CMAKE_UNITY_BUILD ${AVOIDLAB_UNITY_BUILD})
+
 # Warnings are attached per target through this interface library, never as
 # global flags.
 add_library(avoidlab_warnings INTERFACE)

@@ -4,7 +4,6 @@
 // resolve into a validated Config: built-in default <- --config <- each
 // --overlay in order <- each --set in order <- --runs/--seed/--threads.
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +12,14 @@
 
 #include "common/status.h"
 #include "config/config.h"
+
+// CLI11 stays in the two files that build the command line (main.cc,
+// shared_flags.cc): it is the heaviest header of the project.
+namespace CLI {
+class App;
+class Option;
+class Error;
+}  // namespace CLI
 
 namespace avoidlab {
 

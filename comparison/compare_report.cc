@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/fields.h"
+#include "common/not_a_number.h"
 #include "config/config_io.h"
 #include "metrics/track_metrics_recorder.h"
 #include "record/runs_csv.h"
@@ -19,8 +20,6 @@
 
 namespace avoidlab {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Moment {
   const char* label;

@@ -5,17 +5,9 @@
 #include <cmath>
 
 #include "episode/bearing_log.h"
+#include "episode/csv_cells.h"
 
 namespace avoidlab {
-namespace {
-
-void AppendVector(std::string& out, const Eigen::Vector3d& v) {
-  out += fmt::format(",{},{},{}", FormatReal(v.x()), FormatReal(v.y()),
-                     FormatReal(v.z()));
-}
-
-}  // namespace
-
 void BearingLogRecorder::OnStart(const Scenario& scenario) {
   csv_ = BearingLogHeaderLine(scenario.object_count() - 1, dt_) + "\n";
   for (std::size_t c = 0; c < kBearingLogColumns.size(); ++c) {
@@ -29,9 +21,9 @@ void BearingLogRecorder::OnStep(const EpisodeStep& step) {
   const Scenario& scenario = *step.scenario;
   const UavState& uav = *step.uav;
   std::string uav_cells;
-  AppendVector(uav_cells, uav.position);
-  AppendVector(uav_cells, uav.velocity);
-  AppendVector(uav_cells, step.acceleration);
+  AppendVectorCells(uav_cells, uav.position);
+  AppendVectorCells(uav_cells, uav.velocity);
+  AppendVectorCells(uav_cells, step.acceleration);
   const std::string t = FormatReal(step.t);
   bool any = false;
   for (int j = 0; j < static_cast<int>(step.sightings.size()); ++j) {
@@ -46,7 +38,7 @@ void BearingLogRecorder::OnStep(const EpisodeStep& step) {
         std::isnan(sighting->sigma) ? "" : FormatReal(sighting->sigma),
         FormatReal(scenario.range_guesses[static_cast<std::size_t>(j)]));
     csv_ += uav_cells;
-    AppendVector(csv_, scenario.ObjectPosition(j));
+    AppendVectorCells(csv_, scenario.ObjectPosition(j));
     csv_ += "\n";
   }
   // A step without sightings still carries the UAV's state and motion.

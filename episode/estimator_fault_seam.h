@@ -4,7 +4,7 @@
 // estimator a track bank creates (run index and object index given), to
 // inject faults at a chosen step of a chosen run: an estimator that turns
 // NaN, throws, or reports a solver failure. The Monte Carlo layer must
-// contain each (tests/sim/fault_injection_test.cc).
+// contain each (tests/study/fault_injection_test.cc).
 
 #include <cstdint>
 #include <functional>

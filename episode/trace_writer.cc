@@ -3,20 +3,16 @@
 #include <fmt/format.h>
 
 #include "common/fields.h"
+#include "episode/csv_cells.h"
 
 namespace avoidlab {
 namespace {
-
-void AppendVector(std::string& out, const Eigen::Vector3d& v) {
-  out += fmt::format(",{},{},{}", FormatReal(v.x()), FormatReal(v.y()),
-                     FormatReal(v.z()));
-}
 
 // A quantity of the truth, which a replayed log may lack: empty cells then.
 void AppendTruthQuantity(std::string& out, bool truth_known,
                          const Eigen::Vector3d& v) {
   if (truth_known) {
-    AppendVector(out, v);
+    AppendVectorCells(out, v);
   } else {
     out += ",,,";
   }
@@ -48,8 +44,8 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
   const UavState& uav = *step.uav;
   csv_ += fmt::format("{},{}", FormatReal(step.t),
                       step.closed_loop ? "closed_loop" : "prerun");
-  AppendVector(csv_, uav.position);
-  AppendVector(csv_, uav.velocity);
+  AppendVectorCells(csv_, uav.position);
+  AppendVectorCells(csv_, uav.velocity);
   csv_ += fmt::format(",{},{}", FormatReal(step.acceleration.y()),
                       FormatReal(step.acceleration.z()));
   for (int j = 0; j < objects; ++j) {
@@ -57,9 +53,9 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
     AppendTruthQuantity(csv_, truth_known, scenario.ObjectPosition(j));
     const Track& track = (*step.tracks)[j];
     if (track.initialized()) {
-      AppendVector(csv_, track.Current(uav));
+      AppendVectorCells(csv_, track.Current(uav));
       if (track.phase() == Track::Phase::kClosedLoop) {
-        AppendVector(csv_, track.Smoothed());
+        AppendVectorCells(csv_, track.Smoothed());
       } else {
         csv_ += ",,,";
       }
@@ -78,7 +74,7 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
   if (step.decision) {
     const GuidanceDecision& d = *step.decision;
     csv_ += fmt::format(",{},{}", d.critical_obstacle + 1, d.side);
-    AppendVector(csv_, d.aiming_point);
+    AppendVectorCells(csv_, d.aiming_point);
     // The chosen obstacle's cone, when there is one: none when no obstacle
     // is critical, and none when it is undefined (inside the estimated
     // safety sphere, or V parallel to r), where guidance leaves a = b = 0.

@@ -12,15 +12,6 @@
 
 namespace avoidlab {
 
-namespace {
-
-bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
-  return P.allFinite() &&
-         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
-}
-
-}  // namespace
-
 CartesianEkf::CartesianEkf(const EstimatorOptions& options)
     : options_(options),
       relative_frame_(options.cartesian.frame == CartesianFrame::kRelative) {}

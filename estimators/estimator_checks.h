@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <cmath>
 #include <string_view>
 
@@ -14,6 +16,12 @@
 #include "plant/bearing.h"
 
 namespace avoidlab {
+
+// A finite covariance with a Cholesky factorisation.
+inline bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
+  return P.allFinite() &&
+         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
+}
 
 // `what` names the bearing: "first bearing" or "measurement".
 inline Status CheckFiniteBearing(std::string_view estimator,

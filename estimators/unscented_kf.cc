@@ -22,11 +22,6 @@ constexpr RelativeCoordinates RelativeOfUkf(UkfCoordinates c) {
                                             : RelativeCoordinates::kSpherical;
 }
 
-bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
-  return P.allFinite() &&
-         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
-}
-
 }  // namespace
 
 template <UkfCoordinates C>

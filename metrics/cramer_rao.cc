@@ -4,15 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "common/not_a_number.h"
 #include "estimators/bearing_jacobian.h"
 #include "plant/spherical.h"
 
 namespace avoidlab {
-namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-}  // namespace
+namespace {}  // namespace
 
 void BearingFisherInformation::Reset() {
   information_.setZero();

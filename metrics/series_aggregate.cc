@@ -7,12 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "common/fields.h"
+#include "common/not_a_number.h"
 #include "stats/chi_square_band.h"
 
 namespace avoidlab {
 namespace {
-
-constexpr double kNaN = TrackSample::kNaN;
 
 double Median(std::vector<double> v) {
   if (v.empty()) return kNaN;

@@ -5,12 +5,11 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "common/not_a_number.h"
 #include "plant/spherical.h"
 
 namespace avoidlab {
 namespace {
-
-constexpr double kNaN = TrackSample::kNaN;
 
 // x^T P^-1 x, NaN when P is not positive definite.
 template <int N>

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/not_a_number.h"
 #include "common/status.h"
 #include "record/record_visitor.h"
 #include "record/track_sample.h"
@@ -41,7 +42,6 @@ struct ObstacleOutcome {
 // per-step samples by the track metrics (metrics/track_metrics_recorder.h).
 // NaN where not available.
 struct TrackMetrics {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double rmse = kNaN;
   double error_prerun_end = kNaN, error_tgo5 = kNaN, error_closest = kNaN;
   double crlb_prerun_end = kNaN, crlb_tgo5 = kNaN, crlb_closest = kNaN;

@@ -7,11 +7,10 @@
 #include <limits>
 
 #include "common/fields.h"
+#include "common/not_a_number.h"
 
 namespace avoidlab {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string CsvQuote(const std::string& s) {
   std::string out = "\"";

@@ -7,12 +7,13 @@
 #include <limits>
 #include <vector>
 
+#include "common/not_a_number.h"
+
 namespace avoidlab {
 
 // NaN where not available (no update this step for the NIS, a singular
 // bound, a covariance that is not positive definite).
 struct TrackSample {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double t = 0.0;
   bool closed_loop = false;  // after the pre-run
   // Inertial position error of the current estimate: its norm, the part

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start command 2: install what is missing, build and run the whole
 # test suite: every test in Release, then the unit tests again under the
-# address + undefined-behaviour sanitizers.
+# address + undefined-behaviour sanitizers, then the multi-threaded ones
+# under the thread sanitizer (docs/development.md, Presets).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --plots  # matplotlib: the plot scripts are tested too
@@ -17,7 +18,6 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --preset asan -j "$jobs"
 
-# The thread-sanitizer preset (scripts/build.sh tsan &&
-# TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan) is run by hand: its ~7
-# minutes from a clean clone do not fit the suite's 30-minute budget
-# (docs/development.md, Presets).
+echo "== Thread-sanitizer build and the multi-threaded unit tests"
+scripts/build.sh tsan
+TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -j "$jobs"

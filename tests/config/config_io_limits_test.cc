@@ -30,7 +30,13 @@ std::string Repeat(std::string_view s, int n) {
 }
 
 // "a.a.a" with `parts` parts.
-std::string DottedKey(int parts) { return "a" + Repeat(".a", parts - 1); }
+std::string DottedKey(int parts) {
+  // Appended, not "a" + Repeat(...): GCC 12 at -O3 warns falsely
+  // (-Wrestrict) on that operator+.
+  std::string key = "a";
+  key += Repeat(".a", parts - 1);
+  return key;
+}
 
 std::string NestedArrays(int depth) {
   return Repeat("[", depth) + "1" + Repeat("]", depth);

@@ -38,7 +38,7 @@ double Nees(const Eigen::Vector3d& e, const Eigen::Matrix3d& P) {
 // initial line of sight, so parallax makes the point observable (the object
 // is 158 m away at the start, 136 m after 6 s; the line-of-sight range
 // standard deviation after 300 bearings is ~5 m).
-struct Flight {
+struct ObliqueFlight {
   Eigen::Vector3d object{150.0, 40.0, -20.0};
   UavState start{Eigen::Vector3d::Zero(), Eigen::Vector3d(10.0, -10.0, 0.0)};
 
@@ -54,7 +54,7 @@ EstimatorOptions FilterOptions() {
 
 // Runs Initialize (bearing 0) and `count - 1` updates, then a final Solve
 // so that the estimate uses every bearing.
-void RunNoiseFree(const Flight& f, BatchSmoother& s, int count,
+void RunNoiseFree(const ObliqueFlight& f, BatchSmoother& s, int count,
                   double range_guess_factor) {
   const UavState uav0 = f.At(0);
   ASSERT_TRUE(
@@ -73,7 +73,7 @@ void RunNoiseFree(const Flight& f, BatchSmoother& s, int count,
 // Pseudo-linear solution.
 
 TEST(PseudoLinearTest, ExactForNoiseFreeBearingsWithParallax) {
-  const Flight f;
+  const ObliqueFlight f;
   std::vector<Eigen::Vector3d> origins;
   std::vector<Bearing> bearings;
   for (int k = 0; k < 300; k += 10) {
@@ -226,7 +226,7 @@ TEST(BatchSmootherTest, InitializeAlongTheFirstBearingWithMappedP0) {
 // truth and nowhere else (parallax), so the only error left is the solver's
 // convergence tolerance (parameter tolerance 1e-10 relative): 1e-6 m.
 TEST(BatchSmootherTest, ConvergesToTheTruthWithNoiseFreeBearings) {
-  const Flight f;
+  const ObliqueFlight f;
   for (const double guess : {0.5, 1.5}) {
     EstimatorOptions o = FilterOptions();
     o.smoother.use_range_prior = false;
@@ -246,7 +246,7 @@ TEST(BatchSmootherTest, ConvergesToTheTruthWithNoiseFreeBearings) {
 // range guess 40 % long and e_R = 50 % of the guess that is ~(0.4 / 0.7)^2 =
 // 0.33, so NEES < 1 bounds it.
 TEST(BatchSmootherTest, NoiseFreeWithRangePriorStaysWithinThePriorsPull) {
-  const Flight f;
+  const ObliqueFlight f;
   BatchSmoother s(FilterOptions());
   RunNoiseFree(f, s, 300, 1.4);
   const UavState end = f.At(299);
@@ -257,7 +257,7 @@ TEST(BatchSmootherTest, NoiseFreeWithRangePriorStaysWithinThePriorsPull) {
 }
 
 TEST(BatchSmootherTest, CovarianceStaysSpdUnderNoise) {
-  const Flight f;
+  const ObliqueFlight f;
   BatchSmoother s(FilterOptions());
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
@@ -279,7 +279,7 @@ TEST(BatchSmootherTest, CovarianceStaysSpdUnderNoise) {
 }
 
 TEST(BatchSmootherTest, ReinitializeReproducesThePoint) {
-  const Flight f;
+  const ObliqueFlight f;
   BatchSmoother s(FilterOptions());
   RunNoiseFree(f, s, 100, 1.2);
   const UavState uav = f.At(99);
@@ -306,7 +306,7 @@ TEST(BatchSmootherTest, ReinitializeReproducesThePoint) {
 }
 
 TEST(BatchSmootherTest, NonConvergedSolveIsCountedAndTheEstimateKept) {
-  const Flight f;
+  const ObliqueFlight f;
   EstimatorOptions o = FilterOptions();
   o.smoother.max_iterations = 0;  // every solve stops before converging
   BatchSmoother s(o);
@@ -329,7 +329,7 @@ TEST(BatchSmootherTest, NonConvergedSolveIsCountedAndTheEstimateKept) {
 }
 
 TEST(BatchSmootherTest, NonFiniteBearingIsRejectedAndNothingStored) {
-  const Flight f;
+  const ObliqueFlight f;
   BatchSmoother s(FilterOptions());
   RunNoiseFree(f, s, 50, 1.2);
   const Eigen::Vector3d before = s.InertialPosition(f.At(49));
@@ -343,7 +343,7 @@ TEST(BatchSmootherTest, NonFiniteBearingIsRejectedAndNothingStored) {
 }
 
 TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
-  const Flight f;
+  const ObliqueFlight f;
   for (const bool marginal : {true, false}) {
     EstimatorOptions o = FilterOptions();
     o.smoother.window = 40;
@@ -374,7 +374,7 @@ TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
 TEST(BatchSmootherTest, MarginalPriorKeepsTheInformation) {
   // The covariance from window + marginal prior is close to that of all
   // bearings; without the marginal prior it is larger (information lost).
-  const Flight f;
+  const ObliqueFlight f;
   auto final_cov = [&f](int window, bool marginal) {
     EstimatorOptions o = FilterOptions();
     o.smoother.window = window;
@@ -419,7 +419,7 @@ TEST(BatchSmootherTest, UnobservableGeometryIsReported) {
 }
 
 TEST(BatchSmootherTest, RobustLossesConvergeWithNoiseFreeBearings) {
-  const Flight f;
+  const ObliqueFlight f;
   for (const RobustLoss loss : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
     EstimatorOptions o = FilterOptions();
     o.smoother.robust_loss = loss;
@@ -454,7 +454,7 @@ struct MonteCarloResult {
 
 MonteCarloResult MonteCarloNees(const EstimatorOptions& o, int runs,
                                 unsigned seed) {
-  const Flight f;
+  const ObliqueFlight f;
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> guess(0.5, 1.5);

@@ -189,7 +189,7 @@ struct Traits<CartesianUkf> : InertialPositionTraits {
 
 // The flight used throughout: 10 s straight at 15 m/s, then 20 s weaving
 // (parallax), dt = 0.02 s; obstacle about 290 m away, 32 deg off the track.
-struct Flight {
+struct WeavingFlight {
   static constexpr double kDt = 0.02;
   static constexpr int kSteps = 1500;
   Eigen::Vector3d obstacle{240.0, 150.0, -60.0};
@@ -316,13 +316,13 @@ TYPED_TEST(EstimatorConformance, HandWrittenJacobiansMatchCentralDifferences) {
 
 TYPED_TEST(EstimatorConformance, CovarianceSymmetricPositiveDefiniteEveryStep) {
   using T = Traits<TypeParam>;
-  Flight flight;
+  WeavingFlight flight;
   for (int run = 0; run < T::kSpdRuns; ++run) {
     std::mt19937 rng(1000 + run);
     std::normal_distribution<double> normal;
     std::uniform_real_distribution<double> guess(0.5, 1.5);
     auto e = MakeEstimator(T::kKind, T::Options());
-    UavState uav = Flight::Start();
+    UavState uav = WeavingFlight::Start();
     Eigen::Vector3d rel = flight.obstacle - uav.position;
     auto noisy = [&](const Eigen::Vector3d& r) {
       const double sigma = BearingNoiseSigma(r.norm(), 20.0, 0.99,
@@ -331,11 +331,11 @@ TYPED_TEST(EstimatorConformance, CovarianceSymmetricPositiveDefiniteEveryStep) {
     };
     ASSERT_TRUE(e->Initialize(uav, noisy(rel), rel.norm() * guess(rng)).ok());
     for (int k = 0; k < 1000; ++k) {
-      const Eigen::Vector3d a = Flight::Acceleration(k);
-      const Status predicted = e->Predict({uav, a, Flight::kDt});
+      const Eigen::Vector3d a = WeavingFlight::Acceleration(k);
+      const Status predicted = e->Predict({uav, a, WeavingFlight::kDt});
       ASSERT_TRUE(predicted.ok())
           << "run " << run << " step " << k << ": " << predicted.reason();
-      uav = PropagateUav(uav, a, Flight::kDt);
+      uav = PropagateUav(uav, a, WeavingFlight::kDt);
       ASSERT_TRUE(SymmetricPositiveDefinite(e->Native().P)) << "run " << run;
       rel = flight.obstacle - uav.position;
       const Status s = e->Update(uav, noisy(rel));
@@ -361,12 +361,12 @@ TYPED_TEST(EstimatorConformance, CovarianceSymmetricPositiveDefiniteEveryStep) {
 // the paper's (then 0.01 m and 0.10 m).
 TYPED_TEST(EstimatorConformance, NoiseFreeBearingsWithParallaxConverge) {
   using T = Traits<TypeParam>;
-  Flight flight;
+  WeavingFlight flight;
   EstimatorOptions options = T::Options();
   options.q_azimuth /= 100.0;
   options.q_elevation /= 100.0;
   auto e = MakeEstimator(T::kKind, options);
-  UavState uav = Flight::Start();
+  UavState uav = WeavingFlight::Start();
   const double initial_range = (flight.obstacle - uav.position).norm();
   ASSERT_TRUE(e->Initialize(uav,
                             BearingFrom(flight.obstacle - uav.position,
@@ -374,10 +374,10 @@ TYPED_TEST(EstimatorConformance, NoiseFreeBearingsWithParallaxConverge) {
                             1.4 * initial_range)
                   .ok());
   double error_at_10s = 0.0;
-  for (int k = 0; k < Flight::kSteps; ++k) {
-    const Eigen::Vector3d a = Flight::Acceleration(k);
-    ASSERT_TRUE(e->Predict({uav, a, Flight::kDt}).ok());
-    uav = PropagateUav(uav, a, Flight::kDt);
+  for (int k = 0; k < WeavingFlight::kSteps; ++k) {
+    const Eigen::Vector3d a = WeavingFlight::Acceleration(k);
+    ASSERT_TRUE(e->Predict({uav, a, WeavingFlight::kDt}).ok());
+    uav = PropagateUav(uav, a, WeavingFlight::kDt);
     ASSERT_TRUE(e->Update(uav, BearingFrom(flight.obstacle - uav.position,
                                            Eigen::Vector2d::Zero()))
                     .ok());
@@ -395,7 +395,7 @@ TYPED_TEST(EstimatorConformance, NoiseFreeBearingsWithParallaxConverge) {
 TYPED_TEST(EstimatorConformance, ReinitializationKeepsTheInertialPoint) {
   using T = Traits<TypeParam>;
   auto e = MakeEstimator(T::kKind, T::Options());
-  UavState uav = Flight::Start();
+  UavState uav = WeavingFlight::Start();
   ASSERT_TRUE(e->Initialize(uav, {0.2, -0.1}, 350.0).ok());
   for (int k = 0; k < 50; ++k) {
     ASSERT_TRUE(e->Predict({uav, Eigen::Vector3d::Zero(), 0.02}).ok());
@@ -414,7 +414,7 @@ TYPED_TEST(EstimatorConformance, ReinitializationKeepsTheInertialPoint) {
 TYPED_TEST(EstimatorConformance, NativeTruthMapAndInnovationReport) {
   using T = Traits<TypeParam>;
   auto e = MakeEstimator(T::kKind, T::Options());
-  UavState uav = Flight::Start();
+  UavState uav = WeavingFlight::Start();
   ASSERT_FALSE(e->LastInnovation().valid);
   ASSERT_TRUE(e->Initialize(uav, {0.2, -0.1}, 350.0).ok());
   EXPECT_FALSE(e->LastInnovation().valid);
@@ -458,7 +458,7 @@ TYPED_TEST(EstimatorConformance, SingleUpdateMatchesAHandWrittenOne) {
   using T = Traits<TypeParam>;
   const EstimatorOptions options = T::Options();
   auto e = MakeEstimator(T::kKind, options);
-  UavState uav = Flight::Start();
+  UavState uav = WeavingFlight::Start();
   ASSERT_TRUE(e->Initialize(uav, {0.3, 0.05}, 320.0).ok());
   // A prior with correlations: lateral motion and one zero-innovation
   // update (for the smoother: its first solve, after which its reported P

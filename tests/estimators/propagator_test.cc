@@ -44,19 +44,11 @@ namespace avoidlab {
 namespace {
 
 using testing_support::CloseManoeuvre;
+using testing_support::Contains;
 using testing_support::CovarianceError;
 using testing_support::SomeCovariance;
 
 constexpr double kDt = 0.02;  // s
-
-::testing::AssertionResult Contains(const std::string& text,
-                                    std::string_view part) {
-  if (text.find(part) != std::string::npos) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\" does not contain \"" << part << "\"";
-}
 
 Eigen::Matrix3d DefaultQ() {
   const EstimatorOptions o;
@@ -226,13 +218,13 @@ TEST(CvodeOptionsTest, DescribesEveryField) {
   CvodeOptions options;
   NameCollector c;
   options.DescribeFields(c);
-  EXPECT_EQ(c.names, (std::set<std::string>{
-                         "method", "nonlinear_solver", "rtol", "atol",
-                         "initial_step", "reuse_step", "first_step_reuse",
-                         "first_step_factor", "freeze_error_weights",
-                         "max_order", "max_steps",
-                         "covariance", "nonlinear_convergence_coef",
-                         "continue_unchanged", "fast_vector_kernels"}));
+  EXPECT_EQ(c.names,
+            (std::set<std::string>{
+                "method", "nonlinear_solver", "rtol", "atol", "initial_step",
+                "reuse_step", "first_step_reuse", "first_step_factor",
+                "freeze_error_weights", "max_order", "max_steps", "covariance",
+                "nonlinear_convergence_coef", "continue_unchanged",
+                "fast_vector_kernels"}));
 }
 
 TEST(CvodeOptionsTest, InvalidOptionsComeBackFromPropagate) {
@@ -694,8 +686,7 @@ TEST(CvodePropagatorTest, ReusedFirstStepsAndFrozenWeightsKeepTheError) {
   for (const std::vector<Interval>* intervals : {&Prerun(), &ClosePass()}) {
     CvodePropagator economical(CvodeOptions{}), plain(classic);
     CvodePropagator reference_a(Tight(1e-12)), reference_b(Tight(1e-12));
-    const double e_economical =
-        MaxError(economical, reference_a, *intervals);
+    const double e_economical = MaxError(economical, reference_a, *intervals);
     const double e_plain = MaxError(plain, reference_b, *intervals);
     EXPECT_LT(e_economical, 1e-8);
     EXPECT_LT(e_plain, 1e-8);

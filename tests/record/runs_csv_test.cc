@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "common/not_a_number.h"
+
 namespace avoidlab {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<std::string> Split(std::string line) {
   if (!line.empty() && line.back() == '\n') line.pop_back();

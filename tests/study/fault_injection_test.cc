@@ -81,7 +81,6 @@ class FaultyEstimator final : public Estimator {
   }
 
  private:
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::unique_ptr<Estimator> inner_;
   Fault fault_;
   int at_update_;

@@ -28,7 +28,7 @@ ParameterSpace Space() {
 }
 
 // Rosenbrock plus a log-scale bowl, with terms and details like a study's.
-Evaluation Objective(const std::vector<double>& p) {
+Evaluation QuadraticObjective(const std::vector<double>& p) {
   const double r = (1 - p[0]) * (1 - p[0]) +
                    100 * (p[1] - p[0] * p[0]) * (p[1] - p[0] * p[0]);
   const double l = std::log10(p[2]) + 3.0;
@@ -56,11 +56,11 @@ std::string Uninterrupted(const std::filesystem::path& dir,
   Journal journal;
   EXPECT_TRUE(journal.Create(dir / "journal.jsonl", {{"type", "header"}}).ok());
   EvaluationLog log(&journal, {}, FakeClock(0.125));
-  log.Fixed("baseline", "untuned", Space().StartPhysical(), Objective);
-  result = RunSearch(Space(), Options(algorithm), Objective, log, {});
+  log.Fixed("baseline", "untuned", Space().StartPhysical(), QuadraticObjective);
+  result = RunSearch(Space(), Options(algorithm), QuadraticObjective, log, {});
   log.Fixed("validation", "tuned",
             result.evaluations[static_cast<std::size_t>(result.best)].physical,
-            Objective);
+            QuadraticObjective);
   return ReadFile(dir / "journal.jsonl");
 }
 
@@ -82,11 +82,12 @@ TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
       ASSERT_TRUE(
           journal.Create(dir_b / "journal.jsonl", {{"type", "header"}}).ok());
       EvaluationLog log(&journal, {}, FakeClock(0.125));
-      log.Fixed("baseline", "untuned", Space().StartPhysical(), Objective);
+      log.Fixed("baseline", "untuned", Space().StartPhysical(),
+                QuadraticObjective);
       int n = 0;
       const Evaluator dies = [&](const std::vector<double>& p) {
         if (++n > k) throw std::runtime_error("killed");
-        return Objective(p);
+        return QuadraticObjective(p);
       };
       if (k < 40) {
         EXPECT_THROW(RunSearch(Space(), Options(algorithm), dies, log, {}),
@@ -105,17 +106,18 @@ TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
     ASSERT_TRUE(journal.PrepareAppend().ok());
     EXPECT_EQ(records.size(), static_cast<std::size_t>(k + 1));
     EvaluationLog log(&journal, records, FakeClock(0.125));
-    log.Fixed("baseline", "untuned", Space().StartPhysical(), Objective);
+    log.Fixed("baseline", "untuned", Space().StartPhysical(),
+              QuadraticObjective);
     int fresh = 0;
     const Evaluator counted = [&](const std::vector<double>& p) {
       ++fresh;
-      return Objective(p);
+      return QuadraticObjective(p);
     };
     const SearchResult b =
         RunSearch(Space(), Options(algorithm), counted, log, {});
     log.Fixed("validation", "tuned",
               b.evaluations[static_cast<std::size_t>(b.best)].physical,
-              Objective);
+              QuadraticObjective);
     EXPECT_EQ(b.replayed, k);
     EXPECT_EQ(fresh, 40 - k) << "finished evaluations are not re-run";
     EXPECT_EQ(ReadFile(dir_b / "journal.jsonl"), journal_a) << "k = " << k;
@@ -148,7 +150,8 @@ void ExpectReplayRefused(const std::string& name, const SearchOptions& other) {
   std::vector<EvaluationRecord> records;
   ASSERT_TRUE(journal.Open(dir / "journal.jsonl", header, records).ok());
   EvaluationLog log(&journal, records, FakeClock(0.125));
-  EXPECT_THROW(RunSearch(Space(), other, Objective, log, {}), JournalMismatch);
+  EXPECT_THROW(RunSearch(Space(), other, QuadraticObjective, log, {}),
+               JournalMismatch);
   std::filesystem::remove_all(dir);
 }
 
