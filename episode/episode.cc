@@ -106,20 +106,16 @@ class ClosedLoopPilot final : public Pilot {
     return false;
   }
 
-  Status Next(long long k, double t, const UavState& uav,
-              const Eigen::Vector3d& acceleration, UavState& next) override {
-    next = PropagateUav(uav, acceleration, config_.sim.dt);
+  UavState Next(long long k, const UavState& uav,
+                const Eigen::Vector3d& acceleration) override {
+    UavState next = PropagateUav(uav, acceleration, config_.sim.dt);
     next.position += process_sigma_.cwiseProduct(
         streams_.Normal3(Stream::kProcessNoise, 0, k));
-    // Extreme but legal speeds or gains can overflow the kinematics.
-    if (!next.position.allFinite() || !next.velocity.allFinite()) {
-      return Status::Error(
-          FailureCode::kNonFinite,
-          fmt::format("UAV state not finite at t={:.2f}s (speed or "
-                      "acceleration overflow)",
-                      t));
-    }
-    return Status::Ok();
+    return next;
+  }
+  // Extreme but legal speeds or gains can overflow the kinematics.
+  std::string_view OverflowCause() const override {
+    return "speed or acceleration overflow";
   }
 
  private:

@@ -1,5 +1,7 @@
 #include "episode/flight.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -69,9 +71,13 @@ void FlySteps(const Config& config, const Scenario& scenario,
     }
     if (pilot.Done(k, closed_loop, uav, result)) break;
 
-    UavState next;
-    if (Status moved = pilot.Next(k, t, uav, acceleration, next); !moved.ok()) {
-      MarkFailed(result, moved);
+    const UavState next = pilot.Next(k, uav, acceleration);
+    if (!next.position.allFinite() || !next.velocity.allFinite()) {
+      MarkFailed(result,
+                 Status::Error(FailureCode::kNonFinite,
+                               fmt::format("UAV state not finite at t={:.2f}s "
+                                           "({})",
+                                           t, pilot.OverflowCause())));
       break;
     }
     RecordMove(scenario, bank, uav, next.position, t, result);

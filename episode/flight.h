@@ -9,6 +9,7 @@
 // log flies a replay.
 
 #include <Eigen/Core>
+#include <string_view>
 
 #include "common/status.h"
 #include "config/config.h"
@@ -37,9 +38,11 @@ class Pilot {
   // time limit, the log's last step); a timeout sets its status here.
   virtual bool Done(long long k, bool closed_loop, const UavState& uav,
                     EpisodeResult& result) = 0;
-  // The UAV's state at step k + 1; an error fails the run.
-  virtual Status Next(long long k, double t, const UavState& uav,
-                      const Eigen::Vector3d& acceleration, UavState& next) = 0;
+  // The UAV's state at step k + 1. One that is not finite fails the run
+  // with "UAV state not finite at t=...s (OverflowCause())".
+  virtual UavState Next(long long k, const UavState& uav,
+                        const Eigen::Vector3d& acceleration) = 0;
+  virtual std::string_view OverflowCause() const = 0;
 };
 
 // Flies steps first_step, first_step + 1, ... from the UAV at `uav` until

@@ -73,18 +73,14 @@ class ReplayPilot final : public Pilot {
     return k == log_.steps.back().k;
   }
 
-  Status Next(long long k, double t, const UavState& uav,
-              const Eigen::Vector3d& acceleration, UavState& next) override {
+  UavState Next(long long k, const UavState& uav,
+                const Eigen::Vector3d& acceleration) override {
     const bool next_is_logged = log_.steps[next_logged_].k == k + 1;
-    next = next_is_logged ? log_.steps[next_logged_].uav
+    return next_is_logged ? log_.steps[next_logged_].uav
                           : PropagateUav(uav, acceleration, dt_);
-    if (!next.position.allFinite() || !next.velocity.allFinite()) {
-      return Status::Error(FailureCode::kNonFinite,
-                           fmt::format("UAV state not finite at t={:.2f}s "
-                                       "(propagated over a gap)",
-                                       t));
-    }
-    return Status::Ok();
+  }
+  std::string_view OverflowCause() const override {
+    return "propagated over a gap";
   }
 
  private:

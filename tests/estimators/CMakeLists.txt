@@ -7,3 +7,7 @@ avoidlab_test(test_estimators
           conformance_test.cc inverse_depth_ekf_test.cc iterated_ekf_test.cc
           ukf_test.cc
   LIBS avoidlab::estimators)
+# Smaller batches than the default 8: the conformance suite alone is the
+# heaviest file, and one batch of eight took 138 s under the sanitizers, the
+# whole build's critical path.
+set_target_properties(test_estimators PROPERTIES UNITY_BUILD_BATCH_SIZE 4)

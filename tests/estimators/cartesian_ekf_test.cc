@@ -30,8 +30,7 @@ namespace {
 
 using namespace testing_support;
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 // d(eq 7)/d(r, theta, phi) by central differences.
 Eigen::Matrix3d NumericSphericalToCartesianJacobian(const Eigen::Vector3d& s) {
@@ -113,7 +112,8 @@ TEST(CartesianEkfOptionsTest, DescribesEveryFieldAndTheTunables) {
 
 TEST(BearingJacobianTest, MatchesCentralDifferencesAwayFromThePoles) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> azimuth(-kPi, kPi);
+  std::uniform_real_distribution<double> azimuth(-std::numbers::pi,
+                                                 std::numbers::pi);
   std::uniform_real_distribution<double> elevation(-80.0 * kDeg, 80.0 * kDeg);
   std::uniform_real_distribution<double> log_range(0.0, 3.0);  // 1 m .. 1 km
   for (int trial = 0; trial < 2000; ++trial) {
@@ -190,7 +190,8 @@ TEST(CartesianEkfTest, MeasurementCovarianceUsesTheFiltersOwnModel) {
   options.delta = 0.98;
   options.width_of_view_deg = 60.0;
   CartesianEkf ekf(options);
-  const double sigma = BearingNoiseSigma(123.0, 15.0, 0.98, kPi / 3.0);
+  const double sigma =
+      BearingNoiseSigma(123.0, 15.0, 0.98, std::numbers::pi / 3.0);
   const Eigen::Matrix2d R = ekf.MeasurementCovariance(123.0);
   EXPECT_NEAR(R(0, 0), sigma * sigma, 1e-15);
   EXPECT_NEAR(R(1, 1), sigma * sigma, 1e-15);

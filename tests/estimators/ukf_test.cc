@@ -26,7 +26,6 @@
 namespace avoidlab {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr std::array<bool, 3> kNoAngles = {false, false, false};
 
 Eigen::Matrix3d CorrelatedCovariance() {
@@ -106,7 +105,7 @@ TEST(UnscentedTransform, GivesTheExactMeanOfAQuadratic) {
 TEST(UnscentedTransform, AveragesAnglesAcrossPlusMinusPi) {
   // Points around pi - 0.05 with a spread of 0.3 rad straddle +-pi; their
   // mean must be the shifted mean of the same points around 0.
-  const Eigen::Vector3d centre(300.0, kPi - 0.05, 0.1);
+  const Eigen::Vector3d centre(300.0, std::numbers::pi - 0.05, 0.1);
   Eigen::Matrix3d P = Eigen::Vector3d(100.0, 0.09, 0.01).asDiagonal();
   const UnscentedWeights w = UnscentedWeights::Of(UkfOptions{});
   const std::array<bool, 3> angles = {false, true, false};
@@ -114,7 +113,7 @@ TEST(UnscentedTransform, AveragesAnglesAcrossPlusMinusPi) {
   ASSERT_TRUE(DrawSigmaPoints(centre, P, w, points));
   bool straddles = false;
   for (int i = 0; i < kSigmaPoints; ++i) {
-    straddles = straddles || points(1, i) > kPi;
+    straddles = straddles || points(1, i) > std::numbers::pi;
     points(1, i) = WrapAngle(points(1, i));
   }
   ASSERT_TRUE(straddles);
