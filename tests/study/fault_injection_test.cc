@@ -193,8 +193,10 @@ class StudyDirectory : public ::testing::Test {
          std::string(
              ::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::remove_all(dir_);
-    config_.monte_carlo.runs = 12;
+    config_.monte_carlo.runs = 6;
     config_.monte_carlo.seed = 4;
+    // Fast: what is tested is the files, not the propagator.
+    config_.estimator.propagator = PropagatorKind::kRk4;
   }
   void TearDown() override {
     SetWriteFaultForTesting(0);
@@ -214,13 +216,13 @@ class StudyDirectory : public ::testing::Test {
 };
 
 // Write k fails, for every k a study makes: 1 manifest (running), 1 header,
-// 12 rows, then runs.csv, summary.json, manifest.json.
+// 6 rows, then runs.csv, summary.json, manifest.json.
 TEST_F(StudyDirectory, AFailedWriteEndsTheStudyCleanlyWhereverItHappens) {
   const std::filesystem::path reference = dir_ / "reference";
   StudyOutcome outcome;
   ASSERT_TRUE(RunStudy(Request(reference), outcome).ok());
   const std::string expected = ReadFile(reference / "runs.csv");
-  for (long long k = 1; k <= 17; ++k) {
+  for (long long k = 1; k <= 11; ++k) {
     SCOPED_TRACE("write " + std::to_string(k) + " fails");
     const std::filesystem::path dir = dir_ / std::to_string(k);
     SetWriteFaultForTesting(k);
@@ -261,11 +263,11 @@ TEST_F(StudyDirectory, AStopWritesAnInterruptedSummaryAndResumesBitIdentical) {
   const std::filesystem::path dir = dir_ / "stopped";
   StudyRequest request = Request(dir);
   std::atomic<int> asked{0};
-  request.stop_requested = [&asked] { return ++asked > 5; };
+  request.stop_requested = [&asked] { return ++asked > 3; };
   StudyOutcome stopped;
   ASSERT_TRUE(RunStudy(request, stopped).ok());
   EXPECT_TRUE(stopped.interrupted);
-  EXPECT_LT(stopped.results.size(), 12u);
+  EXPECT_LT(stopped.results.size(), 6u);
   EXPECT_FALSE(std::filesystem::exists(dir / "runs.csv"));
   const nlohmann::json summary =
       nlohmann::json::parse(ReadFile(dir / "summary.json"));

@@ -23,10 +23,10 @@ class TuningStudyTest : public ::testing::Test {
 
   static Config SmallConfig(int threads = 2) {
     Config c;
-    c.monte_carlo.runs = 12;
+    c.monte_carlo.runs = 6;
     c.monte_carlo.threads = threads;
     c.tuning.max_evaluations = 8;
-    c.tuning.validation_runs = 12;
+    c.tuning.validation_runs = 6;
     c.tuning.validation_seed = 99;
     // Fast: RK4 everywhere; the search flies 1 sub-step, the config as is 2,
     // so the final_train phase runs too.
