@@ -28,8 +28,10 @@ class TuningStudyTest : public ::testing::Test {
     c.tuning.max_evaluations = 8;
     c.tuning.validation_runs = 6;
     c.tuning.validation_seed = 99;
-    // Fast: RK4 everywhere; the search flies 1 sub-step, the config as is 2,
-    // so the final_train phase runs too.
+    // Fast: 0.05 s steps and RK4 everywhere; the search flies 1 sub-step,
+    // the config as is 2, so the final_train phase runs too.
+    c.sim.dt = 0.05;
+    c.camera.rate_hz = 20;
     c.estimator.propagator = PropagatorKind::kRk4;
     c.estimator.rk4_substeps = 2;
     c.tuning.search_settings = {"estimator.rk4_substeps=1"};
