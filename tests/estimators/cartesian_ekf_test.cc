@@ -24,6 +24,7 @@
 #include "plant/spherical.h"
 #include "plant/uav.h"
 #include "tests/estimators/estimator_test_support.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -34,17 +35,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // d(eq 7)/d(r, theta, phi) by central differences.
 Eigen::Matrix3d NumericSphericalToCartesianJacobian(const Eigen::Vector3d& s) {
-  Eigen::Matrix3d J;
-  for (int j = 0; j < 3; ++j) {
-    const double h = 1e-6 * (j == 0 ? s(0) : 1.0);
-    Eigen::Vector3d sp = s, sm = s;
-    sp(j) += h;
-    sm(j) -= h;
-    J.col(j) =
-        (SphericalToCartesian<double>(sp) - SphericalToCartesian<double>(sm)) /
-        (2.0 * h);
-  }
-  return J;
+  return CentralDifferenceJacobian(
+      [](const Eigen::Vector3d& p) { return SphericalToCartesian<double>(p); },
+      s, Eigen::Vector3d(1e-6 * s(0), 1e-6, 1e-6));
 }
 
 // P0 of eq 19 for e_R, in (r, theta, phi).
@@ -124,15 +117,14 @@ TEST(BearingJacobianTest, MatchesCentralDifferencesAwayFromThePoles) {
     // Step 1e-5 r: truncation ~ (h/r)^2 and rounding ~ eps r/h, both
     // ~1e-10 relative to |H| ~ 1/r.
     const double h = 1e-5 * r;
-    Eigen::Matrix<double, 2, 3> H_num;
-    for (int j = 0; j < 3; ++j) {
-      Eigen::Vector3d dp = d, dm = d;
-      dp(j) += h;
-      dm(j) -= h;
-      Eigen::Vector2d diff = BearingOf<double>(dp) - BearingOf<double>(dm);
-      diff(0) = WrapAngle(diff(0));  // the +-pi cut
-      H_num.col(j) = diff / (2.0 * h);
-    }
+    const Eigen::Matrix<double, 2, 3> H_num = CentralDifferenceJacobian(
+        [](const Eigen::Vector3d& p) { return BearingOf<double>(p); }, d,
+        Eigen::Vector3d::Constant(h),
+        [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+          Eigen::Vector2d diff = a - b;
+          diff(0) = WrapAngle(diff(0));  // the +-pi cut
+          return diff;
+        });
     ASSERT_LT((H - H_num).norm(), 1e-7 * H.norm())
         << "at d = " << d.transpose() << "\n"
         << H << "\nvs\n"

@@ -21,6 +21,7 @@
 #include "estimators/unscented_kf.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -49,16 +50,11 @@ struct Traits<SphericalEkf> {
   static double DynamicsJacobianError(const Eigen::Vector3d& x,
                                       const Eigen::Vector3d& v_rel) {
     const Eigen::Matrix3d A = SphericalDynamicsJacobian(x, v_rel);
-    Eigen::Matrix3d numeric;
-    for (int i = 0; i < 3; ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs(x(i)));
-      Eigen::Vector3d xp = x, xm = x;
-      xp(i) += h;
-      xm(i) -= h;
-      numeric.col(i) = (SphericalDynamics<double>(xp, v_rel) -
-                        SphericalDynamics<double>(xm, v_rel)) /
-                       (2 * h);
-    }
+    const Eigen::Matrix3d numeric = testing_support::CentralDifferenceJacobian(
+        [&](const Eigen::Vector3d& p) {
+          return SphericalDynamics<double>(p, v_rel);
+        },
+        x, testing_support::RelativeSteps(x, 1e-6, 1.0));
     return (A - numeric).norm() / std::max(1e-12, A.norm());
   }
   static Eigen::Vector3d NativeFromSpherical(const Eigen::Vector3d& s,
@@ -98,16 +94,11 @@ struct Traits<InverseDepthEkf> {
                                       const Eigen::Vector3d& v_rel) {
     const Eigen::Vector3d x = SphericalToInverseDepth(s);
     const Eigen::Matrix3d A = InverseDepthDynamicsJacobian(x, v_rel);
-    Eigen::Matrix3d numeric;
-    for (int i = 0; i < 3; ++i) {
-      const double h = 1e-6 * std::max(1e-3, std::abs(x(i)));
-      Eigen::Vector3d xp = x, xm = x;
-      xp(i) += h;
-      xm(i) -= h;
-      numeric.col(i) = (InverseDepthDynamics<double>(xp, v_rel) -
-                        InverseDepthDynamics<double>(xm, v_rel)) /
-                       (2 * h);
-    }
+    const Eigen::Matrix3d numeric = testing_support::CentralDifferenceJacobian(
+        [&](const Eigen::Vector3d& p) {
+          return InverseDepthDynamics<double>(p, v_rel);
+        },
+        x, testing_support::RelativeSteps(x, 1e-6, 1e-3));
     return (A - numeric).norm() / std::max(1e-12, A.norm());
   }
   static Eigen::Vector3d NativeFromSpherical(const Eigen::Vector3d& s,
@@ -299,14 +290,9 @@ TYPED_TEST(EstimatorConformance, HandWrittenJacobiansMatchCentralDifferences) {
     const Eigen::Vector3d s(range(rng), azimuth(rng), elevation(rng));
     const Eigen::Vector3d x = T::NativeFromSpherical(s, uav);
     const Matrix23 H = T::MeasurementJacobian(x, uav);
-    Matrix23 numeric;
-    for (int c = 0; c < 3; ++c) {
-      const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
-      Eigen::Vector3d xp = x, xm = x;
-      xp(c) += h;
-      xm(c) -= h;
-      numeric.col(c) = (T::Measure(xp, uav) - T::Measure(xm, uav)) / (2 * h);
-    }
+    const Matrix23 numeric = testing_support::CentralDifferenceJacobian(
+        [&](const Eigen::Vector3d& p) { return T::Measure(p, uav); }, x,
+        testing_support::RelativeSteps(x, 1e-6, 1.0));
     EXPECT_LT((H - numeric).norm(), 1e-6 * std::max(1e-3, H.norm()))
         << "state " << x.transpose();
     const Eigen::Vector3d v_rel(speed(rng), speed(rng), speed(rng));

@@ -20,6 +20,7 @@
 #include "estimators/relative_ekf.h"
 #include "estimators/rk4_propagator.h"
 #include "tests/estimators/estimator_test_support.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -81,17 +82,11 @@ TEST(InverseDepthModelTest, CvodeJointSystemMatchesTheModel) {
   // Newton Jacobian of the joint system against central differences.
   const Eigen::MatrixXd J =
       CvodeJointJacobian(y, v, CvodeCovariance::kSymmetric, kId);
-  Eigen::MatrixXd numeric(9, 9);
-  for (int c = 0; c < 9; ++c) {
-    const double h = 1e-6 * std::max(1e-9, std::abs(y(c)));
-    Eigen::VectorXd yp = y, ym = y;
-    yp(c) += h;
-    ym(c) -= h;
-    numeric.col(c) =
-        (CvodeJointRhs(yp, v, Q, CvodeCovariance::kSymmetric, kId) -
-         CvodeJointRhs(ym, v, Q, CvodeCovariance::kSymmetric, kId)) /
-        (2 * h);
-  }
+  const Eigen::MatrixXd numeric = testing_support::CentralDifferenceJacobian(
+      [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
+        return CvodeJointRhs(z, v, Q, CvodeCovariance::kSymmetric, kId);
+      },
+      y, testing_support::RelativeSteps(y, 1e-6, 1e-9));
   for (int r = 0; r < 9; ++r) {
     for (int c = 0; c < 9; ++c) {
       EXPECT_NEAR(

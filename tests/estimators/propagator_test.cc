@@ -39,6 +39,7 @@
 #include "plant/spherical.h"
 #include "plant/uav.h"
 #include "tests/estimators/estimator_test_support.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -295,16 +296,14 @@ TEST(CvodeJointModelTest, NewtonJacobianMatchesCentralDifferences) {
       const Eigen::Vector3d v(speed(rng), speed(rng), speed(rng));
       const Eigen::VectorXd y = Pack(x, SomeCovariance(), kind);
       const Eigen::MatrixXd J = CvodeJointJacobian(y, v, kind);
-      Eigen::MatrixXd numeric(y.size(), y.size());
-      for (int j = 0; j < y.size(); ++j) {
-        const double h = j == 0 ? 1e-5 * x(0) : 1e-6;
-        Eigen::VectorXd yp = y, ym = y;
-        yp(j) += h;
-        ym(j) -= h;
-        numeric.col(j) =
-            (CvodeJointRhs(yp, v, Q, kind) - CvodeJointRhs(ym, v, Q, kind)) /
-            (2.0 * h);
-      }
+      Eigen::VectorXd steps = Eigen::VectorXd::Constant(y.size(), 1e-6);
+      steps(0) = 1e-5 * x(0);
+      const Eigen::MatrixXd numeric =
+          testing_support::CentralDifferenceJacobian(
+              [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
+                return CvodeJointRhs(z, v, Q, kind);
+              },
+              y, steps);
       const double scale = 1.0 + numeric.cwiseAbs().maxCoeff();
       EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-6 * scale)
           << "trial " << trial << "\nJ\n"

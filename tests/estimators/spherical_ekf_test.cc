@@ -17,6 +17,7 @@
 #include "plant/spherical.h"
 #include "plant/uav.h"
 #include "tests/estimators/estimator_test_support.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -305,16 +306,9 @@ TEST(SphericalEkfTest, InertialCovarianceIsJacobianTransportOfP) {
     ASSERT_TRUE(ekf.Update(uav, TrueBearing(object, uav)).ok());
   }
   const NativeEstimate n = ekf.Native();
-  Eigen::Matrix3d J;
-  for (int j = 0; j < 3; ++j) {
-    const double h = 1e-6 * (j == 0 ? n.x(0) : 1.0);
-    Eigen::Vector3d xp = n.x, xm = n.x;
-    xp(j) += h;
-    xm(j) -= h;
-    J.col(j) =
-        (SphericalToCartesian<double>(xp) - SphericalToCartesian<double>(xm)) /
-        (2.0 * h);
-  }
+  const Eigen::Matrix3d J = CentralDifferenceJacobian(
+      [](const Eigen::Vector3d& s) { return SphericalToCartesian<double>(s); },
+      n.x, Eigen::Vector3d(1e-6 * n.x(0), 1e-6, 1e-6));
   const Eigen::Matrix3d expected = J * n.P * J.transpose();
   const Eigen::Matrix3d actual = ekf.InertialCovariance(uav);
   EXPECT_LT((actual - expected).norm(), 1e-7 * expected.norm());

@@ -12,6 +12,7 @@
 #include "estimators/rk4_propagator.h"
 #include "plant/spherical.h"
 #include "tests/estimators/estimator_test_support.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -62,16 +63,11 @@ TEST(SphericalDynamicsTest, JacobianMatchesCentralDifferences) {
   for (int trial = 0; trial < 500; ++trial) {
     const Sample s = RandomSample(rng);
     const Eigen::Matrix3d A = SphericalDynamicsJacobian(s.x, s.v_rel);
-    Eigen::Matrix3d numeric;
-    for (int j = 0; j < 3; ++j) {
-      const double h = j == 0 ? 1e-5 * s.x(0) : 1e-5;
-      Eigen::Vector3d xp = s.x, xm = s.x;
-      xp(j) += h;
-      xm(j) -= h;
-      numeric.col(j) = (SphericalDynamics<double>(xp, s.v_rel) -
-                        SphericalDynamics<double>(xm, s.v_rel)) /
-                       (2.0 * h);
-    }
+    const Eigen::Matrix3d numeric = testing_support::CentralDifferenceJacobian(
+        [&](const Eigen::Vector3d& x) {
+          return SphericalDynamics<double>(x, s.v_rel);
+        },
+        s.x, Eigen::Vector3d(1e-5 * s.x(0), 1e-5, 1e-5));
     const double scale = 1.0 + A.cwiseAbs().maxCoeff();
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
@@ -152,14 +148,9 @@ TEST(Rk4PropagatorTest, CovarianceMatchesLinearisedExactFlowWithoutQ) {
   // the exact flow).
   const Eigen::Vector3d x0(10.0, 0.3, -0.1);
   const UavMotion motion = CloseManoeuvre(0.02);
-  Eigen::Matrix3d Phi;
-  for (int j = 0; j < 3; ++j) {
-    const double h = 1e-6 * (j == 0 ? x0(0) : 1.0);
-    Eigen::Vector3d xp = x0, xm = x0;
-    xp(j) += h;
-    xm(j) -= h;
-    Phi.col(j) = (ExactFlow(xp, motion) - ExactFlow(xm, motion)) / (2.0 * h);
-  }
+  const Eigen::Matrix3d Phi = testing_support::CentralDifferenceJacobian(
+      [&](const Eigen::Vector3d& x) { return ExactFlow(x, motion); }, x0,
+      Eigen::Vector3d(1e-6 * x0(0), 1e-6, 1e-6));
   const Eigen::Matrix3d P0 = SomeCovariance();
   const Eigen::Matrix3d expected = Phi * P0 * Phi.transpose();
   Rk4Propagator rk4(1);

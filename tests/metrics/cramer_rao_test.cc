@@ -11,6 +11,7 @@
 #include "estimators/estimator_options.h"
 #include "plant/bearing.h"
 #include "plant/spherical.h"
+#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -218,16 +219,9 @@ TEST(CramerRaoTest, InertialPriorMatchesFiniteDifferenceMapping) {
   const Eigen::Matrix3d p0 =
       Eigen::Vector3d(1.5 * e_r * e_r, 2.0 * angle * angle, 3.0 * angle * angle)
           .asDiagonal();
-  Eigen::Matrix3d jacobian;
-  const Eigen::Vector3d steps(1e-3, 1e-6, 1e-6);
-  for (int c = 0; c < 3; ++c) {
-    Eigen::Vector3d plus = spherical, minus = spherical;
-    plus(c) += steps(c);
-    minus(c) -= steps(c);
-    jacobian.col(c) = (SphericalToCartesian<double>(plus) -
-                       SphericalToCartesian<double>(minus)) /
-                      (2.0 * steps(c));
-  }
+  const Eigen::Matrix3d jacobian = testing_support::CentralDifferenceJacobian(
+      [](const Eigen::Vector3d& s) { return SphericalToCartesian<double>(s); },
+      spherical, Eigen::Vector3d(1e-3, 1e-6, 1e-6));
   const Eigen::Matrix3d expected = jacobian * p0 * jacobian.transpose();
 
   const Eigen::Matrix3d prior =
