@@ -113,7 +113,7 @@ if(TARGET avoidlab_benchmarks)
                        LABELS benchmark TIMEOUT 120)
 endif()
 
-# Every reference to a document resolves (tests/docs/check_references.py):
+# Every reference to a document resolves (tests/references/check_references.py):
 # docs/*.md with its section or §N, citations of the Markdown files at the
 # root, and the relative links and anchors of the Markdown; a self-test first.
 if(EXISTS /usr/bin/python3)
@@ -123,6 +123,6 @@ else()
 endif()
 add_test(NAME docs.references
          COMMAND ${_avoidlab_docs_python}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/references/check_references.py
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.references PROPERTIES LABELS cli TIMEOUT 60)

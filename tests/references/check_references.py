@@ -1,20 +1,21 @@
 #!/usr/bin/env python3
 """Every reference to a document of this repository must resolve.
 
-  tests/docs/check_references.py [REPOSITORY_ROOT]
+  tests/references/check_references.py [REPOSITORY_ROOT]
 
 Scans the source, scripts, build files, configs and Markdown of the
 repository (not build/, .deps/, results/ or .git/) for these references and
 fails, naming FILE:LINE and the reference, for each one whose file does not
 exist or whose section is not found:
 
-- `docs/NAME.md` (also `../docs/NAME.md`): the file must exist. It may be
-  followed by a section: `docs/NAME.md, Section` or `docs/NAME.md "Section"`
+- `docs/<name>.md` (also `../docs/<name>.md`): the file must exist. It may
+  be followed by a section: `docs/<name>.md, Section` or
+  `docs/<name>.md "Section"`
   (the section text runs to the closing parenthesis, a `;`, a quote, the
   end of the code span the citation sits in, or the end of the line, and
   may continue on the next line inside an open parenthesis; it starts with a capital letter, a digit, a backtick or
   a quote, so prose such as "docs/estimators.md, the range-bias" is not a
-  section), or `docs/NAME.md §N` (also `§N, §M`): a heading of that file
+  section), or `docs/<name>.md §N` (also `§N, §M`): a heading of that file
   numbered N ("## 5. Estimation facts", "### 1.4 Smoothing").
 - `README` and `DESIGN` (the Markdown files at the root): `README, Section`,
   `README: Section`, `README "Section"`, `README.md#anchor`. A bare `DESIGN`
@@ -42,7 +43,14 @@ SOURCE_SUFFIXES = {".cc", ".h", ".cpp", ".hpp", ".py", ".sh", ".txt", ".toml",
 
 # A section citation ends at one of these (outside nested parentheses).
 SECTION_START = re.compile(r"[A-Z0-9`'\"§]")
-DOC_REF = re.compile(r"(?<![\w/.-])((?:\.\./)*docs/[\w.-]+\.md)(#[\w-]+)?")
+DOCS_FOLDER = "docs"
+
+
+def doc_ref_pattern(folder):
+    """A citation of a Markdown file in `folder`: group 1 the path, group 2
+    an optional #anchor."""
+    return re.compile(r"(?<![\w/.-])((?:\.\./)*" + re.escape(folder) +
+                      r"/[\w.-]+\.md)(#[\w-]+)?")
 ROOT_REF = re.compile(r"(?<![\w/.-])(README|DESIGN)(\.md)?\b(#[\w-]+)?")
 MD_LINK = re.compile(r"!?\[(?:[^\]\\]|\\.)*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 SECTION_NUMBER = re.compile(r"§(\d+(?:\.\d+)*)")
@@ -172,7 +180,7 @@ def section_after(lines, index, start):
         text += " "
 
 
-def check_file(path, root, headings, problems):
+def check_file(path, root, headings, problems, doc_ref):
     rel = path.relative_to(root)
     try:
         lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
@@ -188,7 +196,7 @@ def check_file(path, root, headings, problems):
             marker = stripped[:3]
             fence = None if fence == marker else (fence or marker)
 
-        for m in DOC_REF.finditer(line):
+        for m in doc_ref.finditer(line):
             if is_markdown and line[:m.start()].endswith("]("):
                 continue  # a link target: checked as a link below
             target = (root / re.sub(r"^(\.\./)+", "", m.group(1))).resolve()
@@ -252,17 +260,20 @@ def check_file(path, root, headings, problems):
                     problems.append(f"{where}: ({link}): no heading with anchor #{anchor}")
 
 
-def scan(root):
+def scan(root, docs_folder=DOCS_FOLDER):
     headings = Headings()
+    doc_ref = doc_ref_pattern(docs_folder)
     problems, scanned = [], 0
     for path in source_files(root):
         scanned += 1
-        check_file(path, root, headings, problems)
+        check_file(path, root, headings, problems, doc_ref)
     return problems, scanned
 
 
 # The self-test: each line of SELF_TEST_CODE cites something that does not
-# resolve (and must be reported); SELF_TEST_GOOD cites what does.
+# resolve (and must be reported); SELF_TEST_GOOD cites what does. Its
+# documents folder is "manual", not "docs", so that none of these made-up
+# citations reads as one of this repository's.
 SELF_TEST_DOC = """# Guide
 
 ## 2. Numbered
@@ -271,16 +282,16 @@ SELF_TEST_DOC = """# Guide
 
 ## The `--out` policy
 """
-SELF_TEST_GOOD = """// docs/guide.md, The --out policy; docs/guide.md §2, §2.1
-// (docs/guide.md, The `--out`
-// policy) and README, Intro; docs/guide.md#the---out-policy
+SELF_TEST_GOOD = """// manual/guide.md, The --out policy; manual/guide.md §2, §2.1
+// (manual/guide.md, The `--out`
+// policy) and README, Intro; manual/guide.md#the---out-policy
 """
-SELF_TEST_CODE = """// docs/missing.md
-// docs/guide.md, No such section
-// (docs/guide.md, Numbered
+SELF_TEST_CODE = """// manual/missing.md
+// manual/guide.md, No such section
+// (manual/guide.md, Numbered
 // elsewhere)
-// docs/guide.md §3
-// docs/guide.md §2.1, §2.2
+// manual/guide.md §3
+// manual/guide.md §2.1, §2.2
 // README, Performance
 // README "Output directories"
 // README.md#no-anchor
@@ -290,20 +301,20 @@ SELF_TEST_README = """# Project
 
 ## Intro
 
-[guide](docs/guide.md#2-numbered) [bad](docs/guide.md#none) [gone](docs/gone.md)
-[up](../outside.md) ![img](docs/none.png)
+[guide](manual/guide.md#2-numbered) [bad](manual/guide.md#none) [gone](manual/gone.md)
+[up](../outside.md) ![img](manual/none.png)
 """
 
 
 def self_test():
     with tempfile.TemporaryDirectory() as tmp:
         root = pathlib.Path(tmp)
-        (root / "docs").mkdir()
-        (root / "docs" / "guide.md").write_text(SELF_TEST_DOC)
+        (root / "manual").mkdir()
+        (root / "manual" / "guide.md").write_text(SELF_TEST_DOC)
         (root / "README.md").write_text(SELF_TEST_README)
         (root / "good.cc").write_text(SELF_TEST_GOOD)
         (root / "bad.cc").write_text(SELF_TEST_CODE)
-        problems, _ = scan(root)
+        problems, _ = scan(root, docs_folder="manual")
         expected = {f"bad.cc:{n}" for n in (1, 2, 3, 5, 6, 7, 8, 9, 10)}
         expected |= {"README.md:5", "README.md:6"}
         found = {p.split(": ", 1)[0] for p in problems}
