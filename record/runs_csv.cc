@@ -301,11 +301,14 @@ std::string TimingCsv(const std::vector<EpisodeResult>& results) {
   return csv;
 }
 
-Status ParseRunsCsvRow(std::string_view row, const RunsCsvLayout& layout,
-                       EpisodeResult& result) {
+namespace {
+
+// ParseRunsCsvRow with the layout's column count already known (a whole
+// file counts it once, not once a row).
+Status ParseRow(std::string_view row, const RunsCsvLayout& layout,
+                std::size_t expected, EpisodeResult& result) {
   std::vector<std::string> cells;
   if (!SplitCsv(row, cells)) return Status::Error("unbalanced quotes");
-  const std::size_t expected = RunsCsvColumnCount(layout);
   if (cells.size() != expected) {
     return Status::Error(
         fmt::format("{} fields, expected {}", cells.size(), expected));
@@ -316,6 +319,13 @@ Status ParseRunsCsvRow(std::string_view row, const RunsCsvLayout& layout,
   if (!reader.status().ok()) return reader.status();
   result = std::move(r);
   return Status::Ok();
+}
+
+}  // namespace
+
+Status ParseRunsCsvRow(std::string_view row, const RunsCsvLayout& layout,
+                       EpisodeResult& result) {
+  return ParseRow(row, layout, RunsCsvColumnCount(layout), result);
 }
 
 Status ReadRunsCsv(std::string_view text, std::string_view source,
@@ -332,6 +342,7 @@ Status ReadRunsCsv(std::string_view text, std::string_view source,
         "{}: the header does not match this config's runs.csv columns",
         source));
   }
+  const std::size_t columns = RunsCsvColumnCount(layout);
   std::size_t pos = header.size();
   long long line = 1;
   while (pos < text.size()) {
@@ -339,7 +350,8 @@ Status ReadRunsCsv(std::string_view text, std::string_view source,
     if (end == std::string_view::npos) break;  // a torn last row
     ++line;
     EpisodeResult result;
-    if (Status s = ParseRunsCsvRow(text.substr(pos, end - pos), layout, result);
+    if (Status s =
+            ParseRow(text.substr(pos, end - pos), layout, columns, result);
         !s.ok()) {
       return Status::Error(fmt::format("{}:{}: {}", source, line, s.reason()));
     }
