@@ -99,6 +99,14 @@ elseif(AVOIDLAB_GIT_DIRTY)
   set(AVOIDLAB_GIT_HASH "${AVOIDLAB_GIT_HASH}-dirty")
 endif()
 
+include(GNUInstallDirs)
+set(AVOIDLAB_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${AVOIDLAB_INCLUDE_ROOT})
+if(NOT EXISTS ${AVOIDLAB_INCLUDE_ROOT}/avoidlab)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${AVOIDLAB_INCLUDE_ROOT}/avoidlab
+       SYMBOLIC)
+endif()
+
 add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(estimators)
@@ -122,8 +130,17 @@ if(AVOIDLAB_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
+# The conformance suite for plug-in authors (avoidlab::testing) needs
+# GoogleTest; it is built and installed when GoogleTest is found.
+if(AVOIDLAB_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+else()
+  find_package(GTest QUIET)
+endif()
+if(GTest_FOUND)
+  add_subdirectory(testing)
+endif()
 if(AVOIDLAB_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

@@ -1,4 +1,4 @@
-#include "apps/commands.h"
+#include "avoidlab/apps/commands.h"
 
 #include <fmt/format.h>
 
@@ -6,23 +6,23 @@
 #include <filesystem>
 #include <iostream>
 
-#include "apps/output_flags.h"
-#include "apps/plot_scripts.h"
-#include "apps/report.h"
-#include "config/config_io.h"
-#include "episode/bearing_log_recorder.h"
-#include "episode/episode.h"
-#include "episode/observer_fan_out.h"
-#include "episode/trace_writer.h"
-#include "estimators/registry.h"
-#include "record/column_table.h"
-#include "study/manifest.h"
-#include "study/memory_preflight.h"
-#include "study/monte_carlo.h"
-#include "study/paper_studies.h"
-#include "study/stop_signal.h"
-#include "study/study.h"
-#include "study/study_directory.h"
+#include "avoidlab/apps/output_flags.h"
+#include "avoidlab/apps/plot_scripts.h"
+#include "avoidlab/apps/report.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/episode/bearing_log_recorder.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/episode/observer_fan_out.h"
+#include "avoidlab/episode/trace_writer.h"
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/record/column_table.h"
+#include "avoidlab/study/manifest.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/study/paper_studies.h"
+#include "avoidlab/study/stop_signal.h"
+#include "avoidlab/study/study.h"
+#include "avoidlab/study/study_directory.h"
 
 namespace avoidlab {
 namespace {
@@ -321,15 +321,23 @@ int EstimatorsCommand() {
   };
   std::cout << "Estimators (config: estimator.obstacles, "
                "estimator.destination):\n";
-  for (const EstimatorInfo& info : RegisteredEstimators()) {
-    std::cout << fmt::format("\n{}\n  {}\n  options:\n", info.name,
-                             info.description);
-    const std::string prefix = std::string(info.options_section) + ".";
-    print_keys(
-        [&](const std::string& key) { return key.rfind(prefix, 0) == 0; });
+  for (const EstimatorRegistration& e : RegisteredEstimators()) {
+    std::cout << fmt::format("\n{}\n  {}\n", e.name, e.description);
+    if (e.uses_eq30_q) {
+      std::cout << "  reads Q of eq 30 (estimator.q_range, q_azimuth, "
+                   "q_elevation)\n";
+    }
+    std::cout << (e.sections.empty() ? "  own options: none\n"
+                                     : "  own options:\n");
+    for (const OptionsSection& section : e.sections) {
+      const std::string prefix = "estimator." + section.name + ".";
+      print_keys(
+          [&](const std::string& key) { return key.rfind(prefix, 0) == 0; });
+    }
   }
-  std::cout << "\nShared filter beliefs and spherical-EKF settings "
-               "([estimator]):\n";
+  std::cout << "\nShared filter beliefs, given to every estimator "
+               "([estimator]; the propagator and estimator.cvode serve the "
+               "EKFs on relative coordinates):\n";
   print_keys([](const std::string& key) {
     return key.rfind("estimator.", 0) == 0 &&
            key.find('.', std::string("estimator.").size()) == std::string::npos;

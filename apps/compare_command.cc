@@ -8,16 +8,16 @@
 #include <filesystem>
 #include <iostream>
 
-#include "apps/commands.h"
-#include "apps/output_flags.h"
-#include "apps/plot_scripts.h"
-#include "comparison/compare_plan.h"
-#include "comparison/compare_report.h"
-#include "comparison/compare_study.h"
-#include "config/config_io.h"
-#include "study/manifest.h"
-#include "study/stop_signal.h"
-#include "study/study_directory.h"
+#include "avoidlab/apps/commands.h"
+#include "avoidlab/apps/output_flags.h"
+#include "avoidlab/apps/plot_scripts.h"
+#include "avoidlab/comparison/compare_plan.h"
+#include "avoidlab/comparison/compare_report.h"
+#include "avoidlab/comparison/compare_study.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/study/manifest.h"
+#include "avoidlab/study/stop_signal.h"
+#include "avoidlab/study/study_directory.h"
 
 namespace avoidlab {
 int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,

@@ -1,4 +1,4 @@
-#include "apps/flag_parsing.h"
+#include "avoidlab/apps/flag_parsing.h"
 
 #include <fmt/format.h>
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "common/status.h"
+#include "avoidlab/common/status.h"
 
 namespace avoidlab {
 

@@ -11,12 +11,12 @@
 #include <string_view>
 #include <vector>
 
-#include "apps/commands.h"
-#include "apps/flag_parsing.h"
-#include "apps/shared_flags.h"
-#include "config/config_io.h"
+#include "avoidlab/apps/commands.h"
+#include "avoidlab/apps/flag_parsing.h"
+#include "avoidlab/apps/shared_flags.h"
+#include "avoidlab/config/config_io.h"
 #ifdef AVOIDLAB_WITH_MPI
-#include "cluster/mpi_runs.h"
+#include "avoidlab/cluster/mpi_runs.h"
 #endif
 
 namespace {

@@ -1,9 +1,9 @@
-#include "apps/output_flags.h"
+#include "avoidlab/apps/output_flags.h"
 
 #include <fmt/format.h>
 
-#include "study/memory_preflight.h"
-#include "study/stop_signal.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/stop_signal.h"
 
 namespace avoidlab {
 

@@ -6,10 +6,10 @@
 
 #include <filesystem>
 
-#include "apps/shared_flags.h"
-#include "common/status.h"
-#include "config/config.h"
-#include "study/study_directory.h"
+#include "avoidlab/apps/shared_flags.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/study/study_directory.h"
 
 namespace avoidlab {
 

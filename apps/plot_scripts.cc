@@ -1,4 +1,4 @@
-#include "apps/plot_scripts.h"
+#include "avoidlab/apps/plot_scripts.h"
 
 #include <fmt/format.h>
 

@@ -10,18 +10,18 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "apps/commands.h"
-#include "apps/output_flags.h"
-#include "config/config_io.h"
-#include "episode/bearing_log.h"
-#include "episode/observer_fan_out.h"
-#include "episode/replay.h"
-#include "episode/trace_writer.h"
-#include "metrics/track_metrics_recorder.h"
-#include "study/manifest.h"
-#include "study/memory_preflight.h"
-#include "study/stop_signal.h"
-#include "study/study_directory.h"
+#include "avoidlab/apps/commands.h"
+#include "avoidlab/apps/output_flags.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/episode/bearing_log.h"
+#include "avoidlab/episode/observer_fan_out.h"
+#include "avoidlab/episode/replay.h"
+#include "avoidlab/episode/trace_writer.h"
+#include "avoidlab/metrics/track_metrics_recorder.h"
+#include "avoidlab/study/manifest.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/stop_signal.h"
+#include "avoidlab/study/study_directory.h"
 
 namespace avoidlab {
 namespace {

@@ -1,10 +1,10 @@
-#include "apps/report.h"
+#include "avoidlab/apps/report.h"
 
 #include <fmt/format.h>
 
 #include <string_view>
 
-#include "study/monte_carlo.h"
+#include "avoidlab/study/monte_carlo.h"
 
 namespace avoidlab {
 namespace {

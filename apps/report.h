@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "study/paper_studies.h"
-#include "study/study.h"
+#include "avoidlab/study/paper_studies.h"
+#include "avoidlab/study/study.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "apps/shared_flags.h"
+#include "avoidlab/apps/shared_flags.h"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "apps/flag_parsing.h"
-#include "config/config_io.h"
+#include "avoidlab/apps/flag_parsing.h"
+#include "avoidlab/config/config_io.h"
 
 namespace avoidlab {
 

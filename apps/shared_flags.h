@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "common/status.h"
-#include "config/config.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/config.h"
 
 // CLI11 stays in the two files that build the command line (main.cc,
 // shared_flags.cc): it is the heaviest header of the project.

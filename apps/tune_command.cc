@@ -12,13 +12,13 @@
 #include <limits>
 #include <memory>
 
-#include "apps/commands.h"
-#include "config/config_io.h"
-#include "study/progress_line.h"
-#include "study/stop_signal.h"
-#include "tuning/parameter_space.h"
-#include "tuning/tuning_plan.h"
-#include "tuning/tuning_study.h"
+#include "avoidlab/apps/commands.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/study/progress_line.h"
+#include "avoidlab/study/stop_signal.h"
+#include "avoidlab/tuning/parameter_space.h"
+#include "avoidlab/tuning/tuning_plan.h"
+#include "avoidlab/tuning/tuning_study.h"
 
 namespace avoidlab {
 namespace {

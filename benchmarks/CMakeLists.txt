@@ -5,5 +5,6 @@
 add_executable(avoidlab_benchmarks
   benchmark_scenarios.cc propagator_benchmark.cc estimator_benchmark.cc
   closed_loop_benchmark.cc)
+target_include_directories(avoidlab_benchmarks PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(avoidlab_benchmarks PRIVATE avoidlab::study fmt::fmt
                       benchmark::benchmark_main avoidlab_warnings)

@@ -5,9 +5,9 @@
 #include <map>
 #include <random>
 
-#include "estimators/cvode_propagator.h"
-#include "estimators/relative_ekf.h"
-#include "plant/bearing.h"
+#include "avoidlab/estimators/cvode_propagator.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/plant/bearing.h"
 
 namespace avoidlab::bench {
 

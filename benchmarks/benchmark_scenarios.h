@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "estimators/estimator.h"
-#include "estimators/relative_propagator.h"
+#include "avoidlab/estimators/estimator.h"
+#include "avoidlab/estimators/relative_propagator.h"
 
 namespace avoidlab::bench {
 

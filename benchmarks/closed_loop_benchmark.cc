@@ -6,11 +6,11 @@
 
 #include <array>
 
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/guidance/guidance.h"
+#include "avoidlab/study/monte_carlo.h"
 #include "benchmarks/benchmark_budget.h"
-#include "config/config.h"
-#include "episode/episode.h"
-#include "guidance/guidance.h"
-#include "study/monte_carlo.h"
 
 namespace avoidlab::bench {
 namespace {

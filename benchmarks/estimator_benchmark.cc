@@ -10,12 +10,13 @@
 #include <random>
 #include <vector>
 
+#include "avoidlab/estimators/cartesian_ekf.h"
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/estimators/unscented_kf.h"
+#include "avoidlab/plant/bearing.h"
 #include "benchmarks/benchmark_budget.h"
 #include "benchmarks/benchmark_scenarios.h"
-#include "estimators/cartesian_ekf.h"
-#include "estimators/relative_ekf.h"
-#include "estimators/unscented_kf.h"
-#include "plant/bearing.h"
 
 namespace avoidlab::bench {
 namespace {
@@ -57,14 +58,17 @@ const Flight& PrerunFlight() {
   return flight;
 }
 
+// The registered estimator `name`, stepped through its class Ekf (final:
+// the calls are direct, as in a study).
 template <class Ekf>
-void EkfStep(benchmark::State& state, PropagatorKind kind,
-             bool fast_vector_kernels = true) {
+void EkfStep(benchmark::State& state, std::string_view name,
+             PropagatorKind kind, bool fast_vector_kernels = true) {
   const Flight& f = PrerunFlight();
   EstimatorOptions options;
   options.propagator = kind;
   options.cvode.fast_vector_kernels = fast_vector_kernels;
-  Ekf ekf(options);
+  const std::unique_ptr<Estimator> made = MakeEstimator(name, options);
+  Ekf& ekf = dynamic_cast<Ekf&>(*made);
   std::size_t k = 0;
   auto restart = [&] {
     if (!ekf.Initialize(f.start, f.first, f.range_guess).ok()) {
@@ -87,26 +91,26 @@ void EkfStep(benchmark::State& state, PropagatorKind kind,
 
 void BM_SphericalEkfStep(benchmark::State& state, PropagatorKind kind,
                          bool fast_vector_kernels = true) {
-  EkfStep<SphericalEkf>(state, kind, fast_vector_kernels);
+  EkfStep<SphericalEkf>(state, "spherical_ekf", kind, fast_vector_kernels);
 }
 void BM_InverseDepthEkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<InverseDepthEkf>(state, kind);
+  EkfStep<InverseDepthEkf>(state, "inverse_depth_ekf", kind);
 }
 void BM_IteratedEkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<IteratedEkf>(state, kind);
+  EkfStep<IteratedEkf>(state, "iterated_ekf", kind);
 }
 
 void BM_CartesianEkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<CartesianEkf>(state, kind);
+  EkfStep<CartesianEkf>(state, "cartesian_ekf", kind);
 }
 void BM_SphericalUkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<SphericalUkf>(state, kind);
+  EkfStep<SphericalUkf>(state, "ukf_spherical", kind);
 }
 void BM_InverseDepthUkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<InverseDepthUkf>(state, kind);
+  EkfStep<InverseDepthUkf>(state, "ukf_inverse_depth", kind);
 }
 void BM_CartesianUkfStep(benchmark::State& state, PropagatorKind kind) {
-  EkfStep<CartesianUkf>(state, kind);
+  EkfStep<CartesianUkf>(state, "ukf_cartesian", kind);
 }
 
 #define AVOIDLAB_EKF_STEP(function, label, ...) \

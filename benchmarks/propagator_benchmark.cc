@@ -11,11 +11,11 @@
 #include <memory>
 #include <string>
 
+#include "avoidlab/estimators/cvode_propagator.h"
+#include "avoidlab/estimators/discrete_propagator.h"
+#include "avoidlab/estimators/rk4_propagator.h"
 #include "benchmarks/benchmark_budget.h"
 #include "benchmarks/benchmark_scenarios.h"
-#include "estimators/cvode_propagator.h"
-#include "estimators/discrete_propagator.h"
-#include "estimators/rk4_propagator.h"
 
 namespace avoidlab::bench {
 namespace {

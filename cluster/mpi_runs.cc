@@ -1,4 +1,4 @@
-#include "cluster/mpi_runs.h"
+#include "avoidlab/cluster/mpi_runs.h"
 
 #include <fmt/format.h>
 #include <mpi.h>
@@ -23,10 +23,10 @@
 #include <utility>
 #include <vector>
 
-#include "common/byte_stream.h"
-#include "config/config_io.h"
-#include "record/record_codec.h"
-#include "study/monte_carlo.h"
+#include "avoidlab/common/byte_stream.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/record/record_codec.h"
+#include "avoidlab/study/monte_carlo.h"
 
 namespace avoidlab {
 namespace {

@@ -1,4 +1,9 @@
 add_library(avoidlab_common status.cc fields.cc)
 add_library(avoidlab::common ALIAS avoidlab_common)
-target_include_directories(avoidlab_common PUBLIC ${PROJECT_SOURCE_DIR})
+# Sources include each other as "avoidlab/<layer>/<file>.h", the path they
+# have once installed: the build tree reaches them through a link named
+# avoidlab to the source root.
+target_include_directories(
+  avoidlab_common PUBLIC $<BUILD_INTERFACE:${AVOIDLAB_INCLUDE_ROOT}>
+                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(avoidlab_common PUBLIC fmt::fmt PRIVATE avoidlab_warnings)

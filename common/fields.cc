@@ -1,4 +1,4 @@
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 #include <fmt/format.h>
 
@@ -30,8 +30,9 @@ std::string FormatReal(double value) {
 
 std::string SearchBoundsText(double lo, double hi, SearchScale scale,
                              bool integer) {
-  return fmt::format("{} [{}, {}]{}", kSearchScaleNames[static_cast<int>(scale)],
-                     FormatReal(lo), FormatReal(hi), integer ? " integer" : "");
+  return fmt::format("{} [{}, {}]{}",
+                     kSearchScaleNames[static_cast<int>(scale)], FormatReal(lo),
+                     FormatReal(hi), integer ? " integer" : "");
 }
 
 std::string ListElementName(std::string_view name, std::size_t index) {
@@ -56,9 +57,9 @@ class RangeCheckVisitor final : public FieldVisitor {
   void Real(const RealField& field, double& value) override {
     if (!first_error_.ok()) return;
     if (std::isnan(value)) {
-      first_error_ = Status::Error(
-          fmt::format("{}: value is NaN; allowed range {}", Key(field.name),
-                      field.range.ToString()));
+      first_error_ =
+          Status::Error(fmt::format("{}: value is NaN; allowed range {}",
+                                    Key(field.name), field.range.ToString()));
     } else if (!field.range.Contains(value)) {
       first_error_ = Status::Error(fmt::format(
           "{}: value {} is out of range; allowed range {}", Key(field.name),
@@ -91,8 +92,8 @@ class RangeCheckVisitor final : public FieldVisitor {
     for (const auto& [key, bounds] : value) {
       for (const auto& bound : {bounds.lo, bounds.hi}) {
         if (bound && std::isnan(*bound)) {
-          first_error_ = Status::Error(fmt::format(
-              "{}.{}: a bound is NaN", Key(field.name), key));
+          first_error_ = Status::Error(
+              fmt::format("{}.{}: a bound is NaN", Key(field.name), key));
           return;
         }
       }
@@ -129,6 +130,47 @@ Status CheckFieldRanges(
   RangeCheckVisitor visitor(prefix);
   describe_fields(visitor);
   return visitor.result();
+}
+
+namespace {
+
+class NameVisitor final : public FieldVisitor {
+ public:
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>&,
+               const AppliesWhen&) override {
+    Add(name);
+  }
+  void Real(const RealField& f, double&) override { Add(f.name); }
+  void Integer(const IntegerField& f, long long&) override { Add(f.name); }
+  void Boolean(const BooleanField& f, bool&) override { Add(f.name); }
+  void Choice(const ChoiceField& f, int&) override { Add(f.name); }
+  void Text(const TextField& f, std::string&) override { Add(f.name); }
+  void TextList(const TextListField& f, std::vector<std::string>&) override {
+    Add(f.name);
+  }
+  void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {
+    Add(f.name);
+  }
+  void SettingsTable(const SettingsTableField& f, Settings&) override {
+    Add(f.name);
+  }
+  void TableList(const TableListField& f, TableListAccess&) override {
+    Add(f.name);
+  }
+  std::vector<std::string> names;
+
+ private:
+  void Add(std::string_view name) { names.emplace_back(name); }
+};
+
+}  // namespace
+
+std::vector<std::string> DirectFieldNames(
+    const std::function<void(FieldVisitor&)>& describe_fields) {
+  NameVisitor v;
+  describe_fields(v);
+  return std::move(v.names);
 }
 
 }  // namespace avoidlab

@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/status.h"
+#include "avoidlab/common/status.h"
 
 namespace avoidlab {
 
@@ -38,7 +38,9 @@ inline RealRange Positive() {
 inline RealRange NonNegative() {
   return {0.0, std::numeric_limits<double>::infinity(), false, true};
 }
-inline RealRange OpenClosed(double lo, double hi) { return {lo, hi, true, false}; }
+inline RealRange OpenClosed(double lo, double hi) {
+  return {lo, hi, true, false};
+}
 inline RealRange Open(double lo, double hi) { return {lo, hi, true, true}; }
 
 // How the tuning layer searches a field (the field's own declaration, so the
@@ -46,8 +48,8 @@ inline RealRange Open(double lo, double hi) { return {lo, hi, true, true}; }
 // the field's allowed range, a linear or log scale, and whether the field is
 // part of the default search space of its component.
 enum class SearchScale { kLinear = 0, kLog = 1 };
-inline constexpr std::array<std::string_view, 2> kSearchScaleNames = {
-    "linear", "log"};
+inline constexpr std::array<std::string_view, 2> kSearchScaleNames = {"linear",
+                                                                      "log"};
 
 struct Tunable {
   double lo = 0.0;
@@ -82,7 +84,7 @@ struct RealField {
   std::string_view unit;  // "m", "s", "rad^2/s", "" for dimensionless
   std::string_view doc;
   std::optional<Tunable> tunable{};  // searchable by the tuning layer
-  AppliesWhen when{};                  // when the tunable applies
+  AppliesWhen when{};                // when the tunable applies
 };
 
 struct IntegerField {
@@ -248,6 +250,11 @@ std::string ListElementName(std::string_view name, std::size_t index);
 // the allowed range.
 Status CheckFieldRanges(
     std::string_view prefix,
+    const std::function<void(FieldVisitor&)>& describe_fields);
+
+// The names of the fields and sections `describe_fields` visits directly
+// (not those inside its sections), in order.
+std::vector<std::string> DirectFieldNames(
     const std::function<void(FieldVisitor&)>& describe_fields);
 
 template <class Options>

@@ -1,1 +1,1 @@
-#include "common/status.h"
+#include "avoidlab/common/status.h"

@@ -1,4 +1,4 @@
-#include "comparison/compare_plan.h"
+#include "avoidlab/comparison/compare_plan.h"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include <set>
 #include <utility>
 
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 
 namespace avoidlab {
 namespace {

@@ -25,9 +25,9 @@
 #include <string_view>
 #include <vector>
 
-#include "common/status.h"
-#include "config/compare_options.h"
-#include "config/config.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/compare_options.h"
+#include "avoidlab/config/config.h"
 
 namespace avoidlab {
 

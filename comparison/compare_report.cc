@@ -1,4 +1,4 @@
-#include "comparison/compare_report.h"
+#include "avoidlab/comparison/compare_report.h"
 
 #include <fmt/format.h>
 
@@ -8,15 +8,15 @@
 #include <map>
 #include <vector>
 
-#include "common/fields.h"
-#include "common/not_a_number.h"
-#include "config/config_io.h"
-#include "metrics/track_metrics_recorder.h"
-#include "record/runs_csv.h"
-#include "record/success_bands.h"
-#include "stats/mcnemar.h"
-#include "study/atomic_files.h"
-#include "study/study.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/common/not_a_number.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/metrics/track_metrics_recorder.h"
+#include "avoidlab/record/runs_csv.h"
+#include "avoidlab/record/success_bands.h"
+#include "avoidlab/stats/mcnemar.h"
+#include "avoidlab/study/atomic_files.h"
+#include "avoidlab/study/study.h"
 
 namespace avoidlab {
 namespace {

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "comparison/compare_plan.h"
-#include "comparison/compare_study.h"
-#include "stats/paired_statistics.h"
-#include "study/study_directory.h"
-#include "study/summary.h"
+#include "avoidlab/comparison/compare_plan.h"
+#include "avoidlab/comparison/compare_study.h"
+#include "avoidlab/stats/paired_statistics.h"
+#include "avoidlab/study/study_directory.h"
+#include "avoidlab/study/summary.h"
 
 namespace avoidlab {
 

@@ -1,15 +1,15 @@
-#include "comparison/compare_study.h"
+#include "avoidlab/comparison/compare_study.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 
-#include "record/success_bands.h"
-#include "stats/paired_statistics.h"
-#include "study/memory_preflight.h"
-#include "study/monte_carlo.h"
-#include "study/progress_line.h"
+#include "avoidlab/record/success_bands.h"
+#include "avoidlab/stats/paired_statistics.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/study/progress_line.h"
 
 namespace avoidlab {
 

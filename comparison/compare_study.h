@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "comparison/compare_plan.h"
-#include "metrics/series_aggregate.h"
-#include "record/run_record.h"
-#include "study/summary.h"
+#include "avoidlab/comparison/compare_plan.h"
+#include "avoidlab/metrics/series_aggregate.h"
+#include "avoidlab/record/run_record.h"
+#include "avoidlab/study/summary.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "config/compare_options.h"
+#include "avoidlab/config/compare_options.h"
 
 #include <fmt/format.h>
 

@@ -22,8 +22,8 @@
 #include <string_view>
 #include <vector>
 
-#include "common/fields.h"
-#include "common/status.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/common/status.h"
 
 namespace avoidlab {
 

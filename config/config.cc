@@ -1,4 +1,4 @@
-#include "config/config.h"
+#include "avoidlab/config/config.h"
 
 #include <fmt/format.h>
 

@@ -4,18 +4,18 @@
 // each an Options struct with documented defaults. The built-in default is
 // the paper's setup (Table 2 scenario, DGG).
 
-#include "common/fields.h"
-#include "config/compare_options.h"
-#include "config/metrics_options.h"
-#include "config/sim_options.h"
-#include "config/tuning_options.h"
-#include "estimators/relative_ekf.h"
-#include "estimators/track.h"
-#include "guidance/guidance.h"
-#include "plant/camera.h"
-#include "plant/process_noise.h"
-#include "plant/scenario.h"
-#include "plant/uav.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/config/compare_options.h"
+#include "avoidlab/config/metrics_options.h"
+#include "avoidlab/config/sim_options.h"
+#include "avoidlab/config/tuning_options.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/estimators/track.h"
+#include "avoidlab/guidance/guidance.h"
+#include "avoidlab/plant/camera.h"
+#include "avoidlab/plant/process_noise.h"
+#include "avoidlab/plant/scenario.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab {
 

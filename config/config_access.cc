@@ -1,4 +1,4 @@
-#include "config/config_access.h"
+#include "avoidlab/config/config_access.h"
 
 #include <fmt/format.h>
 

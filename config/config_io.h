@@ -11,8 +11,8 @@
 #include <string_view>
 #include <vector>
 
-#include "common/status.h"
-#include "config/config.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/config.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 
 // The reading half of config/config_io.h: a TOML document, a file under
 // the input limits, or one --set assignment, onto a Config through its
@@ -19,8 +19,8 @@
 #include <system_error>
 #include <utility>
 
-#include "config/toml_text.h"
-#include "config/toml_type_name.h"
+#include "avoidlab/config/toml_text.h"
+#include "avoidlab/config/toml_type_name.h"
 
 namespace avoidlab {
 namespace {

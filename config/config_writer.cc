@@ -1,4 +1,4 @@
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 
 // The writing half of config/config_io.h: the resolved config as TOML
 // (config --dump), as JSON (manifest.json), as the list of keys and its
@@ -12,7 +12,7 @@
 #include <optional>
 #include <utility>
 
-#include "config/toml_text.h"
+#include "avoidlab/config/toml_text.h"
 
 namespace avoidlab {
 namespace {

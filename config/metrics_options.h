@@ -4,7 +4,7 @@
 // Cramér-Rao bound). Off for `mc` by default (runs.csv keeps its columns);
 // `avoidlab compare` turns them on.
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "config/sim_options.h"
+#include "avoidlab/config/sim_options.h"
 
 namespace avoidlab {
 

@@ -3,7 +3,7 @@
 #include <array>
 #include <string_view>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "config/toml_text.h"
+#include "avoidlab/config/toml_text.h"
 
 #include <fmt/format.h>
 

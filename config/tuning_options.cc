@@ -1,4 +1,4 @@
-#include "config/tuning_options.h"
+#include "avoidlab/config/tuning_options.h"
 
 namespace avoidlab {
 

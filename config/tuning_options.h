@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 

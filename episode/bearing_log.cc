@@ -1,4 +1,4 @@
-#include "episode/bearing_log.h"
+#include "avoidlab/episode/bearing_log.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 namespace {

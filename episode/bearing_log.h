@@ -18,8 +18,8 @@
 #include <string_view>
 #include <vector>
 
-#include "common/status.h"
-#include "episode/measurement_source.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/episode/measurement_source.h"
 
 namespace avoidlab {
 

@@ -1,11 +1,11 @@
-#include "episode/bearing_log_recorder.h"
+#include "avoidlab/episode/bearing_log_recorder.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "episode/bearing_log.h"
-#include "episode/csv_cells.h"
+#include "avoidlab/episode/bearing_log.h"
+#include "avoidlab/episode/csv_cells.h"
 
 namespace avoidlab {
 void BearingLogRecorder::OnStart(const Scenario& scenario) {

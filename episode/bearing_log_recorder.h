@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "episode/episode_step.h"
+#include "avoidlab/episode/episode_step.h"
 
 namespace avoidlab {
 

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 

@@ -1,9 +1,9 @@
-#include "episode/encounter_outcome.h"
+#include "avoidlab/episode/encounter_outcome.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "episode/geometry.h"
+#include "avoidlab/episode/geometry.h"
 
 namespace avoidlab {
 

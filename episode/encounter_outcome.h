@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "episode/episode_step.h"
-#include "episode/track_bank.h"
-#include "plant/scenario.h"
+#include "avoidlab/episode/episode_step.h"
+#include "avoidlab/episode/track_bank.h"
+#include "avoidlab/plant/scenario.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "episode/episode.h"
+#include "avoidlab/episode/episode.h"
 
 #include <fmt/format.h>
 
@@ -6,11 +6,11 @@
 #include <span>
 #include <vector>
 
-#include "episode/encounter_outcome.h"
-#include "episode/flight.h"
-#include "episode/simulated_camera.h"
-#include "episode/track_bank.h"
-#include "plant/random_streams.h"
+#include "avoidlab/episode/encounter_outcome.h"
+#include "avoidlab/episode/flight.h"
+#include "avoidlab/episode/simulated_camera.h"
+#include "avoidlab/episode/track_bank.h"
+#include "avoidlab/plant/random_streams.h"
 
 namespace avoidlab {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <cstdint>
 
-#include "config/config.h"
-#include "episode/episode_step.h"
-#include "record/run_record.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/episode_step.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

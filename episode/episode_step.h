@@ -10,11 +10,11 @@
 #include <span>
 #include <vector>
 
-#include "episode/measurement_source.h"
-#include "estimators/track.h"
-#include "guidance/guidance.h"
-#include "plant/scenario.h"
-#include "record/run_record.h"
+#include "avoidlab/episode/measurement_source.h"
+#include "avoidlab/estimators/track.h"
+#include "avoidlab/guidance/guidance.h"
+#include "avoidlab/plant/scenario.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

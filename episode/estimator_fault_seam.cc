@@ -1,4 +1,4 @@
-#include "episode/estimator_fault_seam.h"
+#include "avoidlab/episode/estimator_fault_seam.h"
 
 namespace avoidlab {
 namespace {

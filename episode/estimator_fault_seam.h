@@ -10,7 +10,7 @@
 #include <functional>
 #include <memory>
 
-#include "estimators/estimator.h"
+#include "avoidlab/estimators/estimator.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "episode/flight.h"
+#include "avoidlab/episode/flight.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "episode/encounter_outcome.h"
+#include "avoidlab/episode/encounter_outcome.h"
 
 namespace avoidlab {
 

@@ -11,14 +11,14 @@
 #include <Eigen/Core>
 #include <string_view>
 
-#include "common/status.h"
-#include "config/config.h"
-#include "episode/episode_step.h"
-#include "episode/measurement_source.h"
-#include "episode/track_bank.h"
-#include "plant/scenario.h"
-#include "plant/uav.h"
-#include "record/run_record.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/episode_step.h"
+#include "avoidlab/episode/measurement_source.h"
+#include "avoidlab/episode/track_bank.h"
+#include "avoidlab/plant/scenario.h"
+#include "avoidlab/plant/uav.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

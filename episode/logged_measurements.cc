@@ -1,4 +1,4 @@
-#include "episode/logged_measurements.h"
+#include "avoidlab/episode/logged_measurements.h"
 
 #include <algorithm>
 

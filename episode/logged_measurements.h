@@ -5,8 +5,8 @@
 // measurement instant. The UAV state passed in is not used: the log's own
 // UAV state is what the bearings were taken from.
 
-#include "episode/bearing_log.h"
-#include "episode/measurement_source.h"
+#include "avoidlab/episode/bearing_log.h"
+#include "avoidlab/episode/measurement_source.h"
 
 namespace avoidlab {
 

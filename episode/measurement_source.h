@@ -9,8 +9,8 @@
 #include <optional>
 #include <span>
 
-#include "plant/bearing.h"
-#include "plant/uav.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab {
 

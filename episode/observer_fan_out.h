@@ -7,7 +7,7 @@
 #include <initializer_list>
 #include <vector>
 
-#include "episode/episode_step.h"
+#include "avoidlab/episode/episode_step.h"
 
 namespace avoidlab {
 

@@ -1,13 +1,13 @@
-#include "episode/replay.h"
+#include "avoidlab/episode/replay.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "episode/encounter_outcome.h"
-#include "episode/flight.h"
-#include "episode/logged_measurements.h"
-#include "episode/track_bank.h"
+#include "avoidlab/episode/encounter_outcome.h"
+#include "avoidlab/episode/flight.h"
+#include "avoidlab/episode/logged_measurements.h"
+#include "avoidlab/episode/track_bank.h"
 
 namespace avoidlab {
 namespace {

@@ -10,9 +10,9 @@
 // track metrics are those of a run; without the truth of an object its
 // true position is NaN and so is every error of its track.
 
-#include "config/config.h"
-#include "episode/bearing_log.h"
-#include "episode/episode_step.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/bearing_log.h"
+#include "avoidlab/episode/episode_step.h"
 
 namespace avoidlab {
 

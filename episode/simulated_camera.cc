@@ -1,4 +1,4 @@
-#include "episode/simulated_camera.h"
+#include "avoidlab/episode/simulated_camera.h"
 
 namespace avoidlab {
 

@@ -6,10 +6,10 @@
 // object is seen, so the world's noise does not depend on anything else
 // (common random numbers).
 
-#include "episode/measurement_source.h"
-#include "plant/camera.h"
-#include "plant/random_streams.h"
-#include "plant/scenario.h"
+#include "avoidlab/episode/measurement_source.h"
+#include "avoidlab/plant/camera.h"
+#include "avoidlab/plant/random_streams.h"
+#include "avoidlab/plant/scenario.h"
 
 namespace avoidlab {
 

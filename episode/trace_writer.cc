@@ -1,9 +1,9 @@
-#include "episode/trace_writer.h"
+#include "avoidlab/episode/trace_writer.h"
 
 #include <fmt/format.h>
 
-#include "common/fields.h"
-#include "episode/csv_cells.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/episode/csv_cells.h"
 
 namespace avoidlab {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "episode/episode_step.h"
+#include "avoidlab/episode/episode_step.h"
 
 namespace avoidlab {
 

@@ -1,11 +1,11 @@
-#include "episode/track_bank.h"
+#include "avoidlab/episode/track_bank.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "episode/estimator_fault_seam.h"
-#include "estimators/registry.h"
+#include "avoidlab/episode/estimator_fault_seam.h"
+#include "avoidlab/estimators/estimator_registry.h"
 
 namespace avoidlab {
 
@@ -30,10 +30,10 @@ TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
   const int destination = objects - 1;
   tracks_.reserve(range_guesses_.size());
   for (int j = 0; j < objects; ++j) {
-    const EstimatorKind kind = j == destination ? config.estimator.destination
-                                                : config.estimator.obstacles;
+    const std::string& name = j == destination ? config.estimator.destination
+                                               : config.estimator.obstacles;
     std::unique_ptr<Estimator> estimator =
-        MakeEstimator(kind, config.estimator);
+        MakeEstimator(name, config.estimator);
     if (const EstimatorWrapper& wrap = EstimatorWrapperForTesting(); wrap) {
       estimator = wrap(std::move(estimator), run, j);
     }

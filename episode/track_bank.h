@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "config/config.h"
-#include "episode/measurement_source.h"
-#include "estimators/track.h"
-#include "plant/scenario.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/measurement_source.h"
+#include "avoidlab/estimators/track.h"
+#include "avoidlab/plant/scenario.h"
 
 namespace avoidlab {
 

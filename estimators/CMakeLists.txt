@@ -1,5 +1,5 @@
 add_library(avoidlab_estimators
-  estimator.cc estimator_options.cc registry.cc
+  estimator.cc estimator_options.cc options_section.cc estimator_registry.cc
   spherical_model.cc inverse_depth_model.cc relative_ekf.cc track.cc
   propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
   cvode_vector_kernels.cc
@@ -15,3 +15,33 @@ target_link_libraries(avoidlab_estimators
 # are the two heaviest files anyway, compiled on their own.
 set_source_files_properties(cvode_propagator.cc batch_smoother.cc PROPERTIES
                             SKIP_UNITY_BUILD_INCLUSION ON)
+
+# The built-in estimators, in the order `avoidlab estimators` lists them. A
+# line names the registration function its source defines in
+# avoidlab::builtin (docs/estimators.md, Adding an estimator); the registry
+# calls them in this order (builtin_estimators.cc is generated from them).
+set(_avoidlab_builtin_functions "")
+function(avoidlab_builtin_estimator function source)
+  target_sources(avoidlab_estimators PRIVATE ${source})
+  set(_avoidlab_builtin_functions ${_avoidlab_builtin_functions} ${function}
+      PARENT_SCOPE)
+endfunction()
+avoidlab_builtin_estimator(SphericalEkfRegistration registered/spherical_ekf.cc)
+avoidlab_builtin_estimator(CartesianEkfRegistration registered/cartesian_ekf.cc)
+avoidlab_builtin_estimator(BatchSmootherRegistration registered/batch_smoother.cc)
+avoidlab_builtin_estimator(InverseDepthEkfRegistration registered/inverse_depth_ekf.cc)
+avoidlab_builtin_estimator(IteratedEkfRegistration registered/iterated_ekf.cc)
+avoidlab_builtin_estimator(SphericalUkfRegistration registered/ukf_spherical.cc)
+avoidlab_builtin_estimator(InverseDepthUkfRegistration registered/ukf_inverse_depth.cc)
+avoidlab_builtin_estimator(CartesianUkfRegistration registered/ukf_cartesian.cc)
+
+set(AVOIDLAB_BUILTIN_DECLARATIONS "")
+set(AVOIDLAB_BUILTIN_CALLS "")
+foreach(f IN LISTS _avoidlab_builtin_functions)
+  string(APPEND AVOIDLAB_BUILTIN_DECLARATIONS "EstimatorRegistration ${f}();\n")
+  string(APPEND AVOIDLAB_BUILTIN_CALLS "  all.push_back(builtin::${f}());\n")
+endforeach()
+configure_file(builtin_estimators.cc.in
+               ${CMAKE_CURRENT_BINARY_DIR}/builtin_estimators.cc @ONLY)
+target_sources(avoidlab_estimators
+               PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/builtin_estimators.cc)

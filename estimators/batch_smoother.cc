@@ -1,4 +1,4 @@
-#include "estimators/batch_smoother.h"
+#include "avoidlab/estimators/batch_smoother.h"
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -15,11 +15,11 @@
 #include <optional>
 #include <vector>
 
-#include "estimators/bearing_jacobian.h"
-#include "estimators/estimator_checks.h"
-#include "estimators/pseudo_linear.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/bearing_jacobian.h"
+#include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/estimators/pseudo_linear.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 
@@ -216,9 +216,9 @@ double Condition(const Eigen::Matrix3d& M) {
 }  // namespace
 
 struct BatchSmoother::Impl {
-  explicit Impl(const EstimatorOptions& o);
+  Impl(const EstimatorBeliefs& o, const BatchSmootherOptions& s);
 
-  const BatchSmootherOptions& so() const { return options.smoother; }
+  const BatchSmootherOptions& so() const { return smoother; }
   std::size_t capacity() const { return slots.size(); }
   // Buffer index of the k-th stored bearing, oldest first.
   std::size_t SlotIndex(int k) const {
@@ -251,7 +251,8 @@ struct BatchSmoother::Impl {
   double NegativeLogLikelihood(const Eigen::Vector3d& c) const;
   Eigen::Vector3d InitialGuess() const;
 
-  EstimatorOptions options;
+  EstimatorBeliefs options;
+  BatchSmootherOptions smoother;
   int window = 0;  // the window option, clamped to >= 0
   ceres::Solver::Options solver_options;
 
@@ -303,10 +304,13 @@ struct BatchSmoother::Impl {
   bool covariance_from_fallback = false;
 };
 
-BatchSmoother::Impl::Impl(const EstimatorOptions& o)
-    : options(o), window(std::max(0, o.smoother.window)) {
+BatchSmoother::Impl::Impl(const EstimatorBeliefs& o,
+                          const BatchSmootherOptions& smoother_options)
+    : options(o),
+      smoother(smoother_options),
+      window(std::max(0, smoother_options.window)) {
   QuietCeresLogging();
-  BatchSmootherOptions& s = options.smoother;
+  BatchSmootherOptions& s = smoother;
   s.cadence = std::max(1, s.cadence);
   s.weight_refresh = std::max(1, s.weight_refresh);
   s.max_iterations = std::max(0, s.max_iterations);
@@ -672,8 +676,9 @@ void BatchSmoother::Impl::UpdateCovariance() {
   P = 0.5 * (cov + cov.transpose());
 }
 
-BatchSmoother::BatchSmoother(const EstimatorOptions& options)
-    : impl_(std::make_unique<Impl>(options)) {}
+BatchSmoother::BatchSmoother(const EstimatorBeliefs& options,
+                             const BatchSmootherOptions& smoother)
+    : impl_(std::make_unique<Impl>(options, smoother)) {}
 
 BatchSmoother::~BatchSmoother() = default;
 

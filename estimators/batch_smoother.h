@@ -20,14 +20,16 @@
 #include <memory>
 #include <string>
 
-#include "estimators/estimator.h"
-#include "estimators/estimator_options.h"
+#include "avoidlab/estimators/batch_smoother_options.h"
+#include "avoidlab/estimators/estimator.h"
+#include "avoidlab/estimators/estimator_options.h"
 
 namespace avoidlab {
 
 class BatchSmoother final : public Estimator {
  public:
-  explicit BatchSmoother(const EstimatorOptions& options);
+  BatchSmoother(const EstimatorBeliefs& options,
+                const BatchSmootherOptions& smoother);
   ~BatchSmoother() override;
   BatchSmoother(const BatchSmoother&) = delete;
   BatchSmoother& operator=(const BatchSmoother&) = delete;

@@ -8,7 +8,7 @@
 #include <array>
 #include <string_view>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 
@@ -19,6 +19,11 @@ inline constexpr std::array<std::string_view, 3> kRobustLossNames = {
     "none", "huber", "cauchy"};
 
 struct BatchSmootherOptions {
+  // Its section, [estimator.smoother] (options_section.h).
+  static constexpr std::string_view kSection = "smoother";
+  static constexpr std::string_view kSectionDoc =
+      "Batch Ceres smoother: cadence, window, marginal prior, solver.";
+
   // Solve after every `cadence`-th measurement update (1 = every update).
   int cadence = 10;
   // Wall-clock cap of one Ceres solve [s]; 0 = none. A solve cut short is

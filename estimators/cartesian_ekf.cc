@@ -1,20 +1,22 @@
-#include "estimators/cartesian_ekf.h"
+#include "avoidlab/estimators/cartesian_ekf.h"
 
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "estimators/bearing_jacobian.h"
-#include "estimators/estimator_checks.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/bearing_jacobian.h"
+#include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 
-CartesianEkf::CartesianEkf(const EstimatorOptions& options)
+CartesianEkf::CartesianEkf(const EstimatorBeliefs& options,
+                           const CartesianEkfOptions& cartesian)
     : options_(options),
-      relative_frame_(options.cartesian.frame == CartesianFrame::kRelative) {}
+      cartesian_(cartesian),
+      relative_frame_(cartesian.frame == CartesianFrame::kRelative) {}
 
 Eigen::Vector3d CartesianEkf::RelativeOf(
     const Eigen::Vector3d& x, const Eigen::Vector3d& uav_position) const {
@@ -88,7 +90,7 @@ Status CartesianEkf::Predict(const UavMotion& motion) {
   // The transition is the identity in both frames, so P' = Q integrates to
   // P + Q dt exactly (eq 23 with A = 0).
   Eigen::Matrix3d P = P_;
-  P.diagonal().array() += options_.cartesian.q_position * dt;
+  P.diagonal().array() += cartesian_.q_position * dt;
   const double range =
       RelativeOf(x, motion.start.position + displacement).norm();
   if (Status s = CheckRangeEstimate("cartesian_ekf", range, options_.min_range,

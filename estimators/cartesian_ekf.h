@@ -12,14 +12,16 @@
 #include <Eigen/Core>
 #include <string_view>
 
-#include "estimators/estimator.h"
-#include "estimators/estimator_options.h"
+#include "avoidlab/estimators/cartesian_ekf_options.h"
+#include "avoidlab/estimators/estimator.h"
+#include "avoidlab/estimators/estimator_options.h"
 
 namespace avoidlab {
 
 class CartesianEkf final : public Estimator {
  public:
-  explicit CartesianEkf(const EstimatorOptions& options);
+  CartesianEkf(const EstimatorBeliefs& options,
+               const CartesianEkfOptions& cartesian);
 
   std::string_view name() const override { return "cartesian_ekf"; }
   Status Initialize(const UavState& uav, const Bearing& first,
@@ -51,9 +53,10 @@ class CartesianEkf final : public Estimator {
   Eigen::Vector3d RelativeOf(const Eigen::Vector3d& x,
                              const Eigen::Vector3d& uav_position) const;
 
-  EstimatorOptions options_;
+  EstimatorBeliefs options_;
+  CartesianEkfOptions cartesian_;
   Innovation innovation_;
-  bool relative_frame_ = false;  // options_.cartesian.frame == kRelative
+  bool relative_frame_ = false;  // cartesian_.frame == kRelative
   double e_r_ = 0.0;             // e_R of eq 19 [m]
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();

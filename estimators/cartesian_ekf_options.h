@@ -8,7 +8,7 @@
 #include <array>
 #include <string_view>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 
@@ -26,6 +26,12 @@ inline constexpr std::array<std::string_view, 2> kCartesianFrameNames = {
     "inertial", "relative"};
 
 struct CartesianEkfOptions {
+  // Its section, [estimator.cartesian] (options_section.h).
+  static constexpr std::string_view kSection = "cartesian";
+  static constexpr std::string_view kSectionDoc =
+      "Cartesian-position filters (cartesian_ekf, ukf_cartesian): the state "
+      "frame and its process noise.";
+
   CartesianFrame frame = CartesianFrame::kInertial;
   // Isotropic spectral density of the state's process noise, P += q dt I per
   // prediction interval (continuous-time, docs/NOTES.md §1.5). A stationary

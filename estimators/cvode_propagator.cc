@@ -1,4 +1,4 @@
-#include "estimators/cvode_propagator.h"
+#include "avoidlab/estimators/cvode_propagator.h"
 
 // SUNDIALS 6.4 stays inside this file and the vector kernels it installs
 // (cvode_vector_kernels.cc): docs/design.md, Third-party libraries.
@@ -15,8 +15,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "estimators/cvode_vector_kernels.h"
-#include "estimators/relative_coordinates.h"
+#include "avoidlab/estimators/cvode_vector_kernels.h"
+#include "avoidlab/estimators/relative_coordinates.h"
 
 namespace avoidlab {
 

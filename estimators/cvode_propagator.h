@@ -8,9 +8,9 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "estimators/cvode_options.h"
-#include "estimators/relative_coordinates.h"
-#include "estimators/relative_propagator.h"
+#include "avoidlab/estimators/cvode_options.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/relative_propagator.h"
 
 namespace avoidlab {
 

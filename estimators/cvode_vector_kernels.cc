@@ -1,4 +1,4 @@
-#include "estimators/cvode_vector_kernels.h"
+#include "avoidlab/estimators/cvode_vector_kernels.h"
 
 // Why these exist. They were written for the system SUNDIALS (Debian's
 // 6.4.1, compiled without optimisation), where for a 9-vector the kernels

@@ -1,9 +1,9 @@
-#include "estimators/discrete_propagator.h"
+#include "avoidlab/estimators/discrete_propagator.h"
 
 #include <cmath>
 
-#include "estimators/spherical_model.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/spherical_model.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 

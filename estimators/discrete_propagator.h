@@ -10,8 +10,8 @@
 //   kFirstOrder: Phi = I + A dt, Q_d = Q dt.
 // The EKF's discrete Q interpretation passes Q_c = 0 and adds Q after.
 
-#include "estimators/relative_coordinates.h"
-#include "estimators/relative_propagator.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/relative_propagator.h"
 
 namespace avoidlab {
 

@@ -1,6 +1,6 @@
-#include "estimators/estimator.h"
+#include "avoidlab/estimators/estimator.h"
 
-#include "plant/spherical.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 

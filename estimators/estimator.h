@@ -9,9 +9,9 @@
 #include <array>
 #include <string_view>
 
-#include "common/status.h"
-#include "plant/bearing.h"
-#include "plant/uav.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab {
 

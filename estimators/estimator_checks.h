@@ -11,9 +11,9 @@
 #include <cmath>
 #include <string_view>
 
-#include "common/fields.h"
-#include "common/status.h"
-#include "plant/bearing.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/plant/bearing.h"
 
 namespace avoidlab {
 

@@ -1,17 +1,20 @@
-#include "estimators/estimator_options.h"
+#include "avoidlab/estimators/estimator_options.h"
 
-#include "plant/spherical.h"
+#include <fmt/format.h>
+
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 
-Eigen::Matrix3d EstimatorOptions::SphericalPrior(double e_r) const {
+Eigen::Matrix3d EstimatorBeliefs::SphericalPrior(double e_r) const {
   // eq 19, w_v in radians (docs/NOTES.md §1.6).
   const double angle = m0 * width_of_view_rad() / 100.0;
   return Eigen::Vector3d(a1 * e_r * e_r, a2 * angle * angle, a3 * angle * angle)
       .asDiagonal();
 }
 
-Eigen::Matrix3d EstimatorOptions::CartesianPrior(
+Eigen::Matrix3d EstimatorBeliefs::CartesianPrior(
     const Eigen::Vector3d& relative, double e_r) const {
   const Eigen::Matrix3d J =
       SphericalToCartesianJacobian(CartesianToSpherical<double>(relative));
@@ -19,18 +22,37 @@ Eigen::Matrix3d EstimatorOptions::CartesianPrior(
   return 0.5 * (cov + cov.transpose());
 }
 
-void EstimatorOptions::DescribeFields(FieldVisitor& v) {
+namespace {
+
+// "spherical_ekf, inverse_depth_ekf or ukf_spherical".
+std::string NameList(const std::vector<std::string>& names) {
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) list += i + 1 == names.size() ? " or " : ", ";
+    list += names[i];
+  }
+  return list;
+}
+
+// The choice of estimator.obstacles / destination: a registered name, kept
+// as text (an unregistered one is reported by Validate).
+void EstimatorName(FieldVisitor& v, std::string_view key, std::string_view doc,
+                   std::string& name) {
+  const std::span<const std::string_view> names = RegisteredEstimatorNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  int index = it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  v.Choice(ChoiceField{key, names, doc}, index);
+  if (index >= 0 && index < static_cast<int>(names.size())) {
+    name = std::string(names[static_cast<std::size_t>(index)]);
+  }
+}
+
+}  // namespace
+
+void EstimatorBeliefs::DescribeFields(FieldVisitor& v,
+                                      const AppliesWhen& spherical) {
   // Search bounds (tuning): several decades around the paper's values on a
   // log scale; the world's camera and process noise are never searched.
-  const AppliesWhen spherical{
-      "a track uses Q of eq 30 (spherical, inverse-depth or iterated EKF, "
-      "spherical or inverse-depth UKF)",
-      [this] { return UsesSphericalQ(); }};
-  EnumMember(v, "obstacles", kEstimatorNames,
-             "Estimator of every obstacle track (see `avoidlab estimators`).",
-             obstacles);
-  EnumMember(v, "destination", kEstimatorNames,
-             "Estimator of the destination track.", destination);
   v.Real({"q_range", NonNegative(), "m^2/s or m^2",
           "Process noise Q on the range, eq 23 and eq 30 (paper: 0.2).",
           SearchLog(1e-6, 10.0), spherical},
@@ -104,25 +126,54 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
           "A range estimate below this is reported as a numerical failure "
           "of the run."},
          min_range);
-  v.Section("cvode", "CVODE propagator of the spherical EKF.",
+  v.Section("cvode",
+            "CVODE propagator of eq 22-23 (spherical, inverse-depth and "
+            "iterated EKF).",
             [this](FieldVisitor& s) { cvode.DescribeFields(s); });
-  v.Section("cartesian", "Cartesian EKF and Cartesian UKF.",
-            [this](FieldVisitor& s) { cartesian.DescribeFields(s); },
-            {"a track uses cartesian_ekf or ukf_cartesian", [this] {
-               return Uses(EstimatorKind::kCartesianEkf) ||
-                      Uses(EstimatorKind::kCartesianUkf);
-             }});
-  v.Section("iterated", "Iterated spherical EKF.",
-            [this](FieldVisitor& s) { iterated.DescribeFields(s); },
-            {"a track uses iterated_ekf",
-             [this] { return Uses(EstimatorKind::kIteratedEkf); }});
-  v.Section("ukf", "Unscented Kalman filters (scaled unscented transform).",
-            [this](FieldVisitor& s) { ukf.DescribeFields(s); },
-            {"a track uses a UKF", [this] { return UsesUkf(); }});
-  v.Section("smoother", "Batch Ceres smoother.",
-            [this](FieldVisitor& s) { smoother.DescribeFields(s); },
-            {"a track uses batch_smoother",
-             [this] { return Uses(EstimatorKind::kBatchSmoother); }});
+}
+
+void EstimatorOptions::DescribeFields(FieldVisitor& v) {
+  EstimatorName(v, "obstacles",
+                "Estimator of every obstacle track (see `avoidlab "
+                "estimators`).",
+                obstacles);
+  EstimatorName(v, "destination", "Estimator of the destination track.",
+                destination);
+  std::vector<std::string> q_users;
+  for (const EstimatorRegistration& e : RegisteredEstimators()) {
+    if (e.uses_eq30_q) q_users.push_back(e.name);
+  }
+  const std::string q_when =
+      "a track uses Q of eq 30 (" + NameList(q_users) + ")";
+  EstimatorBeliefs::DescribeFields(
+      v, {q_when, [this, q_users] { return UsesAny(q_users); }});
+  // Every registered estimator's own sections, in registration order.
+  for (const RegisteredSection& r : RegisteredSections()) {
+    OptionsSectionValue& value =
+        sections.Materialize(r.section.defaults->Type());
+    std::vector<std::string> users = r.users;
+    const std::string when = "a track uses " + NameList(users);
+    v.Section(r.section.name, r.section.doc,
+              [&value](FieldVisitor& s) { value.DescribeFields(s); },
+              {when, [this, users] { return UsesAny(users); }});
+  }
+}
+
+bool EstimatorOptions::UsesAny(const std::vector<std::string>& names) const {
+  return std::any_of(names.begin(), names.end(),
+                     [this](const std::string& name) { return Uses(name); });
+}
+
+Status EstimatorOptions::Validate() const {
+  for (const auto& [key, name] : {std::pair{"obstacles", &obstacles},
+                                  std::pair{"destination", &destination}}) {
+    if (!FindEstimator(*name)) {
+      return Status::Error(fmt::format(
+          "estimator.{}: '{}' is not a registered estimator; registered: {}",
+          key, *name, RegisteredEstimatorList()));
+    }
+  }
+  return CheckOptionFields(*this, "estimator");
 }
 
 }  // namespace avoidlab

@@ -3,38 +3,23 @@
 // The filters' own beliefs and settings, the [estimator] config section.
 // These are the filter's copies: tuning changes these, never the world's
 // camera or process noise. The shared beliefs (P0 weights, e_R, the R_k
-// model) serve every estimator; Q and the propagator are the spherical
-// EKF's; the sub-sections belong to one estimator each.
+// model, Q of eq 30 and the propagator of eq 22-23) are given to every
+// estimator's factory; each registered estimator's own options are a
+// sub-section of their own (estimator_registry.h).
 
 #include <Eigen/Core>
 #include <array>
 #include <numbers>
+#include <string>
 #include <string_view>
+#include <vector>
 
-#include "common/fields.h"
-#include "estimators/batch_smoother_options.h"
-#include "estimators/cartesian_ekf_options.h"
-#include "estimators/cvode_options.h"
-#include "estimators/iterated_ekf_options.h"
-#include "estimators/ukf_options.h"
-#include "plant/process_noise.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/estimators/cvode_options.h"
+#include "avoidlab/estimators/options_section.h"
+#include "avoidlab/plant/process_noise.h"
 
 namespace avoidlab {
-
-// Registry names of the estimators.
-enum class EstimatorKind {
-  kSphericalEkf = 0,
-  kCartesianEkf = 1,
-  kBatchSmoother = 2,
-  kInverseDepthEkf = 3,
-  kIteratedEkf = 4,
-  kSphericalUkf = 5,
-  kInverseDepthUkf = 6,
-  kCartesianUkf = 7
-};
-inline constexpr std::array<std::string_view, 8> kEstimatorNames = {
-    "spherical_ekf", "cartesian_ekf", "batch_smoother",    "inverse_depth_ekf",
-    "iterated_ekf",  "ukf_spherical", "ukf_inverse_depth", "ukf_cartesian"};
 
 // How the spherical and inverse-depth EKFs integrate eq 22-23 between
 // measurements.
@@ -49,13 +34,8 @@ enum class Rk4Covariance { kJoint = 0, kTransition = 1 };
 inline constexpr std::array<std::string_view, 2> kRk4CovarianceNames = {
     "joint", "transition"};
 
-// The filter's beliefs. They are the filter's own copies: tuning changes
-// these, never the world's camera or process noise.
-struct EstimatorOptions {
-  // Which estimator runs the obstacle tracks and the destination track.
-  EstimatorKind obstacles = EstimatorKind::kSphericalEkf;
-  EstimatorKind destination = EstimatorKind::kSphericalEkf;
-
+// The beliefs several estimators share, handed to every factory.
+struct EstimatorBeliefs {
   // Q of eq 30 (range, azimuth, elevation); the inverse-depth filters map
   // it into their coordinates.
   double q_range = 0.2;        // m^2/s (continuous) or m^2 per step
@@ -75,50 +55,49 @@ struct EstimatorOptions {
   PropagatorKind propagator = PropagatorKind::kCvode;
   int rk4_substeps = 1;
   Rk4Covariance rk4_covariance = Rk4Covariance::kTransition;
+  CvodeOptions cvode;
   // A range estimate below this is reported as a numerical failure.
   double min_range = 0.1;
 
-  // Whether the obstacle or the destination track uses `kind`.
-  bool Uses(EstimatorKind kind) const {
-    return obstacles == kind || destination == kind;
-  }
-  // Whether a track uses an EKF with the propagator (spherical, inverse
-  // depth or iterated).
-  bool UsesPropagator() const {
-    return Uses(EstimatorKind::kSphericalEkf) ||
-           Uses(EstimatorKind::kInverseDepthEkf) ||
-           Uses(EstimatorKind::kIteratedEkf);
-  }
-  // Whether a track uses Q of eq 30 (the EKFs with the propagator and the
-  // spherical and inverse-depth UKFs).
-  bool UsesSphericalQ() const {
-    return UsesPropagator() || Uses(EstimatorKind::kSphericalUkf) ||
-           Uses(EstimatorKind::kInverseDepthUkf);
-  }
-  bool UsesUkf() const {
-    return Uses(EstimatorKind::kSphericalUkf) ||
-           Uses(EstimatorKind::kInverseDepthUkf) ||
-           Uses(EstimatorKind::kCartesianUkf);
-  }
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
   }
-  // Options of the individual estimators and propagators.
-  CvodeOptions cvode;
-  CartesianEkfOptions cartesian;
-  IteratedEkfOptions iterated;
-  BatchSmootherOptions smoother;
-  UkfOptions ukf;
-
+  // The fields; `eq30_q` says when the Q tunables apply.
+  void DescribeFields(FieldVisitor& v, const AppliesWhen& eq30_q);
   // P0 of eq 19 in (r, theta, phi) for e_R = e_r (w_v in radians).
   Eigen::Matrix3d SphericalPrior(double e_r) const;
   // The same prior mapped into Cartesian coordinates at the relative vector
   // `relative` (to first order, J P0 J^T with J of eq 7).
   Eigen::Matrix3d CartesianPrior(const Eigen::Vector3d& relative,
                                  double e_r) const;
+};
+
+// The [estimator] section: which registered estimator runs each track, the
+// shared beliefs, and the registered estimators' own sections.
+struct EstimatorOptions : EstimatorBeliefs {
+  // Registered names (see `avoidlab estimators`).
+  std::string obstacles = "spherical_ekf";
+  std::string destination = "spherical_ekf";
+  EstimatorSections sections;
+
+  // Whether the obstacle or the destination track runs estimator `name`.
+  bool Uses(std::string_view name) const {
+    return obstacles == name || destination == name;
+  }
+  bool UsesAny(const std::vector<std::string>& names) const;
+  // The registered section of struct type Options (e.g. BatchSmootherOptions).
+  template <class Options>
+  const Options& Section() const {
+    return sections.Get<Options>();
+  }
+  template <class Options>
+  Options& Section() {
+    return sections.Get<Options>();
+  }
 
   void DescribeFields(FieldVisitor& v);
-  Status Validate() const { return CheckOptionFields(*this, "estimator"); }
+  // The names are registered ones, then every field's range.
+  Status Validate() const;
 };
 
 }  // namespace avoidlab

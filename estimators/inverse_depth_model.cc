@@ -1,4 +1,4 @@
-#include "estimators/inverse_depth_model.h"
+#include "avoidlab/estimators/inverse_depth_model.h"
 
 namespace avoidlab {
 

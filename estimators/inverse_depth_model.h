@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "plant/spherical.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 

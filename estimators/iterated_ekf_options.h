@@ -3,11 +3,18 @@
 // Options of the iterated spherical EKF ([estimator.iterated]): the
 // Gauss-Newton iterations of its measurement update (docs/estimators.md).
 
-#include "common/fields.h"
+#include <string_view>
+
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 
 struct IteratedEkfOptions {
+  // Its section, [estimator.iterated] (options_section.h).
+  static constexpr std::string_view kSection = "iterated";
+  static constexpr std::string_view kSectionDoc =
+      "Iterated spherical EKF: the Gauss-Newton iterations of its update.";
+
   // Gauss-Newton steps per update at most (1 = the plain EKF update).
   int max_iterations = 5;
   // Stop when a step changes the range by less than this fraction of it.

@@ -1,13 +1,13 @@
-#include "estimators/propagator_factory.h"
+#include "avoidlab/estimators/propagator_factory.h"
 
-#include "estimators/cvode_propagator.h"
-#include "estimators/discrete_propagator.h"
-#include "estimators/rk4_propagator.h"
+#include "avoidlab/estimators/cvode_propagator.h"
+#include "avoidlab/estimators/discrete_propagator.h"
+#include "avoidlab/estimators/rk4_propagator.h"
 
 namespace avoidlab {
 
 std::unique_ptr<RelativePropagator> MakeRelativePropagator(
-    const EstimatorOptions& options, RelativeCoordinates coordinates) {
+    const EstimatorBeliefs& options, RelativeCoordinates coordinates) {
   switch (options.propagator) {
     case PropagatorKind::kRk4:
       return std::make_unique<Rk4Propagator>(options.rk4_substeps, coordinates,

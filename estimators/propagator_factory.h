@@ -2,9 +2,9 @@
 
 #include <memory>
 
-#include "estimators/estimator_options.h"
-#include "estimators/relative_coordinates.h"
-#include "estimators/relative_propagator.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/relative_propagator.h"
 
 namespace avoidlab {
 
@@ -12,7 +12,7 @@ namespace avoidlab {
 // `coordinates`; one instance per track (it may own integrator state that
 // is re-used).
 std::unique_ptr<RelativePropagator> MakeRelativePropagator(
-    const EstimatorOptions& options,
+    const EstimatorBeliefs& options,
     RelativeCoordinates coordinates = RelativeCoordinates::kSpherical);
 
 }  // namespace avoidlab

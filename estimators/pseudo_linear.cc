@@ -1,4 +1,4 @@
-#include "estimators/pseudo_linear.h"
+#include "avoidlab/estimators/pseudo_linear.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 

@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 #include <span>
 
-#include "common/status.h"
-#include "plant/bearing.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/plant/bearing.h"
 
 namespace avoidlab {
 

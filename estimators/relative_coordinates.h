@@ -13,9 +13,9 @@
 #include <array>
 #include <string_view>
 
-#include "estimators/inverse_depth_model.h"
-#include "estimators/spherical_model.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/inverse_depth_model.h"
+#include "avoidlab/estimators/spherical_model.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 

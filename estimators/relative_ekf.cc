@@ -1,4 +1,4 @@
-#include "estimators/relative_ekf.h"
+#include "avoidlab/estimators/relative_ekf.h"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <utility>
 
-#include "estimators/estimator_checks.h"
-#include "estimators/propagator_factory.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/estimators/propagator_factory.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 
@@ -29,14 +29,18 @@ Eigen::Matrix<double, 2, 3> MeasurementMatrix(const CoordinateLayout& layout) {
 }  // namespace
 
 template <RelativeCoordinates C, bool kIterated>
-RelativeEkf<C, kIterated>::RelativeEkf(const EstimatorOptions& options)
-    : RelativeEkf(options, MakeRelativePropagator(options, C)) {}
+RelativeEkf<C, kIterated>::RelativeEkf(const EstimatorBeliefs& options,
+                                       const IteratedEkfOptions& iterated)
+    : RelativeEkf(options, MakeRelativePropagator(options, C), iterated) {}
 
 template <RelativeCoordinates C, bool kIterated>
 RelativeEkf<C, kIterated>::RelativeEkf(
-    const EstimatorOptions& options,
-    std::unique_ptr<RelativePropagator> propagator)
-    : options_(options), propagator_(std::move(propagator)) {
+    const EstimatorBeliefs& options,
+    std::unique_ptr<RelativePropagator> propagator,
+    const IteratedEkfOptions& iterated)
+    : options_(options),
+      iterated_(iterated),
+      propagator_(std::move(propagator)) {
   // Q of eq 30. For the continuous interpretation it is the spectral density
   // of eq 23. For the discrete one it is the per-interval covariance: Predict
   // then integrates eq 23 with Q_c = 0 and adds Q once after propagation
@@ -169,7 +173,7 @@ Status RelativeEkf<C, kIterated>::Update(const UavState& /*uav*/,
     // previous iterate's range (eq 28); stop when the range settles, when
     // an iterate leaves min_range (R_k is not defined there), or at the
     // step limit.
-    for (int i = 1; i < options_.iterated.max_iterations; ++i) {
+    for (int i = 1; i < iterated_.max_iterations; ++i) {
       const double range = ToSpherical(C, x)(0);
       if (!(range >= options_.min_range)) break;
       const Eigen::Matrix2d R_i = MeasurementCovariance(range);
@@ -183,7 +187,7 @@ Status RelativeEkf<C, kIterated>::Update(const UavState& /*uav*/,
       ++last_iterations_;
       const double change = std::abs(ToSpherical(C, next)(0) - range);
       x = next;
-      if (change <= options_.iterated.range_tolerance * range) break;
+      if (change <= iterated_.range_tolerance * range) break;
     }
   }
   // eq 26, Joseph form.

@@ -19,10 +19,11 @@
 #include <memory>
 #include <string_view>
 
-#include "estimators/estimator.h"
-#include "estimators/estimator_options.h"
-#include "estimators/relative_coordinates.h"
-#include "estimators/relative_propagator.h"
+#include "avoidlab/estimators/estimator.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/iterated_ekf_options.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/relative_propagator.h"
 
 namespace avoidlab {
 
@@ -31,9 +32,12 @@ class RelativeEkf final : public Estimator {
  public:
   static constexpr CoordinateLayout kLayout = LayoutOf(C);
 
-  explicit RelativeEkf(const EstimatorOptions& options);
-  RelativeEkf(const EstimatorOptions& options,
-              std::unique_ptr<RelativePropagator> propagator);
+  // `iterated` is read by the iterated filter only.
+  explicit RelativeEkf(const EstimatorBeliefs& options,
+                       const IteratedEkfOptions& iterated = {});
+  RelativeEkf(const EstimatorBeliefs& options,
+              std::unique_ptr<RelativePropagator> propagator,
+              const IteratedEkfOptions& iterated = {});
 
   std::string_view name() const override;
   Status Initialize(const UavState& uav, const Bearing& first,
@@ -68,7 +72,8 @@ class RelativeEkf final : public Estimator {
                                                  const Eigen::Vector3d& s);
   Status CheckDepth(const Eigen::Vector3d& x, const char* when) const;
 
-  EstimatorOptions options_;
+  EstimatorBeliefs options_;
+  IteratedEkfOptions iterated_;
   std::unique_ptr<RelativePropagator> propagator_;
   Eigen::Matrix3d Q_c_;  // Q of eq 30 in (r, theta, phi)
   double e_r_ = 0.0;     // e_R of eq 19 [m]

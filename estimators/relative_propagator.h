@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "common/status.h"
-#include "estimators/estimator.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/estimators/estimator.h"
 
 namespace avoidlab {
 

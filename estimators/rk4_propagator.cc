@@ -1,4 +1,4 @@
-#include "estimators/rk4_propagator.h"
+#include "avoidlab/estimators/rk4_propagator.h"
 
 #include <Eigen/Cholesky>
 

@@ -12,9 +12,9 @@
 //               object) Simpson's rule on Phi Q Phi^T replaces it.
 // The state x takes the same RK4 stages in both forms.
 
-#include "estimators/estimator_options.h"
-#include "estimators/relative_coordinates.h"
-#include "estimators/relative_propagator.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/relative_propagator.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "estimators/spherical_model.h"
+#include "avoidlab/estimators/spherical_model.h"
 
 #include <cmath>
 

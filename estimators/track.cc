@@ -1,4 +1,4 @@
-#include "estimators/track.h"
+#include "avoidlab/estimators/track.h"
 
 #include <algorithm>
 #include <utility>

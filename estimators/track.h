@@ -10,8 +10,8 @@
 #include <memory>
 #include <vector>
 
-#include "common/fields.h"
-#include "estimators/estimator.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/estimators/estimator.h"
 
 namespace avoidlab {
 

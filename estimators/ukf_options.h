@@ -6,11 +6,18 @@
 // the mean and at +-sqrt(n + lambda) times the columns of the Cholesky
 // factor of P.
 
-#include "common/fields.h"
+#include <string_view>
+
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 
 struct UkfOptions {
+  // Its section, [estimator.ukf] (options_section.h).
+  static constexpr std::string_view kSection = "ukf";
+  static constexpr std::string_view kSectionDoc =
+      "Unscented Kalman filters: the scaled unscented transform.";
+
   // Spread of the sigma points around the mean. With kappa = 0, alpha = 1
   // puts them at +-sqrt(3) sigma (Julier's n + kappa = 3 for a Gaussian)
   // with a zero mean weight at the centre; alpha < 1 pulls them in and

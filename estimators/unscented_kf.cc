@@ -1,14 +1,14 @@
-#include "estimators/unscented_kf.h"
+#include "avoidlab/estimators/unscented_kf.h"
 
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "estimators/estimator_checks.h"
-#include "estimators/relative_coordinates.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 
@@ -25,11 +25,14 @@ constexpr RelativeCoordinates RelativeOfUkf(UkfCoordinates c) {
 }  // namespace
 
 template <UkfCoordinates C>
-UnscentedKf<C>::UnscentedKf(const EstimatorOptions& options)
+UnscentedKf<C>::UnscentedKf(const EstimatorBeliefs& options,
+                            const UkfOptions& ukf,
+                            const CartesianEkfOptions& cartesian)
     : options_(options),
-      weights_(UnscentedWeights::Of(options.ukf)),
+      cartesian_(cartesian),
+      weights_(UnscentedWeights::Of(ukf)),
       relative_frame_(C != UkfCoordinates::kCartesian ||
-                      options.cartesian.frame == CartesianFrame::kRelative) {}
+                      cartesian.frame == CartesianFrame::kRelative) {}
 
 template <UkfCoordinates C>
 std::string_view UnscentedKf<C>::name() const {
@@ -83,7 +86,7 @@ Eigen::Matrix3d UnscentedKf<C>::ProcessNoise(const Eigen::Vector3d& relative,
                                              double dt) const {
   if constexpr (C == UkfCoordinates::kCartesian) {
     // As the Cartesian EKF: P += q_position dt I.
-    return Eigen::Matrix3d::Identity() * (options_.cartesian.q_position * dt);
+    return Eigen::Matrix3d::Identity() * (cartesian_.q_position * dt);
   } else {
     // eq 30 in these coordinates at the interval's start; continuous: the
     // spectral density of eq 23 over dt to first order.

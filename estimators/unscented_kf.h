@@ -18,9 +18,11 @@
 
 #include <string_view>
 
-#include "estimators/estimator.h"
-#include "estimators/estimator_options.h"
-#include "estimators/unscented_transform.h"
+#include "avoidlab/estimators/cartesian_ekf_options.h"
+#include "avoidlab/estimators/estimator.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/ukf_options.h"
+#include "avoidlab/estimators/unscented_transform.h"
 
 namespace avoidlab {
 
@@ -29,7 +31,9 @@ enum class UkfCoordinates { kSpherical = 0, kInverseDepth = 1, kCartesian = 2 };
 template <UkfCoordinates C>
 class UnscentedKf final : public Estimator {
  public:
-  explicit UnscentedKf(const EstimatorOptions& options);
+  // `cartesian` (frame, q_position) is read by the Cartesian filter only.
+  UnscentedKf(const EstimatorBeliefs& options, const UkfOptions& ukf,
+              const CartesianEkfOptions& cartesian = {});
 
   std::string_view name() const override;
   Status Initialize(const UavState& uav, const Bearing& first,
@@ -77,7 +81,8 @@ class UnscentedKf final : public Estimator {
                     std::string_view when) const;
   void WrapAngles(Eigen::Vector3d& x) const;
 
-  EstimatorOptions options_;
+  EstimatorBeliefs options_;
+  CartesianEkfOptions cartesian_;
   UnscentedWeights weights_;
   bool relative_frame_ = true;  // Cartesian: X_ob - X rather than X_ob
   double e_r_ = 0.0;            // e_R of eq 19 [m]

@@ -11,8 +11,8 @@
 #include <array>
 #include <cmath>
 
-#include "estimators/ukf_options.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/ukf_options.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "guidance/collision_cone.h"
+#include "avoidlab/guidance/collision_cone.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,11 +1,11 @@
-#include "guidance/guidance.h"
+#include "avoidlab/guidance/guidance.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "guidance/collision_cone.h"
+#include "avoidlab/guidance/collision_cone.h"
 
 namespace avoidlab {
 

@@ -12,9 +12,9 @@
 #include <string_view>
 #include <vector>
 
-#include "common/fields.h"
-#include "guidance/guidance_law.h"
-#include "plant/uav.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/guidance/guidance_law.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab {
 
@@ -24,8 +24,8 @@ inline constexpr std::array<std::string_view, 2> kNggGainNames = {
 
 struct GuidanceOptions {
   GuidanceLawKind law = GuidanceLawKind::kDgg;
-  double n_g = 8.0;       // k = min(N_g / t_go, k_max)  (docs/NOTES.md §3)
-  double k_max = 5.0;     // 1/s
+  double n_g = 8.0;    // k = min(N_g / t_go, k_max)  (docs/NOTES.md §3)
+  double k_max = 5.0;  // 1/s
   NggGainKind ngg_gain = NggGainKind::kUncorrelated;
   double acceleration_limit = 20.0;  // m/s^2 per axis (paper)
   // Keep the chosen obstacle and side until the destination line of sight

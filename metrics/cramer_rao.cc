@@ -1,12 +1,12 @@
-#include "metrics/cramer_rao.h"
+#include "avoidlab/metrics/cramer_rao.h"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
 
-#include "common/not_a_number.h"
-#include "estimators/bearing_jacobian.h"
-#include "plant/spherical.h"
+#include "avoidlab/common/not_a_number.h"
+#include "avoidlab/estimators/bearing_jacobian.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 namespace {}  // namespace

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "estimators/estimator_options.h"
+#include "avoidlab/estimators/estimator_options.h"
 
 namespace avoidlab {
 

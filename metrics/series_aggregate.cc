@@ -1,4 +1,4 @@
-#include "metrics/series_aggregate.h"
+#include "avoidlab/metrics/series_aggregate.h"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "common/fields.h"
-#include "common/not_a_number.h"
-#include "stats/chi_square_band.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/common/not_a_number.h"
+#include "avoidlab/stats/chi_square_band.h"
 
 namespace avoidlab {
 namespace {

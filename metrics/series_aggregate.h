@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "config/config.h"
-#include "record/track_sample.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/record/track_sample.h"
 
 namespace avoidlab {
 

@@ -1,12 +1,12 @@
-#include "metrics/track_metrics_recorder.h"
+#include "avoidlab/metrics/track_metrics_recorder.h"
 
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "common/not_a_number.h"
-#include "plant/spherical.h"
+#include "avoidlab/common/not_a_number.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 namespace {

@@ -10,10 +10,10 @@
 
 #include <vector>
 
-#include "config/config.h"
-#include "episode/episode_step.h"
-#include "metrics/cramer_rao.h"
-#include "record/track_sample.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/episode_step.h"
+#include "avoidlab/metrics/cramer_rao.h"
+#include "avoidlab/record/track_sample.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "plant/camera.h"
+#include "avoidlab/plant/camera.h"
 
 #include <cmath>
 

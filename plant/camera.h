@@ -7,17 +7,17 @@
 #include <numbers>
 #include <optional>
 
-#include "common/fields.h"
-#include "plant/bearing.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/plant/bearing.h"
 
 namespace avoidlab {
 
 struct CameraOptions {
-  double m0 = 20.0;            // initial percentage noise m0 (eq 16) [%]
-  double delta = 0.99;         // range shaping parameter delta (eq 16)
+  double m0 = 20.0;                  // initial percentage noise m0 (eq 16) [%]
+  double delta = 0.99;               // range shaping parameter delta (eq 16)
   double width_of_view_deg = 120.0;  // w_v, horizontal and vertical (eq 17)
   bool field_of_view_gate = false;   // no measurement outside +-w_v/2
-  double rate_hz = 50.0;       // measurement rate; a multiple of sim.dt
+  double rate_hz = 50.0;             // measurement rate; a multiple of sim.dt
 
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;

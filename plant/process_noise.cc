@@ -1,4 +1,4 @@
-#include "plant/process_noise.h"
+#include "avoidlab/plant/process_noise.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "plant/random_streams.h"
+#include "avoidlab/plant/random_streams.h"
 
 #include <cmath>
 #include <numbers>
@@ -42,8 +42,7 @@ double RandomStreams::Normal(Stream stream, std::uint64_t object,
                              std::uint64_t step, std::uint64_t index) const {
   const double u1 = Uniform(stream, object, step, 2 * index);
   const double u2 = Uniform(stream, object, step, 2 * index + 1);
-  return std::sqrt(-2.0 * std::log(u1)) *
-         std::cos(2.0 * std::numbers::pi * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 }  // namespace avoidlab

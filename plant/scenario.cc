@@ -1,9 +1,8 @@
-#include "plant/scenario.h"
+#include "avoidlab/plant/scenario.h"
 
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <numbers>
 
@@ -61,9 +60,9 @@ Status ScenarioOptions::Validate() const {
   auto ordered = [](const char* lo_key, double lo, const char* hi_key,
                     double hi) -> Status {
     if (lo > hi) {
-      return Status::Error(fmt::format(
-          "scenario.{} = {} must not exceed scenario.{} = {}", lo_key,
-          FormatReal(lo), hi_key, FormatReal(hi)));
+      return Status::Error(
+          fmt::format("scenario.{} = {} must not exceed scenario.{} = {}",
+                      lo_key, FormatReal(lo), hi_key, FormatReal(hi)));
     }
     return Status::Ok();
   };
@@ -108,7 +107,7 @@ enum Draw : std::uint64_t {
   kObstacleDistance,
   kSpacing1,
   kSpacing2,
-  kRangeGuessBase = 100,  // + object
+  kRangeGuessBase = 100,       // + object
   kOffsetMagnitudeBase = 200,  // + obstacle
   kOffsetAngleBase = 300,      // + obstacle
 };
@@ -121,18 +120,19 @@ Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
   };
   Scenario s;
   s.uav.position = Eigen::Vector3d::Zero();
-  s.uav.velocity = {uniform(kSpeedU, o.speed_u_min, o.speed_u_max),
-                    uniform(kSpeedV, -o.speed_lateral_max, o.speed_lateral_max),
-                    uniform(kSpeedW, -o.speed_lateral_max, o.speed_lateral_max)};
+  s.uav.velocity = {
+      uniform(kSpeedU, o.speed_u_min, o.speed_u_max),
+      uniform(kSpeedV, -o.speed_lateral_max, o.speed_lateral_max),
+      uniform(kSpeedW, -o.speed_lateral_max, o.speed_lateral_max)};
   const Eigen::Vector3d along = s.uav.velocity.normalized();
   // Two unit vectors perpendicular to the path.
   const Eigen::Vector3d side =
       along.cross(Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d up = side.cross(along);
 
-  const double destination_distance = uniform(
-      kDestinationDistance, o.destination_distance_min,
-      o.destination_distance_max);
+  const double destination_distance =
+      uniform(kDestinationDistance, o.destination_distance_min,
+              o.destination_distance_max);
   s.destination = destination_distance * along;
 
   std::vector<double> path_distances;
@@ -155,8 +155,9 @@ Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
     const double angle =
         uniform(kOffsetAngleBase + i, 0.0, 2.0 * std::numbers::pi);
     Obstacle obstacle;
-    obstacle.position = path_distances[i] * along +
-                        offset * (std::cos(angle) * side + std::sin(angle) * up);
+    obstacle.position =
+        path_distances[i] * along +
+        offset * (std::cos(angle) * side + std::sin(angle) * up);
     obstacle.safety_radius = o.safety_radius;
     s.obstacles.push_back(obstacle);
   }

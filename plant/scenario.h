@@ -9,18 +9,18 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "common/fields.h"
-#include "plant/random_streams.h"
-#include "plant/uav.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/plant/random_streams.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab {
 
 struct ScenarioOptions {
-  int obstacles = 1;              // 1 (Table 2) or 2 (Tables 3-4)
-  double safety_radius = 20.0;    // d [m]
-  double speed_u_min = 5.0;       // eq 36
+  int obstacles = 1;            // 1 (Table 2) or 2 (Tables 3-4)
+  double safety_radius = 20.0;  // d [m]
+  double speed_u_min = 5.0;     // eq 36
   double speed_u_max = 20.0;
-  double speed_lateral_max = 5.0;  // |v|, |w| <= this (eq 36)
+  double speed_lateral_max = 5.0;           // |v|, |w| <= this (eq 36)
   double destination_distance_min = 550.0;  // "about 600 m"
   double destination_distance_max = 650.0;
   double obstacle_distance_min = 300.0;  // one obstacle, along the path

@@ -1,4 +1,4 @@
-#include "plant/uav.h"
+#include "avoidlab/plant/uav.h"
 
 #include <algorithm>
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 

@@ -1,10 +1,10 @@
-#include "record/column_table.h"
+#include "avoidlab/record/column_table.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-#include "record/run_record.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 namespace {

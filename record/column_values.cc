@@ -1,4 +1,4 @@
-#include "record/column_values.h"
+#include "avoidlab/record/column_values.h"
 
 #include <unordered_map>
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "record/run_record.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

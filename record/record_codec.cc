@@ -1,9 +1,9 @@
-#include "record/record_codec.h"
+#include "avoidlab/record/record_codec.h"
 
 #include <cstdint>
 #include <memory>
 
-#include "common/byte_stream.h"
+#include "avoidlab/common/byte_stream.h"
 
 namespace avoidlab {
 namespace {

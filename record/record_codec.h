@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "record/run_record.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "record/record_visitor.h"
+#include "avoidlab/record/record_visitor.h"
 
 #include <fmt/format.h>
 

@@ -1,8 +1,8 @@
-#include "record/run_record.h"
+#include "avoidlab/record/run_record.h"
 
 #include <cmath>
 
-#include "record/success_bands.h"
+#include "avoidlab/record/success_bands.h"
 
 namespace avoidlab {
 

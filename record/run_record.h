@@ -16,10 +16,10 @@
 #include <string_view>
 #include <vector>
 
-#include "common/not_a_number.h"
-#include "common/status.h"
-#include "record/record_visitor.h"
-#include "record/track_sample.h"
+#include "avoidlab/common/not_a_number.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/record/record_visitor.h"
+#include "avoidlab/record/track_sample.h"
 
 namespace avoidlab {
 

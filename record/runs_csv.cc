@@ -1,4 +1,4 @@
-#include "record/runs_csv.h"
+#include "avoidlab/record/runs_csv.h"
 
 #include <fmt/format.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "common/fields.h"
-#include "common/not_a_number.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/common/not_a_number.h"
 
 namespace avoidlab {
 namespace {

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "common/status.h"
-#include "record/run_record.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

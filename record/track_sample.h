@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "common/not_a_number.h"
+#include "avoidlab/common/not_a_number.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "stats/distribution.h"
+#include "avoidlab/stats/distribution.h"
 
 #include <algorithm>
 #include <cmath>

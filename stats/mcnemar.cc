@@ -1,4 +1,4 @@
-#include "stats/mcnemar.h"
+#include "avoidlab/stats/mcnemar.h"
 
 #include <algorithm>
 #include <boost/math/distributions/binomial.hpp>

@@ -1,4 +1,4 @@
-#include "stats/paired_statistics.h"
+#include "avoidlab/stats/paired_statistics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "stats/wilson.h"
+#include "avoidlab/stats/wilson.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "stats/wilson.h"
+#include "avoidlab/stats/wilson.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "study/atomic_files.h"
+#include "avoidlab/study/atomic_files.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "study/manifest.h"
+#include "avoidlab/study/manifest.h"
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
@@ -6,8 +6,8 @@
 
 #include <thread>
 
-#include "config/config_io.h"
-#include "study/monte_carlo.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/study/monte_carlo.h"
 
 #ifndef AVOIDLAB_GIT_HASH
 #define AVOIDLAB_GIT_HASH "unknown"

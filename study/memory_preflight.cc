@@ -1,4 +1,4 @@
-#include "study/memory_preflight.h"
+#include "avoidlab/study/memory_preflight.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -7,8 +7,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "config/config.h"
-#include "record/run_record.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 namespace {
@@ -16,7 +17,6 @@ namespace {
 // Measured on `avoidlab run` flights of 40-800 s (peak resident size
 // against the number of bearings or steps), rounded up; vectors that grow
 // by doubling may hold twice what they use, hence the factors of 2.
-constexpr double kSmootherBytesPerBearing = 512.0;
 constexpr double kTraceBytesPerStep = 256.0;
 constexpr double kTraceBytesPerObjectStep = 384.0;
 constexpr double kResultBytes = 512.0;  // status, reasons, rows
@@ -37,15 +37,30 @@ MemoryEstimate EstimateMemory(const Config& config, const StudyShape& shape) {
   const double steps = config.sim.time_limit / config.sim.dt + 1.0;
   const double bearings = steps / std::max(1, config.CameraPeriodSteps());
 
-  double smoother = 0.0;
-  const BatchSmootherOptions& s = config.estimator.smoother;
-  // A window is allocated in full when the track starts; window 0 grows.
-  const double window = s.window > 0 ? s.window : bearings;
-  const int smoother_tracks =
-      (config.estimator.obstacles == EstimatorKind::kBatchSmoother ? obstacles
-                                                                   : 0) +
-      (config.estimator.destination == EstimatorKind::kBatchSmoother ? 1 : 0);
-  smoother = 2.0 * smoother_tracks * window * kSmootherBytesPerBearing;
+  // What the estimators hold (their registrations' TrackMemory); the largest
+  // track names its setting in the message.
+  double estimators = 0.0;
+  double largest_track = 0.0;
+  std::string largest_track_text;
+  for (int j = 0; j < objects; ++j) {
+    const std::string& name = j == obstacles ? config.estimator.destination
+                                             : config.estimator.obstacles;
+    const EstimatorRegistration* e = FindEstimator(name);
+    if (!e || !e->memory) continue;
+    const TrackMemory t = e->memory(config.estimator.sections);
+    // A bounded buffer is allocated in full when the track starts.
+    const double held = t.bearings_held > 0.0 ? t.bearings_held : bearings;
+    const double bytes = 2.0 * held * t.bytes_per_bearing;
+    estimators += bytes;
+    if (bytes > largest_track) {
+      largest_track = bytes;
+      largest_track_text = fmt::format(
+          "{} track holding {:.3g} bearings ({}, sim.time_limit / sim.dt = "
+          "{:.3g} steps)",
+          name, held, t.setting, steps - 1.0);
+    }
+  }
+  const double smoother = estimators;
   const double series = config.metrics.enabled
                             ? 2.0 * objects * steps * sizeof(TrackSample)
                             : 0.0;
@@ -82,11 +97,9 @@ MemoryEstimate EstimateMemory(const Config& config, const StudyShape& shape) {
                     studies > 1 ? fmt::format(" x {} variants", studies) : "",
                     config.metrics.enabled ? " with metrics" : "");
   } else if (smoother >= series) {
-    m.largest_part = fmt::format(
-        "{} batch-smoother track(s) holding {:.3g} bearings each "
-        "(estimator.smoother.window = {}, sim.time_limit / sim.dt = {:.3g} "
-        "steps) on {} threads",
-        smoother_tracks, window, s.window, steps - 1.0, threads);
+    m.largest_part =
+        fmt::format("the estimators' tracks (the largest: a {}) on {} threads",
+                    largest_track_text, threads);
   } else {
     m.largest_part = fmt::format(
         "the per-step metric series of sim.time_limit / sim.dt = {:.3g} "

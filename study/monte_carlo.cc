@@ -1,4 +1,4 @@
-#include "study/monte_carlo.h"
+#include "avoidlab/study/monte_carlo.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,8 +9,8 @@
 #include <mutex>
 #include <thread>
 
-#include "episode/episode.h"
-#include "metrics/track_metrics_recorder.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
 namespace {

@@ -9,8 +9,8 @@
 #include <functional>
 #include <vector>
 
-#include "config/config.h"
-#include "record/run_record.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

@@ -7,7 +7,7 @@
 #include <span>
 #include <string_view>
 
-#include "config/config.h"
+#include "avoidlab/config/config.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "study/progress_line.h"
+#include "avoidlab/study/progress_line.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "study/stop_signal.h"
+#include "avoidlab/study/stop_signal.h"
 
 #include <unistd.h>
 

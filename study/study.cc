@@ -1,4 +1,4 @@
-#include "study/study.h"
+#include "avoidlab/study/study.h"
 
 #include <fmt/format.h>
 
@@ -8,13 +8,13 @@
 #include <map>
 #include <mutex>
 
-#include "record/runs_csv.h"
-#include "study/manifest.h"
-#include "study/memory_preflight.h"
-#include "study/monte_carlo.h"
-#include "study/progress_line.h"
-#include "study/stop_signal.h"
-#include "study/study_directory.h"
+#include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/manifest.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/study/progress_line.h"
+#include "avoidlab/study/stop_signal.h"
+#include "avoidlab/study/study_directory.h"
 
 namespace avoidlab {
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "config/config.h"
-#include "metrics/series_aggregate.h"
-#include "record/run_record.h"
-#include "study/summary.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/metrics/series_aggregate.h"
+#include "avoidlab/record/run_record.h"
+#include "avoidlab/study/summary.h"
 
 namespace avoidlab {
 

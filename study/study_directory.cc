@@ -1,13 +1,13 @@
-#include "study/study_directory.h"
+#include "avoidlab/study/study_directory.h"
 
 #include <fmt/format.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "config/config.h"
-#include "config/config_io.h"
-#include "study/paper_studies.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/study/paper_studies.h"
 
 namespace avoidlab {
 namespace {

@@ -15,10 +15,10 @@
 #include <string_view>
 #include <vector>
 
-#include "common/status.h"
-#include "record/runs_csv.h"
-#include "study/atomic_files.h"
-#include "study/manifest.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/atomic_files.h"
+#include "avoidlab/study/manifest.h"
 
 namespace avoidlab {
 

@@ -1,11 +1,11 @@
-#include "study/summary.h"
+#include "avoidlab/study/summary.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "record/column_values.h"
+#include "avoidlab/record/column_values.h"
 
 namespace avoidlab {
 

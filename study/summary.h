@@ -11,10 +11,10 @@
 #include <string_view>
 #include <vector>
 
-#include "record/run_record.h"
-#include "record/success_bands.h"
-#include "stats/distribution.h"
-#include "stats/wilson.h"
+#include "avoidlab/record/run_record.h"
+#include "avoidlab/record/success_bands.h"
+#include "avoidlab/stats/distribution.h"
+#include "avoidlab/stats/wilson.h"
 
 namespace avoidlab {
 

@@ -1,11 +1,11 @@
-#include "tuning/candidate.h"
+#include "avoidlab/tuning/candidate.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "study/memory_preflight.h"
-#include "study/summary.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/summary.h"
 
 namespace avoidlab {
 namespace {

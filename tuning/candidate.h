@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "config/config.h"
-#include "record/run_record.h"
-#include "study/monte_carlo.h"
-#include "tuning/search.h"
-#include "tuning/tuning_plan.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/record/run_record.h"
+#include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/tuning/search.h"
+#include "avoidlab/tuning/tuning_plan.h"
 
 namespace avoidlab {
 

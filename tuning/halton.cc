@@ -1,4 +1,4 @@
-#include "tuning/halton.h"
+#include "avoidlab/tuning/halton.h"
 
 namespace avoidlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "tuning/journal.h"
+#include "avoidlab/tuning/journal.h"
 
 #include <fmt/format.h>
 #include <sys/file.h>

@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/status.h"
+#include "avoidlab/common/status.h"
 
 namespace avoidlab {
 

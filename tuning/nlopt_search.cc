@@ -1,4 +1,4 @@
-#include "tuning/nlopt_search.h"
+#include "avoidlab/tuning/nlopt_search.h"
 
 #include <fmt/format.h>
 #include <nlopt.h>

@@ -1,4 +1,4 @@
-#include "tuning/objective.h"
+#include "avoidlab/tuning/objective.h"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <charconv>
 #include <cmath>
 
-#include "common/fields.h"
-#include "record/success_bands.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/record/success_bands.h"
 
 namespace avoidlab {
 namespace {

@@ -22,8 +22,8 @@
 #include <utility>
 #include <vector>
 
-#include "common/status.h"
-#include "episode/episode.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/episode/episode.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "tuning/parameter_space.h"
+#include "avoidlab/tuning/parameter_space.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-#include "config/config_access.h"
+#include "avoidlab/config/config_access.h"
 
 namespace avoidlab {
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "common/status.h"
-#include "config/config.h"
-#include "config/config_io.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/config/config_io.h"
 
 namespace avoidlab {
 

@@ -1,4 +1,4 @@
-#include "tuning/search.h"
+#include "avoidlab/tuning/search.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "tuning/halton.h"
+#include "avoidlab/tuning/halton.h"
 
 namespace avoidlab {
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "tuning/journal.h"
-#include "tuning/nlopt_search.h"
-#include "tuning/parameter_space.h"
+#include "avoidlab/tuning/journal.h"
+#include "avoidlab/tuning/nlopt_search.h"
+#include "avoidlab/tuning/parameter_space.h"
 
 namespace avoidlab {
 

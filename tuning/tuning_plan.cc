@@ -1,10 +1,10 @@
-#include "tuning/tuning_plan.h"
+#include "avoidlab/tuning/tuning_plan.h"
 
 #include <fmt/format.h>
 
-#include "config/config_io.h"
-#include "study/memory_preflight.h"
-#include "study/monte_carlo.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/study/memory_preflight.h"
+#include "avoidlab/study/monte_carlo.h"
 
 namespace avoidlab {
 

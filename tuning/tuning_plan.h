@@ -5,11 +5,11 @@
 // search-only settings and the held-out validation set. A failure here is
 // bad input (exit status 2) and its message names the key.
 
-#include "common/status.h"
-#include "config/config.h"
-#include "tuning/objective.h"
-#include "tuning/parameter_space.h"
-#include "tuning/search.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/tuning/objective.h"
+#include "avoidlab/tuning/parameter_space.h"
+#include "avoidlab/tuning/search.h"
 
 namespace avoidlab {
 

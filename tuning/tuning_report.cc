@@ -1,14 +1,14 @@
-#include "tuning/tuning_report.h"
+#include "avoidlab/tuning/tuning_report.h"
 
 #include <fmt/format.h>
 
 #include <map>
 
-#include "common/fields.h"
-#include "record/success_bands.h"
-#include "stats/mcnemar.h"
-#include "study/summary.h"
-#include "tuning/candidate.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/record/success_bands.h"
+#include "avoidlab/stats/mcnemar.h"
+#include "avoidlab/study/summary.h"
+#include "avoidlab/tuning/candidate.h"
 
 namespace avoidlab {
 namespace {
@@ -149,10 +149,8 @@ std::string TuningReportMarkdown(const TuningResults& res,
   md += fmt::format("| scenario | {} obstacle(s), {} guidance |\n",
                     config.scenario.obstacles,
                     kGuidanceLawNames[static_cast<int>(config.guidance.law)]);
-  md += fmt::format(
-      "| estimators | obstacles {}, destination {} |\n",
-      kEstimatorNames[static_cast<int>(config.estimator.obstacles)],
-      kEstimatorNames[static_cast<int>(config.estimator.destination)]);
+  md += fmt::format("| estimators | obstacles {}, destination {} |\n",
+                    config.estimator.obstacles, config.estimator.destination);
   md += fmt::format("| objective (minimised) | `{}` |\n",
                     plan.objective.ToString());
   md += fmt::format(

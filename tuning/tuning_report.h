@@ -9,9 +9,9 @@
 #include <optional>
 #include <string>
 
-#include "tuning/journal.h"
-#include "tuning/search.h"
-#include "tuning/tuning_plan.h"
+#include "avoidlab/tuning/journal.h"
+#include "avoidlab/tuning/search.h"
+#include "avoidlab/tuning/tuning_plan.h"
 
 namespace avoidlab {
 

@@ -1,15 +1,15 @@
-#include "tuning/tuning_study.h"
+#include "avoidlab/tuning/tuning_study.h"
 
 #include <fmt/format.h>
 
 #include <chrono>
 #include <optional>
 
-#include "config/config_io.h"
-#include "record/runs_csv.h"
-#include "study/monte_carlo.h"
-#include "tuning/candidate.h"
-#include "tuning/tuning_report.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/tuning/candidate.h"
+#include "avoidlab/tuning/tuning_report.h"
 
 namespace avoidlab {
 namespace {

@@ -19,11 +19,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "common/status.h"
-#include "study/manifest.h"
-#include "study/study_directory.h"
-#include "tuning/journal.h"
-#include "tuning/tuning_plan.h"
+#include "avoidlab/common/status.h"
+#include "avoidlab/study/manifest.h"
+#include "avoidlab/study/study_directory.h"
+#include "avoidlab/tuning/journal.h"
+#include "avoidlab/tuning/tuning_plan.h"
 
 namespace avoidlab {
 

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "cluster/mpi_runs.h"
-#include "episode/estimator_fault_seam.h"
-#include "record/record_codec.h"
-#include "record/runs_csv.h"
-#include "study/monte_carlo.h"
+#include "avoidlab/cluster/mpi_runs.h"
+#include "avoidlab/episode/estimator_fault_seam.h"
+#include "avoidlab/record/record_codec.h"
+#include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/monte_carlo.h"
 
 namespace avoidlab {
 namespace {

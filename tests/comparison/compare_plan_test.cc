@@ -1,4 +1,4 @@
-#include "comparison/compare_plan.h"
+#include "avoidlab/comparison/compare_plan.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "config/config_io.h"
-#include "estimators/registry.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/estimators/estimator_registry.h"
 
 namespace avoidlab {
 namespace {
@@ -102,8 +102,8 @@ m0 = 15.0
 
   EXPECT_EQ(a.config.guidance.law, GuidanceLawKind::kNgg);
   EXPECT_EQ(b.config.guidance.law, GuidanceLawKind::kDgg);
-  EXPECT_EQ(a.config.estimator.obstacles, EstimatorKind::kCartesianEkf);
-  EXPECT_EQ(b.config.estimator.obstacles, EstimatorKind::kSphericalEkf);
+  EXPECT_EQ(a.config.estimator.obstacles, "cartesian_ekf");
+  EXPECT_EQ(b.config.estimator.obstacles, "spherical_ekf");
   EXPECT_DOUBLE_EQ(a.config.estimator.q_range, 0.5);
   EXPECT_DOUBLE_EQ(b.config.estimator.q_range, Config{}.estimator.q_range);
   EXPECT_DOUBLE_EQ(b.config.estimator.q_azimuth, 0.01);
@@ -227,8 +227,7 @@ set = { "estimator.obstacles" = "batch_smoother" }
         << v.name;
   }
   EXPECT_EQ(plan.base.sim.belief, BeliefSource::kEstimated);
-  EXPECT_EQ(plan.variants[1].config.estimator.obstacles,
-            EstimatorKind::kBatchSmoother);
+  EXPECT_EQ(plan.variants[1].config.estimator.obstacles, "batch_smoother");
 }
 
 TEST_F(ComparePlanTest, OpenLoopAcceptsTruthWithTracksInTheBase) {

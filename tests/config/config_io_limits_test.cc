@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 
 namespace avoidlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <vector>
 
-#include "config/config_access.h"
+#include "avoidlab/config/config_access.h"
 
 namespace avoidlab {
 namespace {

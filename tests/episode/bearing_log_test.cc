@@ -3,7 +3,7 @@
 // the right line; rows with a non-finite bearing or sigma are skipped and
 // counted.
 
-#include "episode/bearing_log.h"
+#include "avoidlab/episode/bearing_log.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <cmath>
 #include <string>
 
-#include "common/fields.h"
+#include "avoidlab/common/fields.h"
 
 namespace avoidlab {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <tuple>
 
-#include "config/config.h"
-#include "episode/episode.h"
-#include "record/success_bands.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/record/success_bands.h"
 
 namespace avoidlab {
 namespace {

@@ -2,7 +2,7 @@
 // estimates of the episode; missing steps are predicted through with the
 // UAV flying on; without truth columns the errors are absent.
 
-#include "episode/replay.h"
+#include "avoidlab/episode/replay.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -15,13 +15,13 @@
 #include <utility>
 #include <vector>
 
-#include "common/fields.h"
-#include "episode/bearing_log.h"
-#include "episode/bearing_log_recorder.h"
-#include "episode/episode.h"
-#include "episode/observer_fan_out.h"
-#include "episode/trace_writer.h"
-#include "metrics/track_metrics_recorder.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/episode/bearing_log.h"
+#include "avoidlab/episode/bearing_log_recorder.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/episode/observer_fan_out.h"
+#include "avoidlab/episode/trace_writer.h"
+#include "avoidlab/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
 namespace {
@@ -53,8 +53,7 @@ BearingLog ParseOrDie(const std::string& text, const Config& config) {
 }
 
 TEST(Replay, ARecordedEpisodeReplaysToTheSameEstimates) {
-  for (EstimatorKind kind :
-       {EstimatorKind::kSphericalEkf, EstimatorKind::kCartesianEkf}) {
+  for (const char* kind : {"spherical_ekf", "cartesian_ekf"}) {
     Config config;
     config.scenario.obstacles = 2;
     config.estimator.obstacles = kind;

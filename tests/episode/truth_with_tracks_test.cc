@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "episode/episode.h"
+#include "avoidlab/episode/episode.h"
 
 namespace avoidlab {
 namespace {
@@ -25,7 +25,8 @@ struct PathRecorder final : EpisodeObserver {
   }
 };
 
-PathRecorder Fly(BeliefSource belief, EstimatorKind kind, std::uint64_t run) {
+PathRecorder Fly(BeliefSource belief, const std::string& kind,
+                 std::uint64_t run) {
   Config config;
   config.sim.belief = belief;
   config.sim.on_track_failure = TrackFailurePolicy::kFreezeTrack;
@@ -38,12 +39,11 @@ PathRecorder Fly(BeliefSource belief, EstimatorKind kind, std::uint64_t run) {
 
 TEST(TruthWithTracks, SameTrajectoryWhateverTheEstimator) {
   for (std::uint64_t run : {0u, 3u, 5u}) {
-    const PathRecorder truth =
-        Fly(BeliefSource::kTruth, EstimatorKind::kSphericalEkf, run);
+    const PathRecorder truth = Fly(BeliefSource::kTruth, "spherical_ekf", run);
     const PathRecorder spherical =
-        Fly(BeliefSource::kTruthWithTracks, EstimatorKind::kSphericalEkf, run);
+        Fly(BeliefSource::kTruthWithTracks, "spherical_ekf", run);
     const PathRecorder cartesian =
-        Fly(BeliefSource::kTruthWithTracks, EstimatorKind::kCartesianEkf, run);
+        Fly(BeliefSource::kTruthWithTracks, "cartesian_ekf", run);
     ASSERT_GT(truth.path.size(), 1000u);
     ASSERT_EQ(spherical.path.size(), truth.path.size()) << "run " << run;
     ASSERT_EQ(cartesian.path.size(), truth.path.size()) << "run " << run;
@@ -64,9 +64,9 @@ TEST(TruthWithTracks, SameTrajectoryWhateverTheEstimator) {
 TEST(TruthWithTracks, ClosedLoopTrajectoriesDifferByEstimator) {
   // The contrast that makes the test above meaningful.
   const PathRecorder spherical =
-      Fly(BeliefSource::kEstimated, EstimatorKind::kSphericalEkf, 3);
+      Fly(BeliefSource::kEstimated, "spherical_ekf", 3);
   const PathRecorder cartesian =
-      Fly(BeliefSource::kEstimated, EstimatorKind::kCartesianEkf, 3);
+      Fly(BeliefSource::kEstimated, "cartesian_ekf", 3);
   const std::size_t n = std::min(spherical.path.size(), cartesian.path.size());
   bool differ = spherical.path.size() != cartesian.path.size();
   for (std::size_t k = 0; k < n && !differ; ++k) {

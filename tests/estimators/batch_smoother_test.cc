@@ -3,7 +3,7 @@
 // re-initialisation, failure handling, the sliding window, options
 // validation, and consistency (NEES) on a seeded Monte Carlo.
 
-#include "estimators/batch_smoother.h"
+#include "avoidlab/estimators/batch_smoother.h"
 
 #include <gtest/gtest.h>
 
@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "estimators/estimator_options.h"
-#include "estimators/pseudo_linear.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
-#include "plant/uav.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/pseudo_linear.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/plant/uav.h"
 #include "tests/estimators/estimator_test_support.h"
 
 namespace avoidlab {
@@ -167,13 +167,13 @@ TEST(BatchSmootherOptionsTest, OutOfRangeValuesNameTheKey) {
   };
   for (const Case& c : cases) {
     EstimatorOptions o;
-    c.set(o.smoother);
+    c.set(o.Section<BatchSmootherOptions>());
     const Status s = o.Validate();
     ASSERT_FALSE(s.ok()) << c.key;
     EXPECT_TRUE(
         Contains(s.reason(), std::string("estimator.smoother.") + c.key))
         << s.reason();
-    const Status direct = o.smoother.Validate();
+    const Status direct = o.Section<BatchSmootherOptions>().Validate();
     ASSERT_FALSE(direct.ok()) << c.key;
     EXPECT_TRUE(
         Contains(direct.reason(), std::string("estimator.smoother.") + c.key));
@@ -184,7 +184,7 @@ TEST(BatchSmootherOptionsTest, OutOfRangeValuesNameTheKey) {
 // The smoother.
 
 TEST(BatchSmootherTest, NameAndUninitializedCalls) {
-  BatchSmoother s(FilterOptions());
+  BatchSmoother s(FilterOptions(), {});
   EXPECT_EQ(s.name(), "batch_smoother");
   EXPECT_FALSE(s.Update(UavState{}, {0.1, 0.0}).ok());
   EXPECT_FALSE(s.Predict({}).ok());
@@ -196,7 +196,7 @@ TEST(BatchSmootherTest, NameAndUninitializedCalls) {
 
 TEST(BatchSmootherTest, InitializeAlongTheFirstBearingWithMappedP0) {
   EstimatorOptions o = FilterOptions();
-  BatchSmoother s(o);
+  BatchSmoother s(o, o.Section<BatchSmootherOptions>());
   UavState uav;
   uav.position = Eigen::Vector3d(10.0, -5.0, 2.0);
   const Bearing first{0.4, -0.1};
@@ -229,8 +229,8 @@ TEST(BatchSmootherTest, ConvergesToTheTruthWithNoiseFreeBearings) {
   const ObliqueFlight f;
   for (const double guess : {0.5, 1.5}) {
     EstimatorOptions o = FilterOptions();
-    o.smoother.use_range_prior = false;
-    BatchSmoother s(o);
+    o.Section<BatchSmootherOptions>().use_range_prior = false;
+    BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     RunNoiseFree(f, s, 300, guess);
     EXPECT_LT((s.InertialPosition(f.At(299)) - f.object).norm(), 1e-6)
         << "guess " << guess;
@@ -247,7 +247,7 @@ TEST(BatchSmootherTest, ConvergesToTheTruthWithNoiseFreeBearings) {
 // 0.33, so NEES < 1 bounds it.
 TEST(BatchSmootherTest, NoiseFreeWithRangePriorStaysWithinThePriorsPull) {
   const ObliqueFlight f;
-  BatchSmoother s(FilterOptions());
+  BatchSmoother s(FilterOptions(), {});
   RunNoiseFree(f, s, 300, 1.4);
   const UavState end = f.At(299);
   const Eigen::Vector3d e = s.InertialPosition(end) - f.object;
@@ -258,7 +258,7 @@ TEST(BatchSmootherTest, NoiseFreeWithRangePriorStaysWithinThePriorsPull) {
 
 TEST(BatchSmootherTest, CovarianceStaysSpdUnderNoise) {
   const ObliqueFlight f;
-  BatchSmoother s(FilterOptions());
+  BatchSmoother s(FilterOptions(), {});
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
   const UavState uav0 = f.At(0);
@@ -280,7 +280,7 @@ TEST(BatchSmootherTest, CovarianceStaysSpdUnderNoise) {
 
 TEST(BatchSmootherTest, ReinitializeReproducesThePoint) {
   const ObliqueFlight f;
-  BatchSmoother s(FilterOptions());
+  BatchSmoother s(FilterOptions(), {});
   RunNoiseFree(f, s, 100, 1.2);
   const UavState uav = f.At(99);
   const Eigen::Vector3d point(140.0, 45.0, -15.0);
@@ -308,14 +308,15 @@ TEST(BatchSmootherTest, ReinitializeReproducesThePoint) {
 TEST(BatchSmootherTest, NonConvergedSolveIsCountedAndTheEstimateKept) {
   const ObliqueFlight f;
   EstimatorOptions o = FilterOptions();
-  o.smoother.max_iterations = 0;  // every solve stops before converging
-  BatchSmoother s(o);
+  o.Section<BatchSmootherOptions>().max_iterations =
+      0;  // every solve stops before converging
+  BatchSmoother s(o, o.Section<BatchSmootherOptions>());
   const UavState uav0 = f.At(0);
   ASSERT_TRUE(
       s.Initialize(uav0, TrueBearing(f.object, uav0.position), 250.0).ok());
   const Eigen::Vector3d initial = s.InertialPosition(uav0);
   const Eigen::Matrix3d P0 = s.InertialCovariance(uav0);
-  for (int k = 1; k <= 3 * o.smoother.cadence; ++k) {
+  for (int k = 1; k <= 3 * o.Section<BatchSmootherOptions>().cadence; ++k) {
     const UavState uav = f.At(k);
     EXPECT_TRUE(s.Update(uav, TrueBearing(f.object, uav.position)).ok());
   }
@@ -330,7 +331,7 @@ TEST(BatchSmootherTest, NonConvergedSolveIsCountedAndTheEstimateKept) {
 
 TEST(BatchSmootherTest, NonFiniteBearingIsRejectedAndNothingStored) {
   const ObliqueFlight f;
-  BatchSmoother s(FilterOptions());
+  BatchSmoother s(FilterOptions(), {});
   RunNoiseFree(f, s, 50, 1.2);
   const Eigen::Vector3d before = s.InertialPosition(f.At(49));
   const int stored = s.stored_bearings();
@@ -346,21 +347,21 @@ TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
   const ObliqueFlight f;
   for (const bool marginal : {true, false}) {
     EstimatorOptions o = FilterOptions();
-    o.smoother.window = 40;
-    o.smoother.marginal_prior = marginal;
-    o.smoother.use_range_prior = false;
-    BatchSmoother s(o);
+    o.Section<BatchSmootherOptions>().window = 40;
+    o.Section<BatchSmootherOptions>().marginal_prior = marginal;
+    o.Section<BatchSmootherOptions>().use_range_prior = false;
+    BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     const UavState uav0 = f.At(0);
     ASSERT_TRUE(
         s.Initialize(uav0, TrueBearing(f.object, uav0.position), 130.0).ok());
     for (int k = 1; k < 300; ++k) {
       const UavState uav = f.At(k);
       ASSERT_TRUE(s.Update(uav, TrueBearing(f.object, uav.position)).ok());
-      ASSERT_LE(s.stored_bearings(), o.smoother.window);
+      ASSERT_LE(s.stored_bearings(), o.Section<BatchSmootherOptions>().window);
     }
     EXPECT_EQ(s.stored_bearings(), 40);
     EXPECT_EQ(s.total_bearings(), 300);
-    EXPECT_EQ(s.solves(), 299 / o.smoother.cadence);
+    EXPECT_EQ(s.solves(), 299 / o.Section<BatchSmootherOptions>().cadence);
     EXPECT_EQ(s.failed_solves(), 0) << s.last_failure();
     // Noise-free: the folded bearings were linearised at estimates on the
     // zero-residual point, so the window still converges to the truth.
@@ -377,10 +378,10 @@ TEST(BatchSmootherTest, MarginalPriorKeepsTheInformation) {
   const ObliqueFlight f;
   auto final_cov = [&f](int window, bool marginal) {
     EstimatorOptions o = FilterOptions();
-    o.smoother.window = window;
-    o.smoother.marginal_prior = marginal;
-    o.smoother.use_range_prior = false;
-    BatchSmoother s(o);
+    o.Section<BatchSmootherOptions>().window = window;
+    o.Section<BatchSmootherOptions>().marginal_prior = marginal;
+    o.Section<BatchSmootherOptions>().use_range_prior = false;
+    BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     RunNoiseFree(f, s, 300, 1.1);
     return s.InertialCovariance(f.At(299));
   };
@@ -398,8 +399,8 @@ TEST(BatchSmootherTest, UnobservableGeometryIsReported) {
   start.velocity = Eigen::Vector3d(15.0, 0.0, 0.0);
   for (const bool prior : {true, false}) {
     EstimatorOptions o = FilterOptions();
-    o.smoother.use_range_prior = prior;
-    BatchSmoother s(o);
+    o.Section<BatchSmootherOptions>().use_range_prior = prior;
+    BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     ASSERT_TRUE(
         s.Initialize(start, TrueBearing(object, start.position), 200.0).ok());
     UavState uav = start;
@@ -408,7 +409,8 @@ TEST(BatchSmootherTest, UnobservableGeometryIsReported) {
       ASSERT_TRUE(s.Update(uav, TrueBearing(object, uav.position)).ok());
     }
     EXPECT_TRUE(s.rank_deficient()) << "prior " << prior;
-    EXPECT_LT(s.information_condition(), o.smoother.min_rank_condition);
+    EXPECT_LT(s.information_condition(),
+              o.Section<BatchSmootherOptions>().min_rank_condition);
     const Eigen::Matrix3d P = s.InertialCovariance(uav);
     ASSERT_TRUE(IsSpd(P));
     // The covariance does not claim a range it cannot know: along the line
@@ -422,9 +424,9 @@ TEST(BatchSmootherTest, RobustLossesConvergeWithNoiseFreeBearings) {
   const ObliqueFlight f;
   for (const RobustLoss loss : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
     EstimatorOptions o = FilterOptions();
-    o.smoother.robust_loss = loss;
-    o.smoother.use_range_prior = false;
-    BatchSmoother s(o);
+    o.Section<BatchSmootherOptions>().robust_loss = loss;
+    o.Section<BatchSmootherOptions>().use_range_prior = false;
+    BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     RunNoiseFree(f, s, 300, 1.3);
     EXPECT_LT((s.InertialPosition(f.At(299)) - f.object).norm(), 1e-6);
   }
@@ -461,7 +463,7 @@ MonteCarloResult MonteCarloNees(const EstimatorOptions& o, int runs,
   MonteCarloResult result;
   double sum = 0.0;
   for (int run = 0; run < runs; ++run) {
-    BatchSmoother s(o);
+    BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     auto measure = [&](const UavState& uav) {
       const Eigen::Vector3d rel = f.object - uav.position;
       const double sigma =
@@ -506,8 +508,8 @@ TEST(BatchSmootherConsistencyTest, MeanNeesInsideTheChiSquareBand) {
 TEST(BatchSmootherConsistencyTest, AllBearingsNoPriorIsConsistentToo) {
   constexpr int kRuns = 200;
   EstimatorOptions o = FilterOptions();
-  o.smoother.window = 0;
-  o.smoother.use_range_prior = false;
+  o.Section<BatchSmootherOptions>().window = 0;
+  o.Section<BatchSmootherOptions>().use_range_prior = false;
   const MonteCarloResult r = MonteCarloNees(o, kRuns, 99);
   std::printf(
       "batch_smoother NEES (window 0, no prior): mean %.3f, 95%% band "
@@ -528,7 +530,7 @@ TEST(BatchSmootherCostTest, SixtySecondFlightAtFiftyHertz) {
   const Eigen::Vector3d object(600.0, 30.0, -10.0);
   UavState start;
   start.velocity = Eigen::Vector3d(12.0, 2.0, 0.5);
-  BatchSmoother s(o);
+  BatchSmoother s(o, o.Section<BatchSmootherOptions>());
   std::mt19937 rng(3);
   std::normal_distribution<double> normal;
   constexpr int kSteps = 3000;  // 60 s at 50 Hz
@@ -551,12 +553,13 @@ TEST(BatchSmootherCostTest, SixtySecondFlightAtFiftyHertz) {
     ASSERT_TRUE(s.Update(uavs[k], bearings[k]).ok());
     const auto t1 = std::chrono::steady_clock::now();
     worst = std::max(worst, std::chrono::duration<double>(t1 - t0).count());
-    ASSERT_LE(s.stored_bearings(), o.smoother.window);
+    ASSERT_LE(s.stored_bearings(), o.Section<BatchSmootherOptions>().window);
   }
   const double episode =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin)
           .count();
-  EXPECT_EQ(s.solves(), (kSteps - 1) / o.smoother.cadence);
+  EXPECT_EQ(s.solves(),
+            (kSteps - 1) / o.Section<BatchSmootherOptions>().cadence);
   EXPECT_EQ(s.failed_solves(), 0) << s.last_failure();
   std::printf(
       "batch_smoother cost (defaults, 60 s at 50 Hz): %.1f us/step "

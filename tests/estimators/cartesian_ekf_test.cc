@@ -4,7 +4,7 @@
 // convergence with parallax, covariance health under noise,
 // re-initialisation and the agreement of the inertial and relative frames.
 
-#include "estimators/cartesian_ekf.h"
+#include "avoidlab/estimators/cartesian_ekf.h"
 
 #include <gtest/gtest.h>
 
@@ -19,12 +19,12 @@
 #include <set>
 #include <string>
 
-#include "estimators/bearing_jacobian.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
-#include "plant/uav.h"
+#include "avoidlab/estimators/bearing_jacobian.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/plant/uav.h"
+#include "avoidlab/testing/central_differences.h"
 #include "tests/estimators/estimator_test_support.h"
-#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -48,10 +48,10 @@ Eigen::Matrix3d SphericalPrior(const EstimatorOptions& o, double e_r) {
       .asDiagonal();
 }
 
-EstimatorOptions WithFrame(CartesianFrame frame, double q_position = 0.01) {
-  EstimatorOptions options;
-  options.cartesian.frame = frame;
-  options.cartesian.q_position = q_position;
+CartesianEkfOptions WithFrame(CartesianFrame frame, double q_position = 0.01) {
+  CartesianEkfOptions options;
+  options.frame = frame;
+  options.q_position = q_position;
   return options;
 }
 
@@ -86,7 +86,7 @@ TEST(CartesianEkfOptionsTest, OutOfRangeValuesNameTheKeyAndRange) {
     EXPECT_TRUE(Contains(s.reason(), c.range));
     // The same key path through the whole [estimator] section.
     EstimatorOptions all;
-    all.cartesian = options;
+    all.Section<CartesianEkfOptions>() = options;
     const Status t = all.Validate();
     ASSERT_FALSE(t.ok()) << c.key;
     EXPECT_TRUE(Contains(t.reason(), c.key));
@@ -146,8 +146,8 @@ TEST(CartesianEkfTest, InitializeMapsTheSphericalPriorIntoCartesian) {
   options.width_of_view_deg = 90.0;
   for (CartesianFrame frame :
        {CartesianFrame::kInertial, CartesianFrame::kRelative}) {
-    options.cartesian.frame = frame;
-    CartesianEkf ekf(options);
+    options.Section<CartesianEkfOptions>().frame = frame;
+    CartesianEkf ekf(options, options.Section<CartesianEkfOptions>());
     UavState uav = StraightStart();
     uav.position = Eigen::Vector3d(10.0, -20.0, 5.0);
     const Bearing first{2.1, -0.35};
@@ -181,7 +181,7 @@ TEST(CartesianEkfTest, MeasurementCovarianceUsesTheFiltersOwnModel) {
   options.m0 = 15.0;
   options.delta = 0.98;
   options.width_of_view_deg = 60.0;
-  CartesianEkf ekf(options);
+  CartesianEkf ekf(options, options.Section<CartesianEkfOptions>());
   const double sigma =
       BearingNoiseSigma(123.0, 15.0, 0.98, std::numbers::pi / 3.0);
   const Eigen::Matrix2d R = ekf.MeasurementCovariance(123.0);
@@ -192,7 +192,7 @@ TEST(CartesianEkfTest, MeasurementCovarianceUsesTheFiltersOwnModel) {
 }
 
 TEST(CartesianEkfTest, CallsBeforeInitializeFail) {
-  CartesianEkf ekf({});
+  CartesianEkf ekf({}, {});
   EXPECT_EQ(ekf.name(), "cartesian_ekf");
   EXPECT_FALSE(
       ekf.Predict({StraightStart(), Eigen::Vector3d::Zero(), kDt}).ok());
@@ -202,7 +202,7 @@ TEST(CartesianEkfTest, CallsBeforeInitializeFail) {
 }
 
 TEST(CartesianEkfTest, BadInputsAreReportedAndLeaveTheStateUnchanged) {
-  CartesianEkf ekf({});
+  CartesianEkf ekf({}, {});
   UavState uav = StraightStart();
   EXPECT_FALSE(ekf.Initialize(uav, {std::nan(""), 0.0}, 300.0).ok());
   const Status guess = ekf.Initialize(uav, {0.1, 0.0}, 0.05);
@@ -221,9 +221,10 @@ TEST(CartesianEkfTest, RangeBelowMinRangeIsReportedWithItsValue) {
   // Head on at 15 m/s from 1 m: after 0.04 s the range is 0.4 m < 0.5 m.
   for (CartesianFrame frame :
        {CartesianFrame::kInertial, CartesianFrame::kRelative}) {
-    EstimatorOptions options = WithFrame(frame);
+    EstimatorOptions options;
+    options.Section<CartesianEkfOptions>() = WithFrame(frame);
     options.min_range = 0.5;
-    CartesianEkf ekf(options);
+    CartesianEkf ekf(options, options.Section<CartesianEkfOptions>());
     UavState uav = StraightStart();
     ASSERT_TRUE(ekf.Initialize(uav, {0.0, 0.0}, 1.0).ok());
     const NativeEstimate before = ekf.Native();
@@ -245,7 +246,7 @@ TEST(CartesianEkfTest, PredictIsExactForTheKnownUavMotion) {
   const double dt = 0.3;
   for (CartesianFrame frame :
        {CartesianFrame::kInertial, CartesianFrame::kRelative}) {
-    CartesianEkf ekf(WithFrame(frame, 0.05));
+    CartesianEkf ekf({}, WithFrame(frame, 0.05));
     UavState uav = StraightStart();
     uav.velocity.y() = 2.0;
     ASSERT_TRUE(ekf.Initialize(uav, TrueBearing(object, uav), 280.0).ok());
@@ -280,7 +281,7 @@ TEST_P(CartesianEkfFrameTest, SingleUpdateMatchesHandWrittenKalmanUpdate) {
   // P = (I - K H) P, written independently. H is the bearing Jacobian
   // (checked above against central differences) at the prior estimate.
   const Eigen::Vector3d object(300.0, 40.0, -25.0);
-  CartesianEkf ekf(WithFrame(GetParam()));
+  CartesianEkf ekf({}, WithFrame(GetParam()));
   UavState uav = StraightStart();
   ASSERT_TRUE(ekf.Initialize(uav, TrueBearing(object, uav), 420.0).ok());
   const Eigen::Vector3d acceleration(0.0, 6.0, -4.0);
@@ -332,7 +333,7 @@ TEST_P(CartesianEkfFrameTest, AzimuthInnovationIsWrapped) {
   // the measurement at +179 deg are 2 deg apart, not 358 deg. The update
   // must equal the one with the same measurement written as -181 deg.
   UavState uav;
-  CartesianEkf a(WithFrame(GetParam())), b(WithFrame(GetParam()));
+  CartesianEkf a({}, WithFrame(GetParam())), b({}, WithFrame(GetParam()));
   ASSERT_TRUE(a.Initialize(uav, {-179.0 * kDeg, 0.0}, 100.0).ok());
   ASSERT_TRUE(b.Initialize(uav, {-179.0 * kDeg, 0.0}, 100.0).ok());
   const Eigen::Vector3d before = a.InertialPosition(uav);
@@ -381,7 +382,7 @@ TEST_P(CartesianEkfFrameTest, NoiseFreeBearingsWithParallaxConverge) {
   // error.
   const Eigen::Vector3d object(240.0, 150.0, -60.0);  // 289 m
   UavState uav = StraightStart();
-  CartesianEkf ekf(WithFrame(GetParam()));
+  CartesianEkf ekf({}, WithFrame(GetParam()));
   ASSERT_TRUE(
       ekf.Initialize(uav, TrueBearing(object, uav), 1.4 * object.norm()).ok());
   const int steps = static_cast<int>(std::lround(30.0 / kDt));
@@ -411,8 +412,10 @@ TEST_P(CartesianEkfFrameTest, NoiseFreeBearingsWithParallaxConverge) {
 }
 
 TEST_P(CartesianEkfFrameTest, CovarianceStaysSpdUnderNoisyBearings) {
-  ASSERT_NO_FATAL_FAILURE(ExpectSpdUnderNoisyBearings(
-      [&] { return std::make_unique<CartesianEkf>(WithFrame(GetParam())); }));
+  ASSERT_NO_FATAL_FAILURE(ExpectSpdUnderNoisyBearings([&] {
+    return std::make_unique<CartesianEkf>(EstimatorBeliefs{},
+                                          WithFrame(GetParam()));
+  }));
 }
 
 // ---------------------------------------------------- re-initialisation
@@ -420,8 +423,9 @@ TEST_P(CartesianEkfFrameTest, CovarianceStaysSpdUnderNoisyBearings) {
 TEST_P(CartesianEkfFrameTest, ReinitializeReproducesTheInertialPoint) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> coord(-300.0, 300.0);
-  EstimatorOptions options = WithFrame(GetParam());
-  CartesianEkf ekf(options);
+  EstimatorOptions options;
+  options.Section<CartesianEkfOptions>() = WithFrame(GetParam());
+  CartesianEkf ekf(options, options.Section<CartesianEkfOptions>());
   UavState uav = StraightStart();
   ASSERT_TRUE(ekf.Initialize(uav, {0.05, 0.02}, 350.0).ok());
   for (int trial = 0; trial < 100; ++trial) {
@@ -453,8 +457,8 @@ TEST(CartesianEkfTest, RelativeFrameGivesTheInertialFramesEstimate) {
     std::mt19937 rng(42);
     std::normal_distribution<double> normal;
     const Eigen::Vector3d object(380.0, -45.0, 30.0);
-    CartesianEkf inertial(WithFrame(CartesianFrame::kInertial, q));
-    CartesianEkf relative(WithFrame(CartesianFrame::kRelative, q));
+    CartesianEkf inertial({}, WithFrame(CartesianFrame::kInertial, q));
+    CartesianEkf relative({}, WithFrame(CartesianFrame::kRelative, q));
     UavState uav;
     uav.velocity = Eigen::Vector3d(15.0, 1.0, 0.5);
     auto measure = [&] {

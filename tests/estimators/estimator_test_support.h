@@ -16,11 +16,11 @@
 #include <string>
 #include <string_view>
 
-#include "common/fields.h"
-#include "estimators/estimator.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
-#include "plant/uav.h"
+#include "avoidlab/common/fields.h"
+#include "avoidlab/estimators/estimator.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab::testing_support {
 

@@ -12,15 +12,15 @@
 #include <memory>
 #include <random>
 
-#include "estimators/cvode_propagator.h"
-#include "estimators/discrete_propagator.h"
-#include "estimators/inverse_depth_model.h"
-#include "estimators/propagator_factory.h"
-#include "estimators/relative_coordinates.h"
-#include "estimators/relative_ekf.h"
-#include "estimators/rk4_propagator.h"
+#include "avoidlab/estimators/cvode_propagator.h"
+#include "avoidlab/estimators/discrete_propagator.h"
+#include "avoidlab/estimators/inverse_depth_model.h"
+#include "avoidlab/estimators/propagator_factory.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/estimators/rk4_propagator.h"
+#include "avoidlab/testing/central_differences.h"
 #include "tests/estimators/estimator_test_support.h"
-#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {

@@ -9,7 +9,7 @@
 #include <Eigen/LU>
 #include <random>
 
-#include "estimators/relative_ekf.h"
+#include "avoidlab/estimators/relative_ekf.h"
 #include "tests/estimators/estimator_test_support.h"
 
 namespace avoidlab {
@@ -52,9 +52,9 @@ struct NoisyFlight {
 TEST(IteratedEkfTest, OneStepIsTheSphericalEkfBitForBit) {
   EstimatorOptions options;
   options.propagator = PropagatorKind::kRk4;
-  options.iterated.max_iterations = 1;
+  options.Section<IteratedEkfOptions>().max_iterations = 1;
   SphericalEkf plain(options);
-  IteratedEkf iterated(options);
+  IteratedEkf iterated(options, options.Section<IteratedEkfOptions>());
   NoisyFlight a, b;
   UavState uav;
   uav.velocity = {15.0, 0.0, 0.0};
@@ -76,9 +76,9 @@ TEST(IteratedEkfTest, OneStepIsTheSphericalEkfBitForBit) {
 TEST(IteratedEkfTest, ReachesTheGaussNewtonFixedPoint) {
   EstimatorOptions options;
   options.propagator = PropagatorKind::kRk4;
-  options.iterated.max_iterations = 50;
-  options.iterated.range_tolerance = 1e-14;
-  IteratedEkf ekf(options);
+  options.Section<IteratedEkfOptions>().max_iterations = 50;
+  options.Section<IteratedEkfOptions>().range_tolerance = 1e-14;
+  IteratedEkf ekf(options, options.Section<IteratedEkfOptions>());
   UavState uav;
   ASSERT_TRUE(StartWithCorrelation(ekf, uav));
   const NativeEstimate prior = ekf.Native();
@@ -109,9 +109,9 @@ TEST(IteratedEkfTest, ReachesTheGaussNewtonFixedPoint) {
 TEST(IteratedEkfTest, StopsAtTheStepLimit) {
   EstimatorOptions options;
   options.propagator = PropagatorKind::kRk4;
-  options.iterated.max_iterations = 2;
-  options.iterated.range_tolerance = 1e-300;
-  IteratedEkf ekf(options);
+  options.Section<IteratedEkfOptions>().max_iterations = 2;
+  options.Section<IteratedEkfOptions>().range_tolerance = 1e-300;
+  IteratedEkf ekf(options, options.Section<IteratedEkfOptions>());
   UavState uav;
   ASSERT_TRUE(StartWithCorrelation(ekf, uav));
   const Eigen::Vector3d x = ekf.Native().x;

@@ -28,18 +28,18 @@
 #include <string>
 #include <vector>
 
-#include "estimators/cvode_propagator.h"
-#include "estimators/discrete_propagator.h"
-#include "estimators/estimator_options.h"
-#include "estimators/propagator_factory.h"
-#include "estimators/relative_ekf.h"
-#include "estimators/rk4_propagator.h"
-#include "estimators/spherical_model.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
-#include "plant/uav.h"
+#include "avoidlab/estimators/cvode_propagator.h"
+#include "avoidlab/estimators/discrete_propagator.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/propagator_factory.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/estimators/rk4_propagator.h"
+#include "avoidlab/estimators/spherical_model.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/plant/uav.h"
+#include "avoidlab/testing/central_differences.h"
 #include "tests/estimators/estimator_test_support.h"
-#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {

@@ -12,12 +12,12 @@
 #include <set>
 #include <string>
 
-#include "estimators/relative_ekf.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
-#include "plant/uav.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/plant/uav.h"
+#include "avoidlab/testing/central_differences.h"
 #include "tests/estimators/estimator_test_support.h"
-#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {

@@ -1,7 +1,7 @@
 // The spherical model (eq 8-11), its Jacobian (docs/NOTES.md §5) and the RK4
 // propagator of eq 22-23, checked against independent references.
 
-#include "estimators/spherical_model.h"
+#include "avoidlab/estimators/spherical_model.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <cmath>
 #include <random>
 
-#include "estimators/rk4_propagator.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/rk4_propagator.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/testing/central_differences.h"
 #include "tests/estimators/estimator_test_support.h"
-#include "tests/support/central_differences.h"
 
 namespace avoidlab {
 namespace {

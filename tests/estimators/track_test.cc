@@ -1,7 +1,7 @@
 // The track wrapper: pre-run averaging and re-initialisation (Steps 4-6,
 // eq 20-21) and the moving-average smoothing of eq 27 (docs/NOTES.md §1.4).
 
-#include "estimators/track.h"
+#include "avoidlab/estimators/track.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "estimators/relative_ekf.h"
-#include "plant/bearing.h"
-#include "plant/uav.h"
+#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/uav.h"
 
 namespace avoidlab {
 namespace {

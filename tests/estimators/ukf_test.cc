@@ -15,13 +15,13 @@
 #include <numbers>
 #include <random>
 
-#include "estimators/cartesian_ekf.h"
-#include "estimators/inverse_depth_model.h"
-#include "estimators/registry.h"
-#include "estimators/relative_coordinates.h"
-#include "estimators/unscented_kf.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
+#include "avoidlab/estimators/cartesian_ekf.h"
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/inverse_depth_model.h"
+#include "avoidlab/estimators/relative_coordinates.h"
+#include "avoidlab/estimators/unscented_kf.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
 namespace {
@@ -133,7 +133,7 @@ void ExpectKalmanFilter(
         const Eigen::Vector3d&, const EstimatorOptions&)>& process_noise,
     int azimuth_index) {
   const EstimatorOptions options;
-  Ukf ukf(options);
+  Ukf ukf(options, options.Section<UkfOptions>());
   UavState uav;  // at rest at the origin
   const Eigen::Vector3d object(200.0, 120.0, -40.0);
   ASSERT_TRUE(ukf.Initialize(uav, {0.6, -0.15}, 300.0).ok());
@@ -201,7 +201,7 @@ TEST(UnscentedKf, InverseDepthLinearCaseIsTheKalmanFilter) {
 // and the filter must not notice.
 template <class Ukf>
 void ExpectRotationInvariance() {
-  Ukf a{EstimatorOptions{}}, b{EstimatorOptions{}};
+  Ukf a{EstimatorBeliefs{}, UkfOptions{}}, b{EstimatorBeliefs{}, UkfOptions{}};
   const Eigen::Matrix3d turn =
       Eigen::Vector3d(-1.0, -1.0, 1.0).asDiagonal();  // pi about z
   const Eigen::Vector3d object(-300.0, 10.0, -30.0);  // azimuth near pi
@@ -246,8 +246,8 @@ TEST(UnscentedKf, CartesianTendsToTheEkfForASmallCovariance) {
     options.e_r_fraction *= scale;
     options.a2 *= scale * scale;
     options.a3 *= scale * scale;
-    CartesianUkf ukf(options);
-    CartesianEkf ekf(options);
+    CartesianUkf ukf(options, {}, {});
+    CartesianEkf ekf(options, {});
     UavState uav;
     uav.velocity = {15.0, 0.0, 0.0};
     const Bearing first{0.4, -0.1};
@@ -279,7 +279,7 @@ TEST(UnscentedKf, FailuresComeBackAsStatus) {
   options.a2 = options.a3 = 1e-8;
   options.e_r_fraction = 1e-3;
   options.q_range = options.q_azimuth = options.q_elevation = 0.0;
-  SphericalUkf ukf(options);
+  SphericalUkf ukf(options, {});
   UavState uav;
   EXPECT_EQ(ukf.Predict({uav, Eigen::Vector3d::Zero(), 0.02}).code(),
             FailureCode::kInvalidState);
@@ -303,12 +303,11 @@ TEST(UnscentedKf, FailuresComeBackAsStatus) {
 }
 
 TEST(UnscentedKf, NamesMatchTheRegistry) {
-  for (const EstimatorKind kind :
-       {EstimatorKind::kSphericalUkf, EstimatorKind::kInverseDepthUkf,
-        EstimatorKind::kCartesianUkf}) {
-    const auto e = MakeEstimator(kind, EstimatorOptions{});
+  for (const std::string_view name :
+       {"ukf_spherical", "ukf_inverse_depth", "ukf_cartesian"}) {
+    const auto e = MakeEstimator(name, EstimatorOptions{});
     ASSERT_NE(e, nullptr);
-    EXPECT_EQ(e->name(), kEstimatorNames[static_cast<int>(kind)]);
+    EXPECT_EQ(e->name(), name);
   }
 }
 

@@ -1,4 +1,4 @@
-#include "guidance/collision_cone.h"
+#include "avoidlab/guidance/collision_cone.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "guidance/guidance_law.h"
+#include "avoidlab/guidance/guidance_law.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "guidance/guidance.h"
+#include "avoidlab/guidance/guidance.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "guidance/collision_cone.h"
+#include "avoidlab/guidance/collision_cone.h"
 
 namespace avoidlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "metrics/cramer_rao.h"
+#include "avoidlab/metrics/cramer_rao.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 #include <numbers>
 #include <optional>
 
-#include "estimators/estimator_options.h"
-#include "plant/bearing.h"
-#include "plant/spherical.h"
-#include "tests/support/central_differences.h"
+#include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+#include "avoidlab/testing/central_differences.h"
 
 namespace avoidlab {
 namespace {

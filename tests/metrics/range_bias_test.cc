@@ -8,13 +8,13 @@
 #include <cmath>
 #include <vector>
 
-#include "episode/episode.h"
-#include "metrics/track_metrics_recorder.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
 namespace {
 
-RunSeries Record(EstimatorKind kind, std::uint64_t run) {
+RunSeries Record(const std::string& kind, std::uint64_t run) {
   Config config;
   config.sim.belief = BeliefSource::kTruthWithTracks;  // same flight
   config.sim.on_track_failure = TrackFailurePolicy::kFreezeTrack;
@@ -27,9 +27,8 @@ RunSeries Record(EstimatorKind kind, std::uint64_t run) {
 }
 
 TEST(RangeBias, TheSplitAddsUpToTheRangeError) {
-  for (EstimatorKind kind :
-       {EstimatorKind::kSphericalEkf, EstimatorKind::kInverseDepthEkf,
-        EstimatorKind::kCartesianEkf, EstimatorKind::kBatchSmoother}) {
+  for (const char* kind : {"spherical_ekf", "inverse_depth_ekf",
+                           "cartesian_ekf", "batch_smoother"}) {
     for (std::uint64_t run : {0u, 4u}) {
       const RunSeries series = Record(kind, run);
       long long checked = 0;
@@ -45,8 +44,7 @@ TEST(RangeBias, TheSplitAddsUpToTheRangeError) {
                                s.range_by_reinitialization;
           const double change = s.range_error - first.range_error;
           ASSERT_NEAR(change, parts, 1e-9 * (1.0 + std::abs(s.range_error)))
-              << kEstimatorNames[static_cast<int>(kind)] << " run " << run
-              << " t " << s.t;
+              << kind << " run " << run << " t " << s.t;
           ++checked;
         }
       }
@@ -64,7 +62,7 @@ TEST(RangeBias, SphericalEkfUpdatesPushTheRangeOutwards) {
   double sum_updates = 0.0;
   int runs = 0, too_far = 0;
   for (std::uint64_t run = 0; run < 40; ++run) {
-    const RunSeries series = Record(EstimatorKind::kSphericalEkf, run);
+    const RunSeries series = Record("spherical_ekf", run);
     const auto& obstacle = series.samples.front();
     if (obstacle.empty()) continue;
     // The last sample of the obstacle track before its closest approach.

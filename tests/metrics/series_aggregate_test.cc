@@ -2,7 +2,7 @@
 // synthetic linear-Gaussian estimator whose errors are drawn from its own
 // covariance (consistent) or from 4x its covariance (claims P/4: flagged).
 
-#include "metrics/series_aggregate.h"
+#include "avoidlab/metrics/series_aggregate.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "plant/camera.h"
+#include "avoidlab/plant/camera.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,7 @@ TEST(BearingNoise, MatchesEquation16And17) {
   const double wv = 120.0 * std::numbers::pi / 180.0;
   // r = 0: no noise; large r: m -> m0, sigma -> m0 w_v / 300.
   EXPECT_DOUBLE_EQ(BearingNoiseSigma(0.0, 20.0, 0.99, wv), 0.0);
-  EXPECT_NEAR(BearingNoiseSigma(1e5, 20.0, 0.99, wv), 20.0 * wv / 300.0,
-              1e-12);
+  EXPECT_NEAR(BearingNoiseSigma(1e5, 20.0, 0.99, wv), 20.0 * wv / 300.0, 1e-12);
   const double r = 100.0;
   const double m = 20.0 * (1.0 - std::pow(0.99, r));
   EXPECT_DOUBLE_EQ(BearingNoiseSigma(r, 20.0, 0.99, wv), m * wv / 100.0 / 3.0);

@@ -1,4 +1,4 @@
-#include "plant/random_streams.h"
+#include "avoidlab/plant/random_streams.h"
 
 #include <gtest/gtest.h>
 

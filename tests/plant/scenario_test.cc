@@ -1,4 +1,4 @@
-#include "plant/scenario.h"
+#include "avoidlab/plant/scenario.h"
 
 #include <gtest/gtest.h>
 

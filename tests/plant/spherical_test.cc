@@ -1,4 +1,4 @@
-#include "plant/spherical.h"
+#include "avoidlab/plant/spherical.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include "plant/uav.h"
+#include "avoidlab/plant/uav.h"
 
 #include <gtest/gtest.h>
 
-#include "plant/process_noise.h"
+#include "avoidlab/plant/process_noise.h"
 
 namespace avoidlab {
 namespace {

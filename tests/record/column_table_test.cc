@@ -1,7 +1,7 @@
 // The column table of docs/outputs.md is the generated one, and it covers
 // every column the writer writes.
 
-#include "record/column_table.h"
+#include "avoidlab/record/column_table.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "record/runs_csv.h"
+#include "avoidlab/record/runs_csv.h"
 
 namespace avoidlab {
 namespace {

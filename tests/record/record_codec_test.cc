@@ -1,4 +1,4 @@
-#include "record/record_codec.h"
+#include "avoidlab/record/record_codec.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "record/runs_csv.h"
+#include "avoidlab/record/runs_csv.h"
 
 namespace avoidlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "record/runs_csv.h"
+#include "avoidlab/record/runs_csv.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "common/not_a_number.h"
+#include "avoidlab/common/not_a_number.h"
 
 namespace avoidlab {
 namespace {

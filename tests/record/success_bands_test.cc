@@ -1,8 +1,8 @@
-#include "record/success_bands.h"
+#include "avoidlab/record/success_bands.h"
 
 #include <gtest/gtest.h>
 
-#include "record/run_record.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "stats/chi_square_band.h"
+#include "avoidlab/stats/chi_square_band.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "stats/mcnemar.h"
+#include "avoidlab/stats/mcnemar.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "stats/paired_statistics.h"
+#include "avoidlab/stats/paired_statistics.h"
 
 #include <gtest/gtest.h>
 

@@ -15,11 +15,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "episode/estimator_fault_seam.h"
-#include "record/runs_csv.h"
-#include "study/atomic_files.h"
-#include "study/monte_carlo.h"
-#include "study/study.h"
+#include "avoidlab/episode/estimator_fault_seam.h"
+#include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/atomic_files.h"
+#include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/study/study.h"
 
 namespace avoidlab {
 namespace {

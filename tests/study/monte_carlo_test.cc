@@ -1,12 +1,12 @@
-#include "study/monte_carlo.h"
+#include "avoidlab/study/monte_carlo.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 
-#include "episode/episode.h"
-#include "record/record_codec.h"
-#include "record/runs_csv.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/record/record_codec.h"
+#include "avoidlab/record/runs_csv.h"
 
 namespace avoidlab {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "config/config_io.h"
-#include "study/paper_studies.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/study/paper_studies.h"
 
 #ifndef AVOIDLAB_SOURCE_DIR
 #error "AVOIDLAB_SOURCE_DIR must be defined"

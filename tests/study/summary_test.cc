@@ -1,4 +1,4 @@
-#include "study/summary.h"
+#include "avoidlab/study/summary.h"
 
 #include <gtest/gtest.h>
 

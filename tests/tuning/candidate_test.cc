@@ -1,4 +1,4 @@
-#include "tuning/candidate.h"
+#include "avoidlab/tuning/candidate.h"
 
 #include <gtest/gtest.h>
 

@@ -2,15 +2,15 @@
 // resumed from its journal writes the same journal, byte for byte, and ends
 // at the same point as an uninterrupted one.
 
-#include "tuning/journal.h"
+#include "avoidlab/tuning/journal.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
+#include "avoidlab/tuning/search.h"
 #include "tests/tuning/test_support.h"
-#include "tuning/search.h"
 
 namespace avoidlab {
 namespace {

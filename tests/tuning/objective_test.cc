@@ -1,4 +1,4 @@
-#include "tuning/objective.h"
+#include "avoidlab/tuning/objective.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,12 @@
-#include "tuning/parameter_space.h"
+#include "avoidlab/tuning/parameter_space.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "config/config_access.h"
-#include "config/config_io.h"
+#include "avoidlab/config/config_access.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/estimators/batch_smoother_options.h"
 #include "tests/tuning/test_support.h"
 
 namespace avoidlab {
@@ -80,8 +81,7 @@ TEST(ParameterSpace, DefaultSpaceOfTheSphericalEkf) {
 
 TEST(ParameterSpace, DefaultSpaceFollowsTheConfiguredEstimator) {
   Config c;
-  c.estimator.obstacles = c.estimator.destination =
-      EstimatorKind::kCartesianEkf;
+  c.estimator.obstacles = c.estimator.destination = "cartesian_ekf";
   ParameterSpace space;
   ASSERT_TRUE(ParameterSpace::Build(c, space).ok());
   std::vector<std::string> keys;
@@ -112,12 +112,12 @@ TEST(ParameterSpace, ExplicitKeysOverridesAndIntegers) {
 // positive for log scale, and the built-in default inside them (the search
 // starts there).
 TEST(ParameterSpace, EveryDeclaredTunableIsSearchable) {
-  for (EstimatorKind kind :
-       {EstimatorKind::kSphericalEkf, EstimatorKind::kCartesianEkf,
-        EstimatorKind::kBatchSmoother}) {
+  for (const char* kind :
+       {"spherical_ekf", "cartesian_ekf", "batch_smoother"}) {
     Config c;
     c.estimator.obstacles = c.estimator.destination = kind;
-    c.estimator.smoother.robust_loss = RobustLoss::kHuber;
+    c.estimator.Section<BatchSmootherOptions>().robust_loss =
+        RobustLoss::kHuber;
     for (const ConfigKey& k : TunableKeys(c)) {
       const Tunable& t = *k.tunable;
       EXPECT_TRUE(std::isfinite(t.lo) && std::isfinite(t.hi)) << k.key;

@@ -2,7 +2,7 @@
 // and a global NLopt algorithm, through the same parameter space, log
 // mapping and evaluation log as a tuning study.
 
-#include "tuning/search.h"
+#include "avoidlab/tuning/search.h"
 
 #include <gtest/gtest.h>
 

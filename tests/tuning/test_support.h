@@ -11,8 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "tuning/parameter_space.h"
-#include "tuning/search.h"
+#include "avoidlab/tuning/parameter_space.h"
+#include "avoidlab/tuning/search.h"
 
 namespace avoidlab::testing {
 

@@ -1,10 +1,10 @@
-#include "tuning/tuning_plan.h"
+#include "avoidlab/tuning/tuning_plan.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 
 namespace avoidlab {
 namespace {

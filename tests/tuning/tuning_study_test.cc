@@ -2,13 +2,13 @@
 // and resumed, and on 1 or 2 threads, it writes the same journal and the
 // same tuned.toml as an uninterrupted run.
 
-#include "tuning/tuning_study.h"
+#include "avoidlab/tuning/tuning_study.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "config/config_io.h"
+#include "avoidlab/config/config_io.h"
 #include "tests/tuning/test_support.h"
 
 namespace avoidlab {

@@ -1,0 +1,23 @@
+// inverse_depth_ekf: the EKF on (theta, phi, 1/r) (relative_ekf.h).
+
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/relative_ekf.h"
+
+namespace avoidlab::builtin {
+
+EstimatorRegistration InverseDepthEkfRegistration() {
+  return {
+      .name = "inverse_depth_ekf",
+      .description =
+          "EKF on (theta, phi, rho = 1/r) relative to the UAV: modified "
+          "spherical / inverse-depth coordinates, eq 19 prior and Q mapped; "
+          "propagator rk4 | cvode | discrete",
+      .uses_eq30_q = true,
+      .make = [](const EstimatorBeliefs& shared,
+                 const EstimatorSections&) -> std::unique_ptr<Estimator> {
+        return std::make_unique<InverseDepthEkf>(shared);
+      },
+  };
+}
+
+}  // namespace avoidlab::builtin
