@@ -1,14 +1,25 @@
-add_executable(avoidlab main.cc shared_flags.cc flag_parsing.cc commands.cc
-                        report.cc tune_command.cc compare_command.cc
-                        plot_scripts.cc output_flags.cc
-                        replay_command.cc)
-target_include_directories(avoidlab PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(avoidlab PRIVATE
-                           AVOIDLAB_VERSION="${PROJECT_VERSION}"
-                           AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(avoidlab PRIVATE avoidlab::comparison avoidlab::tuning avoidlab::study CLI11::CLI11 fmt::fmt
-                                       avoidlab_warnings)
+# The command line as a library (avoidlab::cli, RunCommandLine in
+# command_line.h) and the `avoidlab` program, its built-in-estimators main.
+add_library(avoidlab_cli command_line.cc shared_flags.cc flag_parsing.cc
+                         commands.cc report.cc tune_command.cc
+                         compare_command.cc plot_scripts.cc data_files.cc
+                         output_flags.cc replay_command.cc)
+add_library(avoidlab::cli ALIAS avoidlab_cli)
+target_link_libraries(avoidlab_cli
+  PUBLIC avoidlab::comparison avoidlab::tuning avoidlab::study
+  PRIVATE CLI11::CLI11 fmt::fmt avoidlab_warnings)
 if(TARGET avoidlab_cluster)
-  target_link_libraries(avoidlab PRIVATE avoidlab::cluster)
-  target_compile_definitions(avoidlab PRIVATE AVOIDLAB_WITH_MPI)
+  target_link_libraries(avoidlab_cli PUBLIC avoidlab::cluster)
+  target_compile_definitions(avoidlab_cli PRIVATE AVOIDLAB_WITH_MPI)
+endif()
+
+add_executable(avoidlab main.cc)
+target_link_libraries(avoidlab PRIVATE avoidlab::cli avoidlab_warnings)
+# Installed, the program finds its plot scripts in ../share/avoidlab; the
+# build tree (build/<preset>/apps/avoidlab) gets the same layout through a
+# link to experiments/plots.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/avoidlab)
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/avoidlab/plots)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/experiments/plots
+       ${PROJECT_BINARY_DIR}/share/avoidlab/plots SYMBOLIC)
 endif()

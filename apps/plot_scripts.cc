@@ -6,17 +6,22 @@
 #include <filesystem>
 #include <iostream>
 
+#include "avoidlab/apps/data_files.h"
+
 namespace avoidlab {
 
 void RunPlotScript(const std::string& script,
                    const std::vector<std::string>& arguments) {
-  const std::filesystem::path path =
-      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "plots" /
-      script;
-  if (!std::filesystem::exists(path)) {
-    std::cerr << "  plots: " << path.string() << " not found, skipped\n";
+  std::string searched;
+  const std::optional<std::filesystem::path> found =
+      FindPlotScript(script, &searched);
+  if (!found) {
+    std::cerr << "  plots: " << script << " not found (looked in " << searched
+              << "; set AVOIDLAB_DATA_DIR to the folder holding plots/), "
+                 "skipped\n";
     return;
   }
+  const std::filesystem::path& path = *found;
   // Single-quoted for the shell; a quote inside is closed, escaped, reopened.
   auto quote = [](const std::string& s) {
     std::string q(1, '\'');

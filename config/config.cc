@@ -48,6 +48,8 @@ int Config::CameraPeriodSteps() const {
 }
 
 Status Config::Validate() const {
+  // The estimator names first: an unregistered one lists the registered.
+  if (Status s = estimator.Validate(); !s.ok()) return s;
   Config copy = *this;
   if (Status s = CheckFieldRanges(
           "", [&copy](FieldVisitor& v) { copy.DescribeFields(v); });

@@ -162,7 +162,7 @@ std::unique_ptr<Estimator> MakeEstimator(std::string_view name,
                                          const EstimatorOptions& options) {
   const EstimatorRegistration* e = FindEstimator(name);
   if (!e) return nullptr;
-  return e->make(options, options.sections);
+  return e->make(options, options.sections.Only(e->sections));
 }
 
 }  // namespace avoidlab

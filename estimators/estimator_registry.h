@@ -48,8 +48,9 @@ struct EstimatorRegistration {
   // Reads Q of eq 30 (estimator.q_range, q_azimuth, q_elevation): those
   // tunables apply when a track runs it.
   bool uses_eq30_q = false;
-  // A new estimator for one track, from the shared beliefs and the config's
-  // sections (own.Get<MyOptions>()).
+  // A new estimator for one track, from the shared beliefs and the
+  // config's values of its own sections (own.Get<MyOptions>(); only the
+  // declared ones).
   EstimatorFactory make = {};
   // Its memory per track; empty: a fixed few hundred bytes.
   std::function<TrackMemory(const EstimatorSections& own)> memory = {};

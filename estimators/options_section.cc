@@ -13,6 +13,7 @@ EstimatorSections& EstimatorSections::operator=(
     const EstimatorSections& other) {
   if (this == &other) return *this;
   values_.clear();
+  closed_ = other.closed_;
   values_.reserve(other.values_.size());
   for (const auto& v : other.values_) values_.push_back(v->Clone());
   return *this;
@@ -23,10 +24,37 @@ const OptionsSectionValue& EstimatorSections::Find(
   for (const auto& v : values_) {
     if (v->Type() == type) return *v;
   }
+  if (closed_) {
+    throw std::logic_error(std::string("an estimator read an options section "
+                                       "its registration does not declare "
+                                       "(type ") +
+                           type.name() + ")");
+  }
   if (const OptionsSectionValue* d = RegisteredSectionDefaults(type)) return *d;
   throw std::logic_error(std::string("no registered estimator declares an "
                                      "options section of type ") +
                          type.name());
+}
+
+EstimatorSections EstimatorSections::Only(
+    const std::vector<OptionsSection>& declared) const {
+  EstimatorSections only;
+  only.closed_ = true;
+  for (const OptionsSection& section : declared) {
+    bool found = false;
+    for (const auto& v : values_) {
+      if (v->Type() == section.defaults->Type()) {
+        only.values_.push_back(v->Clone());
+        found = true;
+      }
+    }
+    if (!found) {
+      const OptionsSectionValue* d =
+          RegisteredSectionDefaults(section.defaults->Type());
+      only.values_.push_back((d ? *d : *section.defaults).Clone());
+    }
+  }
+  return only;
 }
 
 OptionsSectionValue& EstimatorSections::Materialize(
@@ -34,6 +62,7 @@ OptionsSectionValue& EstimatorSections::Materialize(
   for (const auto& v : values_) {
     if (v->Type() == type) return *v;
   }
+  if (closed_) Find(type);  // throws
   values_.push_back(Find(type).Clone());
   return *values_.back();
 }

@@ -87,9 +87,13 @@ class EstimatorSections {
     return Cast<Options>(Materialize(typeid(Options)));
   }
 
-  // The value of section `name` of `type`, created from its default when
+  // The value of the section of `type`, created from its default when
   // missing (the config readers and writers visit it through this).
   OptionsSectionValue& Materialize(const std::type_info& type);
+
+  // Only the sections `declared` (what a factory is given): Get of any
+  // other struct throws std::logic_error naming it.
+  EstimatorSections Only(const std::vector<OptionsSection>& declared) const;
 
  private:
   const OptionsSectionValue& Find(const std::type_info& type) const;
@@ -101,6 +105,7 @@ class EstimatorSections {
   }
 
   std::vector<std::unique_ptr<OptionsSectionValue>> values_;
+  bool closed_ = false;  // Only: no registered defaults beyond values_
 };
 
 }  // namespace avoidlab

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "avoidlab/config/config_io.h"
+#include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/study/monte_carlo.h"
 
 #ifndef AVOIDLAB_GIT_HASH
@@ -69,6 +70,9 @@ nlohmann::json BuildAndHostInfo() {
   return {{"version", AVOIDLAB_VERSION},
           {"git", AVOIDLAB_GIT_HASH},
           {"build_type", AVOIDLAB_BUILD_TYPE},
+          {"estimators",
+           std::vector<std::string>(RegisteredEstimatorNames().begin(),
+                                    RegisteredEstimatorNames().end())},
           {"compiler", __VERSION__},
           {"host", host},
           {"hardware_threads", std::thread::hardware_concurrency()}};

@@ -2,9 +2,9 @@
 
 // manifest.json, the first and last file of every command's output: the
 // full resolved config (as JSON and as TOML that reads back to it), seed,
-// runs, threads (and MPI ranks), the version, git hash, build type,
-// compiler and host, start and end time, the command line, the status, and
-// what the command adds of its own.
+// runs, threads (and MPI ranks), the version, git hash, build type, the
+// registered estimators, compiler and host, start and end time, the command
+// line, the status, and what the command adds of its own.
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -42,7 +42,8 @@ class Manifest {
 
 std::string UtcTimestamp(std::chrono::system_clock::time_point t);
 
-// version, git hash, build type, compiler, host name, hardware threads.
+// version, git hash, build type, the registered estimators, compiler, host
+// name, hardware threads.
 nlohmann::json BuildAndHostInfo();
 
 }  // namespace avoidlab

@@ -47,7 +47,8 @@ MemoryEstimate EstimateMemory(const Config& config, const StudyShape& shape) {
                                              : config.estimator.obstacles;
     const EstimatorRegistration* e = FindEstimator(name);
     if (!e || !e->memory) continue;
-    const TrackMemory t = e->memory(config.estimator.sections);
+    const TrackMemory t =
+        e->memory(config.estimator.sections.Only(e->sections));
     // A bounded buffer is allocated in full when the track starts.
     const double held = t.bearings_held > 0.0 ? t.bearings_held : bearings;
     const double bytes = 2.0 * held * t.bytes_per_bearing;

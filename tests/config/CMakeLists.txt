@@ -5,3 +5,8 @@ avoidlab_test(test_config
   LIBS avoidlab::config)
 target_compile_definitions(test_config PRIVATE
                            AVOIDLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The estimator registry as a plug-in sees it (own binary: its
+# registrations stay out of the other suites).
+avoidlab_test(test_estimator_registry
+  SOURCES estimator_registry_test.cc
+  LIBS avoidlab::tuning)

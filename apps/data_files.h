@@ -1,0 +1,22 @@
+#pragma once
+
+// The files the command line uses at run time besides its config: the plot
+// scripts of experiments/plots. They are found, first match wins, in
+//   $AVOIDLAB_DATA_DIR/plots,
+//   <the program's directory>/../share/avoidlab/plots (an installed prefix,
+//   moved or not; the build tree has the same layout),
+//   the fallback a program gave RunCommandLine (CommandLineOptions).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace avoidlab {
+
+void SetDataDirectoryFallback(std::string directory);
+
+// The plot script `name`, or nullopt with the places looked in.
+std::optional<std::filesystem::path> FindPlotScript(const std::string& name,
+                                                    std::string* searched);
+
+}  // namespace avoidlab
