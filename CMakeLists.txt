@@ -144,3 +144,9 @@ if(AVOIDLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The installed package (the sanitizer presets build no program and
+# install nothing).
+if(AVOIDLAB_BUILD_APPS)
+  include(cmake/install.cmake)
+endif()

@@ -7,14 +7,14 @@ add_library(avoidlab_cli command_line.cc shared_flags.cc flag_parsing.cc
 add_library(avoidlab::cli ALIAS avoidlab_cli)
 target_link_libraries(avoidlab_cli
   PUBLIC avoidlab::comparison avoidlab::tuning avoidlab::study
-  PRIVATE CLI11::CLI11 fmt::fmt avoidlab_warnings)
+  PRIVATE CLI11::CLI11 fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)
 if(TARGET avoidlab_cluster)
   target_link_libraries(avoidlab_cli PUBLIC avoidlab::cluster)
   target_compile_definitions(avoidlab_cli PRIVATE AVOIDLAB_WITH_MPI)
 endif()
 
 add_executable(avoidlab main.cc)
-target_link_libraries(avoidlab PRIVATE avoidlab::cli avoidlab_warnings)
+target_link_libraries(avoidlab PRIVATE avoidlab::cli $<BUILD_INTERFACE:avoidlab_warnings>)
 # Installed, the program finds its plot scripts in ../share/avoidlab; the
 # build tree (build/<preset>/apps/avoidlab) gets the same layout through a
 # link to experiments/plots.

@@ -6,4 +6,4 @@ add_library(avoidlab::common ALIAS avoidlab_common)
 target_include_directories(
   avoidlab_common PUBLIC $<BUILD_INTERFACE:${AVOIDLAB_INCLUDE_ROOT}>
                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(avoidlab_common PUBLIC fmt::fmt PRIVATE avoidlab_warnings)
+target_link_libraries(avoidlab_common PUBLIC fmt::fmt PRIVATE $<BUILD_INTERFACE:avoidlab_warnings>)

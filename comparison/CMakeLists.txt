@@ -5,4 +5,4 @@ add_library(avoidlab_comparison compare_plan.cc
 add_library(avoidlab::comparison ALIAS avoidlab_comparison)
 target_link_libraries(avoidlab_comparison
   PUBLIC avoidlab::study avoidlab::stats nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus Boost::headers fmt::fmt avoidlab_warnings)
+  PRIVATE tomlplusplus::tomlplusplus Boost::headers fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -7,4 +7,4 @@ add_library(avoidlab::config ALIAS avoidlab_config)
 target_link_libraries(avoidlab_config
   PUBLIC avoidlab::estimators avoidlab::guidance avoidlab::plant
          nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt avoidlab_warnings)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

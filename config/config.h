@@ -9,7 +9,7 @@
 #include "avoidlab/config/metrics_options.h"
 #include "avoidlab/config/sim_options.h"
 #include "avoidlab/config/tuning_options.h"
-#include "avoidlab/estimators/relative_ekf.h"
+#include "avoidlab/estimators/estimator_options.h"
 #include "avoidlab/estimators/track.h"
 #include "avoidlab/guidance/guidance.h"
 #include "avoidlab/plant/camera.h"

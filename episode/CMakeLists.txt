@@ -10,4 +10,4 @@ add_library(avoidlab::episode ALIAS avoidlab_episode)
 target_link_libraries(avoidlab_episode
   PUBLIC avoidlab::config avoidlab::record avoidlab::estimators
          avoidlab::guidance avoidlab::plant
-  PRIVATE fmt::fmt avoidlab_warnings)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -9,7 +9,7 @@ add_library(avoidlab_estimators
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators
   PUBLIC avoidlab::plant
-  PRIVATE SUNDIALS::cvode Ceres::ceres fmt::fmt avoidlab_warnings)
+  PRIVATE SUNDIALS::cvode Ceres::ceres fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)
 # Their pimpl structs hold types of the file's anonymous namespace, which a
 # unity batch would see as declared in a header (-Wsubobject-linkage); they
 # are the two heaviest files anyway, compiled on their own.

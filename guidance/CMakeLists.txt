@@ -1,4 +1,4 @@
 add_library(avoidlab_guidance collision_cone.cc guidance_law.cc guidance.cc)
 add_library(avoidlab::guidance ALIAS avoidlab_guidance)
 target_link_libraries(avoidlab_guidance PUBLIC avoidlab::plant
-                      PRIVATE avoidlab_warnings)
+                      PRIVATE $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -7,4 +7,4 @@ add_library(avoidlab::metrics ALIAS avoidlab_metrics)
 target_link_libraries(avoidlab_metrics
   PUBLIC avoidlab::episode avoidlab::record avoidlab::config
          nlohmann_json::nlohmann_json
-  PRIVATE avoidlab::stats fmt::fmt avoidlab_warnings)
+  PRIVATE avoidlab::stats fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -2,4 +2,4 @@ add_library(avoidlab_plant uav.cc camera.cc random_streams.cc process_noise.cc
                            scenario.cc)
 add_library(avoidlab::plant ALIAS avoidlab_plant)
 target_link_libraries(avoidlab_plant PUBLIC avoidlab::common Eigen3::Eigen
-                      PRIVATE avoidlab_warnings)
+                      PRIVATE $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -5,4 +5,4 @@ add_library(avoidlab_record record_visitor.cc run_record.cc runs_csv.cc
                             record_codec.cc column_table.cc column_values.cc)
 add_library(avoidlab::record ALIAS avoidlab_record)
 target_link_libraries(avoidlab_record PUBLIC avoidlab::common
-                      PRIVATE fmt::fmt avoidlab_warnings)
+                      PRIVATE fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -5,4 +5,4 @@ add_library(avoidlab_stats wilson.cc distribution.cc mcnemar.cc
                            paired_statistics.cc chi_square_band.cc)
 add_library(avoidlab::stats ALIAS avoidlab_stats)
 target_link_libraries(avoidlab_stats PUBLIC avoidlab::common
-                      PRIVATE Boost::headers avoidlab_warnings)
+                      PRIVATE Boost::headers $<BUILD_INTERFACE:avoidlab_warnings>)

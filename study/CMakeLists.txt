@@ -8,7 +8,7 @@ add_library(avoidlab::study ALIAS avoidlab_study)
 target_link_libraries(avoidlab_study
   PUBLIC avoidlab::episode avoidlab::metrics avoidlab::record avoidlab::stats
          avoidlab::config nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE fmt::fmt avoidlab_warnings)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)
 # Build and version information for manifest.json.
 set_source_files_properties(manifest.cc PROPERTIES COMPILE_DEFINITIONS
   "AVOIDLAB_GIT_HASH=\"${AVOIDLAB_GIT_HASH}\";AVOIDLAB_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";AVOIDLAB_VERSION=\"${PROJECT_VERSION}\"")

@@ -4,4 +4,4 @@
 add_library(avoidlab_testing conformance_flight.cc)
 add_library(avoidlab::testing ALIAS avoidlab_testing)
 target_link_libraries(avoidlab_testing PUBLIC avoidlab::estimators GTest::gtest
-                      PRIVATE avoidlab_warnings)
+                      PRIVATE $<BUILD_INTERFACE:avoidlab_warnings>)

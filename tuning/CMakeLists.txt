@@ -4,4 +4,4 @@ add_library(avoidlab_tuning
 add_library(avoidlab::tuning ALIAS avoidlab_tuning)
 target_link_libraries(avoidlab_tuning
   PUBLIC avoidlab::study avoidlab::stats nlohmann_json::nlohmann_json
-  PRIVATE NLopt::nlopt Boost::headers fmt::fmt avoidlab_warnings)
+  PRIVATE NLopt::nlopt Boost::headers fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -1,0 +1,47 @@
+# The installed headers: scripts/public_headers.py's entry points and every
+# header they include. The test install.public_headers keeps this list equal
+# to the script's output (scripts/public_headers.py > to regenerate it).
+set(AVOIDLAB_PUBLIC_HEADERS
+  apps/command_line.h
+  common/fields.h
+  common/not_a_number.h
+  common/status.h
+  config/compare_options.h
+  config/config.h
+  config/config_io.h
+  config/metrics_options.h
+  config/sim_options.h
+  config/tuning_options.h
+  estimators/batch_smoother_options.h
+  estimators/bearing_jacobian.h
+  estimators/cartesian_ekf_options.h
+  estimators/cvode_options.h
+  estimators/estimator.h
+  estimators/estimator_options.h
+  estimators/estimator_registry.h
+  estimators/options_section.h
+  estimators/track.h
+  estimators/ukf_options.h
+  guidance/guidance.h
+  guidance/guidance_law.h
+  metrics/series_aggregate.h
+  plant/bearing.h
+  plant/camera.h
+  plant/process_noise.h
+  plant/random_streams.h
+  plant/scenario.h
+  plant/spherical.h
+  plant/uav.h
+  record/record_visitor.h
+  record/run_record.h
+  record/success_bands.h
+  record/track_sample.h
+  stats/distribution.h
+  stats/wilson.h
+  study/monte_carlo.h
+  study/study.h
+  study/summary.h
+  testing/central_differences.h
+  testing/conformance_flight.h
+  testing/estimator_conformance.h
+)
