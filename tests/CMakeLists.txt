@@ -126,3 +126,15 @@ add_test(NAME docs.references
                  ${CMAKE_CURRENT_SOURCE_DIR}/references/check_references.py
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.references PROPERTIES LABELS cli TIMEOUT 60)
+
+# The installed package from outside (tests/install/install_test.sh):
+# install, move the prefix, build examples/custom_estimator against it, run
+# its conformance suite and fly its plug-in through the commands.
+if(TARGET avoidlab)
+  add_test(NAME install.custom_estimator
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                   "${_avoidlab_mpiexec}")
+  set_tests_properties(install.custom_estimator PROPERTIES
+                       LABELS "cli;install" TIMEOUT 900)
+endif()
