@@ -22,6 +22,13 @@ void RunPlotScript(const std::string& script,
     return;
   }
   const std::filesystem::path& path = *found;
+  // The scripts start with #!/usr/bin/python3 (Debian's, with matplotlib).
+  if (!std::filesystem::exists("/usr/bin/python3")) {
+    std::cerr << "  plots: " << script
+              << " needs /usr/bin/python3 and python3-matplotlib (apt-get "
+                 "install python3-matplotlib), skipped\n";
+    return;
+  }
   // Single-quoted for the shell; a quote inside is closed, escaped, reopened.
   auto quote = [](const std::string& s) {
     std::string q(1, '\'');

@@ -147,4 +147,19 @@ expect_bad "a second cartesian_ekf" "cartesian_ekf is registered twice" \
 expect_bad "a section named q_range" "estimator.q_range" \
   env AVOIDLAB_COLLISION=section "$tmp/collision/collision" estimators
 
+# The Debian packages of the same install.
+cpack -G DEB -B "$tmp/deb" --config "$build/CPackConfig.cmake" >"$tmp/cpack.log" 2>&1
+check "cpack -G DEB makes avoidlab and avoidlab-dev" \
+  bash -c "ls '$tmp'/deb/avoidlab_*_amd64.deb '$tmp'/deb/avoidlab-dev_*_amd64.deb >/dev/null"
+runtime_deb="$(ls "$tmp"/deb/avoidlab_*_amd64.deb | head -1)"
+dev_deb="$(ls "$tmp"/deb/avoidlab-dev_*_amd64.deb | head -1)"
+dpkg-deb -c "$runtime_deb" >"$tmp/runtime.list"; dpkg-deb -f "$runtime_deb" Depends >"$tmp/runtime.depends"
+dpkg-deb -c "$dev_deb" >"$tmp/dev.list"; dpkg-deb -f "$dev_deb" Depends >"$tmp/dev.depends"
+check "avoidlab.deb holds /usr/bin/avoidlab and the plot scripts" \
+  bash -c "grep -q ' ./usr/bin/avoidlab\$' '$tmp/runtime.list' && grep -q ' ./usr/share/avoidlab/plots/make_all.py\$' '$tmp/runtime.list'"
+check "avoidlab.deb depends on the run-time libraries" \
+  bash -c "grep -q libgoogle-glog '$tmp/runtime.depends' && grep -q libnlopt0 '$tmp/runtime.depends'"
+check "avoidlab-dev.deb holds the CMake package and depends on the -dev packages" \
+  bash -c "grep -q 'cmake/avoidlab/avoidlabConfig.cmake\$' '$tmp/dev.list' && grep -q libceres-dev '$tmp/dev.depends'"
+
 checks_done
