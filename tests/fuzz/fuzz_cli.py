@@ -42,8 +42,6 @@ CONFIG_COMMANDS = SIM_COMMANDS + ["config"]
 FLAGS = ["--config", "--overlay", "--set", "--estimator", "--runs", "--seed",
          "--threads", "--out", "--quiet", "--run-index", "--plots", "--tables",
          "--list", "--resume", "--dump", "--keys", "--help", "--version"]
-ESTIMATORS = ["spherical_ekf", "cartesian_ekf", "batch_smoother", "inverse_depth_ekf",
-              "iterated_ekf", "ukf_spherical", "ukf_inverse_depth", "ukf_cartesian"]
 MAX_CONFIG_BYTES = 4 << 20          # kMaxConfigFileBytes
 MAX_KEY_PARTS = 32                  # kMaxTomlKeyParts
 MAX_NESTING = 32                    # kMaxTomlNesting
@@ -820,8 +818,8 @@ class Builder:
         """A valid combination of estimators, propagator, belief, failure policy."""
         r = self.rng
         choice = {
-            "estimator.obstacles": r.choice(ESTIMATORS),
-            "estimator.destination": r.choice(ESTIMATORS),
+            "estimator.obstacles": r.choice(self.ctx.keys["estimator.obstacles"].choices),
+            "estimator.destination": r.choice(self.ctx.keys["estimator.obstacles"].choices),
             "estimator.propagator": r.choice(self.ctx.keys["estimator.propagator"].choices),
             "sim.belief": r.choice(self.ctx.keys["sim.belief"].choices),
             "sim.on_track_failure": r.choice(self.ctx.keys["sim.on_track_failure"].choices),
@@ -943,7 +941,7 @@ class Builder:
             elif f == "--quiet":
                 self.flags += ["--quiet"]
             elif f == "--estimator":
-                self.flags += ["--estimator", r.choice(ESTIMATORS)]
+                self.flags += ["--estimator", r.choice(self.ctx.keys["estimator.obstacles"].choices)]
                 self.touched |= {"estimator.obstacles", "estimator.destination"}
             elif f == "--out":
                 self.flags += ["--out", "{CASE}/out2"]
@@ -981,7 +979,8 @@ class Builder:
             self.layers_src.append(("set", t))
             self.labels.append(f"--set {short(t, 30)}")
         elif kind == "estimator":
-            v = r.choice(ESTIMATORS + ["", "Spherical_EKF", "spherical", "spherical_ekf ",
+            registered = list(self.ctx.keys["estimator.obstacles"].choices)
+            v = r.choice(registered + ["", "Spherical_EKF", "spherical", "spherical_ekf ",
                                        "cartesian_ekf,batch_smoother", "ekf", "\u00e9"])
             self.estimator_flag = v
             self.labels.append(f"--estimator {v!r}")
@@ -1188,7 +1187,7 @@ class Builder:
         for nm in names:
             sets = {}
             if r.random() < 0.7:
-                e = r.choice(ESTIMATORS)
+                e = r.choice(self.ctx.keys["estimator.obstacles"].choices)
                 sets["estimator.obstacles"] = e
                 sets["estimator.destination"] = r.choice([e, "spherical_ekf"])
             if r.random() < 0.4:
@@ -1392,7 +1391,7 @@ class Builder:
             lay.add_set(t)
         if self.estimator_flag is not None:
             est = self.estimator_flag
-            if est not in ESTIMATORS:
+            if est not in self.ctx.keys["estimator.obstacles"].choices:
                 lay.invalid.append(f"--estimator {est!r}")
             else:
                 if {"estimator.obstacles", "estimator.destination"} & set(lay.history):
