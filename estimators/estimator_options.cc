@@ -35,12 +35,17 @@ std::string NameList(const std::vector<std::string>& names) {
 }
 
 // The choice of estimator.obstacles / destination: a registered name, kept
-// as text (an unregistered one is reported by Validate).
+// as text. An unregistered one (set by a program) is offered as one more
+// choice, so every visitor sees a valid index; Validate reports it.
 void EstimatorName(FieldVisitor& v, std::string_view key, std::string_view doc,
                    std::string& name) {
-  const std::span<const std::string_view> names = RegisteredEstimatorNames();
-  const auto it = std::find(names.begin(), names.end(), name);
-  int index = it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  const std::span<const std::string_view> registered =
+      RegisteredEstimatorNames();
+  std::vector<std::string_view> names(registered.begin(), registered.end());
+  const std::string current = name;
+  auto it = std::find(names.begin(), names.end(), current);
+  if (it == names.end()) it = names.insert(names.end(), current);
+  int index = static_cast<int>(it - names.begin());
   v.Choice(ChoiceField{key, names, doc}, index);
   if (index >= 0 && index < static_cast<int>(names.size())) {
     name = std::string(names[static_cast<std::size_t>(index)]);

@@ -169,6 +169,8 @@ TEST_F(Registry, UnknownNamesListTheRegisteredOnes) {
   EXPECT_TRUE(Contains(valid.reason(), "estimator.obstacles: 'nope'"))
       << valid.reason();
   EXPECT_TRUE(Contains(valid.reason(), "spherical_ekf")) << valid.reason();
+  // Still described (dumped, listed) as it is, for the message's sake.
+  EXPECT_TRUE(Contains(DumpConfigToml(config), "obstacles = \"nope\""));
 }
 
 TEST_F(Registry, AFactoryIsGivenOnlyItsOwnSections) {
