@@ -67,6 +67,36 @@ else()
                  "found)")
 endif()
 
+# The Python package (python/, docs/python.md): built when pybind11 is found,
+# against Debian's /usr/bin/python3 (where python3-numpy and the rest live;
+# another python3 may come first on PATH). Its module links the static
+# libraries, which are then compiled position-independent.
+option(AVOIDLAB_PYTHON "Build the Python package when pybind11 is found" ON)
+set(_avoidlab_python OFF)
+if(AVOIDLAB_PYTHON AND AVOIDLAB_BUILD_APPS)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 2.10 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(_avoidlab_python ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "Python package: built (pybind11 ${pybind11_VERSION}, "
+                   "${Python_EXECUTABLE} ${Python_VERSION})")
+  else()
+    message(STATUS "Python package: not built (pybind11 or the Python "
+                   "headers not found: scripts/install-deps.sh installs "
+                   "pybind11-dev)")
+  endif()
+else()
+  message(STATUS "Python package: not built (AVOIDLAB_PYTHON=OFF or no "
+                 "command line in this preset)")
+endif()
+
 # Unity builds: each target's sources compiled in batches of 8, so the
 # heavy headers (Eigen, gtest, nlohmann::json, toml++, CLI11) are parsed and
 # their templates instantiated once per batch instead of once per file; the
@@ -124,6 +154,9 @@ if(AVOIDLAB_MPI AND AVOIDLAB_BUILD_APPS)
 endif()
 if(AVOIDLAB_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(_avoidlab_python)
+  add_subdirectory(python)
 endif()
 if(AVOIDLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

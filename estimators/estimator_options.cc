@@ -155,7 +155,7 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
   // Every registered estimator's own sections, in registration order.
   for (const RegisteredSection& r : RegisteredSections()) {
     OptionsSectionValue& value =
-        sections.Materialize(r.section.defaults->Type());
+        sections.Materialize(r.section.defaults->Identity());
     std::vector<std::string> users = r.users;
     const std::string when = "a track uses " + NameList(users);
     v.Section(r.section.name, r.section.doc,

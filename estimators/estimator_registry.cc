@@ -61,14 +61,14 @@ Status CheckSection(const Registry& r, const EstimatorRegistration& e,
   }
   for (const RegisteredSection& s : r.sections) {
     if (s.section.name == section.name &&
-        s.section.defaults->Type() != section.defaults->Type()) {
+        !(s.section.defaults->Identity() == section.defaults->Identity())) {
       return Status::Error(fmt::format(
           "estimator {}: section {} collides with the section {} of "
           "estimator {} (a different options struct)",
           e.name, key, key, s.users.front()));
     }
     if (s.section.name != section.name &&
-        s.section.defaults->Type() == section.defaults->Type()) {
+        s.section.defaults->Identity() == section.defaults->Identity()) {
       return Status::Error(fmt::format(
           "estimator {}: section {} has the options struct of section "
           "estimator.{} (estimator {}); one struct, one section",
@@ -151,9 +151,11 @@ std::span<const RegisteredSection> RegisteredSections() {
 }
 
 const OptionsSectionValue* RegisteredSectionDefaults(
-    const std::type_info& type) {
+    SectionIdentity identity) {
   for (const RegisteredSection& s : RegisteredSections()) {
-    if (s.section.defaults->Type() == type) return s.section.defaults.get();
+    if (s.section.defaults->Identity() == identity) {
+      return s.section.defaults.get();
+    }
   }
   return nullptr;
 }

@@ -20,20 +20,22 @@ EstimatorSections& EstimatorSections::operator=(
 }
 
 const OptionsSectionValue& EstimatorSections::Find(
-    const std::type_info& type) const {
+    SectionIdentity identity) const {
   for (const auto& v : values_) {
-    if (v->Type() == type) return *v;
+    if (v->Identity() == identity) return *v;
   }
   if (closed_) {
     throw std::logic_error(std::string("an estimator read an options section "
                                        "its registration does not declare "
                                        "(type ") +
-                           type.name() + ")");
+                           identity.type->name() + ")");
   }
-  if (const OptionsSectionValue* d = RegisteredSectionDefaults(type)) return *d;
+  if (const OptionsSectionValue* d = RegisteredSectionDefaults(identity)) {
+    return *d;
+  }
   throw std::logic_error(std::string("no registered estimator declares an "
                                      "options section of type ") +
-                         type.name());
+                         identity.type->name());
 }
 
 EstimatorSections EstimatorSections::Only(
@@ -43,14 +45,14 @@ EstimatorSections EstimatorSections::Only(
   for (const OptionsSection& section : declared) {
     bool found = false;
     for (const auto& v : values_) {
-      if (v->Type() == section.defaults->Type()) {
+      if (v->Identity() == section.defaults->Identity()) {
         only.values_.push_back(v->Clone());
         found = true;
       }
     }
     if (!found) {
       const OptionsSectionValue* d =
-          RegisteredSectionDefaults(section.defaults->Type());
+          RegisteredSectionDefaults(section.defaults->Identity());
       only.values_.push_back((d ? *d : *section.defaults).Clone());
     }
   }
@@ -58,12 +60,12 @@ EstimatorSections EstimatorSections::Only(
 }
 
 OptionsSectionValue& EstimatorSections::Materialize(
-    const std::type_info& type) {
+    SectionIdentity identity) {
   for (const auto& v : values_) {
-    if (v->Type() == type) return *v;
+    if (v->Identity() == identity) return *v;
   }
-  if (closed_) Find(type);  // throws
-  values_.push_back(Find(type).Clone());
+  if (closed_) Find(identity);  // throws
+  values_.push_back(Find(identity).Clone());
   return *values_.back();
 }
 

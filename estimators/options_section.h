@@ -16,13 +16,24 @@
 
 namespace avoidlab {
 
+// What identifies a section's value: its struct type, and for structs
+// whose fields are declared at run time (a Python estimator's options) the
+// declaration it was made from.
+struct SectionIdentity {
+  const std::type_info* type = nullptr;
+  const void* declaration = nullptr;
+  bool operator==(const SectionIdentity& o) const {
+    return *type == *o.type && declaration == o.declaration;
+  }
+};
+
 // One section's value behind a type-erased interface.
 class OptionsSectionValue {
  public:
   virtual ~OptionsSectionValue() = default;
   virtual std::unique_ptr<OptionsSectionValue> Clone() const = 0;
   virtual void DescribeFields(FieldVisitor& v) = 0;
-  virtual const std::type_info& Type() const = 0;
+  virtual SectionIdentity Identity() const = 0;
 };
 
 template <class Options>
@@ -33,7 +44,7 @@ class OptionsSectionOf final : public OptionsSectionValue {
     return std::make_unique<OptionsSectionOf>(value);
   }
   void DescribeFields(FieldVisitor& v) override { value.DescribeFields(v); }
-  const std::type_info& Type() const override { return typeid(Options); }
+  SectionIdentity Identity() const override { return {&typeid(Options)}; }
   Options value;
 };
 
@@ -60,10 +71,9 @@ OptionsSection MakeOptionsSection(Options defaults = {}) {
                                      std::move(defaults));
 }
 
-// The registered default of the section of type `type` (null when no
+// The registered default of the section `identity` (null when no
 // registered estimator declares one); estimator_registry.cc.
-const OptionsSectionValue* RegisteredSectionDefaults(
-    const std::type_info& type);
+const OptionsSectionValue* RegisteredSectionDefaults(SectionIdentity identity);
 
 // The values of the sections of one config, by struct type. A section that
 // was never set reads as its registered default, so a config made before a
@@ -80,23 +90,24 @@ class EstimatorSections {
   // registered estimator declares one (a registration that forgot it).
   template <class Options>
   const Options& Get() const {
-    return Cast<Options>(Find(typeid(Options)));
+    return Cast<Options>(Find({&typeid(Options)}));
   }
   template <class Options>
   Options& Get() {
-    return Cast<Options>(Materialize(typeid(Options)));
+    return Cast<Options>(Materialize({&typeid(Options)}));
   }
 
-  // The value of the section of `type`, created from its default when
+  // The value of the section `identity`, created from its default when
   // missing (the config readers and writers visit it through this).
-  OptionsSectionValue& Materialize(const std::type_info& type);
+  OptionsSectionValue& Materialize(SectionIdentity identity);
+  // The value of the section `identity` (its default when never set).
+  const OptionsSectionValue& Find(SectionIdentity identity) const;
 
   // Only the sections `declared` (what a factory is given): Get of any
   // other struct throws std::logic_error naming it.
   EstimatorSections Only(const std::vector<OptionsSection>& declared) const;
 
  private:
-  const OptionsSectionValue& Find(const std::type_info& type) const;
   template <class Options>
   static Options& Cast(const OptionsSectionValue& value) {
     return const_cast<OptionsSectionOf<Options>&>(

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages avoidlab needs (docs/NOTES.md §7), then
 # builds the optimised SUNDIALS (scripts/build-sundials.sh). Idempotent: it
 # asks apt only for what is missing, and does nothing when all is present.
-#   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh            build + test dependencies (the
+#                                      Python package's included)
 #   scripts/install-deps.sh --plots    also python3-matplotlib, python3-numpy
 set -euo pipefail
 
@@ -12,6 +13,8 @@ packages=(
   libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libboost-dev
   libopenmpi-dev openmpi-bin
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-tqdm
+  python3-optuna
 )
 if [[ "${1:-}" == "--plots" ]]; then
   packages+=(python3-matplotlib python3-numpy)

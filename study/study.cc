@@ -113,6 +113,9 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   const long long already = outcome.resumed_runs;
   callbacks.on_progress = [&](long long n, long long) {
     progress.Update(already + n, config.monte_carlo.runs);
+    if (request.on_progress) {
+      request.on_progress(already + n, config.monte_carlo.runs);
+    }
   };
   const std::function<bool()> stop = request.stop_requested
                                          ? request.stop_requested

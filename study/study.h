@@ -30,6 +30,9 @@ struct StudyRequest {
   bool resume = false;
   // Read before each run starts (default: Ctrl-C or SIGTERM arrived).
   std::function<bool()> stop_requested;
+  // Called (serialised, from a worker thread) with the runs done so far
+  // and the study's total, beside the progress line.
+  std::function<void(long long done, long long total)> on_progress = {};
 };
 
 struct StudyOutcome {

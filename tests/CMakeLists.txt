@@ -138,3 +138,14 @@ if(TARGET avoidlab)
   set_tests_properties(install.custom_estimator PROPERTIES
                        LABELS "cli;install" TIMEOUT 900)
 endif()
+
+# The Python package against the command line (tests/python/test_api.py),
+# from the build tree, with Debian's python3.
+if(TARGET _avoidlab)
+  add_test(NAME python.api
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_api.py
+                   $<TARGET_FILE:avoidlab>)
+  set_tests_properties(python.api PROPERTIES LABELS "python"
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+                       TIMEOUT 300)
+endif()

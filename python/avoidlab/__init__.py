@@ -1,0 +1,349 @@
+"""avoidlab from Python: configs, Monte Carlo studies and their results.
+
+The words are the command line's: a :class:`Config` is what ``--config``,
+``--overlay`` and ``--set`` build; :func:`monte_carlo` is ``avoidlab mc``
+and its result holds the files ``avoidlab mc`` writes (``runs.csv``,
+``summary.json``, ``manifest.json``), with ``.runs`` as a
+``pandas.DataFrame`` (a dict of numpy arrays without pandas), ``.bands``
+with the Wilson intervals and ``.summary`` as a dict. ``.write(dir)`` puts
+those files into ``dir`` byte for byte.
+
+C++ runs with the GIL released, so ``threads=2`` uses two cores. Ctrl-C
+during a study stops it the way the command line does (the runs in flight
+finish) and raises ``KeyboardInterrupt``; the finished runs are kept in
+``KeyboardInterrupt.args[1]``. See docs/python.md.
+"""
+
+import csv
+import io
+import json
+import math
+import os
+import pathlib
+import shutil
+import tempfile
+
+from . import _avoidlab
+
+__all__ = ["Config", "MonteCarloResult", "monte_carlo", "estimators",
+           "version", "Estimator", "register_estimator", "Real", "Integer",
+           "Boolean", "Text", "UavState", "Bearing", "UavMotion",
+           "EstimatorBeliefs"]
+
+UavState = _avoidlab.UavState
+Bearing = _avoidlab.Bearing
+UavMotion = _avoidlab.UavMotion
+EstimatorBeliefs = _avoidlab.EstimatorBeliefs
+
+
+def version():
+    """The build: version, git revision, build type, registered estimators."""
+    return _avoidlab.version()
+
+
+def estimators():
+    """The registered estimators as (name, description) pairs."""
+    return list(_avoidlab.estimators())
+
+
+def _toml_value(value):
+    """A Python value as the TOML text ``--set`` takes."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)  # a TOML basic string
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot set a value of type {type(value).__name__}")
+
+
+class Config:
+    """A resolved avoidlab configuration (every key of ``avoidlab config
+    --keys``), the paper's setup by default.
+
+    >>> c = avoidlab.Config()
+    >>> c.set("monte_carlo.runs", 200)
+    >>> c.get("estimator.q_range")
+    0.2
+
+    A bad key or value raises ``ValueError`` with the message ``--set``
+    prints (the key and the allowed range); the config is then unchanged.
+    """
+
+    def __init__(self, _core=None):
+        self._core = _core if _core is not None else _avoidlab.Config()
+
+    @classmethod
+    def load(cls, path, overlays=()):
+        """The default, then the TOML file ``path``, then each overlay file
+        in order (``--config PATH --overlay O1 --overlay O2``)."""
+        config = cls()
+        for file in [path, *overlays]:
+            config._core.apply_file(os.fspath(file))
+        return config
+
+    def copy(self):
+        """An independent copy."""
+        return Config(self._core.copy())
+
+    def set(self, key, value):
+        """Sets ``key`` (a key path, "estimator.q_range") to ``value`` with
+        the validation of ``--set key=value``; raises ``ValueError``."""
+        self._core.apply_setting(f"{key}={_toml_value(value)}")
+        return self
+
+    def update(self, settings):
+        """``set`` for every item of the mapping ``settings``, in order."""
+        for key, value in settings.items():
+            self.set(key, value)
+        return self
+
+    def get(self, key):
+        """The value of ``key`` (a number, string, bool, list or dict)."""
+        node = json.loads(self._core.to_json())
+        for part in key.split("."):
+            if not isinstance(node, dict) or part not in node:
+                raise KeyError(f"{key}: no such key (avoidlab.Config().keys() "
+                               "lists them)")
+            node = node[part]
+        return node
+
+    def dump(self):
+        """The config as TOML that reads back to it (``config --dump``)."""
+        return self._core.dump()
+
+    def keys(self):
+        """Every key: a list of dicts with key, type, value (TOML text),
+        allowed, unit, doc, and for tunables search, applies, condition."""
+        return list(self._core.keys())
+
+    def validate(self):
+        """Raises ``ValueError`` when the config is not valid."""
+        self._core.validate()
+
+    def __repr__(self):
+        return f"<avoidlab.Config {self.get('scenario.obstacles')} obstacle(s)>"
+
+
+def _read_runs(text):
+    """runs.csv as a DataFrame, or a dict of numpy arrays without pandas."""
+    try:
+        import pandas
+        return pandas.read_csv(io.StringIO(text), keep_default_na=False,
+                               na_values=["nan"])
+    except ImportError:
+        import numpy
+        rows = list(csv.reader(io.StringIO(text)))
+        header, body = rows[0], rows[1:]
+        columns = {}
+        for i, name in enumerate(header):
+            cells = [r[i] for r in body]
+            try:
+                columns[name] = numpy.array([float(c) for c in cells])
+            except ValueError:
+                columns[name] = numpy.array(cells, dtype=object)
+        return columns
+
+
+class MonteCarloResult:
+    """What ``avoidlab mc`` writes, in memory.
+
+    files: dict file name -> bytes (runs.csv, summary.json, manifest.json);
+    runs: runs.csv as a DataFrame (dict of numpy arrays without pandas);
+    summary: summary.json as a dict; bands: the success bands with their
+    95 % Wilson intervals; interrupted: stopped by Ctrl-C before every run.
+    """
+
+    def __init__(self, files, info):
+        self.files = files
+        self.interrupted = bool(info["interrupted"])
+        self.threads = int(info["threads"])
+        self.wall_seconds = float(info["wall_seconds"])
+        self.summary = json.loads(files["summary.json"])
+        name = "runs.partial.csv" if self.interrupted else "runs.csv"
+        self.runs = _read_runs(files.get(name, b"").decode())
+
+    @property
+    def bands(self):
+        """The success bands, one row per object and band: object ("all"
+        or "obstacle 1", ...), band ("S-1".."S-5"), successes, runs,
+        percent, wilson95_lo, wilson95_hi (a DataFrame; a list of dicts
+        without pandas)."""
+        rows = []
+        groups = [("all", self.summary.get("all_obstacles", {}))]
+        for i, o in enumerate(self.summary.get("obstacles", [])):
+            groups.append((f"obstacle {i + 1}", o.get("bands", {})))
+        for name, bands in groups:
+            for band, b in bands.items():
+                rows.append({"object": name, "band": band, **b})
+        try:
+            import pandas
+            return pandas.DataFrame(rows)
+        except ImportError:
+            return rows
+
+    def write(self, directory):
+        """Writes the files into ``directory`` (created), byte for byte as
+        ``avoidlab mc --out DIRECTORY`` would."""
+        out = pathlib.Path(directory)
+        out.mkdir(parents=True, exist_ok=True)
+        for name, data in self.files.items():
+            (out / name).write_bytes(data)
+        return out
+
+    def __repr__(self):
+        return (f"<avoidlab.MonteCarloResult {self.summary.get('runs')} runs"
+                f"{' (interrupted)' if self.interrupted else ''}>")
+
+
+def monte_carlo(config=None, runs=None, seed=None, threads=None,
+                progress=None, quiet=True):
+    """``avoidlab mc``: a Monte Carlo study of ``config``.
+
+    config: a :class:`Config` (default: the built-in one).
+    runs, seed, threads: as ``--runs``, ``--seed``, ``--threads`` (default:
+        the config's monte_carlo.runs, .seed, .threads; threads 0 = all
+        cores).
+    progress: None, True (a tqdm bar), or a callable progress(done, total)
+        called as runs finish (from a worker thread, with the GIL held;
+        raising in it stops the study).
+    quiet: no progress line on stderr (default True).
+
+    Returns a :class:`MonteCarloResult`. Ctrl-C stops the study cleanly and
+    raises ``KeyboardInterrupt("...", result)`` with the finished runs.
+    """
+    config = (config or Config()).copy()
+    for key, value in (("monte_carlo.runs", runs), ("monte_carlo.seed", seed),
+                       ("monte_carlo.threads", threads)):
+        if value is not None:
+            config.set(key, value)
+    callback, bar = _progress(progress, config.get("monte_carlo.runs"))
+    with tempfile.TemporaryDirectory(prefix="avoidlab-") as tmp:
+        out = pathlib.Path(tmp) / "mc"
+        try:
+            info = _avoidlab.run_study(config._core, str(out), "mc", quiet,
+                                       callback)
+        finally:
+            if bar is not None:
+                bar.close()
+        files = {p.name: p.read_bytes() for p in sorted(out.iterdir())
+                 if p.is_file()}
+    result = MonteCarloResult(files, info)
+    if result.interrupted:
+        raise KeyboardInterrupt("avoidlab.monte_carlo interrupted", result)
+    return result
+
+
+def _progress(progress, total):
+    """(callback, bar) for the progress argument."""
+    if progress is None or progress is False:
+        return None, None
+    if progress is True:
+        from tqdm import tqdm
+        bar = tqdm(total=total, unit="run")
+
+        def update(done, _total):
+            bar.update(done - bar.n)
+        return update, bar
+    return progress, None
+
+
+class Estimator:
+    """Base of an estimator written in Python (the C++ seam,
+    estimators/estimator.h, in numpy): one object per track, made by
+    ``cls(beliefs, options)`` with the shared :class:`EstimatorBeliefs`
+    and a dict of its own options section.
+
+    Methods to write (angles in radians, vectors as numpy arrays):
+      initialize(uav, bearing, range_guess)  Steps 1-2: state and P0
+      predict(motion)                        time update over motion.dt
+      update(uav, bearing)                   measurement update
+      reinitialize(uav, point)               Steps 5-6: restart at point
+      inertial_position(uav) -> (3,)         the estimate in F_I
+      inertial_covariance(uav) -> (3, 3)     its covariance
+    and optionally native() -> (x, P[, angle flags]), native_of(uav, obj)
+    -> (3,), last_innovation() -> (nu (2,), S (2, 2)[, applied]) or None.
+
+    Raise to report a failure: the run fails with the message and the
+    study goes on; so does a wrong shape or a non-finite estimate. A
+    Python estimator holds the GIL while it runs, so its runs go one at a
+    time whatever ``threads`` says (MPI ranks do run in parallel).
+    """
+
+    def __init__(self, beliefs, options):
+        self.beliefs = beliefs
+        self.options = options
+
+    def initialize(self, uav, bearing, range_guess):
+        raise NotImplementedError
+
+    def predict(self, motion):
+        raise NotImplementedError
+
+    def update(self, uav, bearing):
+        raise NotImplementedError
+
+    def reinitialize(self, uav, point):
+        raise NotImplementedError
+
+    def inertial_position(self, uav):
+        raise NotImplementedError
+
+    def inertial_covariance(self, uav):
+        raise NotImplementedError
+
+
+def Real(default, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False,
+         unit="", doc="", search=None):
+    """A real option: allowed range lo..hi (open ends with lo_open,
+    hi_open), unit, doc; search = ("log" | "linear", lo, hi) makes it a
+    tunable of the default space ((scale, lo, hi, False): on request)."""
+    return {"kind": "real", "default": float(default), "lo": float(lo),
+            "hi": float(hi), "lo_open": bool(lo_open),
+            "hi_open": bool(hi_open), "unit": unit, "doc": doc,
+            "search": search}
+
+
+def Integer(default, lo, hi, doc="", search=None):
+    """A whole-number option in [lo, hi] (search: as for Real)."""
+    return {"kind": "integer", "default": int(default), "lo": int(lo),
+            "hi": int(hi), "doc": doc, "search": search}
+
+
+def Boolean(default, doc=""):
+    """A true/false option."""
+    return {"kind": "boolean", "default": bool(default), "doc": doc}
+
+
+def Text(default, doc=""):
+    """A text option, checked by the estimator itself."""
+    return {"kind": "text", "default": str(default), "doc": doc}
+
+
+def register_estimator(name, factory, description, options=None,
+                       uses_eq30_q=False):
+    """Registers an estimator written in Python under ``name``.
+
+    factory: a class (or callable) called as factory(beliefs, options) for
+        each track, usually a subclass of :class:`Estimator`.
+    description: one line for ``avoidlab estimators``.
+    options: {field: Real(...) | Integer(...) | Boolean(...) | Text(...)},
+        its section [estimator.<name>]: settable, listed and tunable like
+        a C++ estimator's.
+    uses_eq30_q: it reads estimator.q_range, q_azimuth, q_elevation (their
+        tunables then apply when a track flies it).
+
+    Raises ValueError when the registry refuses it (a taken name, a
+    colliding section), naming both.
+    """
+    _avoidlab.register_estimator(name, description, factory,
+                                 dict(options or {}), bool(uses_eq30_q))
+

@@ -1,0 +1,304 @@
+// avoidlab._avoidlab: the C++ side of the Python package (python/avoidlab/
+// __init__.py is the documented API). It holds a Config, applies settings
+// and files with the command line's validation, and runs a Monte Carlo
+// study into a directory with the command line's writer, the GIL released.
+
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <string>
+
+#include "avoidlab/apps/command_line.h"
+#include "avoidlab/config/config.h"
+#include "avoidlab/config/config_io.h"
+#include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/python/python_estimator.h"
+#include "avoidlab/python/python_options.h"
+#include "avoidlab/study/study.h"
+
+namespace py = pybind11;
+
+namespace avoidlab {
+namespace {
+
+// A status that is not ok raises ValueError with its message.
+void Check(const Status& s) {
+  if (!s.ok()) throw py::value_error(s.reason());
+}
+
+// SIGINT while C++ runs (the GIL released, Python cannot take the signal):
+// the first one raises this flag, which the study reads before each run,
+// as the command line's Ctrl-C does; the caller then raises
+// KeyboardInterrupt. Python's own handler is back when the call returns.
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+
+class ScopedInterruptHandler {
+ public:
+  ScopedInterruptHandler() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = OnInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &action, &previous_);
+  }
+  ~ScopedInterruptHandler() { sigaction(SIGINT, &previous_, nullptr); }
+  ScopedInterruptHandler(const ScopedInterruptHandler&) = delete;
+  ScopedInterruptHandler& operator=(const ScopedInterruptHandler&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
+py::dict KeyDict(const ConfigKey& k) {
+  py::dict d;
+  d["key"] = k.key;
+  d["type"] = k.type;
+  d["value"] = k.default_value;
+  d["allowed"] = k.allowed;
+  d["unit"] = k.unit;
+  d["doc"] = k.doc;
+  if (k.tunable) {
+    d["search"] = SearchBoundsText(k.tunable->lo, k.tunable->hi,
+                                   k.tunable->scale, k.type == "integer");
+    d["applies"] = k.applies;
+    d["condition"] = k.condition;
+  }
+  return d;
+}
+
+// Runs the study of `config` into `out_dir`: runs.csv, summary.json,
+// manifest.json as `avoidlab mc` writes them.
+py::dict RunStudyInto(const Config& config, const std::string& out_dir,
+                      const std::string& label, bool quiet,
+                      const std::function<void(long long, long long)>& progress) {
+  Check(config.Validate());
+  StudyRequest request;
+  request.config = config;
+  request.label = label;
+  request.out_dir = out_dir;
+  request.quiet = quiet;
+  request.invocation = {{"command", "python avoidlab.monte_carlo"}};
+  request.stop_requested = [] { return g_interrupted.load(); };
+  if (progress) {
+    request.on_progress = [&progress](long long done, long long total) {
+      py::gil_scoped_acquire gil;
+      try {
+        progress(done, total);
+      } catch (py::error_already_set&) {
+        g_interrupted.store(true);  // a raising callback stops the study
+      }
+    };
+  }
+  StudyOutcome outcome;
+  bool bad_input = false;
+  Status s;
+  {
+    ScopedInterruptHandler interrupt;
+    py::gil_scoped_release release;
+    s = RunStudy(request, outcome, &bad_input);
+  }
+  if (!s.ok()) {
+    if (bad_input) throw py::value_error(s.reason());
+    throw std::runtime_error(s.reason());
+  }
+  py::dict d;
+  d["interrupted"] = outcome.interrupted;
+  d["threads"] = outcome.threads;
+  d["wall_seconds"] = outcome.wall_seconds;
+  d["runs_done"] = static_cast<long long>(outcome.results.size());
+  return d;
+}
+
+// One declared field (a dict from avoidlab.Real, Integer, Boolean, Text).
+python::PythonField FieldOf(const std::string& name, const py::dict& d) {
+  using Kind = python::PythonField::Kind;
+  python::PythonField f;
+  f.name = name;
+  const std::string kind = d["kind"].cast<std::string>();
+  f.doc = d.contains("doc") ? d["doc"].cast<std::string>() : "";
+  f.unit = d.contains("unit") ? d["unit"].cast<std::string>() : "";
+  if (d.contains("search") && !d["search"].is_none()) {
+    const py::tuple t = d["search"];
+    const std::string scale = t[0].cast<std::string>();
+    if (scale != "log" && scale != "linear") {
+      throw py::value_error(name + ": search scale must be 'log' or 'linear'");
+    }
+    f.tunable = Tunable{t[1].cast<double>(), t[2].cast<double>(),
+                        scale == "log" ? SearchScale::kLog
+                                       : SearchScale::kLinear,
+                        t.size() < 4 || t[3].cast<bool>()};
+  }
+  if (kind == "real") {
+    f.kind = Kind::kReal;
+    f.real = d["default"].cast<double>();
+    f.range = {d["lo"].cast<double>(), d["hi"].cast<double>(),
+               d["lo_open"].cast<bool>(), d["hi_open"].cast<bool>()};
+  } else if (kind == "integer") {
+    f.kind = Kind::kInteger;
+    f.integer = d["default"].cast<long long>();
+    f.lo = d["lo"].cast<long long>();
+    f.hi = d["hi"].cast<long long>();
+  } else if (kind == "boolean") {
+    f.kind = Kind::kBoolean;
+    f.boolean = d["default"].cast<bool>();
+  } else {
+    f.kind = Kind::kText;
+    f.text = d["default"].cast<std::string>();
+  }
+  return f;
+}
+
+py::dict OptionsDict(const python::PythonOptions& options) {
+  using Kind = python::PythonField::Kind;
+  py::dict d;
+  for (const python::PythonField& f : options.fields()) {
+    switch (f.kind) {
+      case Kind::kReal: d[f.name.c_str()] = f.real; break;
+      case Kind::kInteger: d[f.name.c_str()] = f.integer; break;
+      case Kind::kBoolean: d[f.name.c_str()] = f.boolean; break;
+      case Kind::kText: d[f.name.c_str()] = f.text; break;
+    }
+  }
+  return d;
+}
+
+// Registers a Python estimator: `factory(beliefs, options)` makes one per
+// track; `fields` declares its section [estimator.<name>].
+void RegisterPythonEstimator(const std::string& name,
+                             const std::string& description,
+                             const py::object& factory, const py::dict& fields,
+                             bool uses_eq30_q) {
+  auto declaration = std::make_shared<python::PythonSectionDeclaration>();
+  for (const auto& [key, value] : fields) {
+    declaration->fields.push_back(
+        FieldOf(key.cast<std::string>(), value.cast<py::dict>()));
+  }
+  // Kept for the life of the process: the registry outlives the
+  // interpreter's objects otherwise.
+  auto* held = new py::object(factory);
+  EstimatorRegistration e{.name = name,
+                          .description = description,
+                          .uses_eq30_q = uses_eq30_q};
+  const SectionIdentity identity{&typeid(python::PythonOptions),
+                                 declaration.get()};
+  if (!declaration->fields.empty()) {
+    e.sections.push_back(
+        {name, "Options of the Python estimator " + name + ".",
+         std::make_shared<python::PythonOptions>(declaration)});
+  }
+  const bool has_options = !declaration->fields.empty();
+  e.make = [name, held, identity, has_options](
+               const EstimatorBeliefs& shared,
+               const EstimatorSections& own) -> std::unique_ptr<Estimator> {
+    py::gil_scoped_acquire gil;
+    try {
+      py::dict options;
+      if (has_options) {
+        options = OptionsDict(
+            static_cast<const python::PythonOptions&>(own.Find(identity)));
+      }
+      py::object object = (*held)(shared, options);
+      return std::make_unique<python::PythonEstimator>(name, object);
+    } catch (std::exception& ex) {
+      return std::make_unique<python::PythonEstimator>(name, py::none(),
+                                                       ex.what());
+    }
+  };
+  Check(RegisterEstimator(std::move(e)));
+}
+
+}  // namespace
+}  // namespace avoidlab
+
+PYBIND11_MODULE(_avoidlab, m) {
+  using namespace avoidlab;
+  m.doc() = "The C++ core of avoidlab; use the avoidlab package.";
+  py::class_<Config>(m, "Config")
+      .def(py::init<>())
+      .def("copy", [](const Config& c) { return Config(c); })
+      .def("apply_setting",
+           [](Config& c, const std::string& assignment) {
+             Check(ApplySetting(assignment, c));
+           })
+      .def("apply_file",
+           [](Config& c, const std::string& path) {
+             Check(ApplyTomlFile(path, c));
+           })
+      .def("apply_text",
+           [](Config& c, const std::string& text, const std::string& source) {
+             Check(ApplyTomlText(text, source, c));
+           })
+      .def("validate", [](const Config& c) { Check(c.Validate()); })
+      .def("dump", &DumpConfigToml)
+      .def("to_json", [](const Config& c) { return ConfigToJson(c).dump(); })
+      .def("keys", [](const Config& c) {
+        py::list keys;
+        for (const ConfigKey& k : ListConfigKeys(c)) keys.append(KeyDict(k));
+        return keys;
+      });
+  m.def("run_study", &RunStudyInto, py::arg("config"), py::arg("out_dir"),
+        py::arg("label"), py::arg("quiet"), py::arg("progress"));
+  m.def("interrupted", [] { return g_interrupted.load(); });
+  m.def("version", &VersionText);
+  py::class_<UavState>(m, "UavState", "The UAV's known state: position, "
+                                      "velocity (numpy 3-vectors, F_I).")
+      .def(py::init<>())
+      .def_readwrite("position", &UavState::position)
+      .def_readwrite("velocity", &UavState::velocity);
+  py::class_<Bearing>(m, "Bearing", "A bearing: azimuth and elevation [rad].")
+      .def(py::init<double, double>(), py::arg("azimuth"),
+           py::arg("elevation"))
+      .def_readwrite("azimuth", &Bearing::azimuth)
+      .def_readwrite("elevation", &Bearing::elevation);
+  py::class_<UavMotion>(m, "UavMotion",
+                        "One prediction interval: start (UavState), the "
+                        "constant acceleration over it, dt [s].")
+      .def_readonly("start", &UavMotion::start)
+      .def_readonly("acceleration", &UavMotion::acceleration)
+      .def_readonly("dt", &UavMotion::dt)
+      .def("velocity_at", &UavMotion::VelocityAt);
+  py::class_<EstimatorBeliefs>(
+      m, "EstimatorBeliefs",
+      "The beliefs every estimator is given ([estimator] of the config).")
+      .def_readonly("q_range", &EstimatorBeliefs::q_range)
+      .def_readonly("q_azimuth", &EstimatorBeliefs::q_azimuth)
+      .def_readonly("q_elevation", &EstimatorBeliefs::q_elevation)
+      .def_readonly("a1", &EstimatorBeliefs::a1)
+      .def_readonly("a2", &EstimatorBeliefs::a2)
+      .def_readonly("a3", &EstimatorBeliefs::a3)
+      .def_readonly("e_r_fraction", &EstimatorBeliefs::e_r_fraction)
+      .def_readonly("m0", &EstimatorBeliefs::m0)
+      .def_readonly("delta", &EstimatorBeliefs::delta)
+      .def_readonly("width_of_view_deg", &EstimatorBeliefs::width_of_view_deg)
+      .def_readonly("min_range", &EstimatorBeliefs::min_range)
+      .def("spherical_prior", &EstimatorBeliefs::SphericalPrior,
+           "P0 of eq 19 in (r, theta, phi) for e_R = e_r.")
+      .def("cartesian_prior", &EstimatorBeliefs::CartesianPrior,
+           "P0 of eq 19 mapped to Cartesian at the relative vector.")
+      .def(
+          "bearing_sigma",
+          [](const EstimatorBeliefs& b, double range) {
+            return BearingNoiseSigma(range, b.m0, b.delta,
+                                     b.width_of_view_rad());
+          },
+          "sigma of each bearing angle at `range` (eq 16-17, the filter's "
+          "own m0, delta, w_v).");
+  m.def("register_estimator", &RegisterPythonEstimator, py::arg("name"),
+        py::arg("description"), py::arg("factory"), py::arg("fields"),
+        py::arg("uses_eq30_q"));
+  m.def("estimators", [] {
+    py::list names;
+    for (const EstimatorRegistration& e : RegisteredEstimators()) {
+      names.append(py::make_tuple(e.name, e.description));
+    }
+    return names;
+  });
+}

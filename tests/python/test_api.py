@@ -1,0 +1,231 @@
+"""The Python API against the command line (ctest python.api):
+  PYTHONPATH=build/release/python /usr/bin/python3 tests/python/test_api.py AVOIDLAB
+"""
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import tempfile
+import textwrap
+import unittest
+
+import avoidlab
+
+AVOIDLAB = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/apps/avoidlab"
+
+
+class ConfigTest(unittest.TestCase):
+    def test_default_get_set(self):
+        c = avoidlab.Config()
+        self.assertEqual(c.get("estimator.q_range"), 0.2)
+        self.assertEqual(c.get("estimator.obstacles"), "spherical_ekf")
+        c.set("estimator.q_range", 0.5).set("guidance.law", "ngg")
+        c.set("camera.field_of_view_gate", True)
+        self.assertEqual(c.get("estimator.q_range"), 0.5)
+        self.assertEqual(c.get("guidance.law"), "ngg")
+        self.assertIs(c.get("camera.field_of_view_gate"), True)
+        self.assertEqual(c.get("sim")["dt"], 0.02)
+
+    def test_bad_values_raise_value_error_naming_the_key(self):
+        c = avoidlab.Config()
+        for key, value, text in [
+            ("estimator.q_range", -1, "allowed range [0, inf)"),
+            ("guidance.law", "pn", "dgg"),
+            ("estimator.obstacles", "nope", "spherical_ekf"),
+            ("monte_carlo.runs", 0.5, "monte_carlo.runs"),
+            ("no.such_key", 1, "no.such_key"),
+        ]:
+            with self.assertRaises(ValueError) as e:
+                c.set(key, value)
+            self.assertIn(key, str(e.exception))
+            self.assertIn(text, str(e.exception))
+        self.assertEqual(c.get("estimator.q_range"), 0.2)  # unchanged
+        with self.assertRaises(KeyError):
+            c.get("estimator.nope")
+
+    def test_load_overlays_dump_and_keys(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            base = pathlib.Path(tmp, "base.toml")
+            base.write_text("[scenario]\nobstacles = 2\n")
+            over = pathlib.Path(tmp, "over.toml")
+            over.write_text("[guidance]\nlaw = \"ngg\"\n")
+            c = avoidlab.Config.load(base, overlays=[over])
+            self.assertEqual(c.get("scenario.obstacles"), 2)
+            self.assertEqual(c.get("guidance.law"), "ngg")
+            dumped = pathlib.Path(tmp, "dump.toml")
+            dumped.write_text(c.dump())
+            self.assertEqual(avoidlab.Config.load(dumped).dump(), c.dump())
+            with self.assertRaises(ValueError):
+                avoidlab.Config.load(pathlib.Path(tmp, "missing.toml"))
+        keys = {k["key"]: k for k in avoidlab.Config().keys()}
+        q = keys["estimator.q_range"]
+        self.assertEqual(q["allowed"], "[0, inf)")
+        self.assertIn("log", q["search"])
+        self.assertTrue(q["doc"])
+
+    def test_estimators_and_version(self):
+        names = [n for n, _ in avoidlab.estimators()]
+        self.assertEqual(names[0], "spherical_ekf")
+        self.assertIn("estimators: spherical_ekf", avoidlab.version())
+
+
+class MonteCarloTest(unittest.TestCase):
+    def test_write_is_byte_identical_to_the_command_line(self):
+        r = avoidlab.monte_carlo(runs=30, seed=3, threads=2)
+        self.assertEqual(len(r.runs), 30)
+        self.assertFalse(r.interrupted)
+        with tempfile.TemporaryDirectory() as tmp:
+            r.write(pathlib.Path(tmp, "py"))
+            subprocess.run([AVOIDLAB, "mc", "--runs", "30", "--seed", "3",
+                            "--threads", "2", "--quiet", "--out",
+                            str(pathlib.Path(tmp, "cli"))], check=True,
+                           stdout=subprocess.DEVNULL)
+            self.assertEqual(pathlib.Path(tmp, "py", "runs.csv").read_bytes(),
+                             pathlib.Path(tmp, "cli", "runs.csv").read_bytes())
+            # summary.json: the same but for the measured wall time.
+            summaries = [json.loads(pathlib.Path(tmp, d, "summary.json")
+                                    .read_text()) for d in ("py", "cli")]
+            for s in summaries:
+                s.pop("wall_seconds")
+            self.assertEqual(summaries[0], summaries[1])
+            manifest = json.loads(pathlib.Path(tmp, "py", "manifest.json")
+                                  .read_text())
+            self.assertEqual(manifest["status"], "complete")
+
+    def test_threads_do_not_change_the_runs(self):
+        one = avoidlab.monte_carlo(runs=12, seed=5, threads=1)
+        two = avoidlab.monte_carlo(runs=12, seed=5, threads=2)
+        self.assertEqual(one.files["runs.csv"], two.files["runs.csv"])
+
+    def test_bands_and_summary(self):
+        r = avoidlab.monte_carlo(runs=20, seed=1, threads=2)
+        bands = r.bands
+        s1 = bands[(bands["object"] == "all") & (bands["band"] == "S-1")]
+        self.assertEqual(int(s1["runs"].iloc[0]), 20)
+        self.assertLessEqual(float(s1["wilson95_lo"].iloc[0]),
+                             float(s1["percent"].iloc[0]))
+        self.assertEqual(r.summary["runs"], 20)
+        ok = int((r.runs["status"] == "ok").sum())
+        self.assertEqual(ok, r.summary["ok"])
+
+    def test_progress_callback(self):
+        seen = []
+        avoidlab.monte_carlo(runs=16, seed=1, threads=2,
+                             progress=lambda done, total: seen.append((done, total)))
+        self.assertTrue(seen)
+        self.assertEqual(seen[-1], (16, 16))
+        self.assertEqual([d for d, _ in seen], sorted(d for d, _ in seen))
+
+    def test_bad_input_raises_and_writes_nothing(self):
+        with self.assertRaises(ValueError):
+            avoidlab.monte_carlo(runs=-3)
+
+    def test_ctrl_c_stops_cleanly_and_raises_keyboard_interrupt(self):
+        script = textwrap.dedent("""
+            import os, signal, threading, avoidlab
+            threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT)).start()
+            try:
+                avoidlab.monte_carlo(runs=20000, seed=1, threads=2)
+                print("finished")
+            except KeyboardInterrupt as e:
+                r = e.args[1]
+                print("interrupted", r.interrupted, len(r.runs),
+                      r.summary["runs"])
+            """)
+        out = subprocess.run([sys.executable, "-c", script], check=True,
+                             capture_output=True, text=True, timeout=120,
+                             env=os.environ).stdout.split()
+        self.assertEqual(out[:2], ["interrupted", "True"], out)
+        self.assertGreater(int(out[2]), 0)
+        self.assertLess(int(out[2]), 20000)
+        self.assertEqual(int(out[2]), int(out[3]))
+
+
+class StaticEstimator(avoidlab.Estimator):
+    """The range guess along the first bearing, never moved (a valid but
+    useless estimator); `fault` makes it misbehave at the 50th update."""
+    fault = None
+
+    def initialize(self, uav, b, r):
+        import numpy as np
+        u = np.array([np.cos(b.elevation) * np.cos(b.azimuth),
+                      np.cos(b.elevation) * np.sin(b.azimuth),
+                      np.sin(b.elevation)])
+        self.x = uav.position + r * u
+        self.P = np.eye(3) * (self.options["sigma"] ** 2)
+        self.updates = 0
+
+    def predict(self, motion):
+        pass
+
+    def update(self, uav, b):
+        self.updates += 1
+        if self.updates == 50 and self.fault == "raise":
+            raise RuntimeError("the filter gave up")
+
+    def reinitialize(self, uav, point):
+        self.x = point.copy()
+
+    def inertial_position(self, uav):
+        import numpy as np
+        if self.updates >= 50 and self.fault == "nan":
+            return np.full(3, np.nan)
+        if self.updates >= 50 and self.fault == "shape":
+            return self.x[:2]
+        return self.x
+
+    def inertial_covariance(self, uav):
+        return self.P
+
+
+def _fault(kind):
+    return type(f"Fault_{kind}", (StaticEstimator,), {"fault": kind})
+
+
+for _kind in (None, "raise", "nan", "shape"):
+    avoidlab.register_estimator(
+        f"py_static_{_kind or 'ok'}", _fault(_kind), "test estimator",
+        options={"sigma": avoidlab.Real(50.0, lo=0, lo_open=True, unit="m",
+                                        search=("log", 1.0, 1000.0))})
+
+
+class PythonEstimatorTest(unittest.TestCase):
+    def config(self, name):
+        return (avoidlab.Config().set("estimator.obstacles", name)
+                .set("estimator.destination", "spherical_ekf"))
+
+    def test_flown_listed_and_tunable(self):
+        self.assertIn("py_static_ok", [n for n, _ in avoidlab.estimators()])
+        c = self.config("py_static_ok").set("estimator.py_static_ok.sigma", 20)
+        keys = {k["key"]: k for k in c.keys()}
+        self.assertEqual(keys["estimator.py_static_ok.sigma"]["value"], "20")
+        self.assertTrue(keys["estimator.py_static_ok.sigma"]["applies"])
+        with self.assertRaises(ValueError) as e:
+            c.set("estimator.py_static_ok.sigma", -1)
+        self.assertIn("estimator.py_static_ok.sigma", str(e.exception))
+        r = avoidlab.monte_carlo(c, runs=4, seed=1, threads=2)
+        self.assertEqual(r.summary["runs"], 4)
+        manifest = json.loads(r.files["manifest.json"])
+        self.assertIn("py_static_ok", json.dumps(manifest))
+
+    def test_faults_fail_the_run_with_the_reason(self):
+        for kind, text in [("raise", "the filter gave up"),
+                           ("nan", "non-finite"),
+                           ("shape", "returned shape (2,); expected (3,)")]:
+            r = avoidlab.monte_carlo(self.config(f"py_static_{kind}"), runs=3,
+                                     seed=1, threads=2)
+            self.assertEqual(r.summary["failed"], 3, kind)
+            for reason in r.runs["reason"]:
+                self.assertIn(f"py_static_{kind}", reason)
+                self.assertIn(text, reason)
+
+    def test_a_taken_name_is_refused(self):
+        with self.assertRaises(ValueError) as e:
+            avoidlab.register_estimator("cartesian_ekf", StaticEstimator, "x")
+        self.assertIn("registered twice", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
