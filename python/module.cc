@@ -7,11 +7,18 @@
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "avoidlab/apps/command_line.h"
 #include "avoidlab/config/config.h"
@@ -20,6 +27,7 @@
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/python/python_estimator.h"
 #include "avoidlab/python/python_options.h"
+#include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study.h"
 
 namespace py = pybind11;
@@ -76,9 +84,9 @@ py::dict KeyDict(const ConfigKey& k) {
 
 // Runs the study of `config` into `out_dir`: runs.csv, summary.json,
 // manifest.json as `avoidlab mc` writes them.
-py::dict RunStudyInto(const Config& config, const std::string& out_dir,
-                      const std::string& label, bool quiet,
-                      const std::function<void(long long, long long)>& progress) {
+py::dict RunStudyInto(
+    const Config& config, const std::string& out_dir, const std::string& label,
+    bool quiet, const std::function<void(long long, long long)>& progress) {
   Check(config.Validate());
   StudyRequest request;
   request.config = config;
@@ -117,6 +125,80 @@ py::dict RunStudyInto(const Config& config, const std::string& out_dir,
   return d;
 }
 
+// Redirects file descriptor `fd` into a temporary file while alive;
+// Text() gives what was written.
+class CapturedOutput {
+ public:
+  explicit CapturedOutput(int fd) : fd_(fd) {
+    std::fflush(nullptr);
+    file_ = std::tmpfile();
+    saved_ = dup(fd_);
+    if (file_ && saved_ >= 0) dup2(fileno(file_), fd_);
+  }
+  ~CapturedOutput() {
+    Restore();
+    if (file_) std::fclose(file_);
+  }
+  CapturedOutput(const CapturedOutput&) = delete;
+  CapturedOutput& operator=(const CapturedOutput&) = delete;
+  std::string Text() {
+    Restore();
+    if (!file_) return {};
+    std::string text;
+    std::rewind(file_);
+    char buffer[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, file_)) > 0) {
+      text.append(buffer, n);
+    }
+    return text;
+  }
+
+ private:
+  void Restore() {
+    if (saved_ < 0) return;
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    dup2(saved_, fd_);
+    close(saved_);
+    saved_ = -1;
+  }
+  int fd_;
+  int saved_ = -1;
+  std::FILE* file_ = nullptr;
+};
+
+// Runs `avoidlab ARGS...` in this process, the GIL released: (exit
+// status, stdout, stderr), the output captured when `capture`. Python's
+// SIGINT handler is put back afterwards and the stop flag cleared, so the
+// next call starts afresh.
+py::tuple RunCommand(const std::vector<std::string>& args, bool capture) {
+  std::vector<std::string> owned = {"avoidlab"};
+  owned.insert(owned.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : owned) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int status = 0;
+  std::string out, err;
+  {
+    ScopedInterruptHandler interrupt;  // restores Python's handler
+    py::gil_scoped_release release;
+    std::optional<CapturedOutput> out_capture, err_capture;
+    if (capture) {
+      out_capture.emplace(STDOUT_FILENO);
+      err_capture.emplace(STDERR_FILENO);
+    }
+    status = RunCommandLine(static_cast<int>(owned.size()), argv.data());
+    if (capture) {
+      out = out_capture->Text();
+      err = err_capture->Text();
+    }
+  }
+  SetStopSignalForTesting(0);
+  return py::make_tuple(status, out, err);
+}
+
 // One declared field (a dict from avoidlab.Real, Integer, Boolean, Text).
 python::PythonField FieldOf(const std::string& name, const py::dict& d) {
   using Kind = python::PythonField::Kind;
@@ -131,10 +213,10 @@ python::PythonField FieldOf(const std::string& name, const py::dict& d) {
     if (scale != "log" && scale != "linear") {
       throw py::value_error(name + ": search scale must be 'log' or 'linear'");
     }
-    f.tunable = Tunable{t[1].cast<double>(), t[2].cast<double>(),
-                        scale == "log" ? SearchScale::kLog
-                                       : SearchScale::kLinear,
-                        t.size() < 4 || t[3].cast<bool>()};
+    f.tunable =
+        Tunable{t[1].cast<double>(), t[2].cast<double>(),
+                scale == "log" ? SearchScale::kLog : SearchScale::kLinear,
+                t.size() < 4 || t[3].cast<bool>()};
   }
   if (kind == "real") {
     f.kind = Kind::kReal;
@@ -161,10 +243,18 @@ py::dict OptionsDict(const python::PythonOptions& options) {
   py::dict d;
   for (const python::PythonField& f : options.fields()) {
     switch (f.kind) {
-      case Kind::kReal: d[f.name.c_str()] = f.real; break;
-      case Kind::kInteger: d[f.name.c_str()] = f.integer; break;
-      case Kind::kBoolean: d[f.name.c_str()] = f.boolean; break;
-      case Kind::kText: d[f.name.c_str()] = f.text; break;
+      case Kind::kReal:
+        d[f.name.c_str()] = f.real;
+        break;
+      case Kind::kInteger:
+        d[f.name.c_str()] = f.integer;
+        break;
+      case Kind::kBoolean:
+        d[f.name.c_str()] = f.boolean;
+        break;
+      case Kind::kText:
+        d[f.name.c_str()] = f.text;
+        break;
     }
   }
   return d;
@@ -184,9 +274,8 @@ void RegisterPythonEstimator(const std::string& name,
   // Kept for the life of the process: the registry outlives the
   // interpreter's objects otherwise.
   auto* held = new py::object(factory);
-  EstimatorRegistration e{.name = name,
-                          .description = description,
-                          .uses_eq30_q = uses_eq30_q};
+  EstimatorRegistration e{
+      .name = name, .description = description, .uses_eq30_q = uses_eq30_q};
   const SectionIdentity identity{&typeid(python::PythonOptions),
                                  declaration.get()};
   if (!declaration->fields.empty()) {
@@ -247,15 +336,16 @@ PYBIND11_MODULE(_avoidlab, m) {
   m.def("run_study", &RunStudyInto, py::arg("config"), py::arg("out_dir"),
         py::arg("label"), py::arg("quiet"), py::arg("progress"));
   m.def("interrupted", [] { return g_interrupted.load(); });
+  m.def("run_command", &RunCommand, py::arg("args"), py::arg("capture"));
   m.def("version", &VersionText);
-  py::class_<UavState>(m, "UavState", "The UAV's known state: position, "
-                                      "velocity (numpy 3-vectors, F_I).")
+  py::class_<UavState>(m, "UavState",
+                       "The UAV's known state: position, "
+                       "velocity (numpy 3-vectors, F_I).")
       .def(py::init<>())
       .def_readwrite("position", &UavState::position)
       .def_readwrite("velocity", &UavState::velocity);
   py::class_<Bearing>(m, "Bearing", "A bearing: azimuth and elevation [rad].")
-      .def(py::init<double, double>(), py::arg("azimuth"),
-           py::arg("elevation"))
+      .def(py::init<double, double>(), py::arg("azimuth"), py::arg("elevation"))
       .def_readwrite("azimuth", &Bearing::azimuth)
       .def_readwrite("elevation", &Bearing::elevation);
   py::class_<UavMotion>(m, "UavMotion",

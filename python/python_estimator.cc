@@ -18,8 +18,8 @@ Eigen::Matrix<double, Rows, Cols == 0 ? 1 : Cols> ToEigen(
     const py::object& value, const std::string& what) {
   py::array_t<double> a;
   try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::
-        ensure(value);
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+        value);
   } catch (py::error_already_set&) {
   }
   if (!a) throw std::runtime_error(what + " did not return an array");
@@ -33,9 +33,9 @@ Eigen::Matrix<double, Rows, Cols == 0 ? 1 : Cols> ToEigen(
       shape += (i ? ", " : "") + std::to_string(a.shape(i));
     }
     shape += a.ndim() == 1 ? ",)" : ")";
-    throw std::runtime_error(fmt::format(
-        "{} returned shape {}; expected ({}{})", what, shape, Rows,
-        vector ? "," : ", " + std::to_string(Cols)));
+    throw std::runtime_error(
+        fmt::format("{} returned shape {}; expected ({}{})", what, shape, Rows,
+                    vector ? "," : ", " + std::to_string(Cols)));
   }
   Eigen::Matrix<double, Rows, Cols == 0 ? 1 : Cols> m;
   const double* data = a.data();
@@ -83,9 +83,9 @@ Status PythonEstimator::Refresh(const UavState& uav, const char* after) {
   });
   if (!s.ok()) return s;
   if (!position_.allFinite() || !covariance_.allFinite()) {
-    return Status::Error(FailureCode::kNonFinite,
-                         fmt::format("{}: non-finite estimate after {}", name_,
-                                     after));
+    return Status::Error(
+        FailureCode::kNonFinite,
+        fmt::format("{}: non-finite estimate after {}", name_, after));
   }
   cached_uav_ = uav.position;
   return Status::Ok();
@@ -94,10 +94,9 @@ Status PythonEstimator::Refresh(const UavState& uav, const char* after) {
 Status PythonEstimator::Initialize(const UavState& uav, const Bearing& first,
                                    double range_guess) {
   innovation_ = {};
-  if (Status s = Guarded("initialize",
-                         [&] {
-                           object_.attr("initialize")(uav, first, range_guess);
-                         });
+  if (Status s =
+          Guarded("initialize",
+                  [&] { object_.attr("initialize")(uav, first, range_guess); });
       !s.ok()) {
     return s;
   }
@@ -109,14 +108,15 @@ Status PythonEstimator::Predict(const UavMotion& motion) {
   return Guarded("predict", [&] { object_.attr("predict")(motion); });
 }
 
-Status PythonEstimator::Update(const UavState& uav, const Bearing& measurement) {
+Status PythonEstimator::Update(const UavState& uav,
+                               const Bearing& measurement) {
   if (!std::isfinite(measurement.azimuth) ||
       !std::isfinite(measurement.elevation)) {
     return Status::Error(FailureCode::kNonFinite,
                          name_ + ": non-finite bearing");
   }
-  if (Status s = Guarded("update",
-                         [&] { object_.attr("update")(uav, measurement); });
+  if (Status s =
+          Guarded("update", [&] { object_.attr("update")(uav, measurement); });
       !s.ok()) {
     return s;
   }
@@ -125,10 +125,9 @@ Status PythonEstimator::Update(const UavState& uav, const Bearing& measurement) 
 
 Status PythonEstimator::Reinitialize(const UavState& uav,
                                      const Eigen::Vector3d& inertial_point) {
-  if (Status s = Guarded("reinitialize",
-                         [&] {
-                           object_.attr("reinitialize")(uav, inertial_point);
-                         });
+  if (Status s =
+          Guarded("reinitialize",
+                  [&] { object_.attr("reinitialize")(uav, inertial_point); });
       !s.ok()) {
     return s;
   }

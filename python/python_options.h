@@ -20,8 +20,8 @@ struct PythonField {
   std::string name;
   std::string unit;
   std::string doc;
-  RealRange range;             // real
-  long long lo = 0, hi = 0;    // integer
+  RealRange range;           // real
+  long long lo = 0, hi = 0;  // integer
   std::optional<Tunable> tunable;
   double real = 0.0;
   long long integer = 0;

@@ -26,6 +26,7 @@ import tempfile
 from . import _avoidlab
 
 __all__ = ["Config", "MonteCarloResult", "monte_carlo", "estimators",
+           "StudyFiles", "reproduce", "compare", "tune", "replay",
            "version", "Estimator", "register_estimator", "Real", "Integer",
            "Boolean", "Text", "UavState", "Bearing", "UavMotion",
            "EstimatorBeliefs"]
@@ -346,4 +347,238 @@ def register_estimator(name, factory, description, options=None,
     """
     _avoidlab.register_estimator(name, description, factory,
                                  dict(options or {}), bool(uses_eq30_q))
+
+
+class StudyFiles:
+    """The files a command wrote (`reproduce`, `compare`, `tune`,
+    `replay`), in memory: files maps each path below the output directory
+    ("summary.json", "variants/x/runs.csv") to its bytes; `write(dir)`
+    puts them back byte for byte. `summary` is summary.json as a dict;
+    `csv(name)` reads a CSV as a DataFrame (a dict of numpy arrays
+    without pandas); `text(name)` a text file. `stdout` is what the
+    command printed (its report)."""
+
+    def __init__(self, command, files, stdout):
+        self.command = command
+        self.files = files
+        self.stdout = stdout
+        self.summary = (json.loads(files["summary.json"])
+                        if "summary.json" in files else {})
+
+    def text(self, name):
+        return self.files[name].decode()
+
+    def csv(self, name):
+        return _read_runs(self.text(name))
+
+    @property
+    def manifest(self):
+        return json.loads(self.files["manifest.json"])
+
+    def write(self, directory):
+        out = pathlib.Path(directory)
+        for name, data in self.files.items():
+            (out / name).parent.mkdir(parents=True, exist_ok=True)
+            (out / name).write_bytes(data)
+        return out
+
+    def __repr__(self):
+        return f"<avoidlab.StudyFiles of {self.command}: {len(self.files)} files>"
+
+
+class CompareResult(StudyFiles):
+    """`avoidlab compare`: `report` (report.md), `bands` (bands.csv),
+    `paired` (paired.csv), `estimation` (estimation.csv), `runs` (variant
+    -> its runs.csv), besides the StudyFiles members."""
+
+    @property
+    def report(self):
+        return self.text("report.md")
+
+    @property
+    def bands(self):
+        return self.csv("bands.csv")
+
+    @property
+    def paired(self):
+        return self.csv("paired.csv")
+
+    @property
+    def estimation(self):
+        return self.csv("estimation.csv")
+
+    @property
+    def runs(self):
+        return {name.split("/")[1]: self.csv(name) for name in self.files
+                if name.startswith("variants/") and name.endswith("/runs.csv")}
+
+
+class TuneResult(StudyFiles):
+    """`avoidlab tune`: `journal` (journal.jsonl, a list of dicts), `tuned`
+    (tuned.toml, the overlay), `tuned_config` (the config with it),
+    `report` (report.md), `validation` (untuned / tuned runs.csv)."""
+
+    def __init__(self, command, files, stdout, config):
+        super().__init__(command, files, stdout)
+        self._config = config
+
+    @property
+    def journal(self):
+        return [json.loads(line) for line in
+                self.text("journal.jsonl").splitlines() if line.strip()]
+
+    @property
+    def tuned(self):
+        return self.text("tuned.toml")
+
+    @property
+    def report(self):
+        return self.text("report.md")
+
+    def tuned_config(self):
+        config = self._config.copy()
+        config._core.apply_text(self.tuned, "tuned.toml")
+        return config
+
+    @property
+    def validation(self):
+        return {name.split("/")[1]: self.csv(name) for name in self.files
+                if name.startswith("validation/") and name.endswith("runs.csv")}
+
+
+class ReproduceResult(StudyFiles):
+    """`avoidlab reproduce`: `tables` (tables.txt, measured beside the
+    paper), `studies` (study -> its runs.csv: "table2_dgg", ...)."""
+
+    @property
+    def tables(self):
+        return self.text("tables.txt")
+
+    @property
+    def studies(self):
+        return {name.split("/")[0]: self.csv(name) for name in self.files
+                if name.count("/") == 1 and name.endswith("/runs.csv")}
+
+
+class ReplayResult(StudyFiles):
+    """`avoidlab replay`: `runs` (runs.csv with the track metrics) and
+    `trace` (trace.csv, every step)."""
+
+    @property
+    def runs(self):
+        return self.csv("runs.csv")
+
+    @property
+    def trace(self):
+        return self.csv("trace.csv")
+
+
+def _config_arguments(config, tmp):
+    """--config for a Config (dumped to a file) or a path (used as is)."""
+    if config is None:
+        return []
+    if isinstance(config, Config):
+        path = pathlib.Path(tmp) / "config.toml"
+        path.write_text(config.dump())
+        return ["--config", str(path)]
+    return ["--config", os.fspath(config)]
+
+
+def _common_arguments(runs, seed, threads, settings, estimator):
+    args = []
+    for flag, value in (("--runs", runs), ("--seed", seed),
+                        ("--threads", threads), ("--estimator", estimator)):
+        if value is not None:
+            args += [flag, str(value)]
+    for key, value in (settings or {}).items():
+        args += ["--set", f"{key}={_toml_value(value)}"]
+    return args
+
+
+def _run_cli(command, arguments, quiet, result_class, *extra):
+    """Runs `avoidlab COMMAND ARGUMENTS --out TMP` in this process and
+    returns result_class(command, files, stdout, *extra). Bad input raises
+    ValueError with the command's message; Ctrl-C raises KeyboardInterrupt
+    with the files written so far in args[1]."""
+    with tempfile.TemporaryDirectory(prefix="avoidlab-") as tmp:
+        out = pathlib.Path(tmp) / "out"
+        args = [command, *arguments(tmp), "--out", str(out)]
+        if quiet:
+            args.append("--quiet")
+        status, stdout, stderr = _avoidlab.run_command(args, quiet)
+        files = {}
+        if out.is_dir():
+            files = {str(p.relative_to(out)): p.read_bytes()
+                     for p in sorted(out.rglob("*")) if p.is_file()}
+    message = stderr.strip().replace("avoidlab: error: ", "")
+    if status == 2:
+        raise ValueError(message or f"avoidlab {command}: bad input")
+    result = result_class(command, files, stdout, *extra)
+    if status in (130, 143):
+        raise KeyboardInterrupt(f"avoidlab.{command} interrupted", result)
+    if status != 0:
+        raise RuntimeError(message or f"avoidlab {command} failed ({status})")
+    return result
+
+
+def reproduce(config=None, tables=(2, 3, 4), runs=None, seed=None,
+              threads=None, estimator=None, settings=None, quiet=True):
+    """``avoidlab reproduce``: the paper's Tables 2-4 (DGG and NGG) measured
+    beside the published values.
+
+    config: a Config or a config file (default: the built-in one).
+    tables: which of 2, 3, 4. runs, seed, threads, estimator: as the flags.
+    settings: {key: value}, each a --set. Returns a ReproduceResult.
+    """
+    def arguments(tmp):
+        return (_config_arguments(config, tmp)
+                + ["--tables", ",".join(str(t) for t in tables)]
+                + _common_arguments(runs, seed, threads, settings, estimator))
+    return _run_cli("reproduce", arguments, quiet, ReproduceResult)
+
+
+def compare(config, runs=None, seed=None, threads=None, settings=None,
+            plots=False, quiet=True):
+    """``avoidlab compare``: the [compare] variants of ``config`` on the
+    same runs (bands, paired tests, NEES/NIS, the Cramér-Rao bound).
+
+    config: a comparison config file (its variants' overlays are relative
+    to it) or a Config with a [compare] section and no relative overlays.
+    plots: also the figures (plots/*.png among the files). Returns a
+    CompareResult.
+    """
+    def arguments(tmp):
+        return (_config_arguments(config, tmp)
+                + _common_arguments(runs, seed, threads, settings, None)
+                + (["--plots"] if plots else []))
+    return _run_cli("compare", arguments, quiet, CompareResult)
+
+
+def tune(config, runs=None, seed=None, threads=None, settings=None,
+         quiet=True):
+    """``avoidlab tune``: NLopt search of the [tuning] section's parameters
+    against closed-loop Monte Carlo success, validated on held-out runs.
+
+    config: a Config or a config file with a [tuning] section. Returns a
+    TuneResult (journal, tuned overlay, report, validation runs).
+    """
+    base = config if isinstance(config, Config) else (
+        Config.load(config) if config is not None else Config())
+
+    def arguments(tmp):
+        return (_config_arguments(config, tmp)
+                + _common_arguments(runs, seed, threads, settings, None))
+    return _run_cli("tune", arguments, quiet, TuneResult, base)
+
+
+def replay(log, config=None, range_guess=None, estimator=None, settings=None,
+           quiet=True):
+    """``avoidlab replay``: the configured estimators open loop over the
+    bearing log ``log`` (docs/replay.md). Returns a ReplayResult."""
+    def arguments(tmp):
+        return ([os.fspath(log)] + _config_arguments(config, tmp)
+                + (["--range-guess", str(range_guess)]
+                   if range_guess is not None else [])
+                + _common_arguments(None, None, None, settings, estimator))
+    return _run_cli("replay", arguments, quiet, ReplayResult)
 

@@ -46,6 +46,13 @@ check "installed avoidlab --version names the estimators" \
 check "installed avoidlab run --plots finds its plot scripts" \
   bash -c "! grep -q 'not found' '$tmp/run.log' && test -f '$tmp/run/trace.csv'"
 
+# The Python package from the moved prefix (when it was built).
+if [[ -d "$P/lib/python3/dist-packages/avoidlab" ]]; then
+  check "import avoidlab from the moved prefix and fly 4 runs" \
+    env PYTHONPATH="$P/lib/python3/dist-packages" /usr/bin/python3 -c \
+    "import avoidlab; r = avoidlab.monte_carlo(runs=4, threads=2); assert r.summary['runs'] == 4, r"
+fi
+
 # The example, copied out of the tree and built against the moved prefix.
 cp -r "$src/examples/custom_estimator" "$tmp/example"
 cmake -S "$tmp/example" -B "$tmp/example-build" -G Ninja \

@@ -143,6 +143,70 @@ class MonteCarloTest(unittest.TestCase):
         self.assertEqual(int(out[2]), int(out[3]))
 
 
+class CommandsTest(unittest.TestCase):
+    """reproduce, compare, tune and replay: the command line's files."""
+
+    def test_reproduce_matches_the_command_line(self):
+        r = avoidlab.reproduce(tables=[2], runs=8, seed=2, threads=2)
+        self.assertIn("Table 2", r.tables)
+        with tempfile.TemporaryDirectory() as tmp:
+            subprocess.run([AVOIDLAB, "reproduce", "--tables", "2", "--runs",
+                            "8", "--seed", "2", "--threads", "2", "--quiet",
+                            "--out", tmp], check=True,
+                           stdout=subprocess.DEVNULL)
+            for study in ("table2_dgg", "table2_ngg"):
+                self.assertEqual(r.files[f"{study}/runs.csv"],
+                                 pathlib.Path(tmp, study, "runs.csv")
+                                 .read_bytes())
+        self.assertEqual(len(r.studies["table2_dgg"]), 8)
+        with self.assertRaises(ValueError) as e:
+            avoidlab.reproduce(tables=[5])
+        self.assertIn("--tables", str(e.exception))
+
+    def test_compare_two_variants(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = pathlib.Path(tmp, "compare.toml")
+            path.write_text(textwrap.dedent("""
+                [compare]
+                baseline = "spherical"
+                [[compare.variant]]
+                name = "spherical"
+                [[compare.variant]]
+                name = "cartesian"
+                set = { "estimator.obstacles" = "cartesian_ekf" }
+                """))
+            r = avoidlab.compare(path, runs=6, threads=2)
+        self.assertEqual(sorted(r.runs), ["cartesian", "spherical"])
+        self.assertEqual(len(r.runs["cartesian"]), 6)
+        self.assertIn("cartesian", set(r.paired["variant"]))
+        self.assertIn("## Success bands", r.report)
+
+    def test_tune_three_evaluations(self):
+        c = avoidlab.Config().update({
+            "monte_carlo.runs": 8, "tuning.max_evaluations": 3,
+            "tuning.validation_runs": 8,
+            "tuning.parameters": ["estimator.a1"]})
+        r = avoidlab.tune(c, threads=2)
+        search = [e for e in r.journal if e.get("phase") == "search"]
+        self.assertEqual(len(search), 3)
+        best = min(search, key=lambda e: e["objective"])
+        self.assertEqual(r.tuned_config().get("estimator.a1"),
+                         best["physical"][0])
+        self.assertEqual(sorted(r.validation), ["tuned", "untuned"])
+
+    def test_replay_a_recorded_flight(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            log = pathlib.Path(tmp, "flight.csv")
+            subprocess.run([AVOIDLAB, "run", "--quiet", "--record-log",
+                            str(log), "--out", str(pathlib.Path(tmp, "run"))],
+                           check=True, stdout=subprocess.DEVNULL)
+            r = avoidlab.replay(log, estimator="cartesian_ekf")
+        self.assertGreater(len(r.trace), 100)
+        self.assertEqual(len(r.runs), 1)
+        with self.assertRaises(ValueError):
+            avoidlab.replay("/nonexistent/flight.csv")
+
+
 class StaticEstimator(avoidlab.Estimator):
     """The range guess along the first bearing, never moved (a valid but
     useless estimator); `fault` makes it misbehave at the 50th update."""
@@ -220,6 +284,29 @@ class PythonEstimatorTest(unittest.TestCase):
             for reason in r.runs["reason"]:
                 self.assertIn(f"py_static_{kind}", reason)
                 self.assertIn(text, reason)
+
+    def test_compare_and_tune_fly_it_too(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = pathlib.Path(tmp, "compare.toml")
+            path.write_text(textwrap.dedent("""
+                [compare]
+                baseline = "spherical"
+                [[compare.variant]]
+                name = "spherical"
+                [[compare.variant]]
+                name = "python"
+                set = { "estimator.obstacles" = "py_static_ok" }
+                """))
+            r = avoidlab.compare(path, runs=4, threads=2)
+        self.assertEqual(len(r.runs["python"]), 4)
+        c = self.config("py_static_ok").update({
+            "monte_carlo.runs": 4, "tuning.max_evaluations": 3,
+            "tuning.validation_runs": 4})
+        t = avoidlab.tune(c, threads=2)
+        search = [e for e in t.journal if e.get("phase") == "search"]
+        self.assertEqual(len(search), 3)
+        self.assertIn("estimator.py_static_ok.sigma",
+                      json.dumps(t.journal[0]["parameters"]))
 
     def test_a_taken_name_is_refused(self):
         with self.assertRaises(ValueError) as e:
