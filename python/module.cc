@@ -5,13 +5,16 @@
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -23,10 +26,13 @@
 #include "avoidlab/apps/command_line.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/config/config_io.h"
+#include "avoidlab/episode/episode.h"
+#include "avoidlab/episode/trace_writer.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/python/python_estimator.h"
 #include "avoidlab/python/python_options.h"
+#include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study.h"
 
@@ -199,6 +205,96 @@ py::tuple RunCommand(const std::vector<std::string>& args, bool capture) {
   return py::make_tuple(status, out, err);
 }
 
+// One episode (`avoidlab run`): its trace as one row-major float64 buffer
+// (rows = steps, one column per numeric trace.csv column, empty cells NaN)
+// handed to numpy without a copy, the text columns as lists, and the run's
+// record as runs.csv text.
+py::dict RunOneEpisode(const Config& config, long long run_index) {
+  Check(config.Validate());
+  if (run_index < 0) throw py::value_error("run_index must be >= 0");
+  TraceWriter trace;
+  EpisodeResult result;
+  {
+    py::gil_scoped_release release;
+    result =
+        RunEpisode(config, static_cast<std::uint64_t>(config.monte_carlo.seed),
+                   static_cast<std::uint64_t>(run_index), &trace);
+  }
+  std::istringstream in(trace.csv());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) header.push_back(cell);
+  }
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = line.find(',', start);
+      row.push_back(line.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    row.resize(header.size());
+    rows.push_back(std::move(row));
+  }
+  // A column is numeric when every non-empty cell parses as a number.
+  std::vector<bool> numeric(header.size(), true);
+  for (const auto& row : rows) {
+    for (std::size_t j = 0; j < header.size(); ++j) {
+      if (!numeric[j] || row[j].empty()) continue;
+      char* end = nullptr;
+      std::strtod(row[j].c_str(), &end);
+      if (*end != '\0') numeric[j] = false;
+    }
+  }
+  std::vector<std::size_t> numeric_columns;
+  for (std::size_t j = 0; j < header.size(); ++j) {
+    if (numeric[j]) numeric_columns.push_back(j);
+  }
+  auto* buffer =
+      new std::vector<double>(rows.size() * numeric_columns.size(), NAN);
+  py::dict text;
+  for (std::size_t j = 0; j < header.size(); ++j) {
+    if (numeric[j]) continue;
+    py::list column;
+    for (const auto& row : rows) column.append(row[j]);
+    text[header[j].c_str()] = column;
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t k = 0; k < numeric_columns.size(); ++k) {
+      const std::string& cell = rows[i][numeric_columns[k]];
+      if (!cell.empty()) {
+        (*buffer)[i * numeric_columns.size() + k] =
+            std::strtod(cell.c_str(), nullptr);
+      }
+    }
+  }
+  py::capsule owner(
+      buffer, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  const auto n = static_cast<py::ssize_t>(numeric_columns.size());
+  py::array_t<double> values({static_cast<py::ssize_t>(rows.size()), n},
+                             {static_cast<py::ssize_t>(n * sizeof(double)),
+                              static_cast<py::ssize_t>(sizeof(double))},
+                             buffer->data(), owner);
+  py::list names;
+  for (std::size_t j : numeric_columns) names.append(header[j]);
+  const RunsCsvLayout layout{result.obstacle_count(), false};
+  py::dict d;
+  d["columns"] = names;
+  d["values"] = values;
+  d["text"] = text;
+  d["trace_csv"] = py::bytes(trace.csv());
+  d["runs_csv"] = py::bytes(RunsCsv({result}, layout));
+  d["status"] = std::string(kRunStatusNames[static_cast<int>(result.status)]);
+  d["reason"] = result.reason;
+  return d;
+}
+
 // One declared field (a dict from avoidlab.Real, Integer, Boolean, Text).
 python::PythonField FieldOf(const std::string& name, const py::dict& d) {
   using Kind = python::PythonField::Kind;
@@ -337,6 +433,7 @@ PYBIND11_MODULE(_avoidlab, m) {
         py::arg("label"), py::arg("quiet"), py::arg("progress"));
   m.def("interrupted", [] { return g_interrupted.load(); });
   m.def("run_command", &RunCommand, py::arg("args"), py::arg("capture"));
+  m.def("run_episode", &RunOneEpisode, py::arg("config"), py::arg("run_index"));
   m.def("version", &VersionText);
   py::class_<UavState>(m, "UavState",
                        "The UAV's known state: position, "

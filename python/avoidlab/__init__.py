@@ -26,7 +26,8 @@ import tempfile
 from . import _avoidlab
 
 __all__ = ["Config", "MonteCarloResult", "monte_carlo", "estimators",
-           "StudyFiles", "reproduce", "compare", "tune", "replay",
+           "StudyFiles", "reproduce", "compare", "tune", "replay", "run",
+           "Episode",
            "version", "Estimator", "register_estimator", "Real", "Integer",
            "Boolean", "Text", "UavState", "Bearing", "UavMotion",
            "EstimatorBeliefs"]
@@ -581,4 +582,59 @@ def replay(log, config=None, range_guess=None, estimator=None, settings=None,
                    if range_guess is not None else [])
                 + _common_arguments(None, None, None, settings, estimator))
     return _run_cli("replay", arguments, quiet, ReplayResult)
+
+
+class Episode:
+    """One episode (``avoidlab run``).
+
+    trace: column name -> numpy array, one value per step, for every
+        numeric column of trace.csv (docs/outputs.md); the arrays are
+        views of one C++ buffer (``values``, steps x columns), not copies;
+        a cell trace.csv leaves empty is NaN. Text columns (phase, side,
+        ...) are lists in ``text``.
+    record: the run's runs.csv row as a DataFrame (one row); status,
+        reason: how it ended.
+    write(dir): trace.csv and runs.csv as ``avoidlab run`` writes them.
+    """
+
+    def __init__(self, d):
+        self.values = d["values"]
+        self.columns = list(d["columns"])
+        self.trace = {name: self.values[:, j]
+                      for j, name in enumerate(self.columns)}
+        self.text = dict(d["text"])
+        self.status = d["status"]
+        self.reason = d["reason"]
+        self.files = {"trace.csv": bytes(d["trace_csv"]),
+                      "runs.csv": bytes(d["runs_csv"])}
+        self.record = _read_runs(self.files["runs.csv"].decode())
+
+    def frame(self):
+        """The whole trace as a pandas.DataFrame (a copy)."""
+        import pandas
+        frame = pandas.DataFrame(self.trace)
+        for name, column in self.text.items():
+            frame[name] = column
+        return frame
+
+    def write(self, directory):
+        out = pathlib.Path(directory)
+        out.mkdir(parents=True, exist_ok=True)
+        for name, data in self.files.items():
+            (out / name).write_bytes(data)
+        return out
+
+    def __repr__(self):
+        return (f"<avoidlab.Episode {self.status}, {len(self.values)} steps,"
+                f" {len(self.columns)} numeric columns>")
+
+
+def run(config=None, run_index=0, seed=None):
+    """``avoidlab run``: episode ``run_index`` of the config's seed (or
+    ``seed``), the same flight as run ``run_index`` of ``monte_carlo``.
+    Returns an :class:`Episode` with its per-step trace as numpy arrays."""
+    config = (config or Config()).copy()
+    if seed is not None:
+        config.set("monte_carlo.seed", seed)
+    return Episode(_avoidlab.run_episode(config._core, int(run_index)))
 

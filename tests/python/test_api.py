@@ -143,6 +143,32 @@ class MonteCarloTest(unittest.TestCase):
         self.assertEqual(int(out[2]), int(out[3]))
 
 
+class EpisodeTest(unittest.TestCase):
+    def test_trace_arrays_are_views_of_one_buffer(self):
+        import numpy as np
+        e = avoidlab.run(run_index=3, seed=1)
+        x, y = e.trace["x"], e.trace["y"]
+        self.assertFalse(x.flags.owndata)
+        self.assertTrue(np.shares_memory(x, e.values))
+        self.assertTrue(np.shares_memory(y, e.values))
+        self.assertEqual(len(x), len(e.values))
+        self.assertIn("prerun", e.text["phase"])
+        self.assertEqual(e.trace["t"][0], 0.0)
+
+    def test_same_flight_as_the_command_line_and_monte_carlo(self):
+        e = avoidlab.run(run_index=3, seed=1)
+        with tempfile.TemporaryDirectory() as tmp:
+            subprocess.run([AVOIDLAB, "run", "--run-index", "3", "--seed", "1",
+                            "--quiet", "--out", tmp], check=True,
+                           stdout=subprocess.DEVNULL)
+            for name in ("trace.csv", "runs.csv"):
+                self.assertEqual(e.files[name],
+                                 pathlib.Path(tmp, name).read_bytes(), name)
+        mc = avoidlab.monte_carlo(runs=4, seed=1, threads=2)
+        self.assertEqual(float(mc.runs["D1_m"].iloc[3]),
+                         float(e.record["D1_m"].iloc[0]))
+
+
 class CommandsTest(unittest.TestCase):
     """reproduce, compare, tune and replay: the command line's files."""
 
