@@ -45,4 +45,5 @@ set(AVOIDLAB_PUBLIC_HEADERS
   testing/central_differences.h
   testing/conformance_flight.h
   testing/estimator_conformance.h
+  testing/runtime_conformance.h
 )

@@ -5,6 +5,11 @@
 pybind11_add_module(_avoidlab NO_EXTRAS module.cc python_estimator.cc)
 target_link_libraries(_avoidlab PRIVATE avoidlab::cli
                       $<BUILD_INTERFACE:avoidlab_warnings>)
+# avoidlab.testing.check_estimator runs the run-time conformance checks.
+if(TARGET avoidlab_testing)
+  target_link_libraries(_avoidlab PRIVATE avoidlab::testing)
+  target_compile_definitions(_avoidlab PRIVATE AVOIDLAB_WITH_CONFORMANCE)
+endif()
 set(_avoidlab_python_dir ${PROJECT_BINARY_DIR}/python/avoidlab)
 set_target_properties(_avoidlab PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                            ${_avoidlab_python_dir})

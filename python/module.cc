@@ -35,6 +35,9 @@
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study.h"
+#ifdef AVOIDLAB_WITH_CONFORMANCE
+#include "avoidlab/testing/runtime_conformance.h"
+#endif
 
 namespace py = pybind11;
 
@@ -434,6 +437,24 @@ PYBIND11_MODULE(_avoidlab, m) {
   m.def("interrupted", [] { return g_interrupted.load(); });
   m.def("run_command", &RunCommand, py::arg("args"), py::arg("capture"));
   m.def("run_episode", &RunOneEpisode, py::arg("config"), py::arg("run_index"));
+#ifdef AVOIDLAB_WITH_CONFORMANCE
+  m.def(
+      "conformance_checks",
+      [](const std::string& name, const Config& config, int spd_runs) {
+        std::vector<testing_support::ConformanceCheck> checks;
+        {
+          py::gil_scoped_release release;
+          checks = testing_support::RunConformanceChecks(name, config.estimator,
+                                                         spd_runs);
+        }
+        py::list out;
+        for (const auto& c : checks) {
+          out.append(py::make_tuple(c.name, c.passed, c.detail));
+        }
+        return out;
+      },
+      py::arg("name"), py::arg("config"), py::arg("spd_runs"));
+#endif
   m.def("version", &VersionText);
   py::class_<UavState>(m, "UavState",
                        "The UAV's known state: position, "

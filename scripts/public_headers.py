@@ -31,6 +31,7 @@ ROOTS = [
     "study/study.h",
     "apps/command_line.h",
     "testing/estimator_conformance.h",
+    "testing/runtime_conformance.h",
 ]
 INCLUDE = re.compile(r'#include "avoidlab/([^"]+)"')
 

@@ -334,6 +334,22 @@ class PythonEstimatorTest(unittest.TestCase):
         self.assertIn("estimator.py_static_ok.sigma",
                       json.dumps(t.journal[0]["parameters"]))
 
+    def test_conformance_checks(self):
+        import avoidlab.testing
+        passed = avoidlab.testing.check_estimator("cartesian_ekf")
+        self.assertTrue(all(ok for _, ok, _ in passed), passed)
+        # The static estimator never converges: that check fails, by name.
+        with self.assertRaises(AssertionError) as e:
+            avoidlab.testing.check_estimator("py_static_ok")
+        self.assertIn("noise-free bearings with parallax converge",
+                      str(e.exception))
+        report = avoidlab.testing.check_estimator(
+            _fault("raise"), name="check_raising", raise_on_failure=False,
+            options={"sigma": avoidlab.Real(50.0, lo=0, lo_open=True)})
+        failed = [c for c, ok, _ in report if not ok]
+        self.assertIn("covariance symmetric positive definite every step",
+                      failed)
+
     def test_a_taken_name_is_refused(self):
         with self.assertRaises(ValueError) as e:
             avoidlab.register_estimator("cartesian_ekf", StaticEstimator, "x")

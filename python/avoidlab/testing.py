@@ -1,0 +1,43 @@
+"""The conformance checks on an estimator written in Python (or any
+registered one): avoidlab.testing.check_estimator(MyFilter, options=...).
+
+They are the run-time part of avoidlab's conformance suite
+(testing/runtime_conformance.h), run through the registry, so they fly the
+estimator through the same C++ seam a study does: the covariance stays
+symmetric positive definite after every step of noisy weaving flights,
+noise-free bearings with parallax converge to 1 % of the range, the
+re-initialisation keeps the inertial point, NativeOf, NativeError and the
+innovation report are consistent, and a non-finite bearing is refused.
+"""
+
+from . import Config, _avoidlab, register_estimator
+
+__all__ = ["check_estimator"]
+
+
+def check_estimator(estimator, options=None, config=None, spd_runs=5,
+                    name=None, raise_on_failure=True):
+    """Runs the checks; returns [(check, passed, detail)].
+
+    estimator: a registered name, or a class (registered here under
+        ``name``, default "check_<classname>", with its ``options``
+        declaration as for register_estimator).
+    config: the Config whose [estimator] section it flies with (default:
+        the built-in one).
+    spd_runs: noisy flights of the covariance check (1000 steps each).
+    raise_on_failure: raise AssertionError listing the failed checks.
+    """
+    if not isinstance(estimator, str):
+        name = name or f"check_{estimator.__name__.lower()}"
+        if name not in [n for n, _ in _avoidlab.estimators()]:
+            register_estimator(name, estimator, "checked by "
+                               "avoidlab.testing.check_estimator", options)
+        estimator = name
+    config = config or Config()
+    results = [tuple(r) for r in _avoidlab.conformance_checks(
+        estimator, config._core, int(spd_runs))]
+    failed = [r for r in results if not r[1]]
+    if failed and raise_on_failure:
+        raise AssertionError(f"{estimator}: " + "; ".join(
+            f"{check}: {detail}" for check, _, detail in failed))
+    return results
