@@ -149,3 +149,17 @@ if(TARGET _avoidlab)
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
                        TIMEOUT 300)
 endif()
+# The Python examples (examples/python/), each with a short budget.
+if(TARGET _avoidlab)
+  add_test(NAME python.example_table2
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/table2.py
+                   40 ${CMAKE_CURRENT_BINARY_DIR}/table2.png)
+  add_test(NAME python.example_numpy_ekf
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/numpy_ekf.py 6)
+  set_tests_properties(python.example_table2 python.example_numpy_ekf PROPERTIES
+                       LABELS "python"
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+                       TIMEOUT 300)
+  set_tests_properties(python.example_numpy_ekf PROPERTIES
+                       PASS_REGULAR_EXPRESSION "status differs in 0;")
+endif()
