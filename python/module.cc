@@ -33,7 +33,10 @@
 #include "avoidlab/python/python_estimator.h"
 #include "avoidlab/python/python_options.h"
 #include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/monte_carlo.h"
 #include "avoidlab/study/stop_signal.h"
+#include "avoidlab/tuning/tuning_plan.h"
+#include "avoidlab/config/config_access.h"
 #include "avoidlab/study/study.h"
 #ifdef AVOIDLAB_WITH_CONFORMANCE
 #include "avoidlab/testing/runtime_conformance.h"
@@ -298,6 +301,53 @@ py::dict RunOneEpisode(const Config& config, long long run_index) {
   return d;
 }
 
+// The search space and objective of the config's [tuning] section, as
+// `avoidlab tune` plans them: [(key, lo, hi, scale, integer)].
+py::list TuningSpace(const Config& config) {
+  TuningPlan plan;
+  Check(PlanTuning(config, plan));
+  py::list out;
+  for (const Parameter& p : plan.space.parameters()) {
+    out.append(py::make_tuple(
+        p.key, p.lo, p.hi,
+        std::string(kSearchScaleNames[static_cast<int>(p.scale)]), p.integer));
+  }
+  return out;
+}
+
+// Each run's loss under the config's tuning objective (the objective is
+// the mean of these), for runs 0..runs-1 of `seed`; with `search` the
+// config plus tuning.search_settings, as the search flies it.
+py::array_t<double> ObjectivePerRun(const Config& config, long long runs,
+                                    long long seed, int threads, bool search) {
+  TuningPlan plan;
+  Check(PlanTuning(config, plan));
+  Config c = search ? plan.search_config : plan.config;
+  Check(SetNumber(c, "monte_carlo.runs", static_cast<double>(runs)));
+  Check(SetNumber(c, "monte_carlo.seed", static_cast<double>(seed)));
+  std::vector<double> losses;
+  bool stopped = false;
+  {
+    ScopedInterruptHandler interrupt;
+    py::gil_scoped_release release;
+    MonteCarloCallbacks callbacks;
+    callbacks.stop_requested = [] { return g_interrupted.load(); };
+    const std::vector<EpisodeResult> results =
+        RunMonteCarlo(c, threads, callbacks);
+    stopped = static_cast<long long>(results.size()) < runs;
+    for (const EpisodeResult& r : results) {
+      losses.push_back(plan.objective.Evaluate({r}).value);
+    }
+  }
+  if (stopped) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  py::array_t<double> out(static_cast<py::ssize_t>(losses.size()));
+  std::copy(losses.begin(), losses.end(), out.mutable_data());
+  return out;
+}
+
 // One declared field (a dict from avoidlab.Real, Integer, Boolean, Text).
 python::PythonField FieldOf(const std::string& name, const py::dict& d) {
   using Kind = python::PythonField::Kind;
@@ -437,6 +487,10 @@ PYBIND11_MODULE(_avoidlab, m) {
   m.def("interrupted", [] { return g_interrupted.load(); });
   m.def("run_command", &RunCommand, py::arg("args"), py::arg("capture"));
   m.def("run_episode", &RunOneEpisode, py::arg("config"), py::arg("run_index"));
+  m.def("tuning_space", &TuningSpace, py::arg("config"));
+  m.def("objective_per_run", &ObjectivePerRun, py::arg("config"),
+        py::arg("runs"), py::arg("seed"), py::arg("threads"),
+        py::arg("search"));
 #ifdef AVOIDLAB_WITH_CONFORMANCE
   m.def(
       "conformance_checks",

@@ -156,7 +156,11 @@ if(TARGET _avoidlab)
                    40 ${CMAKE_CURRENT_BINARY_DIR}/table2.png)
   add_test(NAME python.example_numpy_ekf
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/numpy_ekf.py 6)
-  set_tests_properties(python.example_table2 python.example_numpy_ekf PROPERTIES
+  add_test(NAME python.example_optuna_vs_nlopt
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/optuna_vs_nlopt.py
+                   --evaluations 4 --runs 20 --validation-runs 20 --threads 2)
+  set_tests_properties(python.example_table2 python.example_numpy_ekf
+                       python.example_optuna_vs_nlopt PROPERTIES
                        LABELS "python"
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
                        TIMEOUT 300)

@@ -27,7 +27,7 @@ from . import _avoidlab
 
 __all__ = ["Config", "MonteCarloResult", "monte_carlo", "estimators",
            "StudyFiles", "reproduce", "compare", "tune", "replay", "run",
-           "Episode",
+           "Episode", "tuning_space", "objective",
            "version", "Estimator", "register_estimator", "Real", "Integer",
            "Boolean", "Text", "UavState", "Bearing", "UavMotion",
            "EstimatorBeliefs"]
@@ -637,4 +637,24 @@ def run(config=None, run_index=0, seed=None):
     if seed is not None:
         config.set("monte_carlo.seed", seed)
     return Episode(_avoidlab.run_episode(config._core, int(run_index)))
+
+
+def tuning_space(config):
+    """The parameters `avoidlab tune` searches for ``config`` ([tuning]
+    parameters, bounds): [(key, lo, hi, scale, integer)], scale "log" or
+    "linear" (``avoidlab tune --list``)."""
+    return [tuple(p) for p in _avoidlab.tuning_space(config._core)]
+
+
+def objective(config, runs=None, seed=None, threads=0, search=False):
+    """Each run's loss under ``config``'s tuning objective
+    (tuning.objective; the objective of a batch is their mean), as a numpy
+    array, for runs 0..runs-1 of ``seed`` (default: the config's
+    monte_carlo.runs and .seed). search=True flies the config with
+    tuning.search_settings applied, as `avoidlab tune`'s search does.
+    Ctrl-C raises KeyboardInterrupt."""
+    runs = config.get("monte_carlo.runs") if runs is None else runs
+    seed = config.get("monte_carlo.seed") if seed is None else seed
+    return _avoidlab.objective_per_run(config._core, int(runs), int(seed),
+                                       int(threads), bool(search))
 
