@@ -220,6 +220,28 @@ class CommandsTest(unittest.TestCase):
                          best["physical"][0])
         self.assertEqual(sorted(r.validation), ["tuned", "untuned"])
 
+    def test_ctrl_c_during_a_command(self):
+        script = textwrap.dedent("""
+            import json, os, signal, threading, avoidlab
+            threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT)).start()
+            try:
+                avoidlab.reproduce(tables=[2], runs=20000, threads=2)
+                print("finished")
+            except KeyboardInterrupt as e:
+                m = json.loads(e.args[1].files["manifest.json"])
+                print("interrupted", m["status"])
+            # Python's own handler is back: the next Ctrl-C is Python's.
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                print("not raised")
+            except KeyboardInterrupt:
+                print("python-handler")
+            """)
+        out = subprocess.run([sys.executable, "-c", script], check=True,
+                             capture_output=True, text=True, timeout=120,
+                             env=os.environ).stdout.split()
+        self.assertEqual(out, ["interrupted", "interrupted", "python-handler"])
+
     def test_replay_a_recorded_flight(self):
         with tempfile.TemporaryDirectory() as tmp:
             log = pathlib.Path(tmp, "flight.csv")
