@@ -277,7 +277,7 @@ class Estimator:
     Raise to report a failure: the run fails with the message and the
     study goes on; so does a wrong shape or a non-finite estimate. A
     Python estimator holds the GIL while it runs, so its runs go one at a
-    time whatever ``threads`` says (MPI ranks do run in parallel).
+    time whatever ``threads`` says (docs/python.md).
     """
 
     def __init__(self, beliefs, options):
