@@ -376,6 +376,13 @@ class StudyFiles:
     def manifest(self):
         return json.loads(self.files["manifest.json"])
 
+    def _runs_by_folder(self, prefix=""):
+        """{folder: DataFrame} of every PREFIXfolder/runs.csv."""
+        return {name[len(prefix):].split("/")[0]: self.csv(name)
+                for name in self.files
+                if name.startswith(prefix) and name.endswith("/runs.csv")
+                and name[len(prefix):].count("/") == 1}
+
     def write(self, directory):
         out = pathlib.Path(directory)
         for name, data in self.files.items():
@@ -410,8 +417,7 @@ class CompareResult(StudyFiles):
 
     @property
     def runs(self):
-        return {name.split("/")[1]: self.csv(name) for name in self.files
-                if name.startswith("variants/") and name.endswith("/runs.csv")}
+        return self._runs_by_folder("variants/")
 
 
 class TuneResult(StudyFiles):
@@ -443,8 +449,7 @@ class TuneResult(StudyFiles):
 
     @property
     def validation(self):
-        return {name.split("/")[1]: self.csv(name) for name in self.files
-                if name.startswith("validation/") and name.endswith("runs.csv")}
+        return self._runs_by_folder("validation/")
 
 
 class ReproduceResult(StudyFiles):
@@ -457,8 +462,7 @@ class ReproduceResult(StudyFiles):
 
     @property
     def studies(self):
-        return {name.split("/")[0]: self.csv(name) for name in self.files
-                if name.count("/") == 1 and name.endswith("/runs.csv")}
+        return self._runs_by_folder()
 
 
 class ReplayResult(StudyFiles):

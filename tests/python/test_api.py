@@ -16,6 +16,23 @@ import avoidlab
 AVOIDLAB = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/apps/avoidlab"
 
 
+def compare_with_spherical(name, estimator, runs):
+    """avoidlab.compare of variant `name` (obstacles run by `estimator`)
+    against the paper's spherical_ekf."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = pathlib.Path(tmp, "compare.toml")
+        path.write_text(textwrap.dedent(f"""
+            [compare]
+            baseline = "spherical"
+            [[compare.variant]]
+            name = "spherical"
+            [[compare.variant]]
+            name = "{name}"
+            set = {{ "estimator.obstacles" = "{estimator}" }}
+            """))
+        return avoidlab.compare(path, runs=runs, threads=2)
+
+
 class ConfigTest(unittest.TestCase):
     def test_default_get_set(self):
         c = avoidlab.Config()
@@ -190,18 +207,7 @@ class CommandsTest(unittest.TestCase):
         self.assertIn("--tables", str(e.exception))
 
     def test_compare_two_variants(self):
-        with tempfile.TemporaryDirectory() as tmp:
-            path = pathlib.Path(tmp, "compare.toml")
-            path.write_text(textwrap.dedent("""
-                [compare]
-                baseline = "spherical"
-                [[compare.variant]]
-                name = "spherical"
-                [[compare.variant]]
-                name = "cartesian"
-                set = { "estimator.obstacles" = "cartesian_ekf" }
-                """))
-            r = avoidlab.compare(path, runs=6, threads=2)
+        r = compare_with_spherical("cartesian", "cartesian_ekf", runs=6)
         self.assertEqual(sorted(r.runs), ["cartesian", "spherical"])
         self.assertEqual(len(r.runs["cartesian"]), 6)
         self.assertIn("cartesian", set(r.paired["variant"]))
@@ -334,18 +340,7 @@ class PythonEstimatorTest(unittest.TestCase):
                 self.assertIn(text, reason)
 
     def test_compare_and_tune_fly_it_too(self):
-        with tempfile.TemporaryDirectory() as tmp:
-            path = pathlib.Path(tmp, "compare.toml")
-            path.write_text(textwrap.dedent("""
-                [compare]
-                baseline = "spherical"
-                [[compare.variant]]
-                name = "spherical"
-                [[compare.variant]]
-                name = "python"
-                set = { "estimator.obstacles" = "py_static_ok" }
-                """))
-            r = avoidlab.compare(path, runs=4, threads=2)
+        r = compare_with_spherical("python", "py_static_ok", runs=4)
         self.assertEqual(len(r.runs["python"]), 4)
         c = self.config("py_static_ok").update({
             "monte_carlo.runs": 4, "tuning.max_evaluations": 3,
