@@ -34,7 +34,7 @@ namespace {
 // Messages between rank 0 and a worker rank. Each starts with the job id
 // (one job = one RunMonteCarloRuns call), except kShutdown.
 enum Tag : int {
-  kJob = 1,       // 0 -> k: config, bound prior, threads
+  kJob = 1,       // 0 -> k: threads, config
   kRequest = 2,   // k -> 0: give me runs
   kChunk = 3,     // 0 -> k: (position, run) pairs; none = no more work
   kResult = 4,    // k -> 0: position, then the encoded result
@@ -146,10 +146,9 @@ class MpiRunExecutor final : public RunExecutor {
   int processes() const override { return size_; }
   int processes_per_node() const override { return per_node_; }
 
-  std::vector<EpisodeResult> Run(const Config& config, int threads,
-                                 const MonteCarloCallbacks& callbacks,
-                                 const std::vector<std::uint64_t>& runs,
-                                 const EstimatorOptions* bound_prior) override;
+  std::vector<EpisodeResult> Run(
+      const Config& config, int threads, const MonteCarloCallbacks& callbacks,
+      const std::vector<std::uint64_t>& runs) override;
 
  private:
   int size_;
@@ -159,8 +158,7 @@ class MpiRunExecutor final : public RunExecutor {
 
 std::vector<EpisodeResult> MpiRunExecutor::Run(
     const Config& config, int threads, const MonteCarloCallbacks& callbacks,
-    const std::vector<std::uint64_t>& runs,
-    const EstimatorOptions* bound_prior) {
+    const std::vector<std::uint64_t>& runs) {
   const std::uint64_t job = ++job_;
   const std::size_t n = runs.size();
   // As the thread pool: no more threads than runs.
@@ -169,14 +167,10 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
                       static_cast<std::size_t>(ResolveThreadCount(threads)),
                       std::max<std::size_t>(n, 1))));
   {
-    Config bound = config;
-    if (bound_prior) bound.estimator = *bound_prior;
     std::string bytes;
     ByteWriter b(bytes);
     b.Put(job).Put(static_cast<std::int32_t>(threads));
     b.Text(DumpConfigToml(config));
-    b.Put(static_cast<std::uint8_t>(bound_prior != nullptr));
-    b.Text(bound_prior ? DumpConfigToml(bound) : std::string());
     for (int k = 1; k < size_; ++k) Send(k, kJob, bytes);
   }
 
@@ -224,7 +218,7 @@ std::vector<EpisodeResult> MpiRunExecutor::Run(
         if (stopped || next >= n) break;
         pos = next++;
       }
-      EpisodeResult r = RunMonteCarloEpisode(config, runs[pos], bound_prior);
+      EpisodeResult r = RunMonteCarloEpisode(config, runs[pos]);
       std::lock_guard<std::mutex> lock(mutex);
       local_done.emplace_back(pos, std::move(r));
     }
@@ -329,22 +323,12 @@ void ServeJob(const Message& job_message) {
   const auto job = c.Get<std::uint64_t>();
   const int threads = std::max(1, static_cast<int>(c.Get<std::int32_t>()));
   const std::string config_text = c.Text();
-  const bool has_bound = c.Get<std::uint8_t>() != 0;
-  const std::string bound_text = c.Text();
-  Config config, bound;
+  Config config;
   // The config must arrive exactly: it is read back and dumped again.
   if (Status s = ApplyTomlText(config_text, "rank 0's config", config);
       !s.ok() || DumpConfigToml(config) != config_text) {
     Fatal("rank 0's config did not read back identically: " + s.reason());
   }
-  if (has_bound) {
-    if (Status s = ApplyTomlText(bound_text, "rank 0's bound prior", bound);
-        !s.ok() || DumpConfigToml(bound) != bound_text) {
-      Fatal("rank 0's bound prior did not read back identically: " +
-            s.reason());
-    }
-  }
-  const EstimatorOptions* bound_prior = has_bound ? &bound.estimator : nullptr;
 
   std::mutex mutex;
   std::condition_variable wake;
@@ -362,8 +346,7 @@ void ServeJob(const Message& job_message) {
         item = queue.front();
         queue.pop_front();
       }
-      const EpisodeResult r =
-          RunMonteCarloEpisode(config, item.second, bound_prior);
+      const EpisodeResult r = RunMonteCarloEpisode(config, item.second);
       std::string bytes;
       ByteWriter b(bytes);
       b.Put(job).Put(item.first);

@@ -11,6 +11,7 @@
 #include "avoidlab/common/fields.h"
 #include "avoidlab/common/not_a_number.h"
 #include "avoidlab/config/config_io.h"
+#include "avoidlab/metrics/series_aggregate.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/record/success_bands.h"
@@ -25,13 +26,15 @@ struct Moment {
   const char* label;
   double TrackMetrics::*error;
   double TrackMetrics::*bound;
+  double TrackMetrics::*bearings_only;  // null: not recorded
 };
 constexpr Moment kMoments[] = {
     {"end of pre-run", &TrackMetrics::error_prerun_end,
-     &TrackMetrics::crlb_prerun_end},
-    {"time-to-go 5 s", &TrackMetrics::error_tgo5, &TrackMetrics::crlb_tgo5},
+     &TrackMetrics::crlb_prerun_end, nullptr},
+    {"time-to-go 5 s", &TrackMetrics::error_tgo5, &TrackMetrics::crlb_tgo5,
+     &TrackMetrics::crlb_bearings_only_tgo5},
     {"closest approach", &TrackMetrics::error_closest,
-     &TrackMetrics::crlb_closest}};
+     &TrackMetrics::crlb_closest, &TrackMetrics::crlb_bearings_only_closest}};
 
 std::string ScopeName(int obstacle) {
   return obstacle < 0 ? std::string("all")
@@ -141,8 +144,9 @@ CompareTables BuildTables(const ComparePlan& plan,
     // Accuracy against the bound at the stated moments.
     for (int j = 0; j <= obstacles; ++j) {
       for (const Moment& m : kMoments) {
-        double se = 0.0, sb = 0.0;
-        long long n = 0;
+        double se = 0.0, sb = 0.0, sbo = 0.0;
+        long long n = 0, n_bo = 0;
+        std::vector<double> ratios;
         for (const EpisodeResult& r : o.results) {
           const double e = Metric(r, j, std::mem_fn(m.error));
           const double b = Metric(r, j, std::mem_fn(m.bound));
@@ -150,15 +154,27 @@ CompareTables BuildTables(const ComparePlan& plan,
           se += e * e;
           sb += b * b;
           ++n;
+          ratios.push_back(e / b);
+          const double bo = m.bearings_only
+                                ? Metric(r, j, std::mem_fn(m.bearings_only))
+                                : kNaN;
+          if (std::isfinite(bo)) sbo += bo * bo, ++n_bo;
         }
-        MomentRow row{
-            o.name, ObjectLabel(j, obstacles + 1), m.label, n, kNaN, kNaN,
-            kNaN};
+        MomentRow row{o.name, ObjectLabel(j, obstacles + 1), m.label, n};
+        row.rmse = row.bound = row.efficiency = kNaN;
+        row.ratio_median = row.ratio_p90 = row.bearings_only_bound = kNaN;
         if (n > 0) {
           row.rmse = std::sqrt(se / static_cast<double>(n));
           row.bound = std::sqrt(sb / static_cast<double>(n));
           row.efficiency = row.rmse / row.bound;
+          row.ratio_median = Quantile(ratios, 0.5);
+          row.ratio_p90 = Quantile(ratios, 0.9);
+          row.ratio_above10 =
+              std::count_if(ratios.begin(), ratios.end(),
+                            [](double x) { return !(x <= 10.0); });
         }
+        row.bearings_only_runs = n_bo;
+        if (n_bo > 0) row.bearings_only_bound = std::sqrt(sbo / n_bo);
         t.moments.push_back(row);
       }
     }
@@ -201,10 +217,14 @@ std::string PairedCsv(const CompareTables& t) {
 
 std::string EstimationCsv(const CompareTables& t) {
   std::string csv =
-      "variant,object,moment,runs,rmse_m,crlb_root_mean_m,efficiency\n";
+      "variant,object,moment,runs,rmse_m,crlb_root_mean_m,efficiency,"
+      "ratio_median,ratio_p90,ratio_above10,crlb_bo_root_mean_m,crlb_bo_runs\n";
   for (const MomentRow& r : t.moments) {
-    csv += fmt::format("{},{},{},{},{},{},{}\n", r.variant, r.object, r.moment,
-                       r.runs, Cell(r.rmse), Cell(r.bound), Cell(r.efficiency));
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.variant,
+                       r.object, r.moment, r.runs, Cell(r.rmse), Cell(r.bound),
+                       Cell(r.efficiency), Cell(r.ratio_median),
+                       Cell(r.ratio_p90), r.ratio_above10,
+                       Cell(r.bearings_only_bound), r.bearings_only_runs);
   }
   return csv;
 }
@@ -305,18 +325,24 @@ std::string ReportMarkdown(const ComparePlan& plan,
       "that step's number of runs (a consistent filter: about 95 %). "
       "*median* is the median over those steps of the per-step average "
       "(expected 3, 3 and 2; the means, which a few steps with a nearly "
-      "singular P can dominate, are in summary.json).\n\n"
-      "| variant | object | ANEES median | in band % | native ANEES median | "
-      "in band % | ANIS median | in band % "
-      "|\n|---|---|---|---|---|---|---|---|\n";
+      "singular P can dominate, are in summary.json). *NEES coverage* is, "
+      "per step, the share of runs whose own inertial NEES lies inside the "
+      "two-sided 95 % chi-square(3) interval [0.216, 9.35] of one NEES, "
+      "averaged over the post-pre-run steps (and its lowest step): about "
+      "95 % for a consistent filter, and a handful of runs cannot move it "
+      "by more than their share.\n\n"
+      "| variant | object | NEES coverage % (lowest step) | ANEES median | "
+      "in band % | native ANEES median | in band % | ANIS median | in band % "
+      "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (const VariantOutcome& o : outcome.variants) {
     for (int j = 0; j <= obstacles; ++j) {
       const ConsistencySummary c = o.aggregate->Consistency(j);
-      md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} | {} |\n", o.name,
-                        ObjectLabel(j, obstacles + 1), Num(c.median_anees),
-                        Pct(c.anees_in_band), Num(c.median_anees_native),
-                        Pct(c.anees_native_in_band), Num(c.median_anis),
-                        Pct(c.anis_in_band));
+      md += fmt::format(
+          "| `{}` | {} | {} ({}) | {} | {} | {} | {} | {} | {} |\n", o.name,
+          ObjectLabel(j, obstacles + 1), Pct(c.mean_nees_coverage),
+          Pct(c.min_nees_coverage), Num(c.median_anees), Pct(c.anees_in_band),
+          Num(c.median_anees_native), Pct(c.anees_native_in_band),
+          Num(c.median_anis), Pct(c.anis_in_band));
     }
   }
 
@@ -344,23 +370,33 @@ std::string ReportMarkdown(const ComparePlan& plan,
 
   md +=
       "\n## Accuracy against the Cramér-Rao bound\n\n"
-      "RMSE of the inertial position error of the estimate over the runs "
-      "that reached the moment without failing, the root mean bound "
-      "sqrt(mean trace CRLB) along each run's own trajectory, and their "
-      "ratio (efficiency; 1 = as good as possible). The bound's "
-      "information: the eq 19 prior at the first sighting (the base "
-      "config's filter beliefs and the run's range guess, the same for "
-      "every variant; it stands for the first bearing and the range "
-      "prior), plus every later bearing the camera delivered, at the true "
-      "geometry with the world's true noise. Where the prior dominates "
-      "(the end of the pre-run) a ratio below 1 means the eq 19 prior is "
-      "wider than the actual spread of the range guesses.\n\n"
-      "| variant | object | moment | runs | RMSE [m] | sqrt CRLB [m] | "
-      "RMSE / sqrt CRLB |\n|---|---|---|---|---|---|---|\n";
+      "Per run, the ratio of the inertial position error to the bound "
+      "sqrt(trace CRLB) along that run's own trajectory: its median, 90th "
+      "percentile and the number of runs above 10 (lost runs), over the runs "
+      "that reached the moment without failing; beside them the classic RMSE "
+      "/ sqrt(mean trace CRLB), which a few lost runs dominate. An efficient "
+      "estimator has RMSE / sqrt CRLB near 1 and, since a single run's ratio "
+      "is a square root of a weighted chi-square, a median between 0.67 (one "
+      "direction dominates the bound) and 0.89 (all three equal) and a 90th "
+      "percentile between 1.44 and 1.64. The bound's information: every "
+      "bearing the camera delivered, at the true geometry with the world's "
+      "true noise, plus the run's range guess as a Gaussian range "
+      "measurement with the spread the world draws it with "
+      "(scenario.range_guess_error / sqrt 3 of the true range), the same "
+      "for every variant; the bearings-only bound (no range guess) is "
+      "beside it where the bearings alone make it finite (docs/compare.md, "
+      "What the bound assumes).\n\n"
+      "| variant | object | moment | runs | ratio median | ratio p90 | runs "
+      "> 10x | RMSE [m] | sqrt CRLB [m] | RMSE / sqrt CRLB | bearings-only "
+      "sqrt CRLB [m] (runs) |\n|---|---|---|---|---|---|---|---|---|---|---|"
+      "\n";
   for (const MomentRow& r : t.moments) {
-    md += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", r.variant,
-                      r.object, r.moment, r.runs, Num(r.rmse, 4),
-                      Num(r.bound, 4), Num(r.efficiency, 3));
+    md += fmt::format(
+        "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({}) |\n",
+        r.variant, r.object, r.moment, r.runs, Num(r.ratio_median, 3),
+        Num(r.ratio_p90, 3), r.ratio_above10, Num(r.rmse, 4), Num(r.bound, 4),
+        Num(r.efficiency, 3), Num(r.bearings_only_bound, 4),
+        r.bearings_only_runs);
   }
 
   md +=
@@ -476,13 +512,19 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
                            {"p_holm", num(r.p_holm)}});
   }
   for (const MomentRow& r : t.moments) {
-    j["accuracy"].push_back({{"variant", r.variant},
-                             {"object", r.object},
-                             {"moment", r.moment},
-                             {"runs", r.runs},
-                             {"rmse_m", num(r.rmse)},
-                             {"crlb_root_mean_m", num(r.bound)},
-                             {"efficiency", num(r.efficiency)}});
+    j["accuracy"].push_back(
+        {{"variant", r.variant},
+         {"object", r.object},
+         {"moment", r.moment},
+         {"runs", r.runs},
+         {"rmse_m", num(r.rmse)},
+         {"crlb_root_mean_m", num(r.bound)},
+         {"efficiency", num(r.efficiency)},
+         {"ratio_median", num(r.ratio_median)},
+         {"ratio_p90", num(r.ratio_p90)},
+         {"ratio_above10", r.ratio_above10},
+         {"crlb_bearings_only_root_mean_m", num(r.bearings_only_bound)},
+         {"crlb_bearings_only_runs", r.bearings_only_runs}});
   }
   return j;
 }

@@ -39,11 +39,18 @@ struct PairedRow {
 };
 
 // Accuracy at a stated moment over the runs that reached it: RMSE of the
-// inertial position error, the root mean Cramér-Rao bound and their ratio.
+// inertial position error, the root mean Cramér-Rao bound and their ratio;
+// the per-run ratio error / sqrt(trace CRLB): its median, 90th percentile
+// and how many runs exceed 10 (a few lost runs set the RMSE, not these);
+// and the root mean bearings-only bound over the runs that have one.
 struct MomentRow {
   std::string variant, object, moment;
   long long runs = 0;
   double rmse = 0.0, bound = 0.0, efficiency = 0.0;
+  double ratio_median = 0.0, ratio_p90 = 0.0;
+  long long ratio_above10 = 0;
+  double bearings_only_bound = 0.0;
+  long long bearings_only_runs = 0;
 };
 
 struct CompareTables {

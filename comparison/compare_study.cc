@@ -96,8 +96,8 @@ CompareOutcome RunComparison(const ComparePlan& plan,
       };
       callbacks.stop_requested = options.stop_requested;
       const auto v0 = std::chrono::steady_clock::now();
-      std::vector<EpisodeResult> results = RunMonteCarlo(
-          config, out.threads, callbacks, done, &plan.base.estimator);
+      std::vector<EpisodeResult> results =
+          RunMonteCarlo(config, out.threads, callbacks, done);
       o.wall_seconds +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - v0)
               .count();

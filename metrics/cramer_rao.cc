@@ -6,11 +6,8 @@
 
 #include "avoidlab/common/not_a_number.h"
 #include "avoidlab/estimators/bearing_jacobian.h"
-#include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
-namespace {}  // namespace
-
 void BearingFisherInformation::Reset() {
   information_.setZero();
   bearings_ = 0;
@@ -32,6 +29,17 @@ bool BearingFisherInformation::AddPrior(const Eigen::Matrix3d& prior) {
   information_ += eigen.eigenvectors() * variances.cwiseInverse().asDiagonal() *
                   eigen.eigenvectors().transpose();
   return true;
+}
+
+void BearingFisherInformation::AddRangePrior(const Eigen::Vector3d& relative,
+                                             double sigma) {
+  const double norm = relative.norm();
+  if (!(sigma > 0.0) || !std::isfinite(sigma) || !(norm > 0.0) ||
+      !std::isfinite(norm)) {
+    return;
+  }
+  const Eigen::Vector3d u = relative / norm;
+  information_.noalias() += u * u.transpose() / (sigma * sigma);
 }
 
 void BearingFisherInformation::AddBearing(const Eigen::Vector3d& relative,
@@ -72,13 +80,8 @@ double BearingFisherInformation::RangeSigmaBound(
   return std::sqrt(u.dot(*bound * u));
 }
 
-Eigen::Matrix3d InertialPriorCovariance(
-    const EstimatorOptions& options, double range_guess,
-    const Eigen::Vector3d& spherical_point) {
-  const double e_r = options.e_r_fraction * range_guess;  // e_R of eq 19
-  const Eigen::Matrix3d J = SphericalToCartesianJacobian(spherical_point);
-  const Eigen::Matrix3d cov = J * options.SphericalPrior(e_r) * J.transpose();
-  return 0.5 * (cov + cov.transpose());
+double RangeGuessSigma(double range, double range_guess_error) {
+  return range_guess_error * range / std::sqrt(3.0);
 }
 
 }  // namespace avoidlab

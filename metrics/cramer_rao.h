@@ -3,14 +3,14 @@
 // Cramér–Rao lower bound on the inertial position of a static object seen
 // by bearings (eq 5-6) from a known UAV trajectory, with the world's true
 // noise R_k = sigma(r_k)^2 I_2 of eq 16-17 taken as known (docs/NOTES.md §5):
-//   J_k = J_{k-1} + H_k^T R_k^-1 H_k,   J_0 = P0^-1 (optional prior, eq 19),
-// H_k the bearing Jacobian at the true relative vector. The bound on the
-// covariance of any unbiased estimator is J^-1.
+//   J_k = J_{k-1} + H_k^T R_k^-1 H_k   (every bearing, the first included)
+// H_k the bearing Jacobian at the true relative vector, optionally plus the
+// information of the range guess along the first line of sight u_1,
+// u_1 u_1^T / sigma_g^2 (RangeGuessSigma; docs/compare.md, What the bound
+// assumes). The bound on the covariance of any unbiased estimator is J^-1.
 
 #include <Eigen/Core>
 #include <optional>
-
-#include "avoidlab/estimators/estimator_options.h"
 
 namespace avoidlab {
 
@@ -30,6 +30,11 @@ class BearingFisherInformation {
   // 1e-12 of its largest entry) and positive definite with a smallest
   // eigenvalue above kMinReciprocalCondition times its largest.
   bool AddPrior(const Eigen::Matrix3d& prior);
+  // Adds the information of a range measurement along the line of sight of
+  // `relative` with std `sigma` [m]: u u^T / sigma^2, u = relative /
+  // |relative|. Ignored when sigma is not positive and finite or `relative` is
+  // zero.
+  void AddRangePrior(const Eigen::Vector3d& relative, double sigma);
   // Adds one bearing of the true relative vector `relative` (= p - X) whose
   // azimuth and elevation are independent with std `sigma` [rad]. Ignored
   // (not counted) when sigma is not positive and finite or `relative` lies
@@ -55,14 +60,13 @@ class BearingFisherInformation {
   int bearings_ = 0;
 };
 
-// The filters' prior of eq 19, options.SphericalPrior(e_R) with
-// e_R = options.e_r_fraction * range_guess (as in the EKFs' Initialize),
-// mapped into inertial coordinates at the spherical point
-// (r, theta, phi) = `spherical_point`: J P0 J^T, J of eq 7
-// (SphericalToCartesianJacobian). Symmetrised; positive definite when
-// range_guess > 0, r > 0 and |phi| < pi/2.
-Eigen::Matrix3d InertialPriorCovariance(const EstimatorOptions& options,
-                                        double range_guess,
-                                        const Eigen::Vector3d& spherical_point);
+// The standard deviation [m] of the world's range guess of an object at
+// true range `range`: the scenario draws the guess uniformly within
+// +-range_guess_error of the truth (scenario.range_guess_error), so its
+// error has std range_guess_error * range / sqrt(3) (0.29 x the range for
+// the default +-50 %). The bound treats the guess as a Gaussian range
+// measurement of that std, the least informative distribution of that
+// variance.
+double RangeGuessSigma(double range, double range_guess_error);
 
 }  // namespace avoidlab

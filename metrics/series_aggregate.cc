@@ -29,13 +29,33 @@ double Mean(double sum, long long n) {
 
 std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
 
+// The two-sided 95 % interval of one chi-square(3) NEES.
+const ChiSquareBand& NeesInterval() {
+  static const ChiSquareBand band = AverageChiSquareBand(3, 1);
+  return band;
+}
+
 }  // namespace
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double position = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  const double w = position - static_cast<double>(below);
+  return (1.0 - w) * v[below] + w * v[above];
+}
 
 void SeriesCell::Add(const TrackSample& s) {
   if (!std::isfinite(s.error)) return;
   ++runs;
   sum_squared_error += s.error * s.error;
-  if (std::isfinite(s.nees_inertial)) sum_nees += s.nees_inertial, ++nees_count;
+  if (std::isfinite(s.nees_inertial)) {
+    sum_nees += s.nees_inertial;
+    ++nees_count;
+    nees_inside += NeesInterval().Contains(s.nees_inertial);
+  }
   if (std::isfinite(s.nees_native)) {
     sum_nees_native += s.nees_native;
     ++native_count;
@@ -45,6 +65,10 @@ void SeriesCell::Add(const TrackSample& s) {
     sum_crlb_trace += s.crlb_trace;
     sum_crlb_range_variance += s.crlb_range_variance;
     ++crlb_count;
+  }
+  if (std::isfinite(s.crlb_bearings_only_trace)) {
+    sum_crlb_bearings_only_trace += s.crlb_bearings_only_trace;
+    ++bearings_only_count;
   }
   if (std::isfinite(s.range_error_rel) && std::isfinite(s.range_by_updates) &&
       std::isfinite(s.range_prediction_excess)) {
@@ -71,6 +95,12 @@ double SeriesCell::RootMeanBound() const {
 double SeriesCell::RootMeanRangeBound() const {
   return std::sqrt(Mean(sum_crlb_range_variance, crlb_count));
 }
+double SeriesCell::RootMeanBearingsOnlyBound() const {
+  return std::sqrt(Mean(sum_crlb_bearings_only_trace, bearings_only_count));
+}
+double SeriesCell::NeesCoverage() const {
+  return Mean(static_cast<double>(nees_inside), nees_count);
+}
 double SeriesCell::MeanRangeErrorRel() const {
   return Mean(sum_range_error_rel, range_count);
 }
@@ -81,14 +111,14 @@ double SeriesCell::MeanRangePredictionExcess() const {
   return Mean(sum_range_prediction_excess, range_count);
 }
 double SeriesCell::RangeErrorRelQuantile(double q) const {
-  if (range_error_rel_values.empty()) return kNaN;
-  std::vector<double> v = range_error_rel_values;
-  std::sort(v.begin(), v.end());
-  const double position = q * static_cast<double>(v.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, v.size() - 1);
-  const double w = position - static_cast<double>(below);
-  return (1.0 - w) * v[below] + w * v[above];
+  return Quantile(range_error_rel_values, q);
+}
+double SeriesCell::BoundRatioQuantile(double q) const {
+  return Quantile(bound_ratio_values, q);
+}
+long long SeriesCell::BoundRatiosAbove(double limit) const {
+  return std::count_if(bound_ratio_values.begin(), bound_ratio_values.end(),
+                       [limit](double r) { return r > limit; });
 }
 
 SeriesAggregate::SeriesAggregate(int objects, const Config& config)
@@ -137,6 +167,8 @@ void SeriesAggregate::Add(const RunSeries& series) {
         if (std::isfinite(s.range_error_rel)) {
           cell.range_error_rel_values.push_back(s.range_error_rel);
         }
+        const double ratio = s.error / std::sqrt(s.crlb_trace);
+        if (std::isfinite(ratio)) cell.bound_ratio_values.push_back(ratio);
       }
     }
   }
@@ -148,6 +180,7 @@ ConsistencySummary SeriesAggregate::Consistency(int j) const {
   long long n_nees = 0, n_native = 0, n_nis = 0;
   double sum_nees = 0.0, sum_native = 0.0, sum_nis = 0.0;
   std::vector<double> all_nees, all_native, all_nis;
+  double sum_coverage = 0.0, min_coverage = kNaN;
   for (const SeriesCell& cell : by_time_[static_cast<std::size_t>(j)]) {
     if (!cell.closed_loop || cell.runs == 0) continue;
     ++c.steps;
@@ -155,6 +188,10 @@ ConsistencySummary SeriesAggregate::Consistency(int j) const {
       ++n_nees;
       sum_nees += cell.Anees();
       all_nees.push_back(cell.Anees());
+      sum_coverage += cell.NeesCoverage();
+      if (!(min_coverage <= cell.NeesCoverage())) {
+        min_coverage = cell.NeesCoverage();
+      }
       in_nees +=
           AverageChiSquareBand(3, cell.nees_count).Contains(cell.Anees());
     }
@@ -181,6 +218,8 @@ ConsistencySummary SeriesAggregate::Consistency(int j) const {
   c.median_anees = Median(std::move(all_nees));
   c.median_anees_native = Median(std::move(all_native));
   c.median_anis = Median(std::move(all_nis));
+  c.mean_nees_coverage = Mean(sum_coverage, n_nees);
+  c.min_nees_coverage = min_coverage;
   return c;
 }
 
@@ -195,7 +234,9 @@ std::string SeriesCsvHeader(bool by_tgo) {
       "anees_inertial,anees_native,anis,nees_lo,nees_hi,nis_lo,nis_hi,"
       "range_err_rel_mean,range_by_updates_mean_m,"
       "range_prediction_excess_mean_m,range_err_rel_p25,"
-      "range_err_rel_median,range_err_rel_p75\n",
+      "range_err_rel_median,range_err_rel_p75,crlb_bo_root_trace_m,"
+      "nees_coverage,bound_ratio_median,bound_ratio_p90,bound_ratio_above10,"
+      "bound_ratio_runs\n",
       by_tgo ? "tgo" : "t");
 }
 
@@ -224,14 +265,21 @@ std::string SeriesCsvRows(const std::string& variant,
         nis = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
       }
       out += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", variant,
-          label, FormatReal(x), c.runs, Cell(c.Rmse()), Cell(c.RootMeanBound()),
-          Cell(c.RootMeanRangeBound()), Cell(c.Anees()), Cell(c.AneesNative()),
-          Cell(c.Anis()), nees, nis, Cell(c.MeanRangeErrorRel()),
-          Cell(c.MeanRangeByUpdates()), Cell(c.MeanRangePredictionExcess()),
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}"
+          ","
+          "{}\n",
+          variant, label, FormatReal(x), c.runs, Cell(c.Rmse()),
+          Cell(c.RootMeanBound()), Cell(c.RootMeanRangeBound()),
+          Cell(c.Anees()), Cell(c.AneesNative()), Cell(c.Anis()), nees, nis,
+          Cell(c.MeanRangeErrorRel()), Cell(c.MeanRangeByUpdates()),
+          Cell(c.MeanRangePredictionExcess()),
           Cell(c.RangeErrorRelQuantile(0.25)),
           Cell(c.RangeErrorRelQuantile(0.5)),
-          Cell(c.RangeErrorRelQuantile(0.75)));
+          Cell(c.RangeErrorRelQuantile(0.75)),
+          Cell(c.RootMeanBearingsOnlyBound()), Cell(c.NeesCoverage()),
+          Cell(c.BoundRatioQuantile(0.5)), Cell(c.BoundRatioQuantile(0.9)),
+          by_tgo ? std::to_string(c.BoundRatiosAbove(10.0)) : std::string(),
+          by_tgo ? std::to_string(c.bound_ratio_values.size()) : std::string());
     }
   }
   return out;
@@ -254,7 +302,9 @@ nlohmann::json ConsistencyToJson(const SeriesAggregate& aggregate) {
         {"mean_anis", num(c.mean_anis)},
         {"median_anees", num(c.median_anees)},
         {"median_anees_native", num(c.median_anees_native)},
-        {"median_anis", num(c.median_anis)}};
+        {"median_anis", num(c.median_anis)},
+        {"mean_nees_coverage", num(c.mean_nees_coverage)},
+        {"min_nees_coverage", num(c.min_nees_coverage)}};
   }
   return j;
 }

@@ -21,6 +21,11 @@ struct SeriesCell {
   long long nees_count = 0, native_count = 0, nis_count = 0, crlb_count = 0;
   double sum_nees = 0.0, sum_nees_native = 0.0, sum_nis = 0.0;
   double sum_crlb_trace = 0.0, sum_crlb_range_variance = 0.0;
+  long long bearings_only_count = 0;
+  double sum_crlb_bearings_only_trace = 0.0;
+  // Samples whose NEES lies inside the 95 % chi-square(3) interval of one
+  // NEES (out of nees_count).
+  long long nees_inside = 0;
   // The range-bias diagnostic (TrackSample): sums over the samples with a
   // finite split.
   long long range_count = 0;
@@ -30,6 +35,8 @@ struct SeriesCell {
   // Time-to-go cells only: each run's (r_hat - r) / r, for its quantiles
   // (runs x bins x objects values; the per-step cells keep none).
   std::vector<double> range_error_rel_values;
+  // Time-to-go cells only: each run's error / sqrt(trace CRLB).
+  std::vector<double> bound_ratio_values;
 
   void Add(const TrackSample& s);
   double Rmse() const;
@@ -38,13 +45,25 @@ struct SeriesCell {
   double Anis() const;
   double RootMeanBound() const;       // sqrt(mean trace CRLB) [m]
   double RootMeanRangeBound() const;  // sqrt(mean LOS variance bound) [m]
-  double MeanRangeErrorRel() const;   // mean (r_hat - r) / r
-  double MeanRangeByUpdates() const;  // [m]
+  // sqrt(mean trace) of the bearings-only bound over the samples that have
+  // one [m].
+  double RootMeanBearingsOnlyBound() const;
+  // The share of runs whose NEES lies inside its 95 % interval.
+  double NeesCoverage() const;
+  double MeanRangeErrorRel() const;          // mean (r_hat - r) / r
+  double MeanRangeByUpdates() const;         // [m]
   double MeanRangePredictionExcess() const;  // [m]
   // Quantile q in [0, 1] of range_error_rel_values (linear between order
   // statistics), NaN without values.
   double RangeErrorRelQuantile(double q) const;
+  // The same for bound_ratio_values, and how many of them exceed `limit`.
+  double BoundRatioQuantile(double q) const;
+  long long BoundRatiosAbove(double limit) const;
 };
+
+// Quantile q in [0, 1] of `values` (linear between order statistics), NaN
+// when empty.
+double Quantile(std::vector<double> values, double q);
 
 // The consistency verdict of one track class over the post-pre-run steps:
 // the fraction of time steps whose ANEES (ANIS) lies inside the two-sided
@@ -56,6 +75,10 @@ struct ConsistencySummary {
   // Medians over the same steps: a few steps with a nearly singular P can
   // make the mean astronomically large.
   double median_anees = 0.0, median_anees_native = 0.0, median_anis = 0.0;
+  // Per step, the share of runs whose own NEES lies inside the 95 %
+  // chi-square(3) interval of one NEES (a consistent filter: about 95 %):
+  // its mean over the post-pre-run steps and the lowest step's.
+  double mean_nees_coverage = 0.0, min_nees_coverage = 0.0;
 };
 
 class SeriesAggregate {

@@ -7,6 +7,7 @@
 
 #include "avoidlab/common/not_a_number.h"
 #include "avoidlab/plant/spherical.h"
+#include "avoidlab/stats/chi_square_band.h"
 
 namespace avoidlab {
 namespace {
@@ -40,10 +41,10 @@ double RootOr(double variance) {
 
 }  // namespace
 
-TrackMetricsRecorder::TrackMetricsRecorder(const Config& config,
-                                           const EstimatorOptions* bound_prior)
+TrackMetricsRecorder::TrackMetricsRecorder(const Config& config)
     : config_(config),
-      bound_prior_(bound_prior ? *bound_prior : config.estimator) {}
+      nees_lo_(AverageChiSquareBand(3, 1).lo),
+      nees_hi_(AverageChiSquareBand(3, 1).hi) {}
 
 void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
   const Scenario& scenario = *step.scenario;
@@ -51,6 +52,7 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
   if (series_.samples.empty()) {
     series_.samples.resize(static_cast<std::size_t>(objects));
     information_.assign(static_cast<std::size_t>(objects), {});
+    bearings_only_.assign(static_cast<std::size_t>(objects), {});
     seen_.assign(static_cast<std::size_t>(objects), 0);
     frozen_.assign(static_cast<std::size_t>(objects), 0);
     range_origin_.assign(static_cast<std::size_t>(objects), {});
@@ -64,18 +66,19 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     const auto ju = static_cast<std::size_t>(j);
     const Eigen::Vector3d object = scenario.ObjectPosition(j);
     const Eigen::Vector3d relative = object - uav.position;
-    // Cramér-Rao bound: the eq 19 prior at the first sighting stands for
-    // the first bearing and the range prior; every later bearing adds
-    // H^T R^-1 H at the truth with the world's own sigma.
+    // Cramér-Rao bound: every bearing adds H^T R^-1 H at the truth with
+    // the world's own sigma; the first sighting's range guess adds its
+    // information along that line of sight (RangeGuessSigma).
     if (ju < step.sightings.size() && step.sightings[ju]) {
+      const double sigma = step.sightings[ju]->sigma;
       if (!seen_[ju]) {
         seen_[ju] = 1;
-        static_cast<void>(information_[ju].AddPrior(
-            InertialPriorCovariance(bound_prior_, scenario.range_guesses[ju],
-                                    CartesianToSpherical<double>(relative))));
-      } else {
-        information_[ju].AddBearing(relative, step.sightings[ju]->sigma);
+        information_[ju].AddRangePrior(
+            relative, RangeGuessSigma(relative.norm(),
+                                      config_.scenario.range_guess_error));
       }
+      information_[ju].AddBearing(relative, sigma);
+      bearings_only_[ju].AddBearing(relative, sigma);
     }
     const Track& track = (*step.tracks)[ju];
     if (!track.initialized() || (ju < step.frozen.size() && step.frozen[ju])) {
@@ -122,6 +125,9 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
       s.crlb_trace = bound->trace();
       s.crlb_range_variance = u.dot(*bound * u);
     }
+    if (const auto bound = bearings_only_[ju].Bound()) {
+      s.crlb_bearings_only_trace = bound->trace();
+    }
     series_.samples[ju].push_back(s);
   }
 }
@@ -154,11 +160,17 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     double sum_sq = 0.0, nees = 0.0, nees_native = 0.0, nis = 0.0;
     long long n = 0, n_nees = 0, n_native = 0, n_nis = 0, n_ratio[3] = {};
     long long within[3][3] = {};
+    long long nees_inside = 0;
     for (const TrackSample& s : samples) {
       if (!s.closed_loop || !std::isfinite(s.error)) continue;
       sum_sq += s.error * s.error;
       ++n;
-      if (std::isfinite(s.nees_inertial)) nees += s.nees_inertial, ++n_nees;
+      if (std::isfinite(s.nees_inertial)) {
+        nees += s.nees_inertial;
+        ++n_nees;
+        nees_inside +=
+            s.nees_inertial >= nees_lo_ && s.nees_inertial <= nees_hi_;
+      }
       if (std::isfinite(s.nees_native))
         nees_native += s.nees_native, ++n_native;
       if (std::isfinite(s.nis)) nis += s.nis, ++n_nis;
@@ -180,6 +192,9 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     auto bound_at = [](const TrackSample* s) {
       return s ? RootOr(s->crlb_trace) : kNaN;
     };
+    auto bearings_only_at = [](const TrackSample* s) {
+      return s ? RootOr(s->crlb_bearings_only_trace) : kNaN;
+    };
     TrackMetrics& m = metrics_[static_cast<std::size_t>(j)];
     m.rmse = n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : kNaN;
     m.error_prerun_end = error_at(at_prerun);
@@ -188,7 +203,10 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     m.crlb_prerun_end = bound_at(at_prerun);
     m.crlb_tgo5 = bound_at(at_tgo5);
     m.crlb_closest = bound_at(at_closest);
+    m.crlb_bearings_only_tgo5 = bearings_only_at(at_tgo5);
+    m.crlb_bearings_only_closest = bearings_only_at(at_closest);
     m.anees = mean(nees, n_nees);
+    m.nees_coverage = mean(static_cast<double>(nees_inside), n_nees);
     m.anees_native = mean(nees_native, n_native);
     m.anis = mean(nis, n_nis);
     // Divergence: the run failed or the track froze after a failure, or the

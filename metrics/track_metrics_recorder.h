@@ -19,11 +19,11 @@ namespace avoidlab {
 
 class TrackMetricsRecorder final : public EpisodeObserver {
  public:
-  // `bound_prior`: the filter beliefs of the Cramér-Rao bound's eq 19 prior
-  // (null: the config's own); a comparison passes its base config's, so
-  // every variant is measured against the same bound.
-  explicit TrackMetricsRecorder(const Config& config,
-                                const EstimatorOptions* bound_prior = nullptr);
+  // The Cramér-Rao bound's range information comes from the world's
+  // range-guess distribution (config.scenario.range_guess_error), not from
+  // any estimator's beliefs, so every estimator flying the same world is
+  // measured against the same bound.
+  explicit TrackMetricsRecorder(const Config& config);
 
   void OnStep(const EpisodeStep& step) override;
   void OnEnd(const EpisodeResult& result) override;
@@ -35,10 +35,13 @@ class TrackMetricsRecorder final : public EpisodeObserver {
 
  private:
   const Config& config_;
-  const EstimatorOptions& bound_prior_;
+  // The two-sided 95 % interval of one chi-square(3) NEES.
+  double nees_lo_, nees_hi_;
   RunSeries series_;
   std::vector<TrackMetrics> metrics_;  // per object
-  std::vector<BearingFisherInformation> information_;
+  // Per object: the bound's information with the range guess, and from the
+  // bearings alone.
+  std::vector<BearingFisherInformation> information_, bearings_only_;
   std::vector<char> seen_;
   std::vector<char> frozen_;  // froze after a failure (freeze_track)
   // Per object, at its track's first sample: the true range and the

@@ -25,6 +25,7 @@
 
 #include "avoidlab/apps/command_line.h"
 #include "avoidlab/config/config.h"
+#include "avoidlab/config/config_access.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/episode/episode.h"
 #include "avoidlab/episode/trace_writer.h"
@@ -35,9 +36,8 @@
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/monte_carlo.h"
 #include "avoidlab/study/stop_signal.h"
-#include "avoidlab/tuning/tuning_plan.h"
-#include "avoidlab/config/config_access.h"
 #include "avoidlab/study/study.h"
+#include "avoidlab/tuning/tuning_plan.h"
 #ifdef AVOIDLAB_WITH_CONFORMANCE
 #include "avoidlab/testing/runtime_conformance.h"
 #endif
@@ -322,6 +322,12 @@ py::array_t<double> ObjectivePerRun(const Config& config, long long runs,
                                     long long seed, int threads, bool search) {
   TuningPlan plan;
   Check(PlanTuning(config, plan));
+  if (const std::string batch = plan.objective.BatchTerms(); !batch.empty()) {
+    throw py::value_error(
+        "tuning.objective: " + batch +
+        " are statistics of the whole batch, not means of per-run losses; "
+        "per-run losses need an objective without them");
+  }
   Config c = search ? plan.search_config : plan.config;
   Check(SetNumber(c, "monte_carlo.runs", static_cast<double>(runs)));
   Check(SetNumber(c, "monte_carlo.seed", static_cast<double>(seed)));

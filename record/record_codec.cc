@@ -9,7 +9,7 @@ namespace avoidlab {
 namespace {
 
 // Bump when the layout changes; a decoder refuses another version.
-constexpr std::uint32_t kFormatVersion = 2;
+constexpr std::uint32_t kFormatVersion = 3;
 
 // Stored columns in declaration order; a group's size before its elements.
 class Encoder final : public RecordVisitor {

@@ -36,8 +36,20 @@ void TrackMetrics::DescribeColumns(RecordVisitor& v) {
   metric("{o}_crlb_closest_m", "m",
          "sqrt(trace) of the Cramér-Rao bound at the reference time",
          crlb_closest);
+  metric("{o}_crlb_bo_tgo5_m", "m",
+         "sqrt(trace) of the bearings-only Cramér-Rao bound (no range-guess "
+         "information) 5 s before the reference time; empty while the "
+         "bearings alone leave it singular",
+         crlb_bearings_only_tgo5);
+  metric("{o}_crlb_bo_closest_m", "m",
+         "the bearings-only bound at the reference time",
+         crlb_bearings_only_closest);
   metric("{o}_anees", "",
          "mean inertial NEES e^T P^-1 e over the closed-loop steps", anees);
+  metric("{o}_nees_coverage", "",
+         "share of the closed-loop steps whose inertial NEES lies inside the "
+         "two-sided 95 % chi-square(3) interval [0.216, 9.35]",
+         nees_coverage);
   metric("{o}_anees_native", "",
          "mean NEES in the estimator's native coordinates", anees_native);
   metric("{o}_anis", "", "mean NIS of the track's updates", anis);

@@ -45,7 +45,11 @@ struct TrackMetrics {
   double rmse = kNaN;
   double error_prerun_end = kNaN, error_tgo5 = kNaN, error_closest = kNaN;
   double crlb_prerun_end = kNaN, crlb_tgo5 = kNaN, crlb_closest = kNaN;
+  double crlb_bearings_only_tgo5 = kNaN, crlb_bearings_only_closest = kNaN;
   double anees = kNaN, anees_native = kNaN, anis = kNaN;
+  // The share of closed-loop steps whose NEES lies inside the two-sided
+  // 95 % chi-square(3) interval of a single NEES.
+  double nees_coverage = kNaN;
   double diverged = kNaN;  // 1 or 0; NaN when the track never ran
   double range_error_rel_tgo5 = kNaN, range_error_rel_closest = kNaN;
   double range_error_tgo5 = kNaN, range_start_tgo5 = kNaN;

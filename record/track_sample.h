@@ -21,9 +21,11 @@ struct TrackSample {
   double error = kNaN, error_los = kNaN, error_cross = kNaN;
   double nees_inertial = kNaN, nees_native = kNaN, nis = kNaN;
   double reported_sigma = kNaN;  // sqrt(trace P), inertial [m]
-  // The Cramér-Rao bound: trace [m^2] and the variance along the line of
-  // sight [m^2].
+  // The Cramér-Rao bound with the range guess's information: trace [m^2]
+  // and the variance along the line of sight [m^2]; the bearings-only bound
+  // (no prior): trace [m^2], NaN until the bearings alone make it finite.
   double crlb_trace = kNaN, crlb_range_variance = kNaN;
+  double crlb_bearings_only_trace = kNaN;
   // |native error_i| / sqrt(P_ii), per native component.
   double sigma_ratio[3] = {kNaN, kNaN, kNaN};
   // The range-bias diagnostic (docs/estimators.md): the signed relative
@@ -47,14 +49,14 @@ void ForEachSampleField(Sample& s, Real&& real, Flag&& flag) {
   flag(s.closed_loop);
   for (auto* v : {&s.error, &s.error_los, &s.error_cross, &s.nees_inertial,
                   &s.nees_native, &s.nis, &s.reported_sigma, &s.crlb_trace,
-                  &s.crlb_range_variance, &s.sigma_ratio[0], &s.sigma_ratio[1],
-                  &s.sigma_ratio[2], &s.range_error, &s.range_error_rel,
-                  &s.range_by_updates, &s.range_prediction_excess,
-                  &s.range_by_reinitialization}) {
+                  &s.crlb_range_variance, &s.crlb_bearings_only_trace,
+                  &s.sigma_ratio[0], &s.sigma_ratio[1], &s.sigma_ratio[2],
+                  &s.range_error, &s.range_error_rel, &s.range_by_updates,
+                  &s.range_prediction_excess, &s.range_by_reinitialization}) {
     real(*v);
   }
 }
-inline constexpr int kSampleRealFields = 18;
+inline constexpr int kSampleRealFields = 19;
 static_assert(sizeof(TrackSample) == (kSampleRealFields + 1) * sizeof(double),
               "a new TrackSample field must be listed in ForEachSampleField");
 

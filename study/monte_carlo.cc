@@ -39,14 +39,13 @@ int ResolveThreadCount(int requested) {
   return std::max(1, (hw == 0 ? 1 : static_cast<int>(hw)) / per_node);
 }
 
-EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run,
-                                   const EstimatorOptions* bound_prior) {
+EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run) {
   const auto seed = static_cast<std::uint64_t>(config.monte_carlo.seed);
   EpisodeResult result;
   const double cpu_start = ThreadCpuSeconds();
   try {
     if (config.metrics.enabled) {
-      TrackMetricsRecorder recorder(config, bound_prior);
+      TrackMetricsRecorder recorder(config);
       result = RunEpisode(config, seed, run, &recorder);
       recorder.StoreMetrics(result);
       result.series = std::make_shared<RunSeries>(recorder.TakeSeries());
@@ -64,22 +63,20 @@ EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run,
 
 std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
                                          const MonteCarloCallbacks& callbacks,
-                                         long long first_run,
-                                         const EstimatorOptions* bound_prior) {
+                                         long long first_run) {
   std::vector<std::uint64_t> indices(
       static_cast<std::size_t>(config.monte_carlo.runs));
   for (std::size_t i = 0; i < indices.size(); ++i) {
     indices[i] = static_cast<std::uint64_t>(first_run) + i;
   }
-  return RunMonteCarloRuns(config, threads, callbacks, indices, bound_prior);
+  return RunMonteCarloRuns(config, threads, callbacks, indices);
 }
 
 std::vector<EpisodeResult> RunMonteCarloRuns(
     const Config& config, int threads, const MonteCarloCallbacks& callbacks,
-    const std::vector<std::uint64_t>& indices,
-    const EstimatorOptions* bound_prior) {
+    const std::vector<std::uint64_t>& indices) {
   if (g_executor) {
-    return g_executor->Run(config, threads, callbacks, indices, bound_prior);
+    return g_executor->Run(config, threads, callbacks, indices);
   }
   const auto runs = static_cast<long long>(indices.size());
   std::vector<EpisodeResult> results(indices.size());
@@ -100,7 +97,7 @@ std::vector<EpisodeResult> RunMonteCarloRuns(
   auto worker = [&] {
     for (long long i = next++; i < runs && !stop(); i = next++) {
       const auto run = indices[static_cast<std::size_t>(i)];
-      results[i] = RunMonteCarloEpisode(config, run, bound_prior);
+      results[i] = RunMonteCarloEpisode(config, run);
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
       finished[static_cast<std::size_t>(i)] = 1;

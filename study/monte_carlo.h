@@ -33,18 +33,16 @@ struct MonteCarloCallbacks {
 // cores), from run index `first_run` on. An exception inside one run marks
 // that run as failed. With metrics.enabled every run carries its track
 // metrics (EpisodeResult::metrics, ::series).
-// `bound_prior`: see TrackMetricsRecorder (null: the config's own beliefs).
-std::vector<EpisodeResult> RunMonteCarlo(
-    const Config& config, int threads, const MonteCarloCallbacks& callbacks,
-    long long first_run = 0, const EstimatorOptions* bound_prior = nullptr);
+std::vector<EpisodeResult> RunMonteCarlo(const Config& config, int threads,
+                                         const MonteCarloCallbacks& callbacks,
+                                         long long first_run = 0);
 
 // The same for the given run indices only (a resumed study's missing
 // runs), in the order given; on_run_in_order follows that order. With a
 // stop, the result holds the finished runs only, in that order.
 std::vector<EpisodeResult> RunMonteCarloRuns(
     const Config& config, int threads, const MonteCarloCallbacks& callbacks,
-    const std::vector<std::uint64_t>& runs,
-    const EstimatorOptions* bound_prior = nullptr);
+    const std::vector<std::uint64_t>& runs);
 
 // 0 = all cores of this process's share of the machine (the cores divided
 // by the executor's processes on this node).
@@ -53,8 +51,7 @@ int ResolveThreadCount(int requested);
 // One run as the Monte Carlo layer runs it: an exception inside the run
 // comes back as a failed run (FailureCode::kException), with metrics.enabled
 // it carries its track metrics and series, and run_cpu_seconds is set.
-EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run,
-                                   const EstimatorOptions* bound_prior);
+EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run);
 
 // Where RunMonteCarloRuns sends its runs instead of this process's thread
 // pool: across the ranks of an MPI job (cluster/mpi_runs.h). Run() has
@@ -65,8 +62,7 @@ class RunExecutor {
   virtual ~RunExecutor() = default;
   virtual std::vector<EpisodeResult> Run(
       const Config& config, int threads, const MonteCarloCallbacks& callbacks,
-      const std::vector<std::uint64_t>& runs,
-      const EstimatorOptions* bound_prior) = 0;
+      const std::vector<std::uint64_t>& runs) = 0;
   virtual int processes() const = 0;           // ranks in the job
   virtual int processes_per_node() const = 0;  // ranks on this machine
 };

@@ -8,7 +8,9 @@
 #include <cmath>
 
 #include "avoidlab/common/fields.h"
+#include "avoidlab/common/not_a_number.h"
 #include "avoidlab/record/success_bands.h"
+#include "avoidlab/stats/chi_square_band.h"
 
 namespace avoidlab {
 namespace {
@@ -39,6 +41,115 @@ double MissOfRun(const EpisodeResult& r) {
   if (r.status == RunStatus::kFailed) return 1.0;
   const double m = r.destination_miss / kDestinationMissLimit;
   return std::isfinite(m) ? std::min(m, 1.0) : 1.0;
+}
+
+constexpr const char* kEstimationTerms[] = {
+    "crlb_ratio", "crlb_outliers", "rmse_crlb", "nees_coverage", "anees_band"};
+
+// Obstacle i's per-run metrics (null without them).
+const TrackMetrics* ObstacleMetrics(const EpisodeResult& r, int i) {
+  const auto iu = static_cast<std::size_t>(i);
+  return r.has_metrics && iu < r.tracks.size() ? &r.tracks[iu].metrics
+                                               : nullptr;
+}
+
+double BoundRatio(const TrackMetrics* m, double TrackMetrics::*error,
+                  double TrackMetrics::*bound) {
+  return m ? m->*error / (m->*bound) : kNaN;
+}
+
+double CrlbRatioOfRun(const EpisodeResult& r) {
+  const int obstacles = r.obstacle_count();
+  if (obstacles == 0) return 1.0;
+  double sum = 0.0;
+  for (int i = 0; i < obstacles; ++i) {
+    const double ratio =
+        BoundRatio(ObstacleMetrics(r, i), &TrackMetrics::error_tgo5,
+                   &TrackMetrics::crlb_tgo5);
+    sum +=
+        std::isfinite(ratio) ? std::clamp((ratio - 1.0) / 9.0, 0.0, 1.0) : 1.0;
+  }
+  return sum / obstacles;
+}
+
+double CrlbOutlierOfRun(const EpisodeResult& r) {
+  for (int i = 0; i < r.obstacle_count(); ++i) {
+    const TrackMetrics* m = ObstacleMetrics(r, i);
+    for (const double ratio :
+         {BoundRatio(m, &TrackMetrics::error_tgo5, &TrackMetrics::crlb_tgo5),
+          BoundRatio(m, &TrackMetrics::error_closest,
+                     &TrackMetrics::crlb_closest)}) {
+      if (!(ratio <= 10.0)) return 1.0;
+    }
+  }
+  return r.obstacle_count() > 0 ? 0.0 : 1.0;
+}
+
+double NeesCoverageLossOfRun(const EpisodeResult& r) {
+  const int obstacles = r.obstacle_count();
+  if (r.status == RunStatus::kFailed || obstacles == 0) return 1.0;
+  double sum = 0.0;
+  for (int i = 0; i < obstacles; ++i) {
+    const TrackMetrics* m = ObstacleMetrics(r, i);
+    sum += m && std::isfinite(m->nees_coverage) ? 1.0 - m->nees_coverage : 1.0;
+  }
+  return sum / obstacles;
+}
+
+double RmseCrlbLoss(const std::vector<EpisodeResult>& runs) {
+  double se = 0.0, sb = 0.0;
+  for (const EpisodeResult& r : runs) {
+    for (int i = 0; i < r.obstacle_count(); ++i) {
+      const TrackMetrics* m = ObstacleMetrics(r, i);
+      if (!m || !std::isfinite(m->error_tgo5) || !std::isfinite(m->crlb_tgo5))
+        continue;
+      se += m->error_tgo5 * m->error_tgo5;
+      sb += m->crlb_tgo5 * m->crlb_tgo5;
+    }
+  }
+  if (!(se > 0.0)) return sb > 0.0 ? 0.0 : 1.0;
+  return 1.0 - std::min(1.0, std::sqrt(sb / se));
+}
+
+// Per obstacle, the steps' ANEES over the runs (samples grouped by their
+// time, which every run computes the same way), and the share of the
+// post-pre-run steps inside the 95 % band; averaged over the obstacles.
+double AneesBandLoss(const std::vector<EpisodeResult>& runs) {
+  int obstacles = 0;
+  for (const EpisodeResult& r : runs) {
+    obstacles = std::max(obstacles, r.obstacle_count());
+  }
+  if (obstacles == 0) return 1.0;
+  double loss = 0.0;
+  for (int i = 0; i < obstacles; ++i) {
+    std::vector<std::pair<double, double>> nees;  // (t, NEES), closed loop
+    for (const EpisodeResult& r : runs) {
+      if (!r.series || static_cast<std::size_t>(i) >= r.series->samples.size())
+        continue;
+      for (const TrackSample& s :
+           r.series->samples[static_cast<std::size_t>(i)]) {
+        if (s.closed_loop && std::isfinite(s.nees_inertial)) {
+          nees.emplace_back(s.t, s.nees_inertial);
+        }
+      }
+    }
+    std::sort(nees.begin(), nees.end());
+    long long steps = 0, inside = 0;
+    for (std::size_t a = 0; a < nees.size();) {
+      std::size_t b = a;
+      double sum = 0.0;
+      while (b < nees.size() && nees[b].first == nees[a].first) {
+        sum += nees[b++].second;
+      }
+      const auto n = static_cast<long long>(b - a);
+      ++steps;
+      inside +=
+          AverageChiSquareBand(3, n).Contains(sum / static_cast<double>(n));
+      a = b;
+    }
+    loss += steps > 0 ? 1.0 - static_cast<double>(inside) / steps : 1.0;
+  }
+  return loss / obstacles;
 }
 
 // "s3" -> band 3, obstacle -1; "s3_ob2" -> band 3, obstacle 1.
@@ -72,7 +183,29 @@ std::vector<std::string> Objective::TermNames(int obstacles) {
   for (const char* n : {"failure_rate", "timeout_rate", "miss", "surrogate"}) {
     names.emplace_back(n);
   }
+  for (const char* n : kEstimationTerms) names.emplace_back(n);
   return names;
+}
+
+bool Objective::IsEstimationTerm(std::string_view name) {
+  return std::find(std::begin(kEstimationTerms), std::end(kEstimationTerms),
+                   name) != std::end(kEstimationTerms);
+}
+
+std::string Objective::BatchTerms() const {
+  std::string out;
+  for (const ObjectiveTerm& t : terms_) {
+    if (t.name == "rmse_crlb" || t.name == "anees_band") {
+      out += (out.empty() ? "" : ", ") + t.name;
+    }
+  }
+  return out;
+}
+
+bool Objective::NeedsMetrics() const {
+  return std::any_of(terms_.begin(), terms_.end(), [](const ObjectiveTerm& t) {
+    return IsEstimationTerm(t.name);
+  });
 }
 
 double TermLoss(std::string_view name, const std::vector<EpisodeResult>& runs) {
@@ -84,6 +217,8 @@ double TermLoss(std::string_view name, const std::vector<EpisodeResult>& runs) {
     for (const EpisodeResult& r : runs) sum += BandSuccess(r, band, obstacle);
     return 1.0 - sum / n;
   }
+  if (name == "rmse_crlb") return RmseCrlbLoss(runs);
+  if (name == "anees_band") return AneesBandLoss(runs);
   for (const EpisodeResult& r : runs) {
     if (name == "failure_rate") {
       sum += r.status == RunStatus::kFailed;
@@ -91,6 +226,12 @@ double TermLoss(std::string_view name, const std::vector<EpisodeResult>& runs) {
       sum += r.status == RunStatus::kTimeout;
     } else if (name == "miss") {
       sum += MissOfRun(r);
+    } else if (name == "crlb_ratio") {
+      sum += CrlbRatioOfRun(r);
+    } else if (name == "crlb_outliers") {
+      sum += CrlbOutlierOfRun(r);
+    } else if (name == "nees_coverage") {
+      sum += NeesCoverageLossOfRun(r);
     } else {  // surrogate
       sum += SurrogateOfRun(r);
     }

@@ -15,6 +15,20 @@
 //   min(psi(D/d - 1) / psi(1), 1),  psi(e) = sqrt(1 + (e / 0.1)^2) - 1
 // (a pseudo-Huber penalty with the width of band S-1), averaged with
 // min((M / 10 m)^2, 1); a failed or timed-out run scores 1.
+// Estimation terms (they turn metrics.enabled on; obstacles only, the
+// per-run ratio r = error / sqrt(trace CRLB), docs/compare.md):
+//   crlb_ratio      mean over runs x obstacles of min(max(r - 1, 0) / 9, 1)
+//                   at 5 s to go: 0 at the bound, 1 at 10x or unmeasured
+//   crlb_outliers   share of runs with r > 10 (or unmeasured) for some
+//                   obstacle at 5 s to go or at the closest approach
+//   rmse_crlb       1 - min(1, sqrt(mean CRLB) / RMSE) at 5 s to go over
+//                   the runs that reached it (1 without any)
+//   nees_coverage   1 - mean over runs x obstacles of the share of the
+//                   closed-loop steps whose NEES lies inside its 95 %
+//                   chi-square(3) interval (a failed run scores 1)
+//   anees_band      1 - the fraction of post-pre-run steps whose ANEES over
+//                   the runs lies inside its 95 % band, averaged over the
+//                   obstacles (needs the runs' per-step series)
 // Written as "3 s1 + s2 + 2 failure_rate + surrogate" ('*' optional).
 
 #include <string>
@@ -54,6 +68,13 @@ class Objective {
 
   // Every term name for a scenario with `obstacles` obstacles.
   static std::vector<std::string> TermNames(int obstacles);
+  // Some term reads the tracks' metrics (the estimation terms above).
+  bool NeedsMetrics() const;
+  static bool IsEstimationTerm(std::string_view name);
+  // rmse_crlb and anees_band are statistics of the whole batch; every other
+  // term is the mean of a per-run loss. The terms of this objective that
+  // are not ("rmse_crlb, anees_band"; empty when none).
+  std::string BatchTerms() const;
 
  private:
   std::vector<ObjectiveTerm> terms_;

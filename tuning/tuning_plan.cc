@@ -77,6 +77,12 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
   if (Status s = plan.search_config.Validate(); !s.ok()) {
     return Status::Error("tuning.search_settings: " + s.reason());
   }
+  // The estimation terms read the tracks' metrics: the search and the
+  // validation measure them.
+  if (plan.objective.NeedsMetrics()) {
+    plan.config.metrics.enabled = true;
+    plan.search_config.metrics.enabled = true;
+  }
 
   // The validation re-evaluates the baseline and the best point.
   Config validation = config;

@@ -72,6 +72,7 @@ def baseline_variant(compare_dir, bands, wanted):
 def compare_jobs(compare_dir, baseline_name):
     import closest_approach
     import band_bars
+    import bound_ratio
     import consistency
     import range_bias
     import rmse_crlb
@@ -94,6 +95,9 @@ def compare_jobs(compare_dir, baseline_name):
                       "-o", str(out / f"consistency_tgo_{obj}.png")]))
         jobs.append((f"rmse_crlb {obj}", rmse_crlb.main,
                      [str(compare_dir), "--object", obj, "-o", str(out / f"rmse_crlb_{obj}.png")]))
+        if "bound_ratio_median" in series["tgo"].columns:
+            jobs.append((f"bound_ratio {obj}", bound_ratio.main,
+                         [str(compare_dir), "--object", obj, "-o", str(out / f"bound_ratio_{obj}.png")]))
         if "range_err_rel_median" in series["tgo"].columns:
             jobs.append((f"range_bias {obj}", range_bias.main,
                          [str(compare_dir), "--object", obj, "--symlog",

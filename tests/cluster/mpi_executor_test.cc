@@ -76,12 +76,9 @@ void RunChecks(RunExecutor* executor) {
   config.monte_carlo.seed = 21;
   config.scenario.obstacles = 2;
   config.metrics.enabled = true;  // the per-step series go across too
-  EstimatorOptions bound = config.estimator;
-  bound.m0 *= 2.0;  // a bound prior other than the config's own
 
   SetRunExecutor(nullptr);
-  const std::vector<EpisodeResult> reference =
-      RunMonteCarlo(config, 2, {}, 0, &bound);
+  const std::vector<EpisodeResult> reference = RunMonteCarlo(config, 2, {});
   SetRunExecutor(executor);
   Check(RunProcessCount() > 1, "the executor is installed");
 
@@ -94,8 +91,8 @@ void RunChecks(RunExecutor* executor) {
   };
   callbacks.on_progress = [&](long long n, long long) { last_progress = n; };
   std::vector<EpisodeResult> spread;
-  const std::string err = CaptureStderr(
-      [&] { spread = RunMonteCarlo(config, 1, callbacks, 0, &bound); });
+  const std::string err =
+      CaptureStderr([&] { spread = RunMonteCarlo(config, 1, callbacks); });
   Check(Same(spread, reference),
         "30 runs across ranks are bit-identical to the thread pool");
   bool ordered = in_order.size() == 30;
@@ -118,7 +115,7 @@ void RunChecks(RunExecutor* executor) {
   // Run indices in a given order come back in that order.
   const std::vector<std::uint64_t> picked = {29, 3, 17, 0, 11};
   const std::vector<EpisodeResult> some =
-      RunMonteCarloRuns(config, 1, {}, picked, &bound);
+      RunMonteCarloRuns(config, 1, {}, picked);
   bool as_given = some.size() == picked.size();
   for (std::size_t i = 0; as_given && i < picked.size(); ++i) {
     as_given = Deterministic(some[i]) == Deterministic(reference[picked[i]]);
@@ -148,7 +145,7 @@ void RunChecks(RunExecutor* executor) {
 
   // The next job after a stop is whole (no message of the stopped job is
   // taken for one of this job).
-  Check(Same(RunMonteCarlo(config, 2, {}, 0, &bound), reference),
+  Check(Same(RunMonteCarlo(config, 2, {}), reference),
         "the job after a stop is whole and bit-identical");
 }
 

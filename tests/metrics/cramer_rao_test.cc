@@ -8,10 +8,7 @@
 #include <numbers>
 #include <optional>
 
-#include "avoidlab/estimators/estimator_options.h"
 #include "avoidlab/plant/bearing.h"
-#include "avoidlab/plant/spherical.h"
-#include "avoidlab/testing/central_differences.h"
 
 namespace avoidlab {
 namespace {
@@ -121,9 +118,11 @@ TEST(CramerRaoTest, SingleBearingNeedsPrior) {
   EXPECT_TRUE(std::isnan(fisher.RootTraceBound()));
   EXPECT_TRUE(std::isnan(fisher.RangeSigmaBound(relative)));
 
-  const EstimatorOptions options;
-  const Eigen::Matrix3d prior = InertialPriorCovariance(
-      options, 300.0, CartesianToSpherical<double>(relative));
+  // A prior: 100 m along the line of sight, 5 m across it.
+  const Eigen::Vector3d u = relative.normalized();
+  const Eigen::Matrix3d prior =
+      1e4 * u * u.transpose() +
+      25.0 * (Eigen::Matrix3d::Identity() - u * u.transpose());
   ASSERT_TRUE(fisher.AddPrior(prior));
   const std::optional<Eigen::Matrix3d> bound = fisher.Bound();
   ASSERT_TRUE(bound.has_value());
@@ -135,7 +134,6 @@ TEST(CramerRaoTest, SingleBearingNeedsPrior) {
   EXPECT_GE(gain.eigenvalues().minCoeff(), -1e-9 * prior.norm());
   // ... and the bearing adds nothing along the line of sight: the range
   // bound is the prior's.
-  const Eigen::Vector3d u = relative.normalized();
   EXPECT_NEAR(fisher.RangeSigmaBound(relative), std::sqrt(u.dot(prior * u)),
               1e-9 * std::sqrt(u.dot(prior * u)));
 }
@@ -203,34 +201,46 @@ TEST(CramerRaoTest, AddPriorRejectsNonSpdMatrix) {
   EXPECT_TRUE((fisher.information() - before).isApprox(spd.inverse(), 1e-12));
 }
 
-// J P0 J^T against P0 of eq 19 written out and J by central differences of
-// eq 7; also agrees with the filters' own EstimatorOptions::CartesianPrior.
-TEST(CramerRaoTest, InertialPriorMatchesFiniteDifferenceMapping) {
-  EstimatorOptions options;
-  options.a1 = 1.5;
-  options.a2 = 2.0;
-  options.a3 = 3.0;
-  options.e_r_fraction = 0.4;
-  constexpr double kRangeGuess = 250.0;
-  const Eigen::Vector3d spherical(320.0, 0.7, -0.3);  // r, theta, phi
+// The world draws the range guess uniformly within +-50 % of the truth,
+// so at a true range of 100 m its error has std 50 / sqrt(3) = 28.868 m.
+// Object at (100, 0, 0), first bearing from the origin with sigma = 0.01
+// rad: the bearing gives 1e4 * (0.01)^2 = 1 [1/m^2] on y and on z (see
+// TwoBearingsMatchHandComputedBound) and nothing on x; the range guess
+// gives 1 / 28.868^2 = 3 / 2500 = 0.0012 on x. So J = diag(0.0012, 1, 1),
+// J^-1 = diag(833.33, 1, 1): the range bound is the guess's own std.
+TEST(CramerRaoTest, RangeGuessPriorMatchesHandComputedCase) {
+  EXPECT_NEAR(RangeGuessSigma(100.0, 0.5), 50.0 / std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(RangeGuessSigma(300.0, 0.5), 0.2887 * 300.0, 0.01);
 
-  const double e_r = 0.4 * kRangeGuess;
-  const double angle = 20.0 * kWidthOfViewRad / 100.0;  // m0 w_v / 100
-  const Eigen::Matrix3d p0 =
-      Eigen::Vector3d(1.5 * e_r * e_r, 2.0 * angle * angle, 3.0 * angle * angle)
-          .asDiagonal();
-  const Eigen::Matrix3d jacobian = testing_support::CentralDifferenceJacobian(
-      [](const Eigen::Vector3d& s) { return SphericalToCartesian<double>(s); },
-      spherical, Eigen::Vector3d(1e-3, 1e-6, 1e-6));
-  const Eigen::Matrix3d expected = jacobian * p0 * jacobian.transpose();
+  const Eigen::Vector3d relative(100.0, 0.0, 0.0);
+  BearingFisherInformation fisher;
+  fisher.AddRangePrior(relative, RangeGuessSigma(100.0, 0.5));
+  fisher.AddBearing(relative, 0.01);
+  const Eigen::Matrix3d expected_information =
+      Eigen::Vector3d(0.0012, 1.0, 1.0).asDiagonal();
+  EXPECT_TRUE(fisher.information().isApprox(expected_information, 1e-12))
+      << fisher.information();
+  EXPECT_EQ(fisher.bearings(), 1);  // the range guess is not a bearing
+  const std::optional<Eigen::Matrix3d> bound = fisher.Bound();
+  ASSERT_TRUE(bound.has_value());
+  EXPECT_NEAR((*bound)(0, 0), 2500.0 / 3.0, 1e-9);
+  EXPECT_NEAR((*bound)(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR((*bound)(2, 2), 1.0, 1e-12);
+  EXPECT_NEAR(fisher.RangeSigmaBound(relative), 50.0 / std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(fisher.RootTraceBound(), std::sqrt(2500.0 / 3.0 + 2.0), 1e-9);
 
-  const Eigen::Matrix3d prior =
-      InertialPriorCovariance(options, kRangeGuess, spherical);
-  EXPECT_TRUE(prior.isApprox(expected, 1e-7)) << prior << "\n\n" << expected;
-  EXPECT_TRUE(prior.isApprox(prior.transpose(), 0.0));
-  EXPECT_TRUE(prior.isApprox(
-      options.CartesianPrior(SphericalToCartesian<double>(spherical), e_r),
-      1e-12));
+  // Along an oblique line of sight the information is u u^T / sigma^2.
+  const Eigen::Vector3d oblique(30.0, 40.0, 0.0);  // |.| = 50, u = (.6, .8, 0)
+  BearingFisherInformation range_only;
+  range_only.AddRangePrior(oblique, 2.0);
+  Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
+  expected.topLeftCorner<2, 2>() << 0.36, 0.48, 0.48, 0.64;
+  EXPECT_TRUE(range_only.information().isApprox(expected / 4.0, 1e-12));
+  // Nothing for a zero or non-finite sigma or a zero vector.
+  range_only.AddRangePrior(oblique, 0.0);
+  range_only.AddRangePrior(oblique, std::numeric_limits<double>::infinity());
+  range_only.AddRangePrior(Eigen::Vector3d::Zero(), 1.0);
+  EXPECT_TRUE(range_only.information().isApprox(expected / 4.0, 1e-12));
 }
 
 }  // namespace

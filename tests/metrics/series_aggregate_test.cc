@@ -142,5 +142,37 @@ TEST(SeriesAggregate, TimeToGoCellsGiveRangeErrorQuantiles) {
   EXPECT_TRUE(std::isnan(aggregate.by_tgo(0)[1].RangeErrorRelQuantile(0.5)));
 }
 
+// Per time-to-go bin, each run's error / sqrt(trace CRLB): 10 runs at
+// 0.5..0.95 and one planted at 1000x. The median stays with the ten, the
+// count above 10x finds the one; NEES coverage counts the runs inside the
+// chi-square(3) 95 % interval [0.216, 9.35].
+TEST(SeriesAggregate, TimeToGoCellsGiveBoundRatiosAndNeesCoverage) {
+  Config config;
+  SeriesAggregate aggregate(2, config);
+  for (int run = 0; run < 11; ++run) {
+    RunSeries series;
+    series.samples.resize(2);
+    series.reference_time = {10.0, 10.0};
+    TrackSample s;
+    s.t = 10.0 - 0.25;
+    s.closed_loop = true;
+    s.crlb_trace = 4.0;  // sqrt: 2 m
+    s.crlb_bearings_only_trace = run < 5 ? 9.0 : kNaN;
+    s.error = run < 10 ? 2.0 * (0.5 + 0.05 * run) : 2000.0;
+    s.nees_inertial = run < 8 ? 3.0 : (run == 8 ? 0.1 : 20.0);
+    series.samples[0].push_back(s);
+    aggregate.Add(series);
+  }
+  const SeriesCell& bin = aggregate.by_tgo(0)[0];
+  ASSERT_EQ(bin.bound_ratio_values.size(), 11u);
+  EXPECT_NEAR(bin.BoundRatioQuantile(0.5), 0.75, 1e-12);
+  EXPECT_EQ(bin.BoundRatiosAbove(10.0), 1);
+  EXPECT_NEAR(bin.NeesCoverage(), 8.0 / 11.0, 1e-12);
+  EXPECT_DOUBLE_EQ(bin.RootMeanBearingsOnlyBound(), 3.0);
+  const ConsistencySummary c = aggregate.Consistency(0);
+  EXPECT_NEAR(c.mean_nees_coverage, 8.0 / 11.0, 1e-12);
+  EXPECT_NEAR(c.min_nees_coverage, 8.0 / 11.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace avoidlab

@@ -43,7 +43,7 @@ TEST(MonteCarlo, RealRunsWithMetricsRoundTripThroughCodecAndCsv) {
   config.scenario.obstacles = 2;
   const RunsCsvLayout layout{2, true};
   for (std::uint64_t run : {0u, 3u}) {
-    const EpisodeResult r = RunMonteCarloEpisode(config, run, nullptr);
+    const EpisodeResult r = RunMonteCarloEpisode(config, run);
     ASSERT_TRUE(r.has_metrics);
     ASSERT_NE(r.series, nullptr);
     ASSERT_FALSE(r.series->samples[0].empty());

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <vector>
 
 namespace avoidlab {
 namespace {
@@ -96,6 +98,74 @@ TEST(Objective, ValueIsTheWeightedSum) {
   EXPECT_DOUBLE_EQ(v.value, 3 * 0.5 + 2 * 0.5);
   ASSERT_EQ(v.terms.size(), 2u);
   EXPECT_EQ(v.terms[0].first, "s1");
+}
+
+// A run of a synthetic estimator on one obstacle whose per-run error is
+// `ratio` times the bound at both moments, with NEES coverage `coverage`.
+EpisodeResult Estimated(double ratio, double coverage = 0.9) {
+  EpisodeResult r = Outcome(2.0, 1.0);
+  r.has_metrics = true;
+  r.tracks.resize(2);
+  TrackMetrics& m = r.tracks[0].metrics;
+  m.crlb_tgo5 = 4.0;
+  m.error_tgo5 = ratio * 4.0;
+  m.crlb_closest = 0.5;
+  m.error_closest = ratio * 0.5;
+  m.nees_coverage = coverage;
+  return r;
+}
+
+// 95 runs at 0.8x the bound and 5 planted lost runs at 1000x: the ratio
+// and outlier terms see exactly the 5 (each scores 1, the others 0), while
+// RMSE / sqrt CRLB is set by them alone.
+TEST(Objective, EstimationTermsCountPlantedOutlierRuns) {
+  std::vector<EpisodeResult> runs;
+  for (int i = 0; i < 100; ++i) runs.push_back(Estimated(i % 20 ? 0.8 : 1e3));
+  EXPECT_DOUBLE_EQ(TermLoss("crlb_outliers", runs), 0.05);
+  EXPECT_DOUBLE_EQ(TermLoss("crlb_ratio", runs), 0.05);
+  // RMSE = 4 sqrt((95 * 0.64 + 5e6) / 100), sqrt CRLB = 4.
+  const double rmse_over_bound = std::sqrt((95 * 0.64 + 5e6) / 100.0);
+  EXPECT_NEAR(TermLoss("rmse_crlb", runs), 1.0 - 1.0 / rmse_over_bound, 1e-12);
+  EXPECT_NEAR(TermLoss("nees_coverage", runs), 0.1, 1e-12);
+  // A ratio of 5.5 scores (5.5 - 1) / 9 = 0.5; a failed run without
+  // metrics scores 1 on every per-run estimation term.
+  EXPECT_DOUBLE_EQ(TermLoss("crlb_ratio", {Estimated(5.5)}), 0.5);
+  const EpisodeResult failed = Outcome(2.0, 1.0, RunStatus::kFailed);
+  for (const char* term : {"crlb_ratio", "crlb_outliers", "nees_coverage"}) {
+    EXPECT_EQ(TermLoss(term, {failed}), 1.0) << term;
+  }
+  Objective o;
+  ASSERT_TRUE(
+      Objective::Parse("s1 + crlb_outliers + anees_band + rmse_crlb", 1, "k", o)
+          .ok());
+  EXPECT_TRUE(o.NeedsMetrics());
+  EXPECT_EQ(o.BatchTerms(), "anees_band, rmse_crlb");
+  ASSERT_TRUE(Objective::Parse("s1 + surrogate", 1, "k", o).ok());
+  EXPECT_FALSE(o.NeedsMetrics());
+  EXPECT_EQ(o.BatchTerms(), "");
+}
+
+// anees_band: per step the ANEES over the runs against its 95 % band. Two
+// steps (t = 1, 2) of 50 runs: NEES 3 everywhere is inside at both steps;
+// NEES 30 at t = 2 puts that step outside: loss 1/2.
+TEST(Objective, AneesBandCountsStepsOutsideTheBand) {
+  auto with_series = [](double second_nees) {
+    EpisodeResult r = Estimated(0.8);
+    r.series = std::make_shared<RunSeries>();
+    r.series->samples.resize(2);
+    for (double t : {1.0, 2.0}) {
+      TrackSample s;
+      s.t = t;
+      s.closed_loop = true;
+      s.nees_inertial = t == 1.0 ? 3.0 : second_nees;
+      r.series->samples[0].push_back(s);
+    }
+    return r;
+  };
+  std::vector<EpisodeResult> good(50, with_series(3.0));
+  EXPECT_DOUBLE_EQ(TermLoss("anees_band", good), 0.0);
+  std::vector<EpisodeResult> bad(50, with_series(30.0));
+  EXPECT_DOUBLE_EQ(TermLoss("anees_band", bad), 0.5);
 }
 
 }  // namespace
