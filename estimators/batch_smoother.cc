@@ -41,11 +41,24 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
                  "The window is allocated when the track starts, about 0.5 kB "
                  "per bearing."},
                 window);
-  v.Boolean({"marginal_prior",
-             "Fold each bearing that leaves the window into a Gaussian prior "
-             "on the position, linearised at the estimate of that moment "
-             "(otherwise its information is dropped)."},
-            marginal_prior);
+  EnumMember(v, "history", kSmootherHistoryNames,
+             "What becomes of a bearing that leaves the window: binned (it "
+             "joins a bin of bin_size consecutive old bearings kept as one "
+             "nonlinear residual, re-linearised at every solve), marginal "
+             "(folded into a Gaussian prior linearised once, at the estimate "
+             "of that moment) or dropped.",
+             history);
+  IntegerMember(v,
+                {"bin_size",
+                 1,
+                 100000,
+                 "Consecutive old bearings per bin (history = binned): the "
+                 "bin's residual is their mean line of sight from their mean "
+                 "UAV position, with noise sigma / sqrt(bin_size).",
+                 std::nullopt,
+                 {"estimator.smoother.history = binned",
+                  [this] { return history == SmootherHistory::kBinned; }}},
+                bin_size);
   v.Boolean({"use_range_prior",
              "Gaussian prior from the first bearing and the range guess: mean "
              "uav + r_hat u, covariance eq 19 mapped into F_I (re-centred by "
@@ -64,6 +77,14 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
           {"estimator.smoother.robust_loss is not none",
            [this] { return robust_loss != RobustLoss::kNone; }}},
          loss_scale);
+  IntegerMember(v,
+                {"basin_check", 0, 1000000,
+                 "Every basin_check-th solve (0 = never) also solves from the "
+                 "solution's point at half and at twice its range along the "
+                 "newest line of sight and keeps the solution of least "
+                 "negative log-likelihood (a guard against wrong local "
+                 "minima; basin switches are counted)."},
+                basin_check);
   IntegerMember(v,
                 {"max_iterations", 0, 10000,
                  "Ceres iterations per solve; a solve that hits the limit is "
@@ -118,13 +139,16 @@ void QuietCeresLogging() {
   });
 }
 
-// One stored bearing: the UAV position it was taken from, the measured
-// angles and 1 / sigma_k, frozen for the duration of a solve.
+// One stored bearing, or a bin of `count` old bearings: the UAV position
+// it was taken from (a bin's mean), the measured angles (of a bin's mean
+// line of sight) and sqrt(count) / sigma_k, frozen for the duration of a
+// solve.
 struct Slot {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   double azimuth = 0.0;
   double elevation = 0.0;
   double inv_sigma = 1.0;
+  double count = 1.0;
 };
 
 double ScalarPart(double x) { return x; }
@@ -230,17 +254,35 @@ struct BatchSmoother::Impl {
     return BearingNoiseSigma((point - s.origin).norm(), options.m0,
                              options.delta, options.width_of_view_rad());
   }
+  // 1 / the noise of the slot's (mean) bearing: sqrt(count) / sigma_k.
+  double InvSigma(const Eigen::Vector3d& point, const Slot& s) const {
+    return std::sqrt(s.count) / Sigma(point, s);
+  }
+  // Calls f(Slot&) for every residual slot: the window's bearings, oldest
+  // first, then the bins of old bearings.
+  template <class F>
+  void ForEachSlot(F&& f) {
+    for (int k = 0; k < stored; ++k) f(slots[SlotIndex(k)]);
+    for (Slot& b : bins) f(b);
+  }
+  template <class F>
+  void ForEachSlot(F&& f) const {
+    for (int k = 0; k < stored; ++k) f(slots[SlotIndex(k)]);
+    for (const Slot& b : bins) f(b);
+  }
   Eigen::Matrix3d InitialCovarianceAt(const Eigen::Vector3d& relative) const;
   void ResetProblem();
   void SetRangePrior(const Eigen::Vector3d& mean,
                      const Eigen::Matrix3d& covariance);
   void UpdatePriorSquareRoot();
   void Append(const Eigen::Vector3d& origin, const Bearing& bearing);
-  // Whitened residual, its Jacobian G and the robust weight of slot i at p.
-  double LinearizeSlot(std::size_t i, const Eigen::Vector3d& point,
+  // Whitened residual, its Jacobian G and the robust weight of slot s at p.
+  double LinearizeSlot(Slot& s, const Eigen::Vector3d& point,
                        Eigen::Vector2d* r,
                        Eigen::Matrix<double, 2, 3, Eigen::RowMajor>* G);
-  void Marginalize(std::size_t i);
+  // Window slot i leaves the window: into the history, then removed.
+  void Retire(std::size_t i);
+  void AddToBin(const Slot& s);
   Status Solve();
   // The weight-refresh passes from *x; the solution in *x.
   Status RunPasses(Eigen::Vector3d* x, std::string* reason);
@@ -262,6 +304,12 @@ struct BatchSmoother::Impl {
   std::vector<ceres::ResidualBlockId> ids;
   std::size_t head = 0;  // oldest stored slot (ring)
   int stored = 0;
+  // history = binned: the bins of old bearings, the newest one filling
+  // (its sums of UAV positions and of innovations, AddToBin).
+  std::vector<Slot> bins;
+  std::vector<std::unique_ptr<BearingCost>> bin_costs;
+  Eigen::Vector3d bin_origin_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector2d bin_innovation_sum = Eigen::Vector2d::Zero();
   long long total = 0;
   int updates_since_solve = 0;
   Eigen::Vector3d last_origin = Eigen::Vector3d::Zero();
@@ -297,6 +345,7 @@ struct BatchSmoother::Impl {
   int solves = 0;
   int failed_solves = 0;
   int retries = 0;
+  int basin_switches = 0;
   long long iterations = 0;
   std::string last_failure;
   double information_condition = 0.0;
@@ -348,6 +397,13 @@ BatchSmoother::Impl::Impl(const EstimatorBeliefs& o,
       costs.push_back(std::make_unique<BearingCost>(
           new BearingResidual{&slots, i, &anchor}));
     }
+    // Bins for 120 s at 50 Hz; a longer flight grows the buffer.
+    if (s.history == SmootherHistory::kBinned) {
+      const auto bins_reserved =
+          static_cast<std::size_t>(6000 / std::max(1, s.bin_size) + 1);
+      bins.reserve(bins_reserved);
+      bin_costs.reserve(bins_reserved);
+    }
   } else {
     // window = 0 keeps every bearing: reserve 60 s at 50 Hz, grow beyond.
     slots.reserve(3000);
@@ -380,6 +436,10 @@ void BatchSmoother::Impl::ResetProblem() {
     costs.clear();
   }
   std::fill(ids.begin(), ids.end(), nullptr);
+  bins.clear();
+  bin_costs.clear();
+  bin_origin_sum.setZero();
+  bin_innovation_sum.setZero();
   head = 0;
   stored = 0;
   total = 0;
@@ -412,7 +472,7 @@ void BatchSmoother::Impl::UpdatePriorSquareRoot() {
   // of Lambda; directions with no information get zero rows.
   Eigen::Matrix3d info = range_info;
   Eigen::Vector3d eta = range_eta;
-  if (so().marginal_prior) {
+  if (so().history == SmootherHistory::kMarginal) {
     info += marginal_info;
     eta += marginal_eta;
   }
@@ -432,11 +492,10 @@ void BatchSmoother::Impl::UpdatePriorSquareRoot() {
 }
 
 double BatchSmoother::Impl::LinearizeSlot(
-    std::size_t i, const Eigen::Vector3d& point, Eigen::Vector2d* r,
+    Slot& s, const Eigen::Vector3d& point, Eigen::Vector2d* r,
     Eigen::Matrix<double, 2, 3, Eigen::RowMajor>* G) {
   // d r / d p by forward-mode Jets on the Cartesian line of sight p - X_k.
-  Slot& s = slots[i];
-  s.inv_sigma = 1.0 / Sigma(point, s);
+  s.inv_sigma = InvSigma(point, s);
   using Jet = ceres::Jet<double, 3>;
   const Vector3<Jet> d(Jet(point(0) - s.origin(0), 0),
                        Jet(point(1) - s.origin(1), 1),
@@ -454,18 +513,58 @@ double BatchSmoother::Impl::LinearizeSlot(
   return rho[1];
 }
 
-void BatchSmoother::Impl::Marginalize(std::size_t i) {
-  if (so().marginal_prior) {
-    // r(p) ~ r_hat + G (p - p_hat): adds G^T G to Lambda and
-    // G^T (G p_hat - r_hat) to eta.
-    Eigen::Vector2d r;
-    Eigen::Matrix<double, 2, 3, Eigen::RowMajor> G;
-    const double w = LinearizeSlot(i, p, &r, &G);
-    marginal_info.noalias() += w * G.transpose() * G;
-    marginal_eta.noalias() += w * G.transpose() * (G * p - r);
+void BatchSmoother::Impl::Retire(std::size_t i) {
+  switch (so().history) {
+    case SmootherHistory::kMarginal: {
+      // r(p) ~ r_hat + G (p - p_hat): adds G^T G to Lambda and
+      // G^T (G p_hat - r_hat) to eta.
+      Eigen::Vector2d r;
+      Eigen::Matrix<double, 2, 3, Eigen::RowMajor> G;
+      const double w = LinearizeSlot(slots[i], p, &r, &G);
+      marginal_info.noalias() += w * G.transpose() * G;
+      marginal_eta.noalias() += w * G.transpose() * (G * p - r);
+      break;
+    }
+    case SmootherHistory::kBinned:
+      AddToBin(slots[i]);
+      break;
+    case SmootherHistory::kDropped:
+      break;
   }
   problem->RemoveResidualBlock(ids[i]);
   ids[i] = nullptr;
+}
+
+void BatchSmoother::Impl::AddToBin(const Slot& s) {
+  // A bin of n consecutive bearings becomes one bearing from their mean UAV
+  // position X_bar: each bearing's innovation z_k - h(p_hat; X_k) against
+  // the estimate p_hat of the moment it joins, averaged, added to
+  // h(p_hat; X_bar) (the bearing eq 6b-6c of p_hat - X_bar), with noise
+  // sigma / sqrt(n). Exact when p_hat is the truth and the bearings are
+  // noise-free; otherwise its error is of second order (the estimate's
+  // error times the UAV's displacement within the bin), while averaging
+  // the angles themselves would leave the curvature of h across the bin.
+  if (bins.empty() || bins.back().count >= so().bin_size) {
+    const std::size_t index = bins.size();
+    bins.emplace_back();
+    bins.back().count = 0.0;
+    bin_costs.push_back(std::make_unique<BearingCost>(
+        new BearingResidual{&bins, index, &anchor}));
+    bin_origin_sum.setZero();
+    bin_innovation_sum.setZero();
+    problem->AddResidualBlock(bin_costs.back().get(), loss.get(), parameters);
+  }
+  Slot& bin = bins.back();
+  const Eigen::Vector2d h = BearingOf<double>(p - s.origin);
+  bin_origin_sum += s.origin;
+  bin_innovation_sum +=
+      Eigen::Vector2d(WrapAngle(s.azimuth - h(0)), s.elevation - h(1));
+  bin.count += 1.0;
+  bin.origin = bin_origin_sum / bin.count;
+  const Eigen::Vector2d h_bar = BearingOf<double>(p - bin.origin);
+  bin.azimuth = WrapAngle(h_bar(0) + bin_innovation_sum(0) / bin.count);
+  bin.elevation = h_bar(1) + bin_innovation_sum(1) / bin.count;
+  bin.inv_sigma = InvSigma(p, bin);
 }
 
 void BatchSmoother::Impl::Append(const Eigen::Vector3d& origin,
@@ -473,7 +572,7 @@ void BatchSmoother::Impl::Append(const Eigen::Vector3d& origin,
   std::size_t i;
   if (window > 0) {
     if (stored == window) {
-      Marginalize(head);
+      Retire(head);
       head = (head + 1) % capacity();
       --stored;
     }
@@ -489,7 +588,8 @@ void BatchSmoother::Impl::Append(const Eigen::Vector3d& origin,
   s.origin = origin;
   s.azimuth = WrapAngle(bearing.azimuth);
   s.elevation = bearing.elevation;
-  s.inv_sigma = 1.0 / Sigma(p, s);
+  s.count = 1.0;
+  s.inv_sigma = InvSigma(p, s);
   ids[i] = problem->AddResidualBlock(costs[i].get(), loss.get(), parameters);
   ++stored;
   ++total;
@@ -502,17 +602,18 @@ std::optional<Eigen::Vector3d> BatchSmoother::Impl::PseudoLinearGuess(
   // (the distance off the line that a bearing error makes, pseudo_linear.h) so
   // that the priors' information adds in the same units.
   PseudoLinearAccumulator acc;
-  for (int k = 0; k < stored; ++k) {
-    const Slot& s = slots[SlotIndex(k)];
+  ForEachSlot([&](const Slot& s) {
     const double r =
         std::max((weights_at - s.origin).norm(), options.min_range);
     const double rs = r * Sigma(weights_at, s);
-    const double w_el = 1.0 / (rs * rs);
+    const double w_el = s.count / (rs * rs);
     const double c = std::max(std::cos(s.elevation), 1e-3);
     acc.Add(s.origin, {s.azimuth, s.elevation}, w_el / (c * c), w_el);
-  }
+  });
   acc.AddInformation(range_info, range_eta);
-  if (so().marginal_prior) acc.AddInformation(marginal_info, marginal_eta);
+  if (so().history == SmootherHistory::kMarginal) {
+    acc.AddInformation(marginal_info, marginal_eta);
+  }
   const PseudoLinearSolution pl = acc.Solve(so().min_rank_condition);
   if (pl.rank_deficient || !pl.position.allFinite()) return std::nullopt;
   return pl.position;
@@ -524,17 +625,18 @@ double BatchSmoother::Impl::NegativeLogLikelihood(
   // its log-determinant term: a fair comparison of starting points (the
   // solver itself keeps sigma frozen, docs/NOTES.md §5).
   double nll = 0.5 * (prior_A * c - prior_b).squaredNorm();
-  for (int k = 0; k < stored; ++k) {
-    Slot s = slots[SlotIndex(k)];
+  ForEachSlot([&](const Slot& stored_slot) {
+    Slot s = stored_slot;
     const double sigma = Sigma(c, s);
-    s.inv_sigma = 1.0 / sigma;
+    s.inv_sigma = std::sqrt(s.count) / sigma;
     double r[2];
     WhitenedResidual<double>(s, c - s.origin, r);
     const double sq = r[0] * r[0] + r[1] * r[1];
     double rho[3] = {sq, 1.0, 0.0};
     if (loss) loss->Evaluate(sq, rho);
-    nll += 0.5 * rho[0] + 2.0 * std::log(sigma);
-  }
+    // A bin of n bearings: n log-determinant terms.
+    nll += 0.5 * rho[0] + 2.0 * s.count * std::log(sigma);
+  });
   return std::isfinite(nll) ? nll : std::numeric_limits<double>::infinity();
 }
 
@@ -579,12 +681,11 @@ Status BatchSmoother::Impl::RunPasses(Eigen::Vector3d* x, std::string* reason) {
     // the first pass, a refresh that changes no sigma_k by more than
     // kWeightRefreshTolerance would re-solve the same problem: stop.
     double change = 0.0;
-    for (int k = 0; k < stored; ++k) {
-      Slot& s = slots[SlotIndex(k)];
-      const double inv_sigma = 1.0 / Sigma(*x, s);
+    ForEachSlot([&](Slot& s) {
+      const double inv_sigma = InvSigma(*x, s);
       change = std::max(change, std::abs(inv_sigma / s.inv_sigma - 1.0));
       s.inv_sigma = inv_sigma;
-    }
+    });
     if (pass > 0 && change < kWeightRefreshTolerance) break;
     // Inverse depth of the starting point at the anchor, rho kept feasible.
     const Eigen::Vector3d start = CartesianToSpherical<double>(*x - anchor);
@@ -633,6 +734,27 @@ Status BatchSmoother::Impl::Solve() {
   if (!ok) {
     return Fail(fmt::format("batch_smoother: solve {} {}", solves, reason));
   }
+  if (so().basin_check > 0 && solves % so().basin_check == 0) {
+    // Range hypotheses: the near and the far end of the range valley along
+    // the newest line of sight, each solved; the least negative
+    // log-likelihood wins.
+    double best = NegativeLogLikelihood(x);
+    const Eigen::Vector3d found = x;
+    for (const double factor : {0.5, 2.0}) {
+      Eigen::Vector3d y = last_origin + factor * (found - last_origin);
+      std::string ignored;
+      if (!RunPasses(&y, &ignored).ok() ||
+          !((y - last_origin).norm() >= options.min_range)) {
+        continue;
+      }
+      const double nll = NegativeLogLikelihood(y);
+      if (nll < best - 1e-9 * std::abs(best)) {
+        best = nll;
+        x = y;
+      }
+    }
+    if (x != found) ++basin_switches;
+  }
   const double range = (x - last_origin).norm();
   if (!(range >= options.min_range)) {
     return Fail(
@@ -649,13 +771,13 @@ void BatchSmoother::Impl::UpdateCovariance() {
   // (J^T W J)^-1 at the solution, W from sigma(|p - X_k|) (refreshed here,
   // and the frozen sigma of the next solve).
   Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
-  if (so().marginal_prior) info = marginal_info;
+  if (so().history == SmootherHistory::kMarginal) info = marginal_info;
   Eigen::Vector2d r;
   Eigen::Matrix<double, 2, 3, Eigen::RowMajor> G;
-  for (int k = 0; k < stored; ++k) {
-    const double w = LinearizeSlot(SlotIndex(k), p, &r, &G);
+  ForEachSlot([&](Slot& s) {
+    const double w = LinearizeSlot(s, p, &r, &G);
     info.noalias() += w * G.transpose() * G;
-  }
+  });
   information_condition = Condition(info);
   rank_deficient = !(information_condition >= so().min_rank_condition);
   Eigen::Matrix3d total_info = info + range_info;
@@ -707,6 +829,7 @@ Status BatchSmoother::Initialize(const UavState& uav, const Bearing& first,
   m.solves = 0;
   m.failed_solves = 0;
   m.retries = 0;
+  m.basin_switches = 0;
   m.iterations = 0;
   m.last_failure.clear();
   m.information_condition = 0.0;
@@ -796,6 +919,7 @@ const Innovation& BatchSmoother::LastInnovation() const {
 int BatchSmoother::solves() const { return impl_->solves; }
 int BatchSmoother::failed_solves() const { return impl_->failed_solves; }
 int BatchSmoother::retries() const { return impl_->retries; }
+int BatchSmoother::basin_switches() const { return impl_->basin_switches; }
 long long BatchSmoother::iterations() const { return impl_->iterations; }
 const std::string& BatchSmoother::last_failure() const {
   return impl_->last_failure;

@@ -13,7 +13,10 @@
 //  - first initial guess from the pseudo-linear solution, then warm starts;
 //  - covariance (J^T W J)^-1 at the solution, with a rank check.
 // Cost per step is bounded by the solve cadence and a sliding window; the
-// bearings that leave the window can be folded into a Gaussian prior.
+// bearings that leave the window are kept in bins (one residual per
+// bin_size bearings, re-linearised at every solve), or folded into a
+// Gaussian prior linearised once, or dropped (estimator.smoother.history).
+// Every basin_check-th solve also solves from two range hypotheses.
 // Ceres stays inside batch_smoother.cc (docs/design.md, Third-party libraries).
 
 #include <Eigen/Core>
@@ -76,6 +79,9 @@ class BatchSmoother final : public Estimator {
   // Solves whose warm start did not converge and were retried from the
   // pseudo-linear point; Ceres iterations over all solves.
   int retries() const;
+  // Basin checks (estimator.smoother.basin_check) whose range hypothesis
+  // found a solution of lower negative log-likelihood than the warm start's.
+  int basin_switches() const;
   long long iterations() const;
   // Reason of the last failed solve ("" if none).
   const std::string& last_failure() const;

@@ -18,6 +18,18 @@ enum class RobustLoss { kNone = 0, kHuber = 1, kCauchy = 2 };
 inline constexpr std::array<std::string_view, 3> kRobustLossNames = {
     "none", "huber", "cauchy"};
 
+// What happens to a bearing that leaves the sliding window.
+//   binned:   it joins a bin of bin_size consecutive old bearings, which
+//             stays a nonlinear residual (one bearing from the bin's mean
+//             UAV position, noise sigma / sqrt(n)), re-linearised at every
+//             solve like the window's bearings;
+//   marginal: it is folded into a Gaussian prior on the position,
+//             linearised once, at the estimate of that moment;
+//   dropped:  its information is lost.
+enum class SmootherHistory { kBinned = 0, kMarginal = 1, kDropped = 2 };
+inline constexpr std::array<std::string_view, 3> kSmootherHistoryNames = {
+    "binned", "marginal", "dropped"};
+
 struct BatchSmootherOptions {
   // Its section, [estimator.smoother] (options_section.h).
   static constexpr std::string_view kSection = "smoother";
@@ -33,9 +45,15 @@ struct BatchSmootherOptions {
   // Sliding window: the last `window` bearings are kept as residuals
   // (0 = all bearings, the buffer then grows with the flight).
   int window = 250;
-  // Fold each bearing that leaves the window into a Gaussian prior on the
-  // position, linearised at the estimate of that moment.
-  bool marginal_prior = true;
+  // What becomes of a bearing that leaves the window (SmootherHistory), and
+  // the number of consecutive old bearings per bin.
+  SmootherHistory history = SmootherHistory::kBinned;
+  int bin_size = 25;
+  // Every basin_check-th solve (0 = never) also solves from two range
+  // hypotheses, the solution's point at half and at twice its range along
+  // the newest line of sight, and keeps the solution of least negative
+  // log-likelihood: a guard against a wrong local minimum.
+  int basin_check = 50;
   // Gaussian prior from the first bearing and the range guess: mean
   // uav + r_hat u, covariance eq 19 mapped into F_I.
   bool use_range_prior = true;

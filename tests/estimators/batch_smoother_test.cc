@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "avoidlab/estimators/bearing_jacobian.h"
 #include "avoidlab/estimators/estimator_options.h"
 #include "avoidlab/estimators/pseudo_linear.h"
 #include "avoidlab/plant/bearing.h"
@@ -345,10 +347,12 @@ TEST(BatchSmootherTest, NonFiniteBearingIsRejectedAndNothingStored) {
 
 TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
   const ObliqueFlight f;
-  for (const bool marginal : {true, false}) {
+  for (const SmootherHistory history :
+       {SmootherHistory::kBinned, SmootherHistory::kMarginal,
+        SmootherHistory::kDropped}) {
     EstimatorOptions o = FilterOptions();
     o.Section<BatchSmootherOptions>().window = 40;
-    o.Section<BatchSmootherOptions>().marginal_prior = marginal;
+    o.Section<BatchSmootherOptions>().history = history;
     o.Section<BatchSmootherOptions>().use_range_prior = false;
     BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     const UavState uav0 = f.At(0);
@@ -367,29 +371,54 @@ TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
     // zero-residual point, so the window still converges to the truth.
     ASSERT_TRUE(s.Solve().ok());
     EXPECT_LT((s.InertialPosition(f.At(299)) - f.object).norm(), 1e-4)
-        << "marginal " << marginal;
+        << kSmootherHistoryNames[static_cast<int>(history)];
     EXPECT_TRUE(IsSpd(s.InertialCovariance(f.At(299))));
   }
 }
 
-TEST(BatchSmootherTest, MarginalPriorKeepsTheInformation) {
-  // The covariance from window + marginal prior is close to that of all
-  // bearings; without the marginal prior it is larger (information lost).
+// The Fisher information of bearings k = 0..count-1 of the flight at the
+// truth, with the filter's own sigma(r) of eq 16-17 (equal to the camera's
+// here): sum of H_k^T H_k / sigma_k^2.
+Eigen::Matrix3d FisherInformation(const ObliqueFlight& f, int count) {
+  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < count; ++k) {
+    const Eigen::Vector3d d = f.object - f.At(k).position;
+    const double sigma =
+        BearingNoiseSigma(d.norm(), 20.0, 0.99, kWidthOfViewRad);
+    const Eigen::Matrix<double, 2, 3> H = BearingJacobian<double>(d);
+    J.noalias() += H.transpose() * H / (sigma * sigma);
+  }
+  return J;
+}
+
+// The linear-Gaussian limit: noise-free bearings put the solution on the
+// truth, where the least-squares covariance is the inverse Fisher
+// information exactly (window 0 keeps every bearing). The bins of old
+// bearings keep it to first order in the UAV's displacement within a bin;
+// the marginal prior keeps it here only because every estimate it was
+// linearised at was already the truth; dropping old bearings loses it.
+TEST(BatchSmootherTest, CovarianceIsTheInverseFisherInformation) {
   const ObliqueFlight f;
-  auto final_cov = [&f](int window, bool marginal) {
+  auto final_cov = [&f](int window, SmootherHistory history) {
     EstimatorOptions o = FilterOptions();
     o.Section<BatchSmootherOptions>().window = window;
-    o.Section<BatchSmootherOptions>().marginal_prior = marginal;
+    o.Section<BatchSmootherOptions>().history = history;
+    o.Section<BatchSmootherOptions>().bin_size = 10;
     o.Section<BatchSmootherOptions>().use_range_prior = false;
     BatchSmoother s(o, o.Section<BatchSmootherOptions>());
     RunNoiseFree(f, s, 300, 1.1);
     return s.InertialCovariance(f.At(299));
   };
-  const Eigen::Matrix3d all = final_cov(0, false);
-  const Eigen::Matrix3d marginal = final_cov(50, true);
-  const Eigen::Matrix3d dropped = final_cov(50, false);
-  EXPECT_NEAR(marginal.trace() / all.trace(), 1.0, 1e-3);
-  EXPECT_GT(dropped.trace(), 1.5 * all.trace());
+  const Eigen::Matrix3d inverse_fisher = FisherInformation(f, 300).inverse();
+  auto relative_difference = [&](const Eigen::Matrix3d& P) {
+    return (P - inverse_fisher).norm() / inverse_fisher.norm();
+  };
+  EXPECT_LT(relative_difference(final_cov(0, SmootherHistory::kBinned)), 1e-6);
+  EXPECT_LT(relative_difference(final_cov(50, SmootherHistory::kBinned)), 1e-2);
+  EXPECT_LT(relative_difference(final_cov(50, SmootherHistory::kMarginal)),
+            1e-3);
+  EXPECT_GT(final_cov(50, SmootherHistory::kDropped).trace(),
+            1.5 * inverse_fisher.trace());
 }
 
 TEST(BatchSmootherTest, UnobservableGeometryIsReported) {
