@@ -193,6 +193,18 @@ Status CartesianEkf::Reinitialize(const UavState& uav,
   return Status::Ok();
 }
 
+Status CartesianEkf::SetState(const Eigen::Vector3d& x,
+                              const Eigen::Matrix3d& P) {
+  if (!initialized_) return NotInitialized("cartesian_ekf");
+  if (!x.allFinite()) return NonFinite("cartesian_ekf", "state to set");
+  if (!IsPositiveDefinite(P)) {
+    return NotPositiveDefinite("cartesian_ekf", "covariance to set");
+  }
+  x_ = x;
+  P_ = P;
+  return Status::Ok();
+}
+
 Eigen::Vector3d CartesianEkf::NativeOf(const UavState& uav,
                                        const Eigen::Vector3d& object) const {
   return relative_frame_ ? Eigen::Vector3d(object - uav.position) : object;

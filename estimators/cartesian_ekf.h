@@ -44,6 +44,11 @@ class CartesianEkf final : public Estimator {
   Eigen::Matrix3d InitialCovariance(const Eigen::Vector3d& relative) const;
   // R_k of eq 28 at range estimate r.
   Eigen::Matrix2d MeasurementCovariance(double range) const;
+  // Sets the state x (in the option's frame) and its covariance P, for a
+  // filter built from these (rp_ekf merges two of its components into
+  // one). After Initialize only; P must be positive definite. The e_R of
+  // Initialize and the last innovation are kept.
+  Status SetState(const Eigen::Vector3d& x, const Eigen::Matrix3d& P);
 
  private:
   // InitialCovariance for a given e_R.

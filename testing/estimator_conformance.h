@@ -40,7 +40,13 @@
 //                                that are not one Kalman step, e.g. an
 //                                iterated or information-form one);
 //   T::kSpdRuns                  noisy flights of the SPD check (1000
-//                                steps each).
+//                                steps each);
+//   T::KalmanStepOptions()       optional: the options of the two checks
+//                                against one Kalman step (the innovation
+//                                report and the single update), for an
+//                                estimator that is one Kalman filter only
+//                                in some configuration (a bank of one
+//                                filter); Options() when not given.
 // The suite registers nothing: register the estimator first (a test main,
 // or a static initialiser in the test file).
 
@@ -129,6 +135,16 @@ HandUnscentedBearing UnscentedBearingByHand(const Eigen::Vector3d& x,
     out.P_xz += w * (chi[i] - x) * dz.transpose();
   }
   return out;
+}
+
+// T::KalmanStepOptions() when the traits have it, else T::Options().
+template <class T>
+EstimatorOptions KalmanStepOptions() {
+  if constexpr (requires { T::KalmanStepOptions(); }) {
+    return T::KalmanStepOptions();
+  } else {
+    return T::Options();
+  }
 }
 
 template <class T>
@@ -271,7 +287,7 @@ TYPED_TEST_P(EstimatorConformance, ReinitializationKeepsTheInertialPoint) {
 // an innovation whose S is symmetric positive definite.
 TYPED_TEST_P(EstimatorConformance, NativeTruthMapAndInnovationReport) {
   using T = TypeParam;
-  auto e = MakeEstimator(T::kName, T::Options());
+  auto e = MakeEstimator(T::kName, KalmanStepOptions<T>());
   UavState uav = WeavingFlight::Start();
   ASSERT_FALSE(e->LastInnovation().valid);
   ASSERT_TRUE(e->Initialize(uav, {0.2, -0.1}, 350.0).ok());
@@ -314,7 +330,7 @@ TYPED_TEST_P(EstimatorConformance, NativeTruthMapAndInnovationReport) {
 // K (z - z_hat), P+ = P - K S K^T from the sigma points written above.
 TYPED_TEST_P(EstimatorConformance, SingleUpdateMatchesAHandWrittenOne) {
   using T = TypeParam;
-  const EstimatorOptions options = T::Options();
+  const EstimatorOptions options = KalmanStepOptions<T>();
   auto e = MakeEstimator(T::kName, options);
   UavState uav = WeavingFlight::Start();
   ASSERT_TRUE(e->Initialize(uav, {0.3, 0.05}, 320.0).ok());

@@ -1,5 +1,5 @@
 // The conformance suite (avoidlab/testing/estimator_conformance.h, the one
-// plug-in authors run) over the eight built-in estimators: the traits say
+// plug-in authors run) over the nine built-in estimators: the traits say
 // what the suite needs of each, its native measurement function h(x) and
 // the hand-written Jacobians the estimator itself uses.
 
@@ -10,6 +10,7 @@
 #include "avoidlab/estimators/batch_smoother.h"
 #include "avoidlab/estimators/cartesian_ekf.h"
 #include "avoidlab/estimators/inverse_depth_model.h"
+#include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/relative_ekf.h"
 #include "avoidlab/estimators/spherical_model.h"
 #include "avoidlab/estimators/unscented_kf.h"
@@ -148,14 +149,41 @@ struct CartesianUkfTraits : testing_support::InertialPositionTraits {
   static constexpr int kSpdRuns = 20;
 };
 
+// The bank flies its default N components, with delta = 0.9: R_k of eq 28
+// then hardly depends on range beyond 50 m (0.9^50 = 0.5 %). With the
+// paper's delta the noise-free check's exact bearings are likeliest for the
+// component whose own R_k is the smallest, the nearest, and the weights
+// follow the model there rather than the parallax (rp_ekf_test.cc shows
+// both). Its innovation and update are moments of N Kalman steps, not one;
+// with one component it is one inertial Cartesian EKF (rp_ekf_test.cc
+// checks it bit for bit), which the two single-step checks compare with
+// the Kalman step written there.
+struct RangeParameterisedEkfTraits : testing_support::InertialPositionTraits {
+  using Estimator = RangeParameterisedEkf;
+  static constexpr std::string_view kName = "rp_ekf";
+  static EstimatorOptions Options() {
+    EstimatorOptions o;
+    o.delta = 0.9;
+    return o;
+  }
+  static EstimatorOptions KalmanStepOptions() {
+    EstimatorOptions o = Options();
+    o.Section<RangeParameterisedEkfOptions>().components = 1;
+    return o;
+  }
+  static constexpr bool kExactKalmanStep = true;
+  static constexpr int kSpdRuns = 20;
+};
+
 // Every built-in is covered above: a new registration without traits here
 // fails.
 TEST(EstimatorConformance, CoversEveryBuiltinEstimator) {
-  constexpr std::array<std::string_view, 8> kCovered = {
-      SphericalEkfTraits::kName,    CartesianEkfTraits::kName,
-      BatchSmootherTraits::kName,   InverseDepthEkfTraits::kName,
-      IteratedEkfTraits::kName,     SphericalUkfTraits::kName,
-      InverseDepthUkfTraits::kName, CartesianUkfTraits::kName};
+  constexpr std::array<std::string_view, 9> kCovered = {
+      SphericalEkfTraits::kName,         CartesianEkfTraits::kName,
+      BatchSmootherTraits::kName,        InverseDepthEkfTraits::kName,
+      IteratedEkfTraits::kName,          SphericalUkfTraits::kName,
+      InverseDepthUkfTraits::kName,      CartesianUkfTraits::kName,
+      RangeParameterisedEkfTraits::kName};
   for (std::string_view name : RegisteredEstimatorNames()) {
     EXPECT_NE(std::find(kCovered.begin(), kCovered.end(), name), kCovered.end())
         << name << " has no conformance traits";
@@ -169,4 +197,5 @@ AVOIDLAB_ESTIMATOR_CONFORMANCE(
     Builtin, avoidlab::SphericalEkfTraits, avoidlab::CartesianEkfTraits,
     avoidlab::BatchSmootherTraits, avoidlab::InverseDepthEkfTraits,
     avoidlab::IteratedEkfTraits, avoidlab::SphericalUkfTraits,
-    avoidlab::InverseDepthUkfTraits, avoidlab::CartesianUkfTraits);
+    avoidlab::InverseDepthUkfTraits, avoidlab::CartesianUkfTraits,
+    avoidlab::RangeParameterisedEkfTraits);
