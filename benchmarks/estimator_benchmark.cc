@@ -1,9 +1,11 @@
 // (b) One spherical-EKF predict (eq 22-23) + update (eq 24-26) per 0.02 s
 // step with each propagator, along the straight 10 s pre-run with noisy
 // bearings, and the same for the inverse-depth and iterated EKFs, the
-// Cartesian EKF and the three UKFs (their sigma points go through RK4 with
-// estimator.rk4_substeps, whatever the propagator); the median of 5
-// repetitions is the reported figure.
+// Cartesian EKF, the three UKFs (their sigma points go through RK4 with
+// estimator.rk4_substeps, whatever the propagator) and the
+// range-parameterised bank at its default size (restarted, so spread
+// again, every 500 steps); the median of 5 repetitions is the reported
+// figure.
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +14,7 @@
 
 #include "avoidlab/estimators/cartesian_ekf.h"
 #include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/relative_ekf.h"
 #include "avoidlab/estimators/unscented_kf.h"
 #include "avoidlab/plant/bearing.h"
@@ -112,6 +115,10 @@ void BM_InverseDepthUkfStep(benchmark::State& state, PropagatorKind kind) {
 void BM_CartesianUkfStep(benchmark::State& state, PropagatorKind kind) {
   EkfStep<CartesianUkf>(state, "ukf_cartesian", kind);
 }
+void BM_RangeParameterisedEkfStep(benchmark::State& state,
+                                  PropagatorKind kind) {
+  EkfStep<RangeParameterisedEkf>(state, "rp_ekf", kind);
+}
 
 #define AVOIDLAB_EKF_STEP(function, label, ...) \
   BENCHMARK_CAPTURE(function, label, __VA_ARGS__)->Apply(Budget5x200ms)
@@ -132,6 +139,7 @@ AVOIDLAB_EKF_STEP(BM_CartesianEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_SphericalUkfStep, sigma_rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_InverseDepthUkfStep, sigma_rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_CartesianUkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_RangeParameterisedEkfStep, exact, PropagatorKind::kRk4);
 
 }  // namespace
 }  // namespace avoidlab::bench

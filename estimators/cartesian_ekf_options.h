@@ -29,8 +29,8 @@ struct CartesianEkfOptions {
   // Its section, [estimator.cartesian] (options_section.h).
   static constexpr std::string_view kSection = "cartesian";
   static constexpr std::string_view kSectionDoc =
-      "Cartesian-position filters (cartesian_ekf, ukf_cartesian): the state "
-      "frame and its process noise.";
+      "Cartesian-position filters (cartesian_ekf, ukf_cartesian, the "
+      "components of rp_ekf): the state frame and its process noise.";
 
   CartesianFrame frame = CartesianFrame::kInertial;
   // Isotropic spectral density of the state's process noise, P += q dt I per
@@ -45,7 +45,7 @@ struct CartesianEkfOptions {
     EnumMember(v, "frame", kCartesianFrameNames,
                "State coordinates: inertial (the obstacle's position in F_I, "
                "static) or relative (X_ob - X, moved by the known UAV "
-               "velocity).",
+               "velocity); rp_ekf's components are always inertial.",
                frame);
     v.Real({"q_position", NonNegative(), "m^2/s",
             "Isotropic process-noise spectral density on the Cartesian "

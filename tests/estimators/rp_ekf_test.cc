@@ -8,6 +8,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -453,17 +454,20 @@ TEST(RangeParameterisedEkfTest, ParallaxLeavesTheComponentOfTheTrueRange) {
   // Measured: 0.05 m, the winner started at 406 * 1.5^-0.5 = 331 m, the
   // interval [270, 406] m that holds 290 m.
   const RangeParameterisedEkf bank = FlyNoiseFreeWeave(0.9, 1e-3, &error);
+  std::printf("  error %.3g m with pruning", error);
   EXPECT_EQ(bank.live_components(), 1);
   EXPECT_TRUE(bank.live(3));
   EXPECT_LT(error, 0.25);
   // With no pruning only merges (and failures) drop components.
   const RangeParameterisedEkf unpruned = FlyNoiseFreeWeave(0.9, 0.0, &error);
+  std::printf(", %.3g m without (%d live)\n", error,
+              unpruned.live_components());
   EXPECT_LT(unpruned.live_components(), 8);
   EXPECT_LT(error, 0.25);
 }
 
 TEST(RangeParameterisedEkfTest, NoiseFreeBearingsFavourTheSmallestR) {
-  // With the paper's delta = 0.99, sigma of eq 16 at 98 m is 0.63 of that
+  // With the paper's delta = 0.99, sigma of eq 16 at 98 m is 0.66 of that
   // at 290 m: bearings with no noise at all are likeliest under the nearest
   // component's R_k, whose weight then wins the first 2 s. The weights
   // follow the noise model, not only the geometry.
