@@ -451,8 +451,9 @@ RangeParameterisedEkf FlyNoiseFreeWeave(double delta, double prune_weight,
 
 TEST(RangeParameterisedEkfTest, ParallaxLeavesTheComponentOfTheTrueRange) {
   double error = 0.0;
-  // Measured: 0.05 m, the winner started at 406 * 1.5^-0.5 = 331 m, the
-  // interval [270, 406] m that holds 290 m.
+  // Measured: 0.066 m, with or without pruning (4 components left without);
+  // the winner started at 406 * 1.5^-0.5 = 331 m, the interval [270, 406] m
+  // that holds 290 m.
   const RangeParameterisedEkf bank = FlyNoiseFreeWeave(0.9, 1e-3, &error);
   std::printf("  error %.3g m with pruning", error);
   EXPECT_EQ(bank.live_components(), 1);
