@@ -1,17 +1,20 @@
 // (b) One spherical-EKF predict (eq 22-23) + update (eq 24-26) per 0.02 s
 // step with each propagator, along the straight 10 s pre-run with noisy
 // bearings, and the same for the inverse-depth and iterated EKFs, the
-// Cartesian EKF and the three UKFs (their sigma points go through RK4 with
-// estimator.rk4_substeps, whatever the propagator); the median of 5
-// repetitions is the reported figure.
+// Cartesian EKF, the three UKFs (their sigma points go through RK4 with
+// estimator.rk4_substeps, whatever the propagator) and the particle filter
+// (its default N, and N = 250 and 4000: the cost is linear in N); the
+// median of 5 repetitions is the reported figure.
 
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "avoidlab/estimators/cartesian_ekf.h"
 #include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/particle_filter.h"
 #include "avoidlab/estimators/relative_ekf.h"
 #include "avoidlab/estimators/unscented_kf.h"
 #include "avoidlab/plant/bearing.h"
@@ -62,9 +65,9 @@ const Flight& PrerunFlight() {
 // the calls are direct, as in a study).
 template <class Ekf>
 void EkfStep(benchmark::State& state, std::string_view name,
-             PropagatorKind kind, bool fast_vector_kernels = true) {
+             PropagatorKind kind, bool fast_vector_kernels = true,
+             EstimatorOptions options = {}) {
   const Flight& f = PrerunFlight();
-  EstimatorOptions options;
   options.propagator = kind;
   options.cvode.fast_vector_kernels = fast_vector_kernels;
   const std::unique_ptr<Estimator> made = MakeEstimator(name, options);
@@ -113,6 +116,16 @@ void BM_CartesianUkfStep(benchmark::State& state, PropagatorKind kind) {
   EkfStep<CartesianUkf>(state, "ukf_cartesian", kind);
 }
 
+// N particles; 0: the default of [estimator.particle_filter].
+void BM_ParticleFilterStep(benchmark::State& state, int particles) {
+  EstimatorOptions options;
+  if (particles > 0) {
+    options.Section<ParticleFilterOptions>().particles = particles;
+  }
+  EkfStep<ParticleFilter>(state, "particle_filter", PropagatorKind::kRk4, true,
+                          std::move(options));
+}
+
 #define AVOIDLAB_EKF_STEP(function, label, ...) \
   BENCHMARK_CAPTURE(function, label, __VA_ARGS__)->Apply(Budget5x200ms)
 
@@ -132,6 +145,9 @@ AVOIDLAB_EKF_STEP(BM_CartesianEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_SphericalUkfStep, sigma_rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_InverseDepthUkfStep, sigma_rk4, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_CartesianUkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, default_particles, 0);
+AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_250, 250);
+AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_4000, 4000);
 
 }  // namespace
 }  // namespace avoidlab::bench

@@ -138,7 +138,8 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   const Scenario scenario = DrawScenario(config.scenario, streams);
   const SimulatedCamera camera(scenario, config.camera, streams,
                                config.CameraPeriodSteps());
-  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), run);
+  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), seed,
+                 run);
   // With the truth belief source guidance is tested alone: no tracks run.
   if (config.sim.belief == BeliefSource::kTruth) bank.Stop();
 

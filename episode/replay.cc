@@ -98,7 +98,10 @@ EpisodeResult ReplayLog(const Config& config, const BearingLog& log,
                         EpisodeObserver* observer) {
   const Scenario scenario = ReplayScenario(config, log);
   const LoggedMeasurements source(log);
-  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario));
+  // A replay is run 0 of the config's seed: a randomised estimator draws
+  // the same numbers each time the log is replayed.
+  TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario),
+                 static_cast<std::uint64_t>(config.monte_carlo.seed), 0);
   EpisodeResult result;
   StartOutcome(scenario, scenario.uav, result);
   for (int i = 0; i < log.obstacles; ++i) {

@@ -20,7 +20,8 @@ std::vector<std::string> ObjectNames(const Scenario& scenario) {
 }
 
 TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
-                     std::vector<std::string> object_names, std::uint64_t run)
+                     std::vector<std::string> object_names, std::uint64_t seed,
+                     std::uint64_t run)
     : range_guesses_(std::move(range_guesses)),
       names_(std::move(object_names)),
       dt_(config.sim.dt),
@@ -29,11 +30,14 @@ TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
   const int objects = static_cast<int>(range_guesses_.size());
   const int destination = objects - 1;
   tracks_.reserve(range_guesses_.size());
+  // Each track's copy of the options carries the key of its own random
+  // stream: (seed, run, object).
+  EstimatorOptions options = config.estimator;
   for (int j = 0; j < objects; ++j) {
     const std::string& name = j == destination ? config.estimator.destination
                                                : config.estimator.obstacles;
-    std::unique_ptr<Estimator> estimator =
-        MakeEstimator(name, config.estimator);
+    options.random_key = {seed, run, static_cast<std::uint64_t>(j)};
+    std::unique_ptr<Estimator> estimator = MakeEstimator(name, options);
     if (const EstimatorWrapper& wrap = EstimatorWrapperForTesting(); wrap) {
       estimator = wrap(std::move(estimator), run, j);
     }

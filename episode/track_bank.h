@@ -27,9 +27,12 @@ class TrackBank {
  public:
   // `range_guesses`: the prior range of each object at its first sighting
   // (eq 18); `object_names` label failures ("obstacle 1", "destination").
-  // `run` is only passed to the test seam (episode/estimator_fault_seam.h).
+  // `seed` and `run` key each track's own random stream (with the object's
+  // index, EstimatorRandomKey); `run` also goes to the test seam
+  // (episode/estimator_fault_seam.h).
   TrackBank(const Config& config, std::vector<double> range_guesses,
-            std::vector<std::string> object_names, std::uint64_t run = 0);
+            std::vector<std::string> object_names, std::uint64_t seed,
+            std::uint64_t run);
 
   // Step k at UAV state `uav`: the measurement update with this step's
   // bearings (Steps 4.5-4.7; a first bearing initialises the track), then

@@ -4,7 +4,7 @@ add_library(avoidlab_estimators
   propagator_factory.cc rk4_propagator.cc cvode_propagator.cc
   cvode_vector_kernels.cc
   discrete_propagator.cc
-  cartesian_ekf.cc unscented_kf.cc
+  cartesian_ekf.cc unscented_kf.cc particle_filter.cc
   batch_smoother.cc pseudo_linear.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators
@@ -34,6 +34,7 @@ avoidlab_builtin_estimator(IteratedEkfRegistration registered/iterated_ekf.cc)
 avoidlab_builtin_estimator(SphericalUkfRegistration registered/ukf_spherical.cc)
 avoidlab_builtin_estimator(InverseDepthUkfRegistration registered/ukf_inverse_depth.cc)
 avoidlab_builtin_estimator(CartesianUkfRegistration registered/ukf_cartesian.cc)
+avoidlab_builtin_estimator(ParticleFilterRegistration registered/particle_filter.cc)
 
 set(AVOIDLAB_BUILTIN_DECLARATIONS "")
 set(AVOIDLAB_BUILTIN_CALLS "")

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -34,6 +35,20 @@ enum class Rk4Covariance { kJoint = 0, kTransition = 1 };
 inline constexpr std::array<std::string_view, 2> kRk4CovarianceNames = {
     "joint", "transition"};
 
+// The key of this track's own random stream (plant/random_streams.h,
+// Stream::kEstimator): the seed of the study, the run and the object's
+// index (obstacles first, then the destination). Not a config field (not
+// described, never dumped): the track bank sets it in each track's copy of
+// the options (episode/track_bank.cc). An estimator that draws random
+// numbers (particle_filter) draws from this key only, so the world's noise
+// is the same whatever estimator runs, and its draws do not depend on the
+// thread or process that flies the run.
+struct EstimatorRandomKey {
+  std::uint64_t seed = 0;
+  std::uint64_t run = 0;
+  std::uint64_t object = 0;
+};
+
 // The beliefs several estimators share, handed to every factory.
 struct EstimatorBeliefs {
   // Q of eq 30 (range, azimuth, elevation); the inverse-depth filters map
@@ -58,6 +73,8 @@ struct EstimatorBeliefs {
   CvodeOptions cvode;
   // A range estimate below this is reported as a numerical failure.
   double min_range = 0.1;
+  // The key of this track's own random stream (see above; not a field).
+  EstimatorRandomKey random_key;
 
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;

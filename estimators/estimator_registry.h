@@ -27,13 +27,15 @@ namespace avoidlab {
 
 // Memory one track of the estimator holds while it flies, for the memory
 // preflight of a study: `bytes_per_bearing` for each bearing it keeps, at
-// most `bearings_held` of them (0: every bearing of the run). `setting`
-// names what bounds it, for the preflight's message
-// ("estimator.smoother.window = 250").
+// most `bearings_held` of them (0: every bearing of the run), plus
+// `fixed_bytes` allocated when the track is made whatever the number of
+// bearings (a particle filter's particles). `setting` names what bounds it,
+// for the preflight's message ("estimator.smoother.window = 250").
 struct TrackMemory {
   double bytes_per_bearing = 0.0;
   double bearings_held = 0.0;
   std::string setting = {};
+  double fixed_bytes = 0.0;
 };
 
 using EstimatorFactory = std::function<std::unique_ptr<Estimator>(

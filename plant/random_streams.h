@@ -15,6 +15,9 @@ enum class Stream : std::uint64_t {
   kScenario = 1,          // the random encounter and the range guesses
   kProcessNoise = 2,      // truth perturbation of the UAV position
   kMeasurementNoise = 3,  // bearing noise, one sub-stream per object
+  // A randomised estimator's own draws (a particle filter's), keyed by the
+  // track's EstimatorRandomKey; never drawn by the world.
+  kEstimator = 4,
 };
 
 class RandomStreams {

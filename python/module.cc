@@ -541,6 +541,14 @@ PYBIND11_MODULE(_avoidlab, m) {
       .def_readonly("delta", &EstimatorBeliefs::delta)
       .def_readonly("width_of_view_deg", &EstimatorBeliefs::width_of_view_deg)
       .def_readonly("min_range", &EstimatorBeliefs::min_range)
+      .def_property_readonly(
+          "random_key",
+          [](const EstimatorBeliefs& b) {
+            return py::make_tuple(b.random_key.seed, b.random_key.run,
+                                  b.random_key.object);
+          },
+          "(seed, run, object): the key of this track's own random stream, "
+          "for an estimator that draws random numbers.")
       .def("spherical_prior", &EstimatorBeliefs::SphericalPrior,
            "P0 of eq 19 in (r, theta, phi) for e_R = e_r.")
       .def("cartesian_prior", &EstimatorBeliefs::CartesianPrior,

@@ -49,16 +49,22 @@ MemoryEstimate EstimateMemory(const Config& config, const StudyShape& shape) {
     if (!e || !e->memory) continue;
     const TrackMemory t =
         e->memory(config.estimator.sections.Only(e->sections));
-    // A bounded buffer is allocated in full when the track starts.
+    // A bounded buffer is allocated in full when the track starts; fixed
+    // bytes (allocated once, at their size) are not doubled.
     const double held = t.bearings_held > 0.0 ? t.bearings_held : bearings;
-    const double bytes = 2.0 * held * t.bytes_per_bearing;
+    const double per_bearing = 2.0 * held * t.bytes_per_bearing;
+    const double bytes = per_bearing + t.fixed_bytes;
     estimators += bytes;
     if (bytes > largest_track) {
       largest_track = bytes;
-      largest_track_text = fmt::format(
-          "{} track holding {:.3g} bearings ({}, sim.time_limit / sim.dt = "
-          "{:.3g} steps)",
-          name, held, t.setting, steps - 1.0);
+      largest_track_text =
+          per_bearing >= t.fixed_bytes
+              ? fmt::format(
+                    "{} track holding {:.3g} bearings ({}, sim.time_limit / "
+                    "sim.dt = {:.3g} steps)",
+                    name, held, t.setting, steps - 1.0)
+              : fmt::format("{} track holding {} ({})", name,
+                            Gigabytes(t.fixed_bytes), t.setting);
     }
   }
   const double smoother = estimators;

@@ -40,7 +40,16 @@
 //                                that are not one Kalman step, e.g. an
 //                                iterated or information-form one);
 //   T::kSpdRuns                  noisy flights of the SPD check (1000
-//                                steps each).
+//                                steps each);
+//   T::kSampled (optional)       the estimate is a weighted sample (a
+//                                particle filter): an update is no Kalman
+//                                step to any tolerance, so the single-update
+//                                check is skipped (false when absent);
+//   T::kNoiseFreeConvergence (optional)  false skips the convergence check
+//                                on noise-free bearings, for an estimator
+//                                whose likelihood makes noise-free bearings
+//                                evidence of their own (true when absent;
+//                                say why in the traits).
 // The suite registers nothing: register the estimator first (a test main,
 // or a static initialiser in the test file).
 
@@ -131,6 +140,26 @@ HandUnscentedBearing UnscentedBearingByHand(const Eigen::Vector3d& x,
   return out;
 }
 
+// T::kSampled, false when the traits do not say.
+template <class T>
+constexpr bool IsSampledEstimator() {
+  if constexpr (requires { T::kSampled; }) {
+    return T::kSampled;
+  } else {
+    return false;
+  }
+}
+
+// T::kNoiseFreeConvergence, true when the traits do not say.
+template <class T>
+constexpr bool ChecksNoiseFreeConvergence() {
+  if constexpr (requires { T::kNoiseFreeConvergence; }) {
+    return T::kNoiseFreeConvergence;
+  } else {
+    return true;
+  }
+}
+
 template <class T>
 class EstimatorConformance : public ::testing::Test {};
 TYPED_TEST_SUITE_P(EstimatorConformance);
@@ -219,6 +248,11 @@ TYPED_TEST_P(EstimatorConformance,
 // the paper's (then 0.01 m and 0.10 m).
 TYPED_TEST_P(EstimatorConformance, NoiseFreeBearingsWithParallaxConverge) {
   using T = TypeParam;
+  if constexpr (!ChecksNoiseFreeConvergence<T>()) {
+    GTEST_SKIP() << T::kName
+                 << " reads noise-free bearings as evidence (its traits say "
+                    "why)";
+  }
   WeavingFlight flight;
   EstimatorOptions options = T::Options();
   options.q_azimuth /= 100.0;
@@ -314,6 +348,11 @@ TYPED_TEST_P(EstimatorConformance, NativeTruthMapAndInnovationReport) {
 // K (z - z_hat), P+ = P - K S K^T from the sigma points written above.
 TYPED_TEST_P(EstimatorConformance, SingleUpdateMatchesAHandWrittenOne) {
   using T = TypeParam;
+  if constexpr (IsSampledEstimator<T>()) {
+    GTEST_SKIP() << T::kName
+                 << " is a sampled estimator: its update reweights "
+                    "particles, no Kalman step to compare with";
+  }
   const EstimatorOptions options = T::Options();
   auto e = MakeEstimator(T::kName, options);
   UavState uav = WeavingFlight::Start();

@@ -1,5 +1,5 @@
 // The conformance suite (avoidlab/testing/estimator_conformance.h, the one
-// plug-in authors run) over the eight built-in estimators: the traits say
+// plug-in authors run) over the nine built-in estimators: the traits say
 // what the suite needs of each, its native measurement function h(x) and
 // the hand-written Jacobians the estimator itself uses.
 
@@ -10,6 +10,7 @@
 #include "avoidlab/estimators/batch_smoother.h"
 #include "avoidlab/estimators/cartesian_ekf.h"
 #include "avoidlab/estimators/inverse_depth_model.h"
+#include "avoidlab/estimators/particle_filter.h"
 #include "avoidlab/estimators/relative_ekf.h"
 #include "avoidlab/estimators/spherical_model.h"
 #include "avoidlab/estimators/unscented_kf.h"
@@ -148,14 +149,45 @@ struct CartesianUkfTraits : testing_support::InertialPositionTraits {
   static constexpr int kSpdRuns = 20;
 };
 
+// The particle filter's state is the inertial position too. Two checks do
+// not apply:
+// - the single update (kSampled): an update reweights particles, which is
+//   no Kalman step for any innovation, not even zero (the weights follow
+//   the likelihood's curvature);
+// - convergence on noise-free bearings (kNoiseFreeConvergence): its
+//   weights are the likelihood with R_k of eq 28 at each particle's own
+//   range, normaliser included, and under that model bearings without
+//   noise are most likely from a nearby object, where R_k is smallest. On
+//   the weave's straight first 10 s the exact posterior moves 200 m
+//   towards the UAV, and a static cloud that followed it has no process
+//   noise to come back with (its mode after the weave is still 3.0 m off,
+//   above the 1 % bound). particle_filter_test.cc checks convergence with
+//   parallax against the batch posterior instead, on noisy bearings and on
+//   noise-free ones with R_k flat in range.
+// Every other check applies as written: its covariance is the particles'
+// weighted covariance, its innovation is taken at the weighted mean
+// (kLinearisedUpdate), and its re-initialisation translates the draw onto
+// the point. The draws come from the default key (seed, run, object) = 0,
+// so the checks are deterministic.
+struct ParticleFilterTraits : testing_support::InertialPositionTraits {
+  using Estimator = ParticleFilter;
+  static constexpr std::string_view kName = "particle_filter";
+  static EstimatorOptions Options() { return EstimatorOptions{}; }
+  static constexpr bool kExactKalmanStep = false;
+  static constexpr bool kSampled = true;
+  static constexpr bool kNoiseFreeConvergence = false;
+  static constexpr int kSpdRuns = 20;
+};
+
 // Every built-in is covered above: a new registration without traits here
 // fails.
 TEST(EstimatorConformance, CoversEveryBuiltinEstimator) {
-  constexpr std::array<std::string_view, 8> kCovered = {
+  constexpr std::array<std::string_view, 9> kCovered = {
       SphericalEkfTraits::kName,    CartesianEkfTraits::kName,
       BatchSmootherTraits::kName,   InverseDepthEkfTraits::kName,
       IteratedEkfTraits::kName,     SphericalUkfTraits::kName,
-      InverseDepthUkfTraits::kName, CartesianUkfTraits::kName};
+      InverseDepthUkfTraits::kName, CartesianUkfTraits::kName,
+      ParticleFilterTraits::kName};
   for (std::string_view name : RegisteredEstimatorNames()) {
     EXPECT_NE(std::find(kCovered.begin(), kCovered.end(), name), kCovered.end())
         << name << " has no conformance traits";
@@ -169,4 +201,5 @@ AVOIDLAB_ESTIMATOR_CONFORMANCE(
     Builtin, avoidlab::SphericalEkfTraits, avoidlab::CartesianEkfTraits,
     avoidlab::BatchSmootherTraits, avoidlab::InverseDepthEkfTraits,
     avoidlab::IteratedEkfTraits, avoidlab::SphericalUkfTraits,
-    avoidlab::InverseDepthUkfTraits, avoidlab::CartesianUkfTraits);
+    avoidlab::InverseDepthUkfTraits, avoidlab::CartesianUkfTraits,
+    avoidlab::ParticleFilterTraits);

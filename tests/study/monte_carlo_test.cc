@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 
 #include "avoidlab/episode/episode.h"
+#include "avoidlab/estimators/particle_filter_options.h"
 #include "avoidlab/record/record_codec.h"
 #include "avoidlab/record/runs_csv.h"
 
@@ -89,6 +90,63 @@ TEST(MonteCarlo, WorldIndependentOfFilterParameters) {
   const EpisodeResult y = RunEpisode(b, 3, 17, &rb);
   ASSERT_FALSE(ra.positions.empty());
   EXPECT_EQ(ra.positions, rb.positions);
+}
+
+// The particle filter draws from its own stream (Stream::kEstimator, keyed
+// by seed, run and object), never from the world's: the world of a run is
+// the same bit for bit with particle_filter and with cartesian_ekf on every
+// track. The pre-run (no guidance yet) flies the same UAV, so the bearings
+// the camera hands the tracks are identical too.
+class BearingRecorder final : public EpisodeObserver {
+ public:
+  void OnStart(const Scenario& scenario) override {
+    obstacles.clear();
+    for (const auto& o : scenario.obstacles) obstacles.push_back(o.position);
+    range_guesses = scenario.range_guesses;
+  }
+  void OnStep(const EpisodeStep& step) override {
+    if (step.closed_loop) return;
+    positions.push_back(step.uav->position);
+    for (const auto& s : step.sightings) {
+      if (!s) continue;
+      bearings.push_back(s->bearing.azimuth);
+      bearings.push_back(s->bearing.elevation);
+    }
+  }
+  std::vector<Eigen::Vector3d> obstacles, positions;
+  std::vector<double> range_guesses, bearings;
+};
+
+TEST(MonteCarlo, ParticleFilterLeavesTheWorldsNoiseAlone) {
+  Config ekf;
+  ekf.scenario.obstacles = 2;
+  ekf.estimator.obstacles = ekf.estimator.destination = "cartesian_ekf";
+  Config pf = ekf;
+  pf.estimator.obstacles = pf.estimator.destination = "particle_filter";
+  pf.estimator.Section<ParticleFilterOptions>().particles = 250;
+  for (std::uint64_t run : {0u, 5u}) {
+    BearingRecorder a, b;
+    (void)RunEpisode(ekf, 3, run, &a);
+    (void)RunEpisode(pf, 3, run, &b);
+    ASSERT_GT(a.bearings.size(), 100u);
+    EXPECT_EQ(a.obstacles, b.obstacles);
+    EXPECT_EQ(a.range_guesses, b.range_guesses);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.bearings, b.bearings) << "run " << run;
+  }
+}
+
+// The particle filter's runs are bit-identical on 1 and 2 threads: its
+// draws depend on (seed, run, object) and its own history only.
+TEST(MonteCarlo, ParticleFilterBitIdenticalForAnyThreadCount) {
+  Config config;
+  config.monte_carlo.runs = 8;
+  config.monte_carlo.seed = 21;
+  config.estimator.obstacles = "particle_filter";
+  config.estimator.Section<ParticleFilterOptions>().particles = 250;
+  const auto one = RunMonteCarlo(config, 1, {});
+  const auto two = RunMonteCarlo(config, 2, {});
+  EXPECT_EQ(Csv(one), Csv(two));
 }
 
 // Every step a filter reports as fine has a symmetric positive definite

@@ -1,0 +1,294 @@
+#include "avoidlab/estimators/particle_filter.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/spherical.h"
+
+namespace avoidlab {
+namespace {
+
+constexpr std::string_view kFilterName = "particle_filter";
+// The initial range draw is redrawn below this fraction of the range guess
+// (or below min_range, whichever is larger).
+constexpr double kRangeFloorFraction = 0.1;
+// Normals per particle of one draw event: azimuth, elevation, and up to six
+// range draws; after the sixth the range is clamped to the floor.
+constexpr std::uint64_t kNormalsPerParticle = 8;
+constexpr int kRangeDraws = 6;
+
+}  // namespace
+
+ParticleFilter::ParticleFilter(const EstimatorBeliefs& options,
+                               const ParticleFilterOptions& particle_filter)
+    : options_(options),
+      particle_filter_(particle_filter),
+      streams_(options.random_key.seed, options.random_key.run),
+      object_(options.random_key.object) {
+  const std::size_t n =
+      static_cast<std::size_t>(std::max(1, particle_filter.particles));
+  x_.assign(n, Eigen::Vector3d::Zero());
+  scratch_.assign(n, Eigen::Vector3d::Zero());
+  log_w_.assign(n, 0.0);
+  w_.assign(n, 0.0);
+  // The regularised particle filter's Gaussian kernel, d = 3.
+  constexpr double d = 3.0;
+  bandwidth_ =
+      std::pow(4.0 / ((d + 2.0) * static_cast<double>(n)), 1.0 / (d + 4.0));
+  log_delta_ = std::log(options.delta);
+  sigma_scale_ = options.m0 * options.width_of_view_rad() / 100.0 / 3.0;
+}
+
+double ParticleFilter::Sigma(double range) const {
+  // eq 16-17: sigma = m0 (1 - delta^r) w_v / 300, 1 - delta^r = -expm1(r ln
+  // delta) (BearingNoiseSigma, to rounding).
+  return -sigma_scale_ * std::expm1(range * log_delta_);
+}
+
+Eigen::Matrix2d ParticleFilter::MeasurementCovariance(double range) const {
+  const double sigma = Sigma(range);  // eq 28
+  return Eigen::Matrix2d::Identity() * (sigma * sigma);
+}
+
+void ParticleFilter::Draw(const UavState& uav, const Bearing& bearing,
+                          double range_guess, double e_r) {
+  const std::uint64_t event = draw_events_++;
+  // Angles: R_k of eq 28 at the range guess; range: the eq 19 variance
+  // a1 e_R^2, redrawn below the floor.
+  const double sigma_angle = Sigma(range_guess);
+  const double sigma_range = std::sqrt(options_.a1) * e_r;
+  const double range_floor =
+      std::max(options_.min_range, kRangeFloorFraction * range_guess);
+  const std::size_t n = x_.size();
+  const double uniform_log_w = -std::log(static_cast<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t base = i * kNormalsPerParticle;
+    auto normal = [&](std::uint64_t k) {
+      return streams_.Normal(Stream::kEstimator, object_, event, base + k);
+    };
+    const double theta = bearing.azimuth + sigma_angle * normal(0);
+    const double phi = bearing.elevation + sigma_angle * normal(1);
+    double r = range_guess + sigma_range * normal(2);
+    for (int k = 1; r < range_floor && k < kRangeDraws; ++k) {
+      r = range_guess + sigma_range * normal(2 + static_cast<std::uint64_t>(k));
+    }
+    r = std::max(r, range_floor);
+    x_[i] = uav.position +
+            SphericalToCartesian<double>(Eigen::Vector3d(r, theta, phi));
+    log_w_[i] = uniform_log_w;
+    w_[i] = 1.0 / static_cast<double>(n);
+  }
+  ess_ = static_cast<double>(n);
+}
+
+void ParticleFilter::ComputeMoments() {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < x_.size(); ++i) mean += w_[i] * x_[i];
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    const Eigen::Vector3d e = x_[i] - mean;
+    cov.noalias() += (w_[i] * e) * e.transpose();
+  }
+  mean_ = mean;
+  covariance_ = 0.5 * (cov + cov.transpose());
+}
+
+bool ParticleFilter::Resample(const Eigen::Matrix3d& spread) {
+  const std::uint64_t event = draw_events_++;
+  ++resamplings_;
+  const std::size_t n = x_.size();
+  const double step = 1.0 / static_cast<double>(n);
+  // Systematic resampling: one uniform, N evenly spaced points on the
+  // cumulative weights.
+  const double u0 = streams_.Uniform(Stream::kEstimator, object_, event, 0);
+  double cumulative = w_[0];
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = (u0 + static_cast<double>(i)) * step;
+    while (u > cumulative && j + 1 < n) cumulative += w_[++j];
+    scratch_[i] = x_[j];
+  }
+  std::swap(x_, scratch_);
+  const double uniform_log_w = -std::log(static_cast<double>(n));
+  std::fill(log_w_.begin(), log_w_.end(), uniform_log_w);
+  std::fill(w_.begin(), w_.end(), step);
+  // Roughening: the copies of one particle would stay together forever (no
+  // process noise), so each moves by the Gaussian kernel N(0, (h s)^2
+  // spread); normals 1.. of the event (Normal k uses uniforms 2k, 2k + 1,
+  // apart from the uniform 0 above).
+  const double scale = bandwidth_ * particle_filter_.bandwidth_scale;
+  if (scale <= 0.0) return true;
+  const Eigen::LLT<Eigen::Matrix3d> llt(spread);
+  if (!spread.allFinite() || llt.info() != Eigen::Success) return false;
+  const Eigen::Matrix3d L = scale * llt.matrixL().toDenseMatrix();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t base = 1 + 3 * i;
+    const Eigen::Vector3d z(
+        streams_.Normal(Stream::kEstimator, object_, event, base),
+        streams_.Normal(Stream::kEstimator, object_, event, base + 1),
+        streams_.Normal(Stream::kEstimator, object_, event, base + 2));
+    x_[i] += L * z;
+  }
+  return true;
+}
+
+Status ParticleFilter::Initialize(const UavState& uav, const Bearing& first,
+                                  double range_guess) {
+  if (Status s = CheckFiniteBearing(kFilterName, first, "first bearing");
+      !s.ok()) {
+    return s;
+  }
+  if (!uav.position.allFinite()) return NonFinite(kFilterName, "UAV position");
+  if (Status s = CheckRangeGuess(kFilterName, range_guess, options_.min_range);
+      !s.ok()) {
+    return s;
+  }
+  // Steps 1-2: e_R of eq 19 from the range guess, kept for Step 6.
+  e_r_ = options_.e_r_fraction * range_guess;
+  Draw(uav, first, range_guess, e_r_);
+  ComputeMoments();
+  if (!IsPositiveDefinite(covariance_)) {
+    return NotPositiveDefinite(kFilterName, "initial particle covariance");
+  }
+  initialized_ = true;
+  innovation_ = {};
+  return Status::Ok();
+}
+
+Status ParticleFilter::Predict(const UavMotion& motion) {
+  if (!initialized_) return NotInitialized(kFilterName);
+  if (!std::isfinite(motion.dt) || motion.dt < 0.0 ||
+      !motion.start.position.allFinite() ||
+      !motion.start.velocity.allFinite() || !motion.acceleration.allFinite()) {
+    return Status::Error(FailureCode::kNonFinite,
+                         "particle_filter: invalid UAV motion");
+  }
+  // The object is static and the particles are inertial: nothing moves.
+  // Only the mean's range from the UAV at the interval's end is checked.
+  const double dt = motion.dt;
+  const Eigen::Vector3d uav_end = motion.start.position +
+                                  motion.start.velocity * dt +
+                                  0.5 * motion.acceleration * (dt * dt);
+  return CheckRangeEstimate(kFilterName, (mean_ - uav_end).norm(),
+                            options_.min_range, "after predict");
+}
+
+Status ParticleFilter::Update(const UavState& uav, const Bearing& measurement) {
+  if (!initialized_) return NotInitialized(kFilterName);
+  if (Status s = CheckFiniteBearing(kFilterName, measurement, "measurement");
+      !s.ok()) {
+    return s;
+  }
+  if (!uav.position.allFinite()) return NonFinite(kFilterName, "UAV position");
+  const Eigen::Vector3d d_mean = mean_ - uav.position;
+  if (Status s = CheckRangeEstimate(kFilterName, d_mean.norm(),
+                                    options_.min_range, "before update");
+      !s.ok()) {
+    return s;
+  }
+  if (!(d_mean.head<2>().norm() > 0.0)) {
+    return Status::Error(FailureCode::kInvalidState,
+                         "particle_filter: estimated line of sight is "
+                         "vertical, azimuth undefined");
+  }
+  // The innovation at the mean (eq 6 bearing, azimuth wrapped); S is the
+  // weighted spread of the particles' bearings plus R_k at the mean's range.
+  const Eigen::Vector2d h_mean = BearingOf<double>(d_mean);
+  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - h_mean(0)),
+                           measurement.elevation - h_mean(1));
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  double max_log_w = -std::numeric_limits<double>::infinity();
+  const std::size_t n = x_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = x_[i] - uav.position;
+    const Eigen::Vector2d h = BearingOf<double>(d);  // eq 6
+    const Eigen::Vector2d dh(WrapAngle(h(0) - h_mean(0)), h(1) - h_mean(1));
+    spread.noalias() += (w_[i] * dh) * dh.transpose();
+    // log N(z - h(x_i); 0, R_k(r_i)) with R_k = sigma^2 I of eq 28 at the
+    // particle's own range, up to the constant -ln(2 pi).
+    const double sigma = Sigma(std::max(d.norm(), options_.min_range));
+    const double e_az = WrapAngle(measurement.azimuth - h(0));
+    const double e_el = measurement.elevation - h(1);
+    log_w_[i] += -0.5 * (e_az * e_az + e_el * e_el) / (sigma * sigma) -
+                 2.0 * std::log(sigma);
+    max_log_w = std::max(max_log_w, log_w_[i]);
+  }
+  innovation_ = {nu, spread + MeasurementCovariance(d_mean.norm()), true,
+                 false};
+  if (!std::isfinite(max_log_w))
+    return NonFinite(kFilterName, "particle weights");
+  // Normalise in the log domain.
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    w_[i] = std::exp(log_w_[i] - max_log_w);
+    sum += w_[i];
+  }
+  const double log_sum = max_log_w + std::log(sum);
+  double sum_squares = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    w_[i] /= sum;
+    log_w_[i] -= log_sum;
+    sum_squares += w_[i] * w_[i];
+  }
+  ess_ = 1.0 / sum_squares;
+  ComputeMoments();
+  if (ess_ < particle_filter_.resample_ess * static_cast<double>(n)) {
+    if (!Resample(covariance_)) {
+      return NotPositiveDefinite(
+          kFilterName,
+          "weighted particle covariance before resampling (the cloud "
+          "collapsed)");
+    }
+    ComputeMoments();
+  }
+  if (!mean_.allFinite() || !covariance_.allFinite()) {
+    return NonFinite(kFilterName, "state after update");
+  }
+  if (!IsPositiveDefinite(covariance_)) {
+    return NotPositiveDefinite(kFilterName, "particle covariance after update");
+  }
+  if (Status s = CheckRangeEstimate(kFilterName, (mean_ - uav.position).norm(),
+                                    options_.min_range, "after update");
+      !s.ok()) {
+    return s;
+  }
+  innovation_.applied = true;
+  return Status::Ok();
+}
+
+Status ParticleFilter::Reinitialize(const UavState& uav,
+                                    const Eigen::Vector3d& inertial_point) {
+  if (!initialized_) return NotInitialized(kFilterName);
+  if (!inertial_point.allFinite() || !uav.position.allFinite()) {
+    return NonFinite(kFilterName, "re-initialisation point");
+  }
+  const Eigen::Vector3d relative = inertial_point - uav.position;
+  const double range = relative.norm();
+  if (Status s =
+          CheckReinitializationRange(kFilterName, range, options_.min_range);
+      !s.ok()) {
+    return s;
+  }
+  // Step 6: the draw of Initialize from the point's bearing and range, with
+  // the e_R of Initialize (the initial P0, as the other filters restart);
+  // then the cloud is translated onto the point, which the draw's own mean
+  // misses by its sampling error and the curvature of the spherical draw.
+  const Eigen::Vector2d b = BearingOf<double>(relative);
+  Draw(uav, Bearing{b(0), b(1)}, range, e_r_);
+  ComputeMoments();
+  const Eigen::Vector3d shift = inertial_point - mean_;
+  for (Eigen::Vector3d& x : x_) x += shift;
+  ComputeMoments();
+  if (!IsPositiveDefinite(covariance_)) {
+    return NotPositiveDefinite(kFilterName,
+                               "re-initialisation particle covariance");
+  }
+  return Status::Ok();
+}
+
+}  // namespace avoidlab
