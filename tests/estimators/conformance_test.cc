@@ -157,11 +157,12 @@ struct CartesianUkfTraits : testing_support::InertialPositionTraits {
 // - convergence on noise-free bearings (kNoiseFreeConvergence): its
 //   weights are the likelihood with R_k of eq 28 at each particle's own
 //   range, normaliser included, and under that model bearings without
-//   noise are most likely from a nearby object, where R_k is smallest. On
-//   the weave's straight first 10 s the exact posterior moves 200 m
-//   towards the UAV, and a static cloud that followed it has no process
-//   noise to come back with (its mode after the weave is still 3.0 m off,
-//   above the 1 % bound). particle_filter_test.cc checks convergence with
+//   noise are most likely from a nearby object, where R_k is smallest.
+//   After the weave's straight first 10 s the exact posterior's mode is
+//   56 m short of the object; the cloud, which follows every intermediate
+//   posterior and has no process noise to come back with, is 223 m off
+//   and stays there. Even the exact posterior after the weave is 3.0 m off,
+//   above the 1 % bound. particle_filter_test.cc checks convergence with
 //   parallax against the batch posterior instead, on noisy bearings and on
 //   noise-free ones with R_k flat in range.
 // Every other check applies as written: its covariance is the particles'

@@ -8,6 +8,7 @@
 #include "avoidlab/estimators/particle_filter_options.h"
 #include "avoidlab/record/record_codec.h"
 #include "avoidlab/record/runs_csv.h"
+#include "avoidlab/study/memory_preflight.h"
 
 namespace avoidlab {
 namespace {
@@ -147,6 +148,21 @@ TEST(MonteCarlo, ParticleFilterBitIdenticalForAnyThreadCount) {
   const auto one = RunMonteCarlo(config, 1, {});
   const auto two = RunMonteCarlo(config, 2, {});
   EXPECT_EQ(Csv(one), Csv(two));
+}
+
+// The memory preflight counts the particles a particle filter allocates
+// when its track starts (TrackMemory::fixed_bytes, 64 bytes each) and
+// names the setting when they dominate.
+TEST(MonteCarlo, MemoryPreflightCountsTheParticles) {
+  Config config;
+  config.monte_carlo.runs = 10;
+  config.estimator.obstacles = config.estimator.destination = "particle_filter";
+  config.estimator.Section<ParticleFilterOptions>().particles = 100000;
+  const MemoryEstimate m = EstimateMemory(config, {.threads = 2});
+  EXPECT_GE(m.per_run_bytes, 2 * 64.0 * 100000);
+  EXPECT_NE(m.largest_part.find("estimator.particle_filter.particles = 100000"),
+            std::string::npos)
+      << m.largest_part;
 }
 
 // Every step a filter reports as fine has a symmetric positive definite
