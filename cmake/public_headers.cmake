@@ -21,6 +21,7 @@ set(AVOIDLAB_PUBLIC_HEADERS
   estimators/estimator_options.h
   estimators/estimator_registry.h
   estimators/options_section.h
+  estimators/particle_filter_options.h
   estimators/track.h
   estimators/ukf_options.h
   guidance/guidance.h

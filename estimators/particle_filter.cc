@@ -45,9 +45,10 @@ ParticleFilter::ParticleFilter(const EstimatorBeliefs& options,
 }
 
 double ParticleFilter::Sigma(double range) const {
-  // eq 16-17: sigma = m0 (1 - delta^r) w_v / 300, 1 - delta^r = -expm1(r ln
-  // delta) (BearingNoiseSigma, to rounding).
-  return -sigma_scale_ * std::expm1(range * log_delta_);
+  // eq 16-17: sigma = m0 (1 - delta^r) w_v / 300 (BearingNoiseSigma, to
+  // rounding), delta^r = exp(r ln delta): exp is several times cheaper than
+  // pow or expm1, and this is the inner loop.
+  return sigma_scale_ * (1.0 - std::exp(range * log_delta_));
 }
 
 Eigen::Matrix2d ParticleFilter::MeasurementCovariance(double range) const {

@@ -24,6 +24,7 @@ ROOTS = [
     "estimators/estimator_registry.h",
     "estimators/batch_smoother_options.h",
     "estimators/cartesian_ekf_options.h",
+    "estimators/particle_filter_options.h",
     "estimators/ukf_options.h",
     "config/config.h",
     "config/config_io.h",
