@@ -46,8 +46,8 @@ ParticleFilter::ParticleFilter(const EstimatorBeliefs& options,
 
 double ParticleFilter::Sigma(double range) const {
   // eq 16-17: sigma = m0 (1 - delta^r) w_v / 300 (BearingNoiseSigma, to
-  // rounding), delta^r = exp(r ln delta): exp is several times cheaper than
-  // pow or expm1, and this is the inner loop.
+  // rounding) with delta^r = exp(r ln delta); in the inner loop, where
+  // -expm1 took a fifth of the step.
   return sigma_scale_ * (1.0 - std::exp(range * log_delta_));
 }
 

@@ -77,6 +77,7 @@ class ParticleFilter final : public Estimator {
   // weighted covariance before it. False when spread is not positive
   // definite (the cloud collapsed).
   bool Resample(const Eigen::Matrix3d& spread);
+  // sigma of eq 16-17 at range r, the filter's own m0, delta, w_v.
   double Sigma(double range) const;
 
   EstimatorBeliefs options_;

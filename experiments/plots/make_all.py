@@ -32,6 +32,7 @@ NATIVE_COMPONENTS = {
     "ukf_spherical": "r [m],theta [rad],phi [rad]",
     "ukf_inverse_depth": "theta [rad],phi [rad],rho [1/m]",
     "ukf_cartesian": "x [m],y [m],z [m]",
+    "particle_filter": "x [m],y [m],z [m]",
 }
 
 
