@@ -5,6 +5,7 @@ add_library(avoidlab_estimators
   cvode_vector_kernels.cc
   discrete_propagator.cc
   cartesian_ekf.cc range_parameterised_ekf.cc unscented_kf.cc
+  particle_filter.cc
   batch_smoother.cc pseudo_linear.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators
@@ -35,6 +36,7 @@ avoidlab_builtin_estimator(SphericalUkfRegistration registered/ukf_spherical.cc)
 avoidlab_builtin_estimator(InverseDepthUkfRegistration registered/ukf_inverse_depth.cc)
 avoidlab_builtin_estimator(CartesianUkfRegistration registered/ukf_cartesian.cc)
 avoidlab_builtin_estimator(RangeParameterisedEkfRegistration registered/rp_ekf.cc)
+avoidlab_builtin_estimator(ParticleFilterRegistration registered/particle_filter.cc)
 
 set(AVOIDLAB_BUILTIN_DECLARATIONS "")
 set(AVOIDLAB_BUILTIN_CALLS "")
