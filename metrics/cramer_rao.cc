@@ -43,12 +43,18 @@ void BearingFisherInformation::AddRangePrior(const Eigen::Vector3d& relative,
 }
 
 void BearingFisherInformation::AddBearing(const Eigen::Vector3d& relative,
-                                          double sigma) {
+                                          double sigma, double log_slope) {
   if (!(sigma > 0.0) || !std::isfinite(sigma) || !relative.allFinite()) return;
   if (relative.x() == 0.0 && relative.y() == 0.0) return;
   const Eigen::Matrix<double, 2, 3> H = BearingJacobian<double>(relative);
   // H^T R^-1 H with R = sigma^2 I_2 (eq 16-17).
   information_.noalias() += H.transpose() * H / (sigma * sigma);
+  // R = sigma(r)^2 I_2: 1/2 tr(R^-1 dR R^-1 dR) = 4 (d log sigma)^2 along
+  // the line of sight.
+  if (log_slope != 0.0 && std::isfinite(log_slope)) {
+    const Eigen::Vector3d u = relative.normalized();
+    information_.noalias() += 4.0 * log_slope * log_slope * u * u.transpose();
+  }
   ++bearings_;
 }
 

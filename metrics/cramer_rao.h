@@ -3,8 +3,10 @@
 // Cramér–Rao lower bound on the inertial position of a static object seen
 // by bearings (eq 5-6) from a known UAV trajectory, with the world's true
 // noise R_k = sigma(r_k)^2 I_2 of eq 16-17 taken as known (docs/NOTES.md §5):
-//   J_k = J_{k-1} + H_k^T R_k^-1 H_k   (every bearing, the first included)
-// H_k the bearing Jacobian at the true relative vector, optionally plus the
+//   J_k = J_{k-1} + H_k^T R_k^-1 H_k + 4 (d log sigma / d r)^2 u_k u_k^T
+// (every bearing, the first included; the last term is what the size of
+// range-dependent noise tells about the range), H_k the bearing Jacobian
+// and u_k the line of sight at the true relative vector, optionally plus the
 // information of the range guess along the first line of sight u_1,
 // u_1 u_1^T / sigma_g^2 (RangeGuessSigma; docs/compare.md, What the bound
 // assumes). The bound on the covariance of any unbiased estimator is J^-1.
@@ -36,10 +38,15 @@ class BearingFisherInformation {
   // zero.
   void AddRangePrior(const Eigen::Vector3d& relative, double sigma);
   // Adds one bearing of the true relative vector `relative` (= p - X) whose
-  // azimuth and elevation are independent with std `sigma` [rad]. Ignored
-  // (not counted) when sigma is not positive and finite or `relative` lies
-  // on the vertical axis, where the azimuth is undefined.
-  void AddBearing(const Eigen::Vector3d& relative, double sigma);
+  // azimuth and elevation are independent with std `sigma` [rad]:
+  // H^T H / sigma^2, plus, when the noise depends on the range with
+  // d log sigma / d r = `log_slope` [1/m] (eq 16-17), the information its
+  // size carries about the range, 4 log_slope^2 u u^T (two Gaussian
+  // components whose variance depends on the parameter). Ignored (not
+  // counted) when sigma is not positive and finite or `relative` lies on
+  // the vertical axis, where the azimuth is undefined.
+  void AddBearing(const Eigen::Vector3d& relative, double sigma,
+                  double log_slope = 0.0);
 
   // J, symmetric [1/m^2].
   const Eigen::Matrix3d& information() const { return information_; }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "avoidlab/common/not_a_number.h"
+#include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/spherical.h"
 #include "avoidlab/stats/chi_square_band.h"
 
@@ -67,8 +68,9 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     const Eigen::Vector3d object = scenario.ObjectPosition(j);
     const Eigen::Vector3d relative = object - uav.position;
     // Cramér-Rao bound: every bearing adds H^T R^-1 H at the truth with
-    // the world's own sigma; the first sighting's range guess adds its
-    // information along that line of sight (RangeGuessSigma).
+    // the world's own sigma, and what its range-dependent size says; the first
+    // sighting's range guess adds its information along that line of sight
+    // (RangeGuessSigma).
     if (ju < step.sightings.size() && step.sightings[ju]) {
       const double sigma = step.sightings[ju]->sigma;
       if (!seen_[ju]) {
@@ -77,8 +79,12 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
             relative, RangeGuessSigma(relative.norm(),
                                       config_.scenario.range_guess_error));
       }
-      information_[ju].AddBearing(relative, sigma);
-      bearings_only_[ju].AddBearing(relative, sigma);
+      // The world's noise grows with the range (eq 16-17), and its size is
+      // information about the range too.
+      const double log_slope =
+          BearingNoiseLogSlope(relative.norm(), config_.camera.delta);
+      information_[ju].AddBearing(relative, sigma, log_slope);
+      bearings_only_[ju].AddBearing(relative, sigma, log_slope);
     }
     const Track& track = (*step.tracks)[ju];
     if (!track.initialized() || (ju < step.frozen.size() && step.frozen[ju])) {

@@ -34,4 +34,11 @@ inline double BearingNoiseSigma(double range, double m0, double delta,
   return m * width_of_view_rad / 100.0 / 3.0;
 }
 
+// d log sigma / d range of BearingNoiseSigma [1/m]: -ln(delta) delta^r /
+// (1 - delta^r), the same for every m0 and w_v.
+inline double BearingNoiseLogSlope(double range, double delta) {
+  const double d = std::pow(delta, range);
+  return -std::log(delta) * d / (1.0 - d);
+}
+
 }  // namespace avoidlab

@@ -243,5 +243,29 @@ TEST(CramerRaoTest, RangeGuessPriorMatchesHandComputedCase) {
   EXPECT_TRUE(range_only.information().isApprox(expected / 4.0, 1e-12));
 }
 
+// Range-dependent noise: the size of sigma(r) (eq 16-17) carries
+// information about the range, 4 (d log sigma / d r)^2 along the line of
+// sight per bearing. The slope against a central difference of
+// log BearingNoiseSigma, and the term against a hand-computed case: at
+// (100, 0, 0) with sigma 0.01 and slope 0.002 /m the x-x information is
+// 4 * 0.002^2 = 1.6e-5 [1/m^2] beside the angles' 1 on y and z.
+TEST(CramerRaoTest, RangeDependentNoiseAddsRangeInformation) {
+  for (const double r : {30.0, 150.0, 400.0}) {
+    const double h = 1e-4 * r;
+    const double numeric =
+        (std::log(BearingNoiseSigma(r + h, 20.0, 0.99, kWidthOfViewRad)) -
+         std::log(BearingNoiseSigma(r - h, 20.0, 0.99, kWidthOfViewRad))) /
+        (2.0 * h);
+    EXPECT_NEAR(BearingNoiseLogSlope(r, 0.99), numeric, 1e-7 * numeric) << r;
+  }
+  BearingFisherInformation fisher;
+  fisher.AddBearing(Eigen::Vector3d(100.0, 0.0, 0.0), 0.01, 0.002);
+  const Eigen::Matrix3d expected =
+      Eigen::Vector3d(1.6e-5, 1.0, 1.0).asDiagonal();
+  EXPECT_TRUE(fisher.information().isApprox(expected, 1e-12))
+      << fisher.information();
+  EXPECT_EQ(fisher.bearings(), 1);
+}
+
 }  // namespace
 }  // namespace avoidlab

@@ -213,6 +213,18 @@ class CommandsTest(unittest.TestCase):
         self.assertIn("cartesian", set(r.paired["variant"]))
         self.assertIn("## Success bands", r.report)
 
+    def test_estimation_terms_per_run(self):
+        c = avoidlab.Config().update({
+            "tuning.objective": "crlb_outliers + nees_coverage",
+            "estimator.obstacles": "cartesian_ekf"})
+        losses = avoidlab.objective(c, runs=4, seed=3, threads=2)
+        self.assertEqual(len(losses), 4)
+        self.assertTrue(all(0.0 <= x <= 2.0 for x in losses))
+        # Statistics of the whole batch have no per-run loss.
+        c.set("tuning.objective", "s1 + rmse_crlb")
+        with self.assertRaisesRegex(ValueError, "rmse_crlb"):
+            avoidlab.objective(c, runs=4, seed=3)
+
     def test_tune_three_evaluations(self):
         c = avoidlab.Config().update({
             "monte_carlo.runs": 8, "tuning.max_evaluations": 3,
