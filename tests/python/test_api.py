@@ -265,9 +265,11 @@ class StaticEstimator(avoidlab.Estimator):
     """The range guess along the first bearing, never moved (a valid but
     useless estimator); `fault` makes it misbehave at the 50th update."""
     fault = None
+    random_keys = []  # the beliefs.random_key of every track made
 
     def initialize(self, uav, b, r):
         import numpy as np
+        StaticEstimator.random_keys.append(self.beliefs.random_key)
         u = np.array([np.cos(b.elevation) * np.cos(b.azimuth),
                       np.cos(b.elevation) * np.sin(b.azimuth),
                       np.sin(b.elevation)])
@@ -327,6 +329,11 @@ class PythonEstimatorTest(unittest.TestCase):
         self.assertEqual(r.summary["runs"], 4)
         manifest = json.loads(r.files["manifest.json"])
         self.assertIn("py_static_ok", json.dumps(manifest))
+
+    def test_each_track_gets_the_key_of_its_own_stream(self):
+        StaticEstimator.random_keys.clear()
+        avoidlab.run(self.config("py_static_ok"), run_index=3, seed=9)
+        self.assertEqual(StaticEstimator.random_keys, [(9, 3, 0)])
 
     def test_faults_fail_the_run_with_the_reason(self):
         for kind, text in [("raise", "the filter gave up"),
