@@ -1,14 +1,18 @@
-// The range-bias diagnostic: the track's range changes split by cause add
-// up, with the error at the track's first sample, to the signed range error
-// at every later sample; and a spherical-EKF study shows the drift the
-// split exists for (updates moving the range estimate outwards on average).
+// The range-bias diagnostic: for every registered estimator, the track's
+// range changes split by cause add up, with the error at the track's first
+// sample, to the signed range error at every later sample; and a spherical-EKF
+// study shows the drift the split exists for (updates moving the range estimate
+// outwards on average).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "avoidlab/episode/episode.h"
+#include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
@@ -27,8 +31,8 @@ RunSeries Record(const std::string& kind, std::uint64_t run) {
 }
 
 TEST(RangeBias, TheSplitAddsUpToTheRangeError) {
-  for (const char* kind : {"spherical_ekf", "inverse_depth_ekf",
-                           "cartesian_ekf", "batch_smoother"}) {
+  for (std::string_view name : RegisteredEstimatorNames()) {
+    const std::string kind(name);
     for (std::uint64_t run : {0u, 4u}) {
       const RunSeries series = Record(kind, run);
       long long checked = 0;
