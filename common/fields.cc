@@ -86,6 +86,16 @@ class RangeCheckVisitor final : public FieldVisitor {
   // Text and lists are checked by the component that reads them.
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
+  void IntegerList(const IntegerListField& field,
+                   std::vector<long long>& value) override {
+    for (std::size_t i = 0; i < value.size() && first_error_.ok(); ++i) {
+      if (value[i] < field.lo || value[i] > field.hi) {
+        first_error_ = Status::Error(fmt::format(
+            "{}: element {} = {} is out of range; allowed range [{}, {}]",
+            Key(field.name), i, value[i], field.lo, field.hi));
+      }
+    }
+  }
   void BoundsTable(const BoundsTableField& field,
                    BoundsOverrides& value) override {
     if (!first_error_.ok()) return;
@@ -147,6 +157,10 @@ class NameVisitor final : public FieldVisitor {
   void Choice(const ChoiceField& f, int&) override { Add(f.name); }
   void Text(const TextField& f, std::string&) override { Add(f.name); }
   void TextList(const TextListField& f, std::vector<std::string>&) override {
+    Add(f.name);
+  }
+  void IntegerList(const IntegerListField& f,
+                   std::vector<long long>&) override {
     Add(f.name);
   }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {

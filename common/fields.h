@@ -120,6 +120,15 @@ struct TextListField {
   std::string_view doc;
 };
 
+// A list of integers, each in [lo, hi] (the run counts of racing stages);
+// the component that reads it checks how they relate to each other.
+struct IntegerListField {
+  std::string_view name;
+  long long lo;
+  long long hi;
+  std::string_view doc;
+};
+
 // Per-key overrides of the declared search bounds: a table keyed by the
 // parameter's key path, e.g. [tuning.bounds] estimator.a1 = { lo = 0.1 }.
 struct BoundsOverride {
@@ -192,6 +201,8 @@ class FieldVisitor {
   virtual void Text(const TextField& field, std::string& value) = 0;
   virtual void TextList(const TextListField& field,
                         std::vector<std::string>& value) = 0;
+  virtual void IntegerList(const IntegerListField& field,
+                           std::vector<long long>& value) = 0;
   virtual void BoundsTable(const BoundsTableField& field,
                            BoundsOverrides& value) = 0;
   virtual void SettingsTable(const SettingsTableField& field,

@@ -77,6 +77,10 @@ class KeyAccessVisitor final : public FieldVisitor {
   void TextList(const TextListField& f, std::vector<std::string>&) override {
     NotANumber(f.name, "a list");
   }
+  void IntegerList(const IntegerListField& f,
+                   std::vector<long long>&) override {
+    NotANumber(f.name, "a list");
+  }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {
     NotANumber(f.name, "a table");
   }

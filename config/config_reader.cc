@@ -170,6 +170,36 @@ class TomlReadVisitor final : public FieldVisitor {
     value = std::move(items);
   }
 
+  void IntegerList(const IntegerListField& field,
+                   std::vector<long long>& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto array = node->as_array();
+    auto refuse = [&](const toml::node& where, const std::string& got) {
+      Fail(where,
+           fmt::format("{}: expected an array of integers in [{}, {}], got {}",
+                       Key(field.name), field.lo, field.hi, got));
+    };
+    if (!array) {
+      refuse(*node, std::string(TomlTypeName(*node)));
+      return;
+    }
+    std::vector<long long> items;
+    for (const toml::node& item : *array) {
+      auto i = item.as_integer();
+      if (!i) {
+        refuse(item, "an element that is " + std::string(TomlTypeName(item)));
+        return;
+      }
+      if (i->get() < field.lo || i->get() > field.hi) {
+        refuse(item, fmt::format("the element {}", i->get()));
+        return;
+      }
+      items.push_back(i->get());
+    }
+    value = std::move(items);
+  }
+
   // [<section>.bounds] <key.path> = { lo = .., hi = .., scale = ".." }: the
   // nested tables down to a record of lo / hi / scale name the key path.
   void BoundsTable(const BoundsTableField& field,

@@ -88,6 +88,12 @@ class FlatVisitor final : public FieldVisitor {
     emit_({JoinKey(path_, f.name), "text list", TomlStringList(value),
            "array of strings", "", std::string(f.doc)});
   }
+  void IntegerList(const IntegerListField& f,
+                   std::vector<long long>& value) override {
+    emit_({JoinKey(path_, f.name), "integer list", TomlIntegerList(value),
+           fmt::format("array of integers in [{}, {}]", f.lo, f.hi), "",
+           std::string(f.doc)});
+  }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {
     emit_({JoinKey(path_, f.name), "bounds table", TomlBounds(value),
            "key.path = { lo, hi, scale }", "", std::string(f.doc)});
@@ -190,6 +196,10 @@ class JsonVisitor final : public FieldVisitor {
   }
   void TextList(const TextListField& f,
                 std::vector<std::string>& value) override {
+    Leaf(f.name) = value;
+  }
+  void IntegerList(const IntegerListField& f,
+                   std::vector<long long>& value) override {
     Leaf(f.name) = value;
   }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {

@@ -77,6 +77,14 @@ std::string TomlStringList(const std::vector<std::string>& items) {
   return out + "]";
 }
 
+std::string TomlIntegerList(const std::vector<long long>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i ? ", " : "") + std::to_string(items[i]);
+  }
+  return out + "]";
+}
+
 std::string TomlBounds(const BoundsOverrides& bounds) {
   std::string out = "{";
   bool first_key = true;

@@ -65,6 +65,17 @@ void TuningOptions::DescribeFields(FieldVisitor& v) {
               "validation and the reported bands use the config without "
               "them."},
              search_settings);
+  v.IntegerList({"stages", 2, 100000000,
+                 "Racing: the training-run counts at which a candidate is "
+                 "compared, paired, with the incumbent on the same runs, e.g. "
+                 "[100, 300, 1000]; increasing, the last = monte_carlo.runs. "
+                 "Empty: no racing, every candidate flies every run."},
+                stages);
+  v.Real({"race_alpha", Open(0.0, 0.5), "",
+          "Racing: a candidate stops at a stage when a one-sided paired "
+          "t-test says it is worse than the incumbent at level race_alpha / "
+          "(stages - 1) (Bonferroni over the looks)."},
+         race_alpha);
   v.Integer({"validation_runs", 1, 100000000,
              "Held-out runs on which the best point and the untuned "
              "baseline are re-evaluated."},

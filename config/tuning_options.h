@@ -36,6 +36,11 @@ struct TuningOptions {
   // `key=value` settings used while searching only (e.g. a cheaper
   // propagator); validation and the reported bands use the config as is.
   std::vector<std::string> search_settings;
+  // Racing (docs/tuning.md, Racing): a candidate is flown on the first
+  // stages[0] training runs, then up to stages[1], ...; the last stage is
+  // monte_carlo.runs. Empty: every candidate flies every training run.
+  std::vector<long long> stages;
+  double race_alpha = 0.05;  // stop a candidate worse with confidence 1 - it
   long long validation_runs = 1000;
   long long validation_seed = 1000001;
 

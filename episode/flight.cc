@@ -38,8 +38,8 @@ void FlySteps(const Config& config, const Scenario& scenario,
         bank.Step(k, uav,
                   measured ? std::span<const std::optional<Sighting>>(sightings)
                            : std::span<const std::optional<Sighting>>());
-    if (timed && tracking) {
-      result.estimator_seconds += seconds_since(step_start);
+    if (tracking) {
+      if (timed) result.estimator_seconds += seconds_since(step_start);
       for (int j = 0; j < objects; ++j) {
         result.track_steps += bank.track(j).initialized() && !bank.frozen(j);
       }

@@ -341,9 +341,7 @@ py::array_t<double> ObjectivePerRun(const Config& config, long long runs,
     const std::vector<EpisodeResult> results =
         RunMonteCarlo(c, threads, callbacks);
     stopped = static_cast<long long>(results.size()) < runs;
-    for (const EpisodeResult& r : results) {
-      losses.push_back(plan.objective.Evaluate({r}).value);
-    }
+    losses = plan.objective.RunLosses(results);
   }
   if (stopped) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);

@@ -83,12 +83,51 @@ Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
     return e;
   }
   c.monte_carlo.seed = runs.seed;
-  c.monte_carlo.runs = runs.runs;
-  std::vector<EpisodeResult> results = RunMonteCarlo(c, threads, callbacks);
+  std::vector<EpisodeResult> results;
+  const FlyRuns fly = [&](long long first, long long count) {
+    c.monte_carlo.runs = count;
+    MonteCarloCallbacks stage_callbacks = callbacks;
+    if (callbacks.on_progress) {
+      stage_callbacks.on_progress = [&callbacks, first, &runs](long long d,
+                                                               long long) {
+        callbacks.on_progress(first + d, runs.runs);
+      };
+    }
+    std::vector<EpisodeResult> more =
+        RunMonteCarlo(c, threads, stage_callbacks, first);
+    std::vector<double> losses = plan.objective.RunLosses(more);
+    for (EpisodeResult& r : more) results.push_back(std::move(r));
+    return losses;
+  };
+  const bool racing = runs.race && runs.race->on() && runs.incumbent &&
+                      !runs.incumbent->empty();
+  RaceOutcome race;
+  if (racing) {
+    race = RunRace(*runs.race, *runs.incumbent, fly);
+  } else {
+    race.losses = fly(0, runs.runs);
+  }
   const ObjectiveValue v = plan.objective.Evaluate(results);
-  e.objective = v.value;
-  e.terms = v.terms;
+  e.objective = race.stopped_value.value_or(v.value);
+  e.terms = v.terms;  // over the runs flown
   e.details = Details(runs.seed, results, runs.keep_flags);
+  double cpu_seconds = 0.0;
+  long long track_steps = 0;
+  for (const EpisodeResult& r : results) {
+    cpu_seconds += r.run_cpu_seconds;
+    track_steps += r.track_steps;
+  }
+  if (track_steps > 0) e.cpu_us_per_track_step = 1e6 * cpu_seconds / track_steps;
+  if (racing) {
+    nlohmann::json looks = nlohmann::json::array();
+    for (const RaceLook& look : race.looks) looks.push_back(look.ToJson());
+    e.details["race"] = {{"looks", looks},
+                         {"stopped", race.stopped_value.has_value()},
+                         {"objective_on_runs_flown", v.value}};
+  }
+  if (runs.keep_losses && !race.stopped_value) {
+    e.details["run_losses"] = race.losses;
+  }
   if (results_out) *results_out = std::move(results);
   return e;
 }

@@ -5,9 +5,9 @@
 // (seed, 0..runs-1) on the thread pool, the objective and its terms, and
 // what the journal keeps about the batch (runs, failures by reason, band
 // counts; with `keep_flags` the per-run success of every band, for the
-// paired test). Common random numbers: every candidate of a study sees the
-// same runs, so the value is a deterministic function of the point, the
-// same on any number of threads.
+// paired test). "runs" in the details is the number of runs flown. Common
+// random numbers: every candidate of a study sees the same runs, so the value
+// is a deterministic function of the point, the same on any number of threads.
 
 #include <string>
 #include <vector>
@@ -15,6 +15,7 @@
 #include "avoidlab/config/config.h"
 #include "avoidlab/record/run_record.h"
 #include "avoidlab/study/monte_carlo.h"
+#include "avoidlab/tuning/race.h"
 #include "avoidlab/tuning/search.h"
 #include "avoidlab/tuning/tuning_plan.h"
 
@@ -25,6 +26,14 @@ struct CandidateRuns {
   long long runs = 1;
   int threads = 0;  // 0 = all cores
   bool keep_flags = false;
+  // details["run_losses"]: the per-run losses of a candidate flown on every
+  // run (for the incumbent of a race and for paired tests of validations).
+  bool keep_losses = false;
+  // Racing (race.h): with a plan and an incumbent, the candidate is flown
+  // in the plan's stages and may stop early (details["race"] says where
+  // and why).
+  const RacePlan* race = nullptr;
+  const Incumbent* incumbent = nullptr;
 };
 
 // Keys in an evaluation's details: "band_successes" holds, under "all" and

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 
 namespace avoidlab {
@@ -26,6 +27,9 @@ nlohmann::json EvaluationRecord::ToJson() const {
   j["terms"] = t;
   j["details"] = details;
   j["timing"] = {{"wall_seconds", wall_seconds}};
+  if (std::isfinite(cpu_us_per_track_step)) {
+    j["timing"]["cpu_us_per_track_step"] = cpu_us_per_track_step;
+  }
   return j;
 }
 
@@ -46,7 +50,12 @@ Status EvaluationRecord::FromJson(const nlohmann::json& j,
       r.terms.emplace_back(name, loss.get<double>());
     }
     r.details = j.at("details");
-    r.wall_seconds = j.at("timing").at("wall_seconds").get<double>();
+    const nlohmann::json& timing = j.at("timing");
+    r.wall_seconds = timing.at("wall_seconds").get<double>();
+    if (timing.contains("cpu_us_per_track_step")) {
+      r.cpu_us_per_track_step =
+          timing["cpu_us_per_track_step"].get<double>();
+    }
   } catch (const nlohmann::json::exception& e) {
     return Status::Error(
         fmt::format("malformed evaluation record: {}", e.what()));

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "avoidlab/common/not_a_number.h"
 #include "avoidlab/common/status.h"
 
 namespace avoidlab {
@@ -32,7 +33,11 @@ struct EvaluationRecord {
   double objective = 0.0;
   std::vector<std::pair<std::string, double>> terms;  // unweighted losses
   nlohmann::json details = nlohmann::json::object();  // runs, failures, bands
+  // Measured, so not reproducible: the "timing" object of the line.
   double wall_seconds = 0.0;
+  // CPU time of the runs flown (the whole episodes, on their worker
+  // threads) per track-step they served; NaN when nothing was flown.
+  double cpu_us_per_track_step = kNaN;
 
   nlohmann::json ToJson() const;
   static Status FromJson(const nlohmann::json& j, EvaluationRecord& record);

@@ -170,6 +170,26 @@ bool ParseBandTerm(std::string_view name, int& band, int& obstacle) {
   return false;
 }
 
+// The loss of a per-run term in one run (s1 scores 1 - success, so the
+// term's loss over a batch is the mean of these).
+double RunTermLoss(std::string_view name, const EpisodeResult& r) {
+  int band = 0, obstacle = -1;
+  if (ParseBandTerm(name, band, obstacle)) {
+    return BandSuccess(r, band, obstacle) ? 0.0 : 1.0;
+  }
+  if (name == "failure_rate") return r.status == RunStatus::kFailed;
+  if (name == "timeout_rate") return r.status == RunStatus::kTimeout;
+  if (name == "miss") return MissOfRun(r);
+  if (name == "crlb_ratio") return CrlbRatioOfRun(r);
+  if (name == "crlb_outliers") return CrlbOutlierOfRun(r);
+  if (name == "nees_coverage") return NeesCoverageLossOfRun(r);
+  return SurrogateOfRun(r);
+}
+
+bool IsBatchTerm(std::string_view name) {
+  return name == "rmse_crlb" || name == "anees_band";
+}
+
 }  // namespace
 
 std::vector<std::string> Objective::TermNames(int obstacles) {
@@ -195,7 +215,7 @@ bool Objective::IsEstimationTerm(std::string_view name) {
 std::string Objective::BatchTerms() const {
   std::string out;
   for (const ObjectiveTerm& t : terms_) {
-    if (t.name == "rmse_crlb" || t.name == "anees_band") {
+    if (IsBatchTerm(t.name)) {
       out += (out.empty() ? "" : ", ") + t.name;
     }
   }
@@ -213,29 +233,13 @@ double TermLoss(std::string_view name, const std::vector<EpisodeResult>& runs) {
   const double n = static_cast<double>(runs.size());
   double sum = 0.0;
   int band = 0, obstacle = -1;
-  if (ParseBandTerm(name, band, obstacle)) {
+  if (ParseBandTerm(name, band, obstacle)) {  // 1 - the success fraction
     for (const EpisodeResult& r : runs) sum += BandSuccess(r, band, obstacle);
     return 1.0 - sum / n;
   }
   if (name == "rmse_crlb") return RmseCrlbLoss(runs);
   if (name == "anees_band") return AneesBandLoss(runs);
-  for (const EpisodeResult& r : runs) {
-    if (name == "failure_rate") {
-      sum += r.status == RunStatus::kFailed;
-    } else if (name == "timeout_rate") {
-      sum += r.status == RunStatus::kTimeout;
-    } else if (name == "miss") {
-      sum += MissOfRun(r);
-    } else if (name == "crlb_ratio") {
-      sum += CrlbRatioOfRun(r);
-    } else if (name == "crlb_outliers") {
-      sum += CrlbOutlierOfRun(r);
-    } else if (name == "nees_coverage") {
-      sum += NeesCoverageLossOfRun(r);
-    } else {  // surrogate
-      sum += SurrogateOfRun(r);
-    }
-  }
+  for (const EpisodeResult& r : runs) sum += RunTermLoss(name, r);
   return sum / n;
 }
 
@@ -320,6 +324,21 @@ ObjectiveValue Objective::Evaluate(
     v.value += t.weight * loss;
   }
   return v;
+}
+
+std::vector<double> Objective::RunLosses(
+    const std::vector<EpisodeResult>& runs) const {
+  std::vector<double> losses;
+  losses.reserve(runs.size());
+  for (const EpisodeResult& r : runs) {
+    double value = 0.0;
+    for (const ObjectiveTerm& t : terms_) {
+      value += t.weight * (IsBatchTerm(t.name) ? TermLoss(t.name, {r})
+                                               : RunTermLoss(t.name, r));
+    }
+    losses.push_back(value);
+  }
+  return losses;
 }
 
 std::string Objective::ToString() const {

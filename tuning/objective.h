@@ -64,6 +64,10 @@ class Objective {
   // that cannot be evaluated.
   double Worst() const;
   ObjectiveValue Evaluate(const std::vector<EpisodeResult>& runs) const;
+  // Each run's value of the objective alone. Without batch terms (below)
+  // the objective of a batch is the mean of these, up to rounding; a batch
+  // term contributes its value on the one run.
+  std::vector<double> RunLosses(const std::vector<EpisodeResult>& runs) const;
   std::string ToString() const;  // canonical form, "3 s1 + 1 failure_rate"
 
   // Every term name for a scenario with `obstacles` obstacles.

@@ -41,6 +41,7 @@ EvaluationRecord EvaluationLog::Evaluate(EvaluationRecord record,
   record.objective = e.objective;
   record.terms = std::move(e.terms);
   record.details = std::move(e.details);
+  record.cpu_us_per_track_step = e.cpu_us_per_track_step;
   if (journal_) {
     if (Status s = journal_->Append(record); !s.ok()) {
       throw std::runtime_error(s.reason());

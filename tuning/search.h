@@ -24,6 +24,7 @@ struct Evaluation {
   double objective = 0.0;
   std::vector<std::pair<std::string, double>> terms;
   nlohmann::json details = nlohmann::json::object();
+  double cpu_us_per_track_step = kNaN;  // measured
 };
 using Evaluator =
     std::function<Evaluation(const std::vector<double>& physical)>;

@@ -18,6 +18,12 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
     return s;
   }
 
+  if (Status s =
+          PlanRace(t, config.monte_carlo.runs, plan.objective, plan.race);
+      !s.ok()) {
+    return s;
+  }
+
   SearchOptions& search = plan.search;
   search.nlopt.algorithm = t.algorithm;
   search.nlopt.local_algorithm = t.local_algorithm;

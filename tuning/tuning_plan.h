@@ -2,13 +2,14 @@
 
 // Everything `avoidlab tune` checks before any simulation runs: the
 // parameter space, the objective, the NLopt algorithm and its options, the
-// search-only settings and the held-out validation set. A failure here is
-// bad input (exit status 2) and its message names the key.
+// search-only settings, the racing stages and the held-out validation set. A
+// failure here is bad input (exit status 2) and its message names the key.
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/tuning/objective.h"
 #include "avoidlab/tuning/parameter_space.h"
+#include "avoidlab/tuning/race.h"
 #include "avoidlab/tuning/search.h"
 
 namespace avoidlab {
@@ -19,6 +20,7 @@ struct TuningPlan {
   ParameterSpace space;
   Objective objective;
   SearchOptions search;
+  RacePlan race;  // tuning.stages; off when empty
 };
 
 Status PlanTuning(const Config& config, TuningPlan& plan);

@@ -1,14 +1,20 @@
 #include "avoidlab/tuning/tuning_report.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <optional>
 
 #include "avoidlab/common/fields.h"
 #include "avoidlab/record/success_bands.h"
 #include "avoidlab/stats/mcnemar.h"
+#include "avoidlab/stats/paired_t_test.h"
 #include "avoidlab/study/summary.h"
 #include "avoidlab/tuning/candidate.h"
+#include "avoidlab/tuning/pareto_front.h"
 
 namespace avoidlab {
 namespace {
@@ -73,6 +79,100 @@ std::string ParameterValue(const Parameter& p, double x) {
 std::string ShortValue(const Parameter& p, double x) {
   return p.integer ? fmt::format("{}", static_cast<long long>(x))
                    : fmt::format("{:.4g}", x);
+}
+
+// Runs an evaluation flew (a search evaluation at the untuned point reuses
+// the baseline's).
+long long RunsFlown(const EvaluationRecord& r) {
+  return r.details.value("same_as_baseline", false)
+             ? 0
+             : r.details.value("runs", 0LL);
+}
+
+// Training episodes flown by the study, and what the same evaluations
+// would have flown on every training run.
+struct TrainingEpisodes {
+  long long flown = 0;
+  long long without_racing = 0;
+  // Search evaluations stopped after each look (index k: after stage k).
+  std::vector<long long> stopped_at;
+};
+
+TrainingEpisodes CountTrainingEpisodes(const TuningResults& res) {
+  const long long runs = res.plan->config.monte_carlo.runs;
+  TrainingEpisodes e;
+  e.stopped_at.assign(std::max(res.plan->race.looks(), 0), 0);
+  auto add = [&](const EvaluationRecord& r) {
+    const long long flown = RunsFlown(r);
+    e.flown += flown;
+    e.without_racing += flown > 0 ? runs : 0;
+  };
+  add(res.baseline_train);
+  for (const EvaluationRecord& r : res.search.evaluations) {
+    add(r);
+    const nlohmann::json race = r.details.value("race", nlohmann::json());
+    if (race.is_object() && race.value("stopped", false)) {
+      const std::size_t look = race["looks"].size() - 1;
+      if (look < e.stopped_at.size()) ++e.stopped_at[look];
+    }
+  }
+  for (const auto* r : {&res.baseline_final_train, &res.tuned_final_train}) {
+    if (*r) add(**r);
+  }
+  return e;
+}
+
+// Tuned minus untuned per-run validation losses, when both kept them.
+std::optional<PairedTTest> ValidationPairedTest(const TuningResults& res) {
+  if (!res.baseline_validation || !res.tuned_validation) return std::nullopt;
+  const nlohmann::json& a = res.tuned_validation->details;
+  const nlohmann::json& b = res.baseline_validation->details;
+  if (!a.contains("run_losses") || !b.contains("run_losses")) {
+    return std::nullopt;
+  }
+  const auto tuned = a["run_losses"].get<std::vector<double>>();
+  const auto untuned = b["run_losses"].get<std::vector<double>>();
+  if (tuned.size() != untuned.size() || tuned.size() < 2) return std::nullopt;
+  return PairedT(tuned, untuned);
+}
+
+// The evaluations on the Pareto front of the objective's terms and the
+// estimators' cost per track-step: the baseline and the search evaluations
+// flown on every training run (a stopped or invalid candidate was not).
+struct ParetoPoint {
+  const EvaluationRecord* record;
+  std::vector<double> criteria;  // the terms' losses, then us per step
+};
+
+std::vector<ParetoPoint> ParetoFrontOf(const TuningResults& res) {
+  std::vector<ParetoPoint> points;
+  auto add = [&](const EvaluationRecord& r) {
+    const nlohmann::json race = r.details.value("race", nlohmann::json());
+    if (r.details.contains("invalid") ||
+        r.details.contains("same_as_baseline") ||
+        (race.is_object() && race.value("stopped", false))) {
+      return;
+    }
+    ParetoPoint p{&r, {}};
+    for (const auto& [name, loss] : r.terms) p.criteria.push_back(loss);
+    p.criteria.push_back(r.cpu_us_per_track_step);
+    points.push_back(std::move(p));
+  };
+  add(res.baseline_train);
+  for (const EvaluationRecord& r : res.search.evaluations) add(r);
+  std::vector<std::vector<double>> criteria;
+  for (const ParetoPoint& p : points) criteria.push_back(p.criteria);
+  std::vector<ParetoPoint> front;
+  for (std::size_t i : NonDominated(criteria)) front.push_back(points[i]);
+  std::stable_sort(front.begin(), front.end(),
+                   [](const ParetoPoint& a, const ParetoPoint& b) {
+                     return a.record->objective < b.record->objective;
+                   });
+  return front;
+}
+
+std::string EvaluationName(const EvaluationRecord& r) {
+  return r.phase == "search" ? std::to_string(r.index) : "untuned";
 }
 
 nlohmann::json BandsJson(const EvaluationRecord& r, const std::string& which) {
@@ -167,6 +267,17 @@ std::string TuningReportMarkdown(const TuningResults& res,
           : "");
   md += fmt::format("| training runs | seed {}, runs 0..{} |\n",
                     config.monte_carlo.seed, config.monte_carlo.runs - 1);
+  const TrainingEpisodes episodes = CountTrainingEpisodes(res);
+  md += fmt::format(
+      "| training episodes flown | {}{} |\n", episodes.flown,
+      plan.race.on()
+          ? fmt::format(" ({} without racing: {:.1f}x fewer)",
+                        episodes.without_racing,
+                        episodes.flown > 0
+                            ? static_cast<double>(episodes.without_racing) /
+                                  static_cast<double>(episodes.flown)
+                            : 1.0)
+          : "");
   std::string settings;
   for (const std::string& s : t.search_settings) {
     settings += (settings.empty() ? "`" : ", `") + s + "`";
@@ -218,6 +329,13 @@ std::string TuningReportMarkdown(const TuningResults& res,
     md += fmt::format("| validation | {} | {} |\n",
                       Number(res.baseline_validation->objective),
                       Number(res.tuned_validation->objective));
+    if (const std::optional<PairedTTest> t = ValidationPairedTest(res)) {
+      md += fmt::format(
+          "\nPaired t-test on the validation runs' own losses (tuned - "
+          "untuned, the same runs): mean {:+.4g} (standard error {:.3g}), "
+          "two-sided p = {:.3g}.\n",
+          t->mean_difference, t->standard_error, t->p_two_sided);
+    }
     md +=
         "\nLoss of each term on the validation runs (0 is perfect):\n\n"
         "| term | weight | untuned | tuned |\n|---|---|---|---|\n";
@@ -269,6 +387,61 @@ std::string TuningReportMarkdown(const TuningResults& res,
                       Reasons(after));
   }
 
+  if (plan.race.on()) {
+    md += fmt::format(
+        "## Racing\n\n"
+        "Stages {} training runs; a candidate stops after a stage when a "
+        "one-sided paired t-test on the runs flown so far says it is worse "
+        "than the incumbent (the best candidate flown on every run) at level "
+        "{} / {} = {:.3g}, and reports the incumbent's objective plus its "
+        "mean paired difference (docs/tuning.md, Racing).\n\n"
+        "| stopped after | search evaluations |\n|---|---|\n",
+        fmt::join(plan.race.stages, ", "), FormatReal(plan.race.alpha),
+        plan.race.looks(), plan.race.AlphaPerLook());
+    long long stopped = 0;
+    for (std::size_t k = 0; k < episodes.stopped_at.size(); ++k) {
+      md += fmt::format("| {} runs | {} |\n", plan.race.stages[k],
+                        episodes.stopped_at[k]);
+      stopped += episodes.stopped_at[k];
+    }
+    md += fmt::format(
+        "| (flown on all {}) | {} |\n\nTraining episodes: {} flown, {} "
+        "without racing.\n\n",
+        config.monte_carlo.runs, evaluations - stopped, episodes.flown,
+        episodes.without_racing);
+  }
+
+  const std::vector<ParetoPoint> front = ParetoFrontOf(res);
+  if (!front.empty()) {
+    constexpr std::size_t kRows = 20;
+    md += fmt::format(
+        "## Pareto front\n\n"
+        "The {} evaluations on the training runs that no other one beats on "
+        "every term of the objective and on the CPU time per track-step at "
+        "once (lower is better on each; the CPU time is that of the whole "
+        "episodes over the track-steps they served, measured, so it varies "
+        "by some 10 % between runs of the same point), by objective{}. Plot: `experiments/plots/pareto.py "
+        "{}/journal.jsonl`.\n\n| evaluation | objective |",
+        front.size(),
+        front.size() > kRows ? fmt::format(", the best {}", kRows) : "",
+        out_dir);
+    std::string rule = "|---|---|";
+    for (const ObjectiveTerm& term : plan.objective.terms()) {
+      md += fmt::format(" {} |", term.name);
+      rule += "---|";
+    }
+    md += fmt::format(" CPU us per track-step |\n{}---|\n", rule);
+    for (std::size_t i = 0; i < front.size() && i < kRows; ++i) {
+      const EvaluationRecord& r = *front[i].record;
+      md += fmt::format("| {} | {} |", EvaluationName(r), Number(r.objective));
+      for (const auto& [name, loss] : r.terms) {
+        md += fmt::format(" {} |", Number(loss));
+      }
+      md += fmt::format(" {:.3g} |\n", r.cpu_us_per_track_step);
+    }
+    md += "\n";
+  }
+
   md += "## Search\n\n";
   for (std::size_t s = 0; s < search.per_start.size(); ++s) {
     md += fmt::format("- local search {}: ended by {}\n", s + 1,
@@ -304,6 +477,29 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
   j["validation_seconds"] = res.validation_seconds;
   j["session_wall_seconds"] = res.wall_seconds;
   j["threads"] = res.threads;
+  const TrainingEpisodes episodes = CountTrainingEpisodes(res);
+  j["training_episodes"] = {{"flown", episodes.flown},
+                            {"without_racing", episodes.without_racing}};
+  nlohmann::json pareto = nlohmann::json::array();
+  for (const ParetoPoint& point : ParetoFrontOf(res)) {
+    const EvaluationRecord& r = *point.record;
+    nlohmann::json terms = nlohmann::json::object();
+    for (const auto& [name, loss] : r.terms) terms[name] = loss;
+    pareto.push_back({{"evaluation", EvaluationName(r)},
+                      {"objective", r.objective},
+                      {"terms", terms},
+                      {"cpu_us_per_track_step",
+                       std::isfinite(r.cpu_us_per_track_step)
+                           ? nlohmann::json(r.cpu_us_per_track_step)
+                           : nlohmann::json(nullptr)}});
+  }
+  j["pareto_front"] = pareto;
+  if (res.plan->race.on()) {
+    j["race"] = {{"stages", res.plan->race.stages},
+                 {"alpha", res.plan->race.alpha},
+                 {"alpha_per_look", res.plan->race.AlphaPerLook()},
+                 {"stopped_after_stage", episodes.stopped_at}};
+  }
   j["search_settings"] = plan.config.tuning.search_settings;
   j["tuned_is_untuned"] = res.tuned_is_baseline;
   j["tuned_evaluation"] = res.tuned_is_baseline
@@ -358,6 +554,12 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
       v["mcnemar"][BandKey(b)] = {{"only_untuned", m.only_before},
                                   {"only_tuned", m.only_after},
                                   {"p_value", m.p_value}};
+    }
+    if (const std::optional<PairedTTest> t = ValidationPairedTest(res)) {
+      v["paired_t_tuned_minus_untuned"] = {
+          {"mean_difference", t->mean_difference},
+          {"standard_error", t->standard_error},
+          {"p_two_sided", t->p_two_sided}};
     }
     j["validation"] = v;
   }

@@ -167,13 +167,27 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
     if (cb.on_message) cb.on_message(m);
   };
 
+  // The best candidate flown on every training run so far (racing).
+  Incumbent incumbent;
+  // Per-run losses are kept where a paired test needs them: the training
+  // evaluations of a race and the validations.
+  const bool per_run_objective = plan.objective.BatchTerms().empty();
+
   // One Monte Carlo batch of `base` at a point on (seed, runs).
   // `validation_dir`: keep the per-run success flags and write the runs to
-  // out/validation/<validation_dir>/runs.csv.
+  // out/validation/<validation_dir>/runs.csv. `raced`: fly it in the
+  // race's stages against the incumbent.
   auto evaluator = [&](const Config& base, long long seed, long long runs,
                        const std::string& label,
-                       const std::string& validation_dir) -> Evaluator {
-    const CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
+                       const std::string& validation_dir,
+                       bool raced = false) -> Evaluator {
+    CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
+    set.keep_losses =
+        per_run_objective && (plan.race.on() || !validation_dir.empty());
+    if (raced && plan.race.on()) {
+      set.race = &plan.race;
+      set.incumbent = &incumbent;
+    }
     return [&, base, set, label,
             validation_dir](const std::vector<double>& physical) {
       MonteCarloCallbacks mc;
@@ -219,17 +233,27 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
                     "{} runs",
                     plan.search.nlopt.algorithm, plan.space.size(),
                     plan.search.nlopt.max_evaluations, train_runs));
+    ConsiderForIncumbent(results.baseline_train, incumbent);
     SearchCallbacks search_cb;
-    search_cb.on_evaluation = cb.on_evaluation;
+    // Every search evaluation, replayed or new and in the journal's order,
+    // may become the incumbent, so a resumed race judges as the first did.
+    search_cb.on_evaluation = [&](const EvaluationRecord& r,
+                                  const SearchProgress& p) {
+      ConsiderForIncumbent(r, incumbent);
+      if (cb.on_evaluation) cb.on_evaluation(r, p);
+    };
     search_cb.stop_requested = cb.stop_requested;
     // The search usually starts at the config's values, which the baseline
     // has just flown on the same runs with the same settings.
     const Evaluator train =
-        evaluator(plan.search_config, train_seed, train_runs, "", "");
+        evaluator(plan.search_config, train_seed, train_runs, "", "", true);
     const EvaluationRecord& baseline = results.baseline_train;
     const Evaluator search_evaluator = [&](const std::vector<double>& x) {
-      if (x == start)
-        return Evaluation{baseline.objective, baseline.terms, baseline.details};
+      if (x == start) {
+        Evaluation same{baseline.objective, baseline.terms, baseline.details};
+        same.details["same_as_baseline"] = true;  // no run flown again
+        return same;
+      }
       return train(x);
     };
     results.search =

@@ -72,6 +72,16 @@ expect_bad "tuning.bounds.estimator.a1.low: expected lo, hi or scale" \
 printf '[tuning.bounds]\nestimator.a1 = { lo = 0.1, step = 3 }\n' >"$tmp/step.toml"
 expect_bad "unknown key 'tuning.bounds.estimator.a1.step' (expected lo, hi, scale)" \
   --config "$tmp/step.toml"
+# Racing: stages and race_alpha.
+expect_bad "tuning.stages = [100, 50, 1000]: stages must increase" \
+  --runs 1000 --set 'tuning.stages=[100, 50, 1000]'
+expect_bad "the last stage must be the training run count monte_carlo.runs = 200" \
+  --runs 200 --set 'tuning.stages=[100, 300, 1000]'
+expect_bad "tuning.race_alpha: value 0.5 is out of range" \
+  --set tuning.race_alpha=0.5
+expect_bad "rmse_crlb in tuning.objective are statistics of the whole batch" \
+  --runs 300 --set 'tuning.stages=[100, 300]' \
+  --set 'tuning.objective="s1 + rmse_crlb"'
 
 # --list
 if "$bin" tune --list >"$tmp/list" 2>&1 && grep -q "estimator.q_azimuth" "$tmp/list" &&

@@ -70,6 +70,23 @@ for f in trajectory3d trajectory3d_equal accelerations sigma_ob1 sigma_dest_log 
   check "$f.png exists and is not empty" test -s "$png/$f.png"
 done
 
+# The tuning plots on a small raced study's journal.
+run "$out/log" "$bin" tune --runs 8 --seed 3 --threads 2 --quiet --out "$out/tune" \
+  --set estimator.propagator=rk4 --set tuning.max_evaluations=8 \
+  --set tuning.validation_runs=8 --set tuning.validation_seed=4 \
+  --set 'tuning.stages=[4, 8]' --set tuning.race_alpha=0.45
+journal="$out/tune/journal.jsonl"
+check "convergence.py" run "$out/log" "$plots/convergence.py" "$journal" -o "$png/convergence.png"
+check "pareto.py" run "$out/log" "$plots/pareto.py" "$journal" -o "$png/pareto.png"
+check "pareto.py --x s1 --y cpu_us_per_track_step" \
+  run "$out/log" "$plots/pareto.py" "$journal" --x s1 --y cpu_us_per_track_step -o "$png/pareto_cost.png"
+for f in convergence pareto pareto_cost; do
+  check "$f.png exists and is not empty" test -s "$png/$f.png"
+done
+if "$plots/pareto.py" "$journal" --x speed -o "$out/x.png" >"$out/log" 2>&1; then rc=0; else rc=$?; fi
+check "pareto.py: an unknown criterion is an error naming the criteria" \
+  test "$rc" -ne 0 -a ! -e "$out/x.png" -a -n "$(grep 'not a criterion; use one of failure_rate' "$out/log")"
+
 check "make_all.py compare DIR" run "$out/log" "$plots/make_all.py" "$compare"
 for f in band_bars consistency_time_obstacle1 consistency_tgo_obstacle1 consistency_time_destination \
          consistency_tgo_destination rmse_crlb_obstacle1 rmse_crlb_destination range_bias_obstacle1 \

@@ -1,13 +1,15 @@
 #pragma once
 
 // Helpers shared by the tuning tests: a fresh temporary directory, a file's
-// bytes, a fake clock, a parameter declared by hand.
+// bytes (a journal's without its timings), a fake clock, a parameter declared
+// by hand.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -36,6 +38,13 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// A journal's bytes without each line's measured "timing" object (the
+// estimators' time per track-step is real even with a fake clock).
+inline std::string JournalWithoutTiming(const std::filesystem::path& path) {
+  static const std::regex timing(R"re("timing":\{[^}]*\})re");
+  return std::regex_replace(ReadFile(path), timing, "");
 }
 
 // Advances by `step` seconds at every call: an evaluation (read before and

@@ -1,12 +1,13 @@
-// A whole tuning study on a small problem: killed and resumed, interrupted
-// and resumed, and on 1 or 2 threads, it writes the same journal and the
-// same tuned.toml as an uninterrupted run.
+// A whole tuning study on a small problem, raced or not: killed and
+// resumed, interrupted and resumed, and on 1 or 2 threads, it writes the
+// same journal and the same tuned.toml as an uninterrupted run.
 
 #include "avoidlab/tuning/tuning_study.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "avoidlab/config/config_io.h"
 #include "tests/tuning/test_support.h"
@@ -14,6 +15,7 @@
 namespace avoidlab {
 namespace {
 
+using testing::JournalWithoutTiming;
 using testing::ReadFile;
 
 class TuningStudyTest : public ::testing::Test {
@@ -35,6 +37,16 @@ class TuningStudyTest : public ::testing::Test {
     c.estimator.propagator = PropagatorKind::kRk4;
     c.estimator.rk4_substeps = 2;
     c.tuning.search_settings = {"estimator.rk4_substeps=1"};
+    return c;
+  }
+
+  // A race on the same problem: stages of 4 and 12 runs at the loosest
+  // level allowed, so that candidates stop on so few runs.
+  static Config RacedConfig(int threads = 2) {
+    Config c = SmallConfig(threads);
+    c.monte_carlo.runs = 12;
+    c.tuning.stages = {4, 12};
+    c.tuning.race_alpha = 0.45;
     return c;
   }
 
@@ -79,8 +91,8 @@ TEST_F(TuningStudyTest, ResumedAfterAKillWritesTheSameJournalAndOverlay) {
   TuneOutcome resumed;
   ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
   EXPECT_EQ(resumed.replayed, 3);
-  EXPECT_EQ(ReadFile(root_ / "b" / "journal.jsonl"),
-            ReadFile(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(JournalWithoutTiming(root_ / "b" / "journal.jsonl"),
+            JournalWithoutTiming(root_ / "a" / "journal.jsonl"));
   EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
             ReadFile(root_ / "a" / "tuned.toml"));
   EXPECT_EQ(ReadFile(root_ / "b" / "validation/tuned/runs.csv"),
@@ -107,15 +119,15 @@ TEST_F(TuningStudyTest, InterruptedStudyKeepsItsJournalAndResumes) {
   ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
   EXPECT_FALSE(resumed.interrupted);
   EXPECT_EQ(resumed.replayed, 4);
-  EXPECT_EQ(ReadFile(root_ / "b" / "journal.jsonl"),
-            ReadFile(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(JournalWithoutTiming(root_ / "b" / "journal.jsonl"),
+            JournalWithoutTiming(root_ / "a" / "journal.jsonl"));
   EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
             ReadFile(root_ / "a" / "tuned.toml"));
 }
 
 // The journal after its header (which records the thread count).
 std::string Evaluations(const std::filesystem::path& journal) {
-  const std::string text = ReadFile(journal);
+  const std::string text = JournalWithoutTiming(journal);
   return text.substr(text.find('\n') + 1);
 }
 
@@ -132,14 +144,15 @@ TEST_F(TuningStudyTest, CtrlCDuringTheValidationStopsThereAndResumes) {
   EXPECT_TRUE(b.interrupted);
   EXPECT_EQ(b.evaluations, 8);
   EXPECT_NE(b.report.find("Interrupted"), std::string::npos);
-  const std::string partial = ReadFile(root_ / "b" / "journal.jsonl");
+  const std::string partial =
+      JournalWithoutTiming(root_ / "b" / "journal.jsonl");
   EXPECT_NE(partial.find(R"("label":"untuned","objective")"),
             std::string::npos);
   TuneOutcome resumed;
   ASSERT_TRUE(Study(SmallConfig(), "b", true, {}, resumed).ok());
   EXPECT_FALSE(resumed.interrupted);
-  EXPECT_EQ(ReadFile(root_ / "b" / "journal.jsonl"),
-            ReadFile(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(JournalWithoutTiming(root_ / "b" / "journal.jsonl"),
+            JournalWithoutTiming(root_ / "a" / "journal.jsonl"));
   EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
             ReadFile(root_ / "a" / "tuned.toml"));
 }
@@ -155,10 +168,56 @@ TEST_F(TuningStudyTest, OneAndTwoThreadsWriteTheSameJournal) {
             ReadFile(root_ / "two" / "tuned.toml"));
 }
 
+TEST_F(TuningStudyTest, ARaceStopsCandidatesAndResumesToTheSameJournal) {
+  TuneOutcome a;
+  ASSERT_TRUE(Study(RacedConfig(), "a", false, {}, a).ok());
+  const std::string journal =
+      JournalWithoutTiming(root_ / "a" / "journal.jsonl");
+  EXPECT_NE(journal.find(R"("stopped":true)"), std::string::npos);
+  const nlohmann::json summary =
+      nlohmann::json::parse(ReadFile(root_ / "a" / "summary.json"));
+  const long long flown = summary["training_episodes"]["flown"];
+  const long long full = summary["training_episodes"]["without_racing"];
+  EXPECT_LT(flown, full);
+  // Baseline + 8 search evaluations (one may reuse the baseline) + the two
+  // final_train flights: what each flew adds up.
+  long long stopped = 0;
+  for (long long n : summary["race"]["stopped_after_stage"]) stopped += n;
+  EXPECT_GE(stopped, 1);
+  EXPECT_EQ(full - flown, stopped * (12 - 4));
+  EXPECT_NE(a.report.find("## Racing"), std::string::npos);
+  EXPECT_NE(a.report.find("Paired t-test on the validation runs"),
+            std::string::npos);
+
+  TuneCallbacks dies;
+  dies.on_evaluation = [](const EvaluationRecord& r, const SearchProgress&) {
+    if (r.index == 4) throw std::runtime_error("killed");
+  };
+  TuneOutcome b;
+  ASSERT_FALSE(Study(RacedConfig(), "b", false, dies, b).ok());
+  TuneOutcome resumed;
+  ASSERT_TRUE(Study(RacedConfig(), "b", true, {}, resumed).ok());
+  EXPECT_EQ(resumed.replayed, 4);
+  EXPECT_EQ(JournalWithoutTiming(root_ / "b" / "journal.jsonl"), journal);
+  EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
+            ReadFile(root_ / "a" / "tuned.toml"));
+}
+
+TEST_F(TuningStudyTest, ARaceWritesTheSameJournalOnOneAndTwoThreads) {
+  TuneOutcome one, two;
+  ASSERT_TRUE(Study(RacedConfig(1), "one", false, {}, one).ok());
+  ASSERT_TRUE(Study(RacedConfig(2), "two", false, {}, two).ok());
+  EXPECT_EQ(Evaluations(root_ / "one" / "journal.jsonl"),
+            Evaluations(root_ / "two" / "journal.jsonl"));
+  EXPECT_EQ(ReadFile(root_ / "one" / "tuned.toml"),
+            ReadFile(root_ / "two" / "tuned.toml"));
+}
+
 TEST_F(TuningStudyTest, ResumeRefusesAnotherConfigAndFreshRunsRefuseAJournal) {
   TuneOutcome a;
   ASSERT_TRUE(Study(SmallConfig(), "a", false, {}, a).ok());
-  const std::string journal = ReadFile(root_ / "a" / "journal.jsonl");
+  const std::string journal =
+      JournalWithoutTiming(root_ / "a" / "journal.jsonl");
 
   Config other = SmallConfig();
   other.estimator.q_range = 0.3;
@@ -181,7 +240,8 @@ TEST_F(TuningStudyTest, ResumeRefusesAnotherConfigAndFreshRunsRefuseAJournal) {
   ASSERT_TRUE(extended.ok()) << extended.reason();
   EXPECT_EQ(b.replayed, 8);
   EXPECT_EQ(b.evaluations, 10);
-  EXPECT_EQ(ReadFile(root_ / "a" / "journal.jsonl").substr(0, journal.size()),
+  EXPECT_EQ(JournalWithoutTiming(root_ / "a" / "journal.jsonl")
+                .substr(0, journal.size()),
             journal);
 
   Config fewer = SmallConfig();
