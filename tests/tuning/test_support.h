@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -43,8 +42,13 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 // A journal's bytes without each line's measured "timing" object (the
 // estimators' time per track-step is real even with a fake clock).
 inline std::string JournalWithoutTiming(const std::filesystem::path& path) {
-  static const std::regex timing(R"re("timing":\{[^}]*\})re");
-  return std::regex_replace(ReadFile(path), timing, "");
+  std::string text = ReadFile(path);
+  const std::string key = "\"timing\":{";
+  for (std::size_t at = text.find(key); at != std::string::npos;
+       at = text.find(key, at)) {
+    text.erase(at, text.find('}', at) + 1 - at);  // a flat object
+  }
+  return text;
 }
 
 // Advances by `step` seconds at every call: an evaluation (read before and
