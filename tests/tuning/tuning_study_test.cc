@@ -158,14 +158,21 @@ TEST_F(TuningStudyTest, CtrlCDuringTheValidationStopsThereAndResumes) {
 }
 
 TEST_F(TuningStudyTest, OneAndTwoThreadsWriteTheSameJournal) {
-  TuneOutcome one, two;
-  ASSERT_TRUE(Study(SmallConfig(1), "one", false, {}, one).ok());
-  ASSERT_TRUE(Study(SmallConfig(2), "two", false, {}, two).ok());
-  const std::string evaluations = Evaluations(root_ / "one" / "journal.jsonl");
-  EXPECT_GT(std::count(evaluations.begin(), evaluations.end(), '\n'), 10);
-  EXPECT_EQ(evaluations, Evaluations(root_ / "two" / "journal.jsonl"));
-  EXPECT_EQ(ReadFile(root_ / "one" / "tuned.toml"),
-            ReadFile(root_ / "two" / "tuned.toml"));
+  for (const bool raced : {false, true}) {
+    SCOPED_TRACE(raced ? "raced" : "not raced");
+    const std::string one = raced ? "raced_one" : "one";
+    const std::string two = raced ? "raced_two" : "two";
+    TuneOutcome a, b;
+    ASSERT_TRUE(
+        Study(raced ? RacedConfig(1) : SmallConfig(1), one, false, {}, a).ok());
+    ASSERT_TRUE(
+        Study(raced ? RacedConfig(2) : SmallConfig(2), two, false, {}, b).ok());
+    const std::string evaluations = Evaluations(root_ / one / "journal.jsonl");
+    EXPECT_GT(std::count(evaluations.begin(), evaluations.end(), '\n'), 10);
+    EXPECT_EQ(evaluations, Evaluations(root_ / two / "journal.jsonl"));
+    EXPECT_EQ(ReadFile(root_ / one / "tuned.toml"),
+              ReadFile(root_ / two / "tuned.toml"));
+  }
 }
 
 TEST_F(TuningStudyTest, ARaceStopsCandidatesAndResumesToTheSameJournal) {
@@ -201,16 +208,6 @@ TEST_F(TuningStudyTest, ARaceStopsCandidatesAndResumesToTheSameJournal) {
   EXPECT_EQ(JournalWithoutTiming(root_ / "b" / "journal.jsonl"), journal);
   EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
             ReadFile(root_ / "a" / "tuned.toml"));
-}
-
-TEST_F(TuningStudyTest, ARaceWritesTheSameJournalOnOneAndTwoThreads) {
-  TuneOutcome one, two;
-  ASSERT_TRUE(Study(RacedConfig(1), "one", false, {}, one).ok());
-  ASSERT_TRUE(Study(RacedConfig(2), "two", false, {}, two).ok());
-  EXPECT_EQ(Evaluations(root_ / "one" / "journal.jsonl"),
-            Evaluations(root_ / "two" / "journal.jsonl"));
-  EXPECT_EQ(ReadFile(root_ / "one" / "tuned.toml"),
-            ReadFile(root_ / "two" / "tuned.toml"));
 }
 
 TEST_F(TuningStudyTest, ResumeRefusesAnotherConfigAndFreshRunsRefuseAJournal) {
