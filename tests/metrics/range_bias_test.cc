@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "avoidlab/config/config_access.h"
 #include "avoidlab/episode/episode.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
@@ -25,6 +26,9 @@ RunSeries Record(const std::string& kind, std::uint64_t run) {
   config.estimator.obstacles = kind;
   config.estimator.destination = kind;
   config.metrics.enabled = true;
+  // The split is exact for any N; 250 particles keep the test quick.
+  EXPECT_TRUE(
+      SetNumber(config, "estimator.particle_filter.particles", 250).ok());
   TrackMetricsRecorder recorder(config);
   RunEpisode(config, 11, run, &recorder);
   return recorder.TakeSeries();
