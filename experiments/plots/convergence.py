@@ -31,6 +31,17 @@ def read_journal(path):
     return header, search, fixed
 
 
+def finish_journal_plot(fig, ax, args, title, default_name):
+    """Grid, legend and the figure written to -o, or beside the journal."""
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    output = args.output or args.journal.with_name(default_name)
+    fig.savefig(output, dpi=120)
+    print(f"wrote {output}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("journal", type=pathlib.Path)
@@ -70,14 +81,11 @@ def main():
     objective = header.get("objective", "objective") if header else "objective"
     ax.set_ylabel(f"objective (lower is better)\n{objective}", fontsize=8)
     training = header.get("training", {}) if header else {}
-    ax.set_title(f"{args.journal.parent.name}: {len(search)} evaluations of "
-                 f"{training.get('runs', '?')} runs (seed {training.get('seed', '?')})")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    output = args.output or args.journal.with_name("convergence.png")
-    fig.savefig(output, dpi=120)
-    print(f"wrote {output}")
+    finish_journal_plot(
+        fig, ax, args,
+        f"{args.journal.parent.name}: {len(search)} evaluations of "
+        f"{training.get('runs', '?')} runs (seed {training.get('seed', '?')})",
+        "convergence.png")
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from convergence import read_journal  # noqa: E402
+from convergence import finish_journal_plot, read_journal  # noqa: E402
 
 COST = "cpu_us_per_track_step"
 
@@ -99,14 +99,10 @@ def main():
     ax.set_xlabel(f"{args.x} (lower is better)")
     ax.set_ylabel(f"{args.y} (lower is better)")
     training = header.get("training", {}) if header else {}
-    ax.set_title(f"{args.journal.parent.name}: training runs 0..{training.get('runs', 0) - 1} "
-                 f"(seed {training.get('seed', '?')})", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    output = args.output or args.journal.with_name("pareto.png")
-    fig.savefig(output, dpi=120)
-    print(f"wrote {output}")
+    finish_journal_plot(
+        fig, ax, args,
+        f"{args.journal.parent.name}: training runs 0..{training.get('runs', 0) - 1} "
+        f"(seed {training.get('seed', '?')})", "pareto.png")
 
 
 if __name__ == "__main__":
