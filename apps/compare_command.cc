@@ -14,6 +14,7 @@
 #include "avoidlab/comparison/compare_plan.h"
 #include "avoidlab/comparison/compare_report.h"
 #include "avoidlab/comparison/compare_study.h"
+#include "avoidlab/comparison/tune_variants.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/study/manifest.h"
 #include "avoidlab/study/stop_signal.h"
@@ -38,22 +39,52 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
       !s.ok()) {
     return BadInput(s);
   }
+  std::vector<VariantTuning> tunings;
+  if (Status s = PlanVariantTunings(plan, tunings); !s.ok()) {
+    return BadInput(
+        Status::Error(fmt::format("{}: {}", flags.config_file, s.reason())));
+  }
   StudyDirectory dir(OutputDirectory(flags, "compare"), OutputKind::kCompare);
   if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
   InstallStopHandlers("avoidlab compare");
+
+  // Tune, then compare: the studies' journals in out/tuning are resumed by
+  // a re-run of the same command (--force starts them over).
+  const std::filesystem::path tuning_dir = dir.path() / "tuning";
+  if (!tunings.empty()) {
+    std::error_code ec;
+    if (flags.force) std::filesystem::remove_all(tuning_dir, ec);
+    bool interrupted = false;
+    if (Status s = TuneVariants(tuning_dir, tunings, plan,
+                                {flags.quiet, StopRequested}, interrupted);
+        !s.ok()) {
+      return Failure(s);
+    }
+    if (interrupted) {
+      std::cerr << "avoidlab compare: interrupted while tuning; the "
+                   "journals in "
+                << tuning_dir.string()
+                << " keep every finished evaluation: run the same command "
+                   "again to continue\n";
+      return StopExitStatus();
+    }
+  }
 
   Manifest manifest(plan.base, invocation);
   CompareRunOptions options;
   options.threads = plan.base.monte_carlo.threads;
   options.quiet = flags.quiet;
   options.stop_requested = StopRequested;
-  const CompareOutcome outcome = RunComparison(plan, options);
+  CompareOutcome outcome = RunComparison(plan, options);
   if (outcome.interrupted) {
     // The variants ran different numbers of runs: nothing paired exists.
     std::cerr << "avoidlab compare: interrupted; nothing written (a "
                  "comparison pairs every variant on the same runs, so run "
                  "it again)\n";
     return StopExitStatus();
+  }
+  for (const VariantTuning& t : tunings) {
+    outcome.tuning.push_back({t.name, t.dir.string(), t.summary});
   }
   const CompareTables tables = BuildTables(plan, outcome);
   manifest.extra()["runs"] = outcome.runs;

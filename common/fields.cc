@@ -96,6 +96,16 @@ class RangeCheckVisitor final : public FieldVisitor {
       }
     }
   }
+  void RealList(const RealListField& field,
+                std::vector<double>& value) override {
+    for (std::size_t i = 0; i < value.size() && first_error_.ok(); ++i) {
+      if (!field.range.Contains(value[i])) {
+        first_error_ = Status::Error(
+            fmt::format("{}: element {} = {} is out of range; allowed range {}",
+                        Key(field.name), i, value[i], field.range.ToString()));
+      }
+    }
+  }
   void BoundsTable(const BoundsTableField& field,
                    BoundsOverrides& value) override {
     if (!first_error_.ok()) return;
@@ -161,6 +171,9 @@ class NameVisitor final : public FieldVisitor {
   }
   void IntegerList(const IntegerListField& f,
                    std::vector<long long>&) override {
+    Add(f.name);
+  }
+  void RealList(const RealListField& f, std::vector<double>&) override {
     Add(f.name);
   }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {

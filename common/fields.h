@@ -129,6 +129,13 @@ struct IntegerListField {
   std::string_view doc;
 };
 
+// A list of reals, each in `range` (the weights of tuning scenarios).
+struct RealListField {
+  std::string_view name;
+  RealRange range;
+  std::string_view doc;
+};
+
 // Per-key overrides of the declared search bounds: a table keyed by the
 // parameter's key path, e.g. [tuning.bounds] estimator.a1 = { lo = 0.1 }.
 struct BoundsOverride {
@@ -203,6 +210,8 @@ class FieldVisitor {
                         std::vector<std::string>& value) = 0;
   virtual void IntegerList(const IntegerListField& field,
                            std::vector<long long>& value) = 0;
+  virtual void RealList(const RealListField& field,
+                        std::vector<double>& value) = 0;
   virtual void BoundsTable(const BoundsTableField& field,
                            BoundsOverrides& value) = 0;
   virtual void SettingsTable(const SettingsTableField& field,

@@ -10,6 +10,7 @@
 
 #include "avoidlab/common/fields.h"
 #include "avoidlab/common/not_a_number.h"
+#include "avoidlab/comparison/tune_variants.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/metrics/series_aggregate.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
@@ -259,6 +260,9 @@ std::string ReportMarkdown(const ComparePlan& plan,
     md += fmt::format("| `{}` | {} | {} |\n", v.name, v.description,
                       sets.empty() ? "(base config)" : sets);
   }
+  if (!outcome.tuning.empty()) {
+    md += fmt::format("\n{}", TunedVariantsMarkdown(plan, outcome.tuning));
+  }
 
   md +=
       "\n## Success bands, all obstacles (% of runs, 95 % Wilson interval)\n\n"
@@ -490,6 +494,7 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
   j["widest_interval_points"] = outcome.widest_interval;
   j["wall_seconds"] = outcome.wall_seconds;
   j["threads"] = outcome.threads;
+  if (!outcome.tuning.empty()) j["tuning"] = TunedVariantsJson(outcome.tuning);
   auto num = [](double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };

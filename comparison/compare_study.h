@@ -6,6 +6,7 @@
 // the statistics of the report (comparison/compare_report.h).
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,9 +26,17 @@ struct VariantOutcome {
   double wall_seconds = 0.0;
 };
 
+// compare.tune_each: one variant's tuning study (comparison/tune_variants.h).
+struct VariantTuningSummary {
+  std::string name;
+  std::string dir;         // the study's directory
+  nlohmann::json summary;  // its summary.json
+};
+
 struct CompareOutcome {
-  std::vector<VariantOutcome> variants;  // plan order
-  long long runs = 0;                    // per variant
+  std::vector<VariantOutcome> variants;      // plan order
+  std::vector<VariantTuningSummary> tuning;  // plan order; empty untuned
+  long long runs = 0;                        // per variant
   int batches = 0;
   int threads = 1;
   // Why the study stopped: "fixed run count", "every interval narrower than

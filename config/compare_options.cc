@@ -55,6 +55,21 @@ void CompareOptions::DescribeFields(FieldVisitor& v) {
              "open_loop: every variant flies on the truth (sim.belief = "
              "truth_with_tracks) while its tracks run on the same bearings.",
              mode);
+  v.Boolean({"tune_each",
+             "Tune, then compare (docs/compare.md, Tuned comparisons): "
+             "every variant is first tuned with the [tuning] section (the "
+             "same algorithm, budget and objective) on tune_runs training "
+             "runs of seed tune_seed, then the tuned variants are compared "
+             "on the comparison's own runs, which no search saw."},
+            tune_each);
+  v.Integer({"tune_seed", 0, 4294967295LL,
+             "tune_each: the seed of the training runs; it must differ from "
+             "monte_carlo.seed."},
+            tune_seed);
+  v.Integer({"tune_runs", 1, kMaxCompareRuns,
+             "tune_each: training runs per candidate of every variant's "
+             "search."},
+            tune_runs);
   v.Section("sequential",
             "Optional sequential stopping: batches of runs until the "
             "intervals are narrow enough.",

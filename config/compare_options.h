@@ -10,6 +10,7 @@
 //   [compare]
 //   baseline = "spherical_dgg"
 //   mode = "closed_loop"
+//   tune_each = false  # tune every variant first (comparison/tune_variants.h)
 //   [compare.sequential]
 //   enabled = true
 //   [[compare.variant]]
@@ -63,6 +64,11 @@ struct CompareVariantOptions {
 struct CompareOptions {
   std::string baseline;  // the name of one variant (required by compare)
   CompareMode mode = CompareMode::kClosedLoop;
+  // Tune, then compare: each variant tuned with [tuning] on (tune_seed,
+  // 0..tune_runs-1) before the comparison's runs.
+  bool tune_each = false;
+  long long tune_seed = 2026;
+  long long tune_runs = 200;
   SequentialOptions sequential;
   std::vector<CompareVariantOptions> variants;  // [[compare.variant]]
 

@@ -81,6 +81,9 @@ class KeyAccessVisitor final : public FieldVisitor {
                    std::vector<long long>&) override {
     NotANumber(f.name, "a list");
   }
+  void RealList(const RealListField& f, std::vector<double>&) override {
+    NotANumber(f.name, "a list");
+  }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {
     NotANumber(f.name, "a table");
   }

@@ -65,8 +65,8 @@ nlohmann::json ConfigToJson(const Config& config);
 
 struct ConfigKey {
   std::string key;  // "estimator.q_range"
-  // real, integer, boolean, choice, text, text list, integer list, bounds
-  // table, settings table, table list
+  // real, integer, boolean, choice, text, text list, integer list, real
+  // list, bounds table, settings table, table list
   std::string type;
   std::string default_value;  // the current value as TOML text
   std::string allowed;        // "[0, inf)", "dgg | ngg"

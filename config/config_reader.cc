@@ -200,6 +200,39 @@ class TomlReadVisitor final : public FieldVisitor {
     value = std::move(items);
   }
 
+  void RealList(const RealListField& field,
+                std::vector<double>& value) override {
+    const toml::node* node = Find(field.name);
+    if (!node) return;
+    auto array = node->as_array();
+    auto refuse = [&](const toml::node& where, const std::string& got) {
+      Fail(where, fmt::format("{}: expected an array of numbers in {}, got {}",
+                              Key(field.name), field.range.ToString(), got));
+    };
+    if (!array) {
+      refuse(*node, std::string(TomlTypeName(*node)));
+      return;
+    }
+    std::vector<double> items;
+    for (const toml::node& item : *array) {
+      double x;
+      if (auto i = item.as_integer()) {
+        x = static_cast<double>(i->get());
+      } else if (auto f = item.as_floating_point()) {
+        x = f->get();
+      } else {
+        refuse(item, "an element that is " + std::string(TomlTypeName(item)));
+        return;
+      }
+      if (std::isnan(x) || !field.range.Contains(x)) {
+        refuse(item, "the element " + FormatReal(x));
+        return;
+      }
+      items.push_back(x);
+    }
+    value = std::move(items);
+  }
+
   // [<section>.bounds] <key.path> = { lo = .., hi = .., scale = ".." }: the
   // nested tables down to a record of lo / hi / scale name the key path.
   void BoundsTable(const BoundsTableField& field,

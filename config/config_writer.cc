@@ -94,6 +94,10 @@ class FlatVisitor final : public FieldVisitor {
            fmt::format("array of integers in [{}, {}]", f.lo, f.hi), "",
            std::string(f.doc)});
   }
+  void RealList(const RealListField& f, std::vector<double>& value) override {
+    emit_({JoinKey(path_, f.name), "real list", TomlRealList(value),
+           "array of reals in " + f.range.ToString(), "", std::string(f.doc)});
+  }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {
     emit_({JoinKey(path_, f.name), "bounds table", TomlBounds(value),
            "key.path = { lo, hi, scale }", "", std::string(f.doc)});
@@ -200,6 +204,9 @@ class JsonVisitor final : public FieldVisitor {
   }
   void IntegerList(const IntegerListField& f,
                    std::vector<long long>& value) override {
+    Leaf(f.name) = value;
+  }
+  void RealList(const RealListField& f, std::vector<double>& value) override {
     Leaf(f.name) = value;
   }
   void BoundsTable(const BoundsTableField& f, BoundsOverrides& value) override {

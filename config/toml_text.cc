@@ -85,6 +85,14 @@ std::string TomlIntegerList(const std::vector<long long>& items) {
   return out + "]";
 }
 
+std::string TomlRealList(const std::vector<double>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i ? ", " : "") + TomlReal(items[i]);
+  }
+  return out + "]";
+}
+
 std::string TomlBounds(const BoundsOverrides& bounds) {
   std::string out = "{";
   bool first_key = true;

@@ -29,6 +29,7 @@ std::string TomlReal(double value);
 std::optional<std::string> TomlScalarText(const toml::node& node);
 std::string TomlStringList(const std::vector<std::string>& items);
 std::string TomlIntegerList(const std::vector<long long>& items);
+std::string TomlRealList(const std::vector<double>& items);
 std::string TomlBounds(const BoundsOverrides& bounds);
 // The one scalar TOML text stands for, as the table { v = <it> }; nullopt
 // when it is not exactly one scalar.

@@ -76,6 +76,21 @@ void TuningOptions::DescribeFields(FieldVisitor& v) {
           "t-test says it is worse than the incumbent at level race_alpha / "
           "(stages - 1) (Bonferroni over the looks)."},
          race_alpha);
+  v.TextList({"scenarios",
+              "Scenario family: overlay files (paths relative to the working "
+              "directory), each applied to this config to make one training "
+              "scenario; a candidate flies every scenario's training runs "
+              "and the objective is the weighted sum of theirs. Empty: the "
+              "config is the one scenario."},
+             scenarios);
+  v.RealList({"scenario_weights", Positive(),
+              "Weights of tuning.scenarios, in order (empty: all 1)."},
+             scenario_weights);
+  v.TextList({"transfer",
+              "Held-out scenarios (overlay files like tuning.scenarios) the "
+              "search never sees: the untuned and tuned parameters are "
+              "validated on them too."},
+             transfer);
   v.Integer({"validation_runs", 1, 100000000,
              "Held-out runs on which the best point and the untuned "
              "baseline are re-evaluated."},

@@ -41,6 +41,13 @@ struct TuningOptions {
   // monte_carlo.runs. Empty: every candidate flies every training run.
   std::vector<long long> stages;
   double race_alpha = 0.05;  // stop a candidate worse with confidence 1 - it
+  // Scenario families (docs/tuning.md, Scenario families): overlay files,
+  // each applied to the config to make one training scenario; the
+  // objective is the weighted sum over them. Empty: the config alone.
+  std::vector<std::string> scenarios;
+  std::vector<double> scenario_weights;  // empty: all 1
+  // Overlays validated on but never searched on.
+  std::vector<std::string> transfer;
   long long validation_runs = 1000;
   long long validation_seed = 1000001;
 

@@ -58,45 +58,74 @@ nlohmann::json Details(long long seed,
 
 }  // namespace
 
-Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
+Evaluation EvaluateCandidate(const TuningPlan& plan,
+                             const std::vector<CandidateScenario>& scenarios,
                              const std::vector<double>& physical,
                              const CandidateRuns& runs,
                              const MonteCarloCallbacks& callbacks,
                              std::vector<EpisodeResult>* results_out) {
   Evaluation e;
-  Config c = base;
   const int threads = ResolveThreadCount(runs.threads);
-  Status s = plan.space.Apply(physical, c);
-  // A candidate whose memory would not fit (a smoother window searched
-  // upwards) is invalid like one outside its ranges.
-  if (s.ok()) {
-    Config sized = c;
-    sized.monte_carlo.runs = runs.runs;
-    s = PreflightMemory(sized, {threads});
+  const bool named = scenarios.size() > 1 || !scenarios.at(0).name.empty();
+  double weights = 0.0;
+  for (const CandidateScenario& sc : scenarios) weights += sc.weight;
+  std::vector<Config> configs;
+  Status s = Status::Ok();
+  for (const CandidateScenario& sc : scenarios) {
+    Config c = *sc.base;
+    s = plan.space.Apply(physical, c);
+    // A candidate whose memory would not fit (a smoother window searched
+    // upwards) is invalid like one outside its ranges.
+    if (s.ok()) {
+      Config sized = c;
+      sized.monte_carlo.runs = runs.runs;
+      s = PreflightMemory(sized, {threads});
+    }
+    if (!s.ok()) {
+      if (named) s = Status::Error(sc.name + ": " + s.reason());
+      break;
+    }
+    c.monte_carlo.seed = runs.seed;
+    configs.push_back(std::move(c));
   }
   if (!s.ok()) {
-    e.objective = plan.objective.Worst();
+    e.objective = weights * plan.objective.Worst();
     for (const ObjectiveTerm& t : plan.objective.terms()) {
-      e.terms.emplace_back(t.name, 1.0);
+      e.terms.emplace_back(t.name, weights);
     }
     e.details["invalid"] = s.reason();
     return e;
   }
-  c.monte_carlo.seed = runs.seed;
-  std::vector<EpisodeResult> results;
+  std::vector<std::vector<EpisodeResult>> results(scenarios.size());
+  // Runs [first, first + count) of every scenario; run i's loss is the
+  // weighted sum of the scenarios' losses of run i.
   const FlyRuns fly = [&](long long first, long long count) {
-    c.monte_carlo.runs = count;
-    MonteCarloCallbacks stage_callbacks = callbacks;
-    if (callbacks.on_progress) {
-      stage_callbacks.on_progress = [&callbacks, first, &runs](long long d,
-                                                               long long) {
-        callbacks.on_progress(first + d, runs.runs);
-      };
+    std::vector<double> losses;
+    for (std::size_t k = 0; k < scenarios.size(); ++k) {
+      Config& c = configs[k];
+      c.monte_carlo.runs = count;
+      MonteCarloCallbacks stage_callbacks = callbacks;
+      if (callbacks.on_progress) {
+        const long long before = static_cast<long long>(k) * runs.runs + first;
+        const long long total =
+            static_cast<long long>(scenarios.size()) * runs.runs;
+        stage_callbacks.on_progress = [&callbacks, before, total](long long d,
+                                                                  long long) {
+          callbacks.on_progress(before + d, total);
+        };
+      }
+      std::vector<EpisodeResult> more =
+          RunMonteCarlo(c, threads, stage_callbacks, first);
+      const std::vector<double> own = scenarios[k].objective->RunLosses(more);
+      if (k == 0) {
+        for (double x : own) losses.push_back(scenarios[k].weight * x);
+      } else {
+        for (std::size_t i = 0; i < own.size(); ++i) {
+          losses[i] += scenarios[k].weight * own[i];
+        }
+      }
+      for (EpisodeResult& r : more) results[k].push_back(std::move(r));
     }
-    std::vector<EpisodeResult> more =
-        RunMonteCarlo(c, threads, stage_callbacks, first);
-    std::vector<double> losses = plan.objective.RunLosses(more);
-    for (EpisodeResult& r : more) results.push_back(std::move(r));
     return losses;
   };
   const bool racing = runs.race && runs.race->on() && runs.incumbent &&
@@ -107,29 +136,63 @@ Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
   } else {
     race.losses = fly(0, runs.runs);
   }
-  const ObjectiveValue v = plan.objective.Evaluate(results);
-  e.objective = race.stopped_value.value_or(v.value);
-  e.terms = v.terms;  // over the runs flown
-  e.details = Details(runs.seed, results, runs.keep_flags);
+  double value = 0.0;
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    const ObjectiveValue v = scenarios[k].objective->Evaluate(results[k]);
+    const double w = scenarios[k].weight;
+    value = k == 0 ? w * v.value : value + w * v.value;
+    for (std::size_t j = 0; j < v.terms.size(); ++j) {
+      if (k == 0) {
+        e.terms.emplace_back(v.terms[j].first, w * v.terms[j].second);
+      } else {
+        e.terms[j].second += w * v.terms[j].second;
+      }
+    }
+    if (named) {
+      nlohmann::json d = Details(runs.seed, results[k], runs.keep_flags);
+      d["objective"] = v.value;
+      d["weight"] = w;
+      e.details["scenarios"][scenarios[k].name] = std::move(d);
+    }
+  }
+  e.objective = race.stopped_value.value_or(value);  // terms: runs flown
+  if (named) {
+    e.details["seed"] = runs.seed;
+    e.details["runs"] = results[0].size();
+  } else {
+    e.details = Details(runs.seed, results[0], runs.keep_flags);
+  }
   double cpu_seconds = 0.0;
   long long track_steps = 0;
-  for (const EpisodeResult& r : results) {
-    cpu_seconds += r.run_cpu_seconds;
-    track_steps += r.track_steps;
+  for (const std::vector<EpisodeResult>& rs : results) {
+    for (const EpisodeResult& r : rs) {
+      cpu_seconds += r.run_cpu_seconds;
+      track_steps += r.track_steps;
+    }
   }
-  if (track_steps > 0) e.cpu_us_per_track_step = 1e6 * cpu_seconds / track_steps;
+  if (track_steps > 0)
+    e.cpu_us_per_track_step = 1e6 * cpu_seconds / track_steps;
   if (racing) {
     nlohmann::json looks = nlohmann::json::array();
     for (const RaceLook& look : race.looks) looks.push_back(look.ToJson());
     e.details["race"] = {{"looks", looks},
                          {"stopped", race.stopped_value.has_value()},
-                         {"objective_on_runs_flown", v.value}};
+                         {"objective_on_runs_flown", value}};
   }
   if (runs.keep_losses && !race.stopped_value) {
     e.details["run_losses"] = race.losses;
   }
-  if (results_out) *results_out = std::move(results);
+  if (results_out) *results_out = std::move(results[0]);
   return e;
+}
+
+Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
+                             const std::vector<double>& physical,
+                             const CandidateRuns& runs,
+                             const MonteCarloCallbacks& callbacks,
+                             std::vector<EpisodeResult>* results_out) {
+  return EvaluateCandidate(plan, {{&base, &plan.objective, 1.0, ""}}, physical,
+                           runs, callbacks, results_out);
 }
 
 }  // namespace avoidlab

@@ -44,8 +44,31 @@ inline std::string ObstacleKey(int obstacle) {  // 1-based
   return "ob" + std::to_string(obstacle);
 }
 
-// A point the config cannot take (cross-field validation) scores the
-// objective's worst value, with the reason in details["invalid"].
+// One scenario a candidate flies: the config it sets the point in, the
+// objective of its runs and the scenario's weight. `name` is empty for the
+// config alone.
+struct CandidateScenario {
+  const Config* base = nullptr;
+  const Objective* objective = nullptr;
+  double weight = 1.0;
+  std::string name;
+};
+
+// The candidate on the same runs of every scenario. Its objective is the
+// weighted sum of the scenarios' objectives, each term the weighted sum of
+// that term's losses, and a run's loss the weighted sum of run i's losses
+// (racing pairs those). With named scenarios details["scenarios"][name]
+// holds each one's details and details["runs"] the runs flown in each.
+// A point some scenario cannot take (cross-field validation) scores the
+// worst value, with the reason in details["invalid"]. `results` (for one
+// scenario) receives its runs.
+Evaluation EvaluateCandidate(const TuningPlan& plan,
+                             const std::vector<CandidateScenario>& scenarios,
+                             const std::vector<double>& physical,
+                             const CandidateRuns& runs,
+                             const MonteCarloCallbacks& callbacks = {},
+                             std::vector<EpisodeResult>* results = nullptr);
+// The one scenario `base` with the plan's objective.
 Evaluation EvaluateCandidate(const TuningPlan& plan, const Config& base,
                              const std::vector<double>& physical,
                              const CandidateRuns& runs,

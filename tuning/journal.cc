@@ -53,8 +53,7 @@ Status EvaluationRecord::FromJson(const nlohmann::json& j,
     const nlohmann::json& timing = j.at("timing");
     r.wall_seconds = timing.at("wall_seconds").get<double>();
     if (timing.contains("cpu_us_per_track_step")) {
-      r.cpu_us_per_track_step =
-          timing["cpu_us_per_track_step"].get<double>();
+      r.cpu_us_per_track_step = timing["cpu_us_per_track_step"].get<double>();
     }
   } catch (const nlohmann::json::exception& e) {
     return Status::Error(

@@ -8,6 +8,12 @@
 
 namespace avoidlab {
 
+int TuningPlan::training_scenarios() const {
+  int n = 0;
+  for (const TuningScenario& s : scenarios) n += !s.transfer;
+  return n;
+}
+
 Status PlanTuning(const Config& config, TuningPlan& plan) {
   const TuningOptions& t = config.tuning;
   plan.config = config;
@@ -53,35 +59,9 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
   }
 
   plan.search_config = config;
-  for (const std::string& setting : t.search_settings) {
-    const std::string key = setting.substr(0, setting.find('='));
-    for (const Parameter& p : plan.space.parameters()) {
-      if (p.key == key) {
-        return Status::Error(fmt::format(
-            "tuning.search_settings: \"{}\" sets {}, which is searched",
-            setting, key));
-      }
-    }
-    if (key.rfind("monte_carlo.", 0) == 0 || key.rfind("tuning.", 0) == 0) {
-      return Status::Error(fmt::format(
-          "tuning.search_settings: \"{}\": monte_carlo.* and tuning.* cannot "
-          "differ between the search and the validation",
-          setting));
-    }
-    if (Status s = ApplySetting(setting, plan.search_config); !s.ok()) {
-      // "--set key=value:1: why" -> "why".
-      std::string why = s.reason();
-      const std::string prefix = "--set " + setting;
-      if (const std::size_t colon = why.find(": ", prefix.size());
-          why.rfind(prefix, 0) == 0 && colon != std::string::npos) {
-        why = why.substr(colon + 2);
-      }
-      return Status::Error(
-          fmt::format("tuning.search_settings: \"{}\": {}", setting, why));
-    }
-  }
-  if (Status s = plan.search_config.Validate(); !s.ok()) {
-    return Status::Error("tuning.search_settings: " + s.reason());
+  if (Status s = ApplySearchSettings(t, plan.space, plan.search_config);
+      !s.ok()) {
+    return s;
   }
   // The estimation terms read the tracks' metrics: the search and the
   // validation measure them.
@@ -89,15 +69,22 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
     plan.config.metrics.enabled = true;
     plan.search_config.metrics.enabled = true;
   }
+  if (Status s = PlanScenarios(plan.config, plan.search_config, plan.space,
+                               plan.objective, plan.scenarios);
+      !s.ok()) {
+    return s;
+  }
 
   // The validation re-evaluates the baseline and the best point.
-  Config validation = config;
-  validation.monte_carlo.runs = t.validation_runs;
-  // The untuned and the tuned validation studies are held at once.
-  if (Status s = PreflightMemory(
-          validation, {ResolveThreadCount(config.monte_carlo.threads), 2});
-      !s.ok()) {
-    return Status::Error("tuning.validation_runs: " + s.reason());
+  for (const TuningScenario& scenario : plan.scenarios) {
+    Config validation = scenario.config;
+    validation.monte_carlo.runs = t.validation_runs;
+    // The untuned and the tuned validation studies are held at once.
+    if (Status s = PreflightMemory(
+            validation, {ResolveThreadCount(config.monte_carlo.threads), 2});
+        !s.ok()) {
+      return Status::Error("tuning.validation_runs: " + s.reason());
+    }
   }
   if (t.validation_seed == config.monte_carlo.seed) {
     return Status::Error(fmt::format(

@@ -11,6 +11,7 @@
 #include "avoidlab/tuning/parameter_space.h"
 #include "avoidlab/tuning/race.h"
 #include "avoidlab/tuning/search.h"
+#include "avoidlab/tuning/tuning_scenario.h"
 
 namespace avoidlab {
 
@@ -21,6 +22,15 @@ struct TuningPlan {
   Objective objective;
   SearchOptions search;
   RacePlan race;  // tuning.stages; off when empty
+  // The training scenarios, then the transfer ones; one (the config
+  // itself, unnamed) without tuning.scenarios and tuning.transfer.
+  std::vector<TuningScenario> scenarios;
+  // Named scenarios (tuning.scenarios or tuning.transfer given): the
+  // journal, the validation directories and the report name each one.
+  bool family() const {
+    return !scenarios.empty() && !scenarios[0].name.empty();
+  }
+  int training_scenarios() const;
 };
 
 Status PlanTuning(const Config& config, TuningPlan& plan);

@@ -67,10 +67,6 @@ double Term(const EvaluationRecord& r, const std::string& name) {
   return std::nan("");
 }
 
-int Obstacles(const TuningResults& res) {
-  return res.plan->config.scenario.obstacles;
-}
-
 // Exact (shortest round trip) for tuned.toml; 4 digits for the report.
 std::string ParameterValue(const Parameter& p, double x) {
   return p.integer ? fmt::format("{}", static_cast<long long>(x))
@@ -81,8 +77,8 @@ std::string ShortValue(const Parameter& p, double x) {
                    : fmt::format("{:.4g}", x);
 }
 
-// Runs an evaluation flew (a search evaluation at the untuned point reuses
-// the baseline's).
+// Runs an evaluation flew in each training scenario (a search evaluation
+// at the untuned point reuses the baseline's).
 long long RunsFlown(const EvaluationRecord& r) {
   return r.details.value("same_as_baseline", false)
              ? 0
@@ -99,11 +95,12 @@ struct TrainingEpisodes {
 };
 
 TrainingEpisodes CountTrainingEpisodes(const TuningResults& res) {
-  const long long runs = res.plan->config.monte_carlo.runs;
+  const long long scenarios = res.plan->training_scenarios();
+  const long long runs = res.plan->config.monte_carlo.runs * scenarios;
   TrainingEpisodes e;
   e.stopped_at.assign(std::max(res.plan->race.looks(), 0), 0);
   auto add = [&](const EvaluationRecord& r) {
-    const long long flown = RunsFlown(r);
+    const long long flown = scenarios * RunsFlown(r);
     e.flown += flown;
     e.without_racing += flown > 0 ? runs : 0;
   };
@@ -123,10 +120,10 @@ TrainingEpisodes CountTrainingEpisodes(const TuningResults& res) {
 }
 
 // Tuned minus untuned per-run validation losses, when both kept them.
-std::optional<PairedTTest> ValidationPairedTest(const TuningResults& res) {
-  if (!res.baseline_validation || !res.tuned_validation) return std::nullopt;
-  const nlohmann::json& a = res.tuned_validation->details;
-  const nlohmann::json& b = res.baseline_validation->details;
+std::optional<PairedTTest> ValidationPairedTest(const ScenarioValidation& v) {
+  if (!v.untuned || !v.tuned) return std::nullopt;
+  const nlohmann::json& a = v.tuned->details;
+  const nlohmann::json& b = v.untuned->details;
   if (!a.contains("run_losses") || !b.contains("run_losses")) {
     return std::nullopt;
   }
@@ -134,6 +131,129 @@ std::optional<PairedTTest> ValidationPairedTest(const TuningResults& res) {
   const auto untuned = b["run_losses"].get<std::vector<double>>();
   if (tuned.size() != untuned.size() || tuned.size() < 2) return std::nullopt;
   return PairedT(tuned, untuned);
+}
+
+// "table3 (training, weight 1)", "table4 (transfer)".
+std::string ScenarioTitle(const TuningScenario& s) {
+  return s.transfer ? fmt::format("{} (transfer)", s.name)
+                    : fmt::format("{} (training, weight {})", s.name,
+                                  FormatReal(s.weight));
+}
+
+// The weighted sum of the training scenarios' validation objectives.
+std::optional<std::pair<double, double>> TrainingScenariosValidation(
+    const TuningResults& res) {
+  double untuned = 0.0, tuned = 0.0;
+  bool any = false;
+  for (const ScenarioValidation& v : res.validations) {
+    if (v.scenario->transfer || !v.untuned || !v.tuned) continue;
+    untuned += v.scenario->weight * v.untuned->objective;
+    tuned += v.scenario->weight * v.tuned->objective;
+    any = true;
+  }
+  if (!any) return std::nullopt;
+  return std::make_pair(untuned, tuned);
+}
+
+// The success bands of one scenario's validation, untuned against tuned.
+std::string BandsSection(const ScenarioValidation& v) {
+  const EvaluationRecord& before = *v.untuned;
+  const EvaluationRecord& after = *v.tuned;
+  const int obstacles = v.scenario->config.scenario.obstacles;
+  std::string md = fmt::format(
+      "## Success bands on the {} validation runs{}\n\n"
+      "Percent of runs with every obstacle in the band and the destination "
+      "missed by less than 10 m (paper Table 1), 95 % Wilson intervals. "
+      "McNemar: the exact test on the paired runs (runs in the band only "
+      "untuned / only tuned); a small p says the change is unlikely to be "
+      "chance.\n\n"
+      "| band | untuned | tuned | change | only untuned / only tuned | "
+      "McNemar p |\n|---|---|---|---|---|---|\n",
+      before.details.value("runs", 0LL),
+      v.scenario->name.empty()
+          ? ""
+          : fmt::format(": {}, {} obstacle(s), {} guidance",
+                        ScenarioTitle(*v.scenario), obstacles,
+                        kGuidanceLawNames[static_cast<int>(
+                            v.scenario->config.guidance.law)]));
+  for (int b = 1; b <= kBandCount; ++b) {
+    const Proportion p0 = Band(before, "all", b);
+    const Proportion p1 = Band(after, "all", b);
+    const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
+    md += fmt::format("| S-{} | {} | {} | {:+.1f} | {} / {} | {:.3g} |\n", b,
+                      Percent(p0), Percent(p1), p1.percent - p0.percent,
+                      m.only_before, m.only_after, m.p_value);
+  }
+  if (obstacles > 1) {
+    for (int i = 1; i <= obstacles; ++i) {
+      md += fmt::format(
+          "\nObstacle {} alone:\n\n| band | untuned | tuned |\n"
+          "|---|---|---|\n",
+          i);
+      for (int b = 1; b <= kBandCount; ++b) {
+        const std::string which = ObstacleKey(i);
+        md += fmt::format("| S-{} | {} | {} |\n", b,
+                          Percent(Band(before, which, b)),
+                          Percent(Band(after, which, b)));
+      }
+    }
+  }
+  md += fmt::format("\nFailures: untuned {}; tuned {}.\n\n", Reasons(before),
+                    Reasons(after));
+  return md;
+}
+
+nlohmann::json BandsJson(const EvaluationRecord& r, const std::string& which) {
+  nlohmann::json j;
+  for (int b = 1; b <= kBandCount; ++b) {
+    const Proportion p = Band(r, which, b);
+    j[BandKey(b)] = {{"successes", p.successes},
+                     {"runs", p.trials},
+                     {"percent", p.percent},
+                     {"wilson95_lo", p.lo},
+                     {"wilson95_hi", p.hi}};
+  }
+  return j;
+}
+
+// summary.json's "validation" of one scenario.
+nlohmann::json ValidationJson(const TuningPlan& plan,
+                              const ScenarioValidation& sv) {
+  const EvaluationRecord& before = *sv.untuned;
+  const EvaluationRecord& after = *sv.tuned;
+  nlohmann::json v;
+  v["seed"] = plan.config.tuning.validation_seed;
+  v["runs"] = plan.config.tuning.validation_runs;
+  v["untuned"]["bands_all_obstacles"] = BandsJson(before, "all");
+  v["tuned"]["bands_all_obstacles"] = BandsJson(after, "all");
+  for (int i = 1; i <= sv.scenario->config.scenario.obstacles; ++i) {
+    const std::string which = ObstacleKey(i);
+    v["untuned"]["bands_obstacle"].push_back(BandsJson(before, which));
+    v["tuned"]["bands_obstacle"].push_back(BandsJson(after, which));
+  }
+  for (const char* side : {"untuned", "tuned"}) {
+    const EvaluationRecord& r = std::string(side) == "tuned" ? after : before;
+    v[side]["objective"] = r.objective;
+    v[side]["failed"] = r.details.value("failed", 0LL);
+    v[side]["timeouts"] = r.details.value("timeouts", 0LL);
+    v[side]["failure_reasons"] =
+        r.details.value("failure_reasons", nlohmann::json::object());
+    v[side]["terms"] = nlohmann::json::object();
+    for (const auto& [name, loss] : r.terms) v[side]["terms"][name] = loss;
+  }
+  for (int b = 1; b <= kBandCount; ++b) {
+    const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
+    v["mcnemar"][BandKey(b)] = {{"only_untuned", m.only_before},
+                                {"only_tuned", m.only_after},
+                                {"p_value", m.p_value}};
+  }
+  if (const std::optional<PairedTTest> t = ValidationPairedTest(sv)) {
+    v["paired_t_tuned_minus_untuned"] = {
+        {"mean_difference", t->mean_difference},
+        {"standard_error", t->standard_error},
+        {"p_two_sided", t->p_two_sided}};
+  }
+  return v;
 }
 
 // The evaluations on the Pareto front of the objective's terms and the
@@ -173,19 +293,6 @@ std::vector<ParetoPoint> ParetoFrontOf(const TuningResults& res) {
 
 std::string EvaluationName(const EvaluationRecord& r) {
   return r.phase == "search" ? std::to_string(r.index) : "untuned";
-}
-
-nlohmann::json BandsJson(const EvaluationRecord& r, const std::string& which) {
-  nlohmann::json j;
-  for (int b = 1; b <= kBandCount; ++b) {
-    const Proportion p = Band(r, which, b);
-    j[BandKey(b)] = {{"successes", p.successes},
-                     {"runs", p.trials},
-                     {"percent", p.percent},
-                     {"wilson95_lo", p.lo},
-                     {"wilson95_hi", p.hi}};
-  }
-  return j;
 }
 
 }  // namespace
@@ -246,9 +353,15 @@ std::string TuningReportMarkdown(const TuningResults& res,
   const double per_eval =
       evaluations > 0 ? search.evaluation_seconds / evaluations : 0.0;
   md += "| | |\n|---|---|\n";
-  md += fmt::format("| scenario | {} obstacle(s), {} guidance |\n",
-                    config.scenario.obstacles,
-                    kGuidanceLawNames[static_cast<int>(config.guidance.law)]);
+  for (const TuningScenario& sc : plan.scenarios) {
+    const Config& c = sc.config;
+    md += fmt::format(
+        "| {} | {} obstacle(s), {} guidance{} |\n",
+        sc.name.empty() ? "scenario" : "scenario " + ScenarioTitle(sc),
+        c.scenario.obstacles,
+        kGuidanceLawNames[static_cast<int>(c.guidance.law)],
+        sc.overlay.empty() ? "" : fmt::format(" (`{}`)", sc.overlay));
+  }
   md += fmt::format("| estimators | obstacles {}, destination {} |\n",
                     config.estimator.obstacles, config.estimator.destination);
   md += fmt::format("| objective (minimised) | `{}` |\n",
@@ -325,67 +438,50 @@ std::string TuningReportMarkdown(const TuningResults& res,
                       Number(res.baseline_final_train->objective),
                       Number(res.tuned_final_train->objective));
   }
-  if (res.baseline_validation && res.tuned_validation) {
-    md += fmt::format("| validation | {} | {} |\n",
-                      Number(res.baseline_validation->objective),
-                      Number(res.tuned_validation->objective));
-    if (const std::optional<PairedTTest> t = ValidationPairedTest(res)) {
+  const bool family = plan.family();
+  for (const ScenarioValidation& v : res.validations) {
+    md += fmt::format("| validation{} | {} | {} |\n",
+                      family ? ", " + ScenarioTitle(*v.scenario) : "",
+                      Number(v.untuned->objective), Number(v.tuned->objective));
+  }
+  if (family) {
+    if (const auto sum = TrainingScenariosValidation(res)) {
       md += fmt::format(
-          "\nPaired t-test on the validation runs' own losses (tuned - "
+          "| validation, training scenarios (weighted sum) | {} | {} |\n",
+          Number(sum->first), Number(sum->second));
+    }
+  }
+  for (const ScenarioValidation& v : res.validations) {
+    if (const std::optional<PairedTTest> t = ValidationPairedTest(v)) {
+      md += fmt::format(
+          "\nPaired t-test on the validation runs' own losses{} (tuned - "
           "untuned, the same runs): mean {:+.4g} (standard error {:.3g}), "
           "two-sided p = {:.3g}.\n",
-          t->mean_difference, t->standard_error, t->p_two_sided);
+          family ? ", " + v.scenario->name : "", t->mean_difference,
+          t->standard_error, t->p_two_sided);
     }
-    md +=
-        "\nLoss of each term on the validation runs (0 is perfect):\n\n"
-        "| term | weight | untuned | tuned |\n|---|---|---|---|\n";
+  }
+  if (!res.validations.empty()) {
+    md += "\nLoss of each term on the validation runs (0 is perfect):\n\n";
+    std::string head = "| term | weight |", rule = "|---|---|";
+    for (const ScenarioValidation& v : res.validations) {
+      const std::string at = family ? " " + v.scenario->name : "";
+      head += fmt::format(" untuned{} | tuned{} |", at, at);
+      rule += "---|---|";
+    }
+    md += head + "\n" + rule + "\n";
     for (const ObjectiveTerm& term : plan.objective.terms()) {
-      md += fmt::format("| {} | {} | {} | {} |\n", term.name,
-                        FormatReal(term.weight),
-                        Number(Term(*res.baseline_validation, term.name)),
-                        Number(Term(*res.tuned_validation, term.name)));
+      md += fmt::format("| {} | {} |", term.name, FormatReal(term.weight));
+      for (const ScenarioValidation& v : res.validations) {
+        md += fmt::format(" {} | {} |", Number(Term(*v.untuned, term.name)),
+                          Number(Term(*v.tuned, term.name)));
+      }
+      md += "\n";
     }
   }
   md += "\n";
 
-  if (res.baseline_validation && res.tuned_validation) {
-    const EvaluationRecord& before = *res.baseline_validation;
-    const EvaluationRecord& after = *res.tuned_validation;
-    md += fmt::format(
-        "## Success bands on the {} validation runs\n\n"
-        "Percent of runs with every obstacle in the band and the destination "
-        "missed by less than 10 m (paper Table 1), 95 % Wilson intervals. "
-        "McNemar: the exact test on the paired runs (runs in the band only "
-        "untuned / only tuned); a small p says the change is unlikely to be "
-        "chance.\n\n"
-        "| band | untuned | tuned | change | only untuned / only tuned | "
-        "McNemar p |\n|---|---|---|---|---|---|\n",
-        before.details.value("runs", 0LL));
-    for (int b = 1; b <= kBandCount; ++b) {
-      const Proportion p0 = Band(before, "all", b);
-      const Proportion p1 = Band(after, "all", b);
-      const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
-      md += fmt::format("| S-{} | {} | {} | {:+.1f} | {} / {} | {:.3g} |\n", b,
-                        Percent(p0), Percent(p1), p1.percent - p0.percent,
-                        m.only_before, m.only_after, m.p_value);
-    }
-    if (Obstacles(res) > 1) {
-      for (int i = 1; i <= Obstacles(res); ++i) {
-        md += fmt::format(
-            "\nObstacle {} alone:\n\n| band | untuned | tuned |\n"
-            "|---|---|---|\n",
-            i);
-        for (int b = 1; b <= kBandCount; ++b) {
-          const std::string which = ObstacleKey(i);
-          md += fmt::format("| S-{} | {} | {} |\n", b,
-                            Percent(Band(before, which, b)),
-                            Percent(Band(after, which, b)));
-        }
-      }
-    }
-    md += fmt::format("\nFailures: untuned {}; tuned {}.\n\n", Reasons(before),
-                      Reasons(after));
-  }
+  for (const ScenarioValidation& v : res.validations) md += BandsSection(v);
 
   if (plan.race.on()) {
     md += fmt::format(
@@ -420,7 +516,8 @@ std::string TuningReportMarkdown(const TuningResults& res,
         "every term of the objective and on the CPU time per track-step at "
         "once (lower is better on each; the CPU time is that of the whole "
         "episodes over the track-steps they served, measured, so it varies "
-        "by some 10 % between runs of the same point), by objective{}. Plot: `experiments/plots/pareto.py "
+        "by some 10 % between runs of the same point), by objective{}. Plot: "
+        "`experiments/plots/pareto.py "
         "{}/journal.jsonl`.\n\n| evaluation | objective |",
         front.size(),
         front.size() > kRows ? fmt::format(", the best {}", kRows) : "",
@@ -485,13 +582,13 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
     const EvaluationRecord& r = *point.record;
     nlohmann::json terms = nlohmann::json::object();
     for (const auto& [name, loss] : r.terms) terms[name] = loss;
-    pareto.push_back({{"evaluation", EvaluationName(r)},
-                      {"objective", r.objective},
-                      {"terms", terms},
-                      {"cpu_us_per_track_step",
-                       std::isfinite(r.cpu_us_per_track_step)
-                           ? nlohmann::json(r.cpu_us_per_track_step)
-                           : nlohmann::json(nullptr)}});
+    pareto.push_back(
+        {{"evaluation", EvaluationName(r)},
+         {"objective", r.objective},
+         {"terms", terms},
+         {"cpu_us_per_track_step", std::isfinite(r.cpu_us_per_track_step)
+                                       ? nlohmann::json(r.cpu_us_per_track_step)
+                                       : nlohmann::json(nullptr)}});
   }
   j["pareto_front"] = pareto;
   if (res.plan->race.on()) {
@@ -525,43 +622,30 @@ nlohmann::json TuningSummaryJson(const TuningResults& res) {
         {"untuned", res.baseline_final_train->objective},
         {"tuned", res.tuned_final_train->objective}};
   }
-  if (res.baseline_validation && res.tuned_validation) {
-    const EvaluationRecord& before = *res.baseline_validation;
-    const EvaluationRecord& after = *res.tuned_validation;
-    j["objective_values"]["validation"] = {{"untuned", before.objective},
-                                           {"tuned", after.objective}};
-    nlohmann::json v;
-    v["seed"] = plan.config.tuning.validation_seed;
-    v["runs"] = plan.config.tuning.validation_runs;
-    v["untuned"]["bands_all_obstacles"] = BandsJson(before, "all");
-    v["tuned"]["bands_all_obstacles"] = BandsJson(after, "all");
-    for (int i = 1; i <= Obstacles(res); ++i) {
-      const std::string which = ObstacleKey(i);
-      v["untuned"]["bands_obstacle"].push_back(BandsJson(before, which));
-      v["tuned"]["bands_obstacle"].push_back(BandsJson(after, which));
+  if (!plan.family() && !res.validations.empty()) {
+    const ScenarioValidation& v = res.validations[0];
+    j["objective_values"]["validation"] = {{"untuned", v.untuned->objective},
+                                           {"tuned", v.tuned->objective}};
+    j["validation"] = ValidationJson(plan, v);
+  }
+  if (plan.family()) {
+    nlohmann::json scenarios = nlohmann::json::array();
+    for (const TuningScenario& sc : plan.scenarios) {
+      nlohmann::json one = {{"name", sc.name},
+                            {"overlay", sc.overlay},
+                            {"weight", sc.weight},
+                            {"transfer", sc.transfer},
+                            {"obstacles", sc.config.scenario.obstacles}};
+      for (const ScenarioValidation& v : res.validations) {
+        if (v.scenario == &sc) one["validation"] = ValidationJson(plan, v);
+      }
+      scenarios.push_back(one);
     }
-    for (const char* side : {"untuned", "tuned"}) {
-      const EvaluationRecord& r = std::string(side) == "tuned" ? after : before;
-      v[side]["failed"] = r.details.value("failed", 0LL);
-      v[side]["timeouts"] = r.details.value("timeouts", 0LL);
-      v[side]["failure_reasons"] =
-          r.details.value("failure_reasons", nlohmann::json::object());
-      v[side]["terms"] = nlohmann::json::object();
-      for (const auto& [name, loss] : r.terms) v[side]["terms"][name] = loss;
+    j["scenarios"] = scenarios;
+    if (const auto sum = TrainingScenariosValidation(res)) {
+      j["objective_values"]["validation"] = {{"untuned", sum->first},
+                                             {"tuned", sum->second}};
     }
-    for (int b = 1; b <= kBandCount; ++b) {
-      const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
-      v["mcnemar"][BandKey(b)] = {{"only_untuned", m.only_before},
-                                  {"only_tuned", m.only_after},
-                                  {"p_value", m.p_value}};
-    }
-    if (const std::optional<PairedTTest> t = ValidationPairedTest(res)) {
-      v["paired_t_tuned_minus_untuned"] = {
-          {"mean_difference", t->mean_difference},
-          {"standard_error", t->standard_error},
-          {"p_two_sided", t->p_two_sided}};
-    }
-    j["validation"] = v;
   }
   return j;
 }

@@ -15,6 +15,12 @@
 
 namespace avoidlab {
 
+// The untuned and tuned parameters on one scenario's validation runs.
+struct ScenarioValidation {
+  const TuningScenario* scenario = nullptr;
+  std::optional<EvaluationRecord> untuned, tuned;
+};
+
 struct TuningResults {
   const TuningPlan* plan = nullptr;
   bool interrupted = false;
@@ -24,7 +30,8 @@ struct TuningResults {
   bool tuned_is_baseline = false;   // no candidate beat the untuned values
   // Training runs with the config as is (only with tuning.search_settings).
   std::optional<EvaluationRecord> baseline_final_train, tuned_final_train;
-  std::optional<EvaluationRecord> baseline_validation, tuned_validation;
+  // One per scenario of the plan, in its order (empty when interrupted).
+  std::vector<ScenarioValidation> validations;
   int threads = 1;
   double wall_seconds = 0.0;        // this session
   double validation_seconds = 0.0;  // recorded wall time of the validation

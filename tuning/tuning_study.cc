@@ -44,6 +44,18 @@ nlohmann::json JournalHeader(const TuningPlan& plan) {
                    {"runs", plan.config.monte_carlo.runs}};
   h["validation"] = {{"seed", plan.config.tuning.validation_seed},
                      {"runs", plan.config.tuning.validation_runs}};
+  // What each overlay made of the config: a changed file is a mismatch.
+  if (plan.family()) {
+    nlohmann::json scenarios = nlohmann::json::array();
+    for (const TuningScenario& s : plan.scenarios) {
+      scenarios.push_back({{"name", s.name},
+                           {"overlay", s.overlay},
+                           {"weight", s.weight},
+                           {"transfer", s.transfer},
+                           {"config_toml", DumpConfigToml(s.config)}});
+    }
+    h["scenarios"] = scenarios;
+  }
   return h;
 }
 
@@ -116,13 +128,14 @@ Status TuningStudy::Prepare(bool& bad_input) {
   // declarations as well as the config: a rebuild may change them.
   const nlohmann::json expected = JournalHeader(request_.plan);
   for (const char* part :
-       {"parameters", "objective", "training", "validation"}) {
-    if (header.value(part, nlohmann::json()) != expected[part]) {
+       {"parameters", "objective", "training", "validation", "scenarios"}) {
+    const nlohmann::json now = expected.value(part, nlohmann::json());
+    if (header.value(part, nlohmann::json()) != now) {
       return Status::Error(fmt::format(
           "--resume {}: the journal's {} differ from this build's: {} was {} "
           "and is now {}",
           request_.out_dir.string(), part, part,
-          header.value(part, nlohmann::json()).dump(), expected[part].dump()));
+          header.value(part, nlohmann::json()).dump(), now.dump()));
     }
   }
   long long searched = 0;
@@ -173,12 +186,12 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   // evaluations of a race and the validations.
   const bool per_run_objective = plan.objective.BatchTerms().empty();
 
-  // One Monte Carlo batch of `base` at a point on (seed, runs).
+  // One Monte Carlo batch of the scenarios at a point on (seed, runs).
   // `validation_dir`: keep the per-run success flags and write the runs to
-  // out/validation/<validation_dir>/runs.csv. `raced`: fly it in the
-  // race's stages against the incumbent.
-  auto evaluator = [&](const Config& base, long long seed, long long runs,
-                       const std::string& label,
+  // out/validation/<validation_dir>/runs.csv (one scenario). `raced`: fly
+  // it in the race's stages against the incumbent.
+  auto evaluator = [&](const std::vector<CandidateScenario>& scenarios,
+                       long long seed, long long runs, const std::string& label,
                        const std::string& validation_dir,
                        bool raced = false) -> Evaluator {
     CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
@@ -188,7 +201,7 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
       set.race = &plan.race;
       set.incumbent = &incumbent;
     }
-    return [&, base, set, label,
+    return [&, scenarios, set, label,
             validation_dir](const std::vector<double>& physical) {
       MonteCarloCallbacks mc;
       if (!label.empty() && cb.on_runs) {
@@ -197,10 +210,12 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
         };
       }
       std::vector<EpisodeResult> results;
-      Evaluation e = EvaluateCandidate(plan, base, physical, set, mc, &results);
+      Evaluation e =
+          EvaluateCandidate(plan, scenarios, physical, set, mc, &results);
       if (!validation_dir.empty() && !results.empty()) {
         // Written before the journal line, so a recorded validation always
         // has its runs.csv.
+        const Config& base = *scenarios[0].base;
         if (Status s =
                 dir_.Write("validation/" + validation_dir + "/runs.csv",
                            RunsCsv(results, {base.scenario.obstacles, false}));
@@ -210,6 +225,16 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
       }
       return e;
     };
+  };
+  // The training scenarios, with the search settings or the config as is.
+  auto training = [&plan](bool search_settings) {
+    std::vector<CandidateScenario> legs;
+    for (const TuningScenario& s : plan.scenarios) {
+      if (s.transfer) continue;
+      legs.push_back({search_settings ? &s.search_config : &s.config,
+                      &s.objective, s.weight, s.name});
+    }
+    return legs;
   };
 
   TuningResults results;
@@ -227,7 +252,7 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
                     train_runs, train_seed));
     results.baseline_train = log.Fixed(
         "baseline", "untuned", start,
-        evaluator(plan.search_config, train_seed, train_runs, "baseline", ""));
+        evaluator(training(true), train_seed, train_runs, "baseline", ""));
     say(
         fmt::format("search: {} over {} parameter(s), budget {} evaluations of "
                     "{} runs",
@@ -246,7 +271,7 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
     // The search usually starts at the config's values, which the baseline
     // has just flown on the same runs with the same settings.
     const Evaluator train =
-        evaluator(plan.search_config, train_seed, train_runs, "", "", true);
+        evaluator(training(true), train_seed, train_runs, "", "", true);
     const EvaluationRecord& baseline = results.baseline_train;
     const Evaluator search_evaluator = [&](const std::vector<double>& x) {
       if (x == start) {
@@ -289,44 +314,63 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
           "tuning.search_settings)");
       results.baseline_final_train =
           fixed("final_train", "untuned", start,
-                evaluator(plan.config, train_seed, train_runs,
+                evaluator(training(false), train_seed, train_runs,
                           "untuned (train)", ""));
-      results.tuned_final_train = fixed(
-          "final_train", "tuned", tuned,
-          evaluator(plan.config, train_seed, train_runs, "tuned (train)", ""));
+      results.tuned_final_train =
+          fixed("final_train", "tuned", tuned,
+                evaluator(training(false), train_seed, train_runs,
+                          "tuned (train)", ""));
     }
     const long long vseed = plan.config.tuning.validation_seed;
     const long long vruns = plan.config.tuning.validation_runs;
     if (!results.interrupted) {
-      say(
-          fmt::format("validation: untuned and tuned parameters on {} "
-                      "held-out runs (seed {})",
-                      vruns, vseed));
+      say(fmt::format(
+          "validation: untuned and tuned parameters on {} held-out runs "
+          "(seed {}){}",
+          vruns, vseed,
+          plan.family()
+              ? fmt::format(" of each of {} scenarios", plan.scenarios.size())
+              : ""));
     }
-    results.baseline_validation =
-        fixed("validation", "untuned", start,
-              evaluator(plan.config, vseed, vruns, "untuned (validation)",
-                        "untuned"));
-    results.tuned_validation = fixed(
-        "validation", "tuned", tuned,
-        evaluator(plan.config, vseed, vruns, "tuned (validation)", "tuned"));
+    // Every scenario, training then transfer, on its own: its bands, its
+    // objective, its runs.csv.
+    for (const TuningScenario& sc : plan.scenarios) {
+      ScenarioValidation& v = results.validations.emplace_back();
+      v.scenario = &sc;
+      const std::vector<CandidateScenario> alone = {
+          {&sc.config, &sc.objective, 1.0, ""}};
+      const std::string prefix = plan.family() ? sc.name + ":" : "";
+      const std::string dir = plan.family() ? sc.name + "/" : "";
+      const std::string shown =
+          plan.family() ? fmt::format(", {}", sc.name) : "";
+      v.untuned = fixed("validation", prefix + "untuned", start,
+                        evaluator(alone, vseed, vruns,
+                                  fmt::format("untuned (validation{})", shown),
+                                  dir + "untuned"));
+      v.tuned = fixed(
+          "validation", prefix + "tuned", tuned,
+          evaluator(alone, vseed, vruns,
+                    fmt::format("tuned (validation{})", shown), dir + "tuned"));
+    }
     if (results.interrupted) {
       results.baseline_final_train.reset();
       results.tuned_final_train.reset();
-      results.baseline_validation.reset();
-      results.tuned_validation.reset();
+      results.validations.clear();
     } else {
-      for (const auto* r :
-           {&*results.baseline_validation, &*results.tuned_validation}) {
-        if (r->details.contains("invalid")) {
-          return Status::Error(fmt::format(
-              "the {} parameters are not valid with the config as is (without "
-              "tuning.search_settings): {}",
-              r->label, r->details["invalid"].get<std::string>()));
+      for (const ScenarioValidation& v : results.validations) {
+        for (const auto* r : {&*v.untuned, &*v.tuned}) {
+          if (r->details.contains("invalid")) {
+            return Status::Error(fmt::format(
+                "the {} parameters are not valid with the config as is "
+                "(without tuning.search_settings){}: {}",
+                r->label,
+                plan.family() ? " in scenario " + v.scenario->name : "",
+                r->details["invalid"].get<std::string>()));
+          }
         }
+        results.validation_seconds +=
+            v.untuned->wall_seconds + v.tuned->wall_seconds;
       }
-      results.validation_seconds = results.baseline_validation->wall_seconds +
-                                   results.tuned_validation->wall_seconds;
     }
   } catch (const JournalMismatch& e) {
     return Status::Error(
@@ -344,6 +388,8 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   outcome.replayed = results.search.replayed;
   outcome.report = TuningReportMarkdown(results, out.string());
   nlohmann::json summary = TuningSummaryJson(results);
+  outcome.summary = summary;
+  outcome.tuned = results.tuned_train.physical;
   manifest_.extra()["resumed"] = request_.resume;
   manifest_.extra()["evaluations_replayed"] = results.search.replayed;
   manifest_.extra()["search_config_toml"] = DumpConfigToml(plan.search_config);

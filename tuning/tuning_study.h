@@ -50,7 +50,11 @@ struct TuneRequest {
 
 struct TuneOutcome {
   bool interrupted = false;
-  std::string report;  // report.md
+  std::string report;      // report.md
+  nlohmann::json summary;  // summary.json
+  // The tuned point in the plan's parameter space (the untuned values when
+  // no candidate beat them), in physical units.
+  std::vector<double> tuned;
   long long evaluations = 0;
   long long replayed = 0;
 };

@@ -56,6 +56,16 @@ expect_bad 'no_variants.toml: compare.variant: none given' "$tmp/no_variants.tom
 plan "$tmp/unknown_mode.toml" 'mode = "both"\n' "$two"
 expect_bad 'unknown_mode.toml:7: compare.mode: "both" is not allowed; allowed: closed_loop | open_loop' \
   "$tmp/unknown_mode.toml"
+# Tune, then compare: refused before anything runs, naming the key.
+plan "$tmp/tune_seed.toml" 'tune_each = true\ntune_seed = 5\n' "$two"
+expect_bad 'compare.tune_seed = 5 equals monte_carlo.seed' "$tmp/tune_seed.toml"
+printf '[tuning]\nparameters = ["estimator.particle_filter.resample_ess"]\n' >"$tmp/no_tunables.toml"
+plan "$tmp/tune_nothing.toml" 'tune_each = true\n' \
+  "$two[[compare.variant]]\nname = \"c\"\noverlays = [\"no_tunables.toml\"]\n"
+expect_bad 'compare.tune_each: compare.variant[2] ("c"): tuning.parameters' "$tmp/tune_nothing.toml"
+plan "$tmp/tune_budget.toml" 'tune_each = true\n' \
+  "$two[[compare.variant]]\nname = \"c\"\nset = { \"tuning.max_evaluations\" = 7 }\n"
+expect_bad 'compare.variant[2] ("c"): changes tuning.max_evaluations (from 100 to 7)' "$tmp/tune_budget.toml"
 # Overlays are read like --overlay: regular files of at most 4 MiB.
 mkdir "$tmp/overlay_dir.toml"
 plan "$tmp/dir_overlay.toml" "" "$two[[compare.variant]]\nname = \"c\"\noverlays = [\"overlay_dir.toml\"]\n"

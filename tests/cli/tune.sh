@@ -82,6 +82,22 @@ expect_bad "tuning.race_alpha: value 0.5 is out of range" \
 expect_bad "rmse_crlb in tuning.objective are statistics of the whole batch" \
   --runs 300 --set 'tuning.stages=[100, 300]' \
   --set 'tuning.objective="s1 + rmse_crlb"'
+# Scenario families and transfer scenarios.
+printf '[scenario]\nobstacles = 2\n' >"$tmp/two_obstacles.toml"
+printf '[monte_carlo]\nruns = 7\n' >"$tmp/runs_overlay.toml"
+printf '[estimator]\nobstacles = "cartesian_ekf"\n' >"$tmp/filter_overlay.toml"
+expect_bad "tuning.scenarios[0]: changes monte_carlo.runs (from 1000 to 7)" \
+  --runs 1000 --set "tuning.scenarios=[\"$tmp/runs_overlay.toml\"]"
+expect_bad "tuning.scenarios[1]: changes estimator.obstacles" \
+  --set "tuning.scenarios=[\"$tmp/two_obstacles.toml\", \"$tmp/filter_overlay.toml\"]"
+expect_bad "tuning.transfer[0]: \"$tmp/two_obstacles.toml\" is tuning.scenarios[0] already; a transfer scenario is held out from the search" \
+  --set "tuning.scenarios=[\"$tmp/two_obstacles.toml\"]" \
+  --set "tuning.transfer=[\"$tmp/two_obstacles.toml\"]"
+expect_bad "tuning.scenario_weights: 1 weight(s) for 0 tuning.scenarios" \
+  --set 'tuning.scenario_weights=[2]'
+expect_bad "tuning.scenario_weights: expected an array of numbers in (0, inf), got the element -1" \
+  --set "tuning.scenarios=[\"$tmp/two_obstacles.toml\"]" --set 'tuning.scenario_weights=[-1]'
+expect_bad "tuning.transfer[0]: " --set "tuning.transfer=[\"$tmp/missing.toml\"]"
 
 # --list
 if "$bin" tune --list >"$tmp/list" 2>&1 && grep -q "estimator.q_azimuth" "$tmp/list" &&

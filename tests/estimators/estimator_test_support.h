@@ -104,6 +104,7 @@ class FieldCollector final : public FieldVisitor {
   void Text(const TextField&, std::string&) override {}
   void TextList(const TextListField&, std::vector<std::string>&) override {}
   void IntegerList(const IntegerListField&, std::vector<long long>&) override {}
+  void RealList(const RealListField&, std::vector<double>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
   void SettingsTable(const SettingsTableField&, Settings&) override {}
   void TableList(const TableListField&, TableListAccess&) override {}
