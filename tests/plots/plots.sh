@@ -87,6 +87,19 @@ if "$plots/pareto.py" "$journal" --x speed -o "$out/x.png" >"$out/log" 2>&1; the
 check "pareto.py: an unknown criterion is an error naming the criteria" \
   test "$rc" -ne 0 -a ! -e "$out/x.png" -a -n "$(grep 'not a criterion; use one of failure_rate' "$out/log")"
 
+# The same study with a transfer scenario: the search is the same, so the
+# paired test of the two tuned points on the same validation runs is 0.
+printf '[scenario]\nobstacles = 2\n' >"$out/two_obstacles.toml"
+run "$out/log" "$bin" tune --runs 8 --seed 3 --threads 2 --quiet --out "$out/tune_transfer" \
+  --set estimator.propagator=rk4 --set tuning.max_evaluations=8 \
+  --set tuning.validation_runs=8 --set tuning.validation_seed=4 \
+  --set 'tuning.stages=[4, 8]' --set tuning.race_alpha=0.45 \
+  --set "tuning.transfer=[\"$out/two_obstacles.toml\"]"
+check "paired_tuning_validation.py: a transfer scenario leaves the search alone" \
+  run "$out/paired" "$py" "$here/../../experiments/tables/paired_tuning_validation.py" \
+  "$out/tune" "$out/tune_transfer" --scenario-b config
+check "paired_tuning_validation.py: the difference is 0" grep -q "mean +0, standard error 0" "$out/paired"
+
 check "make_all.py compare DIR" run "$out/log" "$plots/make_all.py" "$compare"
 for f in band_bars consistency_time_obstacle1 consistency_tgo_obstacle1 consistency_time_destination \
          consistency_tgo_destination rmse_crlb_obstacle1 rmse_crlb_destination range_bias_obstacle1 \
