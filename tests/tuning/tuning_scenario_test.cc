@@ -217,5 +217,47 @@ TEST_F(TuningScenarioTest, AStudyValidatesEveryScenarioAndTheTransferOnes) {
             std::string::npos);
 }
 
+TEST_F(TuningScenarioTest,
+       AFamilyResumesToTheSameJournalAndRefusesAChangedOverlay) {
+  Config c = TwoScenarios();
+  c.monte_carlo.runs = 4;
+  c.tuning.max_evaluations = 5;
+  c.tuning.stages = {2, 4};  // raced, so the incumbent is rebuilt on resume
+  c.tuning.race_alpha = 0.45;
+  auto study = [&](const std::string& dir, bool resume,
+                   TuneCallbacks callbacks) {
+    TuneRequest request;
+    EXPECT_TRUE(PlanTuning(c, request.plan).ok());
+    request.out_dir = root_ / dir;
+    request.resume = resume;
+    request.callbacks = std::move(callbacks);
+    request.clock = testing::FakeClock(0.25);
+    TuningStudy s(std::move(request));
+    bool bad_input = false;
+    if (Status st = s.Prepare(bad_input); !st.ok()) return st;
+    TuneOutcome outcome;
+    return s.Run(outcome);
+  };
+  ASSERT_TRUE(study("a", false, {}).ok());
+  TuneCallbacks dies;
+  dies.on_evaluation = [](const EvaluationRecord& r, const SearchProgress&) {
+    if (r.index == 2) throw std::runtime_error("killed");
+  };
+  EXPECT_FALSE(study("b", false, dies).ok());
+  ASSERT_TRUE(study("b", true, {}).ok());
+  EXPECT_EQ(testing::JournalWithoutTiming(root_ / "b" / "journal.jsonl"),
+            testing::JournalWithoutTiming(root_ / "a" / "journal.jsonl"));
+  EXPECT_EQ(ReadFile(root_ / "b" / "tuned.toml"),
+            ReadFile(root_ / "a" / "tuned.toml"));
+  // The same path with other contents is another study.
+  std::ofstream(c.tuning.scenarios[1])
+      << "[scenario]\nobstacles = 2\n[guidance]\nlaw = \"dgg\"\n";
+  const Status refused = study("b", true, {});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.reason().find("the journal's scenarios differ"),
+            std::string::npos)
+      << refused.reason();
+}
+
 }  // namespace
 }  // namespace avoidlab
