@@ -261,7 +261,7 @@ std::string ReportMarkdown(const ComparePlan& plan,
                       sets.empty() ? "(base config)" : sets);
   }
   if (!outcome.tuning.empty()) {
-    md += fmt::format("\n{}", TunedVariantsMarkdown(plan, outcome.tuning));
+    md += fmt::format("\n{}", TunedVariantsMarkdown(plan, outcome));
   }
 
   md +=

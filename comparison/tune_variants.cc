@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "avoidlab/config/config_io.h"
+#include "avoidlab/stats/mcnemar.h"
+#include "avoidlab/stats/paired_statistics.h"
 #include "avoidlab/study/progress_line.h"
 #include "avoidlab/tuning/tuning_study.h"
 
@@ -177,10 +179,53 @@ std::string BandCell(const nlohmann::json& side, int band) {
 
 std::string Short(double x) { return fmt::format("{:.4g}", x); }
 
+// Every pair of tuned variants on S-1 (all obstacles), row minus column.
+std::string PairsMarkdown(const CompareOutcome& outcome) {
+  struct Pair {
+    std::size_t a, b;
+    PairedCounts counts;
+    double p;
+  };
+  std::vector<Pair> pairs;
+  const std::vector<VariantOutcome>& v = outcome.variants;
+  for (std::size_t a = 0; a < v.size(); ++a) {
+    for (std::size_t b = a + 1; b < v.size(); ++b) {
+      const PairedCounts c = CountPairs(BandIndicators(v[b].results, 1, -1),
+                                        BandIndicators(v[a].results, 1, -1));
+      pairs.push_back(
+          {a, b, c, ExactMcNemarPValue(c.only_baseline, c.only_variant)});
+    }
+  }
+  if (pairs.empty()) return "";
+  std::vector<double> p;
+  for (const Pair& x : pairs) p.push_back(x.p);
+  const std::vector<double> holm = HolmAdjust(p);
+  std::string md = fmt::format(
+      "\nEvery pair of tuned variants on S-1 (all obstacles), on the same "
+      "runs: the difference first minus second with Newcombe's interval, "
+      "the runs in the band only for the first / only for the second, the "
+      "exact McNemar p and Holm's adjustment over the {} pairs.\n\n"
+      "| first | second | difference [95 % CI] (points) | only first / only "
+      "second | p | p (Holm) |\n|---|---|---|---|---|---|\n",
+      pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const Pair& x = pairs[i];
+    const PairedDifference d = NewcombePairedDifference(x.counts);
+    md += fmt::format(
+        "| `{}` | `{}` | {:+.1f} [{:+.1f}, {:+.1f}] | {} / {} | {:.2g} | "
+        "{:.2g} |\n",
+        v[x.a].name, v[x.b].name, 100.0 * d.difference, 100.0 * d.lo,
+        100.0 * d.hi, x.counts.only_variant, x.counts.only_baseline, x.p,
+        holm[i]);
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string TunedVariantsMarkdown(const ComparePlan& plan,
-                                  const std::vector<VariantTuningSummary>& t) {
+                                  const CompareOutcome& outcome) {
+  const std::vector<VariantTuningSummary>& t = outcome.tuning;
   if (t.empty()) return "";
   const CompareOptions& c = plan.base.compare;
   const TuningOptions& tuning = plan.base.tuning;
@@ -225,6 +270,7 @@ std::string TunedVariantsMarkdown(const ComparePlan& plan,
         before.at("failed").get<long long>(),
         after.at("failed").get<long long>());
   }
+  md += PairsMarkdown(outcome);
   md +=
       "\nThe tuned parameters:\n\n| variant | key | untuned | tuned |\n"
       "|---|---|---|---|\n";

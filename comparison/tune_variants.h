@@ -55,9 +55,10 @@ Status TuneVariants(const std::filesystem::path& dir,
 // The report's section on the tuning of a tuned comparison (empty when the
 // comparison was not tuned): per variant the budget, the training and
 // validation objectives and the untuned and tuned bands on the
-// comparison's runs, then the tuned parameters.
+// comparison's runs; every pair of tuned variants on S-1 (the exact
+// McNemar test, Holm over the pairs); then the tuned parameters.
 std::string TunedVariantsMarkdown(const ComparePlan& plan,
-                                  const std::vector<VariantTuningSummary>& t);
+                                  const CompareOutcome& outcome);
 // The same numbers for summary.json.
 nlohmann::json TunedVariantsJson(const std::vector<VariantTuningSummary>& t);
 

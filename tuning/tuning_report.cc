@@ -444,7 +444,7 @@ std::string TuningReportMarkdown(const TuningResults& res,
                       family ? ", " + ScenarioTitle(*v.scenario) : "",
                       Number(v.untuned->objective), Number(v.tuned->objective));
   }
-  if (family) {
+  if (family && plan.training_scenarios() > 1) {
     if (const auto sum = TrainingScenariosValidation(res)) {
       md += fmt::format(
           "| validation, training scenarios (weighted sum) | {} | {} |\n",

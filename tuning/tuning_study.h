@@ -11,7 +11,9 @@
 //   out/report.md      the report: parameters, objective, bands, McNemar
 //   out/summary.json   the same, machine-readable
 //   out/manifest.json  config, seeds, build, host, times
-//   out/validation/{untuned,tuned}/runs.csv  the validation runs
+//   out/validation/{untuned,tuned}/runs.csv  the validation runs; with
+//       scenario families (tuning_scenario.h) one directory per scenario,
+//       out/validation/<scenario>/{untuned,tuned}/runs.csv
 
 #include <filesystem>
 #include <functional>

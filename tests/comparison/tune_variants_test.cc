@@ -153,13 +153,15 @@ TEST_F(TuneVariantsTest, TheComparisonFliesTheTunedPointsOnTheValidationRuns) {
     EXPECT_EQ(resumed[v].tuned, tunings[v].tuned);
     EXPECT_EQ(resumed[v].summary["evaluations_replayed"], 3);
   }
-  // The report's section names both variants.
-  const std::string md =
-      TunedVariantsMarkdown(plan, {{"spherical", "", tunings[0].summary},
-                                   {"cartesian", "", tunings[1].summary}});
+  // The report's section names both variants and pairs them.
+  CompareOutcome with_tuning = outcome;
+  with_tuning.tuning = {{"spherical", "", tunings[0].summary},
+                        {"cartesian", "", tunings[1].summary}};
+  const std::string md = TunedVariantsMarkdown(plan, with_tuning);
   EXPECT_NE(md.find("## Tuning (compare.tune_each)"), std::string::npos);
   EXPECT_NE(md.find("| `cartesian` | `estimator.cartesian.q_position` |"),
             std::string::npos);
+  EXPECT_NE(md.find("| `spherical` | `cartesian` | "), std::string::npos);
 }
 
 }  // namespace
