@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "avoidlab/comparison/tune_variants.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/estimators/estimator_registry.h"
 
@@ -728,7 +729,8 @@ TEST_F(ComparePlanTest, TheBaseKeepsTheSectionAndVariantsDoNot) {
 }
 
 // Every registered estimator under both guidance laws, so a new estimator
-// joins the shipped studies.
+// joins the shipped studies; the tuned study has every estimator with DGG
+// and plans a tuning study for each.
 TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
   const std::filesystem::path dir =
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
@@ -741,7 +743,14 @@ TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
     ComparePlan plan;
     const Status s = LoadComparePlan(entry.path().string(), {}, plan);
     ASSERT_TRUE(s.ok()) << s.reason();
-    EXPECT_EQ(plan.variants.size(), 2 * RegisteredEstimators().size()) << name;
+    const bool tuned = name.ends_with("_tuned.toml");
+    EXPECT_EQ(plan.variants.size(),
+              (tuned ? 1 : 2) * RegisteredEstimators().size())
+        << name;
+    EXPECT_EQ(plan.base.compare.tune_each, tuned) << name;
+    std::vector<VariantTuning> tunings;
+    const Status planned = PlanVariantTunings(plan, tunings);
+    EXPECT_TRUE(planned.ok()) << name << ": " << planned.reason();
     EXPECT_EQ(plan.baseline, "spherical_dgg") << name;
     EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
     EXPECT_EQ(plan.mode == CompareMode::kOpenLoop,
@@ -749,7 +758,7 @@ TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
         << name;
     ++studies;
   }
-  EXPECT_EQ(studies, 4);
+  EXPECT_EQ(studies, 5);
 }
 
 }  // namespace

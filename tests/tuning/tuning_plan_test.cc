@@ -108,6 +108,10 @@ namespace {
 TEST(TuningPlan, ShippedStudiesArePlannable) {
   const std::filesystem::path dir =
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
+  // Scenario overlays are relative to the working directory: the studies
+  // are run from the repository's root.
+  const std::filesystem::path was = std::filesystem::current_path();
+  std::filesystem::current_path(AVOIDLAB_SOURCE_DIR);
   int studies = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".toml") continue;
@@ -123,7 +127,8 @@ TEST(TuningPlan, ShippedStudiesArePlannable) {
     EXPECT_GE(plan.space.size(), 7) << entry.path();
     ++studies;
   }
-  EXPECT_GE(studies, 2);
+  std::filesystem::current_path(was);
+  EXPECT_GE(studies, 3);
 }
 
 }  // namespace
