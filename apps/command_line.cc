@@ -125,7 +125,7 @@ int RunCommands(int argc, char** argv) {
       "(Padhi & Gupta 2012) - estimators, guidance, Monte Carlo."};
   app.require_subcommand(1);
   app.set_version_flag("--version", VersionText());
-  // Before the subcommands, which copy it: "avoidlab: error: ..." (exit 2).
+  // Before the subcommands, which copy it: "PROGRAM: error: ..." (exit 2).
   app.failure_message(FlagErrorMessage);
 #ifdef AVOIDLAB_WITH_MPI
   app.footer(
@@ -272,7 +272,7 @@ int RunCommands(int argc, char** argv) {
                    "this command (its own files there are replaced)");
 
   if (Status s = CheckSubcommand(app, argc, argv); !s.ok()) {
-    std::cerr << "avoidlab: error: " << s.reason()
+    std::cerr << ProgramName() << ": error: " << s.reason()
               << "\nRun with --help for more information.\n";
     return kExitBadInput;
   }
@@ -307,7 +307,7 @@ int RunCommands(int argc, char** argv) {
     if (*estimators) return EstimatorsCommand();
     if (*replay) return ReplayCommand(replay_shared, replay_flags, invocation);
   } catch (const std::exception& e) {
-    std::cerr << "avoidlab: failed: " << e.what() << "\n";
+    std::cerr << ProgramName() << ": failed: " << e.what() << "\n";
     return kExitFailure;
   }
   return kExitBadInput;
@@ -332,6 +332,7 @@ int RunCommandLine(int argc, char** argv, const CommandLineOptions& options) {
   // Without a launcher this only returns rank 0.
   const MpiWorld world = StartMpi(argc, argv);
 #endif
+  if (argc > 0 && argv[0]) SetProgramName(argv[0]);
   Status registered = Status::Ok();
   for (const EstimatorRegistration& e : options.estimators) {
     if (registered = RegisterEstimator(e); !registered.ok()) break;
@@ -342,7 +343,7 @@ int RunCommandLine(int argc, char** argv, const CommandLineOptions& options) {
 #endif
   int status = kExitBadInput;
   if (!registered.ok()) {
-    std::cerr << "avoidlab: error: " << registered.reason() << "\n";
+    std::cerr << ProgramName() << ": error: " << registered.reason() << "\n";
   } else {
     status = RunCommands(argc, argv);
   }

@@ -26,7 +26,9 @@ struct CommandLineOptions {
   std::vector<EstimatorRegistration> estimators = {};
   // Where the plot scripts are (DIR/plots/*.py) when neither
   // $AVOIDLAB_DATA_DIR nor the installed layout next to the program
-  // (../share/avoidlab) has them; the package sets avoidlab_DATA_DIR.
+  // (../share/avoidlab) has them. A program built against the installed
+  // package needs none: the package's own data directory comes next
+  // (SetPackageDataDirectory).
   std::string data_directory = {};
 };
 
@@ -34,6 +36,12 @@ struct CommandLineOptions {
 // 130 interrupted (docs/cli.md).
 int RunCommandLine(int argc, char** argv,
                    const CommandLineOptions& options = {});
+
+// The data directory of the installed package a program was built against,
+// the last place RunCommandLine looks for the plot scripts. Programs need
+// not call it: find_package(avoidlab) compiles a call with the package's
+// avoidlab_DATA_DIR into every target that links avoidlab::cli.
+void SetPackageDataDirectory(std::string directory);
 
 // "avoidlab 0.1.0 (git ..., Release build)" and the registered estimators:
 // what `avoidlab --version` prints.

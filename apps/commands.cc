@@ -74,7 +74,7 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
       RunEpisode(config, static_cast<std::uint64_t>(config.monte_carlo.seed),
                  static_cast<std::uint64_t>(run.run_index), &observers);
   if (StopRequested()) {
-    std::cerr << "avoidlab run: interrupted; nothing written\n";
+    std::cerr << CommandLabel("run") << ": interrupted; nothing written\n";
     return StopExitStatus();
   }
 
@@ -141,7 +141,7 @@ int MonteCarloCommand(const SharedFlags& flags,
       !s.ok()) {
     return BadInput(s);
   }
-  InstallStopHandlers("avoidlab mc");
+  InstallStopHandlers(CommandLabel("mc"));
   StudyRequest request{config, "mc", out, flags.quiet, invocation, resume, {}};
   StudyOutcome outcome;
   bool bad_input = false;
@@ -156,17 +156,17 @@ int MonteCarloCommand(const SharedFlags& flags,
   if (outcome.interrupted) {
     std::cout << StudyReport(title + " - INTERRUPTED", outcome);
     std::cerr << fmt::format(
-        "avoidlab mc: interrupted after {} of {} runs; wrote {}/"
+        "{}: interrupted after {} of {} runs; wrote {}/"
         "{{runs.partial.csv,summary.json,manifest.json}} (status "
         "interrupted); continue with --resume {} (same --config, --overlay, "
         "--set)\n",
-        outcome.results.size(), config.monte_carlo.runs, out.string(),
-        out.string());
+        CommandLabel("mc"), outcome.results.size(), config.monte_carlo.runs,
+        out.string(), out.string());
     return StopExitStatus();
   }
   if (outcome.resumed_runs > 0) {
-    std::cerr << fmt::format("avoidlab mc: resumed {} finished runs, ran {}\n",
-                             outcome.resumed_runs,
+    std::cerr << fmt::format("{}: resumed {} finished runs, ran {}\n",
+                             CommandLabel("mc"), outcome.resumed_runs,
                              config.monte_carlo.runs - outcome.resumed_runs);
   }
   std::cout << StudyReport(title, outcome);
@@ -215,7 +215,7 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
       !s.ok()) {
     return BadInput(s);
   }
-  InstallStopHandlers("avoidlab reproduce");
+  InstallStopHandlers(CommandLabel("reproduce"));
 
   Manifest manifest(base, invocation);
   // First, so an interrupted or killed reproduction is recognised.
@@ -253,10 +253,11 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
       if (outcomes[k].interrupted) {
         const Status s = dir.WriteManifest(manifest, "interrupted", threads);
         std::cerr << fmt::format(
-            "avoidlab reproduce: interrupted in study {} ({} of {} runs); "
+            "{}: interrupted in study {} ({} of {} runs); "
             "finished studies and that study's runs.partial.csv are in {}; "
             "continue with --resume {}{}\n",
-            studies[k]->id, outcomes[k].results.size(),
+            CommandLabel("reproduce"), studies[k]->id,
+            outcomes[k].results.size(),
             request.config.monte_carlo.runs, out.string(), out.string(),
             s.ok() ? "" : " (" + s.reason() + ")");
         return StopExitStatus();
@@ -323,10 +324,21 @@ int EstimatorsCommand() {
                "estimator.destination):\n";
   for (const EstimatorRegistration& e : RegisteredEstimators()) {
     std::cout << fmt::format("\n{}\n  {}\n", e.name, e.description);
-    if (e.uses_eq30_q) {
-      std::cout << "  reads Q of eq 30 (estimator.q_range, q_azimuth, "
-                   "q_elevation)\n";
+    std::cout << "  shared beliefs it reads:"
+              << (e.reads.empty() ? " none (only estimator.min_range)" : "")
+              << "\n";
+    for (SharedBelief group : e.reads) {
+      std::string keys;
+      for (std::string_view key : SharedBeliefKeys(group)) {
+        keys += (keys.empty() ? "estimator." : ", ") + std::string(key);
+      }
+      std::cout << fmt::format("    {:<18} {}\n",
+                               kSharedBeliefNames[static_cast<int>(group)],
+                               keys);
     }
+    std::cout << fmt::format("  native components: {}, {}, {}\n",
+                             e.native_components[0], e.native_components[1],
+                             e.native_components[2]);
     std::cout << (e.sections.empty() ? "  own options: none\n"
                                      : "  own options:\n");
     for (const OptionsSection& section : e.sections) {
@@ -336,8 +348,8 @@ int EstimatorsCommand() {
     }
   }
   std::cout << "\nShared filter beliefs, given to every estimator "
-               "([estimator]; the propagator and estimator.cvode serve the "
-               "EKFs on relative coordinates):\n";
+               "([estimator]; each applies when a track flies an estimator "
+               "that reads it):\n";
   print_keys([](const std::string& key) {
     return key.rfind("estimator.", 0) == 0 &&
            key.find('.', std::string("estimator.").size()) == std::string::npos;

@@ -46,7 +46,7 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
   }
   StudyDirectory dir(OutputDirectory(flags, "compare"), OutputKind::kCompare);
   if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
-  InstallStopHandlers("avoidlab compare");
+  InstallStopHandlers(CommandLabel("compare"));
 
   // Tune, then compare: the studies' journals in out/tuning are resumed by
   // a re-run of the same command (--force starts them over).
@@ -61,7 +61,7 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
       return Failure(s);
     }
     if (interrupted) {
-      std::cerr << "avoidlab compare: interrupted while tuning; the "
+      std::cerr << CommandLabel("compare") << ": interrupted while tuning; the "
                    "journals in "
                 << tuning_dir.string()
                 << " keep every finished evaluation: run the same command "
@@ -78,7 +78,7 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
   CompareOutcome outcome = RunComparison(plan, options);
   if (outcome.interrupted) {
     // The variants ran different numbers of runs: nothing paired exists.
-    std::cerr << "avoidlab compare: interrupted; nothing written (a "
+    std::cerr << CommandLabel("compare") << ": interrupted; nothing written (a "
                  "comparison pairs every variant on the same runs, so run "
                  "it again)\n";
     return StopExitStatus();

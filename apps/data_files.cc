@@ -1,5 +1,7 @@
 #include "avoidlab/apps/data_files.h"
 
+#include "avoidlab/apps/command_line.h"
+
 #include <cstdlib>
 #include <system_error>
 #include <vector>
@@ -8,6 +10,11 @@ namespace avoidlab {
 namespace {
 
 std::string& Fallback() {
+  static std::string directory;
+  return directory;
+}
+
+std::string& PackageDirectory() {
   static std::string directory;
   return directory;
 }
@@ -24,6 +31,7 @@ std::vector<std::filesystem::path> DataDirectories() {
     dirs.push_back(self.parent_path().parent_path() / "share" / "avoidlab");
   }
   if (!Fallback().empty()) dirs.emplace_back(Fallback());
+  if (!PackageDirectory().empty()) dirs.emplace_back(PackageDirectory());
   return dirs;
 }
 
@@ -31,6 +39,10 @@ std::vector<std::filesystem::path> DataDirectories() {
 
 void SetDataDirectoryFallback(std::string directory) {
   Fallback() = std::move(directory);
+}
+
+void SetPackageDataDirectory(std::string directory) {
+  PackageDirectory() = std::move(directory);
 }
 
 std::optional<std::filesystem::path> FindPlotScript(const std::string& name,

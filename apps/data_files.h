@@ -5,7 +5,9 @@
 //   $AVOIDLAB_DATA_DIR/plots,
 //   <the program's directory>/../share/avoidlab/plots (an installed prefix,
 //   moved or not; the build tree has the same layout),
-//   the fallback a program gave RunCommandLine (CommandLineOptions).
+//   the directory a program gave RunCommandLine (CommandLineOptions),
+//   the data directory of the installed package the program was built
+//   against (SetPackageDataDirectory, called by the package's CMake config).
 
 #include <filesystem>
 #include <optional>

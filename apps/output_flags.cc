@@ -20,11 +20,7 @@ Status StartSingleRunOutput(const SharedFlags& flags, const Config& config,
   dir = StudyDirectory(OutputDirectory(flags, std::string(OutputCommand(kind))),
                        kind);
   if (Status s = PrepareOut(flags, dir); !s.ok()) return s;
-  // The handlers keep the text: a literal, per kind.
-  constexpr const char* kStopLabels[] = {
-      "avoidlab run",  "avoidlab mc",      "avoidlab reproduce",
-      "avoidlab tune", "avoidlab compare", "avoidlab replay"};
-  InstallStopHandlers(kStopLabels[static_cast<int>(kind)]);
+  InstallStopHandlers(CommandLabel(OutputCommand(kind)));
   return Status::Ok();
 }
 

@@ -140,7 +140,7 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
   metrics.StoreMetrics(result);
   DropMetricsWithoutTruth(log, result);
   if (StopRequested()) {
-    std::cerr << "avoidlab replay: interrupted; nothing written\n";
+    std::cerr << CommandLabel("replay") << ": interrupted; nothing written\n";
     return StopExitStatus();
   }
 

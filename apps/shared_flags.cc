@@ -4,6 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -130,8 +133,37 @@ CLI::Option* AddTextOption(CLI::App* sub, const std::string& name,
       description);
 }
 
+namespace {
+
+std::string& ProgramNameStorage() {
+  static std::string name = "avoidlab";
+  return name;
+}
+
+}  // namespace
+
+void SetProgramName(std::string_view argv0) {
+  const std::size_t slash = argv0.rfind('/');
+  const std::string_view base =
+      slash == std::string_view::npos ? argv0 : argv0.substr(slash + 1);
+  if (!base.empty()) ProgramNameStorage() = std::string(base);
+}
+
+const std::string& ProgramName() { return ProgramNameStorage(); }
+
+const char* CommandLabel(std::string_view command) {
+  // Never freed: a stop handler may print a label at any time.
+  static std::mutex mutex;
+  static auto* labels = new std::map<std::string, std::unique_ptr<std::string>>;
+  std::lock_guard<std::mutex> lock(mutex);
+  const std::string label = ProgramName() + " " + std::string(command);
+  auto& slot = (*labels)[label];
+  if (!slot) slot = std::make_unique<std::string>(label);
+  return slot->c_str();
+}
+
 std::string FlagErrorMessage(const CLI::App*, const CLI::Error& e) {
-  std::string message = fmt::format("avoidlab: error: {}\n", e.what());
+  std::string message = fmt::format("{}: error: {}\n", ProgramName(), e.what());
   // A refused value says what is expected; CLI11's own errors get a hint.
   if (e.get_name() != "ValidationError") {
     message += "Run with --help for more information.\n";
@@ -181,12 +213,12 @@ void AddSharedFlags(CLI::App* sub, SharedFlags& flags) {
 }
 
 int BadInput(const Status& s) {
-  std::cerr << "avoidlab: error: " << s.reason() << "\n";
+  std::cerr << ProgramName() << ": error: " << s.reason() << "\n";
   return kExitBadInput;
 }
 
 int Failure(const Status& s) {
-  std::cerr << "avoidlab: failed: " << s.reason() << "\n";
+  std::cerr << ProgramName() << ": failed: " << s.reason() << "\n";
   return kExitFailure;
 }
 

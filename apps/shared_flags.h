@@ -72,10 +72,18 @@ struct IntegerRange {
 };
 IntegerRange IntegerKeyRange(std::string_view key);
 
-// How a command-line parse error is printed: "avoidlab: error: ...".
+// The name messages start with: the last part of argv[0] ("avoidlab", or
+// a plug-in's own tool), set by RunCommandLine.
+void SetProgramName(std::string_view argv0);
+const std::string& ProgramName();
+// "PROGRAM COMMAND" ("avoidlab-pl mc"), the label of one command's
+// messages, kept for the life of the process (the stop handlers print it).
+const char* CommandLabel(std::string_view command);
+
+// How a command-line parse error is printed: "PROGRAM: error: ...".
 std::string FlagErrorMessage(const CLI::App* app, const CLI::Error& e);
 
-// Print "avoidlab: error: ..." (bad input, exit 2) or "avoidlab: failed:
+// Print "PROGRAM: error: ..." (bad input, exit 2) or "PROGRAM: failed:
 // ..." (exit 1) and return the exit status.
 int BadInput(const Status& s);
 int Failure(const Status& s);

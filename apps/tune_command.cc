@@ -61,7 +61,7 @@ int PrintTunables(const Config& config) {
   std::cout << "\nBounds shown are the declared ones; [tuning.bounds] "
                "overrides them per key.\n";
   if (!built.ok()) {
-    std::cerr << "avoidlab: error: " << built.reason() << "\n";
+    std::cerr << ProgramName() << ": error: " << built.reason() << "\n";
     return kExitBadInput;
   }
   return kExitOk;
@@ -84,11 +84,11 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
                 const nlohmann::json& invocation) {
   Config config;
   if (Status s = ResolveConfig(flags, config); !s.ok()) {
-    std::cerr << "avoidlab: error: " << s.reason() << "\n";
+    std::cerr << ProgramName() << ": error: " << s.reason() << "\n";
     return kExitBadInput;
   }
   if (tune.list && !tune.resume.empty()) {
-    std::cerr << "avoidlab: error: --list prints the tunables and runs "
+    std::cerr << ProgramName() << ": error: --list prints the tunables and runs "
                  "nothing; drop --resume "
               << tune.resume << "\n";
     return kExitBadInput;
@@ -96,7 +96,7 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
   if (tune.list) return PrintTunables(config);
 
   auto bad = [](const std::string& message) {
-    std::cerr << "avoidlab: error: " << message << "\n";
+    std::cerr << ProgramName() << ": error: " << message << "\n";
     return kExitBadInput;
   };
   TuneRequest request;
@@ -171,17 +171,17 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
   TuningStudy study(std::move(request));
   bool bad_input = false;
   if (Status s = study.Prepare(bad_input); !s.ok()) {
-    std::cerr << "avoidlab: " << (bad_input ? "error: " : "failed: ")
+    std::cerr << ProgramName() << ": " << (bad_input ? "error: " : "failed: ")
               << s.reason() << "\n";
     return bad_input ? kExitBadInput : kExitFailure;
   }
   // Ctrl-C or SIGTERM: the evaluation in flight finishes, the journal
   // stays intact, the partial report is written (exit 130 / 143).
-  InstallStopHandlers("avoidlab tune");
+  InstallStopHandlers(CommandLabel("tune"));
   TuneOutcome outcome;
   const Status s = study.Run(outcome);
   if (!s.ok()) {
-    std::cerr << "avoidlab: failed: " << s.reason() << "\n"
+    std::cerr << ProgramName() << ": failed: " << s.reason() << "\n"
               << "  the journal in " << out.string()
               << " keeps every finished evaluation; fix the cause and "
                  "continue with --resume "
@@ -194,9 +194,9 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
                "manifest.json}\n";
   if (outcome.interrupted) {
     std::cerr << fmt::format(
-        "avoidlab tune: interrupted after {} evaluations; continue with "
+        "{}: interrupted after {} evaluations; continue with "
         "--resume {} (same --config/--overlay/--set)\n",
-        outcome.evaluations, out.string());
+        CommandLabel("tune"), outcome.evaluations, out.string());
     return StopExitStatus();
   }
   return kExitOk;

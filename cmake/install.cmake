@@ -73,6 +73,7 @@ write_basic_package_version_file(
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/avoidlabConfig.cmake
               ${PROJECT_BINARY_DIR}/avoidlabConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/avoidlab_package_data.cc
         DESTINATION ${_avoidlab_cmake_dir} COMPONENT dev)
 
 # Debian packages of the install (`cpack -G DEB` in the build directory;
@@ -85,8 +86,7 @@ set(CPACK_PACKAGE_NAME avoidlab)
 set(CPACK_PACKAGE_VENDOR avoidlab)
 set(CPACK_PACKAGE_CONTACT "avoidlab maintainers <avoidlab@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "Estimators and collision-cone guidance for vision-based UAV collision "
-    "avoidance")
+    "Estimators and collision-cone guidance for vision-based UAV collision avoidance")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL runtime dev)

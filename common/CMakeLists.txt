@@ -7,3 +7,7 @@ target_include_directories(
   avoidlab_common PUBLIC $<BUILD_INTERFACE:${AVOIDLAB_INCLUDE_ROOT}>
                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(avoidlab_common PUBLIC fmt::fmt PRIVATE $<BUILD_INTERFACE:avoidlab_warnings>)
+# The public headers are C++20 (std::span, std::numbers, designated
+# initialisers): every target that links a layer, inside the build or
+# through the installed package, is compiled as C++20 at least.
+target_compile_features(avoidlab_common PUBLIC cxx_std_20)

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -698,6 +699,30 @@ Status ApplyTomlFile(const std::string& path, Config& config) {
   return ApplyTomlText(text, path, config);
 }
 
+namespace {
+
+// Why `text` is a number no config value can hold ("1e400", "-1e999",
+// 99999999999999999999), or empty: TOML refuses it, and without this it
+// would be read as the bare word "1e400".
+std::string NumberBeyondRange(const std::string& text) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  long long integer = 0;
+  if (const auto [ptr, ec] = std::from_chars(begin, end, integer);
+      ptr == end && ec == std::errc::result_out_of_range) {
+    return "beyond the range of a 64-bit integer (|x| <= 9.2e18)";
+  }
+  double real = 0.0;
+  if (const auto [ptr, ec] = std::from_chars(begin, end, real);
+      ptr == end && ec == std::errc::result_out_of_range) {
+    return "beyond the range of a 64-bit float (|x| <= 1.8e308)";
+  }
+  return "";
+}
+
+}  // namespace
+
 Status ApplySetting(std::string_view assignment, Config& config) {
   const auto eq = assignment.find('=');
   const std::string source = SettingSource(assignment);
@@ -727,6 +752,14 @@ Status ApplySetting(std::string_view assignment, Config& config) {
   try {
     table = toml::parse(text, source);
   } catch (const toml::parse_error&) {
+    if (const std::string why = NumberBeyondRange(value); !why.empty()) {
+      std::string allowed;
+      for (const ConfigKey& k : ListConfigKeys(config)) {
+        if (k.key == key) allowed = "; allowed range " + k.allowed;
+      }
+      return Status::Error(
+          fmt::format("{}: {}: {} is {}{}", source, key, value, why, allowed));
+    }
     // A bare word is taken as a string: --set guidance.law=ngg.
     try {
       table = toml::parse(key + " = " + TomlString(value), source);

@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -49,6 +51,36 @@ struct EstimatorRandomKey {
   std::uint64_t object = 0;
 };
 
+// The groups of shared beliefs (the fields of EstimatorBeliefs) an estimator
+// can read. A registration lists those it reads (EstimatorRegistration::
+// reads); a group's tunables apply to a config (the tuning space, `tune
+// --list`, the key table's applies-when) only when a track flies an
+// estimator that reads the group, and the manifest records the groups of
+// each track's estimator. min_range applies to every estimator.
+enum class SharedBelief {
+  // Q of eq 30: q_range, q_azimuth, q_elevation, q_interpretation.
+  kProcessNoise = 0,
+  // eq 19's range variance a1 e_R^2: a1, e_r_fraction.
+  kRangePrior = 1,
+  // eq 19's angle variances a2, a3 times (m0 w_v / 100)^2: a2, a3, m0,
+  // width_of_view_deg.
+  kAnglePrior = 2,
+  // R_k of eq 16-17 and 28: m0, delta, width_of_view_deg.
+  kMeasurementNoise = 3,
+  // How eq 22-23 are integrated: propagator, rk4_substeps, rk4_covariance,
+  // cvode.
+  kPropagator = 4,
+};
+inline constexpr std::array<std::string_view, 5> kSharedBeliefNames = {
+    "process_noise", "range_prior", "angle_prior", "measurement_noise",
+    "propagator"};
+// The keys of a group below [estimator] ("q_range", ..., "cvode").
+std::vector<std::string_view> SharedBeliefKeys(SharedBelief group);
+
+// When the fields of some groups apply: the readers of any of `groups`.
+using SharedBeliefConditions =
+    std::function<AppliesWhen(std::initializer_list<SharedBelief> groups)>;
+
 // The beliefs several estimators share, handed to every factory.
 struct EstimatorBeliefs {
   // Q of eq 30 (range, azimuth, elevation); the inverse-depth filters map
@@ -79,8 +111,9 @@ struct EstimatorBeliefs {
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
   }
-  // The fields; `eq30_q` says when the Q tunables apply.
-  void DescribeFields(FieldVisitor& v, const AppliesWhen& eq30_q);
+  // The fields; `when` says when each group's tunables apply (empty:
+  // always).
+  void DescribeFields(FieldVisitor& v, const SharedBeliefConditions& when);
   // P0 of eq 19 in (r, theta, phi) for e_R = e_r (w_v in radians).
   Eigen::Matrix3d SphericalPrior(double e_r) const;
   // The same prior mapped into Cartesian coordinates at the relative vector

@@ -2,8 +2,9 @@
 
 // The estimator registry: every estimator by name. An estimator registers,
 // in its own source file, everything the rest of avoidlab needs of it: its
-// name and a one-line description, its own options sections, whether it
-// reads Q of eq 30, a factory, and its memory per track. The config
+// name and a one-line description, its own options sections, the groups of
+// shared beliefs it reads, the names of its native components, a factory,
+// and its memory per track. The config
 // (`estimator.obstacles`, `--estimator`), `avoidlab estimators`, the key
 // table, the tuning space, the memory preflight and the manifests read it
 // from here. The built-in estimators register the same way
@@ -11,6 +12,8 @@
 // avoidlab registers its own before it runs a study (RunCommandLine takes
 // them). Registration is not thread-safe: register before any study starts.
 
+#include <algorithm>
+#include <array>
 #include <functional>
 #include <memory>
 #include <span>
@@ -24,6 +27,10 @@
 #include "avoidlab/estimators/options_section.h"
 
 namespace avoidlab {
+
+// Labels of the three components of Native().x with their units, for the
+// plots and the manifest: {"r [m]", "theta [rad]", "phi [rad]"}.
+using NativeComponents = std::array<std::string, 3>;
 
 // Memory one track of the estimator holds while it flies, for the memory
 // preflight of a study: `bytes_per_bearing` for each bearing it keeps, at
@@ -47,15 +54,22 @@ struct EstimatorRegistration {
   // Its own options, [estimator.<section>] each; a section another
   // estimator declares with the same struct type is shared with it.
   std::vector<OptionsSection> sections = {};
-  // Reads Q of eq 30 (estimator.q_range, q_azimuth, q_elevation): those
-  // tunables apply when a track runs it.
-  bool uses_eq30_q = false;
+  // The groups of shared beliefs it reads (estimator_options.h,
+  // SharedBelief): their tunables apply when a track runs it, and only
+  // then. Empty: it reads none of them (only min_range).
+  std::vector<SharedBelief> reads = {};
+  // What the components of its Native().x are.
+  NativeComponents native_components = {"native 0", "native 1", "native 2"};
   // A new estimator for one track, from the shared beliefs and the
   // config's values of its own sections (own.Get<MyOptions>(); only the
   // declared ones).
   EstimatorFactory make = {};
   // Its memory per track; empty: a fixed few hundred bytes.
   std::function<TrackMemory(const EstimatorSections& own)> memory = {};
+
+  bool Reads(SharedBelief group) const {
+    return std::find(reads.begin(), reads.end(), group) != reads.end();
+  }
 };
 
 // Adds an estimator. An error (nothing registered) when the name is taken,

@@ -7,6 +7,8 @@
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/stl.h>
 #include <unistd.h>
 
@@ -418,7 +420,8 @@ py::dict OptionsDict(const python::PythonOptions& options) {
 void RegisterPythonEstimator(const std::string& name,
                              const std::string& description,
                              const py::object& factory, const py::dict& fields,
-                             bool uses_eq30_q) {
+                             const std::vector<std::string>& reads,
+                             const NativeComponents& native_components) {
   auto declaration = std::make_shared<python::PythonSectionDeclaration>();
   for (const auto& [key, value] : fields) {
     declaration->fields.push_back(
@@ -427,8 +430,20 @@ void RegisterPythonEstimator(const std::string& name,
   // Kept for the life of the process: the registry outlives the
   // interpreter's objects otherwise.
   auto* held = new py::object(factory);
-  EstimatorRegistration e{
-      .name = name, .description = description, .uses_eq30_q = uses_eq30_q};
+  EstimatorRegistration e{.name = name,
+                          .description = description,
+                          .native_components = native_components};
+  for (const std::string& group : reads) {
+    const auto it = std::find(kSharedBeliefNames.begin(),
+                              kSharedBeliefNames.end(), group);
+    if (it == kSharedBeliefNames.end()) {
+      throw py::value_error(fmt::format(
+          "{}: reads: '{}' is not a group of shared beliefs; the groups: {}",
+          name, group, fmt::join(kSharedBeliefNames, ", ")));
+    }
+    e.reads.push_back(
+        static_cast<SharedBelief>(it - kSharedBeliefNames.begin()));
+  }
   const SectionIdentity identity{&typeid(python::PythonOptions),
                                  declaration.get()};
   if (!declaration->fields.empty()) {
@@ -567,7 +582,7 @@ PYBIND11_MODULE(_avoidlab, m) {
           "own m0, delta, w_v).");
   m.def("register_estimator", &RegisterPythonEstimator, py::arg("name"),
         py::arg("description"), py::arg("factory"), py::arg("fields"),
-        py::arg("uses_eq30_q"));
+        py::arg("reads"), py::arg("native_components"));
   m.def("estimators", [] {
     py::list names;
     for (const EstimatorRegistration& e : RegisteredEstimators()) {

@@ -6,6 +6,7 @@
 
 #include <thread>
 
+#include "avoidlab/config/config.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/study/monte_carlo.h"
@@ -21,6 +22,33 @@
 #endif
 
 namespace avoidlab {
+namespace {
+
+// Each track's estimator: the shared beliefs it reads (their keys) and
+// what its native components are.
+nlohmann::json TracksJson(const Config& config) {
+  nlohmann::json tracks = nlohmann::json::object();
+  for (const auto& [track, name] :
+       {std::pair{"obstacles", &config.estimator.obstacles},
+        std::pair{"destination", &config.estimator.destination}}) {
+    const EstimatorRegistration* e = FindEstimator(*name);
+    if (!e) continue;
+    nlohmann::json reads = nlohmann::json::object();
+    for (SharedBelief group : e->reads) {
+      nlohmann::json keys = nlohmann::json::array();
+      for (std::string_view key : SharedBeliefKeys(group)) {
+        keys.push_back("estimator." + std::string(key));
+      }
+      reads[std::string(kSharedBeliefNames[static_cast<int>(group)])] = keys;
+    }
+    tracks[track] = {{"estimator", e->name},
+                     {"reads", reads},
+                     {"native_components", e->native_components}};
+  }
+  return tracks;
+}
+
+}  // namespace
 
 Manifest::Manifest(const Config& config, nlohmann::json invocation)
     : started_utc_(UtcTimestamp(std::chrono::system_clock::now())),
@@ -33,6 +61,7 @@ Manifest::Manifest(const Config& config, nlohmann::json invocation)
   common_["random_streams"] =
       "run i draws every random number from counter-based streams keyed by "
       "(seed, i, purpose, object, step): results do not depend on threads";
+  common_["tracks"] = TracksJson(config);
   common_["config"] = ConfigToJson(config);
   common_["config_toml"] = DumpConfigToml(config);
 }

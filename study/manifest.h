@@ -1,7 +1,8 @@
 #pragma once
 
 // manifest.json, the first and last file of every command's output: the
-// full resolved config (as JSON and as TOML that reads back to it), seed,
+// full resolved config (as JSON and as TOML that reads back to it), each
+// track's estimator (the shared beliefs it reads, its native components), seed,
 // runs, threads (and MPI ranks), the version, git hash, build type, the
 // registered estimators, compiler and host, start and end time, the command
 // line, the status, and what the command adds of its own.

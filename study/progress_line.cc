@@ -25,12 +25,20 @@ void ProgressLine::Update(long long done, long long total) {
     last_decile_ = decile;
   }
   last_print_ = now;
+  const char* end = tty_ && !last ? "   " : "\n";
+  // A rate needs time to mean something: over the first runs of a fast
+  // study it would be a million runs/s.
+  if (!last && elapsed < kMinSecondsForRate) {
+    std::fprintf(stderr, "%s%s: %lld/%lld runs%s", tty_ ? "\r" : "",
+                 label_.c_str(), done, total, end);
+    std::fflush(stderr);
+    return;
+  }
   const double rate = elapsed > 0 ? done / elapsed : 0.0;
   const double eta = rate > 0 ? (total - done) / rate : 0.0;
   std::fprintf(stderr, "%s%s: %lld/%lld runs, %.1f runs/s, %s %.0f s%s",
                tty_ ? "\r" : "", label_.c_str(), done, total, rate,
-               last ? "done in" : "ETA", last ? elapsed : eta,
-               tty_ && !last ? "   " : "\n");
+               last ? "done in" : "ETA", last ? elapsed : eta, end);
   std::fflush(stderr);
 }
 

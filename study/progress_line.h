@@ -1,7 +1,9 @@
 #pragma once
 
 // "label: 340/1000 runs, 85.2 runs/s, ETA 8 s" on stderr: rewritten in place
-// on a terminal, one line every 10 % otherwise; nothing when quiet.
+// on a terminal, one line every 10 % otherwise; nothing when quiet. Before
+// kMinSecondsForRate have passed a line has no rate and no ETA ("label:
+// 1/100 runs"); the last line has the total time.
 
 #include <chrono>
 #include <string>
@@ -10,6 +12,7 @@ namespace avoidlab {
 
 class ProgressLine {
  public:
+  static constexpr double kMinSecondsForRate = 1.0;
   ProgressLine(std::string label, bool quiet);
   void Update(long long done, long long total);
 

@@ -18,6 +18,9 @@ EstimatorRegistration BatchSmootherRegistration() {
           "Nonlinear least squares (Ceres) on the inertial position from the "
           "stored bearings: a sliding window, older bearings in bins",
       .sections = {MakeOptionsSection<BatchSmootherOptions>()},
+      .reads = {SharedBelief::kRangePrior, SharedBelief::kAnglePrior,
+                SharedBelief::kMeasurementNoise},
+      .native_components = {"x [m]", "y [m]", "z [m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<BatchSmoother>(shared,

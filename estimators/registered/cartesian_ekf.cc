@@ -14,6 +14,9 @@ EstimatorRegistration CartesianEkfRegistration() {
           "EKF on the obstacle's Cartesian position (inertial or relative to "
           "the UAV) with the bearing measurement and its analytic Jacobian",
       .sections = {MakeOptionsSection<CartesianEkfOptions>()},
+      .reads = {SharedBelief::kRangePrior, SharedBelief::kAnglePrior,
+                SharedBelief::kMeasurementNoise},
+      .native_components = {"x [m]", "y [m]", "z [m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<CartesianEkf>(shared,

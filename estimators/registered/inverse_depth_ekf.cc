@@ -12,7 +12,10 @@ EstimatorRegistration InverseDepthEkfRegistration() {
           "EKF on (theta, phi, rho = 1/r) relative to the UAV: modified "
           "spherical / inverse-depth coordinates, eq 19 prior and Q mapped; "
           "propagator rk4 | cvode | discrete",
-      .uses_eq30_q = true,
+      .reads = {SharedBelief::kProcessNoise, SharedBelief::kRangePrior,
+                SharedBelief::kAnglePrior, SharedBelief::kMeasurementNoise,
+                SharedBelief::kPropagator},
+      .native_components = {"theta [rad]", "phi [rad]", "rho [1/m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections&) -> std::unique_ptr<Estimator> {
         return std::make_unique<InverseDepthEkf>(shared);

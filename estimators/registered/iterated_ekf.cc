@@ -15,7 +15,10 @@ EstimatorRegistration IteratedEkfRegistration() {
           "update (R_k re-evaluated at each iterate); propagator rk4 | cvode "
           "| discrete",
       .sections = {MakeOptionsSection<IteratedEkfOptions>()},
-      .uses_eq30_q = true,
+      .reads = {SharedBelief::kProcessNoise, SharedBelief::kRangePrior,
+                SharedBelief::kAnglePrior, SharedBelief::kMeasurementNoise,
+                SharedBelief::kPropagator},
+      .native_components = {"r [m]", "theta [rad]", "phi [rad]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<IteratedEkf>(shared,

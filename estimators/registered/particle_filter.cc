@@ -17,6 +17,8 @@ EstimatorRegistration ParticleFilterRegistration() {
           "prior, per-particle eq 28 likelihood, systematic resampling with "
           "Gaussian-kernel roughening",
       .sections = {MakeOptionsSection<ParticleFilterOptions>()},
+      .reads = {SharedBelief::kRangePrior, SharedBelief::kMeasurementNoise},
+      .native_components = {"x [m]", "y [m]", "z [m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<ParticleFilter>(

@@ -18,6 +18,11 @@ EstimatorRegistration RangeParameterisedEkfRegistration() {
           "estimate",
       .sections = {MakeOptionsSection<RangeParameterisedEkfOptions>(),
                    MakeOptionsSection<CartesianEkfOptions>()},
+      // The range prior spreads the components (each component's own range
+      // variance comes from the interval, estimator.rp_ekf).
+      .reads = {SharedBelief::kRangePrior, SharedBelief::kAnglePrior,
+                SharedBelief::kMeasurementNoise},
+      .native_components = {"x [m]", "y [m]", "z [m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<RangeParameterisedEkf>(

@@ -11,7 +11,10 @@ EstimatorRegistration SphericalEkfRegistration() {
       .description =
           "The paper's EKF on (r, theta, phi) relative to the UAV (eq 18-30); "
           "propagator rk4 | cvode | discrete",
-      .uses_eq30_q = true,
+      .reads = {SharedBelief::kProcessNoise, SharedBelief::kRangePrior,
+                SharedBelief::kAnglePrior, SharedBelief::kMeasurementNoise,
+                SharedBelief::kPropagator},
+      .native_components = {"r [m]", "theta [rad]", "phi [rad]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections&) -> std::unique_ptr<Estimator> {
         return std::make_unique<SphericalEkf>(shared);

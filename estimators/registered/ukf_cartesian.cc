@@ -16,6 +16,9 @@ EstimatorRegistration CartesianUkfRegistration() {
           "through the sigma points",
       .sections = {MakeOptionsSection<UkfOptions>(),
                    MakeOptionsSection<CartesianEkfOptions>()},
+      .reads = {SharedBelief::kRangePrior, SharedBelief::kAnglePrior,
+                SharedBelief::kMeasurementNoise},
+      .native_components = {"x [m]", "y [m]", "z [m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<CartesianUkf>(shared, own.Get<UkfOptions>(),

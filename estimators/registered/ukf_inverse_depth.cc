@@ -13,7 +13,10 @@ EstimatorRegistration InverseDepthUkfRegistration() {
           "Unscented Kalman filter on (theta, phi, rho = 1/r) relative to the "
           "UAV: sigma points through the inverse-depth dynamics (RK4)",
       .sections = {MakeOptionsSection<UkfOptions>()},
-      .uses_eq30_q = true,
+      .reads = {SharedBelief::kProcessNoise, SharedBelief::kRangePrior,
+                SharedBelief::kAnglePrior, SharedBelief::kMeasurementNoise,
+                SharedBelief::kPropagator},
+      .native_components = {"theta [rad]", "phi [rad]", "rho [1/m]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<InverseDepthUkf>(shared, own.Get<UkfOptions>());

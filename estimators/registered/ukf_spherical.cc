@@ -12,7 +12,10 @@ EstimatorRegistration SphericalUkfRegistration() {
           "Unscented Kalman filter on (r, theta, phi) relative to the UAV: "
           "sigma points through eq 11 (RK4), angle-aware means, eq 30 Q",
       .sections = {MakeOptionsSection<UkfOptions>()},
-      .uses_eq30_q = true,
+      .reads = {SharedBelief::kProcessNoise, SharedBelief::kRangePrior,
+                SharedBelief::kAnglePrior, SharedBelief::kMeasurementNoise,
+                SharedBelief::kPropagator},
+      .native_components = {"r [m]", "theta [rad]", "phi [rad]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<SphericalUkf>(shared, own.Get<UkfOptions>());

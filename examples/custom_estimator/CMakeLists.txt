@@ -5,8 +5,9 @@
 cmake_minimum_required(VERSION 3.25)
 project(avoidlab_pseudo_linear LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No C++ standard to set and no data directory to pass: the package's
+# targets carry C++20, and its config tells the command line where the
+# plot scripts are.
 find_package(avoidlab 0.1 REQUIRED)
 
 add_library(pseudo_linear pseudo_linear_estimator.cc
@@ -17,8 +18,6 @@ target_compile_options(pseudo_linear PRIVATE -Wall -Wextra -Wpedantic)
 # The command line with the estimator registered: every avoidlab command.
 add_executable(avoidlab-pl main.cc)
 target_link_libraries(avoidlab-pl PRIVATE pseudo_linear avoidlab::cli)
-target_compile_definitions(avoidlab-pl PRIVATE
-                           AVOIDLAB_DATA_DIR="${avoidlab_DATA_DIR}")
 
 # avoidlab's conformance suite on it (needs GoogleTest: avoidlab::testing).
 if(TARGET avoidlab::testing)

@@ -10,6 +10,5 @@
 int main(int argc, char** argv) {
   return avoidlab::RunCommandLine(
       argc, argv,
-      {.estimators = {pseudo_linear::PseudoLinearRegistration()},
-       .data_directory = AVOIDLAB_DATA_DIR});
+      {.estimators = {pseudo_linear::PseudoLinearRegistration()}});
 }

@@ -18,7 +18,11 @@ avoidlab::EstimatorRegistration PseudoLinearRegistration() {
           "pseudo_linear",
           "The example plug-in: recursive pseudo-linear "
           "estimator.")},
-      .uses_eq30_q = false,
+      // P0 of eq 19 at the first bearing and the R_k of eq 16-17; no Q.
+      .reads = {avoidlab::SharedBelief::kRangePrior,
+                avoidlab::SharedBelief::kAnglePrior,
+                avoidlab::SharedBelief::kMeasurementNoise},
+      .native_components = {"x [m]", "y [m]", "z [m]"},
       .make = [](const avoidlab::EstimatorBeliefs& shared,
                  const avoidlab::EstimatorSections& own)
           -> std::unique_ptr<avoidlab::Estimator> {

@@ -112,7 +112,10 @@ def main():
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 200
     avoidlab.register_estimator(
         "numpy_ekf", NumpyEkf, "the paper's EKF in numpy "
-        "(benchmarks/python_ekf_baseline.py)", uses_eq30_q=True)
+        "(benchmarks/python_ekf_baseline.py)",
+        reads=("process_noise", "range_prior", "angle_prior",
+               "measurement_noise"),
+        native_components=("r [m]", "theta [rad]", "phi [rad]"))
     with tempfile.TemporaryDirectory() as tmp:
         path = pathlib.Path(tmp, "compare.toml")
         path.write_text(textwrap.dedent(COMPARE))

@@ -20,22 +20,6 @@ import traceback
 
 HERE = pathlib.Path(__file__).resolve().parent
 COMPARE_INPUTS = ("bands.csv", "series_time.csv", "series_tgo.csv")
-# Labels of each estimator's native coordinates (Estimator::Native): the
-# Cartesian ones estimate a position, whose error is the same relative or
-# inertial.
-NATIVE_COMPONENTS = {
-    "spherical_ekf": "r [m],theta [rad],phi [rad]",
-    "cartesian_ekf": "x [m],y [m],z [m]",
-    "batch_smoother": "x [m],y [m],z [m]",
-    "inverse_depth_ekf": "theta [rad],phi [rad],rho [1/m]",
-    "iterated_ekf": "r [m],theta [rad],phi [rad]",
-    "ukf_spherical": "r [m],theta [rad],phi [rad]",
-    "ukf_inverse_depth": "theta [rad],phi [rad],rho [1/m]",
-    "ukf_cartesian": "x [m],y [m],z [m]",
-    "particle_filter": "x [m],y [m],z [m]",
-}
-
-
 def check_inputs(args):
     """Every input file, before anything is made."""
     missing = []
@@ -117,14 +101,14 @@ def compare_jobs(compare_dir, baseline_name):
     return jobs, notes
 
 
-def run_config(trace_path):
-    """The resolved config in the manifest.json beside a trace, or {}."""
+def run_manifest(trace_path):
+    """The manifest.json beside a trace as a dict, or {}."""
     manifest = trace_path.parent / "manifest.json"
     try:
-        config = json.loads(manifest.read_text()).get("config", {})
-    except (OSError, ValueError, AttributeError):
+        data = json.loads(manifest.read_text())
+    except (OSError, ValueError):
         return {}
-    return config if isinstance(config, dict) else {}
+    return data if isinstance(data, dict) else {}
 
 
 def trace_jobs(trace_path):
@@ -134,7 +118,9 @@ def trace_jobs(trace_path):
     from plot_common import Table, trace_objects
 
     out = trace_path.parent
-    config = run_config(trace_path)
+    manifest = run_manifest(trace_path)
+    config = manifest.get("config", {}) if isinstance(manifest.get("config"), dict) else {}
+    tracks = manifest.get("tracks", {}) if isinstance(manifest.get("tracks"), dict) else {}
     radius = config.get("scenario", {}).get("safety_radius")
     jobs = [("trajectory3d", trajectory3d.main,
              [str(trace_path), "-o", str(out / "trajectory3d.png")]
@@ -142,14 +128,17 @@ def trace_jobs(trace_path):
             ("accelerations", accelerations.main, [str(trace_path), "-o", str(out / "accelerations.png")])]
     notes = []
     trace = Table(trace_path)
-    estimators = config.get("estimator", {})
     for obj in trace_objects(trace):
         if all(f"{obj}_nerr{i}" in trace for i in range(3)):
-            estimator = estimators.get("destination" if obj == "dest" else "obstacles")
-            components = NATIVE_COMPONENTS.get(estimator)
-            if estimator and not components:
-                notes.append(f"sigma bounds of {obj}: native components of '{estimator}' unknown, "
-                             "labelled r, theta, phi")
+            # The registration names its native components; the manifest
+            # records them for each track's estimator.
+            track = tracks.get("destination" if obj == "dest" else "obstacles", {})
+            labels = track.get("native_components") if isinstance(track, dict) else None
+            components = (",".join(labels) if isinstance(labels, list) and len(labels) == 3
+                          and all(isinstance(c, str) and "," not in c for c in labels) else None)
+            if not components:
+                notes.append(f"sigma bounds of {obj}: {trace_path.parent / 'manifest.json'} names no "
+                             "native components, labelled r, theta, phi")
             jobs.append((f"sigma_bounds {obj}", sigma_bounds.main,
                          [str(trace_path), "--object", obj, "-o", str(out / f"sigma_bounds_{obj}.png")]
                          + (["--components", components] if components else [])))

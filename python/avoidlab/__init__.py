@@ -330,8 +330,8 @@ def Text(default, doc=""):
     return {"kind": "text", "default": str(default), "doc": doc}
 
 
-def register_estimator(name, factory, description, options=None,
-                       uses_eq30_q=False):
+def register_estimator(name, factory, description, options=None, reads=(),
+                       native_components=None):
     """Registers an estimator written in Python under ``name``.
 
     factory: a class (or callable) called as factory(beliefs, options) for
@@ -340,14 +340,21 @@ def register_estimator(name, factory, description, options=None,
     options: {field: Real(...) | Integer(...) | Boolean(...) | Text(...)},
         its section [estimator.<name>]: settable, listed and tunable like
         a C++ estimator's.
-    uses_eq30_q: it reads estimator.q_range, q_azimuth, q_elevation (their
-        tunables then apply when a track flies it).
+    reads: the groups of shared beliefs it reads ("process_noise",
+        "range_prior", "angle_prior", "measurement_noise", "propagator"):
+        their tunables apply when a track flies it, and only then.
+    native_components: the labels of native()'s three components.
 
     Raises ValueError when the registry refuses it (a taken name, a
     colliding section), naming both.
     """
+    if native_components is None:
+        native_components = (("x [m]", "y [m]", "z [m]")
+                             if not hasattr(factory, "native") else
+                             ("native 0", "native 1", "native 2"))
     _avoidlab.register_estimator(name, description, factory,
-                                 dict(options or {}), bool(uses_eq30_q))
+                                 dict(options or {}), list(reads),
+                                 list(native_components))
 
 
 class StudyFiles:

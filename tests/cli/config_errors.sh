@@ -82,6 +82,13 @@ expect_bad "cannot open config file" mc --config "$tmp/missing.toml"
 expect_bad "unknown key 'guidance.gain'" mc --set guidance.gain=3
 expect_bad "estimator.a1: expected a number" mc --set estimator.a1=abc
 expect_bad "estimator.q_range: value is NaN" mc --set estimator.q_range=nan
+# A number beyond a double or a 64-bit integer is not the bare word "1e400".
+expect_bad "estimator.q_range: 1e400 is beyond the range of a 64-bit float (|x| <= 1.8e308); allowed range [0, inf)" \
+  mc --set estimator.q_range=1e400
+expect_bad "estimator.a1: -1e999 is beyond the range of a 64-bit float" \
+  mc --set estimator.a1=-1e999
+expect_bad "monte_carlo.runs: 99999999999999999999 is beyond the range of a 64-bit integer (|x| <= 9.2e18); allowed range [1," \
+  mc --set monte_carlo.runs=99999999999999999999
 expect_bad "sim.dt: value 0 is out of range" mc --set sim.dt=0
 expect_bad "key.path=value" mc --set estimator.a1
 expect_bad "monte_carlo.runs: value 0 is out of range" mc --runs 0

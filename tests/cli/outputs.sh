@@ -71,6 +71,14 @@ check "metrics: series and timing CSVs have no nan" \
   bash -c '! grep -qiE "(^|,)-?(nan|inf)(,|$)" "$1"/series_*.csv "$1"/timing.csv' _ "$tmp/hyg3"
 check "run: trace.csv has no nan" \
   bash -c '! grep -qiE "(^|,)-?(nan|inf)(,|$)" "$1"' _ "$tmp/run/trace.csv"
+# The progress line (stderr is not a terminal here: one line per tenth)
+# gives no rate before a second has passed: the first run of a fast study
+# is not "4545454.5 runs/s". The last line has the total time.
+"$bin" mc --runs 40 --seed 7 --out "$tmp/progress" >/dev/null 2>"$tmp/progress.err"
+check "progress: the first line has no rate" \
+  bash -c 'head -1 "$1" | grep -qx "mc: 1/40 runs"' _ "$tmp/progress.err"
+check "progress: the last line has the total time" \
+  bash -c 'tail -1 "$1" | grep -qE "^mc: 40/40 runs, [0-9.]+ runs/s, done in [0-9]+ s$"' _ "$tmp/progress.err"
 check "run: no cone where no obstacle is critical" python3 -c "
 import csv, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['critical_obstacle'] == '0']

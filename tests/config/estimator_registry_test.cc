@@ -120,6 +120,47 @@ TEST_F(Registry, PluginTunableJoinsTheDefaultSpaceWhenFlown) {
   EXPECT_EQ(std::count(after.begin(), after.end(), "estimator.probe.gain"), 1);
 }
 
+TEST_F(Registry, TheDefaultSpaceHasOnlyTheSharedBeliefsItReads) {
+  // A filter that reads only the R_k model: the prior weights and Q are
+  // dead dimensions for it, so they neither join its default space nor
+  // apply in the key table.
+  ASSERT_TRUE(RegisterEstimator(
+                  {.name = "reads_r_only",
+                   .description = "probe",
+                   .reads = {SharedBelief::kMeasurementNoise},
+                   .native_components = {"x [m]", "y [m]", "z [m]"},
+                   .make = [](const EstimatorBeliefs& shared,
+                              const EstimatorSections&)
+                       -> std::unique_ptr<Estimator> {
+                     return std::make_unique<CartesianEkf>(
+                         shared, CartesianEkfOptions{});
+                   }})
+                  .ok());
+  Config config;
+  config.estimator.obstacles = "reads_r_only";
+  config.estimator.destination = "reads_r_only";
+  ParameterSpace space;
+  ASSERT_TRUE(ParameterSpace::Build(config, space).ok());
+  std::vector<std::string> keys;
+  for (const Parameter& p : space.parameters()) keys.push_back(p.key);
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"estimator.m0", "estimator.delta"}));
+  for (const ConfigKey& k : ListConfigKeys(config)) {
+    if (k.key == "estimator.a1" || k.key == "estimator.q_range") {
+      EXPECT_FALSE(k.applies) << k.key;
+      EXPECT_FALSE(Contains(k.condition, "reads_r_only")) << k.condition;
+    }
+    if (k.key == "estimator.delta") {
+      EXPECT_TRUE(k.applies);
+      EXPECT_TRUE(Contains(k.condition, "reads_r_only")) << k.condition;
+    }
+  }
+  // A track of spherical_ekf brings the prior weights back.
+  config.estimator.destination = "spherical_ekf";
+  ASSERT_TRUE(ParameterSpace::Build(config, space).ok());
+  EXPECT_GT(space.parameters().size(), 2u);
+}
+
 TEST_F(Registry, RefusedRegistrationsNameBothParties) {
   const Status twice = RegisterEstimator(Probe("cartesian_ekf", "other"));
   ASSERT_FALSE(twice.ok());

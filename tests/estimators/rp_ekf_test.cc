@@ -112,7 +112,7 @@ TEST(RangeParameterisedEkfTest, IsRegisteredWithBothSections) {
   std::set<std::string> sections;
   for (const OptionsSection& s : r->sections) sections.insert(s.name);
   EXPECT_EQ(sections, (std::set<std::string>{"rp_ekf", "cartesian"}));
-  EXPECT_FALSE(r->uses_eq30_q);
+  EXPECT_FALSE(r->Reads(SharedBelief::kProcessNoise));
   EstimatorOptions options;
   options.Section<RangeParameterisedEkfOptions>().components = 5;
   const auto e = MakeEstimator("rp_ekf", options);

@@ -68,6 +68,12 @@ check "the conformance suite passes on the plug-in" test $? -eq 0 ||
 grep -E "tests passed" "$tmp/ctest.log"
 T="$tmp/example-build/avoidlab-pl"
 
+# The tool finds the package's plot scripts with no code of its own
+# ($AVOIDLAB_DATA_DIR is empty, the tool has no ../share/avoidlab).
+"$T" run --estimator pseudo_linear --plots --quiet --out "$tmp/plrun" >"$tmp/plrun.log" 2>&1
+check "the plug-in's tool: run --plots finds the package's plot scripts" \
+  bash -c "! grep -q 'not found' '$tmp/plrun.log' && test -f '$tmp/plrun/trace.csv'" ||
+  cat "$tmp/plrun.log"
 check "the tool lists the plug-in" \
   bash -c "'$T' estimators | grep -q '^pseudo_linear$'"
 check "config --keys has its section" \
@@ -138,6 +144,8 @@ expect_bad() {  # expect_bad "what" "expected text" command...
   check "$what: exit 2" test $rc -eq 2
   check "$what: names '$text'" grep -qF -- "$text" <<<"$out" || echo "  got: $out"
 }
+expect_bad "the tool's messages carry its own name" "avoidlab-pl: error: --set estimator.q_range=1e400" \
+  "$T" mc --set estimator.q_range=1e400 --runs 2 --out "$tmp/bad0"
 expect_bad "unknown estimator" "pseudo_linearx" \
   "$T" mc --estimator pseudo_linearx --runs 2 --out "$tmp/bad1"
 expect_bad "unknown estimator lists the plug-in" "pseudo_linear" \
@@ -162,6 +170,8 @@ runtime_deb="$(ls "$tmp"/deb/avoidlab_*_amd64.deb | head -1)"
 dev_deb="$(ls "$tmp"/deb/avoidlab-dev_*_amd64.deb | head -1)"
 dpkg-deb -c "$runtime_deb" >"$tmp/runtime.list"; dpkg-deb -f "$runtime_deb" Depends >"$tmp/runtime.depends"
 dpkg-deb -c "$dev_deb" >"$tmp/dev.list"; dpkg-deb -f "$dev_deb" Depends >"$tmp/dev.depends"
+check "avoidlab.deb: the summary is one line of one sentence" \
+  bash -c "dpkg-deb -f '$runtime_deb' Description | head -1 | grep -qx 'Estimators and collision-cone guidance for vision-based UAV collision avoidance'"
 check "avoidlab.deb holds /usr/bin/avoidlab and the plot scripts" \
   bash -c "grep -q ' ./usr/bin/avoidlab\$' '$tmp/runtime.list' && grep -q ' ./usr/share/avoidlab/plots/make_all.py\$' '$tmp/runtime.list'"
 check "avoidlab.deb depends on the run-time libraries" \

@@ -3,7 +3,6 @@
 # shared key of [estimator], chosen by $AVOIDLAB_COLLISION.
 cmake_minimum_required(VERSION 3.25)
 project(avoidlab_collision LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
 find_package(avoidlab 0.1 REQUIRED)
 add_executable(collision collision.cc)
 target_link_libraries(collision PRIVATE avoidlab::cli)
