@@ -1,7 +1,7 @@
 # The command line as a library (avoidlab::cli, RunCommandLine in
 # command_line.h) and the `avoidlab` program, its built-in-estimators main.
 add_library(avoidlab_cli command_line.cc shared_flags.cc flag_parsing.cc
-                         commands.cc report.cc tune_command.cc
+                         commands.cc tune_command.cc
                          compare_command.cc plot_scripts.cc data_files.cc
                          output_flags.cc replay_command.cc)
 add_library(avoidlab::cli ALIAS avoidlab_cli)

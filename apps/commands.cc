@@ -8,7 +8,7 @@
 
 #include "avoidlab/apps/output_flags.h"
 #include "avoidlab/apps/plot_scripts.h"
-#include "avoidlab/apps/report.h"
+#include "avoidlab/study/study_report.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/episode/bearing_log_recorder.h"
 #include "avoidlab/episode/episode.h"
@@ -20,6 +20,7 @@
 #include "avoidlab/study/memory_preflight.h"
 #include "avoidlab/study/monte_carlo.h"
 #include "avoidlab/study/paper_studies.h"
+#include "avoidlab/study/reproduction.h"
 #include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study.h"
 #include "avoidlab/study/study_directory.h"
@@ -189,109 +190,46 @@ int MonteCarloCommand(const SharedFlags& flags,
 
 int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
                      const nlohmann::json& invocation) {
-  Config base;
-  if (Status s = ResolveConfig(flags, base); !s.ok()) return BadInput(s);
-  for (int table : reproduce.tables) {
-    if (table < 2 || table > 4) {
-      return BadInput(Status::Error(
-          fmt::format("--tables: {} is not one of 2, 3, 4", table)));
-    }
+  ReproductionRequest request;
+  if (Status s = ResolveConfig(flags, request.base); !s.ok()) {
+    return BadInput(s);
   }
-  for (const PaperStudy& st : kPaperStudies) {
-    if (Status s =
-            PreflightMemory(PaperStudyConfig(base, st),
-                            {ResolveThreadCount(base.monte_carlo.threads)});
-        !s.ok()) {
-      return BadInput(s);
-    }
-  }
+  request.tables = reproduce.tables;
+  if (Status s = CheckReproduction(request); !s.ok()) return BadInput(s);
   const bool resume = !flags.resume.empty();
   const std::filesystem::path out =
       resume ? std::filesystem::path(flags.resume)
              : std::filesystem::path(OutputDirectory(flags, "reproduce"));
-  StudyDirectory dir(out, OutputKind::kReproduce);
+  const StudyDirectory dir(out, OutputKind::kReproduce);
   if (Status s =
           resume ? CheckResumeDirectory(flags, dir) : PrepareOut(flags, dir);
       !s.ok()) {
     return BadInput(s);
   }
   InstallStopHandlers(CommandLabel("reproduce"));
-
-  Manifest manifest(base, invocation);
-  // First, so an interrupted or killed reproduction is recognised.
-  if (Status s = dir.WriteManifest(manifest, "running", 1); !s.ok()) {
-    return Failure(s);
+  request.out_dir = out;
+  request.quiet = flags.quiet;
+  request.resume = resume;
+  request.invocation = invocation;
+  request.on_table = [](const std::string& text) {
+    std::cout << text << std::flush;
+  };
+  ReproductionOutcome outcome;
+  bool bad_input = false;
+  if (Status s = RunReproduction(request, outcome, &bad_input); !s.ok()) {
+    return bad_input ? BadInput(s) : Failure(s);
   }
-  std::string report;
-  nlohmann::json combined;
-  combined["runs_per_study"] = base.monte_carlo.runs;
-  combined["seed"] = base.monte_carlo.seed;
-  int threads = 1;
-  for (int table : {2, 3, 4}) {
-    if (std::find(reproduce.tables.begin(), reproduce.tables.end(), table) ==
-        reproduce.tables.end()) {
-      continue;
-    }
-    std::vector<const PaperStudy*> studies;
-    for (const PaperStudy& st : kPaperStudies) {
-      if (st.table == table) studies.push_back(&st);
-    }
-    std::vector<StudyOutcome> outcomes(studies.size());
-    std::vector<const StudyOutcome*> outcome_ptrs;
-    for (std::size_t k = 0; k < studies.size(); ++k) {
-      StudyRequest request{PaperStudyConfig(base, *studies[k]),
-                           std::string(studies[k]->id),
-                           dir.Study(std::string(studies[k]->id)).path(),
-                           flags.quiet,
-                           invocation,
-                           resume,
-                           {}};
-      bool bad_input = false;
-      if (Status s = RunStudy(request, outcomes[k], &bad_input); !s.ok()) {
-        return bad_input ? BadInput(s) : Failure(s);
-      }
-      if (outcomes[k].interrupted) {
-        const Status s = dir.WriteManifest(manifest, "interrupted", threads);
-        std::cerr << fmt::format(
-            "{}: interrupted in study {} ({} of {} runs); "
-            "finished studies and that study's runs.partial.csv are in {}; "
-            "continue with --resume {}{}\n",
-            CommandLabel("reproduce"), studies[k]->id,
-            outcomes[k].results.size(),
-            request.config.monte_carlo.runs, out.string(), out.string(),
-            s.ok() ? "" : " (" + s.reason() + ")");
-        return StopExitStatus();
-      }
-      threads = outcomes[k].threads;
-      outcome_ptrs.push_back(&outcomes[k]);
-      nlohmann::json entry = SummaryToJson(outcomes[k].summary);
-      entry["table"] = table;
-      entry["published_percent"] = studies[k]->published;
-      entry["published_columns"] =
-          studies[k]->published_columns == 1
-              ? nlohmann::json::array({"obstacle 1"})
-              : nlohmann::json::array({"obstacle 1", "obstacle 2", "both"});
-      entry["wall_seconds"] = outcomes[k].wall_seconds;
-      combined["studies"][std::string(studies[k]->id)] = entry;
-    }
-    const std::string text = PaperTableReport(table, studies, outcome_ptrs);
-    std::cout << text << "\n" << std::flush;
-    report += text + "\n";
+  if (outcome.interrupted) {
+    const StudyOutcome& stopped = outcome.studies.back().outcome;
+    std::cerr << fmt::format(
+        "{}: interrupted in study {} ({} of {} runs); "
+        "finished studies and that study's runs.partial.csv are in {}; "
+        "continue with --resume {}\n",
+        CommandLabel("reproduce"), outcome.interrupted_study,
+        stopped.results.size(), request.base.monte_carlo.runs, out.string(),
+        out.string());
+    return StopExitStatus();
   }
-  const double wall = manifest.elapsed_seconds();
-  const std::string closing = fmt::format(
-      "Total wall time {:.1f} s on {}. Published numbers: Padhi & "
-      "Gupta 2012, Tables 2-4 (1000 runs each). Choices the paper leaves "
-      "open: experiments/paper/ASSUMPTIONS.md.\n",
-      wall, ThreadsText(threads));
-  std::cout << closing;
-  report += closing;
-  combined["wall_seconds"] = wall;
-  Status s = dir.Stage("tables.txt", report);
-  if (s.ok()) s = dir.Stage("summary.json", combined.dump(2) + "\n");
-  if (s.ok()) s = dir.StageManifest(manifest, "complete", threads);
-  if (s.ok()) s = dir.Commit();
-  if (!s.ok()) return Failure(s);
   std::cout << "Wrote " << out.string() << "/{tables.txt,summary.json,"
             << "manifest.json} and one folder per study.\n";
   return kExitOk;

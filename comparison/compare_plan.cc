@@ -258,24 +258,31 @@ bool IsValidVariantName(std::string_view name) {
   });
 }
 
-Status LoadComparePlan(const std::string& path,
-                       const std::function<Status(Config&)>& customize_base,
+Status MakeComparePlan(const Config& config, const std::string& source,
                        ComparePlan& plan) {
   ComparePlan result;
-  result.source = path;
-  if (Status s = ApplyTomlFile(path, result.base); !s.ok()) return s;
-  if (customize_base) {
-    if (Status s = customize_base(result.base); !s.ok()) return s;
-  }
+  result.source = source;
+  result.base = config;
   if (Status s = result.base.Validate(); !s.ok()) {
     return Status::Error(
-        fmt::format("{}: the base config: {}", path, s.reason()));
+        fmt::format("{}: the base config: {}", source, s.reason()));
   }
   if (Status s = ResolvePlan(result); !s.ok()) {
-    return Status::Error(fmt::format("{}: {}", path, s.reason()));
+    return Status::Error(fmt::format("{}: {}", source, s.reason()));
   }
   plan = std::move(result);
   return Status::Ok();
+}
+
+Status LoadComparePlan(const std::string& path,
+                       const std::function<Status(Config&)>& customize_base,
+                       ComparePlan& plan) {
+  Config base;
+  if (Status s = ApplyTomlFile(path, base); !s.ok()) return s;
+  if (customize_base) {
+    if (Status s = customize_base(base); !s.ok()) return s;
+  }
+  return MakeComparePlan(base, path, plan);
 }
 
 }  // namespace avoidlab

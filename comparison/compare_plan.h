@@ -68,4 +68,10 @@ Status LoadComparePlan(const std::string& path,
                        const std::function<Status(Config&)>& customize_base,
                        ComparePlan& plan);
 
+// The same from a config already read (`source` names it in messages; the
+// variants' overlay paths are relative to its directory, the working
+// directory when it has none).
+Status MakeComparePlan(const Config& config, const std::string& source,
+                       ComparePlan& plan);
+
 }  // namespace avoidlab

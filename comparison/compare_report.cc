@@ -536,7 +536,9 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
 }
 
 Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
-                       const CompareOutcome& outcome, const CompareTables& t) {
+                       const CompareOutcome& outcome, const CompareTables& t,
+                       const std::string& report,
+                       const nlohmann::json& summary) {
   const int obstacles = plan.base.scenario.obstacles;
   std::string time_series = SeriesCsvHeader(false);
   std::string tgo_series = SeriesCsvHeader(true);
@@ -562,8 +564,8 @@ Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
       {"estimation.csv", EstimationCsv(t)},
       {"series_time.csv", time_series},
       {"series_tgo.csv", tgo_series},
-      {"summary.json", CompareSummaryJson(plan, outcome, t).dump(2) + "\n"},
-      {"report.md", ReportMarkdown(plan, outcome, t)}};
+      {"summary.json", summary.dump(2) + "\n"},
+      {"report.md", report}};
   for (const auto& [name, content] : files) {
     if (Status s = dir.Stage(name, content); !s.ok()) return s;
   }

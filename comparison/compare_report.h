@@ -72,10 +72,13 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
                                   const CompareOutcome& outcome,
                                   const CompareTables& tables);
 
-// Stages every file above, and each variant's variants/NAME/runs.csv and
-// timing.csv, in the comparison's directory (committed with its manifest).
+// Stages every file above (report.md and summary.json as given: the
+// ReportMarkdown and CompareSummaryJson of the same outcome), and each
+// variant's variants/NAME/runs.csv and timing.csv, in the comparison's
+// directory (committed with its manifest).
 Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
                        const CompareOutcome& outcome,
-                       const CompareTables& tables);
+                       const CompareTables& tables, const std::string& report,
+                       const nlohmann::json& summary);
 
 }  // namespace avoidlab

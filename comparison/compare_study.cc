@@ -61,6 +61,11 @@ CompareOutcome RunComparison(const ComparePlan& plan,
   const auto t0 = std::chrono::steady_clock::now();
   CompareOutcome out;
   out.threads = ResolveThreadCount(options.threads);
+  for (const CompareVariant& v : plan.variants) {
+    if (const std::string why = OneWorkerReason(v.config); !why.empty()) {
+      out.one_worker.push_back(v.name + ": " + why);
+    }
+  }
   const SequentialOptions& seq = plan.sequential;
   const long long total =
       seq.enabled ? seq.max_runs : plan.base.monte_carlo.runs;

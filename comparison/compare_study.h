@@ -39,6 +39,8 @@ struct CompareOutcome {
   long long runs = 0;                        // per variant
   int batches = 0;
   int threads = 1;
+  // The variants whose runs fly on one worker, and why (StudyThreadCount).
+  std::vector<std::string> one_worker;
   // Why the study stopped: "fixed run count", "every interval narrower than
   // W points after N runs", "run budget of N spent (widest interval W)".
   std::string stopping_rule;

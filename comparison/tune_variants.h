@@ -42,6 +42,9 @@ Status PlanVariantTunings(const ComparePlan& plan,
 struct TuneVariantsOptions {
   bool quiet = false;
   std::function<bool()> stop_requested;
+  // The comparison's output is in memory: `dir` is then the studies'
+  // folder in it ("tuning").
+  OutputFiles* memory = nullptr;
 };
 
 // Runs the studies in order into dir/<variant> (a journal found there is

@@ -66,6 +66,11 @@ struct EstimatorRegistration {
   EstimatorFactory make = {};
   // Its memory per track; empty: a fixed few hundred bytes.
   std::function<TrackMemory(const EstimatorSections& own)> memory = {};
+  // Its tracks cannot fly on several threads at once: every call holds one
+  // process-wide lock (a Python estimator holds the interpreter's), so more
+  // threads only contend for it. A study that flies it runs on one worker
+  // and says so (study/monte_carlo.h, StudyThreadCount).
+  bool one_worker = false;
 
   bool Reads(SharedBelief group) const {
     return std::find(reads.begin(), reads.end(), group) != reads.end();

@@ -3,6 +3,8 @@
 # preflight, the paper's studies, progress and stop signals.
 add_library(avoidlab_study monte_carlo.cc study.cc summary.cc
                            study_directory.cc manifest.cc atomic_files.cc
+                           output_files.cc study_report.cc reproduction.cc
+                           replay_study.cc
                            memory_preflight.cc progress_line.cc stop_signal.cc)
 add_library(avoidlab::study ALIAS avoidlab_study)
 target_link_libraries(avoidlab_study

@@ -62,6 +62,9 @@ Manifest::Manifest(const Config& config, nlohmann::json invocation)
       "run i draws every random number from counter-based streams keyed by "
       "(seed, i, purpose, object, step): results do not depend on threads";
   common_["tracks"] = TracksJson(config);
+  if (const std::string why = OneWorkerReason(config); !why.empty()) {
+    common_["threads_note"] = why;
+  }
   common_["config"] = ConfigToJson(config);
   common_["config_toml"] = DumpConfigToml(config);
 }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "avoidlab/episode/episode.h"
+#include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
 
 namespace avoidlab {
@@ -37,6 +38,23 @@ int ResolveThreadCount(int requested) {
   const unsigned hw = std::thread::hardware_concurrency();
   const int per_node = g_executor ? g_executor->processes_per_node() : 1;
   return std::max(1, (hw == 0 ? 1 : static_cast<int>(hw)) / per_node);
+}
+
+std::string OneWorkerReason(const Config& config) {
+  for (const std::string* name :
+       {&config.estimator.obstacles, &config.estimator.destination}) {
+    const EstimatorRegistration* e = FindEstimator(*name);
+    if (e && e->one_worker) {
+      return *name +
+             " cannot fly on several threads at once (a Python estimator "
+             "holds the interpreter's lock): its runs fly on one worker";
+    }
+  }
+  return "";
+}
+
+int StudyThreadCount(const Config& config, int requested) {
+  return OneWorkerReason(config).empty() ? ResolveThreadCount(requested) : 1;
 }
 
 EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run) {
@@ -113,7 +131,7 @@ std::vector<EpisodeResult> RunMonteCarloRuns(
     }
   };
   const int n = std::max(
-      1, std::min<int>(ResolveThreadCount(threads),
+      1, std::min<int>(StudyThreadCount(config, threads),
                        static_cast<int>(std::min<long long>(runs, 1 << 20))));
   std::vector<std::jthread> pool;
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);

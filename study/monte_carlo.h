@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "avoidlab/config/config.h"
@@ -47,6 +48,14 @@ std::vector<EpisodeResult> RunMonteCarloRuns(
 // 0 = all cores of this process's share of the machine (the cores divided
 // by the executor's processes on this node).
 int ResolveThreadCount(int requested);
+// The workers runs of `config` fly on: ResolveThreadCount(requested), or 1
+// when a track flies an estimator registered one_worker (a Python
+// estimator: the interpreter's lock serialises its calls, and on more
+// threads they only contend for it).
+int StudyThreadCount(const Config& config, int requested);
+// Why StudyThreadCount is 1 whatever was requested ("py_ekf holds the
+// Python interpreter's lock: its runs fly on one worker"), or empty.
+std::string OneWorkerReason(const Config& config);
 
 // One run as the Monte Carlo layer runs it: an exception inside the run
 // comes back as a failed run (FailureCode::kException), with metrics.enabled

@@ -36,14 +36,20 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
     return s;
   };
   outcome = StudyOutcome{};
-  outcome.threads = ResolveThreadCount(config.monte_carlo.threads);
+  outcome.threads = StudyThreadCount(config, config.monte_carlo.threads);
   if (Status s = PreflightMemory(config, {outcome.threads}); !s.ok()) {
     return refuse(s);
   }
   Manifest manifest(config, request.invocation);
-  StudyDirectory dir = request.out_dir.empty()
-                           ? StudyDirectory()
-                           : StudyDirectory(request.out_dir, OutputKind::kMc);
+  StudyDirectory dir =
+      request.memory
+          ? StudyDirectory(request.memory, OutputKind::kMc,
+                           request.out_dir.empty()
+                               ? std::string()
+                               : request.out_dir.string() + "/")
+      : request.out_dir.empty()
+          ? StudyDirectory()
+          : StudyDirectory(request.out_dir, OutputKind::kMc);
   if (metrics) outcome.aggregate.emplace(config.scenario.obstacles + 1, config);
   const RunsCsvLayout layout{config.scenario.obstacles, metrics};
 
@@ -157,6 +163,9 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   summary["label"] = request.label;
   summary["wall_seconds"] = outcome.wall_seconds;
   summary["threads"] = outcome.threads;
+  if (const std::string why = OneWorkerReason(config); !why.empty()) {
+    summary["threads_note"] = why;
+  }
   summary["status"] = outcome.interrupted ? "interrupted" : "complete";
   progress_of(completed);
   if (outcome.interrupted) {
@@ -165,6 +174,7 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
         "Interrupted: these numbers cover the finished runs only (runs.csv "
         "is not written; runs.partial.csv holds them). Continue with "
         "--resume.";
+    outcome.summary_json = summary;
     Status s = dir.Stage("summary.json", summary.dump(2) + "\n");
     if (s.ok()) s = dir.StageManifest(manifest, "interrupted", outcome.threads);
     return s.ok() ? dir.Commit() : s;  // runs.partial.csv stays
@@ -172,6 +182,7 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   if (metrics && outcome.resumed_runs == 0) {
     summary["consistency"] = ConsistencyToJson(*outcome.aggregate);
   }
+  outcome.summary_json = summary;
   if (resumed.complete && outcome.resumed_runs == config.monte_carlo.runs) {
     return Status::Ok();  // nothing left to do: the files are in place
   }

@@ -15,6 +15,7 @@
 #include "avoidlab/config/config.h"
 #include "avoidlab/metrics/series_aggregate.h"
 #include "avoidlab/record/run_record.h"
+#include "avoidlab/study/output_files.h"
 #include "avoidlab/study/summary.h"
 
 namespace avoidlab {
@@ -33,6 +34,9 @@ struct StudyRequest {
   // Called (serialised, from a worker thread) with the runs done so far
   // and the study's total, beside the progress line.
   std::function<void(long long done, long long total)> on_progress = {};
+  // Keep the files here instead of a directory, out_dir naming their
+  // folder ("" for the top; "table2_dgg" inside a reproduction).
+  OutputFiles* memory = nullptr;
 };
 
 struct StudyOutcome {
@@ -45,6 +49,8 @@ struct StudyOutcome {
   // Stopped before every run was done: `results` holds the finished runs.
   bool interrupted = false;
   long long resumed_runs = 0;  // taken from an earlier partial file
+  // What summary.json holds (when the study writes its files).
+  nlohmann::json summary_json;
 };
 
 // Runs the study. manifest.json is written first, with status "running";

@@ -98,16 +98,26 @@ std::vector<std::string> OutputEntries(OutputKind kind) {
 
 StudyDirectory::StudyDirectory(fs::path dir, OutputKind kind)
     : dir_(std::move(dir)), kind_(kind) {}
+StudyDirectory::StudyDirectory(OutputFiles* files, OutputKind kind,
+                               std::string prefix)
+    : memory_(files), prefix_(std::move(prefix)), kind_(kind) {}
 StudyDirectory::StudyDirectory(StudyDirectory&&) noexcept = default;
 StudyDirectory& StudyDirectory::operator=(StudyDirectory&&) noexcept = default;
 StudyDirectory::~StudyDirectory() = default;
 
 StudyDirectory StudyDirectory::Study(const std::string& name) const {
+  if (memory_) return StudyDirectory(memory_, OutputKind::kMc, Entry(name) + "/");
   return writes() ? StudyDirectory(dir_ / name, OutputKind::kMc)
                   : StudyDirectory();
 }
 
+std::string StudyDirectory::Entry(const std::string& name) const {
+  if (memory_) return prefix_ + name;
+  return (dir_ / name).string();
+}
+
 Status StudyDirectory::Prepare(bool force) const {
+  if (memory_) return Status::Ok();
   std::error_code ec;
   if (!fs::exists(dir_, ec)) return Status::Ok();
   if (!fs::is_directory(dir_, ec)) {
@@ -149,6 +159,7 @@ Status StudyDirectory::Prepare(bool force) const {
 }
 
 Status StudyDirectory::CheckResumable() const {
+  if (memory_) return Status::Error("--resume: not in memory");
   std::error_code ec;
   if (!fs::is_directory(dir_, ec)) {
     return Status::Error(
@@ -169,6 +180,7 @@ Status StudyDirectory::LoadResume(const Config& config,
                                   const RunsCsvLayout& layout,
                                   ResumeState& state) const {
   state = ResumeState{};
+  if (memory_) return Status::Ok();  // a study in memory starts afresh
   std::string text;
   if (!ReadWholeFile(dir_ / "manifest.json", text).ok()) {
     if (fs::exists(dir_ / "runs.partial.csv")) {
@@ -223,6 +235,10 @@ Status StudyDirectory::LoadResume(const Config& config,
 Status StudyDirectory::WriteManifest(const Manifest& manifest,
                                      std::string_view status, int threads) {
   if (!writes()) return Status::Ok();
+  if (memory_) {
+    memory_->Put(Entry("manifest.json"), manifest.Text(status, threads));
+    return Status::Ok();
+  }
   if (Status s = EnsureDirectory(dir_); !s.ok()) return s;
   return WriteFileAtomic(dir_ / "manifest.json",
                          manifest.Text(status, threads));
@@ -232,6 +248,10 @@ Status StudyDirectory::OpenPartialRuns(const RunsCsvLayout& layout,
                                        long long keep_bytes) {
   if (!writes()) return Status::Ok();
   partial_layout_ = layout;
+  if (memory_) {
+    memory_->Put(Entry("runs.partial.csv"), RunsCsvHeader(layout));
+    return Status::Ok();
+  }
   partial_ = std::make_unique<PartialRunsFile>();
   const fs::path path = dir_ / "runs.partial.csv";
   if (keep_bytes > 0 && fs::exists(path)) {
@@ -241,6 +261,11 @@ Status StudyDirectory::OpenPartialRuns(const RunsCsvLayout& layout,
 }
 
 Status StudyDirectory::AppendPartialRun(const EpisodeResult& result) {
+  if (memory_) {
+    memory_->Append(Entry("runs.partial.csv"),
+                    RunsCsvRow(result, partial_layout_));
+    return Status::Ok();
+  }
   if (!partial_) return Status::Ok();
   return partial_->Append(RunsCsvRow(result, partial_layout_));
 }
@@ -252,6 +277,10 @@ void StudyDirectory::ClosePartialRuns() {
 Status StudyDirectory::Stage(const std::string& name,
                              std::string_view content) {
   if (!writes()) return Status::Ok();
+  if (memory_) {
+    memory_staged_.emplace_back(Entry(name), std::string(content));
+    return Status::Ok();
+  }
   if (!staged_) staged_ = std::make_unique<StagedFiles>();
   const fs::path path = dir_ / name;
   if (Status s = EnsureDirectory(path.parent_path()); !s.ok()) return s;
@@ -270,6 +299,13 @@ Status StudyDirectory::StageManifest(const Manifest& manifest,
 }
 
 Status StudyDirectory::Commit() {
+  if (memory_) {
+    for (auto& [name, content] : memory_staged_) {
+      memory_->Put(name, std::move(content));
+    }
+    memory_staged_.clear();
+    return Status::Ok();
+  }
   if (!writes() || !staged_) return Status::Ok();
   Status s = staged_->Commit();
   staged_.reset();
@@ -279,18 +315,29 @@ Status StudyDirectory::Commit() {
 Status StudyDirectory::Write(const std::string& name,
                              std::string_view content) {
   if (!writes()) return Status::Ok();
+  if (memory_) {
+    memory_->Put(Entry(name), std::string(content));
+    return Status::Ok();
+  }
   const fs::path path = dir_ / name;
   if (Status s = EnsureDirectory(path.parent_path()); !s.ok()) return s;
   return WriteFileAtomic(path, content);
 }
 
 void StudyDirectory::RemovePartialRuns() {
+  if (memory_) memory_->Remove(Entry("runs.partial.csv"));
   if (partial_) partial_->Remove();
   partial_.reset();
 }
 
 void StudyDirectory::RemoveEntries() const {
   if (!writes()) return;
+  if (memory_) {
+    for (const std::string& name : OutputEntries(kind_)) {
+      memory_->RemoveTree(Entry(name));
+    }
+    return;
+  }
   std::error_code ec;
   for (const std::string& name : OutputEntries(kind_)) {
     fs::remove_all(dir_ / name, ec);

@@ -8,17 +8,22 @@
 // "interrupted" marker. Every file is written atomically (temporary file,
 // then rename); the final set of a study is staged and renamed together,
 // manifest last, so a directory that holds runs.csv holds its complete set.
+// Over OutputFiles (study/output_files.h) the same files, byte for byte,
+// are kept in memory instead (the Python package); the --out policy and
+// --resume do not apply there.
 
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/atomic_files.h"
 #include "avoidlab/study/manifest.h"
+#include "avoidlab/study/output_files.h"
 
 namespace avoidlab {
 
@@ -46,12 +51,19 @@ class StudyDirectory {
   // Writes nothing: a study run for its results only.
   StudyDirectory() = default;
   StudyDirectory(std::filesystem::path dir, OutputKind kind);
+  // The files go to `files` (not owned), below `prefix` ("table2_dgg/").
+  StudyDirectory(OutputFiles* files, OutputKind kind, std::string prefix = {});
   StudyDirectory(StudyDirectory&&) noexcept;
   StudyDirectory& operator=(StudyDirectory&&) noexcept;
   ~StudyDirectory();
 
-  bool writes() const { return !dir_.empty(); }
+  bool writes() const { return !dir_.empty() || memory_ != nullptr; }
+  // The directory (empty in memory: messages name Entry("")).
   const std::filesystem::path& path() const { return dir_; }
+  // The files in memory, or null for a directory on disk.
+  OutputFiles* memory() const { return memory_; }
+  // `name` inside this output: a path on disk, the file's name in memory.
+  std::string Entry(const std::string& name) const;
   OutputKind kind() const { return kind_; }
 
   // The folder of one study inside this one (reproduce: table2_dgg/), a
@@ -112,6 +124,9 @@ class StudyDirectory {
 
  private:
   std::filesystem::path dir_;
+  OutputFiles* memory_ = nullptr;
+  std::string prefix_;  // in memory: the folder of this output, "" or "x/"
+  std::vector<std::pair<std::string, std::string>> memory_staged_;
   OutputKind kind_ = OutputKind::kMc;
   RunsCsvLayout partial_layout_;
   std::unique_ptr<PartialRunsFile> partial_;

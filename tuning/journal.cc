@@ -87,6 +87,14 @@ Status Journal::Create(const std::filesystem::path& path,
   return WriteLine(header);
 }
 
+Status Journal::Create(OutputFiles* files, std::string name,
+                       const nlohmann::json& header) {
+  memory_ = files;
+  memory_name_ = std::move(name);
+  memory_->Put(memory_name_, "");
+  return WriteLine(header);
+}
+
 Status Journal::Open(const std::filesystem::path& path, nlohmann::json& header,
                      std::vector<EvaluationRecord>& records) {
   path_ = path;
@@ -160,8 +168,12 @@ Status Journal::Append(const EvaluationRecord& record) {
 }
 
 Status Journal::WriteLine(const nlohmann::json& line) {
-  if (!file_) return Status::Error("journal: not open");
   const std::string text = line.dump() + "\n";
+  if (memory_) {
+    memory_->Append(memory_name_, text);
+    return Status::Ok();
+  }
+  if (!file_) return Status::Error("journal: not open");
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() ||
       std::fflush(file_) != 0 || fsync(fileno(file_)) != 0) {
     return Status::Error(fmt::format("{}: write failed: {}", path_.string(),

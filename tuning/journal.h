@@ -17,6 +17,7 @@
 
 #include "avoidlab/common/not_a_number.h"
 #include "avoidlab/common/status.h"
+#include "avoidlab/study/output_files.h"
 
 namespace avoidlab {
 
@@ -54,6 +55,10 @@ class Journal {
   // first line.
   Status Create(const std::filesystem::path& path,
                 const nlohmann::json& header);
+  // A new journal kept as the file `name` of `files` (not owned): a study
+  // whose output is in memory. Nothing to lock, flush or resume.
+  Status Create(OutputFiles* files, std::string name,
+                const nlohmann::json& header);
   // An existing journal: its header and evaluations, read without changing
   // the file. A torn last line (a kill during a write) is left out.
   Status Open(const std::filesystem::path& path, nlohmann::json& header,
@@ -70,6 +75,8 @@ class Journal {
   Status WriteLine(const nlohmann::json& line);
   std::filesystem::path path_;
   std::FILE* file_ = nullptr;
+  OutputFiles* memory_ = nullptr;
+  std::string memory_name_;
   long whole_bytes_ = -1;  // Open: the bytes up to the last whole line
 };
 

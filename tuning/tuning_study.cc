@@ -14,6 +14,11 @@
 namespace avoidlab {
 namespace {
 
+// The folder of a study in memory: "" at the top, "tuning/x/" inside.
+std::string MemoryPrefix(const std::filesystem::path& folder) {
+  return folder.empty() ? std::string() : folder.string() + "/";
+}
+
 // Keys that may differ between an interrupted study and its resumption:
 // they change neither the search nor any recorded value.
 bool MayDifferOnResume(const std::string& key) {
@@ -80,12 +85,23 @@ std::string FirstDifference(const Config& recorded, const Config& now,
 
 TuningStudy::TuningStudy(TuneRequest request)
     : request_(std::move(request)),
-      dir_(request_.out_dir, OutputKind::kTune),
+      dir_(request_.memory
+               ? StudyDirectory(request_.memory, OutputKind::kTune,
+                                MemoryPrefix(request_.out_dir))
+               : StudyDirectory(request_.out_dir, OutputKind::kTune)),
       manifest_(request_.plan.config, request_.invocation) {}
 TuningStudy::~TuningStudy() = default;
 
 Status TuningStudy::Prepare(bool& bad_input) {
   bad_input = true;
+  if (request_.memory) {
+    if (request_.resume) {
+      return Status::Error("--resume: a study in memory cannot be resumed");
+    }
+    bad_input = false;
+    return journal_.Create(request_.memory, dir_.Entry("journal.jsonl"),
+                           JournalHeader(request_.plan));
+  }
   const std::filesystem::path journal = request_.out_dir / "journal.jsonl";
   std::error_code ec;
   const bool exists = std::filesystem::exists(journal, ec);
@@ -174,7 +190,8 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   const TuningPlan& plan = request_.plan;
   const TuneCallbacks& cb = request_.callbacks;
   const auto t0 = std::chrono::steady_clock::now();
-  const int threads = ResolveThreadCount(plan.config.monte_carlo.threads);
+  const int threads =
+      StudyThreadCount(plan.config, plan.config.monte_carlo.threads);
   const std::filesystem::path& out = request_.out_dir;
   auto say = [&cb](const std::string& m) {
     if (cb.on_message) cb.on_message(m);
@@ -222,6 +239,7 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
             !s.ok()) {
           throw std::runtime_error(s.reason());
         }
+        outcome.validation_runs[validation_dir] = std::move(results);
       }
       return e;
     };
@@ -386,17 +404,21 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   outcome.evaluations =
       static_cast<long long>(results.search.evaluations.size());
   outcome.replayed = results.search.replayed;
-  outcome.report = TuningReportMarkdown(results, out.string());
+  outcome.report = TuningReportMarkdown(
+      results, !request_.memory ? out.string()
+               : out.empty()    ? std::string("DIR")
+                                : "DIR/" + out.string());
   nlohmann::json summary = TuningSummaryJson(results);
   outcome.summary = summary;
   outcome.tuned = results.tuned_train.physical;
+  outcome.tuned_overlay = TunedOverlayToml(results);
   manifest_.extra()["resumed"] = request_.resume;
   manifest_.extra()["evaluations_replayed"] = results.search.replayed;
   manifest_.extra()["search_config_toml"] = DumpConfigToml(plan.search_config);
   // The report, summary, overlay and manifest appear together.
   Status s = dir_.Stage("report.md", outcome.report);
   if (s.ok()) s = dir_.Stage("summary.json", summary.dump(2) + "\n");
-  if (s.ok()) s = dir_.Stage("tuned.toml", TunedOverlayToml(results));
+  if (s.ok()) s = dir_.Stage("tuned.toml", outcome.tuned_overlay);
   if (s.ok()) {
     s = dir_.StageManifest(
         manifest_, results.interrupted ? "interrupted" : "complete", threads);

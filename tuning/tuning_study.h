@@ -17,12 +17,16 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <vector>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "avoidlab/common/status.h"
+#include "avoidlab/record/run_record.h"
 #include "avoidlab/study/manifest.h"
+#include "avoidlab/study/output_files.h"
 #include "avoidlab/study/study_directory.h"
 #include "avoidlab/tuning/journal.h"
 #include "avoidlab/tuning/tuning_plan.h"
@@ -48,6 +52,10 @@ struct TuneRequest {
   nlohmann::json invocation;
   TuneCallbacks callbacks;
   Clock clock = SteadyClock();
+  // Keep the output here instead of a directory, out_dir naming its folder
+  // ("" for the top, "tuning/x" inside a comparison; the report calls the
+  // top "DIR"). Nothing to resume.
+  OutputFiles* memory = nullptr;
 };
 
 struct TuneOutcome {
@@ -59,6 +67,11 @@ struct TuneOutcome {
   std::vector<double> tuned;
   long long evaluations = 0;
   long long replayed = 0;
+  std::string tuned_overlay;  // tuned.toml
+  // The validation runs flown by this process, by their folder below
+  // validation/ ("untuned", "tuned"; "<scenario>/tuned" in a family);
+  // those replayed from a resumed journal are not here.
+  std::map<std::string, std::vector<EpisodeResult>> validation_runs;
 };
 
 class TuningStudy {

@@ -1,4 +1,4 @@
-#include "avoidlab/apps/report.h"
+#include "avoidlab/study/study_report.h"
 
 #include <fmt/format.h>
 
@@ -28,6 +28,10 @@ std::string Footer(const StudyOutcome& o) {
   std::string out = fmt::format(
       "  runs {}: ok {}, failed {}, timeouts {}; wall {:.1f} s on {}\n", s.runs,
       s.ok, s.failed, s.timeouts, o.wall_seconds, ThreadsText(o.threads));
+  if (const auto note = o.summary_json.find("threads_note");
+      note != o.summary_json.end() && note->is_string()) {
+    out += "  (" + note->get<std::string>() + ")\n";
+  }
   for (std::size_t i = 0; i < s.bands.size(); ++i) {
     const Distribution* d = s.Column(fmt::format("D{}_over_d", i + 1));
     if (!d) continue;
