@@ -50,7 +50,6 @@ std::string Pct(double fraction) {
   return std::isfinite(fraction) ? fmt::format("{:.1f}", 100.0 * fraction)
                                  : "-";
 }
-std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
 
 // Object j's value of a per-run track metric in run r (NaN without
 // metrics); `field` maps TrackMetrics to the value.
@@ -189,45 +188,95 @@ CompareTables BuildTables(const ComparePlan& plan,
   return t;
 }
 
-std::string BandsCsv(const CompareTables& t) {
-  std::string csv = "variant,scope,band,successes,trials,percent,lo,hi\n";
+TypedTable BandsTable(const CompareTables& t) {
+  using enum TypedColumn::Kind;
+  TypedTable table({{"variant", kText},
+                    {"scope", kText},
+                    {"band", kInteger},
+                    {"successes", kInteger},
+                    {"trials", kInteger},
+                    {"percent", kReal},
+                    {"lo", kReal},
+                    {"hi", kReal}});
   for (const BandRow& r : t.bands) {
-    csv +=
-        fmt::format("{},{},{},{},{},{},{},{}\n", r.variant, r.scope, r.band,
-                    r.proportion.successes, r.proportion.trials,
-                    FormatReal(r.proportion.percent),
-                    FormatReal(r.proportion.lo), FormatReal(r.proportion.hi));
+    table.Text(r.variant);
+    table.Text(r.scope);
+    table.Integer(r.band);
+    table.Integer(r.proportion.successes);
+    table.Integer(r.proportion.trials);
+    table.Real(r.proportion.percent);
+    table.Real(r.proportion.lo);
+    table.Real(r.proportion.hi);
   }
-  return csv;
+  return table;
 }
 
-std::string PairedCsv(const CompareTables& t) {
-  std::string csv =
-      "variant,scope,band,both,only_baseline,only_variant,neither,"
-      "difference_percent,lo,hi,p,p_holm\n";
+TypedTable PairedTable(const CompareTables& t) {
+  using enum TypedColumn::Kind;
+  TypedTable table({{"variant", kText},
+                    {"scope", kText},
+                    {"band", kInteger},
+                    {"both", kInteger},
+                    {"only_baseline", kInteger},
+                    {"only_variant", kInteger},
+                    {"neither", kInteger},
+                    {"difference_percent", kReal},
+                    {"lo", kReal},
+                    {"hi", kReal},
+                    {"p", kReal},
+                    {"p_holm", kReal}});
   for (const PairedRow& r : t.paired) {
-    csv += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{}\n", r.variant, r.scope, r.band,
-        r.counts.both, r.counts.only_baseline, r.counts.only_variant,
-        r.counts.neither, FormatReal(100.0 * r.difference.difference),
-        FormatReal(100.0 * r.difference.lo),
-        FormatReal(100.0 * r.difference.hi), FormatReal(r.p), Cell(r.p_holm));
+    table.Text(r.variant);
+    table.Text(r.scope);
+    table.Integer(r.band);
+    table.Integer(r.counts.both);
+    table.Integer(r.counts.only_baseline);
+    table.Integer(r.counts.only_variant);
+    table.Integer(r.counts.neither);
+    table.Real(100.0 * r.difference.difference);
+    table.Real(100.0 * r.difference.lo);
+    table.Real(100.0 * r.difference.hi);
+    table.Real(r.p);
+    table.RealOrEmpty(r.p_holm);  // NaN outside the Holm family
   }
-  return csv;
+  return table;
 }
 
-std::string EstimationCsv(const CompareTables& t) {
-  std::string csv =
-      "variant,object,moment,runs,rmse_m,crlb_root_mean_m,efficiency,"
-      "ratio_median,ratio_p90,ratio_above10,crlb_bo_root_mean_m,crlb_bo_runs\n";
+TypedTable EstimationTable(const CompareTables& t) {
+  using enum TypedColumn::Kind;
+  TypedTable table({{"variant", kText},
+                    {"object", kText},
+                    {"moment", kText},
+                    {"runs", kInteger},
+                    {"rmse_m", kReal},
+                    {"crlb_root_mean_m", kReal},
+                    {"efficiency", kReal},
+                    {"ratio_median", kReal},
+                    {"ratio_p90", kReal},
+                    {"ratio_above10", kInteger},
+                    {"crlb_bo_root_mean_m", kReal},
+                    {"crlb_bo_runs", kInteger}});
   for (const MomentRow& r : t.moments) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", r.variant,
-                       r.object, r.moment, r.runs, Cell(r.rmse), Cell(r.bound),
-                       Cell(r.efficiency), Cell(r.ratio_median),
-                       Cell(r.ratio_p90), r.ratio_above10,
-                       Cell(r.bearings_only_bound), r.bearings_only_runs);
+    table.Text(r.variant);
+    table.Text(r.object);
+    table.Text(r.moment);
+    table.Integer(r.runs);
+    table.RealOrEmpty(r.rmse);
+    table.RealOrEmpty(r.bound);
+    table.RealOrEmpty(r.efficiency);
+    table.RealOrEmpty(r.ratio_median);
+    table.RealOrEmpty(r.ratio_p90);
+    table.Integer(r.ratio_above10);
+    table.RealOrEmpty(r.bearings_only_bound);
+    table.Integer(r.bearings_only_runs);
   }
-  return csv;
+  return table;
+}
+
+std::string BandsCsv(const CompareTables& t) { return BandsTable(t).csv(); }
+std::string PairedCsv(const CompareTables& t) { return PairedTable(t).csv(); }
+std::string EstimationCsv(const CompareTables& t) {
+  return EstimationTable(t).csv();
 }
 
 std::string ReportMarkdown(const ComparePlan& plan,

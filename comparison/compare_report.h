@@ -13,6 +13,7 @@
 
 #include "avoidlab/comparison/compare_plan.h"
 #include "avoidlab/comparison/compare_study.h"
+#include "avoidlab/record/typed_table.h"
 #include "avoidlab/stats/paired_statistics.h"
 #include "avoidlab/study/study_directory.h"
 #include "avoidlab/study/summary.h"
@@ -62,6 +63,11 @@ struct CompareTables {
 CompareTables BuildTables(const ComparePlan& plan,
                           const CompareOutcome& outcome);
 
+// bands.csv, paired.csv and estimation.csv, each cell typed
+// (record/typed_table.h); the ...Csv functions are their text.
+TypedTable BandsTable(const CompareTables& tables);
+TypedTable PairedTable(const CompareTables& tables);
+TypedTable EstimationTable(const CompareTables& tables);
 std::string BandsCsv(const CompareTables& tables);
 std::string PairedCsv(const CompareTables& tables);
 std::string EstimationCsv(const CompareTables& tables);

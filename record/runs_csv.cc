@@ -179,6 +179,64 @@ class RowWriter final : public FileWalker {
   std::string text_;
 };
 
+// Appends one record's runs.csv cells to typed columns (RunsCsvColumns);
+// the first record walked names them.
+class ColumnCollector final : public FileWalker {
+ public:
+  ColumnCollector(std::vector<TypedColumn>& columns, bool with_metrics)
+      : FileWalker(ColumnFile::kRuns, with_metrics, -1), columns_(columns) {}
+  // Before each record: `measured` as Measured(record), or true for the
+  // empty record that only names the columns (`add_values` false).
+  void Start(bool measured, bool add_values) {
+    measured_ = measured;
+    add_values_ = add_values;
+    next_ = 0;
+  }
+  void Integer(const IntegerColumn& c, long long& v) override {
+    if (InFile(c.file)) Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v);
+  }
+  void Real(const RealColumn& c, double& v) override {
+    if (InFile(c.file)) AddReal(c, v);
+  }
+  void Text(const TextColumn& c, std::string& v) override {
+    Next(c.name, TypedColumn::Kind::kText).texts.push_back(v);
+  }
+  void Choice(const ChoiceColumn& c, int& index, bool written) override {
+    Next(c.name, TypedColumn::Kind::kText)
+        .texts.push_back(written
+                             ? std::string(c.choices[static_cast<std::size_t>(index)])
+                             : std::string());
+  }
+  void DerivedReal(const RealColumn& c, double v) override {
+    if (InFile(c.file)) AddReal(c, v);
+  }
+  void DerivedFlag(const FlagColumn& c, bool v) override {
+    Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v ? 1 : 0);
+  }
+
+ private:
+  void AddReal(const RealColumn& c, double v) {
+    Next(c.name, TypedColumn::Kind::kReal)
+        .reals.push_back(RealCell(c, v, measured_).empty() ? kNaN : v);
+  }
+  // The next column (named on the first record); a sink for the record
+  // that only names them.
+  TypedColumn& Next(std::string_view pattern, TypedColumn::Kind kind) {
+    if (next_ == columns_.size()) {
+      columns_.push_back({Name(pattern), kind, {}, {}, {}});
+    }
+    TypedColumn& column = columns_[next_++];
+    if (add_values_) return column;
+    sink_ = TypedColumn{};
+    return sink_;
+  }
+  std::vector<TypedColumn>& columns_;
+  TypedColumn sink_;
+  std::size_t next_ = 0;
+  bool measured_ = true;
+  bool add_values_ = true;
+};
+
 // Empty = a value that does not exist (NaN in memory).
 bool ParseReal(const std::string& text, double& value) {
   if (text.empty()) {
@@ -285,6 +343,21 @@ std::string RunsCsv(const std::vector<EpisodeResult>& results,
   std::string csv = RunsCsvHeader(layout);
   for (const EpisodeResult& r : results) csv += RunsCsvRow(r, layout);
   return csv;
+}
+
+std::vector<TypedColumn> RunsCsvColumns(const std::vector<EpisodeResult>& results,
+                                       const RunsCsvLayout& layout) {
+  std::vector<TypedColumn> columns;
+  ColumnCollector collector(columns, layout.with_metrics);
+  EpisodeResult shape = Shaped(layout);
+  collector.Start(true, /*add_values=*/false);
+  shape.DescribeColumns(collector);
+  for (const EpisodeResult& r : results) {
+    EpisodeResult copy = r;  // DescribeColumns visits mutable members
+    collector.Start(Measured(r), /*add_values=*/true);
+    copy.DescribeColumns(collector);
+  }
+  return columns;
 }
 
 std::string TimingCsv(const std::vector<EpisodeResult>& results) {

@@ -16,6 +16,7 @@
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/record/run_record.h"
+#include "avoidlab/record/typed_column.h"
 
 namespace avoidlab {
 
@@ -34,6 +35,14 @@ std::string RunsCsv(const std::vector<EpisodeResult>& results,
                     const RunsCsvLayout& layout);
 // The number of runs.csv columns.
 std::size_t RunsCsvColumnCount(const RunsCsvLayout& layout);
+
+// runs.csv as typed columns (record/typed_column.h), what a reader of the
+// file gets without the text: a real is the value itself, which its
+// shortest text reads back to, or NaN for an empty cell; an integer or flag
+// an integer; a text or choice a string. Columns in the file's order, one
+// value per result in the order given.
+std::vector<TypedColumn> RunsCsvColumns(
+    const std::vector<EpisodeResult>& results, const RunsCsvLayout& layout);
 
 // timing.csv: the wall and CPU time of each run, not deterministic (never
 // in runs.csv).

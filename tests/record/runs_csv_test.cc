@@ -217,6 +217,77 @@ TEST(RunTable, ABadCellIsRefusedNamingItsColumn) {
   EXPECT_EQ(s.reason(), "30 fields, expected 29");
 }
 
+// The typed columns are what a reader of the file gets: the same names in
+// the same order, each real the double its cell reads back to (NaN for an
+// empty cell), each integer and flag its cell, each text its unquoted cell.
+TEST(RunTable, TypedColumnsAreWhatTheFileReadsBackTo) {
+  EpisodeResult missing = OkRun();
+  missing.run = 4;
+  missing.arrival_time = kNaN;
+  missing.tracks[0].prerun_range_error = kNaN;
+  EpisodeResult non_finite = OkRun();
+  non_finite.run = 5;
+  non_finite.status = RunStatus::kFailed;
+  non_finite.failure_code = FailureCode::kNonFinite;
+  non_finite.reason = "the drawn scenario is not \"finite\"";
+  non_finite.destination_miss = std::numeric_limits<double>::infinity();
+  non_finite.obstacles[0].closest_approach = kNaN;
+  const std::vector<EpisodeResult> results = {
+      OkRun(), missing, non_finite,
+      UnmeasuredRun(6, 1, 20.0, false, "exception: x")};
+  const RunsCsvLayout layout{1, false};
+  const std::vector<TypedColumn> columns = RunsCsvColumns(results, layout);
+  const std::vector<std::string> names = Split(RunsCsvHeader(layout));
+  ASSERT_EQ(columns.size(), names.size());
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const std::vector<std::string> cells = Split(RunsCsvRow(results[i], layout));
+    ASSERT_EQ(cells.size(), names.size());
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const TypedColumn& column = columns[c];
+      EXPECT_EQ(column.name, names[c]);
+      const std::string& cell = cells[c];
+      const std::string where = names[c] + " of run " + std::to_string(i);
+      switch (column.kind) {
+        case TypedColumn::Kind::kReal: {
+          ASSERT_EQ(column.reals.size(), results.size()) << where;
+          const double v = column.reals[i];
+          if (cell.empty()) {
+            EXPECT_TRUE(std::isnan(v)) << where;
+          } else if (cell == "nan") {
+            EXPECT_TRUE(std::isnan(v)) << where;
+          } else {
+            EXPECT_EQ(v, std::stod(cell)) << where << ": " << cell;
+          }
+          break;
+        }
+        case TypedColumn::Kind::kInteger:
+          ASSERT_EQ(column.integers.size(), results.size()) << where;
+          EXPECT_EQ(std::to_string(column.integers[i]), cell) << where;
+          break;
+        case TypedColumn::Kind::kText: {
+          ASSERT_EQ(column.texts.size(), results.size()) << where;
+          std::string unquoted = cell;
+          if (unquoted.size() >= 2 && unquoted.front() == '"') {
+            unquoted = unquoted.substr(1, unquoted.size() - 2);
+            for (std::size_t q = unquoted.find("\"\"");
+                 q != std::string::npos; q = unquoted.find("\"\"", q + 1)) {
+              unquoted.erase(q, 1);
+            }
+          }
+          EXPECT_EQ(column.texts[i], unquoted) << where;
+          break;
+        }
+      }
+    }
+  }
+  // With no results, the columns are named and empty.
+  const std::vector<TypedColumn> none = RunsCsvColumns({}, {2, true});
+  EXPECT_EQ(none.size(), RunsCsvColumnCount({2, true}));
+  for (const TypedColumn& c : none) {
+    EXPECT_TRUE(c.reals.empty() && c.integers.empty() && c.texts.empty());
+  }
+}
+
 TEST(RunTable, TimingCsvHasFixedDecimals) {
   EpisodeResult r = OkRun();
   r.run_cpu_seconds = 0.5;
