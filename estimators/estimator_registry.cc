@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <stdexcept>
 
@@ -40,6 +41,91 @@ bool ValidName(std::string_view name) {
   });
 }
 
+// Every field of a section: a TOML key of lower-case letters, digits and
+// '_', its default inside its allowed range, its search bounds (if it is
+// tunable) inside that range with lo < hi (lo > 0 on a log scale). A
+// section that breaks one would fail every later study, or dump TOML that
+// does not read back.
+class FieldDeclarationCheck final : public FieldVisitor {
+ public:
+  explicit FieldDeclarationCheck(std::string prefix)
+      : prefix_(std::move(prefix)) {}
+  Status status;
+
+  void Section(std::string_view name, std::string_view,
+               const std::function<void(FieldVisitor&)>& fields,
+               const AppliesWhen&) override {
+    if (!Named(name)) return;
+    const std::string saved = prefix_;
+    prefix_ += std::string(name) + ".";
+    fields(*this);
+    prefix_ = saved;
+  }
+  void Real(const RealField& f, double&) override {
+    if (Named(f.name)) Bounds(f.name, f.tunable, f.range);
+  }
+  void Integer(const IntegerField& f, long long&) override {
+    if (Named(f.name)) {
+      Bounds(f.name, f.tunable,
+             Closed(static_cast<double>(f.lo), static_cast<double>(f.hi)));
+    }
+  }
+  void Boolean(const BooleanField& f, bool&) override { Named(f.name); }
+  void Choice(const ChoiceField& f, int&) override { Named(f.name); }
+  void Text(const TextField& f, std::string&) override { Named(f.name); }
+  void TextList(const TextListField& f, std::vector<std::string>&) override {
+    Named(f.name);
+  }
+  void IntegerList(const IntegerListField& f,
+                   std::vector<long long>&) override {
+    Named(f.name);
+  }
+  void RealList(const RealListField& f, std::vector<double>&) override {
+    Named(f.name);
+  }
+  void BoundsTable(const BoundsTableField& f, BoundsOverrides&) override {
+    Named(f.name);
+  }
+  void SettingsTable(const SettingsTableField& f, Settings&) override {
+    Named(f.name);
+  }
+  void TableList(const TableListField& f, TableListAccess&) override {
+    Named(f.name);
+  }
+
+ private:
+  bool Named(std::string_view name) {
+    if (!status.ok()) return false;
+    if (!ValidName(name)) {
+      status = Status::Error(fmt::format(
+          "{}'{}': a field name must be lower-case letters, digits and '_', "
+          "starting with a letter (a TOML key)",
+          prefix_, name));
+      return false;
+    }
+    return true;
+  }
+  void Bounds(std::string_view name, const std::optional<Tunable>& t,
+              const RealRange& range) {
+    if (!t || !status.ok()) return;
+    const std::string key = prefix_ + std::string(name);
+    const std::string bounds =
+        SearchBoundsText(t->lo, t->hi, t->scale, /*integer=*/false);
+    if (!(std::isfinite(t->lo) && std::isfinite(t->hi) && t->lo < t->hi)) {
+      status = Status::Error(fmt::format(
+          "{}: search bounds {} need finite lo < hi", key, bounds));
+    } else if (t->scale == SearchScale::kLog && !(t->lo > 0.0)) {
+      status = Status::Error(fmt::format(
+          "{}: search bounds {} on a log scale need lo > 0", key, bounds));
+    } else if (!range.Contains(t->lo) || !range.Contains(t->hi)) {
+      status = Status::Error(fmt::format(
+          "{}: search bounds {} lie outside the allowed range {}", key, bounds,
+          range.ToString()));
+    }
+  }
+  std::string prefix_;
+};
+
 Status CheckSection(const Registry& r, const EstimatorRegistration& e,
                     const OptionsSection& section) {
   const std::string key = "estimator." + section.name;
@@ -48,6 +134,23 @@ Status CheckSection(const Registry& r, const EstimatorRegistration& e,
         "estimator {}: section {} needs a name of lower-case letters, digits "
         "and '_' and a default value",
         e.name, key));
+  }
+  {
+    const std::unique_ptr<OptionsSectionValue> defaults =
+        section.defaults->Clone();
+    FieldDeclarationCheck check(key + ".");
+    defaults->DescribeFields(check);
+    if (!check.status.ok()) {
+      return Status::Error(
+          fmt::format("estimator {}: {}", e.name, check.status.reason()));
+    }
+    if (Status s = CheckFieldRanges(key, [&defaults](FieldVisitor& v) {
+          defaults->DescribeFields(v);
+        });
+        !s.ok()) {
+      return Status::Error(fmt::format("estimator {}: the default of {}",
+                                       e.name, s.reason()));
+    }
   }
   EstimatorBeliefs shared;
   std::vector<std::string> keys = DirectFieldNames(

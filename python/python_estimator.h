@@ -1,16 +1,24 @@
 #pragma once
 
 // An estimator written in Python behind the C++ seam: every call takes the
-// GIL, calls the Python object's method and converts numpy <-> Eigen. A
-// Python exception, a result of the wrong shape or a non-finite estimate
-// becomes a failed Status with the Python message, so the run fails with
-// that reason and the study goes on.
+// GIL, calls the Python object's method and converts numpy <-> Eigen. What
+// comes back is checked, and a run fails with a one-line reason naming the
+// estimator, the method and what was wrong when
+//   - a method raises (failure code exception; the traceback is recorded,
+//     python/python_failures.h),
+//   - a result has the wrong shape or type, or a non-finite value,
+//   - a covariance (inertial_covariance, native()'s P, last_innovation()'s
+//     S) is not symmetric or not positive definite.
+// The optional methods read by the metrics (native, native_of,
+// last_innovation) are tried once when a track starts, so a wrong one fails
+// the run at once; a later bad result fails it at the next call.
 
 #include <pybind11/pybind11.h>
 
 #include <string>
 
 #include "avoidlab/estimators/estimator.h"
+#include "avoidlab/estimators/estimator_options.h"
 
 namespace avoidlab::python {
 
@@ -18,7 +26,7 @@ class PythonEstimator final : public Estimator {
  public:
   // `error`: the Python constructor raised; every call then fails with it.
   PythonEstimator(std::string name, pybind11::object object,
-                  std::string error = {});
+                  EstimatorRandomKey track, std::string error = {});
   ~PythonEstimator() override;
 
   std::string_view name() const override { return name_; }
@@ -36,20 +44,29 @@ class PythonEstimator final : public Estimator {
   const Innovation& LastInnovation() const override;
 
  private:
-  // Runs `call` with the GIL; a Python error becomes a failed Status.
+  // Calls the Python method `method` through `call` with the GIL; what it
+  // raises or what `call` finds wrong becomes a failed Status.
   template <class Call>
-  Status Guarded(const char* method, const Call& call);
-  // Reads the estimate at `uav` (checked: shapes, finite) into the cache.
-  Status Refresh(const UavState& uav, const char* after);
+  Status Guarded(const char* method, const Call& call) const;
+  // Reads the estimate at `uav` (checked) into the cache.
+  Status Refresh(const UavState& uav);
+  // The optional methods, tried once at the start of a track.
+  Status ProbeOptional(const UavState& uav);
+  // A failure an accessor found since the last call that reports one.
+  Status TakePending();
 
   std::string name_;
   pybind11::object object_;
+  EstimatorRandomKey track_;
   std::string error_;
+  bool has_native_ = false, has_native_of_ = false, has_innovation_ = false;
+  bool innovation_probed_ = false;
   // The estimate read after the last state change, at cached_uav_.
   Eigen::Vector3d cached_uav_ = Eigen::Vector3d::Constant(NAN);
   Eigen::Vector3d position_ = Eigen::Vector3d::Constant(NAN);
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Constant(NAN);
   mutable Innovation innovation_;
+  mutable Status pending_;
 };
 
 }  // namespace avoidlab::python

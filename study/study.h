@@ -15,10 +15,11 @@
 #include "avoidlab/config/config.h"
 #include "avoidlab/metrics/series_aggregate.h"
 #include "avoidlab/record/run_record.h"
-#include "avoidlab/study/output_files.h"
 #include "avoidlab/study/summary.h"
 
 namespace avoidlab {
+
+class OutputFiles;  // study/output_files.h (the Python package's)
 
 struct StudyRequest {
   Config config;

@@ -10,18 +10,28 @@ re-initialisation keeps the inertial point, NativeOf, NativeError and the
 innovation report are consistent, and a non-finite bearing is refused.
 """
 
-from . import Config, _avoidlab, register_estimator
+from __future__ import annotations
+
+from typing import Any, Mapping, Optional, Union
+
+from . import _avoidlab
+from .config import Config
+from .estimator import OptionSpec, register_estimator
 
 __all__ = ["check_estimator"]
 
 
-def check_estimator(estimator, options=None, config=None, spd_runs=5,
-                    name=None, raise_on_failure=True):
+def check_estimator(estimator: Union[str, type], options: Optional[Mapping[str, OptionSpec]] = None,
+                    config: Optional[Config] = None, spd_runs: int = 5,
+                    name: Optional[str] = None,
+                    raise_on_failure: bool = True,
+                    **registration: Any) -> list[tuple[str, bool, str]]:
     """Runs the checks; returns [(check, passed, detail)].
 
     estimator: a registered name, or a class (registered here under
         ``name``, default "check_<classname>", with its ``options``
-        declaration as for register_estimator).
+        declaration and any other register_estimator arguments, e.g.
+        reads=...).
     config: the Config whose [estimator] section it flies with (default:
         the built-in one).
     spd_runs: noisy flights of the covariance check (1000 steps each).
@@ -31,7 +41,8 @@ def check_estimator(estimator, options=None, config=None, spd_runs=5,
         name = name or f"check_{estimator.__name__.lower()}"
         if name not in [n for n, _ in _avoidlab.estimators()]:
             register_estimator(name, estimator, "checked by "
-                               "avoidlab.testing.check_estimator", options)
+                               "avoidlab.testing.check_estimator", options,
+                               **registration)
         estimator = name
     config = config or Config()
     results = [tuple(r) for r in _avoidlab.conformance_checks(

@@ -1,6 +1,7 @@
 """The Python API against the command line (ctest python.api):
   PYTHONPATH=build/release/python /usr/bin/python3 tests/python/test_api.py AVOIDLAB
 """
+import io
 import json
 import os
 import pathlib
@@ -9,6 +10,7 @@ import subprocess
 import sys
 import tempfile
 import textwrap
+import traceback
 import unittest
 
 import avoidlab
@@ -160,6 +162,55 @@ class MonteCarloTest(unittest.TestCase):
         self.assertEqual(int(out[2]), int(out[3]))
 
 
+class TypedResultsTest(unittest.TestCase):
+    """DataFrames built from the library's typed results, equal to what
+    pandas reads from the same files' bytes."""
+
+    def assertFrameEqualsFile(self, frame, data):
+        import pandas
+        from_file = pandas.read_csv(io.BytesIO(data),
+                                    float_precision="round_trip")
+        self.assertEqual(list(frame.columns), list(from_file.columns))
+        for name in frame.columns:
+            a, b = frame[name], from_file[name]
+            if a.dtype.kind == "f":
+                self.assertIn(b.dtype.kind, "fi", name)
+                b = b.astype(float)
+                self.assertTrue(((a == b) | (a.isna() & b.isna())).all(), name)
+            elif a.dtype.kind == "i":
+                self.assertEqual(list(a), list(b), name)
+            else:
+                self.assertEqual(list(a), ["" if isinstance(v, float) and v != v
+                                           else str(v) for v in b], name)
+
+    def test_numeric_columns_are_float64_with_nan(self):
+        import numpy as np
+        r = avoidlab.monte_carlo(runs=30, seed=1, threads=2)
+        arrival = r.runs["arrival_time_s"]
+        self.assertEqual(arrival.dtype, np.float64)
+        self.assertTrue(arrival.isna().any())   # runs that never arrived
+        self.assertGreater(arrival.mean(), 0)  # a mean, not an error
+        self.assertEqual(r.runs["run"].dtype, np.int64)
+        self.assertEqual(r.runs["status"].dtype, object)
+        self.assertFrameEqualsFile(r.runs, r.files["runs.csv"])
+
+    def test_comparison_tables_and_the_trace_are_typed(self):
+        r = compare_with_spherical("cartesian", "cartesian_ekf", runs=6)
+        for name in ("bands", "paired", "estimation"):
+            self.assertFrameEqualsFile(getattr(r, name), r.files[f"{name}.csv"])
+        self.assertFrameEqualsFile(r.runs["cartesian"],
+                                   r.files["variants/cartesian/runs.csv"])
+        e = avoidlab.run(run_index=2, seed=4)
+        trace = e.frame()
+        import pandas
+        from_file = pandas.read_csv(io.BytesIO(e.files["trace.csv"]),
+                                    float_precision="round_trip")
+        for name in e.columns:
+            a, b = trace[name], from_file[name]
+            self.assertTrue(((a == b) | (a.isna() & b.isna())).all(), name)
+        self.assertEqual(list(trace["phase"]), list(from_file["phase"]))
+
+
 class EpisodeTest(unittest.TestCase):
     def test_trace_arrays_are_views_of_one_buffer(self):
         import numpy as np
@@ -212,6 +263,59 @@ class CommandsTest(unittest.TestCase):
         self.assertEqual(len(r.runs["cartesian"]), 6)
         self.assertIn("cartesian", set(r.paired["variant"]))
         self.assertIn("## Success bands", r.report)
+
+    def test_compare_replay_and_tune_write_the_command_lines_bytes(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = pathlib.Path(tmp, "compare.toml")
+            path.write_text(textwrap.dedent("""
+                [compare]
+                baseline = "spherical"
+                [[compare.variant]]
+                name = "spherical"
+                [[compare.variant]]
+                name = "cartesian"
+                set = { "estimator.obstacles" = "cartesian_ekf" }
+                """))
+            r = avoidlab.compare(path, runs=6, threads=2)
+            cli = pathlib.Path(tmp, "cli")
+            subprocess.run([AVOIDLAB, "compare", "--config", str(path),
+                            "--runs", "6", "--threads", "2", "--quiet",
+                            "--out", str(cli)], check=True,
+                           stdout=subprocess.DEVNULL)
+            r.write(pathlib.Path(tmp, "py"))
+            for name in ("bands.csv", "paired.csv", "estimation.csv",
+                         "series_time.csv", "series_tgo.csv",
+                         "variants/spherical/runs.csv",
+                         "variants/cartesian/runs.csv"):
+                self.assertEqual(r.files[name], (cli / name).read_bytes(), name)
+                self.assertEqual(pathlib.Path(tmp, "py", name).read_bytes(),
+                                 (cli / name).read_bytes(), name)
+            log = pathlib.Path(tmp, "flight.csv")
+            subprocess.run([AVOIDLAB, "run", "--quiet", "--record-log",
+                            str(log), "--out", str(pathlib.Path(tmp, "run"))],
+                           check=True, stdout=subprocess.DEVNULL)
+            subprocess.run([AVOIDLAB, "replay", str(log), "--estimator",
+                            "cartesian_ekf", "--quiet", "--out",
+                            str(pathlib.Path(tmp, "replay"))], check=True,
+                           stdout=subprocess.DEVNULL)
+            replayed = avoidlab.replay(log, estimator="cartesian_ekf")
+            for name in ("trace.csv", "runs.csv"):
+                self.assertEqual(replayed.files[name],
+                                 pathlib.Path(tmp, "replay", name).read_bytes())
+            tune = pathlib.Path(tmp, "tune.toml")
+            tune.write_text("[monte_carlo]\nruns = 6\n[tuning]\n"
+                            "max_evaluations = 2\nvalidation_runs = 6\n"
+                            "parameters = [\"estimator.a1\"]\n")
+            t = avoidlab.tune(tune, threads=2)
+            subprocess.run([AVOIDLAB, "tune", "--config", str(tune),
+                            "--threads", "2", "--quiet", "--out",
+                            str(pathlib.Path(tmp, "tuned"))], check=True,
+                           stdout=subprocess.DEVNULL)
+            for name in ("validation/untuned/runs.csv",
+                         "validation/tuned/runs.csv", "tuned.toml"):
+                self.assertEqual(t.files[name],
+                                 pathlib.Path(tmp, "tuned", name).read_bytes(),
+                                 name)
 
     def test_estimation_terms_per_run(self):
         c = avoidlab.Config().update({
@@ -295,32 +399,68 @@ class StaticEstimator(avoidlab.Estimator):
     def update(self, uav, b):
         self.updates += 1
         if self.updates == 50 and self.fault == "raise":
-            raise RuntimeError("the filter gave up")
+            raise RuntimeError("the filter gave up\nsecond line of the message")
 
     def reinitialize(self, uav, point):
         self.x = point.copy()
 
+    def late(self, kind):
+        return self.updates >= 50 and self.fault == kind
+
     def inertial_position(self, uav):
         import numpy as np
-        if self.updates >= 50 and self.fault == "nan":
+        if self.late("nan"):
             return np.full(3, np.nan)
-        if self.updates >= 50 and self.fault == "shape":
+        if self.late("shape"):
             return self.x[:2]
         return self.x
 
     def inertial_covariance(self, uav):
+        import numpy as np
+        if self.late("asymmetric"):
+            return self.P + np.triu(np.ones((3, 3)), 1)
+        if self.late("negative"):
+            return -np.eye(3)
         return self.P
 
 
-def _fault(kind):
-    return type(f"Fault_{kind}", (StaticEstimator,), {"fault": kind})
+class NativeEstimator(StaticEstimator):
+    """The static estimator with the optional methods, which misbehave
+    (from the start) as `fault` says."""
+
+    def native(self):
+        import numpy as np
+        P = self.P if self.fault != "native_shape" else self.P[:2, :2]
+        return self.x, P, (False, False, False)
+
+    def native_of(self, uav, obj):
+        return obj if self.fault != "native_of_shape" else obj[:1]
+
+    def last_innovation(self):
+        import numpy as np
+        if self.updates == 0:
+            return None
+        if self.fault == "innovation_shape":
+            return np.zeros(3), np.eye(2)
+        return np.zeros(2), np.eye(2)
 
 
-for _kind in (None, "raise", "nan", "shape"):
+SIGMA = {"sigma": avoidlab.Real(50.0, lo=0, lo_open=True, unit="m",
+                                search=("log", 1.0, 1000.0))}
+
+
+def _fault(kind, base=StaticEstimator):
+    return type(f"Fault_{kind}", (base,), {"fault": kind})
+
+
+for _kind in (None, "raise", "nan", "shape", "asymmetric", "negative"):
     avoidlab.register_estimator(
         f"py_static_{_kind or 'ok'}", _fault(_kind), "test estimator",
-        options={"sigma": avoidlab.Real(50.0, lo=0, lo_open=True, unit="m",
-                                        search=("log", 1.0, 1000.0))})
+        options=SIGMA, reads=("measurement_noise",))
+for _kind in (None, "native_shape", "native_of_shape", "innovation_shape"):
+    avoidlab.register_estimator(
+        f"py_native_{_kind or 'ok'}", _fault(_kind, NativeEstimator),
+        "test estimator", options=SIGMA)
 
 
 class PythonEstimatorTest(unittest.TestCase):
@@ -347,16 +487,47 @@ class PythonEstimatorTest(unittest.TestCase):
         avoidlab.run(self.config("py_static_ok"), run_index=3, seed=9)
         self.assertEqual(StaticEstimator.random_keys, [(9, 3, 0)])
 
-    def test_faults_fail_the_run_with_the_reason(self):
-        for kind, text in [("raise", "the filter gave up"),
-                           ("nan", "non-finite"),
-                           ("shape", "returned shape (2,); expected (3,)")]:
-            r = avoidlab.monte_carlo(self.config(f"py_static_{kind}"), runs=3,
-                                     seed=1, threads=2)
-            self.assertEqual(r.summary["failed"], 3, kind)
-            for reason in r.runs["reason"]:
-                self.assertIn(f"py_static_{kind}", reason)
-                self.assertIn(text, reason)
+    def test_faults_fail_the_run_naming_estimator_method_and_fault(self):
+        for name, code, text in [
+                ("py_static_raise", "exception",
+                 "py_static_raise.update raised RuntimeError: the filter gave "
+                 "up ... (traceback in tracebacks.txt)"),
+                ("py_static_nan", "non_finite",
+                 "py_static_nan.inertial_position returned a non-finite value"),
+                ("py_static_shape", "other",
+                 "py_static_shape.inertial_position returned shape (2,); "
+                 "expected (3,)"),
+                ("py_static_asymmetric", "not_positive_definite",
+                 "py_static_asymmetric.inertial_covariance is not symmetric"),
+                ("py_static_negative", "not_positive_definite",
+                 "py_static_negative.inertial_covariance is not positive "
+                 "definite"),
+                ("py_native_native_shape", "other",
+                 "py_native_native_shape.native()[1] returned shape (2, 2); "
+                 "expected (3, 3)"),
+                ("py_native_native_of_shape", "other",
+                 "py_native_native_of_shape.native_of returned shape (1,); "
+                 "expected (3,)"),
+                ("py_native_innovation_shape", "other",
+                 "py_native_innovation_shape.last_innovation()[0] returned "
+                 "shape (3,); expected (2,)")]:
+            for metrics in (False, True):
+                c = self.config(name).set("metrics.enabled", metrics)
+                r = avoidlab.monte_carlo(c, runs=3, seed=1, threads=2)
+                self.assertEqual(r.summary["failed"], 3, (name, metrics))
+                self.assertEqual(set(r.runs["failure_code"]), {code}, name)
+                for reason in r.runs["reason"]:
+                    self.assertIn(text, reason)
+                    self.assertNotIn("\n", reason)
+        r = avoidlab.monte_carlo(self.config("py_static_raise"), runs=2, seed=1)
+        self.assertIn("Traceback (most recent call last)", r.tracebacks)
+        self.assertIn("second line of the message", r.tracebacks)
+        self.assertIn("py_static_raise.update raised in run 1", r.tracebacks)
+        self.assertIn("tracebacks.txt", r.files)
+        ok = avoidlab.monte_carlo(self.config("py_native_ok").set(
+            "metrics.enabled", True), runs=2, seed=1)
+        self.assertIsNone(ok.tracebacks)
+        self.assertEqual(ok.summary["failed"], 0)
 
     def test_compare_and_tune_fly_it_too(self):
         r = compare_with_spherical("python", "py_static_ok", runs=4)
@@ -370,8 +541,31 @@ class PythonEstimatorTest(unittest.TestCase):
         self.assertIn("estimator.py_static_ok.sigma",
                       json.dumps(t.journal[0]["parameters"]))
 
+    def test_reads_decides_the_tuning_space(self):
+        # py_static_ok reads only the R_k model: no prior weight, no Q.
+        c = self.config("py_static_ok").set("estimator.destination",
+                                            "py_static_ok")
+        keys = [k for k, *_ in avoidlab.tuning_space(c)]
+        self.assertEqual(keys, ["estimator.m0", "estimator.delta",
+                                "estimator.py_static_ok.sigma"])
+        c.set("estimator.obstacles", "py_native_ok").set(
+            "estimator.destination", "py_native_ok")
+        self.assertEqual([k for k, *_ in avoidlab.tuning_space(c)],
+                         ["estimator.py_native_ok.sigma"])
+        manifest = avoidlab.monte_carlo(c, runs=1).manifest
+        self.assertEqual(manifest["tracks"]["obstacles"]["reads"], {})
+        self.assertEqual(manifest["tracks"]["obstacles"]["native_components"],
+                         ["native 0", "native 1", "native 2"])
+
+    def test_a_python_estimator_runs_on_one_worker_and_says_so(self):
+        r = avoidlab.monte_carlo(self.config("py_static_ok"), runs=4, threads=2)
+        self.assertEqual(r.threads, 1)
+        self.assertIn("one worker", r.threads_note)
+        self.assertIn("one worker", r.summary["threads_note"])
+        self.assertIn("one worker", r.manifest["threads_note"])
+        self.assertEqual(avoidlab.monte_carlo(runs=4, threads=2).threads, 2)
+
     def test_conformance_checks(self):
-        import avoidlab.testing
         passed = avoidlab.testing.check_estimator("cartesian_ekf")
         self.assertTrue(all(ok for _, ok, _ in passed), passed)
         # The static estimator never converges: that check fails, by name.
@@ -386,10 +580,103 @@ class PythonEstimatorTest(unittest.TestCase):
         self.assertIn("covariance symmetric positive definite every step",
                       failed)
 
+    def test_an_estimator_is_usable_outside_a_study(self):
+        import numpy as np
+        beliefs = avoidlab.EstimatorBeliefs(
+            avoidlab.Config().set("estimator.m0", 10), random_key=(1, 2, 0))
+        self.assertEqual(beliefs.m0, 10)
+        self.assertEqual(beliefs.random_key, (1, 2, 0))
+        self.assertGreater(beliefs.bearing_sigma(range=100.0), 0)
+        self.assertEqual(avoidlab.EstimatorBeliefs().m0, 20)
+        f = _fault(None)(beliefs, {"sigma": 5.0})
+        uav = avoidlab.UavState(position=[0, 0, 0], velocity=(20.0, 0, 0))
+        f.initialize(uav, avoidlab.Bearing(0.1, 0.0), 200.0)
+        f.predict(avoidlab.UavMotion(uav, acceleration=np.zeros(3), dt=0.02))
+        f.update(uav, avoidlab.Bearing(azimuth=0.1, elevation=0.0))
+        self.assertEqual(f.inertial_position(uav).shape, (3,))
+        with self.assertRaises(ValueError):
+            avoidlab.UavState(position=[1, 2])
+
+
+class RegistrationTest(unittest.TestCase):
+    """A bad declaration is refused when it is registered, with the
+    registry's message, and nothing is registered."""
+
+    def refused(self, exception, options, text, name="py_bad"):
+        with self.assertRaises(exception) as e:
+            avoidlab.register_estimator(name, StaticEstimator, "bad",
+                                        options=options)
+        self.assertIn(text, str(e.exception))
+        self.assertNotIn(name, [n for n, _ in avoidlab.estimators()])
+
+    def test_bad_declarations(self):
+        self.refused(ValueError, {"q": avoidlab.Real(-1.0, lo=0)},
+                     "the default of estimator.py_bad.q: value -1 is out of "
+                     "range; allowed range [0, inf)")
+        self.refused(ValueError, {"q": avoidlab.Real(1.0, lo=0, hi=10,
+                                                     search=("log", 0.5, 100))},
+                     "estimator.py_bad.q: search bounds log [0.5, 100] lie "
+                     "outside the allowed range [0, 10]")
+        self.refused(ValueError, {"q": avoidlab.Real(1.0, lo=0,
+                                                     search=("log", 0, 1))},
+                     "on a log scale need lo > 0")
+        self.refused(ValueError, {"my q": avoidlab.Real(1.0)},
+                     "estimator.py_bad.'my q': a field name must be")
+        self.refused(TypeError, {"q": 0.5},
+                     "options['q'] is a float (0.5); declare it with "
+                     "avoidlab.Real(...)")
+        with self.assertRaises(ValueError) as e:
+            avoidlab.register_estimator("py_bad3", StaticEstimator, "bad",
+                                        reads=("prior",))
+        self.assertIn("'prior' is not a group of shared beliefs",
+                      str(e.exception))
+        with self.assertRaises(ValueError):
+            avoidlab.Real(1.0, search=("cubic", 1, 2))
+
     def test_a_taken_name_is_refused(self):
         with self.assertRaises(ValueError) as e:
             avoidlab.register_estimator("cartesian_ekf", StaticEstimator, "x")
         self.assertIn("registered twice", str(e.exception))
+
+
+class CallbackTest(unittest.TestCase):
+    def test_a_raising_callback_propagates_as_itself(self):
+        class Stop(Exception):
+            pass
+
+        def callback(done, total):
+            if done >= 3:
+                raise Stop(f"enough at {done}")
+        try:
+            avoidlab.monte_carlo(runs=200, seed=1, threads=2, progress=callback)
+            self.fail("the callback's exception did not propagate")
+        except Stop as e:  # not assertRaises: it drops the traceback
+            error = e
+        result = error.avoidlab_result
+        self.assertTrue(result.interrupted)
+        self.assertGreaterEqual(len(result.runs), 3)
+        self.assertLess(len(result.runs), 200)
+        self.assertIn("runs.partial.csv", result.files)
+        # The traceback reaches into the callback.
+        self.assertTrue(any("raise Stop" in line for line in
+                            traceback.format_tb(error.__traceback__)))
+
+    def test_a_callback_of_the_wrong_signature_raises_type_error(self):
+        with self.assertRaises(TypeError):
+            avoidlab.monte_carlo(runs=20, seed=1, progress=lambda done: None)
+        with self.assertRaises(TypeError):
+            avoidlab.monte_carlo(runs=20, seed=1, progress=5)
+
+
+class ImportTest(unittest.TestCase):
+    def test_testing_comes_with_the_package_and_it_is_typed(self):
+        out = subprocess.run(
+            [sys.executable, "-c",
+             "import avoidlab; print(avoidlab.testing.check_estimator.__name__)"],
+            check=True, capture_output=True, text=True, env=os.environ).stdout
+        self.assertEqual(out.strip(), "check_estimator")
+        package = pathlib.Path(avoidlab.__file__).parent
+        self.assertTrue((package / "py.typed").is_file())
 
 
 if __name__ == "__main__":

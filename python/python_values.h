@@ -1,0 +1,21 @@
+#pragma once
+
+// C++ results as Python values: JSON as dicts and lists, typed columns
+// (record/typed_column.h) as numpy arrays (float64 with NaN, int64, str),
+// without text in between.
+
+#include <pybind11/pybind11.h>
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "avoidlab/record/typed_column.h"
+
+namespace avoidlab::python {
+
+pybind11::object JsonToPython(const nlohmann::json& value);
+
+// {name: numpy array} in column order.
+pybind11::dict ColumnsToPython(const std::vector<TypedColumn>& columns);
+
+}  // namespace avoidlab::python
