@@ -78,9 +78,11 @@ install(FILES ${PROJECT_BINARY_DIR}/avoidlabConfig.cmake
 
 # Debian packages of the install (`cpack -G DEB` in the build directory;
 # docs/development.md, Installing): avoidlab (the program, its plot scripts and the
-# paper's configs; run-time libraries found by dpkg-shlibdeps) and
+# paper's configs; run-time libraries found by dpkg-shlibdeps),
 # avoidlab-dev (headers, libraries, the CMake package; the Debian -dev
-# packages its find_dependency calls need).
+# packages its find_dependency calls need) and, when the Python package is
+# built, python3-avoidlab (the package in /usr/lib/python3/dist-packages,
+# for the python3 it was built against).
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME avoidlab)
 set(CPACK_PACKAGE_VENDOR avoidlab)
@@ -90,6 +92,21 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL runtime dev)
+if(TARGET _avoidlab)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+  math(EXPR _avoidlab_python_next_minor "${Python_VERSION_MINOR} + 1")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-avoidlab)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+  # The module is built for one CPython (its file name says which); the
+  # plot scripts of `write(dir, plots=True)` are in avoidlab.
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+      "avoidlab (= ${PROJECT_VERSION}), python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${_avoidlab_python_next_minor}), python3-numpy, python3-pandas")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS "python3-tqdm, python3-matplotlib")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SUGGESTS "python3-optuna")
+  set(CPACK_COMPONENT_PYTHON_DESCRIPTION
+      "The avoidlab Python package: configs, studies and estimators written in Python")
+endif()
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME avoidlab)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)

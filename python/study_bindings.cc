@@ -458,6 +458,12 @@ void BindStudies(py::module_& m) {
           },
           py::arg("name"))
       .def(
+          "timing",
+          [](const StudyCore& c, const std::string& name) {
+            return ColumnsToPython(TimingCsvColumns(c.Runs(name).results));
+          },
+          py::arg("name"))
+      .def(
           "table",
           [](const StudyCore& c, const std::string& name) {
             const auto it = c.tables.find(name);

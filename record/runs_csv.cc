@@ -183,8 +183,9 @@ class RowWriter final : public FileWalker {
 // the first record walked names them.
 class ColumnCollector final : public FileWalker {
  public:
-  ColumnCollector(std::vector<TypedColumn>& columns, bool with_metrics)
-      : FileWalker(ColumnFile::kRuns, with_metrics, -1), columns_(columns) {}
+  ColumnCollector(std::vector<TypedColumn>& columns, ColumnFile file,
+                  bool with_metrics)
+      : FileWalker(file, with_metrics, -1), columns_(columns) {}
   // Before each record: `measured` as Measured(record), or true for the
   // empty record that only names the columns (`add_values` false).
   void Start(bool measured, bool add_values) {
@@ -199,9 +200,12 @@ class ColumnCollector final : public FileWalker {
     if (InFile(c.file)) AddReal(c, v);
   }
   void Text(const TextColumn& c, std::string& v) override {
-    Next(c.name, TypedColumn::Kind::kText).texts.push_back(v);
+    if (InFile(ColumnFile::kRuns)) {
+      Next(c.name, TypedColumn::Kind::kText).texts.push_back(v);
+    }
   }
   void Choice(const ChoiceColumn& c, int& index, bool written) override {
+    if (!InFile(ColumnFile::kRuns)) return;
     Next(c.name, TypedColumn::Kind::kText)
         .texts.push_back(written
                              ? std::string(c.choices[static_cast<std::size_t>(index)])
@@ -211,7 +215,9 @@ class ColumnCollector final : public FileWalker {
     if (InFile(c.file)) AddReal(c, v);
   }
   void DerivedFlag(const FlagColumn& c, bool v) override {
-    Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v ? 1 : 0);
+    if (InFile(ColumnFile::kRuns)) {
+      Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v ? 1 : 0);
+    }
   }
 
  private:
@@ -348,13 +354,28 @@ std::string RunsCsv(const std::vector<EpisodeResult>& results,
 std::vector<TypedColumn> RunsCsvColumns(const std::vector<EpisodeResult>& results,
                                        const RunsCsvLayout& layout) {
   std::vector<TypedColumn> columns;
-  ColumnCollector collector(columns, layout.with_metrics);
+  ColumnCollector collector(columns, ColumnFile::kRuns, layout.with_metrics);
   EpisodeResult shape = Shaped(layout);
   collector.Start(true, /*add_values=*/false);
   shape.DescribeColumns(collector);
   for (const EpisodeResult& r : results) {
     EpisodeResult copy = r;  // DescribeColumns visits mutable members
     collector.Start(Measured(r), /*add_values=*/true);
+    copy.DescribeColumns(collector);
+  }
+  return columns;
+}
+
+std::vector<TypedColumn> TimingCsvColumns(
+    const std::vector<EpisodeResult>& results) {
+  std::vector<TypedColumn> columns;
+  ColumnCollector collector(columns, ColumnFile::kTiming, false);
+  EpisodeResult shape;
+  collector.Start(true, /*add_values=*/false);
+  shape.DescribeColumns(collector);
+  for (const EpisodeResult& r : results) {
+    EpisodeResult copy = r;
+    collector.Start(true, /*add_values=*/true);
     copy.DescribeColumns(collector);
   }
   return columns;

@@ -47,6 +47,9 @@ std::vector<TypedColumn> RunsCsvColumns(
 // timing.csv: the wall and CPU time of each run, not deterministic (never
 // in runs.csv).
 std::string TimingCsv(const std::vector<EpisodeResult>& results);
+// Its columns typed, each value as measured (the file rounds them).
+std::vector<TypedColumn> TimingCsvColumns(
+    const std::vector<EpisodeResult>& results);
 
 // One row (without its newline) of a runs.csv of `layout` into `result`:
 // every stored column, so the record equals the one written, but for its

@@ -15,6 +15,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pandas python3-tqdm
   python3-optuna
+  debootstrap  # the .deb test in a fresh Debian 12 tree
 )
 if [[ "${1:-}" == "--plots" ]]; then
   packages+=(python3-matplotlib python3-numpy)

@@ -138,6 +138,17 @@ if(TARGET avoidlab)
   set_tests_properties(install.custom_estimator PROPERTIES
                        LABELS "cli;install" TIMEOUT 900)
 endif()
+# The Debian packages, the Python one included, in a fresh debootstrap'd
+# Debian 12 (tests/install/deb_chroot_test.sh, about 40 s; root only).
+if(TARGET avoidlab AND TARGET _avoidlab)
+  add_test(NAME install.deb_chroot
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_chroot_test.sh
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(install.deb_chroot PROPERTIES
+                       LABELS "cli;install" TIMEOUT 900 SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK cpack)
+  set_tests_properties(install.custom_estimator PROPERTIES RESOURCE_LOCK cpack)
+endif()
 
 # The Python package against the command line (tests/python/test_api.py),
 # from the build tree, with Debian's python3.

@@ -128,6 +128,13 @@ class MonteCarloResult(Output):
         return self._run_frame("")
 
     @property
+    def timing(self) -> "pandas.DataFrame":
+        """timing.csv's columns for every run, metrics or not (the wall and
+        CPU time of each run and of its estimator calls per track-step):
+        measured, so not reproducible."""
+        return frame(self._core.timing(""))
+
+    @property
     def bands(self) -> "pandas.DataFrame":
         """object ("all" or "obstacle 1", ...), band ("S-1".."S-5"),
         successes, runs, percent, wilson95_lo, wilson95_hi."""
