@@ -18,6 +18,7 @@ set_target_properties(_avoidlab PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                            ${_avoidlab_python_dir})
 file(GLOB _avoidlab_python_sources CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/avoidlab/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/avoidlab/*.pyi
      ${CMAKE_CURRENT_SOURCE_DIR}/avoidlab/py.typed)
 file(MAKE_DIRECTORY ${_avoidlab_python_dir})
 foreach(source IN LISTS _avoidlab_python_sources)

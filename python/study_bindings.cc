@@ -124,6 +124,23 @@ nlohmann::json Invocation(const std::string& command) {
   return {{"command", "python avoidlab." + command}};
 }
 
+// Runs `work(bad_input)` with the GIL released and Ctrl-C caught, keeps the
+// tracebacks of the Python estimators that raised meanwhile, then raises a
+// failed status (bad input: ValueError, anything else RuntimeError).
+template <class Work>
+void RunReleased(StudyCore& core, const Work& work) {
+  TakePythonFailures();
+  bool bad_input = false;
+  Status s;
+  {
+    ScopedInterruptHandler interrupt;
+    py::gil_scoped_release release;
+    s = work(bad_input);
+  }
+  KeepTracebacks(core);
+  if (!s.ok()) Raise(s, bad_input);
+}
+
 StudyCore MonteCarlo(const Config& config, bool quiet, py::object progress) {
   ThrowIfError(config.Validate());
   StudyCore core;
@@ -138,16 +155,9 @@ StudyCore MonteCarlo(const Config& config, bool quiet, py::object progress) {
   request.on_progress = relay.Callback();
   request.memory = &core.files;
   StudyOutcome outcome;
-  bool bad_input = false;
-  TakePythonFailures();
-  Status s;
-  {
-    ScopedInterruptHandler interrupt;
-    py::gil_scoped_release release;
-    s = RunStudy(request, outcome, &bad_input);
-  }
-  KeepTracebacks(core);
-  if (!s.ok()) Raise(s, bad_input);
+  RunReleased(core, [&](bool& bad_input) {
+    return RunStudy(request, outcome, &bad_input);
+  });
   core.interrupted = outcome.interrupted;
   core.threads = outcome.threads;
   core.wall_seconds = outcome.wall_seconds;
@@ -173,16 +183,9 @@ StudyCore Reproduce(const Config& config, const std::vector<int>& tables,
   request.invocation = Invocation("reproduce");
   request.stop_requested = InterruptRequested;
   ReproductionOutcome outcome;
-  bool bad_input = false;
-  TakePythonFailures();
-  Status s;
-  {
-    ScopedInterruptHandler interrupt;
-    py::gil_scoped_release release;
-    s = RunReproduction(request, outcome, &bad_input);
-  }
-  KeepTracebacks(core);
-  if (!s.ok()) Raise(s, bad_input);
+  RunReleased(core, [&](bool& bad_input) {
+    return RunReproduction(request, outcome, &bad_input);
+  });
   core.interrupted = outcome.interrupted;
   core.threads = outcome.threads;
   core.wall_seconds = outcome.wall_seconds;
@@ -208,16 +211,9 @@ StudyCore Compare(ComparePlan plan, bool quiet) {
   request.invocation = Invocation("compare");
   request.stop_requested = InterruptRequested;
   ComparisonResult result;
-  bool bad_input = false;
-  TakePythonFailures();
-  Status s;
-  {
-    ScopedInterruptHandler interrupt;
-    py::gil_scoped_release release;
-    s = RunComparisonStudy(request, result, &bad_input);
-  }
-  KeepTracebacks(core);
-  if (!s.ok()) Raise(s, bad_input);
+  RunReleased(core, [&](bool& bad_input) {
+    return RunComparisonStudy(request, result, &bad_input);
+  });
   core.interrupted = result.interrupted;
   if (result.interrupted) return core;
   const CompareOutcome& outcome = result.outcome;
@@ -286,18 +282,11 @@ StudyCore Tune(const Config& config, bool quiet) {
   cb.stop_requested = InterruptRequested;
   const int obstacles = config.scenario.obstacles;
   TuneOutcome outcome;
-  Status s;
-  bool bad_input = false;
-  TakePythonFailures();
-  {
-    ScopedInterruptHandler interrupt;
-    py::gil_scoped_release release;
+  RunReleased(core, [&](bool& bad_input) {
     TuningStudy study(std::move(request));
-    s = study.Prepare(bad_input);
-    if (s.ok()) s = study.Run(outcome);
-  }
-  KeepTracebacks(core);
-  if (!s.ok()) Raise(s, bad_input);
+    Status s = study.Prepare(bad_input);
+    return s.ok() ? study.Run(outcome) : s;
+  });
   core.interrupted = outcome.interrupted;
   core.threads = StudyThreadCount(config, config.monte_carlo.threads);
   core.threads_note = OneWorkerReason(config);
@@ -312,8 +301,8 @@ StudyCore Tune(const Config& config, bool quiet) {
 }
 
 StudyCore Replay(const std::string& log, std::optional<Config> config,
-                 const std::vector<std::string>& settings, double range_guess,
-                 bool quiet) {
+                 const std::vector<std::string>& settings,
+                 double range_guess) {
   StudyCore core;
   core.command = "replay";
   ReplayInput input;
@@ -329,17 +318,10 @@ StudyCore Replay(const std::string& log, std::optional<Config> config,
       range_guess, input));
   StudyDirectory dir(&core.files, OutputKind::kReplay);
   ReplayOutcome outcome;
-  TakePythonFailures();
-  Status s;
-  {
-    ScopedInterruptHandler interrupt;
-    py::gil_scoped_release release;
-    s = RunReplayStudy(input, dir, Invocation("replay"), InterruptRequested,
-                       outcome);
-  }
-  KeepTracebacks(core);
-  if (!s.ok()) Raise(s, false);
-  (void)quiet;
+  RunReleased(core, [&](bool&) {
+    return RunReplayStudy(input, dir, Invocation("replay"), InterruptRequested,
+                          outcome);
+  });
   core.interrupted = outcome.interrupted;
   core.status = kRunStatusNames[static_cast<int>(outcome.result.status)];
   core.reason = outcome.result.reason;
@@ -525,7 +507,7 @@ void BindStudies(py::module_& m) {
   m.def("compare_config", &CompareConfig, py::arg("config"), py::arg("quiet"));
   m.def("tune", &Tune, py::arg("config"), py::arg("quiet"));
   m.def("replay", &Replay, py::arg("log"), py::arg("config"),
-        py::arg("settings"), py::arg("range_guess"), py::arg("quiet"));
+        py::arg("settings"), py::arg("range_guess"));
   m.def("run_episode", &RunOneEpisode, py::arg("config"), py::arg("run_index"));
   m.def("objective_per_run", &ObjectivePerRun, py::arg("config"),
         py::arg("runs"), py::arg("seed"), py::arg("threads"),

@@ -14,7 +14,7 @@ packages=(
   nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libboost-dev
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pandas python3-tqdm
-  python3-optuna
+  python3-optuna python3-mypy
   debootstrap  # the .deb test in a fresh Debian 12 tree
 )
 if [[ "${1:-}" == "--plots" ]]; then

@@ -160,6 +160,16 @@ if(TARGET _avoidlab)
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
                        TIMEOUT 300)
 endif()
+# The package's type hints (py.typed is a promise): mypy --strict over it
+# and the stub of its C++ module (python/mypy.ini).
+if(TARGET _avoidlab)
+  add_test(NAME python.types
+           COMMAND ${Python_EXECUTABLE} -m mypy --config-file
+                   ${PROJECT_SOURCE_DIR}/python/mypy.ini --cache-dir
+                   ${CMAKE_CURRENT_BINARY_DIR}/mypy_cache -p avoidlab
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+  set_tests_properties(python.types PROPERTIES LABELS "python" TIMEOUT 300)
+endif()
 # The Python examples (examples/python/), each with a short budget.
 if(TARGET _avoidlab)
   add_test(NAME python.example_table2

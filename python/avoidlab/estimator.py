@@ -7,11 +7,11 @@ import math
 from typing import Any, Callable, Mapping, Optional, Sequence
 
 from . import _avoidlab
+from ._avoidlab import Bearing, EstimatorBeliefs, UavMotion, UavState
 
-UavState = _avoidlab.UavState
-Bearing = _avoidlab.Bearing
-UavMotion = _avoidlab.UavMotion
-EstimatorBeliefs = _avoidlab.EstimatorBeliefs
+__all__ = ["Estimator", "OptionSpec", "Real", "Integer", "Boolean", "Text",
+           "register_estimator", "estimators", "SHARED_BELIEF_GROUPS",
+           "UavState", "Bearing", "UavMotion", "EstimatorBeliefs"]
 
 #: The groups of shared beliefs a registration can declare it reads.
 SHARED_BELIEF_GROUPS: tuple[str, ...] = tuple(_avoidlab.shared_belief_groups())
@@ -19,7 +19,7 @@ SHARED_BELIEF_GROUPS: tuple[str, ...] = tuple(_avoidlab.shared_belief_groups())
 
 def estimators() -> list[tuple[str, str]]:
     """The registered estimators as (name, description) pairs."""
-    return [tuple(e) for e in _avoidlab.estimators()]
+    return [(str(name), str(doc)) for name, doc in _avoidlab.estimators()]
 
 
 class Estimator:
@@ -68,7 +68,7 @@ class Estimator:
         raise NotImplementedError
 
 
-class OptionSpec(dict):
+class OptionSpec(dict[str, Any]):
     """The declaration of one option (made by :func:`Real`, :func:`Integer`,
     :func:`Boolean`, :func:`Text`)."""
 

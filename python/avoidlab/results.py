@@ -26,7 +26,41 @@ def frame(columns: dict[str, Any]) -> "pandas.DataFrame":
     return pandas.DataFrame(columns)
 
 
-class Output:
+class _Files:
+    """The files of a command's output, in memory, and their writing."""
+
+    def __init__(self, core: Any) -> None:
+        self._core = core
+        self._files: Optional[dict[str, bytes]] = None
+        self._runs: dict[str, "pandas.DataFrame"] = {}
+
+    @property
+    def files(self) -> dict[str, bytes]:
+        """{path below the output directory: bytes}."""
+        if self._files is None:
+            self._files = dict(self._core.files())
+        return self._files
+
+    @property
+    def tracebacks(self) -> Optional[str]:
+        """tracebacks.txt: the tracebacks of Python estimators that raised,
+        or None."""
+        data = self.files.get("tracebacks.txt")
+        return data.decode() if data is not None else None
+
+    def write(self, directory: PathLike) -> pathlib.Path:
+        """Writes the files into ``directory`` (created), each atomically."""
+        out = pathlib.Path(directory)
+        self._core.write(os.fspath(out))
+        return out
+
+    def _run_frame(self, name: str) -> "pandas.DataFrame":
+        if name not in self._runs:
+            self._runs[name] = frame(self._core.runs(name))
+        return self._runs[name]
+
+
+class Output(_Files):
     """The output of one command, in memory.
 
     files: {path below the output directory: bytes}, what the command line
@@ -40,30 +74,24 @@ class Output:
     """
 
     def __init__(self, core: Any) -> None:
-        self._core = core
-        self._files: Optional[dict[str, bytes]] = None
+        super().__init__(core)
         self._summary: Optional[dict[str, Any]] = None
-        self._runs: dict[str, "pandas.DataFrame"] = {}
 
     @property
     def command(self) -> str:
         return str(self._core.command)
 
     @property
-    def files(self) -> dict[str, bytes]:
-        if self._files is None:
-            self._files = dict(self._core.files())
-        return self._files
-
-    @property
     def summary(self) -> dict[str, Any]:
         if self._summary is None:
-            self._summary = self._core.summary() or {}
+            summary = self._core.summary()
+            self._summary = summary if isinstance(summary, dict) else {}
         return self._summary
 
     @property
     def manifest(self) -> dict[str, Any]:
-        return json.loads(self.files["manifest.json"])
+        manifest: dict[str, Any] = json.loads(self.files["manifest.json"])
+        return manifest
 
     @property
     def interrupted(self) -> bool:
@@ -81,11 +109,6 @@ class Output:
     def wall_seconds(self) -> float:
         return float(self._core.wall_seconds)
 
-    @property
-    def tracebacks(self) -> Optional[str]:
-        data = self.files.get("tracebacks.txt")
-        return data.decode() if data is not None else None
-
     def text(self, name: str) -> str:
         """The file ``name`` as text."""
         return self.files[name].decode()
@@ -96,19 +119,8 @@ class Output:
         import pandas
         return pandas.read_csv(io.BytesIO(self.files[name]))
 
-    def _run_frame(self, name: str) -> "pandas.DataFrame":
-        if name not in self._runs:
-            self._runs[name] = frame(self._core.runs(name))
-        return self._runs[name]
-
     def _run_sets(self) -> list[str]:
         return list(self._core.run_sets())
-
-    def write(self, directory: PathLike) -> pathlib.Path:
-        """Writes the files into ``directory`` (created), each atomically."""
-        out = pathlib.Path(directory)
-        self._core.write(os.fspath(out))
-        return out
 
     def __repr__(self) -> str:
         return (f"<avoidlab.{type(self).__name__} of {self.command}: "
@@ -238,9 +250,9 @@ class Trace:
 
     def __init__(self, core: Any) -> None:
         numeric, text = core.trace_columns()
-        self.values: "numpy.ndarray" = core.trace_values()
+        self.values: "numpy.ndarray[Any, Any]" = core.trace_values()
         self.columns: list[str] = list(numeric)
-        self.arrays: dict[str, "numpy.ndarray"] = {
+        self.arrays: dict[str, "numpy.ndarray[Any, Any]"] = {
             name: self.values[:, j] for j, name in enumerate(self.columns)}
         self.text: dict[str, list[str]] = dict(zip(text, core.trace_texts()))
 
@@ -279,7 +291,7 @@ class ReplayResult(Output):
         return str(self._core.reason)
 
 
-class Episode(Output):
+class Episode(_Files):
     """One episode (``avoidlab run``).
 
     trace: column name -> numpy array, one value per step, for every

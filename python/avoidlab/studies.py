@@ -162,12 +162,14 @@ def replay(log: PathLike, config: ConfigLike = None,
     """``avoidlab replay``: the configured estimators open loop over the
     bearing log ``log`` (docs/replay.md). Without ``config`` the log's
     header gives the object count and time step; a config that says
-    otherwise raises ValueError. Returns a ReplayResult."""
+    otherwise raises ValueError. A replay prints nothing (``quiet`` is
+    accepted for symmetry with the other commands). Returns a
+    ReplayResult."""
     base = None if config is None else resolve(config)
     core = _avoidlab.replay(
         os.fspath(log), None if base is None else base._core,
         _settings(settings, estimator, None, None, None),
-        math.nan if range_guess is None else float(range_guess), bool(quiet))
+        math.nan if range_guess is None else float(range_guess))
     return _finish(core, ReplayResult(core), "replay")
 
 
@@ -184,7 +186,9 @@ def tuning_space(config: Config) -> list[tuple[str, float, float, str, bool]]:
     """The parameters `avoidlab tune` searches for ``config`` ([tuning]
     parameters, bounds): [(key, lo, hi, scale, integer)], scale "log" or
     "linear" (``avoidlab tune --list``)."""
-    return [tuple(p) for p in _avoidlab.tuning_space(config._core)]
+    return [(str(key), float(lo), float(hi), str(scale), bool(integer))
+            for key, lo, hi, scale, integer in
+            _avoidlab.tuning_space(config._core)]
 
 
 def objective(config: Config, runs: Optional[int] = None,

@@ -45,8 +45,9 @@ def check_estimator(estimator: Union[str, type], options: Optional[Mapping[str, 
                                **registration)
         estimator = name
     config = config or Config()
-    results = [tuple(r) for r in _avoidlab.conformance_checks(
-        estimator, config._core, int(spd_runs))]
+    results = [(str(check), bool(passed), str(detail))
+               for check, passed, detail in _avoidlab.conformance_checks(
+                   estimator, config._core, int(spd_runs))]
     failed = [r for r in results if not r[1]]
     if failed and raise_on_failure:
         raise AssertionError(f"{estimator}: " + "; ".join(

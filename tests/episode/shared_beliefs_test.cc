@@ -43,6 +43,12 @@ std::string Rows(const std::string& name,
   Config config;
   config.estimator.obstacles = name;
   config.estimator.destination = name;
+  // Fewer particles and fewer smoother solves: what a filter reads does not
+  // depend on them, and the test stays short under the sanitizers.
+  for (const char* s : {"estimator.particle_filter.particles=100",
+                        "estimator.smoother.cadence=50"}) {
+    EXPECT_TRUE(ApplySetting(s, config).ok()) << s;
+  }
   for (const std::string& s : settings) {
     const Status status = ApplySetting(s, config);
     EXPECT_TRUE(status.ok()) << status.reason();
