@@ -8,7 +8,6 @@
 
 #include "avoidlab/apps/output_flags.h"
 #include "avoidlab/apps/plot_scripts.h"
-#include "avoidlab/study/study_report.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/episode/bearing_log_recorder.h"
 #include "avoidlab/episode/episode.h"
@@ -19,11 +18,11 @@
 #include "avoidlab/study/manifest.h"
 #include "avoidlab/study/memory_preflight.h"
 #include "avoidlab/study/monte_carlo.h"
-#include "avoidlab/study/paper_studies.h"
 #include "avoidlab/study/reproduction.h"
 #include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study.h"
 #include "avoidlab/study/study_directory.h"
+#include "avoidlab/study/study_report.h"
 
 namespace avoidlab {
 namespace {

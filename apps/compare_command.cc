@@ -1,10 +1,6 @@
 // `avoidlab compare --config FILE`: the variants of a comparison config on
 // common random numbers, the report and (with --plots) its figures.
 
-#include <fmt/format.h>
-
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
