@@ -269,9 +269,8 @@ int EstimatorsCommand() {
       for (std::string_view key : SharedBeliefKeys(group)) {
         keys += (keys.empty() ? "estimator." : ", ") + std::string(key);
       }
-      std::cout << fmt::format("    {:<18} {}\n",
-                               kSharedBeliefNames[static_cast<int>(group)],
-                               keys);
+      std::cout << fmt::format(
+          "    {:<18} {}\n", kSharedBeliefNames[static_cast<int>(group)], keys);
     }
     std::cout << fmt::format("  native components: {}, {}, {}\n",
                              e.native_components[0], e.native_components[1],

@@ -33,8 +33,7 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
     return BadInput(s);
   }
   ReplayOutcome outcome;
-  if (Status s =
-          RunReplayStudy(input, dir, invocation, StopRequested, outcome);
+  if (Status s = RunReplayStudy(input, dir, invocation, StopRequested, outcome);
       !s.ok()) {
     return Failure(s);
   }

@@ -88,7 +88,8 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
     return kExitBadInput;
   }
   if (tune.list && !tune.resume.empty()) {
-    std::cerr << ProgramName() << ": error: --list prints the tunables and runs "
+    std::cerr << ProgramName()
+              << ": error: --list prints the tunables and runs "
                  "nothing; drop --resume "
               << tune.resume << "\n";
     return kExitBadInput;

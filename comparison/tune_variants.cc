@@ -101,9 +101,8 @@ Status TuneVariants(const std::filesystem::path& dir,
     request.plan = t.plan;
     request.out_dir = dir / t.name;
     request.memory = options.memory;
-    request.resume =
-        !options.memory &&
-        std::filesystem::exists(request.out_dir / "journal.jsonl");
+    request.resume = !options.memory &&
+                     std::filesystem::exists(request.out_dir / "journal.jsonl");
     request.invocation = {{"by", "avoidlab compare (compare.tune_each)"},
                           {"variant", t.name}};
     const std::string label =

@@ -65,10 +65,9 @@ void TraceWriter::OnStart(const Scenario& scenario) {
     const std::string p = j == scenario.destination_index()
                               ? std::string("dest")
                               : fmt::format("ob{}", j + 1);
-    for (const char* name :
-         {"true_x", "true_y", "true_z", "est_x", "est_y", "est_z", "smooth_x",
-          "smooth_y", "smooth_z", "P00", "P11", "P22", "nerr0", "nerr1",
-          "nerr2"}) {
+    for (const char* name : {"true_x", "true_y", "true_z", "est_x", "est_y",
+                             "est_z", "smooth_x", "smooth_y", "smooth_z", "P00",
+                             "P11", "P22", "nerr0", "nerr1", "nerr2"}) {
       Column(p + "_" + name);
     }
   }

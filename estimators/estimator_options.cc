@@ -175,8 +175,8 @@ void EstimatorOptions::DescribeFields(FieldVisitor& v) {
                 destination);
   // Each group's tunables apply when a track flies one of its readers.
   std::deque<std::string> descriptions;  // alive for the whole visit
-  auto readers = [this, &descriptions](
-                     std::initializer_list<SharedBelief> groups) {
+  auto readers = [this,
+                  &descriptions](std::initializer_list<SharedBelief> groups) {
     std::vector<std::string> names;
     for (const EstimatorRegistration& e : RegisteredEstimators()) {
       if (std::any_of(groups.begin(), groups.end(),

@@ -112,15 +112,15 @@ class FieldDeclarationCheck final : public FieldVisitor {
     const std::string bounds =
         SearchBoundsText(t->lo, t->hi, t->scale, /*integer=*/false);
     if (!(std::isfinite(t->lo) && std::isfinite(t->hi) && t->lo < t->hi)) {
-      status = Status::Error(fmt::format(
-          "{}: search bounds {} need finite lo < hi", key, bounds));
+      status = Status::Error(
+          fmt::format("{}: search bounds {} need finite lo < hi", key, bounds));
     } else if (t->scale == SearchScale::kLog && !(t->lo > 0.0)) {
       status = Status::Error(fmt::format(
           "{}: search bounds {} on a log scale need lo > 0", key, bounds));
     } else if (!range.Contains(t->lo) || !range.Contains(t->hi)) {
-      status = Status::Error(fmt::format(
-          "{}: search bounds {} lie outside the allowed range {}", key, bounds,
-          range.ToString()));
+      status = Status::Error(
+          fmt::format("{}: search bounds {} lie outside the allowed range {}",
+                      key, bounds, range.ToString()));
     }
   }
   std::string prefix_;
@@ -144,12 +144,11 @@ Status CheckSection(const Registry& r, const EstimatorRegistration& e,
       return Status::Error(
           fmt::format("estimator {}: {}", e.name, check.status.reason()));
     }
-    if (Status s = CheckFieldRanges(key, [&defaults](FieldVisitor& v) {
-          defaults->DescribeFields(v);
-        });
+    if (Status s = CheckFieldRanges(
+            key, [&defaults](FieldVisitor& v) { defaults->DescribeFields(v); });
         !s.ok()) {
-      return Status::Error(fmt::format("estimator {}: the default of {}",
-                                       e.name, s.reason()));
+      return Status::Error(
+          fmt::format("estimator {}: the default of {}", e.name, s.reason()));
     }
   }
   EstimatorBeliefs shared;
@@ -253,8 +252,7 @@ std::span<const RegisteredSection> RegisteredSections() {
   return TheRegistry().sections;
 }
 
-const OptionsSectionValue* RegisteredSectionDefaults(
-    SectionIdentity identity) {
+const OptionsSectionValue* RegisteredSectionDefaults(SectionIdentity identity) {
   for (const RegisteredSection& s : RegisteredSections()) {
     if (s.section.defaults->Identity() == identity) {
       return s.section.defaults.get();

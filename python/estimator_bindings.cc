@@ -118,8 +118,8 @@ void RegisterPythonEstimator(const std::string& name,
                           .native_components = native_components,
                           .one_worker = true};
   for (const std::string& group : reads) {
-    const auto it = std::find(kSharedBeliefNames.begin(),
-                              kSharedBeliefNames.end(), group);
+    const auto it =
+        std::find(kSharedBeliefNames.begin(), kSharedBeliefNames.end(), group);
     if (it == kSharedBeliefNames.end()) {
       throw py::value_error(fmt::format(
           "estimator {}: reads: '{}' is not a group of shared beliefs; the "
@@ -146,14 +146,15 @@ void RegisterPythonEstimator(const std::string& name,
     try {
       py::dict options;
       if (has_options) {
-        options = OptionsDict(static_cast<const PythonOptions&>(own.Find(identity)));
+        options =
+            OptionsDict(static_cast<const PythonOptions&>(own.Find(identity)));
       }
       py::object object = (*held)(shared, options);
       return std::make_unique<PythonEstimator>(name, object, shared.random_key);
     } catch (py::error_already_set& ex) {
-      py::list lines = py::module_::import("traceback")
-                           .attr("format_exception")(ex.type(), ex.value(),
-                                                     ex.trace());
+      py::list lines =
+          py::module_::import("traceback")
+              .attr("format_exception")(ex.type(), ex.value(), ex.trace());
       std::string traceback;
       for (const py::handle line : lines) traceback += line.cast<std::string>();
       RecordPythonFailure({where, shared.random_key, traceback});
@@ -226,9 +227,8 @@ void BindEstimators(py::module_& m) {
                        std::tuple<std::uint64_t, std::uint64_t, std::uint64_t>
                            random_key) {
              // An avoidlab.Config, or the core it wraps.
-             const py::object core = py::hasattr(config, "_core")
-                                         ? config.attr("_core")
-                                         : config;
+             const py::object core =
+                 py::hasattr(config, "_core") ? config.attr("_core") : config;
              EstimatorBeliefs b =
                  core.is_none() ? EstimatorBeliefs{}
                                 : static_cast<const EstimatorBeliefs&>(
@@ -270,7 +270,7 @@ void BindEstimators(py::module_& m) {
             return b.CartesianPrior(Vector3Of(relative, "relative"), e_r);
           },
           py::arg("relative"), py::arg("e_r"),
-           "P0 of eq 19 mapped to Cartesian at the relative vector.")
+          "P0 of eq 19 mapped to Cartesian at the relative vector.")
       .def(
           "bearing_sigma",
           [](const EstimatorBeliefs& b, double range) {

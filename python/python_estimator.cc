@@ -35,16 +35,16 @@ Eigen::Matrix<double, Rows, Cols == 0 ? 1 : Cols> ToEigen(
     const py::handle& value, const std::string& what) {
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   try {
-    a = py::array_t<double, py::array::c_style |
-                                py::array::forcecast>::ensure(value);
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+        value);
   } catch (py::error_already_set&) {
   }
   if (!a) {
     throw Misbehaviour{
         FailureCode::kOther,
-        fmt::format("{} returned {}, not an array of numbers", what,
-                    py::str(py::type::of(value).attr("__name__"))
-                        .cast<std::string>())};
+        fmt::format(
+            "{} returned {}, not an array of numbers", what,
+            py::str(py::type::of(value).attr("__name__")).cast<std::string>())};
   }
   constexpr bool kVector = Cols == 0;
   constexpr int kCols = kVector ? 1 : Cols;
@@ -83,12 +83,28 @@ void CheckCovariance(const Eigen::Matrix<double, N, N>& P,
                     "its largest entry)",
                     what, asymmetry, asymmetry / scale)};
   }
-  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(
-      0.5 * (P + P.transpose()));
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(0.5 * (P + P.transpose()));
   if (llt.info() != Eigen::Success) {
     throw Misbehaviour{FailureCode::kNotPositiveDefinite,
                        fmt::format("{} is not positive definite", what)};
   }
+}
+
+// What native() or last_innovation() returned: a tuple or list of 2 or 3
+// items (`expected` names them for the message).
+py::sequence Items(const py::object& value, const std::string& where,
+                   const char* expected) {
+  if (!py::isinstance<py::tuple>(value) && !py::isinstance<py::list>(value)) {
+    throw Misbehaviour{FailureCode::kOther,
+                       fmt::format("{} returned no {} tuple", where, expected)};
+  }
+  const py::sequence items = value;
+  if (items.size() != 2 && items.size() != 3) {
+    throw Misbehaviour{FailureCode::kOther,
+                       fmt::format("{} returned {} items; expected {}", where,
+                                   items.size(), expected)};
+  }
+  return items;
 }
 
 // "RuntimeError: the filter gave up" (the first line of the message).
@@ -101,15 +117,16 @@ std::string ExceptionLine(const py::error_already_set& e) {
   } catch (...) {
   }
   const std::size_t newline = message.find('\n');
-  if (newline != std::string::npos) message = message.substr(0, newline) + " ...";
+  if (newline != std::string::npos)
+    message = message.substr(0, newline) + " ...";
   return message.empty() ? type : type + ": " + message;
 }
 
 std::string FormatTraceback(const py::error_already_set& e) {
   try {
-    const py::list lines = py::module_::import("traceback")
-                               .attr("format_exception")(e.type(), e.value(),
-                                                         e.trace());
+    const py::list lines =
+        py::module_::import("traceback")
+            .attr("format_exception")(e.type(), e.value(), e.trace());
     std::string text;
     for (const py::handle line : lines) text += line.cast<std::string>();
     return text;
@@ -220,9 +237,8 @@ Status PythonEstimator::Initialize(const UavState& uav, const Bearing& first,
 Status PythonEstimator::Predict(const UavMotion& motion) {
   if (Status s = TakePending(); !s.ok()) return s;
   cached_uav_.setConstant(NAN);  // the UAV has moved
-  return Guarded("predict", [&](const std::string&) {
-    object_.attr("predict")(motion);
-  });
+  return Guarded("predict",
+                 [&](const std::string&) { object_.attr("predict")(motion); });
 }
 
 Status PythonEstimator::Update(const UavState& uav,
@@ -294,18 +310,8 @@ NativeEstimate PythonEstimator::Native() const {
     return n;
   }
   Status s = Guarded("native", [&](const std::string& where) {
-    const py::object r = object_.attr("native")();
-    if (!py::isinstance<py::tuple>(r) && !py::isinstance<py::list>(r)) {
-      throw Misbehaviour{FailureCode::kOther,
-                         where + " returned no (x, P[, angle flags]) tuple"};
-    }
-    const py::sequence t = r;
-    if (t.size() != 2 && t.size() != 3) {
-      throw Misbehaviour{
-          FailureCode::kOther,
-          fmt::format("{} returned {} items; expected (x, P[, angle flags])",
-                      where, t.size())};
-    }
+    const py::sequence t =
+        Items(object_.attr("native")(), where, "(x, P[, angle flags])");
     n.x = ToEigen<3, 0>(t[0], where + "()[0]");
     n.P = ToEigen<3, 3>(t[1], where + "()[1]");
     CheckCovariance<3>(n.P, where + "()[1]");
@@ -347,17 +353,7 @@ const Innovation& PythonEstimator::LastInnovation() const {
   Status s = Guarded("last_innovation", [&](const std::string& where) {
     const py::object r = object_.attr("last_innovation")();
     if (r.is_none()) return;
-    if (!py::isinstance<py::tuple>(r) && !py::isinstance<py::list>(r)) {
-      throw Misbehaviour{FailureCode::kOther,
-                         where + " returned neither None nor (nu, S[, applied])"};
-    }
-    const py::sequence t = r;
-    if (t.size() != 2 && t.size() != 3) {
-      throw Misbehaviour{
-          FailureCode::kOther,
-          fmt::format("{} returned {} items; expected (nu, S[, applied])",
-                      where, t.size())};
-    }
+    const py::sequence t = Items(r, where, "None or (nu, S[, applied])");
     read.nu = ToEigen<2, 0>(t[0], where + "()[0]");
     read.S = ToEigen<2, 2>(t[1], where + "()[1]");
     CheckCovariance<2>(read.S, where + "()[1]");

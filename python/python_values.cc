@@ -40,9 +40,8 @@ py::dict ColumnsToPython(const std::vector<TypedColumn>& columns) {
   for (const TypedColumn& c : columns) {
     switch (c.kind) {
       case TypedColumn::Kind::kReal:
-        d[py::str(c.name)] =
-            py::array_t<double>(static_cast<py::ssize_t>(c.reals.size()),
-                                c.reals.data());
+        d[py::str(c.name)] = py::array_t<double>(
+            static_cast<py::ssize_t>(c.reals.size()), c.reals.data());
         break;
       case TypedColumn::Kind::kInteger:
         d[py::str(c.name)] = py::array_t<long long>(
@@ -52,8 +51,8 @@ py::dict ColumnsToPython(const std::vector<TypedColumn>& columns) {
         py::list texts;
         for (const std::string& t : c.texts) texts.append(py::str(t));
         d[py::str(c.name)] = py::module_::import("numpy").attr("array")(
-            texts, py::arg("dtype") = py::module_::import("builtins").attr(
-                       "object"));
+            texts,
+            py::arg("dtype") = py::module_::import("builtins").attr("object"));
         break;
       }
     }

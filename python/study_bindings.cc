@@ -268,8 +268,8 @@ StudyCore Tune(const Config& config, bool quiet) {
   if (!quiet) {
     cb.on_message = [](const std::string& m) {
       py::gil_scoped_acquire gil;
-      py::print("tune:", m, py::arg("file") =
-                                py::module_::import("sys").attr("stderr"));
+      py::print("tune:", m,
+                py::arg("file") = py::module_::import("sys").attr("stderr"));
     };
     cb.on_evaluation = [](const EvaluationRecord& r, const SearchProgress& p) {
       py::gil_scoped_acquire gil;
@@ -301,8 +301,7 @@ StudyCore Tune(const Config& config, bool quiet) {
 }
 
 StudyCore Replay(const std::string& log, std::optional<Config> config,
-                 const std::vector<std::string>& settings,
-                 double range_guess) {
+                 const std::vector<std::string>& settings, double range_guess) {
   StudyCore core;
   core.command = "replay";
   ReplayInput input;
@@ -462,8 +461,8 @@ void BindStudies(py::module_& m) {
              const std::string& text = it->second;
              while (start < text.size()) {
                const std::size_t end = text.find('\n', start);
-               records.append(JsonToPython(nlohmann::json::parse(
-                   text.substr(start, end - start))));
+               records.append(JsonToPython(
+                   nlohmann::json::parse(text.substr(start, end - start))));
                if (end == std::string::npos) break;
                start = end + 1;
              }
@@ -495,7 +494,8 @@ void BindStudies(py::module_& m) {
            })
       .def("trace_texts", [](const StudyCore& c) {
         py::list texts;
-        for (const auto& column : c.trace->texts()) texts.append(py::cast(column));
+        for (const auto& column : c.trace->texts())
+          texts.append(py::cast(column));
         return texts;
       });
   m.def("monte_carlo", &MonteCarlo, py::arg("config"), py::arg("quiet"),

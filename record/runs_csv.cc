@@ -194,7 +194,8 @@ class ColumnCollector final : public FileWalker {
     next_ = 0;
   }
   void Integer(const IntegerColumn& c, long long& v) override {
-    if (InFile(c.file)) Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v);
+    if (InFile(c.file))
+      Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v);
   }
   void Real(const RealColumn& c, double& v) override {
     if (InFile(c.file)) AddReal(c, v);
@@ -207,9 +208,9 @@ class ColumnCollector final : public FileWalker {
   void Choice(const ChoiceColumn& c, int& index, bool written) override {
     if (!InFile(ColumnFile::kRuns)) return;
     Next(c.name, TypedColumn::Kind::kText)
-        .texts.push_back(written
-                             ? std::string(c.choices[static_cast<std::size_t>(index)])
-                             : std::string());
+        .texts.push_back(
+            written ? std::string(c.choices[static_cast<std::size_t>(index)])
+                    : std::string());
   }
   void DerivedReal(const RealColumn& c, double v) override {
     if (InFile(c.file)) AddReal(c, v);
@@ -351,8 +352,8 @@ std::string RunsCsv(const std::vector<EpisodeResult>& results,
   return csv;
 }
 
-std::vector<TypedColumn> RunsCsvColumns(const std::vector<EpisodeResult>& results,
-                                       const RunsCsvLayout& layout) {
+std::vector<TypedColumn> RunsCsvColumns(
+    const std::vector<EpisodeResult>& results, const RunsCsvLayout& layout) {
   std::vector<TypedColumn> columns;
   ColumnCollector collector(columns, ColumnFile::kRuns, layout.with_metrics);
   EpisodeResult shape = Shaped(layout);

@@ -39,9 +39,8 @@ Status RunReproduction(const ReproductionRequest& request,
   if (bad_input) *bad_input = false;
   const Config& base = request.base;
   StudyDirectory dir =
-      request.memory
-          ? StudyDirectory(request.memory, OutputKind::kReproduce)
-          : StudyDirectory(request.out_dir, OutputKind::kReproduce);
+      request.memory ? StudyDirectory(request.memory, OutputKind::kReproduce)
+                     : StudyDirectory(request.out_dir, OutputKind::kReproduce);
   Manifest manifest(base, request.invocation);
   // First, so an interrupted or killed reproduction is recognised.
   if (Status s = dir.WriteManifest(manifest, "running", 1); !s.ok()) return s;
@@ -64,14 +63,14 @@ Status RunReproduction(const ReproductionRequest& request,
       ReproducedStudy& done = outcome.studies.emplace_back();
       done.study = st;
       const std::string id(st->id);
-      StudyRequest study{PaperStudyConfig(base, *st),
-                         id,
-                         request.memory ? std::filesystem::path(id)
-                                        : dir.Study(id).path(),
-                         request.quiet,
-                         request.invocation,
-                         request.resume,
-                         request.stop_requested};
+      StudyRequest study{
+          PaperStudyConfig(base, *st),
+          id,
+          request.memory ? std::filesystem::path(id) : dir.Study(id).path(),
+          request.quiet,
+          request.invocation,
+          request.resume,
+          request.stop_requested};
       study.memory = request.memory;
       bool refused = false;
       if (Status s = RunStudy(study, done.outcome, &refused); !s.ok()) {

@@ -23,10 +23,10 @@
 namespace avoidlab {
 
 struct ReproductionRequest {
-  Config base;                        // the resolved config
+  Config base;                          // the resolved config
   std::vector<int> tables = {2, 3, 4};  // each 2, 3 or 4
-  std::filesystem::path out_dir;      // or, with `memory`, nothing
-  OutputFiles* memory = nullptr;      // keep the files here instead
+  std::filesystem::path out_dir;        // or, with `memory`, nothing
+  OutputFiles* memory = nullptr;        // keep the files here instead
   bool quiet = false;
   bool resume = false;
   nlohmann::json invocation;
@@ -58,8 +58,9 @@ struct ReproductionOutcome {
 // the memory preflight of every study's config.
 Status CheckReproduction(const ReproductionRequest& request);
 
-// CheckReproduction (a refusal is bad_input), then the studies in order. A non-ok status is bad
-// input or a failed write; an interrupted reproduction is not an error.
+// CheckReproduction (a refusal is bad_input), then the studies in order. A
+// non-ok status is bad input or a failed write; an interrupted reproduction is
+// not an error.
 Status RunReproduction(const ReproductionRequest& request,
                        ReproductionOutcome& outcome, bool* bad_input = nullptr);
 

@@ -42,11 +42,10 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   }
   Manifest manifest(config, request.invocation);
   StudyDirectory dir =
-      request.memory
-          ? StudyDirectory(request.memory, OutputKind::kMc,
-                           request.out_dir.empty()
-                               ? std::string()
-                               : request.out_dir.string() + "/")
+      request.memory ? StudyDirectory(request.memory, OutputKind::kMc,
+                                      request.out_dir.empty()
+                                          ? std::string()
+                                          : request.out_dir.string() + "/")
       : request.out_dir.empty()
           ? StudyDirectory()
           : StudyDirectory(request.out_dir, OutputKind::kMc);

@@ -106,7 +106,8 @@ StudyDirectory& StudyDirectory::operator=(StudyDirectory&&) noexcept = default;
 StudyDirectory::~StudyDirectory() = default;
 
 StudyDirectory StudyDirectory::Study(const std::string& name) const {
-  if (memory_) return StudyDirectory(memory_, OutputKind::kMc, Entry(name) + "/");
+  if (memory_)
+    return StudyDirectory(memory_, OutputKind::kMc, Entry(name) + "/");
   return writes() ? StudyDirectory(dir_ / name, OutputKind::kMc)
                   : StudyDirectory();
 }

@@ -404,10 +404,10 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   outcome.evaluations =
       static_cast<long long>(results.search.evaluations.size());
   outcome.replayed = results.search.replayed;
-  outcome.report = TuningReportMarkdown(
-      results, !request_.memory ? out.string()
-               : out.empty()    ? std::string("DIR")
-                                : "DIR/" + out.string());
+  outcome.report =
+      TuningReportMarkdown(results, !request_.memory ? out.string()
+                                    : out.empty()    ? std::string("DIR")
+                                                     : "DIR/" + out.string());
   nlohmann::json summary = TuningSummaryJson(results);
   outcome.summary = summary;
   outcome.tuned = results.tuned_train.physical;

@@ -18,10 +18,10 @@
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <vector>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/record/run_record.h"

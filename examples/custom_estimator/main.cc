@@ -9,6 +9,5 @@
 
 int main(int argc, char** argv) {
   return avoidlab::RunCommandLine(
-      argc, argv,
-      {.estimators = {pseudo_linear::PseudoLinearRegistration()}});
+      argc, argv, {.estimators = {pseudo_linear::PseudoLinearRegistration()}});
 }

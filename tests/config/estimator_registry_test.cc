@@ -124,18 +124,18 @@ TEST_F(Registry, TheDefaultSpaceHasOnlyTheSharedBeliefsItReads) {
   // A filter that reads only the R_k model: the prior weights and Q are
   // dead dimensions for it, so they neither join its default space nor
   // apply in the key table.
-  ASSERT_TRUE(RegisterEstimator(
-                  {.name = "reads_r_only",
-                   .description = "probe",
-                   .reads = {SharedBelief::kMeasurementNoise},
-                   .native_components = {"x [m]", "y [m]", "z [m]"},
-                   .make = [](const EstimatorBeliefs& shared,
-                              const EstimatorSections&)
-                       -> std::unique_ptr<Estimator> {
-                     return std::make_unique<CartesianEkf>(
-                         shared, CartesianEkfOptions{});
-                   }})
-                  .ok());
+  ASSERT_TRUE(
+      RegisterEstimator(
+          {.name = "reads_r_only",
+           .description = "probe",
+           .reads = {SharedBelief::kMeasurementNoise},
+           .native_components = {"x [m]", "y [m]", "z [m]"},
+           .make = [](const EstimatorBeliefs& shared,
+                      const EstimatorSections&) -> std::unique_ptr<Estimator> {
+             return std::make_unique<CartesianEkf>(shared,
+                                                   CartesianEkfOptions{});
+           }})
+          .ok());
   Config config;
   config.estimator.obstacles = "reads_r_only";
   config.estimator.destination = "reads_r_only";

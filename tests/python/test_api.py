@@ -18,21 +18,27 @@ import avoidlab
 AVOIDLAB = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/apps/avoidlab"
 
 
+def compare_config(directory, name, estimator):
+    """A comparison config in `directory`: variant `name` (obstacles run by
+    `estimator`) against the paper's spherical_ekf."""
+    path = pathlib.Path(directory, "compare.toml")
+    path.write_text(textwrap.dedent(f"""
+        [compare]
+        baseline = "spherical"
+        [[compare.variant]]
+        name = "spherical"
+        [[compare.variant]]
+        name = "{name}"
+        set = {{ "estimator.obstacles" = "{estimator}" }}
+        """))
+    return path
+
+
 def compare_with_spherical(name, estimator, runs):
-    """avoidlab.compare of variant `name` (obstacles run by `estimator`)
-    against the paper's spherical_ekf."""
+    """avoidlab.compare of that comparison."""
     with tempfile.TemporaryDirectory() as tmp:
-        path = pathlib.Path(tmp, "compare.toml")
-        path.write_text(textwrap.dedent(f"""
-            [compare]
-            baseline = "spherical"
-            [[compare.variant]]
-            name = "spherical"
-            [[compare.variant]]
-            name = "{name}"
-            set = {{ "estimator.obstacles" = "{estimator}" }}
-            """))
-        return avoidlab.compare(path, runs=runs, threads=2)
+        return avoidlab.compare(compare_config(tmp, name, estimator),
+                                runs=runs, threads=2)
 
 
 class ConfigTest(unittest.TestCase):
@@ -266,16 +272,7 @@ class CommandsTest(unittest.TestCase):
 
     def test_compare_replay_and_tune_write_the_command_lines_bytes(self):
         with tempfile.TemporaryDirectory() as tmp:
-            path = pathlib.Path(tmp, "compare.toml")
-            path.write_text(textwrap.dedent("""
-                [compare]
-                baseline = "spherical"
-                [[compare.variant]]
-                name = "spherical"
-                [[compare.variant]]
-                name = "cartesian"
-                set = { "estimator.obstacles" = "cartesian_ekf" }
-                """))
+            path = compare_config(tmp, "cartesian", "cartesian_ekf")
             r = avoidlab.compare(path, runs=6, threads=2)
             cli = pathlib.Path(tmp, "cli")
             subprocess.run([AVOIDLAB, "compare", "--config", str(path),

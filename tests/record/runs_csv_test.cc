@@ -240,7 +240,8 @@ TEST(RunTable, TypedColumnsAreWhatTheFileReadsBackTo) {
   const std::vector<std::string> names = Split(RunsCsvHeader(layout));
   ASSERT_EQ(columns.size(), names.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
-    const std::vector<std::string> cells = Split(RunsCsvRow(results[i], layout));
+    const std::vector<std::string> cells =
+        Split(RunsCsvRow(results[i], layout));
     ASSERT_EQ(cells.size(), names.size());
     for (std::size_t c = 0; c < names.size(); ++c) {
       const TypedColumn& column = columns[c];
@@ -269,8 +270,8 @@ TEST(RunTable, TypedColumnsAreWhatTheFileReadsBackTo) {
           std::string unquoted = cell;
           if (unquoted.size() >= 2 && unquoted.front() == '"') {
             unquoted = unquoted.substr(1, unquoted.size() - 2);
-            for (std::size_t q = unquoted.find("\"\"");
-                 q != std::string::npos; q = unquoted.find("\"\"", q + 1)) {
+            for (std::size_t q = unquoted.find("\"\""); q != std::string::npos;
+                 q = unquoted.find("\"\"", q + 1)) {
               unquoted.erase(q, 1);
             }
           }
