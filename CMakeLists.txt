@@ -10,7 +10,7 @@ option(AVOIDLAB_WERROR "Treat compiler warnings as errors" OFF)
 option(AVOIDLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 # The sanitizer preset turns the command line (and its cli tests) and the
 # benchmarks off: it runs the unit tests only.
-option(AVOIDLAB_BUILD_APPS "Build the avoidlab command line" ON)
+option(AVOIDLAB_BUILD_CLI "Build the avoidlab command line" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -51,7 +51,7 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 CONFIG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 option(AVOIDLAB_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
-# MPI only in cluster/ (the executor that spreads runs over ranks); on when
+# MPI only in mpi/ (the executor that spreads runs over ranks); on when
 # found, and the build works without it.
 find_package(MPI COMPONENTS CXX QUIET)
 option(AVOIDLAB_MPI "Spread runs over MPI ranks (mpirun, srun)" ${MPI_CXX_FOUND})
@@ -73,7 +73,7 @@ endif()
 # libraries, which are then compiled position-independent.
 option(AVOIDLAB_PYTHON "Build the Python package when pybind11 is found" ON)
 set(_avoidlab_python OFF)
-if(AVOIDLAB_PYTHON AND AVOIDLAB_BUILD_APPS)
+if(AVOIDLAB_PYTHON AND AVOIDLAB_BUILD_CLI)
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)
   endif()
@@ -130,11 +130,14 @@ elseif(AVOIDLAB_GIT_DIRTY)
 endif()
 
 include(GNUInstallDirs)
-set(AVOIDLAB_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/include)
-file(MAKE_DIRECTORY ${AVOIDLAB_INCLUDE_ROOT})
-if(NOT EXISTS ${AVOIDLAB_INCLUDE_ROOT}/avoidlab)
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${AVOIDLAB_INCLUDE_ROOT}/avoidlab
-       SYMBOLIC)
+# Sources include each other as "avoidlab/<layer>/<file>.h", the path they
+# have once installed. The include root is in the repository: include/avoidlab
+# is a committed link to the source root, so an editor or a reader resolves
+# the includes without configuring a build (compile_flags.txt names it).
+set(AVOIDLAB_INCLUDE_ROOT ${PROJECT_SOURCE_DIR}/include)
+if(NOT EXISTS ${AVOIDLAB_INCLUDE_ROOT}/avoidlab/common/status.h)
+  message(FATAL_ERROR "include/avoidlab, the link to the source root, is "
+                      "missing: git checkout include/avoidlab")
 endif()
 
 add_subdirectory(common)
@@ -149,11 +152,11 @@ add_subdirectory(metrics)
 add_subdirectory(study)
 add_subdirectory(tuning)
 add_subdirectory(comparison)
-if(AVOIDLAB_MPI AND AVOIDLAB_BUILD_APPS)
-  add_subdirectory(cluster)
+if(AVOIDLAB_MPI AND AVOIDLAB_BUILD_CLI)
+  add_subdirectory(mpi)
 endif()
-if(AVOIDLAB_BUILD_APPS)
-  add_subdirectory(apps)
+if(AVOIDLAB_BUILD_CLI)
+  add_subdirectory(cli)
 endif()
 if(AVOIDLAB_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -180,6 +183,6 @@ endif()
 
 # The installed package (the sanitizer presets build no program and
 # install nothing).
-if(AVOIDLAB_BUILD_APPS)
+if(AVOIDLAB_BUILD_CLI)
   include(cmake/install.cmake)
 endif()

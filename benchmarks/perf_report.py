@@ -3,7 +3,7 @@
 a Markdown section and a cost-against-accuracy plot.
 
   benchmarks/perf_report.py --run build/release/benchmarks/avoidlab_benchmarks \
-      --avoidlab build/release/apps/avoidlab --out results/perf
+      --avoidlab build/release/cli/avoidlab --out results/perf
   benchmarks/perf_report.py --json bench.json --out results/perf
 
 Writes DIR/performance.md (the machine, the command, the propagators with

@@ -3,7 +3,7 @@
 // to the package's avoidlab_DATA_DIR): the command line of a plug-in's own
 // tool finds the plot scripts of the package it was built against.
 
-#include <avoidlab/apps/command_line.h>
+#include <avoidlab/cli/command_line.h>
 
 namespace {
 

@@ -3,7 +3,7 @@
 # cmake/public_headers.cmake`; the test install.custom_estimator keeps it
 # equal to the script's list.
 set(AVOIDLAB_PUBLIC_HEADERS
-  apps/command_line.h
+  cli/command_line.h
   common/fields.h
   common/not_a_number.h
   common/status.h

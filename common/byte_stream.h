@@ -2,7 +2,7 @@
 
 // Native-byte-order writing and reading of trivially copyable values and
 // length-prefixed strings: the binary messages between the processes of
-// one job (sim/episode_codec, cluster/mpi_runs), which all run on the same
+// one job (sim/episode_codec, mpi/mpi_runs), which all run on the same
 // architecture. Values are copied bit for bit.
 
 #include <cstdint>

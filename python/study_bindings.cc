@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "avoidlab/apps/command_line.h"
-#include "avoidlab/apps/plot_scripts.h"
+#include "avoidlab/cli/command_line.h"
+#include "avoidlab/cli/plot_scripts.h"
 #include "avoidlab/comparison/comparison.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/config/config_access.h"

@@ -30,7 +30,7 @@ ROOTS = [
     "config/config_io.h",
     "study/monte_carlo.h",
     "study/study.h",
-    "apps/command_line.h",
+    "cli/command_line.h",
     "testing/estimator_conformance.h",
     "testing/runtime_conformance.h",
 ]

@@ -7,4 +7,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh release avoidlab >/dev/null
-exec build/release/apps/avoidlab reproduce "$@"
+exec build/release/cli/avoidlab reproduce "$@"

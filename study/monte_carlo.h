@@ -63,7 +63,7 @@ std::string OneWorkerReason(const Config& config);
 EpisodeResult RunMonteCarloEpisode(const Config& config, std::uint64_t run);
 
 // Where RunMonteCarloRuns sends its runs instead of this process's thread
-// pool: across the ranks of an MPI job (cluster/mpi_runs.h). Run() has
+// pool: across the ranks of an MPI job (mpi/mpi_runs.h). Run() has
 // RunMonteCarloRuns' contract: results in the order given (the finished
 // ones only after a stop) and the callbacks serialised.
 class RunExecutor {

@@ -25,7 +25,7 @@ add_subdirectory(metrics)
 add_subdirectory(study)
 add_subdirectory(tuning)
 add_subdirectory(comparison)
-add_subdirectory(apps)
+add_subdirectory(cli)
 
 if(TARGET avoidlab)
   # Command-line tests: exit codes, messages, no partial output, determinism,
@@ -42,7 +42,7 @@ if(TARGET avoidlab)
   endforeach()
   # Under mpirun (docs/mpi.md): byte-identical to one process, config
   # errors, Ctrl-C; skipped (77, with the reason) in a build without MPI.
-  # Label mpi: the sanitizer presets build no apps, so it never runs there.
+  # Label mpi: the sanitizer presets build no command line, so it never runs there.
   if(AVOIDLAB_MPI)
     set(_avoidlab_mpiexec ${MPIEXEC_EXECUTABLE})
   else()
@@ -55,9 +55,9 @@ if(TARGET avoidlab)
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
   # The executor itself under mpirun with 2 and 3 ranks (a plain program:
   # rank 0 checks, the others serve).
-  if(TARGET avoidlab_cluster)
-    add_executable(test_mpi_executor cluster/mpi_executor_test.cc)
-    target_link_libraries(test_mpi_executor PRIVATE avoidlab::cluster
+  if(TARGET avoidlab_mpi)
+    add_executable(test_mpi_executor mpi/mpi_executor_test.cc)
+    target_link_libraries(test_mpi_executor PRIVATE avoidlab::mpi
                                                     avoidlab_warnings)
     foreach(np 2 3)
       add_test(NAME mpi.executor_np${np}

@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "avoidlab/common/status.h"
-#include "avoidlab/episode/episode.h"
+#include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 

@@ -30,7 +30,7 @@
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/config/tuning_options.h"
-#include "avoidlab/stats/paired_t_test.h"
+#include "avoidlab/stats/paired_t.h"
 #include "avoidlab/tuning/journal.h"
 #include "avoidlab/tuning/objective.h"
 

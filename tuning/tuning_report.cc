@@ -11,7 +11,7 @@
 #include "avoidlab/common/fields.h"
 #include "avoidlab/record/success_bands.h"
 #include "avoidlab/stats/mcnemar.h"
-#include "avoidlab/stats/paired_t_test.h"
+#include "avoidlab/stats/paired_t.h"
 #include "avoidlab/study/summary.h"
 #include "avoidlab/tuning/candidate.h"
 #include "avoidlab/tuning/pareto_front.h"

@@ -3,7 +3,7 @@
 //   avoidlab-pl mc --estimator pseudo_linear --runs 100 --out DIR
 //   avoidlab-pl compare --config compare.toml --out DIR
 
-#include <avoidlab/apps/command_line.h>
+#include <avoidlab/cli/command_line.h>
 
 #include "pseudo_linear_registration.h"
 

@@ -11,7 +11,7 @@ listed here: they are the header of a real one-run study of the given
 avoidlab binary (the run record declares them), with the cells the plots
 read filled in and the others empty.
 
-    tests/plots/make_synthetic.py /tmp/plots-data --avoidlab build/release/apps/avoidlab
+    tests/plots/make_synthetic.py /tmp/plots-data --avoidlab build/release/cli/avoidlab
 """
 import argparse
 import csv

@@ -15,7 +15,7 @@ import unittest
 
 import avoidlab
 
-AVOIDLAB = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/apps/avoidlab"
+AVOIDLAB = sys.argv.pop(1) if len(sys.argv) > 1 else "build/release/cli/avoidlab"
 
 
 def compare_config(directory, name, estimator):

@@ -2,7 +2,7 @@
 // "section" (a section called q_range), then runs the command line, which
 // must refuse it with exit status 2.
 
-#include <avoidlab/apps/command_line.h>
+#include <avoidlab/cli/command_line.h>
 #include <avoidlab/estimators/cartesian_ekf_options.h>
 
 #include <cstdlib>

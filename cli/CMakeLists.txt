@@ -8,15 +8,15 @@ add_library(avoidlab::cli ALIAS avoidlab_cli)
 target_link_libraries(avoidlab_cli
   PUBLIC avoidlab::comparison avoidlab::tuning avoidlab::study
   PRIVATE CLI11::CLI11 fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)
-if(TARGET avoidlab_cluster)
-  target_link_libraries(avoidlab_cli PUBLIC avoidlab::cluster)
+if(TARGET avoidlab_mpi)
+  target_link_libraries(avoidlab_cli PUBLIC avoidlab::mpi)
   target_compile_definitions(avoidlab_cli PRIVATE AVOIDLAB_WITH_MPI)
 endif()
 
 add_executable(avoidlab main.cc)
 target_link_libraries(avoidlab PRIVATE avoidlab::cli $<BUILD_INTERFACE:avoidlab_warnings>)
 # Installed, the program finds its plot scripts in ../share/avoidlab; the
-# build tree (build/<preset>/apps/avoidlab) gets the same layout through a
+# build tree (build/<preset>/cli/avoidlab) gets the same layout through a
 # link to experiments/plots.
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/avoidlab)
 if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/avoidlab/plots)

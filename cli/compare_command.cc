@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "avoidlab/apps/commands.h"
-#include "avoidlab/apps/output_flags.h"
-#include "avoidlab/apps/plot_scripts.h"
+#include "avoidlab/cli/commands.h"
+#include "avoidlab/cli/output_flags.h"
+#include "avoidlab/cli/plot_scripts.h"
 #include "avoidlab/comparison/comparison.h"
 #include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study_directory.h"

@@ -1,4 +1,4 @@
-#include "avoidlab/stats/paired_t_test.h"
+#include "avoidlab/stats/paired_t.h"
 
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>

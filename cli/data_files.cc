@@ -1,10 +1,10 @@
-#include "avoidlab/apps/data_files.h"
+#include "avoidlab/cli/data_files.h"
 
 #include <cstdlib>
 #include <system_error>
 #include <vector>
 
-#include "avoidlab/apps/command_line.h"
+#include "avoidlab/cli/command_line.h"
 
 namespace avoidlab {
 namespace {

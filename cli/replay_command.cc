@@ -7,8 +7,8 @@
 
 #include <iostream>
 
-#include "avoidlab/apps/commands.h"
-#include "avoidlab/apps/output_flags.h"
+#include "avoidlab/cli/commands.h"
+#include "avoidlab/cli/output_flags.h"
 #include "avoidlab/study/replay_study.h"
 #include "avoidlab/study/stop_signal.h"
 

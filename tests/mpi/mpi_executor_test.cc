@@ -1,4 +1,4 @@
-// The MPI executor (cluster/mpi_runs.h) against the thread pool, run under
+// The MPI executor (mpi/mpi_runs.h) against the thread pool, run under
 // `mpirun -np N` (tests/CMakeLists.txt): the same results in the order
 // given, the callbacks in order, runs that throw reported with their rank,
 // a stop decided by rank 0 that returns the finished runs only, and a job
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "avoidlab/cluster/mpi_runs.h"
+#include "avoidlab/mpi/mpi_runs.h"
 #include "avoidlab/episode/estimator_fault_seam.h"
 #include "avoidlab/record/record_codec.h"
 #include "avoidlab/record/runs_csv.h"

@@ -46,7 +46,7 @@ struct SharedFlags {
   CLI::App* app = nullptr;  // the subcommand these flags belong to
 };
 
-// Every value is checked when CLI11 parses it (apps/flag_parsing.h): an
+// Every value is checked when CLI11 parses it (cli/flag_parsing.h): an
 // empty --config, --overlay, --estimator or --out, and a --runs, --seed or
 // --threads that is not a decimal integer in the range of its config key
 // (monte_carlo.runs, .seed, .threads, read from the field declarations) are

@@ -1,4 +1,4 @@
-#include "avoidlab/apps/command_line.h"
+#include "avoidlab/cli/command_line.h"
 
 #include <fmt/format.h>
 
@@ -11,15 +11,15 @@
 #include <string_view>
 #include <vector>
 
-#include "avoidlab/apps/commands.h"
-#include "avoidlab/apps/data_files.h"
-#include "avoidlab/apps/flag_parsing.h"
-#include "avoidlab/apps/shared_flags.h"
+#include "avoidlab/cli/commands.h"
+#include "avoidlab/cli/data_files.h"
+#include "avoidlab/cli/flag_parsing.h"
+#include "avoidlab/cli/shared_flags.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/study/manifest.h"
 #ifdef AVOIDLAB_WITH_MPI
-#include "avoidlab/cluster/mpi_runs.h"
+#include "avoidlab/mpi/mpi_runs.h"
 #endif
 
 namespace {

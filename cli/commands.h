@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "avoidlab/apps/shared_flags.h"
+#include "avoidlab/cli/shared_flags.h"
 
 namespace avoidlab {
 

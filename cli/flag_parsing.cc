@@ -1,4 +1,4 @@
-#include "avoidlab/apps/flag_parsing.h"
+#include "avoidlab/cli/flag_parsing.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "avoidlab/cluster/mpi_runs.h"
+#include "avoidlab/mpi/mpi_runs.h"
 
 #include <fmt/format.h>
 #include <mpi.h>

@@ -1,4 +1,4 @@
-#include "avoidlab/apps/output_flags.h"
+#include "avoidlab/cli/output_flags.h"
 
 #include <fmt/format.h>
 

@@ -2,7 +2,7 @@
 // of freedom has the closed-form CDF
 //   F(t) = 1/2 + (1/pi) (u / (1 + u^2) + atan(u)),  u = t / sqrt(3).
 
-#include "avoidlab/stats/paired_t_test.h"
+#include "avoidlab/stats/paired_t.h"
 
 #include <gtest/gtest.h>
 

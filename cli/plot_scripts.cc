@@ -1,4 +1,4 @@
-#include "avoidlab/apps/plot_scripts.h"
+#include "avoidlab/cli/plot_scripts.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "avoidlab/apps/data_files.h"
+#include "avoidlab/cli/data_files.h"
 
 namespace avoidlab {
 

@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "avoidlab/apps/shared_flags.h"
+#include "avoidlab/cli/shared_flags.h"
 #include "avoidlab/common/status.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/study/study_directory.h"

@@ -1,4 +1,4 @@
-#include "avoidlab/apps/shared_flags.h"
+#include "avoidlab/cli/shared_flags.h"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "avoidlab/apps/flag_parsing.h"
+#include "avoidlab/cli/flag_parsing.h"
 #include "avoidlab/config/config_io.h"
 
 namespace avoidlab {

@@ -1,4 +1,4 @@
-#include "avoidlab/apps/commands.h"
+#include "avoidlab/cli/commands.h"
 
 #include <fmt/format.h>
 
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "avoidlab/apps/output_flags.h"
-#include "avoidlab/apps/plot_scripts.h"
+#include "avoidlab/cli/output_flags.h"
+#include "avoidlab/cli/plot_scripts.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/episode/bearing_log_recorder.h"
 #include "avoidlab/episode/episode.h"

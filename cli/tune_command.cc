@@ -12,7 +12,7 @@
 #include <limits>
 #include <memory>
 
-#include "avoidlab/apps/commands.h"
+#include "avoidlab/cli/commands.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/study/progress_line.h"
 #include "avoidlab/study/stop_signal.h"
