@@ -218,8 +218,8 @@ int RunCommands(int argc, char** argv) {
 
   CLI::App* config = app.add_subcommand(
       "config",
-      "Print the resolved config (--dump, default), the keys or the runs.csv "
-      "columns");
+      "Print the resolved config (--dump, default), the keys or the output "
+      "tables' columns");
   AddSharedFlags(config, config_shared);
   auto* dump = config->add_flag("--dump", config_flags.dump,
                                 "Resolved config as TOML (feeds back in)");
@@ -229,8 +229,8 @@ int RunCommands(int argc, char** argv) {
                    ->excludes(dump);
   config
       ->add_flag("--columns", config_flags.columns,
-                 "Reference table of every runs.csv and timing.csv column "
-                 "(Markdown)")
+                 "Reference tables of every output table's columns: runs.csv, "
+                 "timing.csv and the declared tables (Markdown)")
       ->excludes(dump)
       ->excludes(keys);
 

@@ -14,7 +14,7 @@
 #include "avoidlab/episode/observer_fan_out.h"
 #include "avoidlab/episode/trace_writer.h"
 #include "avoidlab/estimators/estimator_registry.h"
-#include "avoidlab/record/column_table.h"
+#include "avoidlab/comparison/declared_tables.h"
 #include "avoidlab/study/manifest.h"
 #include "avoidlab/study/memory_preflight.h"
 #include "avoidlab/study/monte_carlo.h"
@@ -240,7 +240,7 @@ int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags) {
   if (config_flags.keys) {
     std::cout << ConfigKeysMarkdown(config);
   } else if (config_flags.columns) {
-    std::cout << RunColumnsMarkdown();
+    std::cout << OutputColumnsMarkdown();
   } else {
     std::cout << DumpConfigToml(config);
   }

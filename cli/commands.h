@@ -31,7 +31,7 @@ struct CompareFlags {};
 struct ConfigFlags {
   bool dump = false;
   bool keys = false;
-  bool columns = false;  // the run record's columns (runs.csv, timing.csv)
+  bool columns = false;  // every output table's columns
 };
 
 int RunCommand(const SharedFlags& flags, const RunFlags& run,

@@ -10,9 +10,11 @@
 
 #include "avoidlab/common/fields.h"
 #include "avoidlab/common/not_a_number.h"
+#include "avoidlab/comparison/compare_tables.h"
 #include "avoidlab/comparison/tune_variants.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/metrics/series_aggregate.h"
+#include "avoidlab/metrics/series_table.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/record/success_bands.h"
@@ -186,97 +188,6 @@ CompareTables BuildTables(const ComparePlan& plan,
     t.paired[family[i]].p_holm = adjusted[i];
   }
   return t;
-}
-
-TypedTable BandsTable(const CompareTables& t) {
-  using enum TypedColumn::Kind;
-  TypedTable table({{"variant", kText},
-                    {"scope", kText},
-                    {"band", kInteger},
-                    {"successes", kInteger},
-                    {"trials", kInteger},
-                    {"percent", kReal},
-                    {"lo", kReal},
-                    {"hi", kReal}});
-  for (const BandRow& r : t.bands) {
-    table.Text(r.variant);
-    table.Text(r.scope);
-    table.Integer(r.band);
-    table.Integer(r.proportion.successes);
-    table.Integer(r.proportion.trials);
-    table.Real(r.proportion.percent);
-    table.Real(r.proportion.lo);
-    table.Real(r.proportion.hi);
-  }
-  return table;
-}
-
-TypedTable PairedTable(const CompareTables& t) {
-  using enum TypedColumn::Kind;
-  TypedTable table({{"variant", kText},
-                    {"scope", kText},
-                    {"band", kInteger},
-                    {"both", kInteger},
-                    {"only_baseline", kInteger},
-                    {"only_variant", kInteger},
-                    {"neither", kInteger},
-                    {"difference_percent", kReal},
-                    {"lo", kReal},
-                    {"hi", kReal},
-                    {"p", kReal},
-                    {"p_holm", kReal}});
-  for (const PairedRow& r : t.paired) {
-    table.Text(r.variant);
-    table.Text(r.scope);
-    table.Integer(r.band);
-    table.Integer(r.counts.both);
-    table.Integer(r.counts.only_baseline);
-    table.Integer(r.counts.only_variant);
-    table.Integer(r.counts.neither);
-    table.Real(100.0 * r.difference.difference);
-    table.Real(100.0 * r.difference.lo);
-    table.Real(100.0 * r.difference.hi);
-    table.Real(r.p);
-    table.RealOrEmpty(r.p_holm);  // NaN outside the Holm family
-  }
-  return table;
-}
-
-TypedTable EstimationTable(const CompareTables& t) {
-  using enum TypedColumn::Kind;
-  TypedTable table({{"variant", kText},
-                    {"object", kText},
-                    {"moment", kText},
-                    {"runs", kInteger},
-                    {"rmse_m", kReal},
-                    {"crlb_root_mean_m", kReal},
-                    {"efficiency", kReal},
-                    {"ratio_median", kReal},
-                    {"ratio_p90", kReal},
-                    {"ratio_above10", kInteger},
-                    {"crlb_bo_root_mean_m", kReal},
-                    {"crlb_bo_runs", kInteger}});
-  for (const MomentRow& r : t.moments) {
-    table.Text(r.variant);
-    table.Text(r.object);
-    table.Text(r.moment);
-    table.Integer(r.runs);
-    table.RealOrEmpty(r.rmse);
-    table.RealOrEmpty(r.bound);
-    table.RealOrEmpty(r.efficiency);
-    table.RealOrEmpty(r.ratio_median);
-    table.RealOrEmpty(r.ratio_p90);
-    table.Integer(r.ratio_above10);
-    table.RealOrEmpty(r.bearings_only_bound);
-    table.Integer(r.bearings_only_runs);
-  }
-  return table;
-}
-
-std::string BandsCsv(const CompareTables& t) { return BandsTable(t).csv(); }
-std::string PairedCsv(const CompareTables& t) { return PairedTable(t).csv(); }
-std::string EstimationCsv(const CompareTables& t) {
-  return EstimationTable(t).csv();
 }
 
 std::string ReportMarkdown(const ComparePlan& plan,
@@ -589,8 +500,8 @@ Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
                        const std::string& report,
                        const nlohmann::json& summary) {
   const int obstacles = plan.base.scenario.obstacles;
-  std::string time_series = SeriesCsvHeader(false);
-  std::string tgo_series = SeriesCsvHeader(true);
+  Table time_series(SeriesSchema(false));
+  Table tgo_series(SeriesSchema(true));
   for (std::size_t i = 0; i < outcome.variants.size(); ++i) {
     const VariantOutcome& o = outcome.variants[i];
     const std::string variant = "variants/" + o.name + "/";
@@ -604,18 +515,19 @@ Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
       return s;
     }
     const int stride = SeriesTimeStride(plan.variants[i].config.sim.dt);
-    time_series += SeriesCsvRows(o.name, *o.aggregate, false, stride);
-    tgo_series += SeriesCsvRows(o.name, *o.aggregate, true, stride);
+    AppendSeriesRows(time_series, o.name, *o.aggregate, false, stride);
+    AppendSeriesRows(tgo_series, o.name, *o.aggregate, true, stride);
   }
-  const std::pair<const char*, std::string> files[] = {
-      {"bands.csv", BandsCsv(t)},
-      {"paired.csv", PairedCsv(t)},
-      {"estimation.csv", EstimationCsv(t)},
-      {"series_time.csv", time_series},
-      {"series_tgo.csv", tgo_series},
-      {"summary.json", summary.dump(2) + "\n"},
-      {"report.md", report}};
-  for (const auto& [name, content] : files) {
+  for (const Table& table : {BandsTable(t), PairedTable(t), EstimationTable(t),
+                             time_series, tgo_series}) {
+    if (Status s = dir.Stage(table.schema().file, TableCsv(table)); !s.ok()) {
+      return s;
+    }
+  }
+  for (const auto& [name, content] :
+       {std::pair<std::string, std::string>{"summary.json",
+                                            summary.dump(2) + "\n"},
+        {"report.md", report}}) {
     if (Status s = dir.Stage(name, content); !s.ok()) return s;
   }
   return Status::Ok();

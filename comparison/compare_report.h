@@ -1,8 +1,9 @@
 #pragma once
 
 // The files of `avoidlab compare --out DIR`: report.md (the tables a
-// reviewer reads), summary.json (the same numbers), bands.csv, paired.csv,
-// estimation.csv, series_time.csv, series_tgo.csv, and per variant
+// reviewer reads), summary.json (the same numbers), the declared tables
+// bands.csv, paired.csv, estimation.csv (comparison/compare_tables.h),
+// series_time.csv, series_tgo.csv (metrics/series_table.h), and per variant
 // variants/<name>/runs.csv and timing.csv. manifest.json is written by the
 // command. Every number comes from the CompareOutcome.
 
@@ -13,7 +14,6 @@
 
 #include "avoidlab/comparison/compare_plan.h"
 #include "avoidlab/comparison/compare_study.h"
-#include "avoidlab/record/typed_table.h"
 #include "avoidlab/stats/paired_statistics.h"
 #include "avoidlab/study/study_directory.h"
 #include "avoidlab/study/summary.h"
@@ -63,14 +63,6 @@ struct CompareTables {
 CompareTables BuildTables(const ComparePlan& plan,
                           const CompareOutcome& outcome);
 
-// bands.csv, paired.csv and estimation.csv, each cell typed
-// (record/typed_table.h); the ...Csv functions are their text.
-TypedTable BandsTable(const CompareTables& tables);
-TypedTable PairedTable(const CompareTables& tables);
-TypedTable EstimationTable(const CompareTables& tables);
-std::string BandsCsv(const CompareTables& tables);
-std::string PairedCsv(const CompareTables& tables);
-std::string EstimationCsv(const CompareTables& tables);
 std::string ReportMarkdown(const ComparePlan& plan,
                            const CompareOutcome& outcome,
                            const CompareTables& tables);

@@ -27,7 +27,6 @@ double Mean(double sum, long long n) {
   return n > 0 ? sum / static_cast<double>(n) : kNaN;
 }
 
-std::string Cell(double v) { return std::isfinite(v) ? FormatReal(v) : ""; }
 
 // The two-sided 95 % interval of one chi-square(3) NEES.
 const ChiSquareBand& NeesInterval() {
@@ -226,63 +225,6 @@ ConsistencySummary SeriesAggregate::Consistency(int j) const {
 std::string ObjectLabel(int j, int objects) {
   return j == objects - 1 ? std::string("destination")
                           : fmt::format("obstacle{}", j + 1);
-}
-
-std::string SeriesCsvHeader(bool by_tgo) {
-  return fmt::format(
-      "variant,object,{},runs,rmse_m,crlb_root_trace_m,crlb_range_sigma_m,"
-      "anees_inertial,anees_native,anis,nees_lo,nees_hi,nis_lo,nis_hi,"
-      "range_err_rel_mean,range_by_updates_mean_m,"
-      "range_prediction_excess_mean_m,range_err_rel_p25,"
-      "range_err_rel_median,range_err_rel_p75,crlb_bo_root_trace_m,"
-      "nees_coverage,bound_ratio_median,bound_ratio_p90,bound_ratio_above10,"
-      "bound_ratio_runs\n",
-      by_tgo ? "tgo" : "t");
-}
-
-std::string SeriesCsvRows(const std::string& variant,
-                          const SeriesAggregate& aggregate, bool by_tgo,
-                          int time_stride) {
-  std::string out;
-  const int objects = aggregate.objects();
-  for (int j = 0; j < objects; ++j) {
-    const auto& cells = by_tgo ? aggregate.by_tgo(j) : aggregate.by_time(j);
-    const std::string label = ObjectLabel(j, objects);
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      if (!by_tgo && k % static_cast<std::size_t>(time_stride) != 0) continue;
-      const SeriesCell& c = cells[k];
-      if (c.runs == 0) continue;
-      // A time-to-go bin is labelled by its centre.
-      const double x =
-          by_tgo ? (k + 0.5) * aggregate.tgo_bin() : k * aggregate.dt();
-      std::string nees = ",", nis = ",";  // two empty cells each
-      if (c.nees_count > 0) {
-        const ChiSquareBand b = AverageChiSquareBand(3, c.nees_count);
-        nees = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
-      }
-      if (c.nis_count > 0) {
-        const ChiSquareBand b = AverageChiSquareBand(2, c.nis_count);
-        nis = fmt::format("{},{}", FormatReal(b.lo), FormatReal(b.hi));
-      }
-      out += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}"
-          ","
-          "{}\n",
-          variant, label, FormatReal(x), c.runs, Cell(c.Rmse()),
-          Cell(c.RootMeanBound()), Cell(c.RootMeanRangeBound()),
-          Cell(c.Anees()), Cell(c.AneesNative()), Cell(c.Anis()), nees, nis,
-          Cell(c.MeanRangeErrorRel()), Cell(c.MeanRangeByUpdates()),
-          Cell(c.MeanRangePredictionExcess()),
-          Cell(c.RangeErrorRelQuantile(0.25)),
-          Cell(c.RangeErrorRelQuantile(0.5)),
-          Cell(c.RangeErrorRelQuantile(0.75)),
-          Cell(c.RootMeanBearingsOnlyBound()), Cell(c.NeesCoverage()),
-          Cell(c.BoundRatioQuantile(0.5)), Cell(c.BoundRatioQuantile(0.9)),
-          by_tgo ? std::to_string(c.BoundRatiosAbove(10.0)) : std::string(),
-          by_tgo ? std::to_string(c.bound_ratio_values.size()) : std::string());
-    }
-  }
-  return out;
 }
 
 nlohmann::json ConsistencyToJson(const SeriesAggregate& aggregate) {

@@ -104,12 +104,7 @@ class SeriesAggregate {
 // "obstacle1", "obstacle2", "destination".
 std::string ObjectLabel(int j, int objects);
 
-// CSV rows (no header) of the series of `variant`: by time every
-// `time_stride` steps, or by time-to-go bin. Header: SeriesCsvHeader.
-std::string SeriesCsvHeader(bool by_tgo);
-std::string SeriesCsvRows(const std::string& variant,
-                          const SeriesAggregate& aggregate, bool by_tgo,
-                          int time_stride);
+// The series as tables: metrics/series_table.h.
 nlohmann::json ConsistencyToJson(const SeriesAggregate& aggregate);
 
 }  // namespace avoidlab

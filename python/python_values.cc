@@ -2,6 +2,8 @@
 
 #include <pybind11/numpy.h>
 
+#include <cmath>
+
 namespace py = pybind11;
 
 namespace avoidlab::python {
@@ -56,6 +58,48 @@ py::dict ColumnsToPython(const std::vector<TypedColumn>& columns) {
         break;
       }
     }
+  }
+  return d;
+}
+
+py::dict TableToPython(const Table& table) {
+  py::dict d;
+  const std::vector<TableColumn>& columns = table.schema().columns;
+  const py::object object_dtype =
+      py::module_::import("builtins").attr("object");
+  const py::object numpy_array = py::module_::import("numpy").attr("array");
+  std::size_t numeric = 0, text = 0;
+  const std::size_t width = table.numeric_columns().size();
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c].type == CellType::kText) {
+      py::list cells;
+      for (const std::string& t : table.texts()[text]) cells.append(py::str(t));
+      d[py::str(columns[c].name)] =
+          numpy_array(cells, py::arg("dtype") = object_dtype);
+      ++text;
+      continue;
+    }
+    bool any_empty = false;
+    for (std::size_t r = 0; r < table.rows(); ++r) {
+      any_empty = any_empty || table.IsEmpty(r, c);
+    }
+    const auto rows = static_cast<py::ssize_t>(table.rows());
+    if (columns[c].type == CellType::kInteger && !any_empty) {
+      py::array_t<long long> a(rows);
+      for (py::ssize_t r = 0; r < rows; ++r) {
+        a.mutable_at(r) = std::llround(
+            table.numbers()[static_cast<std::size_t>(r) * width + numeric]);
+      }
+      d[py::str(columns[c].name)] = a;
+    } else {
+      py::array_t<double> a(rows);
+      for (py::ssize_t r = 0; r < rows; ++r) {
+        a.mutable_at(r) =
+            table.numbers()[static_cast<std::size_t>(r) * width + numeric];
+      }
+      d[py::str(columns[c].name)] = a;
+    }
+    ++numeric;
   }
   return d;
 }

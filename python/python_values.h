@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "avoidlab/record/table.h"
 #include "avoidlab/record/typed_column.h"
 
 namespace avoidlab::python {
@@ -17,5 +18,9 @@ pybind11::object JsonToPython(const nlohmann::json& value);
 
 // {name: numpy array} in column order.
 pybind11::dict ColumnsToPython(const std::vector<TypedColumn>& columns);
+// A declared table's columns the same way: a real column float64 with NaN
+// where a cell is empty, an integer column int64 (float64 with NaN when a
+// cell is empty), a text column str.
+pybind11::dict TableToPython(const Table& table);
 
 }  // namespace avoidlab::python

@@ -19,6 +19,7 @@
 
 #include "avoidlab/cli/command_line.h"
 #include "avoidlab/cli/plot_scripts.h"
+#include "avoidlab/comparison/compare_tables.h"
 #include "avoidlab/comparison/comparison.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/config/config_access.h"
@@ -53,7 +54,7 @@ struct StudyCore {
   std::string command;
   OutputFiles files;
   std::vector<std::pair<std::string, RunSet>> runs;  // in output order
-  std::map<std::string, std::vector<TypedColumn>> tables;
+  std::map<std::string, Table> tables;
   std::optional<TraceWriter> trace;
   nlohmann::json summary;
   std::string report;  // report.md; reproduce: tables.txt
@@ -224,9 +225,10 @@ StudyCore Compare(ComparePlan plan, bool quiet) {
   }
   core.summary = std::move(result.summary);
   core.report = std::move(result.report);
-  core.tables["bands"] = BandsTable(result.tables).columns();
-  core.tables["paired"] = PairedTable(result.tables).columns();
-  core.tables["estimation"] = EstimationTable(result.tables).columns();
+  for (Table table : {BandsTable(result.tables), PairedTable(result.tables),
+                      EstimationTable(result.tables)}) {
+    core.tables.emplace(table.schema().name, std::move(table));
+  }
   const int obstacles = request.plan.base.scenario.obstacles;
   for (VariantOutcome& v : result.outcome.variants) {
     core.runs.emplace_back(v.name,
@@ -449,7 +451,7 @@ void BindStudies(py::module_& m) {
           [](const StudyCore& c, const std::string& name) {
             const auto it = c.tables.find(name);
             if (it == c.tables.end()) throw py::key_error(name);
-            return ColumnsToPython(it->second);
+            return TableToPython(it->second);
           },
           py::arg("name"))
       .def("journal",
@@ -472,30 +474,32 @@ void BindStudies(py::module_& m) {
       .def("trace_columns",
            [](const StudyCore& c) {
              py::list numeric, text;
-             for (std::size_t j = 0; j < c.trace->columns().size(); ++j) {
-               (c.trace->numeric()[j] ? numeric : text)
-                   .append(c.trace->columns()[j]);
+             for (const TableColumn& column :
+                  c.trace->table().schema().columns) {
+               (column.type == CellType::kText ? text : numeric)
+                   .append(column.name);
              }
              return py::make_tuple(numeric, text);
            })
       .def("trace_values",
            [](py::object self) {
              const StudyCore& c = self.cast<const StudyCore&>();
-             std::size_t n = 0;
-             for (bool numeric : c.trace->numeric()) n += numeric;
-             const auto steps = static_cast<py::ssize_t>(c.trace->steps());
-             const auto cols = static_cast<py::ssize_t>(n);
+             const Table& table = c.trace->table();
+             const auto steps = static_cast<py::ssize_t>(table.rows());
+             const auto cols =
+                 static_cast<py::ssize_t>(table.numeric_columns().size());
              // A view of the core's buffer, kept alive by the core.
              return py::array_t<double>(
                  {steps, cols},
                  {cols * static_cast<py::ssize_t>(sizeof(double)),
                   static_cast<py::ssize_t>(sizeof(double))},
-                 c.trace->values().data(), self);
+                 table.numbers().data(), self);
            })
       .def("trace_texts", [](const StudyCore& c) {
         py::list texts;
-        for (const auto& column : c.trace->texts())
+        for (const auto& column : c.trace->table().texts()) {
           texts.append(py::cast(column));
+        }
         return texts;
       });
   m.def("monte_carlo", &MonteCarlo, py::arg("config"), py::arg("quiet"),

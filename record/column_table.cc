@@ -116,7 +116,7 @@ class TableWriter final : public RecordVisitor {
   std::string text_;
 };
 
-std::string Table(ColumnFile file) {
+std::string FileColumns(ColumnFile file) {
   EpisodeResult shape;
   shape.has_metrics = true;
   TableWriter writer(file);
@@ -136,8 +136,8 @@ std::string RunColumnsMarkdown() {
          "value* is NaN, a value that does not exist; *not finite* is NaN "
          "or infinite. summary.json's `columns` describes a column over the "
          "runs given (finite values only).\n\n`runs.csv`:\n\n" +
-         Table(ColumnFile::kRuns) + "\n`timing.csv`:\n\n" +
-         Table(ColumnFile::kTiming);
+         FileColumns(ColumnFile::kRuns) + "\n`timing.csv`:\n\n" +
+         FileColumns(ColumnFile::kTiming);
 }
 
 }  // namespace avoidlab

@@ -8,6 +8,7 @@
 #include <map>
 #include <mutex>
 
+#include "avoidlab/metrics/series_table.h"
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/manifest.h"
 #include "avoidlab/study/memory_preflight.h"
@@ -193,10 +194,10 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
     const int stride = SeriesTimeStride(config.sim.dt);
     for (const bool by_tgo : {false, true}) {
       if (!s.ok()) break;
-      s = dir.Stage(
-          by_tgo ? "series_tgo.csv" : "series_time.csv",
-          SeriesCsvHeader(by_tgo) +
-              SeriesCsvRows(request.label, *outcome.aggregate, by_tgo, stride));
+      Table series(SeriesSchema(by_tgo));
+      AppendSeriesRows(series, request.label, *outcome.aggregate, by_tgo,
+                       stride);
+      s = dir.Stage(series.schema().file, TableCsv(series));
     }
     if (s.ok()) s = dir.Stage("timing.csv", TimingCsv(outcome.results));
   }

@@ -1,0 +1,249 @@
+#include "avoidlab/record/table.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "avoidlab/common/fields.h"
+#include "avoidlab/common/not_a_number.h"
+
+namespace avoidlab {
+namespace {
+
+std::string ObjectName(int j, int obstacles) {
+  return j == obstacles ? std::string("dest") : fmt::format("ob{}", j + 1);
+}
+
+std::string Replaced(std::string text, std::string_view pattern,
+                     std::string_view with) {
+  for (std::size_t at = text.find(pattern); at != std::string::npos;
+       at = text.find(pattern, at + with.size())) {
+    text.replace(at, pattern.size(), with);
+  }
+  return text;
+}
+
+// A CSV cell: quoted only when it must be.
+std::string CsvText(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string_view TypeName(CellType type) {
+  switch (type) {
+    case CellType::kText:
+      return "text";
+    case CellType::kInteger:
+      return "integer";
+    case CellType::kReal:
+      return "real";
+  }
+  return "";
+}
+
+std::string MarkdownCell(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+TableSchema ExpandedSchema(const TableSchema& schema, int obstacles) {
+  TableSchema out = schema;
+  out.columns.clear();
+  for (std::size_t i = 0; i < schema.columns.size();) {
+    if (!schema.columns[i].per_object) {
+      out.columns.push_back(schema.columns[i++]);
+      continue;
+    }
+    // A run of per-object columns repeats as a block, object by object.
+    std::size_t end = i;
+    while (end < schema.columns.size() && schema.columns[end].per_object) {
+      ++end;
+    }
+    for (int j = 0; j <= obstacles; ++j) {
+      const std::string name = ObjectName(j, obstacles);
+      for (std::size_t k = i; k < end; ++k) {
+        TableColumn c = schema.columns[k];
+        c.name = Replaced(c.name, "{o}", name);
+        c.per_object = false;
+        out.columns.push_back(std::move(c));
+      }
+    }
+    i = end;
+  }
+  return out;
+}
+
+Table::Table(TableSchema schema) : schema_(std::move(schema)) {
+  for (std::size_t c = 0; c < schema_.columns.size(); ++c) {
+    if (schema_.columns[c].per_object) {
+      throw std::logic_error("Table " + schema_.name +
+                             ": a per-object column is left; expand the "
+                             "schema first");
+    }
+    if (schema_.columns[c].type == CellType::kText) {
+      slot_.push_back(texts_.size());
+      texts_.emplace_back();
+    } else {
+      slot_.push_back(numeric_.size());
+      numeric_.push_back(c);
+    }
+  }
+}
+
+const TableColumn& Table::Next(CellType type) {
+  const TableColumn& column = schema_.columns.at(next_);
+  if (column.type != type) {
+    throw std::logic_error(
+        fmt::format("Table {}: a {} cell in the {} column {}", schema_.name,
+                    TypeName(type), TypeName(column.type), column.name));
+  }
+  return column;
+}
+
+void Table::Advance() {
+  if (++next_ == schema_.columns.size()) {
+    next_ = 0;
+    ++rows_;
+  }
+}
+
+void Table::Text(std::string_view value) {
+  Next(CellType::kText);
+  texts_[slot_[next_]].emplace_back(value);
+  Advance();
+}
+
+void Table::Integer(long long value) {
+  Next(CellType::kInteger);
+  numbers_.push_back(static_cast<double>(value));
+  empty_.push_back(0);
+  Advance();
+}
+
+void Table::Real(double value) {
+  const TableColumn& column = Next(CellType::kReal);
+  const bool empty = column.non_finite_is_empty && !std::isfinite(value);
+  numbers_.push_back(empty ? kNaN : value);
+  empty_.push_back(empty ? 1 : 0);
+  Advance();
+}
+
+void Table::Empty() {
+  const TableColumn& column = schema_.columns.at(next_);
+  if (column.type == CellType::kText) {
+    texts_[slot_[next_]].emplace_back();
+  } else {
+    numbers_.push_back(kNaN);
+    empty_.push_back(1);
+  }
+  Advance();
+}
+
+bool Table::IsEmpty(std::size_t row, std::size_t column) const {
+  if (schema_.columns[column].type == CellType::kText) {
+    return texts_[slot_[column]][row].empty();
+  }
+  return empty_[row * numeric_.size() + slot_[column]] != 0;
+}
+
+double Table::Number(std::size_t row, std::size_t column) const {
+  return numbers_[row * numeric_.size() + slot_[column]];
+}
+
+const std::string& Table::TextOf(std::size_t row, std::size_t column) const {
+  return texts_[slot_[column]][row];
+}
+
+std::string Table::CellText(std::size_t row, std::size_t column) const {
+  switch (schema_.columns[column].type) {
+    case CellType::kText:
+      return CsvText(TextOf(row, column));
+    case CellType::kInteger:
+      return IsEmpty(row, column)
+                 ? std::string()
+                 : std::to_string(std::llround(Number(row, column)));
+    case CellType::kReal:
+      return IsEmpty(row, column) ? std::string()
+                                  : FormatReal(Number(row, column));
+  }
+  return "";
+}
+
+std::string TableCsv(const Table& table) {
+  const std::vector<TableColumn>& columns = table.schema().columns;
+  std::string csv;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    csv += (c ? "," : "") + columns[c].name;
+  }
+  csv += '\n';
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (c) csv += ',';
+      csv += table.CellText(r, c);
+    }
+    csv += '\n';
+  }
+  return csv;
+}
+
+nlohmann::json TableJson(const Table& table) {
+  const std::vector<TableColumn>& columns = table.schema().columns;
+  nlohmann::json out;
+  out["table"] = table.schema().name;
+  nlohmann::json declared = nlohmann::json::array();
+  for (const TableColumn& c : columns) {
+    declared.push_back({{"name", c.name},
+                        {"type", TypeName(c.type)},
+                        {"unit", c.unit},
+                        {"meaning", c.meaning}});
+  }
+  out["columns"] = declared;
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c].type == CellType::kText) {
+        row.push_back(table.TextOf(r, c));
+      } else if (table.IsEmpty(r, c) || !std::isfinite(table.Number(r, c))) {
+        row.push_back(nullptr);
+      } else if (columns[c].type == CellType::kInteger) {
+        row.push_back(std::llround(table.Number(r, c)));
+      } else {
+        row.push_back(table.Number(r, c));
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  out["rows"] = std::move(rows);
+  return out;
+}
+
+std::string TableColumnsMarkdown(const TableSchema& schema) {
+  std::string md =
+      "| column | type | unit | empty when | meaning "
+      "|\n|---|---|---|---|---|\n";
+  for (const TableColumn& c : schema.columns) {
+    std::string empty = c.empty_when;
+    if (c.type == CellType::kReal && c.non_finite_is_empty) {
+      empty = empty.empty() ? "not finite" : empty + "; not finite";
+    }
+    md += fmt::format("| `{}` | {} | {} | {} | {} |\n", c.name,
+                      TypeName(c.type), c.unit, empty.empty() ? "never" : empty,
+                      MarkdownCell(c.meaning));
+  }
+  return md;
+}
+
+}  // namespace avoidlab
