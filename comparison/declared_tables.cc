@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "avoidlab/comparison/compare_tables.h"
+#include "avoidlab/episode/bearing_log.h"
 #include "avoidlab/episode/trace_writer.h"
 #include "avoidlab/metrics/series_table.h"
 #include "avoidlab/record/column_table.h"

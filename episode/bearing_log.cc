@@ -6,10 +6,59 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "avoidlab/common/fields.h"
 
 namespace avoidlab {
+
+const TableSchema& BearingLogSchema() {
+  using enum CellType;
+  static const TableSchema schema = [] {
+    const std::string no_sighting = "a step without a sighting";
+    const std::array<TableColumn, kBearingLogColumns.size()> columns = {{
+        {"t", kReal, "s", "time of the step", false},
+        {"object", kText, "", "obstacle1..obstacleN or destination", false,
+         no_sighting},
+        {"azimuth", kReal, "rad", "the bearing's azimuth", false, no_sighting},
+        {"elevation", kReal, "rad", "the bearing's elevation", false,
+         no_sighting},
+        {"sigma", kReal, "rad", "the bearing's noise sigma (eq 16-17)", true,
+         no_sighting + "; unknown"},
+        {"range_guess", kReal, "m", "the object's range guess", false,
+         no_sighting},
+        {"uav_x", kReal, "m", "the UAV's position, x", false},
+        {"uav_y", kReal, "m", "the UAV's position, y", false},
+        {"uav_z", kReal, "m", "the UAV's position, z", false},
+        {"uav_vx", kReal, "m/s", "the UAV's velocity, x", false},
+        {"uav_vy", kReal, "m/s", "the UAV's velocity, y", false},
+        {"uav_vz", kReal, "m/s", "the UAV's velocity, z", false},
+        {"uav_ax", kReal, "m/s^2", "the acceleration applied over the step, x",
+         false},
+        {"uav_ay", kReal, "m/s^2", "the acceleration applied over the step, y",
+         false},
+        {"uav_az", kReal, "m/s^2", "the acceleration applied over the step, z",
+         false},
+        {"truth_x", kReal, "m", "the object's true position, x", false,
+         no_sighting},
+        {"truth_y", kReal, "m", "the object's true position, y", false,
+         no_sighting},
+        {"truth_z", kReal, "m", "the object's true position, z", false,
+         no_sighting},
+    }};
+    TableSchema s{"bearing_log", "bearing log (run --record-log FILE)",
+                  "one row per sighting of a recorded flight (docs/replay.md)",
+                  std::vector<TableColumn>(columns.begin(), columns.end())};
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (s.columns[c].name != kBearingLogColumns[c]) {
+        throw std::logic_error("BearingLogSchema: column " + s.columns[c].name +
+                               " is not " + std::string(kBearingLogColumns[c]));
+      }
+    }
+    return s;
+  }();
+  return schema;
+}
 namespace {
 
 // Column positions in kBearingLogColumns.

@@ -20,6 +20,7 @@
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/episode/measurement_source.h"
+#include "avoidlab/record/table.h"
 
 namespace avoidlab {
 
@@ -29,6 +30,10 @@ inline constexpr std::array<std::string_view, 18> kBearingLogColumns = {
     "t",      "object", "azimuth", "elevation", "sigma",   "range_guess",
     "uav_x",  "uav_y",  "uav_z",   "uav_vx",    "uav_vy",  "uav_vz",
     "uav_ax", "uav_ay", "uav_az",  "truth_x",   "truth_y", "truth_z"};
+
+// The log's declared table (record/table.h): kBearingLogColumns with their
+// units and meanings, as `run --record-log` writes them.
+const TableSchema& BearingLogSchema();
 
 // The id of object j of a log with `obstacles` obstacles: "obstacle1", ...,
 // then "destination" (the sim's object order).

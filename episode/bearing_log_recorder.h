@@ -1,7 +1,8 @@
 #pragma once
 
 // `avoidlab run --record-log FILE`: the simulated episode as a bearing log
-// (episode/bearing_log.h, docs/replay.md). Every step where the tracks run
+// (episode/bearing_log.h, docs/replay.md), its declared table
+// (BearingLogSchema) after a comment line. Every step where the tracks run
 // gives one row per sighting, or one UAV-only row when nothing was seen;
 // each row has the applied acceleration, the object's range guess, sigma
 // and the truth. Numbers are shortest round-trip, so a replay reads back
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "avoidlab/episode/episode_step.h"
+#include "avoidlab/record/table.h"
 
 namespace avoidlab {
 
@@ -18,13 +20,15 @@ class BearingLogRecorder final : public EpisodeObserver {
   // `dt`: sim.dt, stated in the log's comment line.
   explicit BearingLogRecorder(double dt) : dt_(dt) {}
 
-  void OnStart(const Scenario& scenario) override;  // comment and header
+  void OnStart(const Scenario& scenario) override;  // the comment line
   void OnStep(const EpisodeStep& step) override;
-  const std::string& csv() const { return csv_; }
+  std::string csv() const { return comment_ + TableCsv(table_); }
 
  private:
+  void Vector(const Eigen::Vector3d& v);
   double dt_;
-  std::string csv_;
+  std::string comment_;
+  Table table_{TableSchema{}};
 };
 
 }  // namespace avoidlab

@@ -99,15 +99,22 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
   std::mutex write_mutex;  // on_run_done is serialised; the flag is read
   std::atomic<bool> write_failed{false};
   Status write_error;
+  // Every run's row, formatted once: streamed to runs.partial.csv as the
+  // run finishes and kept for runs.csv; resumed rows byte for byte.
+  std::map<long long, std::string> rows;
+  for (const auto& [run, row] : done.rows) rows.emplace(run, row.first);
   MonteCarloCallbacks callbacks;
   if (dir.writes()) {
     callbacks.on_run_done = [&](const EpisodeResult& r) {
-      if (write_failed.load()) return;
-      if (Status s = dir.AppendPartialRun(r); !s.ok()) {
-        std::lock_guard<std::mutex> lock(write_mutex);
-        write_error = s;
-        write_failed = true;
+      std::string row = RunsCsvRow(r, layout);
+      if (!write_failed.load()) {
+        if (Status s = dir.AppendPartialRow(row); !s.ok()) {
+          std::lock_guard<std::mutex> lock(write_mutex);
+          write_error = s;
+          write_failed = true;
+        }
       }
+      rows.emplace(static_cast<long long>(r.run), std::move(row));
     };
   }
   if (metrics) {
@@ -139,16 +146,11 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
                          "runs.partial.csv: free space, then --resume)");
   }
 
-  // Every run done so far, in run order; resumed rows byte for byte.
-  std::map<long long, std::string> rows;
+  // Every run done so far, in run order.
   for (auto& [run, row] : done.rows) {
-    rows.emplace(run, row.first);
     outcome.results.push_back(std::move(row.second));
   }
-  for (EpisodeResult& r : fresh) {
-    rows.emplace(static_cast<long long>(r.run), RunsCsvRow(r, layout));
-    outcome.results.push_back(std::move(r));
-  }
+  for (EpisodeResult& r : fresh) outcome.results.push_back(std::move(r));
   std::sort(outcome.results.begin(), outcome.results.end(),
             [](const EpisodeResult& a, const EpisodeResult& b) {
               return a.run < b.run;

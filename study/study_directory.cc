@@ -248,7 +248,6 @@ Status StudyDirectory::WriteManifest(const Manifest& manifest,
 Status StudyDirectory::OpenPartialRuns(const RunsCsvLayout& layout,
                                        long long keep_bytes) {
   if (!writes()) return Status::Ok();
-  partial_layout_ = layout;
   if (memory_) {
     memory_->Put(Entry("runs.partial.csv"), RunsCsvHeader(layout));
     return Status::Ok();
@@ -261,14 +260,13 @@ Status StudyDirectory::OpenPartialRuns(const RunsCsvLayout& layout,
   return partial_->Open(path, RunsCsvHeader(layout));
 }
 
-Status StudyDirectory::AppendPartialRun(const EpisodeResult& result) {
+Status StudyDirectory::AppendPartialRow(std::string_view row) {
   if (memory_) {
-    memory_->Append(Entry("runs.partial.csv"),
-                    RunsCsvRow(result, partial_layout_));
+    memory_->Append(Entry("runs.partial.csv"), row);
     return Status::Ok();
   }
   if (!partial_) return Status::Ok();
-  return partial_->Append(RunsCsvRow(result, partial_layout_));
+  return partial_->Append(row);
 }
 
 void StudyDirectory::ClosePartialRuns() {

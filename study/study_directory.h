@@ -99,7 +99,8 @@ class StudyDirectory {
   // create). Rows are appended as runs finish (one write each), so an
   // interrupted or killed study keeps every whole row.
   Status OpenPartialRuns(const RunsCsvLayout& layout, long long keep_bytes);
-  Status AppendPartialRun(const EpisodeResult& result);
+  // One whole row of that layout (RunsCsvRow), newline included.
+  Status AppendPartialRow(std::string_view row);
   void ClosePartialRuns();
 
   // The final set, renamed together by Commit (in the order staged; stage
@@ -128,7 +129,6 @@ class StudyDirectory {
   std::string prefix_;  // in memory: the folder of this output, "" or "x/"
   std::vector<std::pair<std::string, std::string>> memory_staged_;
   OutputKind kind_ = OutputKind::kMc;
-  RunsCsvLayout partial_layout_;
   std::unique_ptr<PartialRunsFile> partial_;
   std::unique_ptr<StagedFiles> staged_;
 };
