@@ -37,31 +37,6 @@ py::object JsonToPython(const nlohmann::json& value) {
   }
 }
 
-py::dict ColumnsToPython(const std::vector<TypedColumn>& columns) {
-  py::dict d;
-  for (const TypedColumn& c : columns) {
-    switch (c.kind) {
-      case TypedColumn::Kind::kReal:
-        d[py::str(c.name)] = py::array_t<double>(
-            static_cast<py::ssize_t>(c.reals.size()), c.reals.data());
-        break;
-      case TypedColumn::Kind::kInteger:
-        d[py::str(c.name)] = py::array_t<long long>(
-            static_cast<py::ssize_t>(c.integers.size()), c.integers.data());
-        break;
-      case TypedColumn::Kind::kText: {
-        py::list texts;
-        for (const std::string& t : c.texts) texts.append(py::str(t));
-        d[py::str(c.name)] = py::module_::import("numpy").attr("array")(
-            texts,
-            py::arg("dtype") = py::module_::import("builtins").attr("object"));
-        break;
-      }
-    }
-  }
-  return d;
-}
-
 py::dict TableToPython(const Table& table) {
   py::dict d;
   const std::vector<TableColumn>& columns = table.schema().columns;

@@ -1,8 +1,8 @@
 #pragma once
 
-// C++ results as Python values: JSON as dicts and lists, typed columns
-// (record/typed_column.h) as numpy arrays (float64 with NaN, int64, str),
-// without text in between.
+// C++ results as Python values: JSON as dicts and lists, declared tables
+// (record/table.h) as numpy arrays (float64 with NaN, int64, str), without
+// text in between.
 
 #include <pybind11/pybind11.h>
 
@@ -10,15 +10,12 @@
 #include <vector>
 
 #include "avoidlab/record/table.h"
-#include "avoidlab/record/typed_column.h"
 
 namespace avoidlab::python {
 
 pybind11::object JsonToPython(const nlohmann::json& value);
 
-// {name: numpy array} in column order.
-pybind11::dict ColumnsToPython(const std::vector<TypedColumn>& columns);
-// A declared table's columns the same way: a real column float64 with NaN
+// {name: numpy array} in column order: a real column float64 with NaN
 // where a cell is empty, an integer column int64 (float64 with NaN when a
 // cell is empty), a text column str.
 pybind11::dict TableToPython(const Table& table);

@@ -437,13 +437,13 @@ void BindStudies(py::module_& m) {
           "runs",
           [](const StudyCore& c, const std::string& name) {
             const RunSet& set = c.Runs(name);
-            return ColumnsToPython(RunsCsvColumns(set.results, set.layout));
+            return TableToPython(RunsTable(set.results, set.layout));
           },
           py::arg("name"))
       .def(
           "timing",
           [](const StudyCore& c, const std::string& name) {
-            return ColumnsToPython(TimingCsvColumns(c.Runs(name).results));
+            return TableToPython(TimingTable(c.Runs(name).results));
           },
           py::arg("name"))
       .def(

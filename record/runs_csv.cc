@@ -12,15 +12,6 @@
 namespace avoidlab {
 namespace {
 
-std::string CsvQuote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 // Splits one CSV row; fields may be quoted with "" for a quote.
 bool SplitCsv(std::string_view row, std::vector<std::string>& fields) {
   fields.clear();
@@ -109,139 +100,90 @@ class FileWalker : public ColumnWalker {
   int obstacles_;
 };
 
-class HeaderWriter final : public FileWalker {
+// The columns of one file as a table schema: each column's expanded name,
+// its type, unit and meaning, and the cell rules of RealCell.
+class SchemaBuilder final : public FileWalker {
  public:
-  HeaderWriter(ColumnFile file, bool with_metrics)
-      : FileWalker(file, with_metrics, -1) {}
+  SchemaBuilder(ColumnFile file, bool with_metrics, TableSchema& schema)
+      : FileWalker(file, with_metrics, -1), schema_(schema) {}
   void Integer(const IntegerColumn& c, long long&) override {
-    Add(c.name, c.file);
+    if (InFile(c.file)) Add(c.name, CellType::kInteger, "", c.meaning);
   }
-  void Real(const RealColumn& c, double&) override { Add(c.name, c.file); }
+  void Real(const RealColumn& c, double&) override { AddReal(c); }
   void Text(const TextColumn& c, std::string&) override {
-    Add(c.name, ColumnFile::kRuns);
+    if (!InFile(ColumnFile::kRuns)) return;
+    Add(c.name, CellType::kText, "", c.meaning).quoted = true;
   }
   void Choice(const ChoiceColumn& c, int&, bool) override {
-    Add(c.name, ColumnFile::kRuns);
+    if (InFile(ColumnFile::kRuns)) Add(c.name, CellType::kText, "", c.meaning);
   }
-  void DerivedReal(const RealColumn& c, double) override {
-    Add(c.name, c.file);
-  }
+  void DerivedReal(const RealColumn& c, double) override { AddReal(c); }
   void DerivedFlag(const FlagColumn& c, bool) override {
-    Add(c.name, ColumnFile::kRuns);
+    if (InFile(ColumnFile::kRuns)) {
+      Add(c.name, CellType::kInteger, "", c.meaning);
+    }
   }
-  const std::string& text() const { return text_; }
-  std::size_t columns() const { return columns_; }
 
  private:
-  void Add(std::string_view pattern, ColumnFile file) {
-    if (!InFile(file)) return;
-    if (columns_++ > 0) text_ += ',';
-    text_ += Name(pattern);
+  TableColumn& Add(std::string_view pattern, CellType type,
+                   std::string_view unit, std::string_view meaning) {
+    TableColumn column;
+    column.name = Name(pattern);
+    column.type = type;
+    column.unit = unit;
+    column.meaning = meaning;
+    // RealCell decides what is empty; a real given is written as computed.
+    column.non_finite_is_empty = false;
+    schema_.columns.push_back(std::move(column));
+    return schema_.columns.back();
   }
-  std::string text_;
-  std::size_t columns_ = 0;
+  void AddReal(const RealColumn& c) {
+    if (!InFile(c.file)) return;
+    TableColumn& column = Add(c.name, CellType::kReal, c.unit, c.meaning);
+    column.format = c.format;
+    column.statistic = c.statistic;
+  }
+  TableSchema& schema_;
 };
 
-class RowWriter final : public FileWalker {
+// One record's cells of one file, appended to a table of its schema.
+class RowFiller final : public FileWalker {
  public:
-  RowWriter(ColumnFile file, bool with_metrics, bool measured)
-      : FileWalker(file, with_metrics, -1), measured_(measured) {}
+  RowFiller(ColumnFile file, bool with_metrics, bool measured, Table& table)
+      : FileWalker(file, with_metrics, -1),
+        measured_(measured),
+        table_(table) {}
   void Integer(const IntegerColumn& c, long long& v) override {
-    if (InFile(c.file)) Add(std::to_string(v));
+    if (InFile(c.file)) table_.Integer(v);
   }
-  void Real(const RealColumn& c, double& v) override {
-    if (InFile(c.file)) Add(RealCell(c, v, measured_));
-  }
+  void Real(const RealColumn& c, double& v) override { AddReal(c, v); }
   void Text(const TextColumn&, std::string& v) override {
-    if (InFile(ColumnFile::kRuns)) Add(v.empty() ? v : CsvQuote(v));
+    if (InFile(ColumnFile::kRuns)) table_.Text(v);
   }
   void Choice(const ChoiceColumn& c, int& index, bool written) override {
     if (!InFile(ColumnFile::kRuns)) return;
-    Add(written ? std::string(c.choices[static_cast<std::size_t>(index)])
-                : std::string());
+    if (written) {
+      table_.Text(c.choices[static_cast<std::size_t>(index)]);
+    } else {
+      table_.Empty();
+    }
   }
-  void DerivedReal(const RealColumn& c, double v) override {
-    if (InFile(c.file)) Add(RealCell(c, v, measured_));
-  }
+  void DerivedReal(const RealColumn& c, double v) override { AddReal(c, v); }
   void DerivedFlag(const FlagColumn&, bool v) override {
-    if (InFile(ColumnFile::kRuns)) Add(v ? "1" : "0");
-  }
-  std::string TakeText() { return std::move(text_) + "\n"; }
-
- private:
-  void Add(const std::string& cell) {
-    if (!first_) text_ += ',';
-    first_ = false;
-    text_ += cell;
-  }
-  bool measured_;
-  bool first_ = true;
-  std::string text_;
-};
-
-// Appends one record's runs.csv cells to typed columns (RunsCsvColumns);
-// the first record walked names them.
-class ColumnCollector final : public FileWalker {
- public:
-  ColumnCollector(std::vector<TypedColumn>& columns, ColumnFile file,
-                  bool with_metrics)
-      : FileWalker(file, with_metrics, -1), columns_(columns) {}
-  // Before each record: `measured` as Measured(record), or true for the
-  // empty record that only names the columns (`add_values` false).
-  void Start(bool measured, bool add_values) {
-    measured_ = measured;
-    add_values_ = add_values;
-    next_ = 0;
-  }
-  void Integer(const IntegerColumn& c, long long& v) override {
-    if (InFile(c.file))
-      Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v);
-  }
-  void Real(const RealColumn& c, double& v) override {
-    if (InFile(c.file)) AddReal(c, v);
-  }
-  void Text(const TextColumn& c, std::string& v) override {
-    if (InFile(ColumnFile::kRuns)) {
-      Next(c.name, TypedColumn::Kind::kText).texts.push_back(v);
-    }
-  }
-  void Choice(const ChoiceColumn& c, int& index, bool written) override {
-    if (!InFile(ColumnFile::kRuns)) return;
-    Next(c.name, TypedColumn::Kind::kText)
-        .texts.push_back(
-            written ? std::string(c.choices[static_cast<std::size_t>(index)])
-                    : std::string());
-  }
-  void DerivedReal(const RealColumn& c, double v) override {
-    if (InFile(c.file)) AddReal(c, v);
-  }
-  void DerivedFlag(const FlagColumn& c, bool v) override {
-    if (InFile(ColumnFile::kRuns)) {
-      Next(c.name, TypedColumn::Kind::kInteger).integers.push_back(v ? 1 : 0);
-    }
+    if (InFile(ColumnFile::kRuns)) table_.Integer(v ? 1 : 0);
   }
 
  private:
   void AddReal(const RealColumn& c, double v) {
-    Next(c.name, TypedColumn::Kind::kReal)
-        .reals.push_back(RealCell(c, v, measured_).empty() ? kNaN : v);
-  }
-  // The next column (named on the first record); a sink for the record
-  // that only names them.
-  TypedColumn& Next(std::string_view pattern, TypedColumn::Kind kind) {
-    if (next_ == columns_.size()) {
-      columns_.push_back({Name(pattern), kind, {}, {}, {}});
+    if (!InFile(c.file)) return;
+    if (RealCell(c, v, measured_).empty()) {
+      table_.Empty();
+    } else {
+      table_.Real(v);
     }
-    TypedColumn& column = columns_[next_++];
-    if (add_values_) return column;
-    sink_ = TypedColumn{};
-    return sink_;
   }
-  std::vector<TypedColumn>& columns_;
-  TypedColumn sink_;
-  std::size_t next_ = 0;
-  bool measured_ = true;
-  bool add_values_ = true;
+  bool measured_;
+  Table& table_;
 };
 
 // Empty = a value that does not exist (NaN in memory).
@@ -323,77 +265,73 @@ EpisodeResult Shaped(const RunsCsvLayout& layout) {
 
 }  // namespace
 
-std::string RunsCsvHeader(const RunsCsvLayout& layout) {
+TableSchema RunsSchema(const RunsCsvLayout& layout) {
+  TableSchema schema{"runs",
+                     "runs.csv",
+                     "one row per run: every per-run value and the failure "
+                     "reason (the run record)",
+                     {}};
   EpisodeResult shape = Shaped(layout);
-  HeaderWriter header(ColumnFile::kRuns, layout.with_metrics);
-  shape.DescribeColumns(header);
-  return header.text() + "\n";
+  SchemaBuilder builder(ColumnFile::kRuns, layout.with_metrics, schema);
+  shape.DescribeColumns(builder);
+  return schema;
+}
+
+TableSchema TimingSchema() {
+  TableSchema schema{"timing",
+                     "timing.csv",
+                     "one row per run: its measured CPU and estimator time "
+                     "(not deterministic)",
+                     {}};
+  EpisodeResult shape;
+  SchemaBuilder builder(ColumnFile::kTiming, false, schema);
+  shape.DescribeColumns(builder);
+  return schema;
+}
+
+Table RunsTable(const std::vector<EpisodeResult>& results,
+                const RunsCsvLayout& layout) {
+  Table table(RunsSchema(layout));
+  for (const EpisodeResult& r : results) {
+    EpisodeResult copy = r;  // DescribeColumns visits mutable members
+    RowFiller filler(ColumnFile::kRuns, layout.with_metrics, Measured(r),
+                     table);
+    copy.DescribeColumns(filler);
+  }
+  return table;
+}
+
+Table TimingTable(const std::vector<EpisodeResult>& results) {
+  Table table(TimingSchema());
+  for (const EpisodeResult& r : results) {
+    EpisodeResult copy = r;
+    RowFiller filler(ColumnFile::kTiming, false, true, table);
+    copy.DescribeColumns(filler);
+  }
+  return table;
+}
+
+std::string RunsCsvHeader(const RunsCsvLayout& layout) {
+  return TableCsv(Table(RunsSchema(layout)));
 }
 
 std::size_t RunsCsvColumnCount(const RunsCsvLayout& layout) {
-  EpisodeResult shape = Shaped(layout);
-  HeaderWriter header(ColumnFile::kRuns, layout.with_metrics);
-  shape.DescribeColumns(header);
-  return header.columns();
+  return RunsSchema(layout).columns.size();
 }
 
 std::string RunsCsvRow(const EpisodeResult& result,
                        const RunsCsvLayout& layout) {
-  EpisodeResult copy = result;  // DescribeColumns visits mutable members
-  RowWriter row(ColumnFile::kRuns, layout.with_metrics, Measured(result));
-  copy.DescribeColumns(row);
-  return row.TakeText();
+  const std::string csv = TableCsv(RunsTable({result}, layout));
+  return csv.substr(csv.find('\n') + 1);
 }
 
 std::string RunsCsv(const std::vector<EpisodeResult>& results,
                     const RunsCsvLayout& layout) {
-  std::string csv = RunsCsvHeader(layout);
-  for (const EpisodeResult& r : results) csv += RunsCsvRow(r, layout);
-  return csv;
-}
-
-std::vector<TypedColumn> RunsCsvColumns(
-    const std::vector<EpisodeResult>& results, const RunsCsvLayout& layout) {
-  std::vector<TypedColumn> columns;
-  ColumnCollector collector(columns, ColumnFile::kRuns, layout.with_metrics);
-  EpisodeResult shape = Shaped(layout);
-  collector.Start(true, /*add_values=*/false);
-  shape.DescribeColumns(collector);
-  for (const EpisodeResult& r : results) {
-    EpisodeResult copy = r;  // DescribeColumns visits mutable members
-    collector.Start(Measured(r), /*add_values=*/true);
-    copy.DescribeColumns(collector);
-  }
-  return columns;
-}
-
-std::vector<TypedColumn> TimingCsvColumns(
-    const std::vector<EpisodeResult>& results) {
-  std::vector<TypedColumn> columns;
-  ColumnCollector collector(columns, ColumnFile::kTiming, false);
-  EpisodeResult shape;
-  collector.Start(true, /*add_values=*/false);
-  shape.DescribeColumns(collector);
-  for (const EpisodeResult& r : results) {
-    EpisodeResult copy = r;
-    collector.Start(true, /*add_values=*/true);
-    copy.DescribeColumns(collector);
-  }
-  return columns;
+  return TableCsv(RunsTable(results, layout));
 }
 
 std::string TimingCsv(const std::vector<EpisodeResult>& results) {
-  EpisodeResult shape;
-  HeaderWriter header(ColumnFile::kTiming, false);
-  shape.DescribeColumns(header);
-  std::string csv = header.text() + "\n";
-  for (const EpisodeResult& r : results) {
-    EpisodeResult copy = r;
-    RowWriter row(ColumnFile::kTiming, false, true);
-    copy.DescribeColumns(row);
-    csv += row.TakeText();
-  }
-  return csv;
+  return TableCsv(TimingTable(results));
 }
 
 namespace {

@@ -16,7 +16,7 @@
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/record/run_record.h"
-#include "avoidlab/record/typed_column.h"
+#include "avoidlab/record/table.h"
 
 namespace avoidlab {
 
@@ -36,20 +36,19 @@ std::string RunsCsv(const std::vector<EpisodeResult>& results,
 // The number of runs.csv columns.
 std::size_t RunsCsvColumnCount(const RunsCsvLayout& layout);
 
-// runs.csv as typed columns (record/typed_column.h), what a reader of the
-// file gets without the text: a real is the value itself, which its
-// shortest text reads back to, or NaN for an empty cell; an integer or flag
-// an integer; a text or choice a string. Columns in the file's order, one
-// value per result in the order given.
-std::vector<TypedColumn> RunsCsvColumns(
-    const std::vector<EpisodeResult>& results, const RunsCsvLayout& layout);
+// runs.csv and timing.csv as declared tables (record/table.h), their
+// schema made from the run record's declaration and each cell by its rules
+// (record/record_visitor.h, Missing): the writers below render these, and
+// the study database and the Python package read their typed cells.
+TableSchema RunsSchema(const RunsCsvLayout& layout);
+TableSchema TimingSchema();
+Table RunsTable(const std::vector<EpisodeResult>& results,
+                const RunsCsvLayout& layout);
+Table TimingTable(const std::vector<EpisodeResult>& results);
 
 // timing.csv: the wall and CPU time of each run, not deterministic (never
 // in runs.csv).
 std::string TimingCsv(const std::vector<EpisodeResult>& results);
-// Its columns typed, each value as measured (the file rounds them).
-std::vector<TypedColumn> TimingCsvColumns(
-    const std::vector<EpisodeResult>& results);
 
 // One row (without its newline) of a runs.csv of `layout` into `result`:
 // every stored column, so the record equals the one written, but for its

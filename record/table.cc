@@ -24,15 +24,18 @@ std::string Replaced(std::string text, std::string_view pattern,
   return text;
 }
 
-// A CSV cell: quoted only when it must be.
-std::string CsvText(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+std::string Quoted(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
     if (c == '"') out += '"';
     out += c;
   }
   return out + "\"";
+}
+
+// A CSV cell: quoted only when it must be.
+std::string CsvText(const std::string& text) {
+  return text.find_first_of(",\"\n") == std::string::npos ? text : Quoted(text);
 }
 
 std::string_view TypeName(CellType type) {
@@ -168,15 +171,26 @@ const std::string& Table::TextOf(std::size_t row, std::size_t column) const {
 
 std::string Table::CellText(std::size_t row, std::size_t column) const {
   switch (schema_.columns[column].type) {
-    case CellType::kText:
-      return CsvText(TextOf(row, column));
+    case CellType::kText: {
+      const std::string& text = TextOf(row, column);
+      return schema_.columns[column].quoted && !text.empty() ? Quoted(text)
+                                                             : CsvText(text);
+    }
     case CellType::kInteger:
       return IsEmpty(row, column)
                  ? std::string()
                  : std::to_string(std::llround(Number(row, column)));
     case CellType::kReal:
-      return IsEmpty(row, column) ? std::string()
-                                  : FormatReal(Number(row, column));
+      if (IsEmpty(row, column)) return std::string();
+      switch (schema_.columns[column].format) {
+        case CellFormat::kFixed4:
+          return fmt::format("{:.4f}", Number(row, column));
+        case CellFormat::kFixed6:
+          return fmt::format("{:.6f}", Number(row, column));
+        case CellFormat::kShortest:
+          break;
+      }
+      return FormatReal(Number(row, column));
   }
   return "";
 }

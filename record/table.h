@@ -34,6 +34,10 @@ struct TableColumn {
   bool per_object = false;
   // Which runs summary.json describes it over (kNone: it does not).
   Statistic statistic = Statistic::kNone;
+  // A real's text: shortest round-trip, or fixed decimals (timings).
+  CellFormat format = CellFormat::kShortest;
+  // A text that is not empty is always quoted (runs.csv's reason).
+  bool quoted = false;
 };
 
 struct TableSchema {

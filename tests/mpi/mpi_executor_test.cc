@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "avoidlab/mpi/mpi_runs.h"
 #include "avoidlab/episode/estimator_fault_seam.h"
+#include "avoidlab/mpi/mpi_runs.h"
 #include "avoidlab/record/record_codec.h"
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/monte_carlo.h"
@@ -137,8 +137,9 @@ void RunChecks(RunExecutor* executor) {
   bool subset = stopped.size() >= 6 && stopped.size() < 200;
   for (std::size_t i = 0; subset && i < stopped.size(); ++i) {
     subset = (i == 0 || stopped[i - 1].run < stopped[i].run) &&
-             RunsCsvRow(stopped[i], {1, false}) ==
-                 RunsCsvRow(whole[stopped[i].run], {1, false});
+             RunsCsvRow(stopped[i], {longer.scenario.obstacles, false}) ==
+                 RunsCsvRow(whole[stopped[i].run],
+                            {longer.scenario.obstacles, false});
   }
   Check(subset, "a stop returns the " + std::to_string(stopped.size()) +
                     " finished runs only, in order, unchanged");

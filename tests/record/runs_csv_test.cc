@@ -217,10 +217,11 @@ TEST(RunTable, ABadCellIsRefusedNamingItsColumn) {
   EXPECT_EQ(s.reason(), "30 fields, expected 29");
 }
 
-// The typed columns are what a reader of the file gets: the same names in
-// the same order, each real the double its cell reads back to (NaN for an
-// empty cell), each integer and flag its cell, each text its unquoted cell.
-TEST(RunTable, TypedColumnsAreWhatTheFileReadsBackTo) {
+// The table's typed cells are what a reader of the file gets: the same
+// names in the same order, each real the double its cell reads back to
+// (NaN for an empty cell), each integer and flag its cell, each text its
+// unquoted cell.
+TEST(RunTable, TypedCellsAreWhatTheFileReadsBackTo) {
   EpisodeResult missing = OkRun();
   missing.run = 4;
   missing.arrival_time = kNaN;
@@ -236,37 +237,34 @@ TEST(RunTable, TypedColumnsAreWhatTheFileReadsBackTo) {
       OkRun(), missing, non_finite,
       UnmeasuredRun(6, 1, 20.0, false, "exception: x")};
   const RunsCsvLayout layout{1, false};
-  const std::vector<TypedColumn> columns = RunsCsvColumns(results, layout);
+  const Table table = RunsTable(results, layout);
   const std::vector<std::string> names = Split(RunsCsvHeader(layout));
-  ASSERT_EQ(columns.size(), names.size());
+  ASSERT_EQ(table.schema().columns.size(), names.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
     const std::vector<std::string> cells =
         Split(RunsCsvRow(results[i], layout));
     ASSERT_EQ(cells.size(), names.size());
     for (std::size_t c = 0; c < names.size(); ++c) {
-      const TypedColumn& column = columns[c];
+      const TableColumn& column = table.schema().columns[c];
       EXPECT_EQ(column.name, names[c]);
       const std::string& cell = cells[c];
       const std::string where = names[c] + " of run " + std::to_string(i);
-      switch (column.kind) {
-        case TypedColumn::Kind::kReal: {
-          ASSERT_EQ(column.reals.size(), results.size()) << where;
-          const double v = column.reals[i];
-          if (cell.empty()) {
-            EXPECT_TRUE(std::isnan(v)) << where;
-          } else if (cell == "nan") {
+      EXPECT_EQ(table.IsEmpty(i, c), cell.empty()) << where;
+      switch (column.type) {
+        case CellType::kReal: {
+          const double v = table.Number(i, c);
+          if (cell.empty() || cell == "nan") {
             EXPECT_TRUE(std::isnan(v)) << where;
           } else {
             EXPECT_EQ(v, std::stod(cell)) << where << ": " << cell;
           }
           break;
         }
-        case TypedColumn::Kind::kInteger:
-          ASSERT_EQ(column.integers.size(), results.size()) << where;
-          EXPECT_EQ(std::to_string(column.integers[i]), cell) << where;
+        case CellType::kInteger:
+          EXPECT_EQ(std::to_string(std::llround(table.Number(i, c))), cell)
+              << where;
           break;
-        case TypedColumn::Kind::kText: {
-          ASSERT_EQ(column.texts.size(), results.size()) << where;
+        case CellType::kText: {
           std::string unquoted = cell;
           if (unquoted.size() >= 2 && unquoted.front() == '"') {
             unquoted = unquoted.substr(1, unquoted.size() - 2);
@@ -275,18 +273,16 @@ TEST(RunTable, TypedColumnsAreWhatTheFileReadsBackTo) {
               unquoted.erase(q, 1);
             }
           }
-          EXPECT_EQ(column.texts[i], unquoted) << where;
+          EXPECT_EQ(table.TextOf(i, c), unquoted) << where;
           break;
         }
       }
     }
   }
-  // With no results, the columns are named and empty.
-  const std::vector<TypedColumn> none = RunsCsvColumns({}, {2, true});
-  EXPECT_EQ(none.size(), RunsCsvColumnCount({2, true}));
-  for (const TypedColumn& c : none) {
-    EXPECT_TRUE(c.reals.empty() && c.integers.empty() && c.texts.empty());
-  }
+  // With no results, the columns are named and the table is empty.
+  const Table none = RunsTable({}, {2, true});
+  EXPECT_EQ(none.schema().columns.size(), RunsCsvColumnCount({2, true}));
+  EXPECT_EQ(none.rows(), 0u);
 }
 
 TEST(RunTable, TimingCsvHasFixedDecimals) {
