@@ -50,6 +50,8 @@ find_package(Ceres 2.1 REQUIRED)
 # (headers) for the exact McNemar test.
 find_package(NLopt 2.7 CONFIG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+# SQLite only in database/ (the study database).
+find_package(SQLite3 REQUIRED)
 option(AVOIDLAB_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 # MPI only in mpi/ (the executor that spreads runs over ranks); on when
 # found, and the build works without it.
@@ -152,6 +154,7 @@ add_subdirectory(metrics)
 add_subdirectory(study)
 add_subdirectory(tuning)
 add_subdirectory(comparison)
+add_subdirectory(database)
 if(AVOIDLAB_MPI AND AVOIDLAB_BUILD_CLI)
   add_subdirectory(mpi)
 endif()

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "avoidlab/cli/data_files.h"
 #include "avoidlab/cli/flag_parsing.h"
 #include "avoidlab/cli/shared_flags.h"
+#include "avoidlab/cli/study_recording.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/study/manifest.h"
@@ -72,6 +74,31 @@ Status ParseRangeGuess(const std::string& text, double& value) {
   }
   value = parsed;
   return Status::Ok();
+}
+
+// A study id of `studies show|diff|table`: an integer >= 1.
+long long ParseStudyId(const std::string& text) {
+  long long id = 0;
+  if (Status s = avoidlab::ParseIntegerFlag(
+          "study id", text, 1, std::numeric_limits<long long>::max(), "", id);
+      !s.ok()) {
+    throw CLI::ValidationError(s.reason());
+  }
+  return id;
+}
+
+// `count` positional study ids (CLI11 lets a vector option take every
+// positional, so each id is its own option).
+void AddStudyIds(CLI::App* sub, const std::vector<std::string>& names,
+                 std::array<long long, 2>& ids,
+                 const std::string& description) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    sub->add_option_function<std::string>(
+           names[i],
+           [&ids, i](const std::string& text) { ids[i] = ParseStudyId(text); },
+           description)
+        ->required();
+  }
 }
 
 // `avoidlab bogus`: CLI11 would only say that a subcommand is required.
@@ -267,9 +294,79 @@ int RunCommands(int argc, char** argv) {
           "Range guess [m] of a first sighting whose row has no range_guess "
           "(default: such a row is an error)")
       ->type_name("M");
+  for (auto [sub, shared] : {std::pair{run, &run_shared},
+                             {mc, &mc_shared},
+                             {reproduce, &reproduce_shared},
+                             {tune, &tune_shared},
+                             {compare, &compare_shared},
+                             {replay, &replay_shared}}) {
+    AddStudyDatabaseFlags(sub, *shared);
+  }
   replay->add_flag("--force", replay_shared.force,
                    "Write into a non-empty --out that is not an output of "
                    "this command (its own files there are replaced)");
+
+  StudiesFlags studies_flags;
+  CLI::App* studies = app.add_subcommand(
+      "studies",
+      "The study database: list and filter the studies (default), show one, "
+      "diff two, import study folders (docs/outputs.md)");
+  AddTextOption(studies, "--db", studies_flags.db, "an SQLite file",
+                "The study database (default: results/avoidlab.sqlite)")
+      ->type_name("FILE");
+  AddTextOption(studies, "--command", studies_flags.command, "a command",
+                "Only studies of this command (run, mc, reproduce, tune, "
+                "compare, replay)");
+  AddTextOption(studies, "--status", studies_flags.status, "a status",
+                "Only studies with this status (running, interrupted, "
+                "complete, failed)");
+  AddTextOption(studies, "--grep", studies_flags.grep, "a text",
+                "Only studies whose folder or command line contains this "
+                "text");
+  studies
+      ->add_option("--where", studies_flags.where,
+                   "Only studies whose config has key.path=value "
+                   "(guidance.law=ngg; repeatable)")
+      ->allow_extra_args(false);
+  AddIntegerOption(studies, "--last", studies_flags.last, 1,
+                   std::numeric_limits<long long>::max(), "",
+                   "Only the last N studies");
+  CLI::App* studies_show =
+      studies->add_subcommand("show",
+                              "One study: its build, settings that "
+                              "differ from the default, bands, tables");
+  AddStudyIds(studies_show, {"ID"}, studies_flags.ids, "The study's id");
+  studies_show->add_flag("--config", studies_flags.config,
+                         "Print the study's whole config (TOML)");
+  CLI::App* studies_diff = studies->add_subcommand(
+      "diff",
+      "Two studies: the settings that differ, the bands side by "
+      "side, paired tests where the runs are common");
+  AddStudyIds(studies_diff, {"A", "B"}, studies_flags.ids,
+              "The two studies' ids");
+  CLI::App* studies_table = studies->add_subcommand(
+      "table", "One stored table of a study as its CSV (stdout)");
+  AddStudyIds(studies_table, {"ID"}, studies_flags.ids, "The study's id");
+  studies_table
+      ->add_option("NAME", studies_flags.table,
+                   "The table (runs, timing, trace, bands, ...: `studies show "
+                   "ID` lists them)")
+      ->required();
+  AddTextOption(studies_table, "--part", studies_flags.part, "a part",
+                "The part of the study holding it (variants/NAME, "
+                "table2/row3, ...; default: the study's own)");
+  CLI::App* studies_import = studies->add_subcommand(
+      "import", "Record existing study folders (an avoidlab command's --out)");
+  studies_import
+      ->add_option("DIR", studies_flags.dirs, "Study folders (repeatable)")
+      ->required()
+      ->expected(1, std::numeric_limits<int>::max());
+  studies->require_subcommand(0, 1);
+  // --db and the filters may follow the action too.
+  for (CLI::App* action :
+       {studies_show, studies_diff, studies_table, studies_import}) {
+    action->fallthrough();
+  }
 
   if (Status s = CheckSubcommand(app, argc, argv); !s.ok()) {
     std::cerr << ProgramName() << ": error: " << s.reason()
@@ -306,6 +403,13 @@ int RunCommands(int argc, char** argv) {
     if (*config) return ConfigCommand(config_shared, config_flags);
     if (*estimators) return EstimatorsCommand();
     if (*replay) return ReplayCommand(replay_shared, replay_flags, invocation);
+    if (*studies) {
+      if (*studies_show) studies_flags.action = "show";
+      if (*studies_diff) studies_flags.action = "diff";
+      if (*studies_import) studies_flags.action = "import";
+      if (*studies_table) studies_flags.action = "table";
+      return StudiesCommand(studies_flags);
+    }
   } catch (const std::exception& e) {
     std::cerr << ProgramName() << ": failed: " << e.what() << "\n";
     return kExitFailure;

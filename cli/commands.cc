@@ -8,13 +8,14 @@
 
 #include "avoidlab/cli/output_flags.h"
 #include "avoidlab/cli/plot_scripts.h"
+#include "avoidlab/cli/study_recording.h"
+#include "avoidlab/comparison/declared_tables.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/episode/bearing_log_recorder.h"
 #include "avoidlab/episode/episode.h"
 #include "avoidlab/episode/observer_fan_out.h"
 #include "avoidlab/episode/trace_writer.h"
 #include "avoidlab/estimators/estimator_registry.h"
-#include "avoidlab/comparison/declared_tables.h"
 #include "avoidlab/study/manifest.h"
 #include "avoidlab/study/memory_preflight.h"
 #include "avoidlab/study/monte_carlo.h"
@@ -64,6 +65,8 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
     return BadInput(s);
   }
   const std::filesystem::path& out = dir.path();
+  StudyRecording recording(flags, "run", out, config, invocation);
+  recording.SetFallback("interrupted", "stopped before its outputs");
 
   Manifest manifest(config, invocation);
   manifest.extra()["run_index"] = run.run_index;
@@ -142,10 +145,12 @@ int MonteCarloCommand(const SharedFlags& flags,
     return BadInput(s);
   }
   InstallStopHandlers(CommandLabel("mc"));
+  StudyRecording recording(flags, "mc", out, config, invocation, resume);
   StudyRequest request{config, "mc", out, flags.quiet, invocation, resume, {}};
   StudyOutcome outcome;
   bool bad_input = false;
   if (Status s = RunStudy(request, outcome, &bad_input); !s.ok()) {
+    if (bad_input) recording.Discard();
     return bad_input ? BadInput(s) : Failure(s);
   }
   const std::string title =
@@ -206,6 +211,8 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
     return BadInput(s);
   }
   InstallStopHandlers(CommandLabel("reproduce"));
+  StudyRecording recording(flags, "reproduce", out, request.base, invocation,
+                           resume);
   request.out_dir = out;
   request.quiet = flags.quiet;
   request.resume = resume;
@@ -216,6 +223,7 @@ int ReproduceCommand(const SharedFlags& flags, const ReproduceFlags& reproduce,
   ReproductionOutcome outcome;
   bool bad_input = false;
   if (Status s = RunReproduction(request, outcome, &bad_input); !s.ok()) {
+    if (bad_input) recording.Discard();
     return bad_input ? BadInput(s) : Failure(s);
   }
   if (outcome.interrupted) {

@@ -2,6 +2,7 @@
 
 // The subcommands of `avoidlab`. Each returns the process exit status.
 
+#include <array>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,6 +29,19 @@ struct TuneFlags {
   std::string resume;  // directory of an interrupted study
 };
 struct CompareFlags {};
+// `avoidlab studies [show ID | diff A B | import DIR...]`.
+struct StudiesFlags {
+  std::string db;           // --db FILE (default results/avoidlab.sqlite)
+  std::string action;       // "", show, diff, table, import
+  std::string table, part;  // table NAME [--part P]
+  std::array<long long, 2> ids{};  // show, table: the first; diff: A, B
+  std::vector<std::string> dirs;
+  // The list's filters and show's --config.
+  std::string command, status, grep;
+  std::vector<std::string> where;  // key.path=value
+  long long last = 0;
+  bool config = false;
+};
 struct ConfigFlags {
   bool dump = false;
   bool keys = false;
@@ -48,5 +62,6 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
                    const nlohmann::json& invocation);
 int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags);
 int EstimatorsCommand();
+int StudiesCommand(const StudiesFlags& flags);
 
 }  // namespace avoidlab

@@ -7,6 +7,7 @@
 #include "avoidlab/cli/commands.h"
 #include "avoidlab/cli/output_flags.h"
 #include "avoidlab/cli/plot_scripts.h"
+#include "avoidlab/cli/study_recording.h"
 #include "avoidlab/comparison/comparison.h"
 #include "avoidlab/study/stop_signal.h"
 #include "avoidlab/study/study_directory.h"
@@ -31,6 +32,8 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
   StudyDirectory dir(OutputDirectory(flags, "compare"), OutputKind::kCompare);
   if (Status s = PrepareOut(flags, dir); !s.ok()) return BadInput(s);
   InstallStopHandlers(CommandLabel("compare"));
+  StudyRecording recording(flags, "compare", dir.path(), request.plan.base,
+                           invocation);
   request.out_dir = dir.path();
   request.quiet = flags.quiet;
   request.restart_tuning = flags.force;
@@ -39,9 +42,11 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
   ComparisonResult result;
   bool bad_input = false;
   if (Status s = RunComparisonStudy(request, result, &bad_input); !s.ok()) {
+    if (bad_input) recording.Discard();
     return bad_input ? BadInput(s) : Failure(s);
   }
   if (result.interrupted_while_tuning) {
+    recording.SetFallback("interrupted", "stopped while tuning");
     std::cerr << CommandLabel("compare")
               << ": interrupted while tuning; the journals in "
               << result.tuning_dir
@@ -50,6 +55,7 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
     return StopExitStatus();
   }
   if (result.interrupted) {
+    recording.SetFallback("interrupted", "stopped before the variants ended");
     // The variants ran different numbers of runs: nothing paired exists.
     std::cerr << CommandLabel("compare")
               << ": interrupted; nothing written (a comparison pairs every "

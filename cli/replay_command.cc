@@ -9,6 +9,7 @@
 
 #include "avoidlab/cli/commands.h"
 #include "avoidlab/cli/output_flags.h"
+#include "avoidlab/cli/study_recording.h"
 #include "avoidlab/study/replay_study.h"
 #include "avoidlab/study/stop_signal.h"
 
@@ -32,6 +33,9 @@ int ReplayCommand(const SharedFlags& flags, const ReplayFlags& replay,
       !s.ok()) {
     return BadInput(s);
   }
+  StudyRecording recording(flags, "replay", dir.path(), input.config,
+                           invocation);
+  recording.SetFallback("interrupted", "stopped before its outputs");
   ReplayOutcome outcome;
   if (Status s = RunReplayStudy(input, dir, invocation, StopRequested, outcome);
       !s.ok()) {

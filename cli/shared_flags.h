@@ -40,9 +40,11 @@ struct SharedFlags {
   std::string estimator;  // sets estimator.obstacles and .destination
   std::string out;
   bool quiet = false;
-  bool plots = false;       // --plots (run, mc, compare)
-  bool force = false;       // --force: write into any --out (see PrepareOut)
-  std::string resume;       // --resume DIR (mc, reproduce)
+  bool plots = false;  // --plots (run, mc, compare)
+  bool force = false;  // --force: write into any --out (see PrepareOut)
+  std::string resume;  // --resume DIR (mc, reproduce)
+  std::string db;      // --db FILE: the study database (cli/study_recording.h)
+  bool no_db = false;  // --no-db: record the study nowhere
   CLI::App* app = nullptr;  // the subcommand these flags belong to
 };
 

@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "avoidlab/cli/commands.h"
+#include "avoidlab/cli/study_recording.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/study/progress_line.h"
 #include "avoidlab/study/stop_signal.h"
@@ -179,6 +180,8 @@ int TuneCommand(const SharedFlags& flags, const TuneFlags& tune,
   // Ctrl-C or SIGTERM: the evaluation in flight finishes, the journal
   // stays intact, the partial report is written (exit 130 / 143).
   InstallStopHandlers(CommandLabel("tune"));
+  StudyRecording recording(flags, "tune", out, config, invocation,
+                           !tune.resume.empty());
   TuneOutcome outcome;
   const Status s = study.Run(outcome);
   if (!s.ok()) {

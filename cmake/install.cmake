@@ -16,7 +16,7 @@ endforeach()
 add_library(avoidlab_all INTERFACE)
 target_link_libraries(avoidlab_all INTERFACE avoidlab_cli)
 set(_avoidlab_layers common plant estimators guidance config record stats
-                     episode metrics study tuning comparison cli)
+                     episode metrics study tuning comparison database cli)
 if(TARGET avoidlab_mpi)
   list(APPEND _avoidlab_layers mpi)
 endif()
@@ -117,7 +117,7 @@ set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(_avoidlab_dev_depends
     "avoidlab (= ${PROJECT_VERSION})" libeigen3-dev libfmt-dev
     libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libceres-dev
-    libnlopt-dev libboost-dev)
+    libnlopt-dev libboost-dev libsqlite3-dev)
 if(NOT AVOIDLAB_BUNDLED_SUNDIALS)
   list(APPEND _avoidlab_dev_depends libsundials-dev)
 endif()

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <chrono>
+#include <thread>
+
 namespace avoidlab::db {
 
 Statement::Statement(sqlite3_stmt* statement, std::string file)
@@ -130,8 +133,7 @@ Connection::~Connection() {
   if (db_) sqlite3_close_v2(db_);
 }
 
-Status Connection::Open(const std::string& path, Mode mode,
-                        int busy_timeout_ms,
+Status Connection::Open(const std::string& path, Mode mode, int busy_timeout_ms,
                         std::unique_ptr<Connection>& connection) {
   int flags = SQLITE_OPEN_NOMUTEX;
   switch (mode) {
@@ -153,6 +155,7 @@ Status Connection::Open(const std::string& path, Mode mode,
     return Status::Error(fmt::format("{}: cannot open: {}", path, message));
   }
   std::unique_ptr<Connection> c(new Connection(db, path));
+  c->busy_timeout_ms_ = busy_timeout_ms;
   sqlite3_busy_timeout(db, busy_timeout_ms);
   // Reading the schema is the first read: a file that is not a database
   // fails here ("file is not a database").
@@ -189,6 +192,35 @@ Status Connection::Prepare(std::string_view sql,
   }
   statement.emplace(Statement(s, path_));
   return Status::Ok();
+}
+
+Status Connection::UseWriteAheadLog() {
+  // Switching a new file to WAL takes an exclusive lock without SQLite's
+  // busy handler: two processes creating the file at once would fail at
+  // once, so this waits as the handler would.
+  const auto start = std::chrono::steady_clock::now();
+  while (true) {
+    sqlite3_stmt* s = nullptr;
+    int rc =
+        sqlite3_prepare_v2(db_, "PRAGMA journal_mode=WAL", -1, &s, nullptr);
+    if (rc == SQLITE_OK) rc = sqlite3_step(s);
+    const bool wal =
+        rc == SQLITE_ROW && std::string_view(reinterpret_cast<const char*>(
+                                sqlite3_column_text(s, 0))) == "wal";
+    sqlite3_finalize(s);
+    if (wal) return Status::Ok();
+    if (rc != SQLITE_BUSY && rc != SQLITE_LOCKED && rc != SQLITE_ROW) {
+      return Error("cannot use a write-ahead log");
+    }
+    if (std::chrono::steady_clock::now() - start >
+        std::chrono::milliseconds(busy_timeout_ms_)) {
+      return Status::Error(fmt::format(
+          "{}: database is locked (locked by another writer past the "
+          "timeout)",
+          path_));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 Status Connection::Begin() { return Exec("BEGIN IMMEDIATE"); }

@@ -69,6 +69,9 @@ class Connection {
   // BEGIN IMMEDIATE (takes the write lock now, waiting up to the busy
   // timeout), COMMIT, ROLLBACK.
   Status Begin();
+  // journal_mode=WAL (readers go on while one writes), waiting for the
+  // lock as long as the busy timeout. A read-only file keeps its mode.
+  Status UseWriteAheadLog();
   Status Commit();
   void Rollback();
   long long LastInsertId() const;
@@ -79,6 +82,7 @@ class Connection {
   Status Error(std::string_view what) const;
   sqlite3* db_ = nullptr;
   std::string path_;
+  int busy_timeout_ms_ = 0;
 };
 
 // "name" quoted as an SQL identifier.

@@ -12,35 +12,6 @@
 namespace avoidlab {
 namespace {
 
-// Splits one CSV row; fields may be quoted with "" for a quote.
-bool SplitCsv(std::string_view row, std::vector<std::string>& fields) {
-  fields.clear();
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < row.size(); ++i) {
-    const char c = row[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < row.size() && row[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"' && field.empty()) {
-      quoted = true;
-    } else if (c == ',') {
-      fields.push_back(std::move(field));
-      field.clear();
-    } else {
-      field += c;
-    }
-  }
-  fields.push_back(std::move(field));
-  return !quoted;
-}
-
 std::string RealText(double v, CellFormat format) {
   switch (format) {
     case CellFormat::kFixed4:
@@ -341,7 +312,7 @@ namespace {
 Status ParseRow(std::string_view row, const RunsCsvLayout& layout,
                 std::size_t expected, EpisodeResult& result) {
   std::vector<std::string> cells;
-  if (!SplitCsv(row, cells)) return Status::Error("unbalanced quotes");
+  if (!SplitCsvRow(row, cells)) return Status::Error("unbalanced quotes");
   if (cells.size() != expected) {
     return Status::Error(
         fmt::format("{} fields, expected {}", cells.size(), expected));

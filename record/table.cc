@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -258,6 +260,126 @@ std::string TableColumnsMarkdown(const TableSchema& schema) {
                       MarkdownCell(c.meaning));
   }
   return md;
+}
+
+bool SplitCsvRow(std::string_view row, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    const char c = row[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < row.size() && row[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"' && field.empty()) {
+      quoted = true;
+    } else if (c == ',') {
+      fields.push_back(std::move(field));
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  fields.push_back(std::move(field));
+  return !quoted;
+}
+
+Status ReadTableCsv(const TableSchema& schema, std::string_view text,
+                    std::string_view source, Table& table) {
+  std::vector<std::string> lines;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) {
+      return Status::Error(
+          fmt::format("{}:{}: a line without its newline (a torn file)", source,
+                      lines.size() + 1));
+    }
+    lines.emplace_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  if (lines.empty()) return Status::Error(fmt::format("{}: empty", source));
+  std::vector<std::string> header;
+  SplitCsvRow(lines[0], header);
+  // The schema whose column names are the header's.
+  auto names_of = [](const TableSchema& s) {
+    std::vector<std::string> names;
+    for (const TableColumn& c : s.columns) names.push_back(c.name);
+    return names;
+  };
+  TableSchema expanded = schema;
+  const bool per_object =
+      std::any_of(schema.columns.begin(), schema.columns.end(),
+                  [](const TableColumn& c) { return c.per_object; });
+  bool found = !per_object && names_of(schema) == header;
+  for (int obstacles = 0; per_object && !found && obstacles <= 64;
+       ++obstacles) {
+    expanded = ExpandedSchema(schema, obstacles);
+    found = names_of(expanded) == header;
+  }
+  if (!found) {
+    return Status::Error(fmt::format(
+        "{}:1: the header is not the columns of {} (docs/outputs.md)", source,
+        schema.file));
+  }
+  Table read(expanded);
+  std::vector<std::string> cells;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::string where = fmt::format("{}:{}", source, i + 1);
+    if (!SplitCsvRow(lines[i], cells)) {
+      return Status::Error(where + ": unbalanced quotes");
+    }
+    if (cells.size() != header.size()) {
+      return Status::Error(fmt::format("{}: {} cells, expected {}", where,
+                                       cells.size(), header.size()));
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const TableColumn& column = expanded.columns[c];
+      const std::string& cell = cells[c];
+      if (column.type == CellType::kText) {
+        read.Text(cell);
+        continue;
+      }
+      if (cell.empty()) {
+        read.Empty();
+        continue;
+      }
+      if (column.type == CellType::kInteger) {
+        long long v = 0;
+        const auto [ptr, ec] =
+            std::from_chars(cell.data(), cell.data() + cell.size(), v);
+        if (ec != std::errc() || ptr != cell.data() + cell.size()) {
+          return Status::Error(
+              fmt::format("{}: column {}: '{}' is not an "
+                          "integer",
+                          where, column.name, cell));
+        }
+        read.Integer(v);
+        continue;
+      }
+      double v = 0.0;
+      if (cell == "-nan") {
+        v = -kNaN;
+      } else {
+        const auto [ptr, ec] =
+            std::from_chars(cell.data(), cell.data() + cell.size(), v);
+        if (ec != std::errc() || ptr != cell.data() + cell.size()) {
+          return Status::Error(
+              fmt::format("{}: column {}: '{}' is not a "
+                          "number",
+                          where, column.name, cell));
+        }
+      }
+      read.Real(v);
+    }
+  }
+  table = std::move(read);
+  return Status::Ok();
 }
 
 }  // namespace avoidlab

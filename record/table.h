@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "avoidlab/common/status.h"
 #include "avoidlab/record/record_visitor.h"
 
 namespace avoidlab {
@@ -101,5 +102,16 @@ std::string TableCsv(const Table& table);
 nlohmann::json TableJson(const Table& table);
 // The docs' column table of a schema (Markdown).
 std::string TableColumnsMarkdown(const TableSchema& schema);
+
+// Splits one CSV row; a field may be quoted, with "" for a quote. False
+// for an unbalanced quote.
+bool SplitCsvRow(std::string_view row, std::vector<std::string>& fields);
+
+// Reads TableCsv's text back into a table of `schema` (a schema with
+// per-object columns is expanded to the header's object count). Errors
+// name `source`, the line and the column. The table's cells equal the
+// written ones, so TableCsv of it gives `text` again.
+Status ReadTableCsv(const TableSchema& schema, std::string_view text,
+                    std::string_view source, Table& table);
 
 }  // namespace avoidlab

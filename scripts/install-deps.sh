@@ -12,6 +12,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libsundials-dev
   libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libboost-dev
+  libsqlite3-dev
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pandas python3-tqdm
   python3-optuna python3-mypy

@@ -25,6 +25,7 @@ add_subdirectory(metrics)
 add_subdirectory(study)
 add_subdirectory(tuning)
 add_subdirectory(comparison)
+add_subdirectory(database)
 add_subdirectory(cli)
 
 if(TARGET avoidlab)
@@ -32,9 +33,11 @@ if(TARGET avoidlab)
   # `tune` (bad input, kill and Ctrl-C with --resume, threads, overlay), and
   # runs.csv byte-identical to the recorded pre-refactor episode; signals,
   # kill and --resume, the --out policy and a full disk (interruptions);
-  # a recorded run replayed bit for bit, and malformed logs (replay).
+  # a recorded run replayed bit for bit, and malformed logs (replay); the
+  # study database: round trip, listing and diff, import, two writers,
+  # Ctrl-C and SIGKILL, bad database files (studies).
   foreach(name config_errors determinism outputs tune golden_runs compare
-               interruptions replay)
+               interruptions replay studies)
     add_test(NAME cli.${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh
                      $<TARGET_FILE:avoidlab>)

@@ -27,7 +27,8 @@ struct CandidateRuns {
   int threads = 0;  // 0 = all cores
   bool keep_flags = false;
   // details["run_losses"]: the per-run losses of a candidate flown on every
-  // run (for the incumbent of a race and for paired tests of validations).
+  // run (the incumbent of a race, the paired tests of validations, the
+  // study database).
   bool keep_losses = false;
   // Racing (race.h): with a plan and an incumbent, the candidate is flown
   // in the plan's stages and may stop early (details["race"] says where

@@ -199,8 +199,10 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
 
   // The best candidate flown on every training run so far (racing).
   Incumbent incumbent;
-  // Per-run losses are kept where a paired test needs them: the training
-  // evaluations of a race and the validations.
+  // Every evaluation keeps its per-run losses (the paired tests of a race
+  // and of the validations use them, the study database stores them),
+  // unless a term of the objective is a batch statistic: then there are
+  // none.
   const bool per_run_objective = plan.objective.BatchTerms().empty();
 
   // One Monte Carlo batch of the scenarios at a point on (seed, runs).
@@ -212,8 +214,7 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
                        const std::string& validation_dir,
                        bool raced = false) -> Evaluator {
     CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
-    set.keep_losses =
-        per_run_objective && (plan.race.on() || !validation_dir.empty());
+    set.keep_losses = per_run_objective;
     if (raced && plan.race.on()) {
       set.race = &plan.race;
       set.incumbent = &incumbent;

@@ -1737,6 +1737,10 @@ def run_case(ctx: Ctx, case: Case, root: str, timeout: float,
     out_dir = (case.out.replace("{CASE}", case_dir) if case.out is not None
                else os.path.join(cwd, "results", case.cmd.split()[0]))
     allowed_dirs = [out_dir] + [d.replace("{CASE}", case_dir) for d in (case.extra_out or [])]
+    # The study database beside --out (docs/outputs.md), with SQLite's
+    # write-ahead log and shared-memory files while it is open.
+    database = os.path.join(os.path.dirname(os.path.normpath(out_dir)), "avoidlab.sqlite")
+    allowed_dirs += [database + suffix for suffix in ("", "-wal", "-shm", "-journal")]
 
     t0 = time.monotonic()
     rc = None

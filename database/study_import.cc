@@ -1,0 +1,176 @@
+#include "avoidlab/database/study_import.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "avoidlab/comparison/declared_tables.h"
+#include "avoidlab/record/runs_csv.h"
+
+namespace avoidlab {
+namespace {
+
+namespace fs = std::filesystem;
+
+Status ReadText(const fs::path& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::Error(fmt::format("cannot read {}", path.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  text = buffer.str();
+  return Status::Ok();
+}
+
+// runs.csv of any layout: the obstacle count and the metrics from its
+// header.
+Status ReadRuns(const std::string& text, const std::string& source,
+                Table& table) {
+  const std::string header = text.substr(0, text.find('\n') + 1);
+  for (int obstacles = 1; obstacles <= 64; ++obstacles) {
+    for (bool metrics : {false, true}) {
+      if (RunsCsvHeader({obstacles, metrics}) == header) {
+        return ReadTableCsv(RunsSchema({obstacles, metrics}), text, source,
+                            table);
+      }
+    }
+  }
+  return Status::Error(fmt::format(
+      "{}:1: not the header of a runs.csv this build writes", source));
+}
+
+Status ReadJournal(const std::string& text, const std::string& source,
+                   std::vector<EvaluationRecord>& records) {
+  std::istringstream lines(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(lines, line)) {
+    ++number;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      return Status::Error(fmt::format("{}:{}: not JSON", source, number));
+    }
+    if (j.value("type", "") != "evaluation") continue;  // the header
+    EvaluationRecord r;
+    if (Status s = EvaluationRecord::FromJson(j, r); !s.ok()) {
+      return Status::Error(
+          fmt::format("{}:{}: {}", source, number, s.reason()));
+    }
+    records.push_back(std::move(r));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ReadStudyFolder(const fs::path& dir, std::string& command,
+                       StudyDatabase::Contents& contents) {
+  contents = StudyDatabase::Contents{};
+  std::string text;
+  if (Status s = ReadText(dir / "manifest.json", text); !s.ok()) {
+    return Status::Error(fmt::format(
+        "{}: no manifest.json: not the output of an avoidlab command",
+        dir.string()));
+  }
+  contents.manifest = nlohmann::json::parse(text, nullptr, false);
+  if (!contents.manifest.is_object() ||
+      contents.manifest.value("tool", "") != "avoidlab") {
+    return Status::Error(fmt::format(
+        "{}/manifest.json: not an avoidlab manifest", dir.string()));
+  }
+  const nlohmann::json& invocation = contents.manifest["invocation"];
+  command = invocation.is_array() && invocation.size() > 1 &&
+                    invocation[1].is_string()
+                ? invocation[1].get<std::string>()
+                : std::string("?");
+  contents.status = contents.manifest.value("status", "complete");
+  if (ReadText(dir / "summary.json", text).ok()) {
+    contents.summary = nlohmann::json::parse(text, nullptr, false);
+  }
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_regular_file()) files.push_back(it->path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& path : files) {
+    const fs::path relative = path.lexically_relative(dir);
+    const std::string name = path.filename().string();
+    const std::string part = relative.parent_path().generic_string();
+    const std::string source = path.string();
+    if (relative.begin()->string() == "plots") continue;
+    const bool top = part.empty();
+    if (top && (name == "manifest.json" || name == "summary.json")) continue;
+    const bool runs = name == "runs.csv" || name == "runs.partial.csv";
+    const TableSchema* declared = nullptr;
+    for (const TableSchema* s : DeclaredTables()) {
+      if (s->file == name) declared = s;
+    }
+    const bool textual = name.ends_with(".md") || name.ends_with(".txt") ||
+                         name.ends_with(".toml") || name.ends_with(".json");
+    if (!runs && !declared && name != "timing.csv" && name != "journal.jsonl" &&
+        !textual) {
+      continue;
+    }
+    if (Status s = ReadText(path, text); !s.ok()) return s;
+    if (runs) {
+      // A finished study's runs.csv; runs.partial.csv only without one.
+      if (name == "runs.partial.csv" &&
+          fs::exists(path.parent_path() / "runs.csv")) {
+        continue;
+      }
+      Table table{TableSchema{}};
+      if (Status s = ReadRuns(text, source, table); !s.ok()) return s;
+      contents.tables.push_back({part, std::move(table)});
+    } else if (name == "timing.csv" || declared) {
+      Table table{TableSchema{}};
+      if (Status s = ReadTableCsv(declared ? *declared : TimingSchema(), text,
+                                  source, table);
+          !s.ok()) {
+        return s;
+      }
+      contents.tables.push_back({part, std::move(table)});
+    } else if (name == "journal.jsonl") {
+      StudyDatabase::Contents::PartEvaluations e{part, {}};
+      if (Status s = ReadJournal(text, source, e.records); !s.ok()) return s;
+      contents.evaluations.push_back(std::move(e));
+    } else {
+      contents.files.emplace_back(relative.generic_string(), text);
+    }
+  }
+  return Status::Ok();
+}
+
+Status ImportStudyFolder(StudyDatabase& database, const fs::path& dir,
+                         long long& id, bool& existed) {
+  existed = false;
+  std::string command;
+  StudyDatabase::Contents contents;
+  if (Status s = ReadStudyFolder(dir, command, contents); !s.ok()) return s;
+  const std::string directory = StudyDirectoryName(dir);
+  std::vector<StudyRow> rows;
+  if (Status s = database.List({command, "", directory, 0, {}}, rows);
+      !s.ok()) {
+    return s;
+  }
+  for (const StudyRow& row : rows) {
+    if (row.directory == directory &&
+        row.started_utc == contents.manifest.value("started_utc", "")) {
+      existed = true;
+      id = row.id;
+      return Status::Ok();
+    }
+  }
+  if (Status s =
+          database.Begin(command, fs::path(directory).filename().string(),
+                         directory, contents.manifest, id);
+      !s.ok()) {
+    return s;
+  }
+  contents.note = "imported from " + directory;
+  return database.Finish(id, contents);
+}
+
+}  // namespace avoidlab
