@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -646,9 +647,22 @@ Status StudyDatabase::List(const StudyFilter& filter,
     values.insert(values.end(), 3, filter.text);
   }
   for (const auto& [key, value] : filter.where) {
-    sql += " AND CAST(json_extract(config_json, ?) AS TEXT) = ?";
-    values.emplace_back("$." + key);
-    values.emplace_back(value);
+    // A number compares as a number (20 = 20.0), true and false as JSON's.
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    if (value == "true" || value == "false") {
+      sql += " AND json_type(config_json, ?) = ?";
+      values.emplace_back("$." + key);
+      values.emplace_back(value);
+    } else if (!value.empty() && end == value.c_str() + value.size()) {
+      sql += " AND json_extract(config_json, ?) = ?";
+      values.emplace_back("$." + key);
+      values.emplace_back(number);
+    } else {
+      sql += " AND json_extract(config_json, ?) = ?";
+      values.emplace_back("$." + key);
+      values.emplace_back(value);
+    }
   }
   sql += " ORDER BY id";
   if (filter.limit > 0) {

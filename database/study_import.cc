@@ -40,8 +40,11 @@ Status ReadRuns(const std::string& text, const std::string& source,
       "{}:1: not the header of a runs.csv this build writes", source));
 }
 
+// The journal's evaluations, and its header line (the parameter space,
+// objective and runs: what the Optuna export needs beside them).
 Status ReadJournal(const std::string& text, const std::string& source,
-                   std::vector<EvaluationRecord>& records) {
+                   std::vector<EvaluationRecord>& records,
+                   std::string& header) {
   std::istringstream lines(text);
   std::string line;
   int number = 0;
@@ -51,7 +54,10 @@ Status ReadJournal(const std::string& text, const std::string& source,
     if (j.is_discarded() || !j.is_object()) {
       return Status::Error(fmt::format("{}:{}: not JSON", source, number));
     }
-    if (j.value("type", "") != "evaluation") continue;  // the header
+    if (j.value("type", "") != "evaluation") {
+      if (number == 1) header = line + "\n";
+      continue;
+    }
     EvaluationRecord r;
     if (Status s = EvaluationRecord::FromJson(j, r); !s.ok()) {
       return Status::Error(
@@ -134,8 +140,16 @@ Status ReadStudyFolder(const fs::path& dir, std::string& command,
       contents.tables.push_back({part, std::move(table)});
     } else if (name == "journal.jsonl") {
       StudyDatabase::Contents::PartEvaluations e{part, {}};
-      if (Status s = ReadJournal(text, source, e.records); !s.ok()) return s;
+      std::string header;
+      if (Status s = ReadJournal(text, source, e.records, header); !s.ok()) {
+        return s;
+      }
       contents.evaluations.push_back(std::move(e));
+      if (!header.empty()) {
+        contents.files.emplace_back(
+            (relative.parent_path() / "journal_header.json").generic_string(),
+            header);
+      }
     } else {
       contents.files.emplace_back(relative.generic_string(), text);
     }

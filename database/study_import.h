@@ -5,8 +5,10 @@
 // runs.partial.csv, timing.csv, trace.csv, the series, bands.csv,
 // paired.csv, estimation.csv; at the top and in the folders of variants,
 // studies, validations and tuning studies, each folder its own part), the
-// tuning journals' evaluations, and the text files (report.md, tables.txt,
-// tuned.toml, the folders' summaries and manifests, tracebacks.txt). The
+// tuning journals' evaluations (and each journal's header line, as the
+// file journal_header.json of its folder), and the text files (report.md,
+// tables.txt, tuned.toml, the folders' summaries and manifests,
+// tracebacks.txt). The
 // commands record their outputs this way, and `avoidlab studies import`
 // brings in the folders of earlier studies.
 

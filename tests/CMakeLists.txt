@@ -163,6 +163,16 @@ if(TARGET _avoidlab)
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
                        TIMEOUT 300)
 endif()
+# The study database from Python and a tuning journal in Optuna's storage,
+# drawn by Optuna's matplotlib visualisations.
+if(TARGET _avoidlab)
+  add_test(NAME python.database
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_database.py
+                   $<TARGET_FILE:avoidlab>)
+  set_tests_properties(python.database PROPERTIES LABELS "python"
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
+                       TIMEOUT 300)
+endif()
 # The package's type hints (py.typed is a promise): mypy --strict over it
 # and the stub of its C++ module (python/mypy.ini).
 if(TARGET _avoidlab)

@@ -25,6 +25,7 @@ from .results import (CompareResult, Episode, MonteCarloResult, Output,
                       ReplayResult, ReproduceResult, Trace, TuneResult)
 from .studies import (compare, monte_carlo, objective, replay, reproduce, run,
                       tune, tuning_space)
+from . import database, optuna_storage
 
 __all__ = ["Config", "monte_carlo", "reproduce", "compare", "tune", "replay",
            "run", "tuning_space", "objective", "Output", "MonteCarloResult",
@@ -32,7 +33,7 @@ __all__ = ["Config", "monte_carlo", "reproduce", "compare", "tune", "replay",
            "Episode", "Trace", "Estimator", "register_estimator", "Real",
            "Integer", "Boolean", "Text", "UavState", "Bearing", "UavMotion",
            "EstimatorBeliefs", "SHARED_BELIEF_GROUPS", "estimators", "version",
-           "testing"]
+           "testing", "database", "optuna_storage"]
 
 
 def version() -> str:
