@@ -4,10 +4,11 @@ add_library(avoidlab_cli command_line.cc shared_flags.cc flag_parsing.cc
                          commands.cc tune_command.cc
                          compare_command.cc plot_scripts.cc data_files.cc
                          output_flags.cc replay_command.cc
-                         study_recording.cc studies_command.cc)
+                         study_recording.cc studies_command.cc
+                         report_command.cc)
 add_library(avoidlab::cli ALIAS avoidlab_cli)
 target_link_libraries(avoidlab_cli
-  PUBLIC avoidlab::database avoidlab::comparison avoidlab::tuning
+  PUBLIC avoidlab::html_report avoidlab::database avoidlab::comparison avoidlab::tuning
          avoidlab::study
   PRIVATE CLI11::CLI11 fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)
 if(TARGET avoidlab_mpi)

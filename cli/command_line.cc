@@ -368,6 +368,26 @@ int RunCommands(int argc, char** argv) {
     action->fallthrough();
   }
 
+  ReportFlags report_flags;
+  CLI::App* report = app.add_subcommand(
+      "report",
+      "A study as one self-contained HTML page that works offline: bands, "
+      "paired differences, estimation against the bound, trajectories, "
+      "tuning, configuration (docs/report.md)");
+  AddTextOption(report, "STUDY", report_flags.study,
+                "a study folder or a study id",
+                "The study: its folder (a command's --out), or its id in the "
+                "study database")
+      ->required();
+  AddTextOption(report, "--html", report_flags.html, "a file",
+                "Write the page to FILE (its folder must exist)")
+      ->required()
+      ->type_name("FILE");
+  AddTextOption(report, "--db", report_flags.db, "an SQLite file",
+                "The study database of a study id (default: "
+                "results/avoidlab.sqlite)")
+      ->type_name("FILE");
+
   if (Status s = CheckSubcommand(app, argc, argv); !s.ok()) {
     std::cerr << ProgramName() << ": error: " << s.reason()
               << "\nRun with --help for more information.\n";
@@ -403,6 +423,7 @@ int RunCommands(int argc, char** argv) {
     if (*config) return ConfigCommand(config_shared, config_flags);
     if (*estimators) return EstimatorsCommand();
     if (*replay) return ReplayCommand(replay_shared, replay_flags, invocation);
+    if (*report) return ReportCommand(report_flags);
     if (*studies) {
       if (*studies_show) studies_flags.action = "show";
       if (*studies_diff) studies_flags.action = "diff";

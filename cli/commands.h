@@ -42,6 +42,12 @@ struct StudiesFlags {
   long long last = 0;
   bool config = false;
 };
+// `avoidlab report STUDY --html FILE [--db FILE]`.
+struct ReportFlags {
+  std::string study;  // a study folder or a study id
+  std::string html;
+  std::string db;
+};
 struct ConfigFlags {
   bool dump = false;
   bool keys = false;
@@ -63,5 +69,6 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& compare,
 int ConfigCommand(const SharedFlags& flags, const ConfigFlags& config_flags);
 int EstimatorsCommand();
 int StudiesCommand(const StudiesFlags& flags);
+int ReportCommand(const ReportFlags& flags);
 
 }  // namespace avoidlab

@@ -16,7 +16,8 @@ endforeach()
 add_library(avoidlab_all INTERFACE)
 target_link_libraries(avoidlab_all INTERFACE avoidlab_cli)
 set(_avoidlab_layers common plant estimators guidance config record stats
-                     episode metrics study tuning comparison database cli)
+                     episode metrics study tuning comparison database
+                     html_report cli)
 if(TARGET avoidlab_mpi)
   list(APPEND _avoidlab_layers mpi)
 endif()

@@ -785,6 +785,41 @@ Status StudyDatabase::Files(
   return Status::Ok();
 }
 
+Status StudyDatabase::Load(long long id, StudyRow& row, Contents& contents) {
+  contents = Contents{};
+  if (Status s = Get(id, row); !s.ok()) return s;
+  contents.manifest = row.manifest;
+  contents.summary = row.summary;
+  contents.status = row.status;
+  contents.note = row.note;
+  std::vector<StoredTable> tables;
+  if (Status s = Tables(id, tables); !s.ok()) return s;
+  for (const StoredTable& t : tables) {
+    std::optional<Table> table;
+    if (Status s = ReadTable(id, t.name, t.part, table); !s.ok()) return s;
+    if (table) contents.tables.push_back({t.part, std::move(*table)});
+  }
+  std::optional<db::Statement> parts;
+  if (Status s = connection_->Prepare(
+          "SELECT DISTINCT part FROM evaluations WHERE study_id = ? ORDER BY "
+          "part",
+          parts);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = parts->Bind({id}); !s.ok()) return s;
+  std::vector<std::string> names;
+  for (bool more = false; parts->Step(more).ok() && more;) {
+    names.push_back(parts->Text(0));
+  }
+  for (const std::string& part : names) {
+    Contents::PartEvaluations e{part, {}};
+    if (Status s = Evaluations(id, part, e.records); !s.ok()) return s;
+    contents.evaluations.push_back(std::move(e));
+  }
+  return Files(id, contents.files);
+}
+
 Status StudyDatabase::Evaluations(long long id, const std::string& part,
                                   std::vector<EvaluationRecord>& records) {
   records.clear();

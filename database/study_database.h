@@ -122,6 +122,9 @@ class StudyDatabase {
                std::vector<std::pair<std::string, std::string>>& files);
   Status Evaluations(long long id, const std::string& part,
                      std::vector<EvaluationRecord>& records);
+  // A stored study whole: its row, and its contents as Finish stored them
+  // (every table, every part's evaluations, every file).
+  Status Load(long long id, StudyRow& row, Contents& contents);
 
  private:
   explicit StudyDatabase(std::unique_ptr<db::Connection> connection)

@@ -66,34 +66,39 @@ Status ReadStudyBands(StudyDatabase& database, long long id,
       return s;
     }
     if (!table) continue;
-    const TableSchema& schema = table->schema();
-    const int run = ColumnIndex(schema, "run");
-    const int status = ColumnIndex(schema, "status");
-    std::array<int, kBandCount> band{};
-    for (int b = 0; b < kBandCount; ++b) {
-      band[b] = ColumnIndex(schema, fmt::format("S{}_all", b + 1));
-    }
-    if (run < 0 || status < 0 || band[0] < 0) continue;
     PartBands part;
-    part.part = stored.part;
-    std::array<long long, kBandCount> hits{};
-    for (std::size_t r = 0; r < table->rows(); ++r) {
-      ++part.runs;
-      part.failed += table->TextOf(r, status) == "failed";
-      std::array<bool, kBandCount> inside{};
-      for (int b = 0; b < kBandCount; ++b) {
-        inside[b] =
-            !table->IsEmpty(r, band[b]) && table->Number(r, band[b]) == 1.0;
-        hits[b] += inside[b];
-      }
-      part.inside[std::llround(table->Number(r, run))] = inside;
-    }
-    for (int b = 0; b < kBandCount; ++b) {
-      part.bands[b] = WilsonProportion(hits[b], part.runs);
-    }
+    if (!BandsOfRuns(*table, stored.part, part)) continue;
     parts.push_back(std::move(part));
   }
   return Status::Ok();
+}
+
+bool BandsOfRuns(const Table& table, const std::string& name, PartBands& part) {
+  const TableSchema& schema = table.schema();
+  const int run = ColumnIndex(schema, "run");
+  const int status = ColumnIndex(schema, "status");
+  std::array<int, kBandCount> band{};
+  for (int b = 0; b < kBandCount; ++b) {
+    band[b] = ColumnIndex(schema, fmt::format("S{}_all", b + 1));
+  }
+  if (run < 0 || status < 0 || band[0] < 0) return false;
+  part = PartBands{};
+  part.part = name;
+  std::array<long long, kBandCount> hits{};
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    ++part.runs;
+    part.failed += table.TextOf(r, status) == "failed";
+    std::array<bool, kBandCount> inside{};
+    for (int b = 0; b < kBandCount; ++b) {
+      inside[b] = !table.IsEmpty(r, band[b]) && table.Number(r, band[b]) == 1.0;
+      hits[b] += inside[b];
+    }
+    part.inside[std::llround(table.Number(r, run))] = inside;
+  }
+  for (int b = 0; b < kBandCount; ++b) {
+    part.bands[b] = WilsonProportion(hits[b], part.runs);
+  }
+  return true;
 }
 
 std::string CommonRunsReason(const StudyRow& a, const StudyRow& b) {

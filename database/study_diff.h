@@ -40,6 +40,9 @@ struct PartBands {
 };
 Status ReadStudyBands(StudyDatabase& database, long long id,
                       std::vector<PartBands>& parts);
+// The bands of one runs table (false when it is not one: no run, status or
+// S{b}_all columns).
+bool BandsOfRuns(const Table& runs, const std::string& part, PartBands& bands);
 
 // Why two studies' runs are not common ("the seeds differ (1, 2)"), or ""
 // when run i of one is run i of the other.

@@ -17,7 +17,10 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pandas python3-tqdm
   python3-optuna python3-mypy
   debootstrap  # the .deb test in a fresh Debian 12 tree
+  chromium nodejs  # the HTML report's browser test (tests/browser)
 )
+# npm: a package of its own in Debian, part of some nodejs builds.
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 if [[ "${1:-}" == "--plots" ]]; then
   packages+=(python3-matplotlib python3-numpy)
 fi
@@ -35,6 +38,15 @@ if ((${#missing[@]} > 0)); then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# playwright-core for the browser test, from the npm registry at the
+# locked version (once per change of tests/browser/package-lock.json).
+browser="$(dirname "$0")/../tests/browser"
+if ! cmp -s "$browser/package-lock.json" "$browser/node_modules/.avoidlab-lock" 2>/dev/null; then
+  echo "install-deps: npm ci in tests/browser" >&2
+  (cd "$browser" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  cp "$browser/package-lock.json" "$browser/node_modules/.avoidlab-lock"
 fi
 
 # SUNDIALS from Debian's source at -O2 into .deps/ (once; about 25 s).

@@ -173,6 +173,20 @@ if(TARGET _avoidlab)
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg"
                        TIMEOUT 300)
 endif()
+# The HTML report in a real headless browser: Debian's chromium driven by
+# playwright-core (tests/browser, installed by scripts/install-deps.sh).
+if(TARGET avoidlab)
+  find_program(AVOIDLAB_NODE node)
+  if(AVOIDLAB_NODE)
+    add_test(NAME browser.report
+             COMMAND ${AVOIDLAB_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.mjs
+                     $<TARGET_FILE:avoidlab>)
+  else()
+    add_test(NAME browser.report
+             COMMAND sh -c "echo 'browser.report needs node (scripts/install-deps.sh installs it)'; exit 1")
+  endif()
+  set_tests_properties(browser.report PROPERTIES LABELS "cli;browser" TIMEOUT 300)
+endif()
 # The package's type hints (py.typed is a promise): mypy --strict over it
 # and the stub of its C++ module (python/mypy.ini).
 if(TARGET _avoidlab)

@@ -4,7 +4,7 @@
   tests/references/check_references.py [REPOSITORY_ROOT]
 
 Scans the source, scripts, build files, configs and Markdown of the
-repository (not build/, .deps/, results/ or .git/) for these references and
+repository (not build/, .deps/, results/, node_modules/ or .git/) for these references and
 fails, naming FILE:LINE and the reference, for each one whose file does not
 exist or whose section is not found:
 
@@ -37,7 +37,7 @@ import re
 import sys
 import tempfile
 
-SKIP_DIRS = {".git", "build", ".deps", "results", "out", "__pycache__"}
+SKIP_DIRS = {".git", "build", ".deps", "results", "out", "__pycache__", "node_modules"}
 SOURCE_SUFFIXES = {".cc", ".h", ".cpp", ".hpp", ".py", ".sh", ".txt", ".toml",
                    ".md", ".json", ".cmake", ".yml", ".yaml"}
 
