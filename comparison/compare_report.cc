@@ -16,6 +16,7 @@
 #include "avoidlab/metrics/series_aggregate.h"
 #include "avoidlab/metrics/series_table.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
+#include "avoidlab/record/markdown_table.h"
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/record/success_bands.h"
 #include "avoidlab/stats/mcnemar.h"
@@ -190,18 +191,18 @@ CompareTables BuildTables(const ComparePlan& plan,
   return t;
 }
 
-std::string ReportMarkdown(const ComparePlan& plan,
-                           const CompareOutcome& outcome,
-                           const CompareTables& t) {
-  const int obstacles = plan.base.scenario.obstacles;
-  const std::string& baseline = plan.baseline;
-  std::string md = fmt::format("# Comparison: {}\n\n", plan.source);
-  md += fmt::format(
-      "- Mode: **{}** ({}).\n- Runs per variant: {} (run indices 0..{} of "
-      "seed {}, the same for every variant: common random numbers).\n"
-      "- Stopping rule: {}.\n- Baseline: `{}`. Wall time {:.1f} s on {} "
-      "threads.\n\n",
-      kCompareModeNames[static_cast<int>(plan.mode)],
+namespace {
+
+// report.md's sections, in order; each returns its Markdown.
+
+std::string HeaderSection(const ComparePlan& plan,
+                          const CompareOutcome& outcome) {
+  return fmt::format(
+      "# Comparison: {}\n\n- Mode: **{}** ({}).\n- Runs per variant: {} (run "
+      "indices 0..{} of seed {}, the same for every variant: common random "
+      "numbers).\n- Stopping rule: {}.\n- Baseline: `{}`. Wall time {:.1f} s "
+      "on {} threads.\n\n",
+      plan.source, kCompareModeNames[static_cast<int>(plan.mode)],
       plan.mode == CompareMode::kOpenLoop
           ? "guidance flies on the truth, so the variants with the same "
             "guidance law fly identical trajectories and their estimators "
@@ -209,116 +210,138 @@ std::string ReportMarkdown(const ComparePlan& plan,
             "and counts as diverged"
           : "each variant flies on its own estimates",
       outcome.runs, outcome.runs - 1, plan.base.monte_carlo.seed,
-      outcome.stopping_rule, baseline, outcome.wall_seconds, outcome.threads);
+      outcome.stopping_rule, plan.baseline, outcome.wall_seconds,
+      outcome.threads);
+}
 
-  md += "## Variants\n\n| variant | description | overrides |\n|---|---|---|\n";
+std::string VariantsSection(const ComparePlan& plan,
+                            const CompareOutcome& outcome) {
+  MarkdownTable table({"variant", "description", "overrides"});
   for (const CompareVariant& v : plan.variants) {
     std::string sets;
-    for (const std::string& o : v.overlays)
+    for (const std::string& o : v.overlays) {
       sets += fmt::format("overlay `{}`; ", o);
+    }
     for (const std::string& s : v.sets) sets += fmt::format("`{}`; ", s);
-    md += fmt::format("| `{}` | {} | {} |\n", v.name, v.description,
-                      sets.empty() ? "(base config)" : sets);
+    table.Row({"`" + v.name + "`", v.description,
+               sets.empty() ? "(base config)" : sets});
   }
+  std::string md = "## Variants\n\n" + table.Text();
   if (!outcome.tuning.empty()) {
     md += fmt::format("\n{}", TunedVariantsMarkdown(plan, outcome));
   }
+  return md;
+}
 
-  md +=
-      "\n## Success bands, all obstacles (% of runs, 95 % Wilson interval)\n\n"
-      "| variant | S-1 | S-2 | S-3 | S-4 | S-5 |\n|---|---|---|---|---|---|\n";
+std::string IntervalText(const Proportion& p) {
+  return fmt::format("{:.1f} [{:.1f}, {:.1f}]", p.percent, p.lo, p.hi);
+}
+
+// From bands.csv's rows: every obstacle at once, then (with more than one)
+// S-1 and S-5 of each.
+std::string BandsSection(const ComparePlan& plan, const CompareOutcome& outcome,
+                         const CompareTables& t) {
+  MarkdownTable all({"variant", "S-1", "S-2", "S-3", "S-4", "S-5"});
   for (const VariantOutcome& o : outcome.variants) {
-    md += fmt::format("| `{}` |", o.name);
+    std::vector<std::string> row = {"`" + o.name + "`"};
     for (const BandRow& r : t.bands) {
-      if (r.variant != o.name || r.scope != "all") continue;
-      md += fmt::format(" {:.1f} [{:.1f}, {:.1f}] |", r.proportion.percent,
-                        r.proportion.lo, r.proportion.hi);
-    }
-    md += "\n";
-  }
-  if (obstacles > 1) {
-    md +=
-        "\nPer obstacle (S-1 and S-5):\n\n| variant | obstacle | S-1 | S-5 |\n"
-        "|---|---|---|---|\n";
-    for (const VariantOutcome& o : outcome.variants) {
-      for (int i = 0; i < obstacles; ++i) {
-        std::string s1, s5;
-        for (const BandRow& r : t.bands) {
-          if (r.variant != o.name || r.scope != ScopeName(i)) continue;
-          const std::string c =
-              fmt::format("{:.1f} [{:.1f}, {:.1f}]", r.proportion.percent,
-                          r.proportion.lo, r.proportion.hi);
-          if (r.band == 1) s1 = c;
-          if (r.band == 5) s5 = c;
-        }
-        md += fmt::format("| `{}` | {} | {} | {} |\n", o.name, i + 1, s1, s5);
+      if (r.variant == o.name && r.scope == "all") {
+        row.push_back(IntervalText(r.proportion));
       }
     }
+    row.resize(6);
+    all.Row(std::move(row));
   }
+  std::string md =
+      "\n## Success bands, all obstacles (% of runs, 95 % Wilson "
+      "interval)\n\n" +
+      all.Text();
+  const int obstacles = plan.base.scenario.obstacles;
+  if (obstacles <= 1) return md;
+  MarkdownTable each({"variant", "obstacle", "S-1", "S-5"});
+  for (const VariantOutcome& o : outcome.variants) {
+    for (int i = 0; i < obstacles; ++i) {
+      std::string s1, s5;
+      for (const BandRow& r : t.bands) {
+        if (r.variant != o.name || r.scope != ScopeName(i)) continue;
+        if (r.band == 1) s1 = IntervalText(r.proportion);
+        if (r.band == 5) s5 = IntervalText(r.proportion);
+      }
+      each.Row({"`" + o.name + "`", std::to_string(i + 1), s1, s5});
+    }
+  }
+  return md + "\nPer obstacle (S-1 and S-5):\n\n" + each.Text();
+}
 
-  md += fmt::format(
-      "\n## Paired differences against `{}` (all obstacles)\n\n"
-      "Difference of success percentages on the same runs (variant minus "
-      "baseline) with Newcombe's hybrid score interval; the exact McNemar "
-      "test on the discordant runs; p adjusted by Holm over the {} "
-      "comparisons of every variant x S-1..S-5 (in open loop without the "
-      "variants that fly the baseline's guidance, whose bands equal the "
-      "baseline's by construction: their Holm p is '-').\n\n"
-      "| variant | band | difference [95 % CI] (points) | only baseline / "
-      "only variant | p | p (Holm) |\n|---|---|---|---|---|---|\n",
-      baseline,
-      std::count_if(t.paired.begin(), t.paired.end(), [](const PairedRow& r) {
-        return r.scope == "all" && std::isfinite(r.p_holm);
-      }));
+// From paired.csv's rows of every obstacle at once.
+std::string PairedSection(const ComparePlan& plan, const CompareTables& t) {
+  MarkdownTable table({"variant", "band", "difference [95 % CI] (points)",
+                       "only baseline / only variant", "p", "p (Holm)"});
   for (const PairedRow& r : t.paired) {
     if (r.scope != "all") continue;
-    md += fmt::format(
-        "| `{}` | S-{} | {:+.1f} [{:+.1f}, {:+.1f}] | {} / {} | "
-        "{:.2g} | {:.2g} |\n",
-        r.variant, r.band, 100.0 * r.difference.difference,
-        100.0 * r.difference.lo, 100.0 * r.difference.hi,
-        r.counts.only_baseline, r.counts.only_variant, r.p, r.p_holm);
+    table.Row(
+        {"`" + r.variant + "`", fmt::format("S-{}", r.band),
+         fmt::format("{:+.1f} [{:+.1f}, {:+.1f}]",
+                     100.0 * r.difference.difference, 100.0 * r.difference.lo,
+                     100.0 * r.difference.hi),
+         fmt::format("{} / {}", r.counts.only_baseline, r.counts.only_variant),
+         fmt::format("{:.2g}", r.p), fmt::format("{:.2g}", r.p_holm)});
   }
+  return fmt::format(
+             "\n## Paired differences against `{}` (all obstacles)\n\n"
+             "Difference of success percentages on the same runs (variant "
+             "minus baseline) with Newcombe's hybrid score interval; the "
+             "exact McNemar test on the discordant runs; p adjusted by Holm "
+             "over the {} comparisons of every variant x S-1..S-5 (in open "
+             "loop without the variants that fly the baseline's guidance, "
+             "whose bands equal the baseline's by construction: their Holm p "
+             "is '-').\n\n",
+             plan.baseline,
+             std::count_if(t.paired.begin(), t.paired.end(),
+                           [](const PairedRow& r) {
+                             return r.scope == "all" && std::isfinite(r.p_holm);
+                           })) +
+         table.Text();
+}
 
-  md +=
-      "\n## Consistency after the pre-run\n\n"
-      "ANEES (3 degrees of freedom, inertial frame and the estimator's "
-      "native coordinates) and ANIS (2) are averaged over the runs at "
-      "each time step; *in band* is the fraction of post-pre-run steps "
-      "whose average lies inside the two-sided 95 % chi-square band for "
-      "that step's number of runs (a consistent filter: about 95 %). "
-      "*median* is the median over those steps of the per-step average "
-      "(expected 3, 3 and 2; the means, which a few steps with a nearly "
-      "singular P can dominate, are in summary.json). *NEES coverage* is, "
-      "per step, the share of runs whose own inertial NEES lies inside the "
-      "two-sided 95 % chi-square(3) interval [0.216, 9.35] of one NEES, "
-      "averaged over the post-pre-run steps (and its lowest step): about "
-      "95 % for a consistent filter, and a handful of runs cannot move it "
-      "by more than their share.\n\n"
-      "| variant | object | NEES coverage % (lowest step) | ANEES median | "
-      "in band % | native ANEES median | in band % | ANIS median | in band % "
-      "|\n|---|---|---|---|---|---|---|---|---|\n";
+std::string ConsistencySection(const ComparePlan& plan,
+                               const CompareOutcome& outcome) {
+  const int obstacles = plan.base.scenario.obstacles;
+  MarkdownTable table({"variant", "object", "NEES coverage % (lowest step)",
+                       "ANEES median", "in band %", "native ANEES median",
+                       "in band %", "ANIS median", "in band %"});
   for (const VariantOutcome& o : outcome.variants) {
     for (int j = 0; j <= obstacles; ++j) {
       const ConsistencySummary c = o.aggregate->Consistency(j);
-      md += fmt::format(
-          "| `{}` | {} | {} ({}) | {} | {} | {} | {} | {} | {} |\n", o.name,
-          ObjectLabel(j, obstacles + 1), Pct(c.mean_nees_coverage),
-          Pct(c.min_nees_coverage), Num(c.median_anees), Pct(c.anees_in_band),
-          Num(c.median_anees_native), Pct(c.anees_native_in_band),
-          Num(c.median_anis), Pct(c.anis_in_band));
+      table.Row({"`" + o.name + "`", ObjectLabel(j, obstacles + 1),
+                 fmt::format("{} ({})", Pct(c.mean_nees_coverage),
+                             Pct(c.min_nees_coverage)),
+                 Num(c.median_anees), Pct(c.anees_in_band),
+                 Num(c.median_anees_native), Pct(c.anees_native_in_band),
+                 Num(c.median_anis), Pct(c.anis_in_band)});
     }
   }
+  return "\n## Consistency after the pre-run\n\n"
+         "ANEES (3 degrees of freedom, inertial frame and the estimator's "
+         "native coordinates) and ANIS (2) are averaged over the runs at "
+         "each time step; *in band* is the fraction of post-pre-run steps "
+         "whose average lies inside the two-sided 95 % chi-square band for "
+         "that step's number of runs (a consistent filter: about 95 %). "
+         "*median* is the median over those steps of the per-step average "
+         "(expected 3, 3 and 2; the means, which a few steps with a nearly "
+         "singular P can dominate, are in summary.json). *NEES coverage* is, "
+         "per step, the share of runs whose own inertial NEES lies inside "
+         "the two-sided 95 % chi-square(3) interval [0.216, 9.35] of one "
+         "NEES, averaged over the post-pre-run steps (and its lowest step): "
+         "about 95 % for a consistent filter, and a handful of runs cannot "
+         "move it by more than their share.\n\n" +
+         table.Text();
+}
 
-  md +=
-      "\n## Sigma-bound test, obstacle 1 (Figs 11-12)\n\n"
-      "Mean over runs of the fraction of post-pre-run steps with "
-      "|e_i| <= k sqrt(P_ii), per native component x0, x1, x2 (for the "
-      "spherical EKF r, theta, phi; for the Cartesian EKF and the "
-      "smoother x, y, z). Gaussian and consistent: 68.3, 95.4, 99.7 %.\n\n"
-      "| variant | 1 sigma | 2 sigma | 3 sigma |\n|---|---|---|---|\n";
+std::string SigmaBoundSection(const CompareOutcome& outcome) {
+  MarkdownTable table({"variant", "1 sigma", "2 sigma", "3 sigma"});
   for (const VariantOutcome& o : outcome.variants) {
-    md += fmt::format("| `{}` |", o.name);
+    std::vector<std::string> row = {"`" + o.name + "`"};
     for (int k = 1; k <= 3; ++k) {
       std::string cell;
       for (int c = 0; c < 3; ++c) {
@@ -327,60 +350,62 @@ std::string ReportMarkdown(const ComparePlan& plan,
                   return m.within_sigma[k - 1][c];
                 }));
       }
-      md += " " + cell + " |";
+      row.push_back(cell);
     }
-    md += "\n";
+    table.Row(std::move(row));
   }
+  return "\n## Sigma-bound test, obstacle 1 (Figs 11-12)\n\n"
+         "Mean over runs of the fraction of post-pre-run steps with "
+         "|e_i| <= k sqrt(P_ii), per native component x0, x1, x2 (for the "
+         "spherical EKF r, theta, phi; for the Cartesian EKF and the "
+         "smoother x, y, z). Gaussian and consistent: 68.3, 95.4, 99.7 "
+         "%.\n\n" +
+         table.Text();
+}
 
-  md +=
-      "\n## Accuracy against the Cramér-Rao bound\n\n"
-      "Per run, the ratio of the inertial position error to the bound "
-      "sqrt(trace CRLB) along that run's own trajectory: its median, 90th "
-      "percentile and the number of runs above 10 (lost runs), over the runs "
-      "that reached the moment without failing; beside them the classic RMSE "
-      "/ sqrt(mean trace CRLB), which a few lost runs dominate. An efficient "
-      "estimator has RMSE / sqrt CRLB near 1 and, since a single run's ratio "
-      "is a square root of a weighted chi-square, a median between 0.67 (one "
-      "direction dominates the bound) and 0.89 (all three equal) and a 90th "
-      "percentile between 1.44 and 1.64. The bound's information: every "
-      "bearing the camera delivered, at the true geometry with the world's "
-      "true noise (and what the range-dependent size of that noise tells "
-      "about the range), plus the run's range guess as a Gaussian range "
-      "measurement with the spread the world draws it with "
-      "(scenario.range_guess_error / sqrt 3 of the true range), the same "
-      "for every variant; the bearings-only bound (no range guess) is "
-      "beside it where the bearings alone make it finite (docs/compare.md, "
-      "What the bound assumes).\n\n"
-      "| variant | object | moment | runs | ratio median | ratio p90 | runs "
-      "> 10x | RMSE [m] | sqrt CRLB [m] | RMSE / sqrt CRLB | bearings-only "
-      "sqrt CRLB [m] (runs) |\n|---|---|---|---|---|---|---|---|---|---|---|"
-      "\n";
+// From estimation.csv's rows.
+std::string BoundSection(const CompareTables& t) {
+  MarkdownTable table({"variant", "object", "moment", "runs", "ratio median",
+                       "ratio p90", "runs > 10x", "RMSE [m]", "sqrt CRLB [m]",
+                       "RMSE / sqrt CRLB",
+                       "bearings-only sqrt CRLB [m] (runs)"});
   for (const MomentRow& r : t.moments) {
-    md += fmt::format(
-        "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} ({}) |\n",
-        r.variant, r.object, r.moment, r.runs, Num(r.ratio_median, 3),
-        Num(r.ratio_p90, 3), r.ratio_above10, Num(r.rmse, 4), Num(r.bound, 4),
-        Num(r.efficiency, 3), Num(r.bearings_only_bound, 4),
-        r.bearings_only_runs);
+    table.Row({"`" + r.variant + "`", r.object, r.moment,
+               std::to_string(r.runs), Num(r.ratio_median, 3),
+               Num(r.ratio_p90, 3), std::to_string(r.ratio_above10),
+               Num(r.rmse, 4), Num(r.bound, 4), Num(r.efficiency, 3),
+               fmt::format("{} ({})", Num(r.bearings_only_bound, 4),
+                           r.bearings_only_runs)});
   }
+  return "\n## Accuracy against the Cramér-Rao bound\n\n"
+         "Per run, the ratio of the inertial position error to the bound "
+         "sqrt(trace CRLB) along that run's own trajectory: its median, 90th "
+         "percentile and the number of runs above 10 (lost runs), over the "
+         "runs that reached the moment without failing; beside them the "
+         "classic RMSE / sqrt(mean trace CRLB), which a few lost runs "
+         "dominate. An efficient estimator has RMSE / sqrt CRLB near 1 and, "
+         "since a single run's ratio is a square root of a weighted "
+         "chi-square, a median between 0.67 (one direction dominates the "
+         "bound) and 0.89 (all three equal) and a 90th percentile between "
+         "1.44 and 1.64. The bound's information: every bearing the camera "
+         "delivered, at the true geometry with the world's true noise (and "
+         "what the range-dependent size of that noise tells about the "
+         "range), plus the run's range guess as a Gaussian range measurement "
+         "with the spread the world draws it with "
+         "(scenario.range_guess_error / sqrt 3 of the true range), the same "
+         "for every variant; the bearings-only bound (no range guess) is "
+         "beside it where the bearings alone make it finite "
+         "(docs/compare.md, What the bound assumes).\n\n" +
+         table.Text();
+}
 
-  md +=
-      "\n## Range bias\n\n"
-      "Signed relative range error (r_hat - r) / r of the estimate at 5 s "
-      "to go and at the closest approach: the median over the runs that "
-      "reached the moment, and the share of them with the object estimated "
-      "too far. At 5 s to go, the signed range error r_hat - r [m] split by "
-      "where it came from (docs/estimators.md): the track's start (its "
-      "error at the first sample plus the Step 5 re-initialisation), the "
-      "measurement updates since, and the predictions beyond the true range "
-      "change; medians over runs (a range estimate near infinity makes "
-      "means meaningless), with the share of runs in which the updates "
-      "moved the estimate outwards. An unbiased filter has medians near 0 "
-      "and shares near 50 %.\n\n"
-      "| variant | object | runs | (r_hat-r)/r tgo 5 s | too far % | "
-      "(r_hat-r)/r closest | too far % | r_hat-r tgo 5 s [m] | start [m] | "
-      "updates [m] | outwards % | prediction excess [m] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+std::string RangeBiasSection(const ComparePlan& plan,
+                             const CompareOutcome& outcome) {
+  const int obstacles = plan.base.scenario.obstacles;
+  MarkdownTable table({"variant", "object", "runs", "(r_hat-r)/r tgo 5 s",
+                       "too far %", "(r_hat-r)/r closest", "too far %",
+                       "r_hat-r tgo 5 s [m]", "start [m]", "updates [m]",
+                       "outwards %", "prediction excess [m]"});
   for (const VariantOutcome& o : outcome.variants) {
     for (int j = 0; j <= obstacles; ++j) {
       auto spread = [&](double TrackMetrics::*field) {
@@ -390,27 +415,35 @@ std::string ReportMarkdown(const ComparePlan& plan,
       const MetricSpread closest =
           spread(&TrackMetrics::range_error_rel_closest);
       const MetricSpread updates = spread(&TrackMetrics::range_by_updates_tgo5);
-      md += fmt::format(
-          "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-          o.name, ObjectLabel(j, obstacles + 1), tgo5.runs, Num(tgo5.median, 3),
-          Pct(tgo5.positive), Num(closest.median, 3), Pct(closest.positive),
-          Num(spread(&TrackMetrics::range_error_tgo5).median, 4),
-          Num(spread(&TrackMetrics::range_start_tgo5).median, 4),
-          Num(updates.median, 4), Pct(updates.positive),
-          Num(spread(&TrackMetrics::range_prediction_excess_tgo5).median, 3));
+      table.Row(
+          {"`" + o.name + "`", ObjectLabel(j, obstacles + 1),
+           std::to_string(tgo5.runs), Num(tgo5.median, 3), Pct(tgo5.positive),
+           Num(closest.median, 3), Pct(closest.positive),
+           Num(spread(&TrackMetrics::range_error_tgo5).median, 4),
+           Num(spread(&TrackMetrics::range_start_tgo5).median, 4),
+           Num(updates.median, 4), Pct(updates.positive),
+           Num(spread(&TrackMetrics::range_prediction_excess_tgo5).median, 3)});
     }
   }
+  return "\n## Range bias\n\n"
+         "Signed relative range error (r_hat - r) / r of the estimate at 5 s "
+         "to go and at the closest approach: the median over the runs that "
+         "reached the moment, and the share of them with the object "
+         "estimated too far. At 5 s to go, the signed range error r_hat - r "
+         "[m] split by where it came from (docs/estimators.md): the track's "
+         "start (its error at the first sample plus the Step 5 "
+         "re-initialisation), the measurement updates since, and the "
+         "predictions beyond the true range change; medians over runs (a "
+         "range estimate near infinity makes means meaningless), with the "
+         "share of runs in which the updates moved the estimate outwards. "
+         "An unbiased filter has medians near 0 and shares near 50 %.\n\n" +
+         table.Text();
+}
 
-  md += fmt::format(
-      "\n## Divergence, failures and cost\n\n"
-      "A track diverged when its run failed, it froze after a failure, or "
-      "its final position error "
-      "exceeds {} of its own sigma sqrt(trace P). Cost: CPU time per run "
-      "on its worker thread, and wall time per track-step of the estimator "
-      "calls (measurement step + time update).\n\n"
-      "| variant | failed % | timeouts | diverged ob1 % | failure codes | "
-      "CPU ms per run | us per track-step |\n|---|---|---|---|---|---|---|\n",
-      plan.base.metrics.divergence_sigmas);
+std::string CostSection(const ComparePlan& plan,
+                        const CompareOutcome& outcome) {
+  MarkdownTable table({"variant", "failed %", "timeouts", "diverged ob1 %",
+                       "failure codes", "CPU ms per run", "us per track-step"});
   for (const VariantOutcome& o : outcome.variants) {
     std::string codes;
     for (const auto& [code, n] : o.summary.failure_codes) {
@@ -423,22 +456,44 @@ std::string ReportMarkdown(const ComparePlan& plan,
       est_s += r.estimator_seconds;
       track_steps += r.track_steps;
     }
-    md += fmt::format(
-        "| `{}` | {:.1f} | {} | {} | {} | {:.1f} | {:.2f} |\n", o.name,
-        100.0 * o.summary.failed / std::max<long long>(1, o.summary.runs),
-        o.summary.timeouts,
-        Pct(MeanMetric(o, 0, std::mem_fn(&TrackMetrics::diverged))),
-        codes.empty() ? "-" : codes,
-        1e3 * run_s / std::max<std::size_t>(1, o.results.size()),
-        track_steps > 0 ? 1e6 * est_s / track_steps : 0.0);
+    table.Row(
+        {"`" + o.name + "`",
+         fmt::format("{:.1f}", 100.0 * o.summary.failed /
+                                   std::max<long long>(1, o.summary.runs)),
+         std::to_string(o.summary.timeouts),
+         Pct(MeanMetric(o, 0, std::mem_fn(&TrackMetrics::diverged))),
+         codes.empty() ? "-" : codes,
+         fmt::format("{:.1f}",
+                     1e3 * run_s / std::max<std::size_t>(1, o.results.size())),
+         fmt::format("{:.2f}",
+                     track_steps > 0 ? 1e6 * est_s / track_steps : 0.0)});
   }
-  md +=
-      "\n## Files\n\n`bands.csv`, `paired.csv`, `estimation.csv`, "
-      "`series_time.csv` (every 0.1 s), `series_tgo.csv` (time-to-go bins), "
-      "`summary.json`, `manifest.json`, `variants/<name>/runs.csv` and "
-      "`timing.csv` (timings are not deterministic, so never in runs.csv). "
-      "Plots: `experiments/plots/make_all.py DIR`.\n";
-  return md;
+  return fmt::format(
+             "\n## Divergence, failures and cost\n\n"
+             "A track diverged when its run failed, it froze after a "
+             "failure, or its final position error exceeds {} of its own "
+             "sigma sqrt(trace P). Cost: CPU time per run on its worker "
+             "thread, and wall time per track-step of the estimator calls "
+             "(measurement step + time update).\n\n",
+             plan.base.metrics.divergence_sigmas) +
+         table.Text();
+}
+
+}  // namespace
+
+std::string ReportMarkdown(const ComparePlan& plan,
+                           const CompareOutcome& outcome,
+                           const CompareTables& t) {
+  return HeaderSection(plan, outcome) + VariantsSection(plan, outcome) +
+         BandsSection(plan, outcome, t) + PairedSection(plan, t) +
+         ConsistencySection(plan, outcome) + SigmaBoundSection(outcome) +
+         BoundSection(t) + RangeBiasSection(plan, outcome) +
+         CostSection(plan, outcome) +
+         "\n## Files\n\n`bands.csv`, `paired.csv`, `estimation.csv`, "
+         "`series_time.csv` (every 0.1 s), `series_tgo.csv` (time-to-go "
+         "bins), `summary.json`, `manifest.json`, `variants/<name>/runs.csv` "
+         "and `timing.csv` (timings are not deterministic, so never in "
+         "runs.csv). Plots: `experiments/plots/make_all.py DIR`.\n";
 }
 
 nlohmann::json CompareSummaryJson(const ComparePlan& plan,

@@ -4,19 +4,11 @@
 
 #include <algorithm>
 
+#include "avoidlab/record/markdown_table.h"
 #include "avoidlab/record/run_record.h"
 
 namespace avoidlab {
 namespace {
-
-std::string Escaped(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '|') out += '\\';
-    out += c;
-  }
-  return out;
-}
 
 std::string_view EmptyWhen(Missing missing) {
   switch (missing) {
@@ -89,7 +81,7 @@ class TableWriter final : public RecordVisitor {
     columns();
     metrics_ = saved;
   }
-  std::string TakeText() { return std::move(text_); }
+  std::string TakeText() { return table_.Text(); }
 
  private:
   bool In(ColumnFile file) const {
@@ -106,14 +98,16 @@ class TableWriter final : public RecordVisitor {
   void Row(std::string_view name, std::string_view type, std::string_view unit,
            std::string_view empty, std::string_view statistic,
            std::string_view meaning) {
-    text_ += fmt::format("| `{}` | {} | {} | {} | {} | {} | {} |\n", name,
-                         metrics_ ? "metrics.enabled" : "always", type, unit,
-                         empty, statistic, Escaped(meaning));
+    table_.Row({fmt::format("`{}`", name),
+                metrics_ ? "metrics.enabled" : "always", std::string(type),
+                std::string(unit), std::string(empty), std::string(statistic),
+                MarkdownCell(std::string(meaning))});
   }
 
   ColumnFile file_;
   bool metrics_ = false;
-  std::string text_;
+  MarkdownTable table_{{"column", "present", "type", "unit", "empty when",
+                        "summary.json over", "meaning"}};
 };
 
 std::string FileColumns(ColumnFile file) {
@@ -121,9 +115,7 @@ std::string FileColumns(ColumnFile file) {
   shape.has_metrics = true;
   TableWriter writer(file);
   shape.DescribeColumns(writer);
-  return "| column | present | type | unit | empty when | summary.json over "
-         "| meaning |\n|---|---|---|---|---|---|---|\n" +
-         writer.TakeText();
+  return writer.TakeText();
 }
 
 }  // namespace

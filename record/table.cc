@@ -9,6 +9,7 @@
 
 #include "avoidlab/common/fields.h"
 #include "avoidlab/common/not_a_number.h"
+#include "avoidlab/record/markdown_table.h"
 
 namespace avoidlab {
 namespace {
@@ -50,15 +51,6 @@ std::string_view TypeName(CellType type) {
       return "real";
   }
   return "";
-}
-
-std::string MarkdownCell(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '|') out += '\\';
-    out += c;
-  }
-  return out;
 }
 
 }  // namespace
@@ -247,19 +239,16 @@ nlohmann::json TableJson(const Table& table) {
 }
 
 std::string TableColumnsMarkdown(const TableSchema& schema) {
-  std::string md =
-      "| column | type | unit | empty when | meaning "
-      "|\n|---|---|---|---|---|\n";
+  MarkdownTable md({"column", "type", "unit", "empty when", "meaning"});
   for (const TableColumn& c : schema.columns) {
     std::string empty = c.empty_when;
     if (c.type == CellType::kReal && c.non_finite_is_empty) {
       empty = empty.empty() ? "not finite" : empty + "; not finite";
     }
-    md += fmt::format("| `{}` | {} | {} | {} | {} |\n", c.name,
-                      TypeName(c.type), c.unit, empty.empty() ? "never" : empty,
-                      MarkdownCell(c.meaning));
+    md.Row({"`" + c.name + "`", std::string(TypeName(c.type)), c.unit,
+            empty.empty() ? "never" : empty, MarkdownCell(c.meaning)});
   }
-  return md;
+  return md.Text();
 }
 
 bool SplitCsvRow(std::string_view row, std::vector<std::string>& fields) {

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "avoidlab/common/fields.h"
+#include "avoidlab/record/markdown_table.h"
 #include "avoidlab/record/success_bands.h"
 #include "avoidlab/stats/mcnemar.h"
 #include "avoidlab/stats/paired_t.h"
@@ -160,42 +161,42 @@ std::string BandsSection(const ScenarioValidation& v) {
   const EvaluationRecord& before = *v.untuned;
   const EvaluationRecord& after = *v.tuned;
   const int obstacles = v.scenario->config.scenario.obstacles;
-  std::string md = fmt::format(
-      "## Success bands on the {} validation runs{}\n\n"
-      "Percent of runs with every obstacle in the band and the destination "
-      "missed by less than 10 m (paper Table 1), 95 % Wilson intervals. "
-      "McNemar: the exact test on the paired runs (runs in the band only "
-      "untuned / only tuned); a small p says the change is unlikely to be "
-      "chance.\n\n"
-      "| band | untuned | tuned | change | only untuned / only tuned | "
-      "McNemar p |\n|---|---|---|---|---|---|\n",
-      before.details.value("runs", 0LL),
-      v.scenario->name.empty()
-          ? ""
-          : fmt::format(": {}, {} obstacle(s), {} guidance",
-                        ScenarioTitle(*v.scenario), obstacles,
-                        kGuidanceLawNames[static_cast<int>(
-                            v.scenario->config.guidance.law)]));
+  MarkdownTable all({"band", "untuned", "tuned", "change",
+                     "only untuned / only tuned", "McNemar p"});
   for (int b = 1; b <= kBandCount; ++b) {
     const Proportion p0 = Band(before, "all", b);
     const Proportion p1 = Band(after, "all", b);
     const McNemarResult m = ExactMcNemar(Flags(before, b), Flags(after, b));
-    md += fmt::format("| S-{} | {} | {} | {:+.1f} | {} / {} | {:.3g} |\n", b,
-                      Percent(p0), Percent(p1), p1.percent - p0.percent,
-                      m.only_before, m.only_after, m.p_value);
+    all.Row({fmt::format("S-{}", b), Percent(p0), Percent(p1),
+             fmt::format("{:+.1f}", p1.percent - p0.percent),
+             fmt::format("{} / {}", m.only_before, m.only_after),
+             fmt::format("{:.3g}", m.p_value)});
   }
+  std::string md =
+      fmt::format(
+          "## Success bands on the {} validation runs{}\n\n"
+          "Percent of runs with every obstacle in the band and the "
+          "destination missed by less than 10 m (paper Table 1), 95 % Wilson "
+          "intervals. McNemar: the exact test on the paired runs (runs in "
+          "the band only untuned / only tuned); a small p says the change is "
+          "unlikely to be chance.\n\n",
+          before.details.value("runs", 0LL),
+          v.scenario->name.empty()
+              ? ""
+              : fmt::format(": {}, {} obstacle(s), {} guidance",
+                            ScenarioTitle(*v.scenario), obstacles,
+                            kGuidanceLawNames[static_cast<int>(
+                                v.scenario->config.guidance.law)])) +
+      all.Text();
   if (obstacles > 1) {
     for (int i = 1; i <= obstacles; ++i) {
-      md += fmt::format(
-          "\nObstacle {} alone:\n\n| band | untuned | tuned |\n"
-          "|---|---|---|\n",
-          i);
+      MarkdownTable alone({"band", "untuned", "tuned"});
+      const std::string which = ObstacleKey(i);
       for (int b = 1; b <= kBandCount; ++b) {
-        const std::string which = ObstacleKey(i);
-        md += fmt::format("| S-{} | {} | {} |\n", b,
-                          Percent(Band(before, which, b)),
-                          Percent(Band(after, which, b)));
+        alone.Row({fmt::format("S-{}", b), Percent(Band(before, which, b)),
+                   Percent(Band(after, which, b))});
       }
+      md += fmt::format("\nObstacle {} alone:\n\n", i) + alone.Text();
     }
   }
   md += fmt::format("\nFailures: untuned {}; tuned {}.\n\n", Reasons(before),
@@ -331,17 +332,27 @@ std::string TunedOverlayToml(const TuningResults& res) {
   return out;
 }
 
-std::string TuningReportMarkdown(const TuningResults& res,
-                                 const std::string& out_dir) {
+namespace {
+
+// report.md's sections, in order; each returns its Markdown.
+
+std::string SearchSettingsText(const TuningOptions& t) {
+  std::string settings;
+  for (const std::string& s : t.search_settings) {
+    settings += (settings.empty() ? "`" : ", `") + s + "`";
+  }
+  return settings;
+}
+
+std::string OverviewSection(const TuningResults& res,
+                            const std::string& out_dir) {
   const TuningPlan& plan = *res.plan;
   const Config& config = plan.config;
   const TuningOptions& t = config.tuning;
   const SearchResult& search = res.search;
-  const std::vector<Parameter>& params = plan.space.parameters();
   const long long evaluations =
       static_cast<long long>(search.evaluations.size());
   std::string md = "# Tuning report\n\n";
-
   if (res.interrupted) {
     md += fmt::format(
         "**Interrupted** after {} of {} search evaluations, before the "
@@ -352,105 +363,115 @@ std::string TuningReportMarkdown(const TuningResults& res,
   }
   const double per_eval =
       evaluations > 0 ? search.evaluation_seconds / evaluations : 0.0;
-  md += "| | |\n|---|---|\n";
+  MarkdownTable table({"", ""});
   for (const TuningScenario& sc : plan.scenarios) {
     const Config& c = sc.config;
-    md += fmt::format(
-        "| {} | {} obstacle(s), {} guidance{} |\n",
-        sc.name.empty() ? "scenario" : "scenario " + ScenarioTitle(sc),
-        c.scenario.obstacles,
-        kGuidanceLawNames[static_cast<int>(c.guidance.law)],
-        sc.overlay.empty() ? "" : fmt::format(" (`{}`)", sc.overlay));
+    table.Row(
+        {sc.name.empty() ? "scenario" : "scenario " + ScenarioTitle(sc),
+         fmt::format(
+             "{} obstacle(s), {} guidance{}", c.scenario.obstacles,
+             kGuidanceLawNames[static_cast<int>(c.guidance.law)],
+             sc.overlay.empty() ? "" : fmt::format(" (`{}`)", sc.overlay))});
   }
-  md += fmt::format("| estimators | obstacles {}, destination {} |\n",
-                    config.estimator.obstacles, config.estimator.destination);
-  md += fmt::format("| objective (minimised) | `{}` |\n",
-                    plan.objective.ToString());
-  md += fmt::format(
-      "| algorithm | {}{}, {} start(s), budget {} evaluations{} |\n",
-      t.algorithm,
-      t.local_algorithm.empty() ? "" : " with " + t.local_algorithm,
-      plan.search.kind == AlgorithmKind::kLocal ? t.starts : 1,
-      t.max_evaluations,
-      t.max_time > 0 ? fmt::format(" or {} s", FormatReal(t.max_time)) : "");
-  md += fmt::format(
-      "| stop | {} after {} evaluations{} |\n", search.stop_reason, evaluations,
-      search.replayed
-          ? fmt::format(" ({} replayed from the journal)", search.replayed)
-          : "");
-  md += fmt::format("| training runs | seed {}, runs 0..{} |\n",
-                    config.monte_carlo.seed, config.monte_carlo.runs - 1);
+  table.Row({"estimators", fmt::format("obstacles {}, destination {}",
+                                       config.estimator.obstacles,
+                                       config.estimator.destination)});
+  table.Row({"objective (minimised)",
+             fmt::format("`{}`", plan.objective.ToString())});
+  table.Row(
+      {"algorithm",
+       fmt::format(
+           "{}{}, {} start(s), budget {} evaluations{}", t.algorithm,
+           t.local_algorithm.empty() ? "" : " with " + t.local_algorithm,
+           plan.search.kind == AlgorithmKind::kLocal ? t.starts : 1,
+           t.max_evaluations,
+           t.max_time > 0 ? fmt::format(" or {} s", FormatReal(t.max_time))
+                          : "")});
+  table.Row(
+      {"stop",
+       fmt::format(
+           "{} after {} evaluations{}", search.stop_reason, evaluations,
+           search.replayed
+               ? fmt::format(" ({} replayed from the journal)", search.replayed)
+               : "")});
+  table.Row({"training runs",
+             fmt::format("seed {}, runs 0..{}", config.monte_carlo.seed,
+                         config.monte_carlo.runs - 1)});
   const TrainingEpisodes episodes = CountTrainingEpisodes(res);
-  md += fmt::format(
-      "| training episodes flown | {}{} |\n", episodes.flown,
-      plan.race.on()
-          ? fmt::format(" ({} without racing: {:.1f}x fewer)",
-                        episodes.without_racing,
-                        episodes.flown > 0
-                            ? static_cast<double>(episodes.without_racing) /
-                                  static_cast<double>(episodes.flown)
-                            : 1.0)
-          : "");
-  std::string settings;
-  for (const std::string& s : t.search_settings) {
-    settings += (settings.empty() ? "`" : ", `") + s + "`";
-  }
-  md += fmt::format("| search-only settings | {} |\n",
-                    settings.empty() ? "none"
-                                     : settings +
-                                           " (the baseline on the "
-                                           "training runs too; not "
-                                           "the validation)");
-  md += fmt::format(
-      "| validation runs | seed {}, runs 0..{}, the config as is |\n",
-      t.validation_seed, t.validation_runs - 1);
-  md += fmt::format(
-      "| time | search {:.0f} s ({:.2f} s per evaluation, {:.2f} "
-      "evaluations/s), "
-      "validation {:.0f} s, this session {:.0f} s, {} threads |\n\n",
-      search.evaluation_seconds, per_eval, per_eval > 0 ? 1.0 / per_eval : 0.0,
-      res.validation_seconds, res.wall_seconds, res.threads);
+  table.Row({"training episodes flown",
+             fmt::format(
+                 "{}{}", episodes.flown,
+                 plan.race.on()
+                     ? fmt::format(
+                           " ({} without racing: {:.1f}x fewer)",
+                           episodes.without_racing,
+                           episodes.flown > 0
+                               ? static_cast<double>(episodes.without_racing) /
+                                     static_cast<double>(episodes.flown)
+                               : 1.0)
+                     : "")});
+  const std::string settings = SearchSettingsText(t);
+  table.Row({"search-only settings",
+             settings.empty()
+                 ? "none"
+                 : settings + " (the baseline on the training runs "
+                              "too; not the validation)"});
+  table.Row({"validation runs",
+             fmt::format("seed {}, runs 0..{}, the config as is",
+                         t.validation_seed, t.validation_runs - 1)});
+  table.Row({"time", fmt::format("search {:.0f} s ({:.2f} s per evaluation, "
+                                 "{:.2f} evaluations/s), validation {:.0f} "
+                                 "s, this session {:.0f} s, {} threads",
+                                 search.evaluation_seconds, per_eval,
+                                 per_eval > 0 ? 1.0 / per_eval : 0.0,
+                                 res.validation_seconds, res.wall_seconds,
+                                 res.threads)});
+  return md + table.Text() + "\n";
+}
 
-  md +=
-      "## Parameters\n\n| key | untuned | tuned | search bounds | unit |\n"
-      "|---|---|---|---|---|\n";
+std::string ParametersSection(const TuningResults& res) {
+  const std::vector<Parameter>& params = res.plan->space.parameters();
+  MarkdownTable table({"key", "untuned", "tuned", "search bounds", "unit"});
   for (std::size_t i = 0; i < params.size(); ++i) {
-    md += fmt::format("| `{}` | {} | {} | {} | {} |\n", params[i].key,
-                      ShortValue(params[i], params[i].start),
-                      ShortValue(params[i], res.tuned_train.physical[i]),
-                      params[i].BoundsText(), params[i].unit);
+    table.Row({"`" + params[i].key + "`",
+               ShortValue(params[i], params[i].start),
+               ShortValue(params[i], res.tuned_train.physical[i]),
+               params[i].BoundsText(), params[i].unit});
   }
-  md += res.tuned_is_baseline
-            ? "\nNo candidate beat the untuned values on the training runs; "
-              "tuned.toml holds the untuned values.\n\n"
-            : fmt::format("\nTuned = search evaluation {} (start {}).\n\n",
-                          res.tuned_train.index, res.tuned_train.start + 1);
+  return "## Parameters\n\n" + table.Text() +
+         (res.tuned_is_baseline
+              ? "\nNo candidate beat the untuned values on the training "
+                "runs; tuned.toml holds the untuned values.\n\n"
+              : fmt::format("\nTuned = search evaluation {} (start {}).\n\n",
+                            res.tuned_train.index, res.tuned_train.start + 1));
+}
 
-  md +=
-      "## Objective (lower is better)\n\n| runs | untuned | tuned |\n"
-      "|---|---|---|\n";
-  md += fmt::format("| training{} | {} | {} |\n",
-                    settings.empty() ? "" : " (search settings)",
-                    Number(res.baseline_train.objective),
-                    Number(res.tuned_train.objective));
-  if (res.baseline_final_train && res.tuned_final_train) {
-    md += fmt::format("| training (config as is) | {} | {} |\n",
-                      Number(res.baseline_final_train->objective),
-                      Number(res.tuned_final_train->objective));
-  }
+std::string ObjectiveSection(const TuningResults& res) {
+  const TuningPlan& plan = *res.plan;
   const bool family = plan.family();
+  MarkdownTable table({"runs", "untuned", "tuned"});
+  table.Row({SearchSettingsText(plan.config.tuning).empty()
+                 ? "training"
+                 : "training (search settings)",
+             Number(res.baseline_train.objective),
+             Number(res.tuned_train.objective)});
+  if (res.baseline_final_train && res.tuned_final_train) {
+    table.Row({"training (config as is)",
+               Number(res.baseline_final_train->objective),
+               Number(res.tuned_final_train->objective)});
+  }
   for (const ScenarioValidation& v : res.validations) {
-    md += fmt::format("| validation{} | {} | {} |\n",
-                      family ? ", " + ScenarioTitle(*v.scenario) : "",
-                      Number(v.untuned->objective), Number(v.tuned->objective));
+    table.Row({"validation" +
+                   (family ? ", " + ScenarioTitle(*v.scenario) : std::string()),
+               Number(v.untuned->objective), Number(v.tuned->objective)});
   }
   if (family && plan.training_scenarios() > 1) {
     if (const auto sum = TrainingScenariosValidation(res)) {
-      md += fmt::format(
-          "| validation, training scenarios (weighted sum) | {} | {} |\n",
-          Number(sum->first), Number(sum->second));
+      table.Row({"validation, training scenarios (weighted sum)",
+                 Number(sum->first), Number(sum->second)});
     }
   }
+  std::string md = "## Objective (lower is better)\n\n" + table.Text();
   for (const ScenarioValidation& v : res.validations) {
     if (const std::optional<PairedTTest> t = ValidationPairedTest(v)) {
       md += fmt::format(
@@ -462,100 +483,122 @@ std::string TuningReportMarkdown(const TuningResults& res,
     }
   }
   if (!res.validations.empty()) {
-    md += "\nLoss of each term on the validation runs (0 is perfect):\n\n";
-    std::string head = "| term | weight |", rule = "|---|---|";
+    std::vector<std::string> header = {"term", "weight"};
     for (const ScenarioValidation& v : res.validations) {
       const std::string at = family ? " " + v.scenario->name : "";
-      head += fmt::format(" untuned{} | tuned{} |", at, at);
-      rule += "---|---|";
+      header.push_back("untuned" + at);
+      header.push_back("tuned" + at);
     }
-    md += head + "\n" + rule + "\n";
+    MarkdownTable terms(std::move(header));
     for (const ObjectiveTerm& term : plan.objective.terms()) {
-      md += fmt::format("| {} | {} |", term.name, FormatReal(term.weight));
+      std::vector<std::string> row = {term.name, FormatReal(term.weight)};
       for (const ScenarioValidation& v : res.validations) {
-        md += fmt::format(" {} | {} |", Number(Term(*v.untuned, term.name)),
-                          Number(Term(*v.tuned, term.name)));
+        row.push_back(Number(Term(*v.untuned, term.name)));
+        row.push_back(Number(Term(*v.tuned, term.name)));
       }
-      md += "\n";
+      terms.Row(std::move(row));
     }
+    md += "\nLoss of each term on the validation runs (0 is perfect):\n\n" +
+          terms.Text();
   }
-  md += "\n";
+  return md + "\n";
+}
 
-  for (const ScenarioValidation& v : res.validations) md += BandsSection(v);
-
-  if (plan.race.on()) {
-    md += fmt::format(
-        "## Racing\n\n"
-        "Stages {} training runs; a candidate stops after a stage when a "
-        "one-sided paired t-test on the runs flown so far says it is worse "
-        "than the incumbent (the best candidate flown on every run) at level "
-        "{} / {} = {:.3g}, and reports the incumbent's objective plus its "
-        "mean paired difference (docs/tuning.md, Racing).\n\n"
-        "| stopped after | search evaluations |\n|---|---|\n",
-        fmt::join(plan.race.stages, ", "), FormatReal(plan.race.alpha),
-        plan.race.looks(), plan.race.AlphaPerLook());
-    long long stopped = 0;
-    for (std::size_t k = 0; k < episodes.stopped_at.size(); ++k) {
-      md += fmt::format("| {} runs | {} |\n", plan.race.stages[k],
-                        episodes.stopped_at[k]);
-      stopped += episodes.stopped_at[k];
-    }
-    md += fmt::format(
-        "| (flown on all {}) | {} |\n\nTraining episodes: {} flown, {} "
-        "without racing.\n\n",
-        config.monte_carlo.runs, evaluations - stopped, episodes.flown,
-        episodes.without_racing);
+std::string RacingSection(const TuningResults& res) {
+  const TuningPlan& plan = *res.plan;
+  if (!plan.race.on()) return "";
+  const TrainingEpisodes episodes = CountTrainingEpisodes(res);
+  const long long evaluations =
+      static_cast<long long>(res.search.evaluations.size());
+  MarkdownTable table({"stopped after", "search evaluations"});
+  long long stopped = 0;
+  for (std::size_t k = 0; k < episodes.stopped_at.size(); ++k) {
+    table.Row({fmt::format("{} runs", plan.race.stages[k]),
+               std::to_string(episodes.stopped_at[k])});
+    stopped += episodes.stopped_at[k];
   }
+  table.Row({fmt::format("(flown on all {})", plan.config.monte_carlo.runs),
+             std::to_string(evaluations - stopped)});
+  return fmt::format(
+             "## Racing\n\n"
+             "Stages {} training runs; a candidate stops after a stage when "
+             "a one-sided paired t-test on the runs flown so far says it is "
+             "worse than the incumbent (the best candidate flown on every "
+             "run) at level {} / {} = {:.3g}, and reports the incumbent's "
+             "objective plus its mean paired difference (docs/tuning.md, "
+             "Racing).\n\n",
+             fmt::join(plan.race.stages, ", "), FormatReal(plan.race.alpha),
+             plan.race.looks(), plan.race.AlphaPerLook()) +
+         table.Text() +
+         fmt::format("\nTraining episodes: {} flown, {} without racing.\n\n",
+                     episodes.flown, episodes.without_racing);
+}
 
+std::string ParetoSection(const TuningResults& res,
+                          const std::string& out_dir) {
   const std::vector<ParetoPoint> front = ParetoFrontOf(res);
-  if (!front.empty()) {
-    constexpr std::size_t kRows = 20;
-    md += fmt::format(
-        "## Pareto front\n\n"
-        "The {} evaluations on the training runs that no other one beats on "
-        "every term of the objective and on the CPU time per track-step at "
-        "once (lower is better on each; the CPU time is that of the whole "
-        "episodes over the track-steps they served, measured, so it varies "
-        "by some 10 % between runs of the same point), by objective{}. Plot: "
-        "`experiments/plots/pareto.py "
-        "{}/journal.jsonl`.\n\n| evaluation | objective |",
-        front.size(),
-        front.size() > kRows ? fmt::format(", the best {}", kRows) : "",
-        out_dir);
-    std::string rule = "|---|---|";
-    for (const ObjectiveTerm& term : plan.objective.terms()) {
-      md += fmt::format(" {} |", term.name);
-      rule += "---|";
-    }
-    md += fmt::format(" CPU us per track-step |\n{}---|\n", rule);
-    for (std::size_t i = 0; i < front.size() && i < kRows; ++i) {
-      const EvaluationRecord& r = *front[i].record;
-      md += fmt::format("| {} | {} |", EvaluationName(r), Number(r.objective));
-      for (const auto& [name, loss] : r.terms) {
-        md += fmt::format(" {} |", Number(loss));
-      }
-      md += fmt::format(" {:.3g} |\n", r.cpu_us_per_track_step);
-    }
-    md += "\n";
+  if (front.empty()) return "";
+  constexpr std::size_t kRows = 20;
+  std::vector<std::string> header = {"evaluation", "objective"};
+  for (const ObjectiveTerm& term : res.plan->objective.terms()) {
+    header.push_back(term.name);
   }
+  header.push_back("CPU us per track-step");
+  MarkdownTable table(std::move(header));
+  for (std::size_t i = 0; i < front.size() && i < kRows; ++i) {
+    const EvaluationRecord& r = *front[i].record;
+    std::vector<std::string> row = {EvaluationName(r), Number(r.objective)};
+    for (const auto& [name, loss] : r.terms) row.push_back(Number(loss));
+    row.push_back(fmt::format("{:.3g}", r.cpu_us_per_track_step));
+    table.Row(std::move(row));
+  }
+  return fmt::format(
+             "## Pareto front\n\n"
+             "The {} evaluations on the training runs that no other one "
+             "beats on every term of the objective and on the CPU time per "
+             "track-step at once (lower is better on each; the CPU time is "
+             "that of the whole episodes over the track-steps they served, "
+             "measured, so it varies by some 10 % between runs of the same "
+             "point), by objective{}. Plot: `experiments/plots/pareto.py "
+             "{}/journal.jsonl`.\n\n",
+             front.size(),
+             front.size() > kRows ? fmt::format(", the best {}", kRows) : "",
+             out_dir) +
+         table.Text() + "\n";
+}
 
-  md += "## Search\n\n";
-  for (std::size_t s = 0; s < search.per_start.size(); ++s) {
+std::string SearchSection(const TuningResults& res,
+                          const std::string& out_dir) {
+  std::string md = "## Search\n\n";
+  for (std::size_t s = 0; s < res.search.per_start.size(); ++s) {
     md += fmt::format("- local search {}: ended by {}\n", s + 1,
-                      search.per_start[s]);
+                      res.search.per_start[s]);
   }
-  md += fmt::format(
-      "- training objective: untuned {}, best {} (evaluation {})\n\n"
-      "Files: `journal.jsonl` (every evaluation), `tuned.toml` (the overlay), "
-      "`summary.json`, `manifest.json`, `validation/*/runs.csv`. Convergence "
-      "plot: `experiments/plots/convergence.py {}/journal.jsonl`. Use the "
-      "tuned parameters: `avoidlab mc --config <this config> --overlay "
-      "{}/tuned.toml`.\n",
-      Number(res.baseline_train.objective), Number(res.tuned_train.objective),
-      res.tuned_is_baseline ? "the untuned values"
-                            : std::to_string(res.tuned_train.index),
-      out_dir, out_dir);
-  return md;
+  return md +
+         fmt::format(
+             "- training objective: untuned {}, best {} (evaluation {})\n\n"
+             "Files: `journal.jsonl` (every evaluation), `tuned.toml` (the "
+             "overlay), `summary.json`, `manifest.json`, "
+             "`validation/*/runs.csv`. Convergence plot: "
+             "`experiments/plots/convergence.py {}/journal.jsonl`. Use the "
+             "tuned parameters: `avoidlab mc --config <this config> "
+             "--overlay {}/tuned.toml`.\n",
+             Number(res.baseline_train.objective),
+             Number(res.tuned_train.objective),
+             res.tuned_is_baseline ? "the untuned values"
+                                   : std::to_string(res.tuned_train.index),
+             out_dir, out_dir);
+}
+
+}  // namespace
+
+std::string TuningReportMarkdown(const TuningResults& res,
+                                 const std::string& out_dir) {
+  std::string md = OverviewSection(res, out_dir) + ParametersSection(res) +
+                   ObjectiveSection(res);
+  for (const ScenarioValidation& v : res.validations) md += BandsSection(v);
+  return md + RacingSection(res) + ParetoSection(res, out_dir) +
+         SearchSection(res, out_dir);
 }
 
 nlohmann::json TuningSummaryJson(const TuningResults& res) {
