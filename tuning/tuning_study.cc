@@ -9,6 +9,7 @@
 #include "avoidlab/record/runs_csv.h"
 #include "avoidlab/study/monte_carlo.h"
 #include "avoidlab/tuning/candidate.h"
+#include "avoidlab/tuning/tuning_phases.h"
 #include "avoidlab/tuning/tuning_report.h"
 
 namespace avoidlab {
@@ -188,208 +189,16 @@ Status TuningStudy::Prepare(bool& bad_input) {
 
 Status TuningStudy::Run(TuneOutcome& outcome) {
   const TuningPlan& plan = request_.plan;
-  const TuneCallbacks& cb = request_.callbacks;
   const auto t0 = std::chrono::steady_clock::now();
   const int threads =
       StudyThreadCount(plan.config, plan.config.monte_carlo.threads);
   const std::filesystem::path& out = request_.out_dir;
-  auto say = [&cb](const std::string& m) {
-    if (cb.on_message) cb.on_message(m);
-  };
-
-  // The best candidate flown on every training run so far (racing).
-  Incumbent incumbent;
-  // Every evaluation keeps its per-run losses (the paired tests of a race
-  // and of the validations use them, the study database stores them),
-  // unless a term of the objective is a batch statistic: then there are
-  // none.
-  const bool per_run_objective = plan.objective.BatchTerms().empty();
-
-  // One Monte Carlo batch of the scenarios at a point on (seed, runs).
-  // `validation_dir`: keep the per-run success flags and write the runs to
-  // out/validation/<validation_dir>/runs.csv (one scenario). `raced`: fly
-  // it in the race's stages against the incumbent.
-  auto evaluator = [&](const std::vector<CandidateScenario>& scenarios,
-                       long long seed, long long runs, const std::string& label,
-                       const std::string& validation_dir,
-                       bool raced = false) -> Evaluator {
-    CandidateRuns set{seed, runs, threads, !validation_dir.empty()};
-    set.keep_losses = per_run_objective;
-    if (raced && plan.race.on()) {
-      set.race = &plan.race;
-      set.incumbent = &incumbent;
-    }
-    return [&, scenarios, set, label,
-            validation_dir](const std::vector<double>& physical) {
-      MonteCarloCallbacks mc;
-      if (!label.empty() && cb.on_runs) {
-        mc.on_progress = [&cb, label](long long done, long long total) {
-          cb.on_runs(label, done, total);
-        };
-      }
-      std::vector<EpisodeResult> results;
-      Evaluation e =
-          EvaluateCandidate(plan, scenarios, physical, set, mc, &results);
-      if (!validation_dir.empty() && !results.empty()) {
-        // Written before the journal line, so a recorded validation always
-        // has its runs.csv.
-        const Config& base = *scenarios[0].base;
-        if (Status s =
-                dir_.Write("validation/" + validation_dir + "/runs.csv",
-                           RunsCsv(results, {base.scenario.obstacles, false}));
-            !s.ok()) {
-          throw std::runtime_error(s.reason());
-        }
-        outcome.validation_runs[validation_dir] = std::move(results);
-      }
-      return e;
-    };
-  };
-  // The training scenarios, with the search settings or the config as is.
-  auto training = [&plan](bool search_settings) {
-    std::vector<CandidateScenario> legs;
-    for (const TuningScenario& s : plan.scenarios) {
-      if (s.transfer) continue;
-      legs.push_back({search_settings ? &s.search_config : &s.config,
-                      &s.objective, s.weight, s.name});
-    }
-    return legs;
-  };
-
-  TuningResults results;
-  results.plan = &plan;
-  results.threads = threads;
   EvaluationLog log(&journal_, recorded_, request_.clock);
-  const long long train_seed = plan.config.monte_carlo.seed;
-  const long long train_runs = plan.config.monte_carlo.runs;
-  const std::vector<double> start = plan.space.StartPhysical();
-  const bool search_settings = !plan.config.tuning.search_settings.empty();
+  TuningRun run(plan, request_.callbacks, log, dir_, threads,
+                outcome.validation_runs);
   try {
-    say(
-        fmt::format("baseline: the config's values on the {} training runs "
-                    "(seed {})",
-                    train_runs, train_seed));
-    results.baseline_train = log.Fixed(
-        "baseline", "untuned", start,
-        evaluator(training(true), train_seed, train_runs, "baseline", ""));
-    say(
-        fmt::format("search: {} over {} parameter(s), budget {} evaluations of "
-                    "{} runs",
-                    plan.search.nlopt.algorithm, plan.space.size(),
-                    plan.search.nlopt.max_evaluations, train_runs));
-    ConsiderForIncumbent(results.baseline_train, incumbent);
-    SearchCallbacks search_cb;
-    // Every search evaluation, replayed or new and in the journal's order,
-    // may become the incumbent, so a resumed race judges as the first did.
-    search_cb.on_evaluation = [&](const EvaluationRecord& r,
-                                  const SearchProgress& p) {
-      ConsiderForIncumbent(r, incumbent);
-      if (cb.on_evaluation) cb.on_evaluation(r, p);
-    };
-    search_cb.stop_requested = cb.stop_requested;
-    // The search usually starts at the config's values, which the baseline
-    // has just flown on the same runs with the same settings.
-    const Evaluator train =
-        evaluator(training(true), train_seed, train_runs, "", "", true);
-    const EvaluationRecord& baseline = results.baseline_train;
-    const Evaluator search_evaluator = [&](const std::vector<double>& x) {
-      if (x == start) {
-        Evaluation same{baseline.objective, baseline.terms, baseline.details};
-        same.details["same_as_baseline"] = true;  // no run flown again
-        return same;
-      }
-      return train(x);
-    };
-    results.search =
-        RunSearch(plan.space, plan.search, search_evaluator, log, search_cb);
-    const SearchResult& search = results.search;
-    results.tuned_is_baseline =
-        search.best < 0 ||
-        !(search.evaluations[static_cast<std::size_t>(search.best)].objective <
-          results.baseline_train.objective);
-    results.tuned_train =
-        results.tuned_is_baseline
-            ? results.baseline_train
-            : search.evaluations[static_cast<std::size_t>(search.best)];
-    results.interrupted = search.interrupted;
-
-    // The evaluations after the search; Ctrl-C stops before any that is not
-    // already in the journal.
-    auto fixed =
-        [&](const std::string& phase, const std::string& label,
-            const std::vector<double>& x,
-            const Evaluator& evaluate) -> std::optional<EvaluationRecord> {
-      if (results.interrupted) return std::nullopt;
-      if (!log.HasFixed(phase, label, x) && cb.stop_requested &&
-          cb.stop_requested()) {
-        results.interrupted = true;
-        return std::nullopt;
-      }
-      return log.Fixed(phase, label, x, evaluate);
-    };
-    const std::vector<double> tuned = results.tuned_train.physical;
-    if (search_settings && !results.interrupted) {
-      say("training runs with the config as is (without "
-          "tuning.search_settings)");
-      results.baseline_final_train =
-          fixed("final_train", "untuned", start,
-                evaluator(training(false), train_seed, train_runs,
-                          "untuned (train)", ""));
-      results.tuned_final_train =
-          fixed("final_train", "tuned", tuned,
-                evaluator(training(false), train_seed, train_runs,
-                          "tuned (train)", ""));
-    }
-    const long long vseed = plan.config.tuning.validation_seed;
-    const long long vruns = plan.config.tuning.validation_runs;
-    if (!results.interrupted) {
-      say(fmt::format(
-          "validation: untuned and tuned parameters on {} held-out runs "
-          "(seed {}){}",
-          vruns, vseed,
-          plan.family()
-              ? fmt::format(" of each of {} scenarios", plan.scenarios.size())
-              : ""));
-    }
-    // Every scenario, training then transfer, on its own: its bands, its
-    // objective, its runs.csv.
-    for (const TuningScenario& sc : plan.scenarios) {
-      ScenarioValidation& v = results.validations.emplace_back();
-      v.scenario = &sc;
-      const std::vector<CandidateScenario> alone = {
-          {&sc.config, &sc.objective, 1.0, ""}};
-      const std::string prefix = plan.family() ? sc.name + ":" : "";
-      const std::string dir = plan.family() ? sc.name + "/" : "";
-      const std::string shown =
-          plan.family() ? fmt::format(", {}", sc.name) : "";
-      v.untuned = fixed("validation", prefix + "untuned", start,
-                        evaluator(alone, vseed, vruns,
-                                  fmt::format("untuned (validation{})", shown),
-                                  dir + "untuned"));
-      v.tuned = fixed(
-          "validation", prefix + "tuned", tuned,
-          evaluator(alone, vseed, vruns,
-                    fmt::format("tuned (validation{})", shown), dir + "tuned"));
-    }
-    if (results.interrupted) {
-      results.baseline_final_train.reset();
-      results.tuned_final_train.reset();
-      results.validations.clear();
-    } else {
-      for (const ScenarioValidation& v : results.validations) {
-        for (const auto* r : {&*v.untuned, &*v.tuned}) {
-          if (r->details.contains("invalid")) {
-            return Status::Error(fmt::format(
-                "the {} parameters are not valid with the config as is "
-                "(without tuning.search_settings){}: {}",
-                r->label,
-                plan.family() ? " in scenario " + v.scenario->name : "",
-                r->details["invalid"].get<std::string>()));
-          }
-        }
-        results.validation_seconds +=
-            v.untuned->wall_seconds + v.tuned->wall_seconds;
-      }
+    for (const TuningPhase& phase : kTuningPhases) {
+      if (Status s = (run.*phase.run)(); !s.ok()) return s;
     }
   } catch (const JournalMismatch& e) {
     return Status::Error(
@@ -397,10 +206,16 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   } catch (const std::exception& e) {
     return Status::Error(e.what());
   }
+  TuningResults& results = run.results();
   results.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
           .count();
+  return WriteOutputs(results, outcome);
+}
 
+Status TuningStudy::WriteOutputs(const TuningResults& results,
+                                 TuneOutcome& outcome) {
+  const std::filesystem::path& out = request_.out_dir;
   outcome.interrupted = results.interrupted;
   outcome.evaluations =
       static_cast<long long>(results.search.evaluations.size());
@@ -415,14 +230,16 @@ Status TuningStudy::Run(TuneOutcome& outcome) {
   outcome.tuned_overlay = TunedOverlayToml(results);
   manifest_.extra()["resumed"] = request_.resume;
   manifest_.extra()["evaluations_replayed"] = results.search.replayed;
-  manifest_.extra()["search_config_toml"] = DumpConfigToml(plan.search_config);
+  manifest_.extra()["search_config_toml"] =
+      DumpConfigToml(request_.plan.search_config);
   // The report, summary, overlay and manifest appear together.
   Status s = dir_.Stage("report.md", outcome.report);
   if (s.ok()) s = dir_.Stage("summary.json", summary.dump(2) + "\n");
   if (s.ok()) s = dir_.Stage("tuned.toml", outcome.tuned_overlay);
   if (s.ok()) {
-    s = dir_.StageManifest(
-        manifest_, results.interrupted ? "interrupted" : "complete", threads);
+    s = dir_.StageManifest(manifest_,
+                           results.interrupted ? "interrupted" : "complete",
+                           results.threads);
   }
   return s.ok() ? dir_.Commit() : s;
 }

@@ -1,9 +1,10 @@
 #pragma once
 
-// One tuning study end to end: the untuned baseline on the training runs,
-// the search, then the untuned and the tuned parameters re-evaluated on
-// held-out validation runs (and on the training runs with the config as is
-// when the search used search-only settings). Every evaluation goes to the
+// One tuning study end to end: its declared phases (tuning_phases.h) in
+// order: the untuned baseline on the training runs, the search, then the
+// untuned and the tuned parameters re-evaluated on held-out validation runs
+// (and on the training runs with the config as is when the search used
+// search-only settings). Every evaluation goes to the
 // journal as it finishes; the outputs are written atomically at the end, or
 // as a partial report when the search is interrupted.
 //   out/journal.jsonl  every evaluation (see journal.h)
@@ -30,6 +31,7 @@
 #include "avoidlab/study/study_directory.h"
 #include "avoidlab/tuning/journal.h"
 #include "avoidlab/tuning/tuning_plan.h"
+#include "avoidlab/tuning/tuning_report.h"
 
 namespace avoidlab {
 
@@ -89,6 +91,8 @@ class TuningStudy {
   Status Run(TuneOutcome& outcome);
 
  private:
+  // report.md, summary.json, tuned.toml and the manifest, together.
+  Status WriteOutputs(const TuningResults& results, TuneOutcome& outcome);
   TuneRequest request_;
   Journal journal_;
   std::vector<EvaluationRecord> recorded_;
