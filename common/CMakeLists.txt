@@ -1,4 +1,4 @@
-add_library(avoidlab_common status.cc fields.cc)
+add_library(avoidlab_common status.cc fields.cc read_file.cc)
 add_library(avoidlab::common ALIAS avoidlab_common)
 # Sources include each other as "avoidlab/<layer>/<file>.h", the path they
 # have once installed: the build tree reaches them through a link named

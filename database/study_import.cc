@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 
+#include "avoidlab/common/read_file.h"
 #include "avoidlab/comparison/declared_tables.h"
 #include "avoidlab/record/runs_csv.h"
 
@@ -13,15 +13,6 @@ namespace avoidlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-Status ReadText(const fs::path& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(fmt::format("cannot read {}", path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  text = buffer.str();
-  return Status::Ok();
-}
 
 // runs.csv of any layout: the obstacle count and the metrics from its
 // header.
@@ -74,7 +65,7 @@ Status ReadStudyFolder(const fs::path& dir, std::string& command,
                        StudyDatabase::Contents& contents) {
   contents = StudyDatabase::Contents{};
   std::string text;
-  if (Status s = ReadText(dir / "manifest.json", text); !s.ok()) {
+  if (Status s = ReadWholeFile(dir / "manifest.json", text); !s.ok()) {
     return Status::Error(fmt::format(
         "{}: no manifest.json: not the output of an avoidlab command",
         dir.string()));
@@ -91,7 +82,7 @@ Status ReadStudyFolder(const fs::path& dir, std::string& command,
                 ? invocation[1].get<std::string>()
                 : std::string("?");
   contents.status = contents.manifest.value("status", "complete");
-  if (ReadText(dir / "summary.json", text).ok()) {
+  if (ReadWholeFile(dir / "summary.json", text).ok()) {
     contents.summary = nlohmann::json::parse(text, nullptr, false);
   }
   std::vector<fs::path> files;
@@ -120,7 +111,7 @@ Status ReadStudyFolder(const fs::path& dir, std::string& command,
         !textual) {
       continue;
     }
-    if (Status s = ReadText(path, text); !s.ok()) return s;
+    if (Status s = ReadWholeFile(path, text); !s.ok()) return s;
     if (runs) {
       // A finished study's runs.csv; runs.partial.csv only without one.
       if (name == "runs.partial.csv" &&

@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <sstream>
 
+#include "avoidlab/common/read_file.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/config/config_io.h"
 #include "avoidlab/study/paper_studies.h"
@@ -13,15 +12,6 @@ namespace avoidlab {
 namespace {
 
 namespace fs = std::filesystem;
-
-Status ReadWholeFile(const fs::path& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(fmt::format("cannot read {}", path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  text = buffer.str();
-  return Status::Ok();
-}
 
 // The first key (dotted path) whose value differs between two config JSON
 // objects; empty when they agree. monte_carlo.threads may differ: results
@@ -345,11 +335,9 @@ void StudyDirectory::RemoveEntries() const {
 }
 
 std::string ManifestStatus(const fs::path& dir, std::string* command) {
-  std::ifstream in(dir / "manifest.json", std::ios::binary);
-  if (!in) return "";
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json m = nlohmann::json::parse(text.str(), nullptr, false);
+  std::string text;
+  if (!ReadWholeFile(dir / "manifest.json", text).ok()) return "";
+  const nlohmann::json m = nlohmann::json::parse(text, nullptr, false);
   if (!m.is_object() || m.value("tool", "") != "avoidlab") return "";
   if (command) {
     *command = "";
