@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-
 #include "avoidlab/common/read_file.h"
 #include "avoidlab/config/config.h"
 #include "avoidlab/config/config_io.h"
