@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "avoidlab/config/config_io.h"
+#include "avoidlab/record/markdown_table.h"
 #include "avoidlab/stats/mcnemar.h"
 #include "avoidlab/stats/paired_statistics.h"
 #include "avoidlab/study/progress_line.h"
@@ -202,25 +203,26 @@ std::string PairsMarkdown(const CompareOutcome& outcome) {
   std::vector<double> p;
   for (const Pair& x : pairs) p.push_back(x.p);
   const std::vector<double> holm = HolmAdjust(p);
-  std::string md = fmt::format(
-      "\nEvery pair of tuned variants on S-1 (all obstacles), on the same "
-      "runs: the difference first minus second with Newcombe's interval, "
-      "the runs in the band only for the first / only for the second, the "
-      "exact McNemar p and Holm's adjustment over the {} pairs.\n\n"
-      "| first | second | difference [95 % CI] (points) | only first / only "
-      "second | p | p (Holm) |\n|---|---|---|---|---|---|\n",
-      pairs.size());
+  MarkdownTable table({"first", "second", "difference [95 % CI] (points)",
+                       "only first / only second", "p", "p (Holm)"});
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const Pair& x = pairs[i];
     const PairedDifference d = NewcombePairedDifference(x.counts);
-    md += fmt::format(
-        "| `{}` | `{}` | {:+.1f} [{:+.1f}, {:+.1f}] | {} / {} | {:.2g} | "
-        "{:.2g} |\n",
-        v[x.a].name, v[x.b].name, 100.0 * d.difference, 100.0 * d.lo,
-        100.0 * d.hi, x.counts.only_variant, x.counts.only_baseline, x.p,
-        holm[i]);
+    table.Row(
+        {fmt::format("`{}`", v[x.a].name), fmt::format("`{}`", v[x.b].name),
+         fmt::format("{:+.1f} [{:+.1f}, {:+.1f}]", 100.0 * d.difference,
+                     100.0 * d.lo, 100.0 * d.hi),
+         fmt::format("{} / {}", x.counts.only_variant, x.counts.only_baseline),
+         fmt::format("{:.2g}", x.p), fmt::format("{:.2g}", holm[i])});
   }
-  return md;
+  return fmt::format(
+             "\nEvery pair of tuned variants on S-1 (all obstacles), on the "
+             "same runs: the difference first minus second with Newcombe's "
+             "interval, the runs in the band only for the first / only for "
+             "the second, the exact McNemar p and Holm's adjustment over the "
+             "{} pairs.\n\n",
+             pairs.size()) +
+         table.Text();
 }
 
 }  // namespace
@@ -239,11 +241,7 @@ std::string TunedVariantsMarkdown(const ComparePlan& plan,
       "comparison's own runs (seed {}, runs 0..{}), which no search saw; "
       "every other table of this report compares the **tuned** variants. "
       "McNemar: the exact paired test of S-1, untuned against tuned. Each "
-      "study's report: `tuning/<variant>/report.md`.\n\n"
-      "| variant | evaluations | training objective untuned / tuned | "
-      "objective on these runs untuned / tuned | S-1 untuned | S-1 tuned | "
-      "McNemar p | S-5 untuned | S-5 tuned | failed untuned / tuned |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n",
+      "study's report: `tuning/<variant>/report.md`.\n\n",
       tuning.algorithm, tuning.max_evaluations, c.tune_runs, c.tune_seed,
       tuning.objective,
       tuning.search_settings.empty()
@@ -251,41 +249,44 @@ std::string TunedVariantsMarkdown(const ComparePlan& plan,
           : fmt::format(", searching with {}",
                         fmt::join(tuning.search_settings, ", ")),
       plan.base.monte_carlo.seed, plan.base.monte_carlo.runs - 1);
+  MarkdownTable variants(
+      {"variant", "evaluations", "training objective untuned / tuned",
+       "objective on these runs untuned / tuned", "S-1 untuned", "S-1 tuned",
+       "McNemar p", "S-5 untuned", "S-5 tuned", "failed untuned / tuned"});
+  MarkdownTable parameters({"variant", "key", "untuned", "tuned"});
   for (const VariantTuningSummary& v : t) {
     const nlohmann::json& s = v.summary;
     const nlohmann::json& objective = s.at("objective_values");
     const nlohmann::json& validation = s.at("validation");
     const nlohmann::json& before = validation.at("untuned");
     const nlohmann::json& after = validation.at("tuned");
-    md += fmt::format(
-        "| `{}` | {}{} | {} / {} | {} / {} | {} | {} | {:.3g} | {} | {} | {} "
-        "/ {} |\n",
-        v.name, s.at("evaluations").get<long long>(),
-        s.value("tuned_is_untuned", false) ? " (none beat the untuned)" : "",
-        Short(objective.at("training").at("untuned").get<double>()),
-        Short(objective.at("training").at("tuned").get<double>()),
-        Short(objective.at("validation").at("untuned").get<double>()),
-        Short(objective.at("validation").at("tuned").get<double>()),
-        BandCell(before, 1), BandCell(after, 1),
-        validation.at("mcnemar").at("S-1").at("p_value").get<double>(),
-        BandCell(before, 5), BandCell(after, 5),
-        before.at("failed").get<long long>(),
-        after.at("failed").get<long long>());
-  }
-  md += PairsMarkdown(outcome);
-  md +=
-      "\nThe tuned parameters:\n\n| variant | key | untuned | tuned |\n"
-      "|---|---|---|---|\n";
-  for (const VariantTuningSummary& v : t) {
-    for (const nlohmann::json& p : v.summary.at("parameters")) {
-      md += fmt::format("| `{}` | `{}` | {} | {} |\n", v.name,
-                        p.at("key").get<std::string>(),
-                        Short(p.at("untuned").get<double>()),
-                        Short(p.at("tuned").get<double>()));
+    auto untuned_tuned = [&](const char* runs) {
+      return Short(objective.at(runs).at("untuned").get<double>()) + " / " +
+             Short(objective.at(runs).at("tuned").get<double>());
+    };
+    variants.Row(
+        {fmt::format("`{}`", v.name),
+         fmt::format("{}{}", s.at("evaluations").get<long long>(),
+                     s.value("tuned_is_untuned", false)
+                         ? " (none beat the untuned)"
+                         : ""),
+         untuned_tuned("training"), untuned_tuned("validation"),
+         BandCell(before, 1), BandCell(after, 1),
+         fmt::format(
+             "{:.3g}",
+             validation.at("mcnemar").at("S-1").at("p_value").get<double>()),
+         BandCell(before, 5), BandCell(after, 5),
+         fmt::format("{} / {}", before.at("failed").get<long long>(),
+                     after.at("failed").get<long long>())});
+    for (const nlohmann::json& p : s.at("parameters")) {
+      parameters.Row({fmt::format("`{}`", v.name),
+                      fmt::format("`{}`", p.at("key").get<std::string>()),
+                      Short(p.at("untuned").get<double>()),
+                      Short(p.at("tuned").get<double>())});
     }
   }
-  md += "\n";
-  return md;
+  return md + variants.Text() + PairsMarkdown(outcome) +
+         "\nThe tuned parameters:\n\n" + parameters.Text() + "\n";
 }
 
 nlohmann::json TunedVariantsJson(const std::vector<VariantTuningSummary>& t) {
