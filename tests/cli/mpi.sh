@@ -4,7 +4,8 @@
 # ranks x 1 thread, 2 ranks x 2 threads and 3 ranks (oversubscribed); a
 # small tune gives the same journal (up to the timings) and tuned.toml; a
 # config error is printed once, by rank 0, every rank exits 2 and nothing
-# is written; a stop reaches every rank, and --resume under MPI completes
+# is written; only rank 0 records the study in the database; a stop
+# reaches every rank, and --resume under MPI completes
 # the study; a killed rank ends the job and the tuning journal resumes. Skipped (77) when avoidlab was built without MPI.
 #   tests/cli/mpi.sh AVOIDLAB MPIEXEC
 set -u
@@ -36,6 +37,14 @@ mpi 2 "${mc[@]}" --threads 1 --out "$tmp/np2" >"$tmp/np2.stdout" 2>"$tmp/np2.std
 check "mpirun -np 2 mc exits 0" test $? -eq 0
 mpi 2 "${mc[@]}" --threads 2 --out "$tmp/np2t2" >/dev/null 2>&1
 mpi 3 "${mc[@]}" --threads 1 --out "$tmp/np3" >/dev/null 2>&1
+# Only rank 0 records the study: one study in the database, complete, with
+# the runs of every rank.
+mpi 3 "${mc[@]}" --threads 1 --out "$tmp/np3db" --db "$tmp/np3.sqlite" >/dev/null 2>&1
+"$bin" studies --db "$tmp/np3.sqlite" >"$tmp/np3.studies"
+check "mpirun -np 3 records one study" test "$(grep -c ' mc ' "$tmp/np3.studies")" -eq 1
+check "the study is complete" grep -q ' complete ' "$tmp/np3.studies"
+"$bin" studies table 1 runs --db "$tmp/np3.sqlite" >"$tmp/np3.runs.csv"
+same "its stored runs equal runs.csv" "$tmp/np3db/runs.csv" "$tmp/np3.runs.csv"
 for d in np2 np2t2 np3; do
   same "mc runs.csv: $d identical to one process" "$tmp/one/runs.csv" "$tmp/$d/runs.csv"
 done
