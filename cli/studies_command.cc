@@ -107,8 +107,9 @@ int Show(StudyDatabase& database, long long id, bool full_config) {
   if (Status s = database.Get(id, r); !s.ok()) return BadInput(s);
   const nlohmann::json build = r.manifest.value("build", nlohmann::json());
   std::cout << fmt::format(
-      "study {}: {} {}, {}\n  folder   {}\n  started  {}{}{}\n", r.id,
-      r.command, r.label, r.status, r.directory, r.started_utc,
+      "study {}: {}{}, {}\n  folder   {}\n  started  {}{}{}\n", r.id, r.command,
+      r.label == r.command ? "" : " " + r.label, r.status, r.directory,
+      r.started_utc,
       r.finished_utc.empty() ? "" : ", finished " + r.finished_utc,
       r.wall_seconds > 0 ? " (" + Wall(r.wall_seconds) + ")" : "");
   std::cout << fmt::format(
@@ -148,8 +149,9 @@ int Show(StudyDatabase& database, long long id, bool full_config) {
   if (Status s = database.Tables(id, tables); !s.ok()) return Failure(s);
   std::cout << "\nTables:";
   if (tables.empty()) std::cout << " none";
-  for (const StoredTable& t : tables) {
-    std::cout << fmt::format(" {}{} ({} rows);", t.name,
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const StoredTable& t = tables[i];
+    std::cout << fmt::format("{} {}{} ({} rows)", i == 0 ? "" : ",", t.name,
                              t.part.empty() ? "" : "@" + t.part, t.rows);
   }
   std::vector<EvaluationRecord> evaluations;
