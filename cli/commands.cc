@@ -58,6 +58,14 @@ int RunCommand(const SharedFlags& flags, const RunFlags& run,
     if (Status s = CheckRecordLogPath(run.record_log); !s.ok()) {
       return BadInput(s);
     }
+    // A bearing log holds each object's truth once (docs/replay.md).
+    if (config.scenario.motion_model().moves()) {
+      return BadInput(Status::Error(fmt::format(
+          "--record-log: a bearing log holds still objects only, and "
+          "scenario.object_motion is {}",
+          kObjectMotionNames[static_cast<std::size_t>(
+              config.scenario.object_motion)])));
+    }
   }
   StudyDirectory dir;
   if (Status s = StartSingleRunOutput(flags, config, OutputKind::kRun, dir);

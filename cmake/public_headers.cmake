@@ -29,9 +29,12 @@ set(AVOIDLAB_PUBLIC_HEADERS
   metrics/series_aggregate.h
   plant/bearing.h
   plant/camera.h
+  plant/intruder_encounter.h
+  plant/object_motion.h
   plant/process_noise.h
   plant/random_streams.h
   plant/scenario.h
+  plant/scripted_encounter.h
   plant/spherical.h
   plant/uav.h
   record/record_visitor.h

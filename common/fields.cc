@@ -144,6 +144,14 @@ class RangeCheckVisitor final : public FieldVisitor {
 
 }  // namespace
 
+Status CheckOrdered(std::string_view section, std::string_view lo_key,
+                    double lo, std::string_view hi_key, double hi) {
+  if (lo <= hi) return Status::Ok();
+  return Status::Error(fmt::format("{}.{} = {} must not exceed {}.{} = {}",
+                                   section, lo_key, FormatReal(lo), section,
+                                   hi_key, FormatReal(hi)));
+}
+
 Status CheckFieldRanges(
     std::string_view prefix,
     const std::function<void(FieldVisitor&)>& describe_fields) {

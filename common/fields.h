@@ -42,6 +42,11 @@ inline RealRange OpenClosed(double lo, double hi) {
   return {lo, hi, true, false};
 }
 inline RealRange Open(double lo, double hi) { return {lo, hi, true, true}; }
+// Every finite real.
+inline RealRange AnyFinite() {
+  return {-std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity(), true, true};
+}
 
 // How the tuning layer searches a field (the field's own declaration, so the
 // tuner needs no knowledge of the component): finite default bounds inside
@@ -276,6 +281,11 @@ Status CheckFieldRanges(
 // (not those inside its sections), in order.
 std::vector<std::string> DirectFieldNames(
     const std::function<void(FieldVisitor&)>& describe_fields);
+
+// "<section>.<lo_key> = lo must not exceed <section>.<hi_key> = hi" unless
+// lo <= hi: the two ends of a declared range.
+Status CheckOrdered(std::string_view section, std::string_view lo_key,
+                    double lo, std::string_view hi_key, double hi);
 
 template <class Options>
 Status CheckOptionFields(const Options& options, std::string_view prefix) {

@@ -3,9 +3,10 @@
 namespace avoidlab {
 
 void SimOptions::DescribeFields(FieldVisitor& v) {
-  v.Real({"dt", OpenClosed(0.0, 1.0), "s",
+  v.Real({"dt", OpenClosed(0.0, 600.0), "s",
           "Simulation, estimation and guidance time step (not given in the "
-          "paper; 0.02)."},
+          "paper; 0.02; the bearings-only benchmark's scripted encounters "
+          "step 60 s)."},
          dt);
   v.Real({"time_limit", Positive(), "s",
           "A run that has not passed its destination by then ends as a "

@@ -34,19 +34,25 @@ void RecordPrerunRangeErrors(const Scenario& scenario, const TrackBank& bank,
   }
 }
 
-void RecordMove(const Scenario& scenario, const TrackBank& bank,
-                const UavState& from, const Eigen::Vector3d& to, double t,
-                EpisodeResult& result) {
+void RecordMove(const Scenario& scenario,
+                std::span<const Eigen::Vector3d> obstacles_before,
+                const TrackBank& bank, const UavState& from,
+                const Eigen::Vector3d& to, double t, EpisodeResult& result) {
+  const bool moved = !obstacles_before.empty();
   for (int i = 0; i < scenario.destination_index(); ++i) {
     ObstacleOutcome& o = result.obstacles[i];
+    const Eigen::Vector3d& now = scenario.obstacles[i].position;
+    // At time t, the object at `truth`; over the step the relative motion
+    // is the UAV's minus the object's.
+    const Eigen::Vector3d& truth = moved ? obstacles_before[i] : now;
     const double d =
-        SegmentDistance(scenario.obstacles[i].position, from.position, to);
+        moved ? SegmentDistance(truth, from.position, to - (now - truth))
+              : SegmentDistance(truth, from.position, to);
     if (d < o.closest_approach) {
       o.closest_approach = d;
       o.time_of_closest_approach = t;
       if (bank.track(i).initialized()) {
         const Eigen::Vector3d estimate = bank.track(i).Smoothed();
-        const Eigen::Vector3d truth = scenario.obstacles[i].position;
         o.estimate_error_at_closest = (estimate - truth).norm();
         o.range_error_at_closest =
             (estimate - from.position).norm() - (truth - from.position).norm();

@@ -7,6 +7,7 @@
 // (NaN positions) every distance stays NaN.
 
 #include <Eigen/Core>
+#include <span>
 
 #include "avoidlab/episode/episode_step.h"
 #include "avoidlab/episode/track_bank.h"
@@ -23,10 +24,15 @@ void StartOutcome(const Scenario& scenario, const UavState& uav,
 void RecordPrerunRangeErrors(const Scenario& scenario, const TrackBank& bank,
                              const UavState& uav, EpisodeResult& result);
 
-// The UAV's move from `from` to `to` over the step that starts at time `t`.
-void RecordMove(const Scenario& scenario, const TrackBank& bank,
-                const UavState& from, const Eigen::Vector3d& to, double t,
-                EpisodeResult& result);
+// The UAV's move from `from` to `to` over the step that starts at time `t`,
+// the obstacles now at `scenario`'s positions; `obstacles_before` holds
+// their positions at t when they moved over the step (empty: they stand
+// still). The closest approach of a moving obstacle is that of the
+// relative motion, both moving linearly over the step.
+void RecordMove(const Scenario& scenario,
+                std::span<const Eigen::Vector3d> obstacles_before,
+                const TrackBank& bank, const UavState& from,
+                const Eigen::Vector3d& to, double t, EpisodeResult& result);
 
 // The run failed with `status` (its reason and failure code).
 void MarkFailed(EpisodeResult& result, const Status& status);

@@ -8,6 +8,7 @@
 
 #include "avoidlab/episode/encounter_outcome.h"
 #include "avoidlab/episode/flight.h"
+#include "avoidlab/episode/scripted_pilot.h"
 #include "avoidlab/episode/simulated_camera.h"
 #include "avoidlab/episode/track_bank.h"
 #include "avoidlab/plant/random_streams.h"
@@ -135,7 +136,8 @@ class ClosedLoopPilot final : public Pilot {
 EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
                          std::uint64_t run, EpisodeObserver* observer) {
   const RandomStreams streams(seed, run);
-  const Scenario scenario = DrawScenario(config.scenario, streams);
+  // The world's truth: its obstacles move over the episode (MovingObjects).
+  Scenario scenario = DrawScenario(config.scenario, streams);
   const SimulatedCamera camera(scenario, config.camera, streams,
                                config.CameraPeriodSteps());
   TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), seed,
@@ -160,9 +162,18 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
       return result;
     }
   }
-  ClosedLoopPilot pilot(config, scenario, streams);
-  FlySteps(config, scenario, 0, scenario.uav, camera, pilot, bank, observer,
-           result);
+  MovingObjects motion(config.scenario.motion_model(), streams, config.sim.dt,
+                       static_cast<int>(scenario.obstacles.size()));
+  const UavState start = scenario.uav;
+  if (config.scenario.family == EncounterFamily::kScripted) {
+    ScriptedPilot pilot(config, scenario, streams);
+    FlySteps(config, scenario, 0, start, camera, pilot, bank, observer, result,
+             &motion);
+  } else {
+    ClosedLoopPilot pilot(config, scenario, streams);
+    FlySteps(config, scenario, 0, start, camera, pilot, bank, observer, result,
+             &motion);
+  }
   return result;
 }
 

@@ -11,10 +11,11 @@
 
 namespace avoidlab {
 
-void FlySteps(const Config& config, const Scenario& scenario,
-              long long first_step, UavState uav,
-              const MeasurementSource& source, Pilot& pilot, TrackBank& bank,
-              EpisodeObserver* observer, EpisodeResult& result) {
+void FlySteps(const Config& config, Scenario& world, long long first_step,
+              UavState uav, const MeasurementSource& source, Pilot& pilot,
+              TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,
+              MovingObjects* motion) {
+  const Scenario& scenario = world;
   const double dt = config.sim.dt;
   const long long prerun_steps =
       std::llround(config.track.prerun_duration / dt);
@@ -80,7 +81,12 @@ void FlySteps(const Config& config, const Scenario& scenario,
                                            t, pilot.OverflowCause())));
       break;
     }
-    RecordMove(scenario, bank, uav, next.position, t, result);
+    const bool moved = motion && motion->moves();
+    if (moved) motion->Advance(k, world);
+    RecordMove(scenario,
+               moved ? std::span<const Eigen::Vector3d>(motion->before())
+                     : std::span<const Eigen::Vector3d>(),
+               bank, uav, next.position, t, result);
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
     const auto predict_start = timed ? Clock::now() : Clock::time_point{};
     const Status predicted = bank.Predict(k, UavMotion{uav, acceleration, dt});

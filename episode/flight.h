@@ -15,6 +15,7 @@
 #include "avoidlab/config/config.h"
 #include "avoidlab/episode/episode_step.h"
 #include "avoidlab/episode/measurement_source.h"
+#include "avoidlab/episode/moving_objects.h"
 #include "avoidlab/episode/track_bank.h"
 #include "avoidlab/plant/scenario.h"
 #include "avoidlab/plant/uav.h"
@@ -48,10 +49,12 @@ class Pilot {
 // Flies steps first_step, first_step + 1, ... from the UAV at `uav` until
 // the pilot is done or a track or the pilot fails, then finishes the
 // result (FinishRun). The caller has started the outcome (StartOutcome)
-// and told the observer (OnStart).
-void FlySteps(const Config& config, const Scenario& scenario,
-              long long first_step, UavState uav,
-              const MeasurementSource& source, Pilot& pilot, TrackBank& bank,
-              EpisodeObserver* observer, EpisodeResult& result);
+// and told the observer (OnStart). `world` is the truth the step reads;
+// `motion` (null: the objects stand still) moves its obstacles after each
+// step.
+void FlySteps(const Config& config, Scenario& world, long long first_step,
+              UavState uav, const MeasurementSource& source, Pilot& pilot,
+              TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,
+              MovingObjects* motion = nullptr);
 
 }  // namespace avoidlab

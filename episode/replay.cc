@@ -96,7 +96,7 @@ class ReplayPilot final : public Pilot {
 
 EpisodeResult ReplayLog(const Config& config, const BearingLog& log,
                         EpisodeObserver* observer) {
-  const Scenario scenario = ReplayScenario(config, log);
+  Scenario scenario = ReplayScenario(config, log);
   const LoggedMeasurements source(log);
   // A replay is run 0 of the config's seed: a randomised estimator draws
   // the same numbers each time the log is replayed.

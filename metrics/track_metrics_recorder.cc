@@ -7,6 +7,7 @@
 
 #include "avoidlab/common/not_a_number.h"
 #include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/camera.h"
 #include "avoidlab/plant/spherical.h"
 #include "avoidlab/stats/chi_square_band.h"
 
@@ -71,7 +72,10 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     // the world's own sigma, and what its range-dependent size says; the first
     // sighting's range guess adds its information along that line of sight
     // (RangeGuessSigma).
-    if (ju < step.sightings.size() && step.sightings[ju]) {
+    // The bound is that of a still object: none for a moving obstacle.
+    const bool still = j == scenario.destination_index() ||
+                       !config_.scenario.motion_model().moves();
+    if (still && ju < step.sightings.size() && step.sightings[ju]) {
       const double sigma = step.sightings[ju]->sigma;
       if (!seen_[ju]) {
         seen_[ju] = 1;
@@ -82,7 +86,7 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
       // The world's noise grows with the range (eq 16-17), and its size is
       // information about the range too.
       const double log_slope =
-          BearingNoiseLogSlope(relative.norm(), config_.camera.delta);
+          Camera(config_.camera).NoiseLogSlope(relative.norm());
       information_[ju].AddBearing(relative, sigma, log_slope);
       bearings_only_[ju].AddBearing(relative, sigma, log_slope);
     }

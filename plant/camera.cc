@@ -22,11 +22,28 @@ void CameraOptions::DescribeFields(FieldVisitor& v) {
           "Measurement rate; 1/(rate_hz*sim.dt) must be a whole number of "
           "steps (default 50 Hz = every 0.02 s step)."},
          rate_hz);
+  EnumMember(v, "noise_model", kBearingNoiseModelNames,
+             "range_dependent: eq 16-17 (m0, delta, w_v); constant: "
+             "sigma_deg on each angle at every range (the bearings-only "
+             "benchmark's sensor).",
+             noise_model);
+  v.Real({"sigma_deg", Positive(), "deg",
+          "noise_model = constant: the std of each bearing angle "
+          "(benchmark: 1.5 or 2)."},
+         sigma_deg);
 }
 
 double Camera::NoiseSigma(double range) const {
+  if (options_.noise_model == BearingNoiseModel::kConstant) {
+    return options_.sigma_deg * std::numbers::pi / 180.0;
+  }
   return BearingNoiseSigma(range, options_.m0, options_.delta,
                            options_.width_of_view_rad());
+}
+
+double Camera::NoiseLogSlope(double range) const {
+  if (options_.noise_model == BearingNoiseModel::kConstant) return 0.0;
+  return BearingNoiseLogSlope(range, options_.delta);
 }
 
 bool Camera::InFieldOfView(const Eigen::Vector3d& relative) const {

@@ -4,13 +4,22 @@
 // parameters belong to the plant; filters keep their own copies.
 
 #include <Eigen/Core>
+#include <array>
 #include <numbers>
 #include <optional>
+#include <string_view>
 
 #include "avoidlab/common/fields.h"
 #include "avoidlab/plant/bearing.h"
 
 namespace avoidlab {
+
+// The std of each bearing angle: range_dependent is eq 16-17 (m0, delta,
+// w_v); constant is sigma_deg at every range (the bearings-only
+// benchmark's sensor).
+enum class BearingNoiseModel { kRangeDependent = 0, kConstant = 1 };
+inline constexpr std::array<std::string_view, 2> kBearingNoiseModelNames = {
+    "range_dependent", "constant"};
 
 struct CameraOptions {
   double m0 = 20.0;                  // initial percentage noise m0 (eq 16) [%]
@@ -18,6 +27,8 @@ struct CameraOptions {
   double width_of_view_deg = 120.0;  // w_v, horizontal and vertical (eq 17)
   bool field_of_view_gate = false;   // no measurement outside +-w_v/2
   double rate_hz = 50.0;             // measurement rate; a multiple of sim.dt
+  BearingNoiseModel noise_model = BearingNoiseModel::kRangeDependent;
+  double sigma_deg = 1.5;  // noise_model = constant [deg]
 
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
@@ -32,6 +43,9 @@ class Camera {
 
   const CameraOptions& options() const { return options_; }
   double NoiseSigma(double range) const;
+  // d log sigma / d range [1/m]: what the size of the noise tells about
+  // the range (0 for constant noise).
+  double NoiseLogSlope(double range) const;
   bool InFieldOfView(const Eigen::Vector3d& relative) const;
 
   // Bearing of `relative` (= X_ob - X) corrupted by sigma(r) times the two

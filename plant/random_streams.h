@@ -18,11 +18,15 @@ enum class Stream : std::uint64_t {
   // A randomised estimator's own draws (a particle filter's), keyed by the
   // track's EstimatorRandomKey; never drawn by the world.
   kEstimator = 4,
+  // The world's object motion noise (nearly_constant_velocity), one
+  // sub-stream per object.
+  kObjectMotion = 5,
 };
 
 class RandomStreams {
  public:
-  RandomStreams(std::uint64_t seed, std::uint64_t run) : seed_(seed), run_(run) {}
+  RandomStreams(std::uint64_t seed, std::uint64_t run)
+      : seed_(seed), run_(run) {}
 
   std::uint64_t seed() const { return seed_; }
   std::uint64_t run() const { return run_; }

@@ -9,6 +9,22 @@
 namespace avoidlab {
 
 void ScenarioOptions::DescribeFields(FieldVisitor& v) {
+  EnumMember(v, "family", kEncounterFamilyNames,
+             "paper: the paper's random encounters with still obstacles "
+             "(eq 36); intruder: each obstacle an intruder on a straight line "
+             "with a drawn closest point of approach ([scenario.intruder]); "
+             "scripted: a fixed encounter with an ownship flying a heading "
+             "schedule open loop ([scenario.scripted]).",
+             family);
+  EnumMember(v, "object_motion", kObjectMotionNames,
+             "How the obstacles move: static (the paper), constant_velocity, "
+             "or nearly_constant_velocity (white acceleration of density "
+             "object_motion_q). The destination stands still.",
+             object_motion);
+  v.Real({"object_motion_q", NonNegative(), "m^2/s^3",
+          "nearly_constant_velocity: the spectral density q of the white "
+          "acceleration (the bearings-only benchmark: 9e-6)."},
+         object_motion_q);
   IntegerMember(v,
                 {"obstacles", 1, 2,
                  "Number of obstacles: 1 (paper Table 2) or 2 (Tables 3-4)."},
@@ -53,18 +69,22 @@ void ScenarioOptions::DescribeFields(FieldVisitor& v) {
           "Initial range guess uniform within +-this fraction of the true "
           "range (paper: 0.5)."},
          range_guess_error);
+  v.Section("intruder",
+            "family = intruder: the straight-line intruder encounters "
+            "(defaults: the small-UAS preset).",
+            [this](FieldVisitor& s) { intruder.DescribeFields(s); });
+  v.Section("scripted",
+            "family = scripted: the ownship's heading schedule and the "
+            "objects' initial states (defaults: the moderate bearings-only "
+            "benchmark).",
+            [this](FieldVisitor& s) { scripted.DescribeFields(s); });
 }
 
 Status ScenarioOptions::Validate() const {
   if (Status s = CheckOptionFields(*this, "scenario"); !s.ok()) return s;
   auto ordered = [](const char* lo_key, double lo, const char* hi_key,
-                    double hi) -> Status {
-    if (lo > hi) {
-      return Status::Error(
-          fmt::format("scenario.{} = {} must not exceed scenario.{} = {}",
-                      lo_key, FormatReal(lo), hi_key, FormatReal(hi)));
-    }
-    return Status::Ok();
+                    double hi) {
+    return CheckOrdered("scenario", lo_key, lo, hi_key, hi);
   };
   for (Status s :
        {ordered("speed_u_min", speed_u_min, "speed_u_max", speed_u_max),
@@ -76,6 +96,8 @@ Status ScenarioOptions::Validate() const {
                 "obstacle_spacing_max", obstacle_spacing_max)}) {
     if (!s.ok()) return s;
   }
+  if (Status s = MotionAndFamilyAgree(); !s.ok()) return s;
+  if (family == EncounterFamily::kScripted) return Status::Ok();
   if (obstacles == 1 && obstacle_distance_max >= destination_distance_min) {
     return Status::Error(fmt::format(
         "scenario.obstacle_distance_max = {} must be below "
@@ -91,6 +113,60 @@ Status ScenarioOptions::Validate() const {
         "fit before scenario.destination_distance_min = {}",
         FormatReal(obstacle_spacing_max),
         FormatReal(destination_distance_min)));
+  }
+  return Status::Ok();
+}
+
+Status ScenarioOptions::MotionAndFamilyAgree() const {
+  const std::string_view motion =
+      kObjectMotionNames[static_cast<std::size_t>(object_motion)];
+  if (object_motion_q > 0.0 &&
+      object_motion != ObjectMotion::kNearlyConstantVelocity) {
+    return Status::Error(fmt::format(
+        "scenario.object_motion_q = {} is the noise of "
+        "nearly_constant_velocity motion; scenario.object_motion is {}",
+        FormatReal(object_motion_q), motion));
+  }
+  if (family == EncounterFamily::kIntruder) {
+    if (Status s = intruder.Validate(); !s.ok()) return s;
+    if (object_motion == ObjectMotion::kStatic) {
+      return Status::Error(
+          "scenario.object_motion = static: the intruder family moves its "
+          "obstacles (constant_velocity or nearly_constant_velocity)");
+    }
+    // The unavoided CPA lies before the destination.
+    const double fastest =
+        std::sqrt(speed_u_max * speed_u_max +
+                  2.0 * speed_lateral_max * speed_lateral_max);
+    if (intruder.time_to_cpa_max * fastest >= destination_distance_min) {
+      return Status::Error(fmt::format(
+          "scenario.intruder.time_to_cpa_max = {} s is too long: the fastest "
+          "UAV ({} m/s) would pass scenario.destination_distance_min = {} m "
+          "before the closest point of approach",
+          FormatReal(intruder.time_to_cpa_max), FormatReal(fastest),
+          FormatReal(destination_distance_min)));
+    }
+  }
+  if (family == EncounterFamily::kScripted) {
+    if (Status s = scripted.Validate(); !s.ok()) return s;
+    if (scripted.objects.size() != static_cast<std::size_t>(obstacles)) {
+      return Status::Error(fmt::format(
+          "scenario.scripted.object lists {} objects and scenario.obstacles "
+          "is {}: give one object per obstacle",
+          scripted.objects.size(), obstacles));
+    }
+    for (std::size_t i = 0; i < scripted.objects.size(); ++i) {
+      const ScriptedObject& o = scripted.objects[i];
+      if (object_motion == ObjectMotion::kStatic &&
+          (o.speed != 0.0 || o.vertical_speed != 0.0)) {
+        return Status::Error(fmt::format(
+            "scenario.scripted.object[{}] has a velocity (speed {} m/s, "
+            "vertical_speed {} m/s) and scenario.object_motion is static: "
+            "set constant_velocity or nearly_constant_velocity, or zero "
+            "speeds",
+            i, FormatReal(o.speed), FormatReal(o.vertical_speed)));
+      }
+    }
   }
   return Status::Ok();
 }
@@ -114,7 +190,38 @@ enum Draw : std::uint64_t {
 
 }  // namespace
 
+namespace {
+
+// The scripted family: no draw but the range guesses.
+Scenario ScriptedScenario(const ScenarioOptions& o,
+                          const RandomStreams& streams) {
+  const ScriptedOptions& script = o.scripted;
+  Scenario s;
+  s.uav.position = Eigen::Vector3d::Zero();
+  s.uav.velocity = script.OwnshipVelocity(0.0);
+  s.destination = {script.destination[0], script.destination[1],
+                   script.destination[2]};
+  for (const ScriptedObject& object : script.objects) {
+    Obstacle obstacle;
+    obstacle.position = object.Position();
+    obstacle.velocity = object.Velocity();
+    obstacle.safety_radius = o.safety_radius;
+    s.obstacles.push_back(obstacle);
+  }
+  for (int object = 0; object < s.object_count(); ++object) {
+    const double range = (s.ObjectPosition(object) - s.uav.position).norm();
+    s.range_guesses.push_back(
+        ScriptedRangeGuess(script, range, streams, object));
+  }
+  return s;
+}
+
+}  // namespace
+
 Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
+  if (o.family == EncounterFamily::kScripted) {
+    return ScriptedScenario(o, streams);
+  }
   auto uniform = [&](std::uint64_t draw, double lo, double hi) {
     return streams.Uniform(Stream::kScenario, 0, 0, draw, lo, hi);
   };
@@ -148,7 +255,8 @@ Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
     path_distances.push_back(second - spacing_between);
     path_distances.push_back(second);
   }
-  for (std::size_t i = 0; i < path_distances.size(); ++i) {
+  for (std::size_t i = 0;
+       o.family == EncounterFamily::kPaper && i < path_distances.size(); ++i) {
     const double offset =
         uniform(kOffsetMagnitudeBase + i, 0.0,
                 o.lateral_offset_max_fraction * o.safety_radius);
@@ -158,6 +266,15 @@ Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
     obstacle.position =
         path_distances[i] * along +
         offset * (std::cos(angle) * side + std::sin(angle) * up);
+    obstacle.safety_radius = o.safety_radius;
+    s.obstacles.push_back(obstacle);
+  }
+  for (int i = 0; o.family == EncounterFamily::kIntruder && i < o.obstacles;
+       ++i) {
+    const IntruderState intruder = DrawIntruder(o.intruder, s.uav, streams, i);
+    Obstacle obstacle;
+    obstacle.position = intruder.position;
+    obstacle.velocity = intruder.velocity;
     obstacle.safety_radius = o.safety_radius;
     s.obstacles.push_back(obstacle);
   }

@@ -90,6 +90,22 @@ expect_bad "estimator.a1: -1e999 is beyond the range of a 64-bit float" \
 expect_bad "monte_carlo.runs: 99999999999999999999 is beyond the range of a 64-bit integer (|x| <= 9.2e18); allowed range [1," \
   mc --set monte_carlo.runs=99999999999999999999
 expect_bad "sim.dt: value 0 is out of range" mc --set sim.dt=0
+# The moving world (docs/world.md): contradicting settings name the key.
+expect_bad "scenario.object_motion_q = 0.5 is the noise of nearly_constant_velocity motion" \
+  mc --set scenario.object_motion_q=0.5
+expect_bad "scenario.object_motion = static: the intruder family moves its obstacles" \
+  mc --set scenario.family=intruder
+expect_bad "scenario.intruder.speed_min = 30 must not exceed scenario.intruder.speed_max = 15" \
+  mc --set scenario.family=intruder --set scenario.object_motion=constant_velocity \
+  --set scenario.intruder.speed_min=30
+expect_bad "scenario.scripted.heading_time[2] = 700 is not after heading_time[1] = 900" \
+  mc --set scenario.family=scripted --set scenario.object_motion=constant_velocity \
+  --set 'scenario.scripted.heading_time=[0, 900, 700]' --set 'scenario.scripted.heading_deg=[10, 20, 30]'
+expect_bad "scenario.scripted.object[0] has a velocity" \
+  mc --set scenario.family=scripted
+expect_bad "--record-log: a bearing log holds still objects only" \
+  run --set scenario.family=intruder --set scenario.object_motion=constant_velocity \
+  --record-log /tmp/avoidlab-never-written.csv
 expect_bad "key.path=value" mc --set estimator.a1
 expect_bad "monte_carlo.runs: value 0 is out of range" mc --runs 0
 expect_bad "monte_carlo.threads" mc --threads -1

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `avoidlab mc` writes a byte-identical runs.csv with 1 and 2 threads, and
-# the same seed again gives the same file; another seed does not.
+# the same seed again gives the same file; another seed does not; a world
+# of moving intruders too.
 set -eu
 bin="$1"
 tmp="$(mktemp -d)"
@@ -41,5 +42,21 @@ for f in runs.csv series_time.csv series_tgo.csv; do
     echo "FAIL metrics $f differs between 1 and 2 threads"; failures=$((failures + 1))
   fi
 done
-echo "$((6 - failures)) passed, $failures failed"
+# A moving world (two intruders under nearly constant velocity, their noise
+# from its own stream), with the metrics: the same on 1 and 2 threads.
+src="$(cd "$(dirname "$0")/../.." && pwd)"
+for t in 1 2; do
+  "$bin" mc --runs 40 --seed 7 --threads $t --quiet --out "$tmp/i$t" \
+    --config "$src/experiments/scenarios/intruder_small_uas.toml" \
+    --set scenario.obstacles=2 --set scenario.object_motion=nearly_constant_velocity \
+    --set scenario.object_motion_q=0.01 --set metrics.enabled=true >/dev/null
+done
+for f in runs.csv series_tgo.csv; do
+  if cmp -s "$tmp/i1/$f" "$tmp/i2/$f"; then
+    echo "ok   moving intruders: $f identical with 1 and 2 threads"
+  else
+    echo "FAIL moving intruders: $f differs between 1 and 2 threads"; failures=$((failures + 1))
+  fi
+done
+echo "$((8 - failures)) passed, $failures failed"
 [[ $failures -eq 0 ]]

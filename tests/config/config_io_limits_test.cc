@@ -317,7 +317,14 @@ class RealAccess final : public FieldVisitor {
   void RealList(const RealListField&, std::vector<double>&) override {}
   void BoundsTable(const BoundsTableField&, BoundsOverrides&) override {}
   void SettingsTable(const SettingsTableField&, Settings&) override {}
-  void TableList(const TableListField&, TableListAccess&) override {}
+  // A field of a list of tables ("object[].speed"): its first element's.
+  void TableList(const TableListField& field, TableListAccess& list) override {
+    if (list.Size() == 0) return;
+    const std::size_t size = path_.size();
+    path_ += std::string(field.name) + "[].";
+    list.DescribeElement(0, *this);
+    path_.resize(size);
+  }
   bool found() const { return found_; }
 
  private:

@@ -81,7 +81,7 @@ class Key:
     path: str
     default: str
     allowed: str
-    kind: str = "string"        # float int bool enum string strings table tables
+    kind: str = "string"        # float int bool enum string strings reals table tables
     lo: float = -math.inf
     hi: float = math.inf
     lo_open: bool = False
@@ -120,6 +120,14 @@ def parse_keys(markdown: str) -> dict[str, Key]:
             k.kind = "bool"
         elif k.allowed == "string":
             k.kind = "string"
+        elif k.allowed.startswith("array of reals in "):
+            # Lists of numbers (scenario.scripted.heading_time): each in the
+            # range; how they relate to each other is the component's check.
+            k.kind = "reals"
+            r = RANGE.match(k.allowed[len("array of reals in "):])
+            if r:
+                k.lo, k.hi = float(r.group(2)), float(r.group(3))
+                k.lo_open, k.hi_open = r.group(1) == "(", r.group(4) == ")"
         elif k.allowed.startswith("array of"):
             k.kind = "strings"
         elif k.allowed.endswith("]] tables"):
@@ -243,6 +251,15 @@ def check_value(k: Key, v) -> str:
         return VALID if isinstance(v, str) else INVALID
     if k.kind == "strings":
         return VALID if isinstance(v, list) and all(isinstance(s, str) for s in v) else INVALID
+    if k.kind == "reals":
+        if not isinstance(v, list) or any(
+                isinstance(x, bool) or not isinstance(x, (int, float)) for x in v):
+            return INVALID
+        for x in map(float, v):
+            if (math.isnan(x) or x < k.lo or x > k.hi or (x == k.lo and k.lo_open)
+                    or (x == k.hi and k.hi_open)):
+                return INVALID
+        return UNSURE
     if k.kind == "table":
         return VALID if isinstance(v, dict) else INVALID
     if k.kind == "tables":
@@ -583,6 +600,9 @@ class Builder:
                                             "s1 +", "1e308 s1", "nan s1", "-1 s1", "s1_ob2",
                                             "miss + timeout_rate + surrogate"])), "objective"
             return r.choice(WRONG_TYPES + ['"x"', "1", "true"]), "string"
+        if k.kind == "reals":
+            return r.choice(["[]", "[0]", "[1, 2, 3]", "[-1, 0]", '["x"]', "[nan]",
+                             "[1e400]", "1", "[[1]]", "[0, 0]"]), "reals"
         if k.kind == "strings":
             return r.choice(['["default"]', "[]", '["default", "track.update_every"]',
                              '["estimator.q_rnage"]', '["sim.dt"]', '"default"', "[1]",
