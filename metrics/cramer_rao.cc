@@ -58,8 +58,9 @@ void BearingFisherInformation::AddBearing(const Eigen::Vector3d& relative,
   ++bearings_;
 }
 
-std::optional<Eigen::Matrix3d> BearingFisherInformation::Bound() const {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information_);
+std::optional<Eigen::Matrix3d> BearingFisherInformation::Invert(
+    const Eigen::Matrix3d& J) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(J);
   if (eigen.info() != Eigen::Success) return std::nullopt;
   const Eigen::Vector3d& lambda = eigen.eigenvalues();  // ascending
   if (!(lambda(2) > 0.0) ||

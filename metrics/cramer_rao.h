@@ -53,7 +53,10 @@ class BearingFisherInformation {
   // Number of bearings added since the last Reset.
   int bearings() const { return bearings_; }
   // The bound J^-1 [m^2] when J passes kMinReciprocalCondition, else nullopt.
-  std::optional<Eigen::Matrix3d> Bound() const;
+  std::optional<Eigen::Matrix3d> Bound() const { return Invert(information_); }
+  // The inverse of a symmetric information matrix that passes
+  // kMinReciprocalCondition, else nullopt.
+  static std::optional<Eigen::Matrix3d> Invert(const Eigen::Matrix3d& J);
   // sqrt(trace(J^-1)) [m]; NaN when J is singular.
   double RootTraceBound() const;
   // sqrt(u^T J^-1 u) for the unit line of sight u = relative / |relative|

@@ -27,7 +27,6 @@ double Mean(double sum, long long n) {
   return n > 0 ? sum / static_cast<double>(n) : kNaN;
 }
 
-
 // The two-sided 95 % interval of one chi-square(3) NEES.
 const ChiSquareBand& NeesInterval() {
   static const ChiSquareBand band = AverageChiSquareBand(3, 1);
