@@ -1,6 +1,18 @@
 #include "avoidlab/episode/trace_writer.h"
 
+#include <cmath>
+
 namespace avoidlab {
+namespace {
+
+// The first three components (NaN where there are fewer).
+Eigen::Vector3d FirstThree(const NativeVector& v) {
+  Eigen::Vector3d out = Eigen::Vector3d::Constant(std::nan(""));
+  for (int i = 0; i < 3 && i < v.size(); ++i) out(i) = v(i);
+  return out;
+}
+
+}  // namespace
 
 const TableSchema& TraceSchema() {
   using enum CellType;
@@ -118,11 +130,15 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
       } else {
         Empty(3);
       }
+      // The first three native components (all there are of a position
+      // state).
       const NativeEstimate native = track.estimator().Native();
-      Vector(native.P.diagonal());
+      Vector(FirstThree(native.P.diagonal()));
       // Native estimate minus native truth, angles wrapped (Figs 11-12).
       if (truth_known) {
-        Vector(NativeError(track.estimator(), uav, scenario.ObjectPosition(j)));
+        Vector(FirstThree(NativeError(track.estimator(), uav,
+                                      scenario.ObjectPosition(j),
+                                      scenario.ObjectVelocity(j))));
       } else {
         Empty(3);
       }

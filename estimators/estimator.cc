@@ -4,11 +4,29 @@
 
 namespace avoidlab {
 
-Eigen::Vector3d NativeError(const Estimator& estimator, const UavState& uav,
-                            const Eigen::Vector3d& object) {
+Eigen::Vector3d Estimator::InertialVelocity(const UavState&) const {
+  return Eigen::Vector3d::Zero();
+}
+
+Eigen::Matrix<double, 6, 6> Estimator::InertialStateCovariance(
+    const UavState& uav) const {
+  Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
+  P.topLeftCorner<3, 3>() = InertialCovariance(uav);
+  return P;
+}
+
+NativeVector Estimator::NativeOfState(const UavState& uav,
+                                      const Eigen::Vector3d& position,
+                                      const Eigen::Vector3d&) const {
+  return NativeOf(uav, position);
+}
+
+NativeVector NativeError(const Estimator& estimator, const UavState& uav,
+                         const Eigen::Vector3d& position,
+                         const Eigen::Vector3d& velocity) {
   const NativeEstimate native = estimator.Native();
-  Eigen::Vector3d e = native.x - estimator.NativeOf(uav, object);
-  for (int i = 0; i < 3; ++i) {
+  NativeVector e = native.x - estimator.NativeOfState(uav, position, velocity);
+  for (int i = 0; i < e.size(); ++i) {
     if (native.angle[static_cast<std::size_t>(i)]) e(i) = WrapAngle(e(i));
   }
   return e;

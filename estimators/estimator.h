@@ -1,9 +1,11 @@
 #pragma once
 
-// Estimator (docs/design.md, The estimator interface): estimates one stationary
-// object (an obstacle or the destination) from bearings alone. It is given
-// only what a real vehicle has: the known UAV state and bearing measurements.
-// Numerical trouble comes back as a Status, never as an abort.
+// Estimator (docs/design.md, The estimator interface): estimates one object
+// (an obstacle or the destination) from bearings alone. It declares the
+// state it carries (state()): the position of a still object, or the
+// position and velocity of a moving one. It is given only what a real
+// vehicle has: the known UAV state and bearing measurements. Numerical
+// trouble comes back as a Status, never as an abort.
 
 #include <Eigen/Core>
 #include <array>
@@ -28,13 +30,40 @@ struct UavMotion {
   }
 };
 
+// What an estimator carries of its object.
+enum class EstimatedState {
+  kPosition = 0,          // a still object: its position (3 native states)
+  kPositionVelocity = 1,  // a moving object: position and velocity (6)
+};
+
+// Native states are sized by the estimator, up to six, in fixed-capacity
+// storage (no allocation).
+inline constexpr int kMaxNativeSize = 6;
+using NativeVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxNativeSize, 1>;
+using NativeMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                   kMaxNativeSize, kMaxNativeSize>;
+
 // The estimator's own state and covariance, in its own coordinates (for
-// NEES in native coordinates). Angles are wrapped; `angle` marks the
-// components whose differences wrap to (-pi, pi].
+// NEES in native coordinates), of the size it chooses (3 for a position
+// state). Angles are wrapped; `angle` marks the components whose
+// differences wrap to (-pi, pi].
 struct NativeEstimate {
-  Eigen::Vector3d x = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
-  std::array<bool, 3> angle = {false, false, false};
+  NativeEstimate() = default;
+  NativeEstimate(const NativeVector& x_in, const NativeMatrix& P_in)
+      : x(x_in), P(P_in) {}
+  // Angle flags of the first N components (N <= kMaxNativeSize).
+  template <std::size_t N>
+  NativeEstimate(const NativeVector& x_in, const NativeMatrix& P_in,
+                 const std::array<bool, N>& angle_in)
+      : x(x_in), P(P_in) {
+    static_assert(N <= kMaxNativeSize);
+    for (std::size_t i = 0; i < N; ++i) angle[i] = angle_in[i];
+  }
+
+  NativeVector x = NativeVector::Zero(3);
+  NativeMatrix P = NativeMatrix::Zero(3, 3);
+  std::array<bool, kMaxNativeSize> angle = {};
 };
 
 // The innovation of the last measurement update: the bearing minus its
@@ -54,6 +83,8 @@ class Estimator {
   virtual ~Estimator() = default;
 
   virtual std::string_view name() const = 0;
+  // kPosition unless the estimator carries a velocity.
+  virtual EstimatedState state() const { return EstimatedState::kPosition; }
 
   // Paper Steps 1-2: state from the first bearing and the range guess, P0.
   virtual Status Initialize(const UavState& uav, const Bearing& first,
@@ -69,17 +100,33 @@ class Estimator {
   // The object's inertial position estimate and its 3x3 covariance.
   virtual Eigen::Vector3d InertialPosition(const UavState& uav) const = 0;
   virtual Eigen::Matrix3d InertialCovariance(const UavState& uav) const = 0;
+  // The inertial velocity estimate (zero for a position state) and the
+  // 6x6 covariance of [position; velocity] (for a position state the
+  // position block, the rest zero).
+  virtual Eigen::Vector3d InertialVelocity(const UavState& uav) const;
+  virtual Eigen::Matrix<double, 6, 6> InertialStateCovariance(
+      const UavState& uav) const;
   virtual NativeEstimate Native() const = 0;
   // The true object position (inertial) in the same native coordinates as
   // Native().x, so NEES in native coordinates needs no knowledge of the
-  // class. Only the metrics layer, which sees the truth, calls it.
+  // class. Only the metrics layer, which sees the truth, calls it. A
+  // moving-state estimator overrides NativeOfState instead and may return
+  // the first three components here.
   virtual Eigen::Vector3d NativeOf(const UavState& uav,
                                    const Eigen::Vector3d& object) const = 0;
+  // The true position and velocity in native coordinates, of Native().x's
+  // size; by default NativeOf(uav, position).
+  virtual NativeVector NativeOfState(const UavState& uav,
+                                     const Eigen::Vector3d& position,
+                                     const Eigen::Vector3d& velocity) const;
   virtual const Innovation& LastInnovation() const = 0;
 };
 
-// Native().x minus NativeOf(object), angle components wrapped.
-Eigen::Vector3d NativeError(const Estimator& estimator, const UavState& uav,
-                            const Eigen::Vector3d& object);
+// Native().x minus NativeOfState(position, velocity), angle components
+// wrapped, of Native().x's size.
+NativeVector NativeError(
+    const Estimator& estimator, const UavState& uav,
+    const Eigen::Vector3d& position,
+    const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero());
 
 }  // namespace avoidlab

@@ -23,6 +23,14 @@ double Mahalanobis(const Eigen::Matrix<double, N, 1>& x,
   return x.dot(llt.solve(x));
 }
 
+// The same in native coordinates of any size; NaN when the sizes disagree.
+double NativeMahalanobis(const NativeVector& x, const NativeMatrix& P) {
+  if (P.rows() != x.size() || P.cols() != x.size()) return kNaN;
+  const Eigen::LLT<NativeMatrix> llt(P);
+  if (llt.info() != Eigen::Success || !x.allFinite()) return kNaN;
+  return x.dot(llt.solve(x));
+}
+
 // The sample nearest time `t` (null when none is that close).
 const TrackSample* Nearest(const std::vector<TrackSample>& samples, double t,
                            double dt) {
@@ -107,9 +115,10 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     s.nees_inertial = Mahalanobis<3>(e, P);
     s.reported_sigma = std::sqrt(std::max(0.0, P.trace()));
     const NativeEstimate native = estimator.Native();
-    const Eigen::Vector3d en = NativeError(estimator, uav, object);
-    s.nees_native = Mahalanobis<3>(en, native.P);
-    for (int c = 0; c < 3; ++c) {
+    const NativeVector en =
+        NativeError(estimator, uav, object, scenario.ObjectVelocity(j));
+    s.nees_native = NativeMahalanobis(en, native.P);
+    for (int c = 0; c < 3 && c < en.size(); ++c) {
       const double var = native.P(c, c);
       s.sigma_ratio[c] = var > 0.0 ? std::abs(en(c)) / std::sqrt(var) : kNaN;
     }

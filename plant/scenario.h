@@ -87,6 +87,11 @@ struct Scenario {
     return object == destination_index() ? destination
                                          : obstacles[object].position;
   }
+  // The destination stands still.
+  Eigen::Vector3d ObjectVelocity(int object) const {
+    return object == destination_index() ? Eigen::Vector3d::Zero()
+                                         : obstacles[object].velocity;
+  }
 };
 
 // Draws the encounter of run `streams.run()` from the scenario stream.

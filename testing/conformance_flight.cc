@@ -26,9 +26,10 @@ Bearing BearingFrom(const Eigen::Vector3d& relative,
   return {WrapAngle(b(0) + noise(0)), b(1) + noise(1)};
 }
 
-bool SymmetricPositiveDefinite(const Eigen::Matrix3d& P) {
-  return P.allFinite() && (P - P.transpose()).norm() <= 1e-9 * P.norm() &&
-         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
+bool SymmetricPositiveDefinite(const NativeMatrix& P) {
+  return P.rows() == P.cols() && P.allFinite() &&
+         (P - P.transpose()).norm() <= 1e-9 * P.norm() &&
+         Eigen::LLT<NativeMatrix>(P).info() == Eigen::Success;
 }
 
 }  // namespace avoidlab::testing_support

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "avoidlab/estimators/estimator.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/uav.h"
 
@@ -26,6 +27,7 @@ Bearing BearingFrom(const Eigen::Vector3d& relative,
                     const Eigen::Vector2d& noise);
 
 // Finite, symmetric to 1e-9 of its norm, and Cholesky-factorisable.
-bool SymmetricPositiveDefinite(const Eigen::Matrix3d& P);
+// Of any size up to kMaxNativeSize (a 3x3 inertial covariance too).
+bool SymmetricPositiveDefinite(const NativeMatrix& P);
 
 }  // namespace avoidlab::testing_support

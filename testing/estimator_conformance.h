@@ -332,6 +332,28 @@ TYPED_TEST_P(EstimatorConformance, NativeTruthMapAndInnovationReport) {
   // An object displaced from the estimate gives a non-zero native error.
   EXPECT_GT(NativeError(*e, uav, estimate + Eigen::Vector3d(5, 5, 5)).norm(),
             1e-6);
+  // The declared state sizes the native estimate; the 6x6 covariance of
+  // [position; velocity] holds the inertial one; a position state reports
+  // no velocity; the estimate with its velocity maps onto itself.
+  {
+    const NativeEstimate n = e->Native();
+    const int size = e->state() == EstimatedState::kPosition ? 3 : 6;
+    EXPECT_EQ(n.x.size(), size);
+    EXPECT_EQ(n.P.rows(), size);
+    EXPECT_EQ(n.P.cols(), size);
+    const Eigen::Matrix<double, 6, 6> S = e->InertialStateCovariance(uav);
+    const Eigen::Matrix3d P = e->InertialCovariance(uav);
+    const Eigen::Matrix3d S_position = S.topLeftCorner<3, 3>();
+    EXPECT_LT((S_position - P).norm(), 1e-9 * P.norm());
+    const Eigen::Vector3d velocity = e->InertialVelocity(uav);
+    if (e->state() == EstimatedState::kPosition) {
+      EXPECT_EQ(velocity, Eigen::Vector3d::Zero());
+      const Eigen::Matrix3d S_velocity = S.bottomRightCorner<3, 3>();
+      EXPECT_EQ(S_velocity, Eigen::Matrix3d::Zero());
+    }
+    EXPECT_LT(NativeError(*e, uav, estimate, velocity).norm(),
+              1e-9 * estimate.norm());
+  }
   const Bearing b{0.25, -0.08};
   ASSERT_TRUE(e->Predict({uav, Eigen::Vector3d::Zero(), 0.02}).ok());
   uav = PropagateUav(uav, Eigen::Vector3d::Zero(), 0.02);

@@ -295,7 +295,7 @@ TEST_P(CartesianEkfFrameTest, SingleUpdateMatchesHandWrittenKalmanUpdate) {
 
   const NativeEstimate prior = ekf.Native();
   const Eigen::Vector3d d = GetParam() == CartesianFrame::kRelative
-                                ? prior.x
+                                ? Eigen::Vector3d(prior.x)
                                 : Eigen::Vector3d(prior.x - uav.position);
   const Bearing z{TrueBearing(object, uav).azimuth + 0.01,
                   TrueBearing(object, uav).elevation - 0.02};
@@ -397,8 +397,9 @@ TEST_P(CartesianEkfFrameTest, NoiseFreeBearingsWithParallaxConverge) {
     }
   }
   const double error = (ekf.InertialPosition(uav) - object).norm();
+  const Eigen::Matrix3d P = ekf.Native().P;
   const double sigma_max =
-      std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(ekf.Native().P)
+      std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P)
                     .eigenvalues()
                     .maxCoeff());
   std::printf(
