@@ -1,6 +1,7 @@
 #include "avoidlab/cli/commands.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <filesystem>
@@ -288,9 +289,12 @@ int EstimatorsCommand() {
       std::cout << fmt::format(
           "    {:<18} {}\n", kSharedBeliefNames[static_cast<int>(group)], keys);
     }
-    std::cout << fmt::format("  native components: {}, {}, {}\n",
-                             e.native_components[0], e.native_components[1],
-                             e.native_components[2]);
+    std::cout << fmt::format("  state: {}\n",
+                             e.state == EstimatedState::kPosition
+                                 ? "position (assumes the object stands still)"
+                                 : "position and velocity (a moving object)");
+    std::cout << fmt::format("  native components: {}\n",
+                             fmt::join(e.native_components, ", "));
     std::cout << (e.sections.empty() ? "  own options: none\n"
                                      : "  own options:\n");
     for (const OptionsSection& section : e.sections) {

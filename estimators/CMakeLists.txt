@@ -6,7 +6,8 @@ add_library(avoidlab_estimators
   discrete_propagator.cc
   cartesian_ekf.cc range_parameterised_ekf.cc unscented_kf.cc
   particle_filter.cc
-  batch_smoother.cc pseudo_linear.cc)
+  batch_smoother.cc pseudo_linear.cc
+  bearing_model.cc motion_model.cc cv_ekf.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators
   PUBLIC avoidlab::plant
@@ -37,6 +38,7 @@ avoidlab_builtin_estimator(InverseDepthUkfRegistration registered/ukf_inverse_de
 avoidlab_builtin_estimator(CartesianUkfRegistration registered/ukf_cartesian.cc)
 avoidlab_builtin_estimator(RangeParameterisedEkfRegistration registered/rp_ekf.cc)
 avoidlab_builtin_estimator(ParticleFilterRegistration registered/particle_filter.cc)
+avoidlab_builtin_estimator(CvEkfRegistration registered/cv_ekf.cc)
 
 set(AVOIDLAB_BUILTIN_DECLARATIONS "")
 set(AVOIDLAB_BUILTIN_CALLS "")

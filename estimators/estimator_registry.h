@@ -28,9 +28,9 @@
 
 namespace avoidlab {
 
-// Labels of the three components of Native().x with their units, for the
-// plots and the manifest: {"r [m]", "theta [rad]", "phi [rad]"}.
-using NativeComponents = std::array<std::string, 3>;
+// Labels of the components of Native().x with their units, one each, for
+// the plots and the manifest: {"r [m]", "theta [rad]", "phi [rad]"}.
+using NativeComponents = std::vector<std::string>;
 
 // Memory one track of the estimator holds while it flies, for the memory
 // preflight of a study: `bytes_per_bearing` for each bearing it keeps, at
@@ -58,6 +58,10 @@ struct EstimatorRegistration {
   // SharedBelief): their tunables apply when a track runs it, and only
   // then. Empty: it reads none of them (only min_range).
   std::vector<SharedBelief> reads = {};
+  // What its estimators carry (Estimator::state(), which they must agree
+  // with): a still object's position, or a moving object's position and
+  // velocity. The reports say which estimators assume a still world.
+  EstimatedState state = EstimatedState::kPosition;
   // What the components of its Native().x are.
   NativeComponents native_components = {"native 0", "native 1", "native 2"};
   // A new estimator for one track, from the shared beliefs and the

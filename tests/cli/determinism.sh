@@ -43,17 +43,19 @@ for f in runs.csv series_time.csv series_tgo.csv; do
   fi
 done
 # A moving world (two intruders under nearly constant velocity, their noise
-# from its own stream), with the metrics: the same on 1 and 2 threads.
+# from its own stream) tracked by the moving-state cv_ekf, with the
+# metrics: the same on 1 and 2 threads.
 src="$(cd "$(dirname "$0")/../.." && pwd)"
 for t in 1 2; do
   "$bin" mc --runs 40 --seed 7 --threads $t --quiet --out "$tmp/i$t" \
     --config "$src/experiments/scenarios/intruder_small_uas.toml" \
     --set scenario.obstacles=2 --set scenario.object_motion=nearly_constant_velocity \
-    --set scenario.object_motion_q=0.01 --set metrics.enabled=true >/dev/null
+    --set scenario.object_motion_q=0.01 --set metrics.enabled=true \
+    --set estimator.obstacles=cv_ekf >/dev/null
 done
 for f in runs.csv series_tgo.csv; do
   if cmp -s "$tmp/i1/$f" "$tmp/i2/$f"; then
-    echo "ok   moving intruders: $f identical with 1 and 2 threads"
+    echo "ok   moving intruders, cv_ekf: $f identical with 1 and 2 threads"
   else
     echo "FAIL moving intruders: $f differs between 1 and 2 threads"; failures=$((failures + 1))
   fi

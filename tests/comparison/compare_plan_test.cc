@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -728,9 +729,10 @@ TEST_F(ComparePlanTest, TheBaseKeepsTheSectionAndVariantsDoNot) {
   }
 }
 
-// Every registered estimator under both guidance laws, so a new estimator
-// joins the shipped studies; the tuned study has every estimator with DGG
-// and plans a tuning study for each.
+// Every registered estimator of a still object under both guidance laws, so
+// a new one joins the shipped studies of the paper's still world; the tuned
+// study has each with DGG and plans a tuning study for each. Moving-state
+// estimators fly the moving-world studies instead.
 TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
   const std::filesystem::path dir =
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
@@ -744,8 +746,13 @@ TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
     const Status s = LoadComparePlan(entry.path().string(), {}, plan);
     ASSERT_TRUE(s.ok()) << s.reason();
     const bool tuned = name.ends_with("_tuned.toml");
+    const auto still = std::count_if(
+        RegisteredEstimators().begin(), RegisteredEstimators().end(),
+        [](const EstimatorRegistration& e) {
+          return e.state == EstimatedState::kPosition;
+        });
     EXPECT_EQ(plan.variants.size(),
-              (tuned ? 1 : 2) * RegisteredEstimators().size())
+              static_cast<std::size_t>((tuned ? 1 : 2) * still))
         << name;
     EXPECT_EQ(plan.base.compare.tune_each, tuned) << name;
     std::vector<VariantTuning> tunings;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <span>
 #include <string_view>
 
 #include "avoidlab/estimators/batch_smoother.h"
@@ -216,9 +217,21 @@ TEST(EstimatorConformance, CoversEveryBuiltinEstimator) {
       IteratedEkfTraits::kName,           SphericalUkfTraits::kName,
       InverseDepthUkfTraits::kName,       CartesianUkfTraits::kName,
       RangeParameterisedEkfTraits::kName, ParticleFilterTraits::kName};
-  for (std::string_view name : RegisteredEstimatorNames()) {
-    EXPECT_NE(std::find(kCovered.begin(), kCovered.end(), name), kCovered.end())
-        << name << " has no conformance traits";
+  // Moving-state estimators have their own conformance tests
+  // (cv_ekf_test.cc).
+  constexpr std::array<std::string_view, 1> kMoving = {"cv_ekf"};
+  for (const EstimatorRegistration& e : RegisteredEstimators()) {
+    const bool moving = e.state == EstimatedState::kPositionVelocity;
+    const auto& covered = moving ? std::span<const std::string_view>(kMoving)
+                                 : std::span<const std::string_view>(kCovered);
+    EXPECT_NE(std::find(covered.begin(), covered.end(), e.name), covered.end())
+        << e.name << " has no conformance traits";
+    // The registration declares the state its estimators carry.
+    const auto estimator = MakeEstimator(e.name, EstimatorOptions{});
+    ASSERT_TRUE(estimator) << e.name;
+    EXPECT_EQ(estimator->state(), e.state) << e.name;
+    EXPECT_EQ(estimator->Native().x.size(), moving ? 6 : 3) << e.name;
+    EXPECT_EQ(e.native_components.size(), moving ? 6u : 3u) << e.name;
   }
 }
 
