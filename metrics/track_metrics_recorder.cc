@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "avoidlab/common/not_a_number.h"
+#include "avoidlab/metrics/closest_approach_prediction.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/camera.h"
 #include "avoidlab/plant/spherical.h"
@@ -140,6 +141,22 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
         (range - origin.range);
     s.range_by_reinitialization =
         changes.by_reinitialization - origin.changes.by_reinitialization;
+    if (j != scenario.destination_index()) {
+      // The closest approach the track predicts against the truth's.
+      const Eigen::Vector3d v = scenario.ObjectVelocity(j);
+      const Eigen::Vector3d v_hat = estimator.InertialVelocity(uav);
+      s.velocity_error = (v_hat - v).norm();
+      const Eigen::Vector3d w_hat = v_hat - uav.velocity;
+      const CpaPrediction predicted = PredictCpa(estimate_relative, w_hat);
+      const CpaPrediction truth = PredictCpa(relative, v - uav.velocity);
+      s.cpa_miss_error = predicted.miss - truth.miss;
+      s.cpa_time_error = predicted.time - truth.time;
+      const double variance = PredictedMissVariance(
+          estimate_relative, w_hat, estimator.InertialStateCovariance(uav));
+      s.cpa_miss_nees = variance > 0.0
+                            ? s.cpa_miss_error * s.cpa_miss_error / variance
+                            : kNaN;
+    }
     if (const auto bound = information_[ju].Bound()) {
       s.crlb_trace = bound->trace();
       s.crlb_range_variance = u.dot(*bound * u);
@@ -256,6 +273,10 @@ void TrackMetricsRecorder::OnEnd(const EpisodeResult& result) {
     m.range_by_updates_tgo5 = at_tgo5 ? at_tgo5->range_by_updates : kNaN;
     m.range_prediction_excess_tgo5 =
         at_tgo5 ? at_tgo5->range_prediction_excess : kNaN;
+    m.velocity_error_tgo5 = at_tgo5 ? at_tgo5->velocity_error : kNaN;
+    m.cpa_miss_error_tgo5 = at_tgo5 ? at_tgo5->cpa_miss_error : kNaN;
+    m.cpa_time_error_tgo5 = at_tgo5 ? at_tgo5->cpa_time_error : kNaN;
+    m.cpa_miss_nees_tgo5 = at_tgo5 ? at_tgo5->cpa_miss_nees : kNaN;
     for (int kappa = 1; kappa <= 3; ++kappa) {
       for (int c = 0; c < 3; ++c) {
         m.within_sigma[kappa - 1][c] =

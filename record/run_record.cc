@@ -75,6 +75,22 @@ void TrackMetrics::DescribeColumns(RecordVisitor& v) {
   metric("{o}_range_prediction_excess_tgo5_m", "m",
          "the part the predictions added beyond the true range change",
          range_prediction_excess_tgo5);
+  metric("{o}_vel_err_tgo5_mps", "m/s",
+         "velocity error |v_hat - v| 5 s before the reference time (a "
+         "still-object track's v_hat is 0); empty for the destination",
+         velocity_error_tgo5);
+  metric("{o}_cpa_miss_err_tgo5_m", "m",
+         "the miss distance of the closest point of approach predicted from "
+         "the estimate (straight lines from now) minus the one predicted from "
+         "the truth, 5 s before the reference time",
+         cpa_miss_error_tgo5);
+  metric("{o}_cpa_time_err_tgo5_s", "s",
+         "the same for the time to that closest point of approach",
+         cpa_time_error_tgo5);
+  metric("{o}_cpa_miss_nees_tgo5", "",
+         "the miss-distance error squared over its variance under the "
+         "track's 6x6 covariance of position and velocity (first order)",
+         cpa_miss_nees_tgo5);
   EachIndex(v, RecordGroup::kSigma, 3, [&](int k) {
     EachIndex(v, RecordGroup::kComponent, 3, [&](int c) {
       metric("{o}_within{k}sigma_x{c}", "",

@@ -54,6 +54,12 @@ struct TrackMetrics {
   double range_error_rel_tgo5 = kNaN, range_error_rel_closest = kNaN;
   double range_error_tgo5 = kNaN, range_start_tgo5 = kNaN;
   double range_by_updates_tgo5 = kNaN, range_prediction_excess_tgo5 = kNaN;
+  // An obstacle's motion 5 s before its closest approach: the velocity
+  // error, and the error of the closest point of approach predicted from
+  // the estimate (miss distance and time) with the miss error's NEES.
+  double velocity_error_tgo5 = kNaN;
+  double cpa_miss_error_tgo5 = kNaN, cpa_time_error_tgo5 = kNaN;
+  double cpa_miss_nees_tgo5 = kNaN;
   // within_sigma[k - 1][c]: the share of closed-loop steps with |native
   // error_c| <= k sqrt(P_cc).
   double within_sigma[3][3] = {

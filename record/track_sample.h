@@ -38,6 +38,13 @@ struct TrackSample {
   double range_error_rel = kNaN;
   double range_by_updates = kNaN, range_prediction_excess = kNaN;
   double range_by_reinitialization = kNaN;
+  // An obstacle's motion as the track sees it (closest_approach_prediction.h):
+  // |v_hat - v| [m/s] (a still-object track's v_hat is 0), and the closest
+  // point of approach predicted from the estimate minus the one predicted
+  // from the truth: miss distance [m] and time [s], and the miss error's
+  // square over its variance under the track's 6x6 covariance.
+  double velocity_error = kNaN;
+  double cpa_miss_error = kNaN, cpa_time_error = kNaN, cpa_miss_nees = kNaN;
 };
 
 // Calls `real(double&)` for every real field and `flag(bool&)` for
@@ -47,16 +54,32 @@ template <class Sample, class Real, class Flag>
 void ForEachSampleField(Sample& s, Real&& real, Flag&& flag) {
   real(s.t);
   flag(s.closed_loop);
-  for (auto* v : {&s.error, &s.error_los, &s.error_cross, &s.nees_inertial,
-                  &s.nees_native, &s.nis, &s.reported_sigma, &s.crlb_trace,
-                  &s.crlb_range_variance, &s.crlb_bearings_only_trace,
-                  &s.sigma_ratio[0], &s.sigma_ratio[1], &s.sigma_ratio[2],
-                  &s.range_error, &s.range_error_rel, &s.range_by_updates,
-                  &s.range_prediction_excess, &s.range_by_reinitialization}) {
+  for (auto* v : {&s.error,
+                  &s.error_los,
+                  &s.error_cross,
+                  &s.nees_inertial,
+                  &s.nees_native,
+                  &s.nis,
+                  &s.reported_sigma,
+                  &s.crlb_trace,
+                  &s.crlb_range_variance,
+                  &s.crlb_bearings_only_trace,
+                  &s.sigma_ratio[0],
+                  &s.sigma_ratio[1],
+                  &s.sigma_ratio[2],
+                  &s.range_error,
+                  &s.range_error_rel,
+                  &s.range_by_updates,
+                  &s.range_prediction_excess,
+                  &s.range_by_reinitialization,
+                  &s.velocity_error,
+                  &s.cpa_miss_error,
+                  &s.cpa_time_error,
+                  &s.cpa_miss_nees}) {
     real(*v);
   }
 }
-inline constexpr int kSampleRealFields = 19;
+inline constexpr int kSampleRealFields = 23;
 static_assert(sizeof(TrackSample) == (kSampleRealFields + 1) * sizeof(double),
               "a new TrackSample field must be listed in ForEachSampleField");
 
