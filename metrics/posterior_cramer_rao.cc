@@ -55,6 +55,15 @@ bool PosteriorFisherInformation::AddPrior(const Matrix6& prior) {
   return true;
 }
 
+bool PosteriorFisherInformation::AddVelocityPrior(
+    const Eigen::Matrix3d& prior) {
+  if (!model_.moves()) return true;
+  BearingFisherInformation velocity;
+  if (!velocity.AddPrior(prior)) return false;
+  information_.bottomRightCorner<3, 3>() += velocity.information();
+  return true;
+}
+
 void PosteriorFisherInformation::AddRangePrior(const Eigen::Vector3d& relative,
                                                double sigma) {
   if (!model_.moves()) return still_.AddRangePrior(relative, sigma);

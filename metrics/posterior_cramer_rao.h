@@ -38,6 +38,10 @@ class PosteriorFisherInformation {
   // added, unless it is finite, symmetric and positive definite. For a
   // still object only its position block counts.
   bool AddPrior(const Matrix6& prior);
+  // Adds the information of a prior covariance of the velocity alone
+  // (ignored for a still object); false, and nothing added, unless it is
+  // finite and positive definite.
+  bool AddVelocityPrior(const Eigen::Matrix3d& prior);
   // The information of a range measurement along the line of sight of
   // `relative` with std `sigma` [m] (a range guess).
   void AddRangePrior(const Eigen::Vector3d& relative, double sigma);

@@ -7,6 +7,7 @@
 
 #include "avoidlab/common/not_a_number.h"
 #include "avoidlab/metrics/closest_approach_prediction.h"
+#include "avoidlab/metrics/world_prior.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/camera.h"
 #include "avoidlab/plant/spherical.h"
@@ -63,6 +64,11 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
   if (series_.samples.empty()) {
     series_.samples.resize(static_cast<std::size_t>(objects));
     information_.assign(static_cast<std::size_t>(objects), {});
+    posterior_.assign(
+        static_cast<std::size_t>(objects),
+        PosteriorFisherInformation(config_.scenario.motion_model()));
+    posterior_time_.assign(static_cast<std::size_t>(objects), kNaN);
+    start_ = scenario;
     bearings_only_.assign(static_cast<std::size_t>(objects), {});
     seen_.assign(static_cast<std::size_t>(objects), 0);
     frozen_.assign(static_cast<std::size_t>(objects), 0);
@@ -81,16 +87,36 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
     // the world's own sigma, and what its range-dependent size says; the first
     // sighting's range guess adds its information along that line of sight
     // (RangeGuessSigma).
-    // The bound is that of a still object: none for a moving obstacle.
+    // A moving obstacle has the posterior bound of its motion, with the
+    // world's prior on its velocity (world_prior.h).
     const bool still = j == scenario.destination_index() ||
                        !config_.scenario.motion_model().moves();
+    if (!still) {
+      PosteriorFisherInformation& pcrb = posterior_[ju];
+      const bool sighted = ju < step.sightings.size() && step.sightings[ju];
+      if (std::isfinite(posterior_time_[ju])) {
+        pcrb.Predict(step.t - posterior_time_[ju]);
+        posterior_time_[ju] = step.t;
+      }
+      if (sighted) {
+        if (!seen_[ju]) {
+          seen_[ju] = 1;
+          posterior_time_[ju] = step.t;
+          pcrb.AddRangePrior(relative,
+                             RangeGuessStd(config_.scenario, relative.norm()));
+          pcrb.AddVelocityPrior(
+              VelocityPriorCovariance(config_.scenario, start_, j, relative));
+        }
+        pcrb.AddBearing(relative, step.sightings[ju]->sigma,
+                        Camera(config_.camera).NoiseLogSlope(relative.norm()));
+      }
+    }
     if (still && ju < step.sightings.size() && step.sightings[ju]) {
       const double sigma = step.sightings[ju]->sigma;
       if (!seen_[ju]) {
         seen_[ju] = 1;
         information_[ju].AddRangePrior(
-            relative, RangeGuessSigma(relative.norm(),
-                                      config_.scenario.range_guess_error));
+            relative, RangeGuessStd(config_.scenario, relative.norm()));
       }
       // The world's noise grows with the range (eq 16-17), and its size is
       // information about the range too.
@@ -157,7 +183,13 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
                             ? s.cpa_miss_error * s.cpa_miss_error / variance
                             : kNaN;
     }
-    if (const auto bound = information_[ju].Bound()) {
+    if (!still) {
+      if (const auto bound = posterior_[ju].Bound()) {
+        const Eigen::Matrix3d position = bound->topLeftCorner<3, 3>();
+        s.crlb_trace = position.trace();
+        s.crlb_range_variance = u.dot(position * u);
+      }
+    } else if (const auto bound = information_[ju].Bound()) {
       s.crlb_trace = bound->trace();
       s.crlb_range_variance = u.dot(*bound * u);
     }

@@ -13,6 +13,7 @@
 #include "avoidlab/config/config.h"
 #include "avoidlab/episode/episode_step.h"
 #include "avoidlab/metrics/cramer_rao.h"
+#include "avoidlab/metrics/posterior_cramer_rao.h"
 #include "avoidlab/record/track_sample.h"
 
 namespace avoidlab {
@@ -42,6 +43,11 @@ class TrackMetricsRecorder final : public EpisodeObserver {
   // Per object: the bound's information with the range guess, and from the
   // bearings alone.
   std::vector<BearingFisherInformation> information_, bearings_only_;
+  // Per moving obstacle, the posterior bound (posterior_cramer_rao.h)
+  // instead, and the time of its last step.
+  std::vector<PosteriorFisherInformation> posterior_;
+  std::vector<double> posterior_time_;
+  Scenario start_;  // the encounter at its first step
   std::vector<char> seen_;
   std::vector<char> frozen_;  // froze after a failure (freeze_track)
   // Per object, at its track's first sample: the true range and the

@@ -67,6 +67,14 @@ void ScriptedOptions::DescribeFields(FieldVisitor& v) {
   v.Real({"range_guess_min", Positive(), "m",
           "A range guess below this is drawn again (benchmark: 0.6 km)."},
          range_guess_min);
+  v.Real({"speed_sigma", Positive(), "m/s",
+          "The spread of each object's speed the world's prior has, for the "
+          "bounds (benchmark: 2 kn)."},
+         speed_sigma);
+  v.Real({"course_sigma_deg", Positive(), "deg",
+          "The spread of its course, for the bounds (benchmark: pi/sqrt 12 "
+          "rad)."},
+         course_sigma_deg);
 }
 
 Status ScriptedOptions::Validate() const {

@@ -12,6 +12,7 @@
 // is of this family.
 
 #include <Eigen/Core>
+#include <numbers>
 #include <vector>
 
 #include "avoidlab/common/fields.h"
@@ -43,6 +44,10 @@ struct ScriptedOptions {
   // of this std, drawn again while below range_guess_min.
   double range_guess_sigma = 2000.0;  // [m]
   double range_guess_min = 600.0;     // [m]
+  // What the bounds take the world to know of each object's velocity
+  // (metrics/world_prior.h): a speed std and a course std.
+  double speed_sigma = 1.028;  // [m/s] (2 kn)
+  double course_sigma_deg = 180.0 / (2.0 * std::numbers::sqrt3);  // pi/sqrt 12
 
   void DescribeFields(FieldVisitor& v);
   Status Validate() const;
