@@ -733,6 +733,27 @@ TEST_F(ComparePlanTest, TheBaseKeepsTheSectionAndVariantsDoNot) {
 // a new one joins the shipped studies of the paper's still world; the tuned
 // study has each with DGG and plans a tuning study for each. Moving-state
 // estimators fly the moving-world studies instead.
+// The bearings-only benchmark's studies: the scripted family open loop,
+// 500 runs, the moving-state estimator against still-object ones, each
+// variant's config valid.
+TEST(ShippedComparisonStudies, TheBearingsOnlyBenchmarkLoads) {
+  const std::filesystem::path dir =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
+  for (const char* name : {"bearings_only_benchmark_moderate.toml",
+                           "bearings_only_benchmark_harder.toml"}) {
+    ComparePlan plan;
+    const Status s = LoadComparePlan((dir / name).string(), {}, plan);
+    ASSERT_TRUE(s.ok()) << name << ": " << s.reason();
+    EXPECT_EQ(plan.base.scenario.family, EncounterFamily::kScripted) << name;
+    EXPECT_EQ(plan.mode, CompareMode::kOpenLoop) << name;
+    EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
+    EXPECT_EQ(plan.baseline, "cv_ekf") << name;
+    for (const CompareVariant& v : plan.variants) {
+      EXPECT_TRUE(v.config.Validate().ok()) << name << " " << v.name;
+    }
+  }
+}
+
 TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
   const std::filesystem::path dir =
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
