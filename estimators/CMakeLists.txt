@@ -39,6 +39,7 @@ avoidlab_builtin_estimator(CartesianUkfRegistration registered/ukf_cartesian.cc)
 avoidlab_builtin_estimator(RangeParameterisedEkfRegistration registered/rp_ekf.cc)
 avoidlab_builtin_estimator(ParticleFilterRegistration registered/particle_filter.cc)
 avoidlab_builtin_estimator(CvEkfRegistration registered/cv_ekf.cc)
+avoidlab_builtin_estimator(RangeParameterisedCvEkfRegistration registered/rp_cv_ekf.cc)
 
 set(AVOIDLAB_BUILTIN_DECLARATIONS "")
 set(AVOIDLAB_BUILTIN_CALLS "")

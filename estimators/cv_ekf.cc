@@ -188,6 +188,17 @@ Status CvEkf::Reinitialize(const UavState& uav,
   return Start(uav, relative);
 }
 
+Status CvEkf::SetState(const Vector6& x, const Matrix6& P) {
+  if (!initialized_) return NotInitialized(kName);
+  if (!x.allFinite()) return NonFinite(kName, "state to set");
+  if (!PositiveDefinite6(P)) {
+    return NotPositiveDefinite(kName, "covariance to set");
+  }
+  x_ = x;
+  P_ = P;
+  return Status::Ok();
+}
+
 NativeVector CvEkf::NativeOfState(const UavState&,
                                   const Eigen::Vector3d& position,
                                   const Eigen::Vector3d& velocity) const {

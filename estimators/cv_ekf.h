@@ -66,6 +66,10 @@ class CvEkf final : public Estimator {
   // eq 19 mapped on the position, the velocity prior of the options.
   Matrix6 PriorCovariance(const Eigen::Vector3d& relative) const;
   Eigen::Vector3d PriorVelocity(const Eigen::Vector3d& relative) const;
+  // Sets x and P, for a filter built from these (rp_cv_ekf merges two of
+  // its components into one). After Initialize only; P must be positive
+  // definite.
+  Status SetState(const Vector6& x, const Matrix6& P);
 
  private:
   Status Start(const UavState& uav, const Eigen::Vector3d& relative);

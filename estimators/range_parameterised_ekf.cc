@@ -16,8 +16,6 @@ namespace avoidlab {
 
 namespace {
 
-constexpr std::string_view kBank = "rp_ekf";
-
 // P(lo < Z < hi) for a standard normal Z, from the tail nearer to the
 // interval, so that far intervals keep their small mass.
 double StandardNormalMass(double lo, double hi) {
@@ -27,31 +25,34 @@ double StandardNormalMass(double lo, double hi) {
   return 0.5 * (std::erf(hi / s) - std::erf(lo / s));
 }
 
-Status EveryComponentFailed(const Status& last) {
-  return Status::Error(last.code(),
-                       fmt::format("{}: every component failed; the last: {}",
-                                   kBank, last.reason()));
+Status EveryComponentFailed(std::string_view bank, const Status& last) {
+  return Status::Error(
+      last.code(), fmt::format("{}: every component failed; the last: {}", bank,
+                               last.reason()));
 }
 
 }  // namespace
 
-RangeParameterisedEkf::RangeParameterisedEkf(
+template <class C>
+RangeParameterisedBank<C>::RangeParameterisedBank(
     const EstimatorBeliefs& options, const RangeParameterisedEkfOptions& bank,
-    const CartesianEkfOptions& cartesian)
+    const ComponentOptionsType& component)
     : options_(options), bank_(bank) {
-  const CartesianEkf prototype(ComponentBeliefs(options, bank),
-                               ComponentOptions(cartesian));
+  const C prototype(ComponentBeliefs(options, bank),
+                    ComponentOptions(component));
   // Sized once; at least one slot even for options that fail Validate().
   slots_.assign(
       static_cast<std::size_t>(std::clamp(bank.components, 1, kMaxComponents)),
       Slot{prototype});
 }
 
-double RangeParameterisedEkf::IntervalCoefficientOfVariation(double rho) {
+template <class C>
+double RangeParameterisedBank<C>::IntervalCoefficientOfVariation(double rho) {
   return 2.0 * (rho - 1.0) / (std::sqrt(12.0) * (rho + 1.0));
 }
 
-EstimatorBeliefs RangeParameterisedEkf::ComponentBeliefs(
+template <class C>
+EstimatorBeliefs RangeParameterisedBank<C>::ComponentBeliefs(
     const EstimatorBeliefs& options, const RangeParameterisedEkfOptions& bank) {
   EstimatorBeliefs component = options;
   // eq 19's range variance is a1 e_R^2 with e_R = e_r_fraction r.
@@ -60,26 +61,24 @@ EstimatorBeliefs RangeParameterisedEkf::ComponentBeliefs(
   return component;
 }
 
-CartesianEkfOptions RangeParameterisedEkf::ComponentOptions(
-    const CartesianEkfOptions& cartesian) {
-  CartesianEkfOptions component = cartesian;
-  component.frame = CartesianFrame::kInertial;
-  return component;
-}
-
-int RangeParameterisedEkf::live_components() const {
+template <class C>
+int RangeParameterisedBank<C>::live_components() const {
   return static_cast<int>(std::count_if(slots_.begin(), slots_.end(),
                                         [](const Slot& s) { return s.live; }));
 }
 
-Status RangeParameterisedEkf::Initialize(const UavState& uav,
-                                         const Bearing& first,
-                                         double range_guess) {
-  if (Status s = CheckFiniteBearing(kBank, first, "first bearing"); !s.ok()) {
+template <class C>
+Status RangeParameterisedBank<C>::Initialize(const UavState& uav,
+                                             const Bearing& first,
+                                             double range_guess) {
+  if (Status s = CheckFiniteBearing(Traits::kName, first, "first bearing");
+      !s.ok()) {
     return s;
   }
-  if (!uav.position.allFinite()) return NonFinite(kBank, "UAV position");
-  if (Status s = CheckRangeGuess(kBank, range_guess, options_.min_range);
+  if (!uav.position.allFinite())
+    return NonFinite(Traits::kName, "UAV position");
+  if (Status s =
+          CheckRangeGuess(Traits::kName, range_guess, options_.min_range);
       !s.ok()) {
     return s;
   }
@@ -88,9 +87,10 @@ Status RangeParameterisedEkf::Initialize(const UavState& uav,
   return Status::Ok();
 }
 
-Status RangeParameterisedEkf::Spread(const UavState& uav,
-                                     const Bearing& bearing, double range,
-                                     bool centre) {
+template <class C>
+Status RangeParameterisedBank<C>::Spread(const UavState& uav,
+                                         const Bearing& bearing, double range,
+                                         bool centre) {
   const int n = slots();
   const double rho = bank_.interval_ratio;
   const double root_rho = std::sqrt(rho);
@@ -146,9 +146,10 @@ Status RangeParameterisedEkf::Spread(const UavState& uav,
     if (failure.ok()) {
       return Status::Error(
           FailureCode::kRangeBelowMinimum,
-          fmt::format("{}: no component's range is above min_range", kBank));
+          fmt::format("{}: no component's range is above min_range",
+                      Traits::kName));
     }
-    return EveryComponentFailed(failure);
+    return EveryComponentFailed(Traits::kName, failure);
   }
   for (std::size_t k = 0; k < Index(n); ++k) {
     slots_[k].live = started[k];
@@ -160,8 +161,9 @@ Status RangeParameterisedEkf::Spread(const UavState& uav,
   return Status::Ok();
 }
 
-Status RangeParameterisedEkf::Predict(const UavMotion& motion) {
-  if (!initialized_) return NotInitialized(kBank);
+template <class C>
+Status RangeParameterisedBank<C>::Predict(const UavMotion& motion) {
+  if (!initialized_) return NotInitialized(Traits::kName);
   std::array<bool, kMaxComponents> failed{};
   int live = 0, ok = 0;
   Status failure;
@@ -177,7 +179,7 @@ Status RangeParameterisedEkf::Predict(const UavMotion& motion) {
     }
   }
   // A failed component keeps its state: if all failed, nothing changed.
-  if (ok == 0) return EveryComponentFailed(failure);
+  if (ok == 0) return EveryComponentFailed(Traits::kName, failure);
   if (ok < live) {
     for (std::size_t k = 0; k < slots_.size(); ++k) {
       if (!failed[k]) continue;
@@ -190,14 +192,16 @@ Status RangeParameterisedEkf::Predict(const UavMotion& motion) {
   return Status::Ok();
 }
 
-Status RangeParameterisedEkf::Update(const UavState& uav,
-                                     const Bearing& measurement) {
-  if (!initialized_) return NotInitialized(kBank);
-  if (Status s = CheckFiniteBearing(kBank, measurement, "measurement");
+template <class C>
+Status RangeParameterisedBank<C>::Update(const UavState& uav,
+                                         const Bearing& measurement) {
+  if (!initialized_) return NotInitialized(Traits::kName);
+  if (Status s = CheckFiniteBearing(Traits::kName, measurement, "measurement");
       !s.ok()) {
     return s;
   }
-  if (!uav.position.allFinite()) return NonFinite(kBank, "UAV position");
+  if (!uav.position.allFinite())
+    return NonFinite(Traits::kName, "UAV position");
   // log w_i + log N(nu_i; 0, S_i) of each component that updated (eq 24-26
   // in each); -inf for one that failed.
   std::array<double, kMaxComponents> log_weight;
@@ -216,7 +220,8 @@ Status RangeParameterisedEkf::Update(const UavState& uav,
     const Innovation& in = slot.filter.LastInnovation();
     const double log_likelihood = LogGaussianDensity<2>(in.nu, in.S);
     if (!std::isfinite(log_likelihood)) {
-      failure = NotPositiveDefinite(kBank, "component innovation covariance");
+      failure =
+          NotPositiveDefinite(Traits::kName, "component innovation covariance");
       continue;
     }
     innovations_[updated++] = {slot.weight, in.nu, in.S};
@@ -225,7 +230,7 @@ Status RangeParameterisedEkf::Update(const UavState& uav,
   }
   if (updated == 0) {
     innovation_.applied = false;
-    return EveryComponentFailed(failure);
+    return EveryComponentFailed(Traits::kName, failure);
   }
   const WeightedGaussian<2> innovation = MomentMatch<2>(
       std::span<const WeightedGaussian<2>>(innovations_.data(), updated));
@@ -248,15 +253,17 @@ Status RangeParameterisedEkf::Update(const UavState& uav,
   return Status::Ok();
 }
 
-Status RangeParameterisedEkf::Reinitialize(
+template <class C>
+Status RangeParameterisedBank<C>::Reinitialize(
     const UavState& uav, const Eigen::Vector3d& inertial_point) {
-  if (!initialized_) return NotInitialized(kBank);
+  if (!initialized_) return NotInitialized(Traits::kName);
   if (!inertial_point.allFinite() || !uav.position.allFinite()) {
-    return NonFinite(kBank, "re-initialisation point");
+    return NonFinite(Traits::kName, "re-initialisation point");
   }
   const Eigen::Vector3d relative = inertial_point - uav.position;
   const double range = relative.norm();
-  if (Status s = CheckReinitializationRange(kBank, range, options_.min_range);
+  if (Status s =
+          CheckReinitializationRange(Traits::kName, range, options_.min_range);
       !s.ok()) {
     return s;
   }
@@ -266,7 +273,8 @@ Status RangeParameterisedEkf::Reinitialize(
   return Spread(uav, {b(0), b(1)}, range, true);
 }
 
-void RangeParameterisedEkf::Normalize() {
+template <class C>
+void RangeParameterisedBank<C>::Normalize() {
   double total = 0.0;
   for (const Slot& s : slots_) {
     if (s.live) total += s.weight;
@@ -276,7 +284,8 @@ void RangeParameterisedEkf::Normalize() {
   }
 }
 
-void RangeParameterisedEkf::PruneAndMerge() {
+template <class C>
+void RangeParameterisedBank<C>::PruneAndMerge() {
   std::size_t heaviest = slots_.size();
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     if (slots_[k].live && (heaviest == slots_.size() ||
@@ -299,17 +308,17 @@ void RangeParameterisedEkf::PruneAndMerge() {
   // bank collapsed onto one range costs as one filter.
   auto gaussian = [this](std::size_t k) {
     const NativeEstimate e = slots_[k].filter.Native();
-    return WeightedGaussian<3>{slots_[k].weight, e.x, e.P};
+    return WeightedGaussian<kSize>{slots_[k].weight, e.x, e.P};
   };
   std::size_t previous = slots_.size();
   bool merged_any = false;
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     if (!slots_[k].live) continue;
     if (previous != slots_.size()) {
-      const WeightedGaussian<3> a = gaussian(previous);
-      const WeightedGaussian<3> b = gaussian(k);
+      const WeightedGaussian<kSize> a = gaussian(previous);
+      const WeightedGaussian<kSize> b = gaussian(k);
       if (SquaredDistance(a, b) < kMergeDistanceSquared) {
-        const WeightedGaussian<3> merged = Merge(a, b);
+        const WeightedGaussian<kSize> merged = Merge(a, b);
         const std::size_t keep = a.weight >= b.weight ? previous : k;
         const std::size_t drop = keep == k ? previous : k;
         if (slots_[keep].filter.SetState(merged.mean, merged.covariance).ok()) {
@@ -327,15 +336,52 @@ void RangeParameterisedEkf::PruneAndMerge() {
   if (merged_any) Normalize();
 }
 
-void RangeParameterisedEkf::UpdateMoments() {
+template <class C>
+void RangeParameterisedBank<C>::UpdateMoments() {
   std::size_t count = 0;
   for (const Slot& s : slots_) {
     if (!s.live) continue;
     const NativeEstimate e = s.filter.Native();
     parts_[count++] = {s.weight, e.x, e.P};
   }
-  moments_ = MomentMatch<3>(
-      std::span<const WeightedGaussian<3>>(parts_.data(), count));
+  moments_ = MomentMatch<kSize>(
+      std::span<const WeightedGaussian<kSize>>(parts_.data(), count));
 }
+
+template <class C>
+Eigen::Vector3d RangeParameterisedBank<C>::InertialVelocity(
+    const UavState&) const {
+  if constexpr (kSize == 6) {
+    return moments_.mean.template tail<3>();
+  } else {
+    return Eigen::Vector3d::Zero();
+  }
+}
+
+template <class C>
+Eigen::Matrix<double, 6, 6> RangeParameterisedBank<C>::InertialStateCovariance(
+    const UavState& uav) const {
+  if constexpr (kSize == 6) {
+    return moments_.covariance;
+  } else {
+    return Estimator::InertialStateCovariance(uav);
+  }
+}
+
+template <class C>
+NativeVector RangeParameterisedBank<C>::NativeOfState(
+    const UavState& uav, const Eigen::Vector3d& position,
+    const Eigen::Vector3d& velocity) const {
+  if constexpr (kSize == 6) {
+    NativeVector x(6);
+    x << position, velocity;
+    return x;
+  } else {
+    return Estimator::NativeOfState(uav, position, velocity);
+  }
+}
+
+template class RangeParameterisedBank<CartesianEkf>;
+template class RangeParameterisedBank<CvEkf>;
 
 }  // namespace avoidlab

@@ -218,8 +218,8 @@ TEST(EstimatorConformance, CoversEveryBuiltinEstimator) {
       InverseDepthUkfTraits::kName,       CartesianUkfTraits::kName,
       RangeParameterisedEkfTraits::kName, ParticleFilterTraits::kName};
   // Moving-state estimators have their own conformance tests
-  // (cv_ekf_test.cc).
-  constexpr std::array<std::string_view, 1> kMoving = {"cv_ekf"};
+  // (cv_ekf_test.cc, rp_cv_ekf's there too).
+  constexpr std::array<std::string_view, 2> kMoving = {"cv_ekf", "rp_cv_ekf"};
   for (const EstimatorRegistration& e : RegisteredEstimators()) {
     const bool moving = e.state == EstimatedState::kPositionVelocity;
     const auto& covered = moving ? std::span<const std::string_view>(kMoving)

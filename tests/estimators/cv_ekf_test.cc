@@ -17,6 +17,7 @@
 #include <random>
 
 #include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/spherical.h"
 #include "avoidlab/testing/central_differences.h"
@@ -43,11 +44,16 @@ CvEkfOptions Constant(double sigma_deg) {
 TEST(CvEkf, DeclaresAMovingState) {
   const CvEkf e(EstimatorBeliefs{}, CvEkfOptions{});
   EXPECT_EQ(e.state(), EstimatedState::kPositionVelocity);
+  const RangeParameterisedCvEkf bank(EstimatorBeliefs{}, {}, CvEkfOptions{});
+  EXPECT_EQ(bank.state(), EstimatedState::kPositionVelocity);
+  int found = 0;
   for (const EstimatorRegistration& r : RegisteredEstimators()) {
-    if (r.name != "cv_ekf") continue;
-    EXPECT_EQ(r.state, EstimatedState::kPositionVelocity);
-    EXPECT_EQ(r.native_components.size(), 6u);
+    if (r.name != "cv_ekf" && r.name != "rp_cv_ekf") continue;
+    ++found;
+    EXPECT_EQ(r.state, EstimatedState::kPositionVelocity) << r.name;
+    EXPECT_EQ(r.native_components.size(), 6u) << r.name;
   }
+  EXPECT_EQ(found, 2);
 }
 
 TEST(BearingModel, JacobianMatchesCentralDifferences) {
@@ -161,7 +167,7 @@ class CvEkfFlight {
   explicit CvEkfFlight(double noise_rad, unsigned seed)
       : noise_(noise_rad), rng_(seed) {}
   // Flies 120 s at 0.1 s steps; returns the final errors.
-  void Fly(CvEkf& e, double& position_error, double& velocity_error) {
+  void Fly(Estimator& e, double& position_error, double& velocity_error) {
     UavState uav;
     uav.velocity = {15.0, 0.0, 0.0};
     Eigen::Vector3d p(600.0, 250.0, 20.0);
@@ -217,6 +223,54 @@ TEST(CvEkf, CovarianceStaysPositiveDefiniteUnderNoise) {
     CvEkf e(EstimatorBeliefs{}, Constant(0.5));
     double position_error = 0.0, velocity_error = 0.0;
     CvEkfFlight(0.5 * kDegree, seed).Fly(e, position_error, velocity_error);
+    EXPECT_TRUE(std::isfinite(position_error)) << seed;
+  }
+}
+
+// The bank over one component is that component: every step of a bank of
+// one CvEkf equals a CvEkf with the component's beliefs, to the bit.
+TEST(RpCvEkf, OneComponentIsTheComponentFilter) {
+  RangeParameterisedEkfOptions one;
+  one.components = 1;
+  const CvEkfOptions o = Constant(0.5);
+  RangeParameterisedCvEkf bank(EstimatorBeliefs{}, one, o);
+  CvEkf ekf(RangeParameterisedCvEkf::ComponentBeliefs(EstimatorBeliefs{}, one),
+            RangeParameterisedCvEkf::ComponentOptions(o));
+  UavState uav;
+  uav.velocity = {15.0, 0.0, 0.0};
+  const Eigen::Vector3d p(600.0, 250.0, 20.0), v(-4.0, -3.0, 0.0);
+  ASSERT_TRUE(bank.Initialize(uav, TrueBearingOf(p), 500.0).ok());
+  ASSERT_TRUE(ekf.Initialize(uav, TrueBearingOf(p), 500.0).ok());
+  Eigen::Vector3d object = p;
+  for (int k = 1; k <= 50; ++k) {
+    ASSERT_TRUE(bank.Predict({uav, Eigen::Vector3d::Zero(), 0.1}).ok());
+    ASSERT_TRUE(ekf.Predict({uav, Eigen::Vector3d::Zero(), 0.1}).ok());
+    uav = PropagateUav(uav, Eigen::Vector3d::Zero(), 0.1);
+    object += v * 0.1;
+    const Bearing b = TrueBearingOf(object - uav.position);
+    ASSERT_TRUE(bank.Update(uav, b).ok());
+    ASSERT_TRUE(ekf.Update(uav, b).ok());
+    EXPECT_EQ(bank.Native().x, ekf.Native().x) << k;
+    EXPECT_EQ(bank.InertialVelocity(uav), ekf.InertialVelocity(uav)) << k;
+  }
+}
+
+TEST(RpCvEkf, ConvergesOnAMovingObjectAfterTheOwnshipTurns) {
+  CvEkfOptions o = Constant(0.01);
+  o.motion = MovingBelief::kConstantVelocity;
+  RangeParameterisedCvEkf bank(EstimatorBeliefs{}, {}, o);
+  double position_error = 0.0, velocity_error = 0.0;
+  CvEkfFlight(0.0, 1).Fly(bank, position_error, velocity_error);
+  EXPECT_LT(position_error, 1.0);
+  EXPECT_LT(velocity_error, 0.05);
+  EXPECT_GE(bank.live_components(), 1);
+}
+
+TEST(RpCvEkf, CovarianceStaysPositiveDefiniteUnderNoise) {
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    RangeParameterisedCvEkf bank(EstimatorBeliefs{}, {}, Constant(0.5));
+    double position_error = 0.0, velocity_error = 0.0;
+    CvEkfFlight(0.5 * kDegree, seed).Fly(bank, position_error, velocity_error);
     EXPECT_TRUE(std::isfinite(position_error)) << seed;
   }
 }
