@@ -1,6 +1,7 @@
 #include "avoidlab/comparison/compare_report.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "avoidlab/comparison/compare_tables.h"
 #include "avoidlab/comparison/tune_variants.h"
 #include "avoidlab/config/config_io.h"
+#include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/metrics/series_aggregate.h"
 #include "avoidlab/metrics/series_table.h"
 #include "avoidlab/metrics/track_metrics_recorder.h"
@@ -214,6 +216,32 @@ std::string HeaderSection(const ComparePlan& plan,
       outcome.threads);
 }
 
+// When the obstacles move: which variants' obstacle estimators assume a
+// still object, and which carry a velocity (docs/estimators.md).
+std::string MovingWorldNote(const ComparePlan& plan) {
+  if (!plan.base.scenario.motion_model().moves()) return "";
+  std::vector<std::string> still, moving;
+  for (const CompareVariant& v : plan.variants) {
+    const std::string& name = v.config.estimator.obstacles;
+    const EstimatorRegistration* e = FindEstimator(name);
+    const bool carries_velocity =
+        e && e->state == EstimatedState::kPositionVelocity;
+    (carries_velocity ? moving : still)
+        .push_back(fmt::format("`{}` ({})", v.name, name));
+  }
+  auto list = [](const std::vector<std::string>& names) {
+    return names.empty() ? std::string("none")
+                         : fmt::format("{}", fmt::join(names, ", "));
+  };
+  return fmt::format(
+      "\nThe obstacles move (`scenario.object_motion = {}`). Variants whose "
+      "obstacle estimator assumes a still object: {}. Variants whose "
+      "estimator carries the object's velocity: {}.\n",
+      kObjectMotionNames[static_cast<std::size_t>(
+          plan.base.scenario.object_motion)],
+      list(still), list(moving));
+}
+
 std::string VariantsSection(const ComparePlan& plan,
                             const CompareOutcome& outcome) {
   MarkdownTable table({"variant", "description", "overrides"});
@@ -227,6 +255,7 @@ std::string VariantsSection(const ComparePlan& plan,
                sets.empty() ? "(base config)" : sets});
   }
   std::string md = "## Variants\n\n" + table.Text();
+  md += MovingWorldNote(plan);
   if (!outcome.tuning.empty()) {
     md += fmt::format("\n{}", TunedVariantsMarkdown(plan, outcome));
   }

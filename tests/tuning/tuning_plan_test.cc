@@ -115,16 +115,12 @@ TEST(TuningPlan, ShippedStudiesArePlannable) {
   int studies = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".toml") continue;
-    // Comparison studies (`avoidlab compare`, the benchmark's too) are
-    // tested with their plans.
-    const std::string name = entry.path().filename().string();
-    if (name.starts_with("compare_") ||
-        name.starts_with("bearings_only_benchmark_")) {
-      continue;
-    }
     Config c;
     const Status loaded = ApplyTomlFile(entry.path().string(), c);
     ASSERT_TRUE(loaded.ok()) << loaded.reason();
+    // Comparison studies (`avoidlab compare`: they have variants) are
+    // tested with their plans.
+    if (!c.compare.variants.empty()) continue;
     ASSERT_TRUE(c.Validate().ok()) << entry.path();
     TuningPlan plan;
     const Status planned = PlanTuning(c, plan);
