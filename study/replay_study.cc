@@ -60,6 +60,15 @@ Status ResolveReplayConfig(
     return disagree("sim.dt", FormatReal(*header.dt),
                     FormatReal(config.sim.dt));
   }
+  // A log holds each object's truth once: its objects stand still.
+  if (config.scenario.motion_model().moves()) {
+    return Status::Error(fmt::format(
+        "{}: a bearing log holds still objects only, and the config gives "
+        "scenario.object_motion = {}; drop that setting to replay the log",
+        log,
+        kObjectMotionNames[static_cast<std::size_t>(
+            config.scenario.object_motion)]));
+  }
   return Status::Ok();
 }
 

@@ -81,6 +81,12 @@ check "header vs --set: nothing written" test ! -e "$tmp/rejected"
   >/dev/null 2>"$tmp/stderr"
 check "header vs --set sim.dt: names both" \
   grep -qF "recorded with sim.dt = 0.02 (its header, line 1), but the config gives sim.dt = 0.01" "$tmp/stderr"
+"$bin" replay "$log" --set scenario.object_motion=constant_velocity \
+  --out "$tmp/rejected" >/dev/null 2>"$tmp/stderr"
+check "a moving world refuses a log: exit 2" test $? -eq 2
+check "a moving world refuses a log: names the key" \
+  grep -qF "a bearing log holds still objects only, and the config gives scenario.object_motion = constant_velocity" "$tmp/stderr"
+check "a moving world refuses a log: nothing written" test ! -e "$tmp/rejected"
 sed '1s/scenario.obstacles = 2/scenario.obstacles = two/' "$log" >"$tmp/bad_header.csv"
 expect_rejected "$tmp/bad_header.csv:1: the avoidlab log header's scenario.obstacles = 'two' is not a whole number" "$tmp/bad_header.csv"
 # Without the header line the config decides: under the default one
