@@ -20,6 +20,7 @@ set(AVOIDLAB_PUBLIC_HEADERS
   estimators/estimator.h
   estimators/estimator_options.h
   estimators/estimator_registry.h
+  estimators/moving_object_options.h
   estimators/options_section.h
   estimators/particle_filter_options.h
   estimators/track.h
@@ -49,5 +50,6 @@ set(AVOIDLAB_PUBLIC_HEADERS
   testing/central_differences.h
   testing/conformance_flight.h
   testing/estimator_conformance.h
+  testing/moving_estimator_conformance.h
   testing/runtime_conformance.h
 )

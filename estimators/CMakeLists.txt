@@ -5,9 +5,9 @@ add_library(avoidlab_estimators
   cvode_vector_kernels.cc
   discrete_propagator.cc
   cartesian_ekf.cc range_parameterised_ekf.cc unscented_kf.cc
-  particle_filter.cc
+  particle_filter.cc cv_particle_filter.cc
   batch_smoother.cc pseudo_linear.cc
-  bearing_model.cc motion_model.cc cv_ekf.cc)
+  bearing_model.cc motion_model.cc moving_object_prior.cc cv_ekf.cc cv_ukf.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators
   PUBLIC avoidlab::plant
@@ -40,6 +40,8 @@ avoidlab_builtin_estimator(RangeParameterisedEkfRegistration registered/rp_ekf.c
 avoidlab_builtin_estimator(ParticleFilterRegistration registered/particle_filter.cc)
 avoidlab_builtin_estimator(CvEkfRegistration registered/cv_ekf.cc)
 avoidlab_builtin_estimator(RangeParameterisedCvEkfRegistration registered/rp_cv_ekf.cc)
+avoidlab_builtin_estimator(CvParticleFilterRegistration registered/cv_particle_filter.cc)
+avoidlab_builtin_estimator(CvUkfRegistration registered/cv_ukf.cc)
 
 set(AVOIDLAB_BUILTIN_DECLARATIONS "")
 set(AVOIDLAB_BUILTIN_CALLS "")

@@ -819,7 +819,7 @@ Status BatchSmoother::Initialize(const UavState& uav, const Bearing& first,
   // eq 18 in F_I: the range guess along the first line of sight.
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
       {range_guess, WrapAngle(first.azimuth), first.elevation});
-  m.e_r = m.options.e_r_fraction * range_guess;
+  m.e_r = m.options.RangeScale(range_guess);
   m.p = uav.position + relative;
   m.P = m.InitialCovarianceAt(relative);  // eq 19 in F_I
   m.SetRangePrior(m.p, m.P);

@@ -39,7 +39,7 @@ class BatchSmoother final : public Estimator {
 
   std::string_view name() const override { return "batch_smoother"; }
   // p = uav + range_guess u(first) (eq 18), P = eq 19 mapped into F_I with
-  // e_R = e_r_fraction range_guess; the first bearing is stored and the
+  // e_R = RangeScale(range_guess); the first bearing is stored and the
   // range prior centred there.
   Status Initialize(const UavState& uav, const Bearing& first,
                     double range_guess) override;

@@ -15,11 +15,14 @@ Eigen::Matrix<double, 2, 3> BearingModel::Jacobian(
   return BearingJacobian<double>(relative);
 }
 
+double BearingModel::Sigma(double range) const {
+  return noise_ == BearingNoiseModel::kConstant
+             ? sigma_rad_
+             : BearingNoiseSigma(range, m0_, delta_, width_of_view_rad_);
+}
+
 Eigen::Matrix2d BearingModel::Covariance(double range) const {
-  const double sigma =
-      noise_ == BearingNoiseModel::kConstant
-          ? sigma_rad_
-          : BearingNoiseSigma(range, m0_, delta_, width_of_view_rad_);
+  const double sigma = Sigma(range);
   return Eigen::Matrix2d::Identity() * (sigma * sigma);  // eq 28
 }
 

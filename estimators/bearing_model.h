@@ -29,7 +29,9 @@ class BearingModel {
   // d(theta, phi)/d(relative); the caller checks that the line of sight is
   // not vertical.
   Eigen::Matrix<double, 2, 3> Jacobian(const Eigen::Vector3d& relative) const;
-  // R at the filter's range estimate [rad^2].
+  // The std of each angle at the filter's range estimate [rad].
+  double Sigma(double range) const;
+  // R = Sigma(range)^2 I_2 [rad^2] (eq 28).
   Eigen::Matrix2d Covariance(double range) const;
   // The measured minus the predicted bearing, azimuth wrapped.
   static Eigen::Vector2d Innovation(const Bearing& measured,

@@ -56,7 +56,7 @@ Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
   // eq 18 in Cartesian form: range guess along the first bearing (eq 7).
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
       Eigen::Vector3d(range_guess, first.azimuth, first.elevation));
-  const double e_r = options_.e_r_fraction * range_guess;
+  const double e_r = options_.RangeScale(range_guess);
   const Eigen::Matrix3d P = MappedPrior(relative, e_r);  // eq 19
   if (!IsPositiveDefinite(P)) {
     return Status::Error(

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/estimators/moving_object_prior.h"
 #include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
@@ -12,61 +13,25 @@ namespace {
 
 constexpr std::string_view kName = "cv_ekf";
 
-ObjectMotionModel MotionBelief(const CvEkfOptions& o) {
-  return o.motion == MovingBelief::kConstantVelocity
-             ? ObjectMotionModel{ObjectMotion::kConstantVelocity, 0.0}
-             : ObjectMotionModel{ObjectMotion::kNearlyConstantVelocity, o.q};
-}
-
-bool PositiveDefinite6(const Eigen::Matrix<double, 6, 6>& P) {
-  return P.allFinite() &&
-         Eigen::LLT<Eigen::Matrix<double, 6, 6>>(P).info() == Eigen::Success;
-}
-
 }  // namespace
 
-CvEkf::CvEkf(const EstimatorBeliefs& shared, const CvEkfOptions& options)
+CvEkf::CvEkf(const EstimatorBeliefs& shared, const MovingObjectOptions& options)
     : shared_(shared),
       options_(options),
       motion_(MotionBelief(options)),
-      bearing_(options.noise_model, shared.m0, shared.delta,
-               shared.width_of_view_rad(),
-               options.sigma_deg * std::numbers::pi / 180.0) {}
-
-Eigen::Vector3d CvEkf::PriorVelocity(const Eigen::Vector3d& relative) const {
-  return -options_.speed_guess * relative.normalized();
-}
-
-CvEkf::Matrix6 CvEkf::PriorCovariance(const Eigen::Vector3d& relative) const {
-  Matrix6 P = Matrix6::Zero();
-  P.topLeftCorner<3, 3>() = shared_.CartesianPrior(relative, e_r_);  // eq 19
-  // The velocity: speed_sigma along the horizontal line of sight and
-  // vertically, the course's spread across it.
-  const Eigen::Vector3d u = relative.normalized();
-  Eigen::Vector3d along(u.x(), u.y(), 0.0);
-  along = along.norm() > 0.0 ? along.normalized() : Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(along);
-  const double s_along = options_.speed_sigma;
-  const double s_across = std::max(
-      options_.speed_sigma, options_.speed_guess * options_.course_sigma_deg *
-                                std::numbers::pi / 180.0);
-  P.bottomRightCorner<3, 3>() =
-      s_along * s_along * along * along.transpose() +
-      s_across * s_across * across * across.transpose() +
-      s_along * s_along * Eigen::Vector3d::UnitZ() *
-          Eigen::Vector3d::UnitZ().transpose();
-  return P;
-}
+      bearing_(MakeBearingModel(shared, options)) {}
 
 Status CvEkf::Start(const UavState& uav, const Eigen::Vector3d& relative) {
-  const Matrix6 P = PriorCovariance(relative);
-  if (!PositiveDefinite6(P)) {
+  // eq 19 mapped on the position, the velocity prior (moving_object_prior.h).
+  const Matrix6 P =
+      PriorStateCovariance(shared_, options_, uav, relative, e_r_);
+  if (!IsPositiveDefinite(P)) {
     return Status::Error(FailureCode::kNotPositiveDefinite,
                          "cv_ekf: initial covariance not positive definite "
                          "(first bearing on the vertical?)");
   }
   x_.head<3>() = uav.position + relative;
-  x_.tail<3>() = PriorVelocity(relative);
+  x_.tail<3>() = PriorVelocity(options_, uav, relative);
   P_ = P;
   return Status::Ok();
 }
@@ -84,7 +49,7 @@ Status CvEkf::Initialize(const UavState& uav, const Bearing& first,
   // eq 18 in Cartesian form: the range guess along the first bearing.
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
       Eigen::Vector3d(range_guess, first.azimuth, first.elevation));
-  e_r_ = shared_.e_r_fraction * range_guess;
+  e_r_ = shared_.RangeScale(range_guess);
   if (Status s = Start(uav, relative); !s.ok()) return s;
   initialized_ = true;
   innovation_ = {};
@@ -157,7 +122,7 @@ Status CvEkf::Update(const UavState& uav, const Bearing& measurement) {
   if (!x.allFinite() || !P.allFinite()) {
     return NonFinite(kName, "state after update");
   }
-  if (!PositiveDefinite6(P)) {
+  if (!IsPositiveDefinite(P)) {
     return Status::Error(FailureCode::kNotPositiveDefinite,
                          "cv_ekf: covariance not positive definite after "
                          "update");
@@ -191,7 +156,7 @@ Status CvEkf::Reinitialize(const UavState& uav,
 Status CvEkf::SetState(const Vector6& x, const Matrix6& P) {
   if (!initialized_) return NotInitialized(kName);
   if (!x.allFinite()) return NonFinite(kName, "state to set");
-  if (!PositiveDefinite6(P)) {
+  if (!IsPositiveDefinite(P)) {
     return NotPositiveDefinite(kName, "covariance to set");
   }
   x_ = x;

@@ -8,16 +8,16 @@
 // sigma). The known UAV state enters only the measurement, d = p - X. The
 // initial position is the range guess along the first bearing with P0 of
 // eq 19 mapped into Cartesian coordinates; the velocity prior is its own
-// (cv_ekf_options.h). Joseph-form update (eq 26).
+// (moving_object_options.h). Joseph-form update (eq 26).
 
 #include <Eigen/Core>
 #include <string_view>
 
 #include "avoidlab/estimators/bearing_model.h"
-#include "avoidlab/estimators/cv_ekf_options.h"
 #include "avoidlab/estimators/estimator.h"
 #include "avoidlab/estimators/estimator_options.h"
 #include "avoidlab/estimators/motion_model.h"
+#include "avoidlab/estimators/moving_object_options.h"
 
 namespace avoidlab {
 
@@ -26,7 +26,7 @@ class CvEkf final : public Estimator {
   using Vector6 = MotionModel::Vector6;
   using Matrix6 = MotionModel::Matrix6;
 
-  CvEkf(const EstimatorBeliefs& shared, const CvEkfOptions& options);
+  CvEkf(const EstimatorBeliefs& shared, const MovingObjectOptions& options);
 
   std::string_view name() const override { return "cv_ekf"; }
   EstimatedState state() const override {
@@ -62,10 +62,6 @@ class CvEkf final : public Estimator {
                              const Eigen::Vector3d& velocity) const override;
   const Innovation& LastInnovation() const override { return innovation_; }
 
-  // The prior of x at the UAV `uav` for an object at `relative` = p - X:
-  // eq 19 mapped on the position, the velocity prior of the options.
-  Matrix6 PriorCovariance(const Eigen::Vector3d& relative) const;
-  Eigen::Vector3d PriorVelocity(const Eigen::Vector3d& relative) const;
   // Sets x and P, for a filter built from these (rp_cv_ekf merges two of
   // its components into one). After Initialize only; P must be positive
   // definite.
@@ -75,7 +71,7 @@ class CvEkf final : public Estimator {
   Status Start(const UavState& uav, const Eigen::Vector3d& relative);
 
   EstimatorBeliefs shared_;
-  CvEkfOptions options_;
+  MovingObjectOptions options_;
   MotionModel motion_;
   BearingModel bearing_;
   Innovation innovation_;

@@ -18,9 +18,10 @@
 namespace avoidlab {
 
 // A finite covariance with a Cholesky factorisation.
-inline bool IsPositiveDefinite(const Eigen::Matrix3d& P) {
+template <int N>
+bool IsPositiveDefinite(const Eigen::Matrix<double, N, N>& P) {
   return P.allFinite() &&
-         Eigen::LLT<Eigen::Matrix3d>(P).info() == Eigen::Success;
+         Eigen::LLT<Eigen::Matrix<double, N, N>>(P).info() == Eigen::Success;
 }
 
 // `what` names the bearing: "first bearing" or "measurement".

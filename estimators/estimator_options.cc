@@ -29,7 +29,7 @@ std::vector<std::string_view> SharedBeliefKeys(SharedBelief group) {
     case SharedBelief::kProcessNoise:
       return {"q_range", "q_azimuth", "q_elevation", "q_interpretation"};
     case SharedBelief::kRangePrior:
-      return {"a1", "e_r_fraction"};
+      return {"a1", "e_r_fraction", "e_r"};
     case SharedBelief::kAnglePrior:
       return {"a2", "a3", "m0", "width_of_view_deg"};
     case SharedBelief::kMeasurementNoise:
@@ -123,6 +123,12 @@ void EstimatorBeliefs::DescribeFields(FieldVisitor& v,
           "50 % range uncertainty, 0.5).",
           SearchLog(0.05, 2.0), range_prior},
          e_r_fraction);
+  v.Real({"e_r", NonNegative(), "m",
+          "e_R of eq 19 fixed in metres, whatever the range guess (a prior "
+          "of known spread, as the bearings-only benchmark's); 0: "
+          "e_r_fraction times the guess.",
+          std::nullopt, range_prior},
+         e_r);
   v.Real({"m0", OpenClosed(0.0, 100.0), "%",
           "The filter's own initial percentage noise m0 for R_k, eq 16-17, "
           "eq 28, and for P0, eq 19 (paper: 20).",

@@ -89,11 +89,13 @@ struct EstimatorBeliefs {
   double q_azimuth = 0.025;    // rad^2/s or rad^2 per step
   double q_elevation = 0.025;  // rad^2/s or rad^2 per step
   NoiseInterpretation q_interpretation = NoiseInterpretation::kContinuous;
-  // P0 weights of eq 19 and e_R = e_r_fraction * initial range guess.
+  // P0 weights of eq 19 and e_R = e_r_fraction * initial range guess, or
+  // e_r [m] when it is positive (RangeScale).
   double a1 = 1.0;
   double a2 = 2.0;
   double a3 = 2.0;
   double e_r_fraction = 0.5;
+  double e_r = 0.0;
   // The filter's own measurement-noise model for R_k (eq 16-17, 28).
   double m0 = 20.0;
   double delta = 0.99;
@@ -114,6 +116,10 @@ struct EstimatorBeliefs {
   // The fields; `when` says when each group's tunables apply (empty:
   // always).
   void DescribeFields(FieldVisitor& v, const SharedBeliefConditions& when);
+  // e_R of eq 19 for a track started at `range_guess`.
+  double RangeScale(double range_guess) const {
+    return e_r > 0.0 ? e_r : e_r_fraction * range_guess;
+  }
   // P0 of eq 19 in (r, theta, phi) for e_R = e_r (w_v in radians).
   Eigen::Matrix3d SphericalPrior(double e_r) const;
   // The same prior mapped into Cartesian coordinates at the relative vector

@@ -150,7 +150,7 @@ Status ParticleFilter::Initialize(const UavState& uav, const Bearing& first,
     return s;
   }
   // Steps 1-2: e_R of eq 19 from the range guess, kept for Step 6.
-  e_r_ = options_.e_r_fraction * range_guess;
+  e_r_ = options_.RangeScale(range_guess);
   Draw(uav, first, range_guess, e_r_);
   ComputeMoments();
   if (!IsPositiveDefinite(covariance_)) {

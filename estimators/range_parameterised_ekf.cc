@@ -58,6 +58,7 @@ EstimatorBeliefs RangeParameterisedBank<C>::ComponentBeliefs(
   // eq 19's range variance is a1 e_R^2 with e_R = e_r_fraction r.
   component.e_r_fraction = IntervalCoefficientOfVariation(bank.interval_ratio) /
                            std::sqrt(options.a1);
+  component.e_r = 0.0;  // each component's e_R is its interval's
   return component;
 }
 
@@ -94,8 +95,10 @@ Status RangeParameterisedBank<C>::Spread(const UavState& uav,
   const int n = slots();
   const double rho = bank_.interval_ratio;
   const double root_rho = std::sqrt(rho);
-  // sigma / g of eq 19's range belief N(g, a1 e_R^2), e_R = e_r_fraction g.
-  const double spread = std::sqrt(options_.a1) * options_.e_r_fraction;
+  // sigma / g of eq 19's range belief N(g, a1 e_R^2).
+  const double spread = options_.e_r > 0.0
+                            ? std::sqrt(options_.a1) * options_.e_r / range
+                            : std::sqrt(options_.a1) * options_.e_r_fraction;
   std::array<double, kMaxComponents> unit;  // r_i / g
   std::array<double, kMaxComponents> mass;  // of the belief on interval i
   std::array<bool, kMaxComponents> use;

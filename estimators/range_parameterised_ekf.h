@@ -49,7 +49,7 @@ struct BankComponent<CartesianEkf> {
 };
 template <>
 struct BankComponent<CvEkf> {
-  using Options = CvEkfOptions;
+  using Options = MovingObjectOptions;
   static constexpr int kSize = 6;
   static constexpr std::string_view kName = "rp_cv_ekf";
   static Options Prepare(Options o) { return o; }

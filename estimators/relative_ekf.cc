@@ -116,7 +116,7 @@ Status RelativeEkf<C, kIterated>::Initialize(const UavState& /*uav*/,
   // eq 18: range from the prior, angles from the first bearing.
   x_ = FromSpherical(C, Eigen::Vector3d(range_guess, WrapAngle(first.azimuth),
                                         first.elevation));
-  e_r_ = options_.e_r_fraction * range_guess;
+  e_r_ = options_.RangeScale(range_guess);
   P_ = InitialCovariance();  // eq 19
   initialized_ = true;
   innovation_ = {};

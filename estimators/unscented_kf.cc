@@ -209,7 +209,7 @@ Status UnscentedKf<C>::Initialize(const UavState& uav, const Bearing& first,
   const Eigen::Vector3d s(range_guess, WrapAngle(first.azimuth),
                           first.elevation);
   const Eigen::Vector3d relative = SphericalToCartesian<double>(s);
-  const double e_r = options_.e_r_fraction * range_guess;
+  const double e_r = options_.RangeScale(range_guess);
   const Eigen::Matrix3d P =
       FromSphericalCovariance(options_.SphericalPrior(e_r), relative);
   if (!IsPositiveDefinite(P)) {

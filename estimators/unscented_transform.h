@@ -1,6 +1,7 @@
 #pragma once
 
-// The scaled unscented transform of a 3-state Gaussian (Julier & Uhlmann
+// The scaled unscented transform of an S-state Gaussian (3 for the
+// still-object filters, 6 for cv_ukf) (Julier & Uhlmann
 // 1997; Wan & van der Merwe 2000), with angle-aware means and wrapped
 // residuals for the components that are angles: the sigma points, their
 // weights, and the weighted mean and covariance of transformed points.
@@ -19,8 +20,9 @@ namespace avoidlab {
 inline constexpr int kUkfStates = 3;
 inline constexpr int kSigmaPoints = 2 * kUkfStates + 1;
 
-template <int N>
-using SigmaSet = Eigen::Matrix<double, N, kSigmaPoints>;
+// N rows (a point's dimension) by the 2S + 1 points of an S-state set.
+template <int N, int Points = kSigmaPoints>
+using SigmaSet = Eigen::Matrix<double, N, Points>;
 
 // Weights of the 2n + 1 points: lambda = alpha^2 (n + kappa) - n, the
 // points at x and x +- sqrt(n + lambda) L_i (L L^T = P), mean weights
@@ -32,8 +34,9 @@ struct UnscentedWeights {
   double cov0 = 0.0;
   double other = 0.0;  // every non-centre point, mean and covariance
 
-  static UnscentedWeights Of(const UkfOptions& o) {
-    const double n = kUkfStates;
+  // For n states (3: the still-object filters; 6: cv_ukf).
+  static UnscentedWeights Of(const UkfOptions& o, int states = kUkfStates) {
+    const double n = states;
     const double n_lambda = o.alpha * o.alpha * (n + o.kappa);
     UnscentedWeights w;
     w.spread = std::sqrt(n_lambda);
@@ -58,17 +61,21 @@ Eigen::Matrix<double, N, 1> WrappedResidual(
   return d;
 }
 
-// Sigma points of N(x, P); false when P is not positive definite.
-inline bool DrawSigmaPoints(const Eigen::Vector3d& x, const Eigen::Matrix3d& P,
-                            const UnscentedWeights& w,
-                            SigmaSet<kUkfStates>& points) {
-  const Eigen::LLT<Eigen::Matrix3d> llt(P);
+// Sigma points of N(x, P), S states; false when P is not positive
+// definite.
+template <int S>
+bool DrawSigmaPoints(const Eigen::Matrix<double, S, 1>& x,
+                     const Eigen::Matrix<double, S, S>& P,
+                     const UnscentedWeights& w,
+                     SigmaSet<S, 2 * S + 1>& points) {
+  const Eigen::LLT<Eigen::Matrix<double, S, S>> llt(P);
   if (llt.info() != Eigen::Success) return false;
-  const Eigen::Matrix3d L = w.spread * llt.matrixL().toDenseMatrix();
+  const Eigen::Matrix<double, S, S> L =
+      w.spread * llt.matrixL().toDenseMatrix();
   points.col(0) = x;
-  for (int i = 0; i < kUkfStates; ++i) {
+  for (int i = 0; i < S; ++i) {
     points.col(1 + i) = x + L.col(i);
-    points.col(1 + kUkfStates + i) = x - L.col(i);
+    points.col(1 + S + i) = x - L.col(i);
   }
   return true;
 }
@@ -78,13 +85,13 @@ inline bool DrawSigmaPoints(const Eigen::Vector3d& x, const Eigen::Matrix3d& P,
 // from it, so points straddling +-pi average near pi, not near 0; the mean
 // is then wrapped. Without wrapping this is the plain weighted mean (the
 // weights sum to 1).
-template <int N>
-Eigen::Matrix<double, N, 1> AngleAwareMean(const SigmaSet<N>& points,
+template <int N, int Points>
+Eigen::Matrix<double, N, 1> AngleAwareMean(const SigmaSet<N, Points>& points,
                                            const UnscentedWeights& w,
                                            const std::array<bool, N>& angle) {
   const Eigen::Matrix<double, N, 1> centre = points.col(0);
   Eigen::Matrix<double, N, 1> mean = centre;
-  for (int i = 0; i < kSigmaPoints; ++i) {
+  for (int i = 0; i < Points; ++i) {
     const Eigen::Matrix<double, N, 1> p = points.col(i);
     mean += w.Mean(i) * WrappedResidual<N>(p, centre, angle);
   }
@@ -95,14 +102,14 @@ Eigen::Matrix<double, N, 1> AngleAwareMean(const SigmaSet<N>& points,
 }
 
 // sum_i Wc_i (a_i - a_mean)(b_i - b_mean)^T with wrapped residuals.
-template <int N, int M>
+template <int N, int M, int Points>
 Eigen::Matrix<double, N, M> CrossCovariance(
-    const SigmaSet<N>& a, const Eigen::Matrix<double, N, 1>& a_mean,
-    const std::array<bool, N>& a_angle, const SigmaSet<M>& b,
+    const SigmaSet<N, Points>& a, const Eigen::Matrix<double, N, 1>& a_mean,
+    const std::array<bool, N>& a_angle, const SigmaSet<M, Points>& b,
     const Eigen::Matrix<double, M, 1>& b_mean,
     const std::array<bool, M>& b_angle, const UnscentedWeights& w) {
   Eigen::Matrix<double, N, M> C = Eigen::Matrix<double, N, M>::Zero();
-  for (int i = 0; i < kSigmaPoints; ++i) {
+  for (int i = 0; i < Points; ++i) {
     const Eigen::Matrix<double, N, 1> pa = a.col(i);
     const Eigen::Matrix<double, M, 1> pb = b.col(i);
     C.noalias() += w.Covariance(i) * WrappedResidual<N>(pa, a_mean, a_angle) *

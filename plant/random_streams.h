@@ -23,6 +23,23 @@ enum class Stream : std::uint64_t {
   kObjectMotion = 5,
 };
 
+// The draws of one (seed, run, stream, object, step), with the key's
+// common part mixed once: Uniform(i) and Normal(i) equal
+// RandomStreams::Uniform and Normal of the same key bit for bit, at a
+// sixth of the hashing (for inner loops that take many draws of one step).
+class StepDraws {
+ public:
+  explicit StepDraws(std::uint64_t prefix) : prefix_(prefix) {}
+  double Uniform(std::uint64_t index) const;
+  double Normal(std::uint64_t index) const;
+  // Both Box-Muller normals of the uniforms 2 index, 2 index + 1: the
+  // first is Normal(index), the second its independent sine twin.
+  Eigen::Vector2d NormalPair(std::uint64_t index) const;
+
+ private:
+  std::uint64_t prefix_;
+};
+
 class RandomStreams {
  public:
   RandomStreams(std::uint64_t seed, std::uint64_t run)
@@ -42,6 +59,7 @@ class RandomStreams {
   // Standard normal (Box-Muller over two uniforms of the same key).
   double Normal(Stream stream, std::uint64_t object, std::uint64_t step,
                 std::uint64_t index) const;
+  StepDraws Step(Stream stream, std::uint64_t object, std::uint64_t step) const;
   Eigen::Vector2d Normal2(Stream stream, std::uint64_t object,
                           std::uint64_t step) const {
     return {Normal(stream, object, step, 0), Normal(stream, object, step, 1)};
@@ -53,8 +71,6 @@ class RandomStreams {
   }
 
  private:
-  std::uint64_t Bits(Stream stream, std::uint64_t object, std::uint64_t step,
-                     std::uint64_t index) const;
   std::uint64_t seed_;
   std::uint64_t run_;
 };

@@ -249,6 +249,10 @@ void BindEstimators(py::module_& m) {
       .def_readonly("a2", &EstimatorBeliefs::a2)
       .def_readonly("a3", &EstimatorBeliefs::a3)
       .def_readonly("e_r_fraction", &EstimatorBeliefs::e_r_fraction)
+      .def_readonly("e_r", &EstimatorBeliefs::e_r)
+      .def("range_scale", &EstimatorBeliefs::RangeScale, py::arg("range_guess"),
+           "e_R of eq 19 for a track started at range_guess [m]: e_r when "
+           "it is positive, else e_r_fraction * range_guess.")
       .def_readonly("m0", &EstimatorBeliefs::m0)
       .def_readonly("delta", &EstimatorBeliefs::delta)
       .def_readonly("width_of_view_deg", &EstimatorBeliefs::width_of_view_deg)

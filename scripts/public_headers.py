@@ -24,6 +24,7 @@ ROOTS = [
     "estimators/estimator_registry.h",
     "estimators/batch_smoother_options.h",
     "estimators/cartesian_ekf_options.h",
+    "estimators/moving_object_options.h",
     "estimators/particle_filter_options.h",
     "estimators/ukf_options.h",
     "config/config.h",
@@ -32,6 +33,7 @@ ROOTS = [
     "study/study.h",
     "cli/command_line.h",
     "testing/estimator_conformance.h",
+    "testing/moving_estimator_conformance.h",
     "testing/runtime_conformance.h",
 ]
 INCLUDE = re.compile(r'#include "avoidlab/([^"]+)"')

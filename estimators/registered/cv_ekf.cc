@@ -14,7 +14,7 @@ EstimatorRegistration CvEkfRegistration() {
           "EKF on the object's inertial position and velocity (a moving "
           "state) with a constant or nearly constant velocity motion model "
           "and the bearing model",
-      .sections = {MakeOptionsSection<CvEkfOptions>()},
+      .sections = {MakeOptionsSection<MovingObjectOptions>()},
       .reads = {SharedBelief::kRangePrior, SharedBelief::kAnglePrior,
                 SharedBelief::kMeasurementNoise},
       .state = EstimatedState::kPositionVelocity,
@@ -22,7 +22,7 @@ EstimatorRegistration CvEkfRegistration() {
                             "v_z [m/s]"},
       .make = [](const EstimatorBeliefs& shared,
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
-        return std::make_unique<CvEkf>(shared, own.Get<CvEkfOptions>());
+        return std::make_unique<CvEkf>(shared, own.Get<MovingObjectOptions>());
       },
   };
 }

@@ -2,7 +2,7 @@
 // (range_parameterised_ekf.h over cv_ekf.h): the bank of rp_ekf for a
 // moving object.
 
-#include "avoidlab/estimators/cv_ekf_options.h"
+#include "avoidlab/estimators/moving_object_options.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/range_parameterised_ekf_options.h"
@@ -18,7 +18,7 @@ EstimatorRegistration RangeParameterisedCvEkfRegistration() {
           "likelihood, pruned and merged; the mixture's moments are the "
           "estimate",
       .sections = {MakeOptionsSection<RangeParameterisedEkfOptions>(),
-                   MakeOptionsSection<CvEkfOptions>()},
+                   MakeOptionsSection<MovingObjectOptions>()},
       .reads = {SharedBelief::kRangePrior, SharedBelief::kAnglePrior,
                 SharedBelief::kMeasurementNoise},
       .state = EstimatedState::kPositionVelocity,
@@ -28,7 +28,7 @@ EstimatorRegistration RangeParameterisedCvEkfRegistration() {
                  const EstimatorSections& own) -> std::unique_ptr<Estimator> {
         return std::make_unique<RangeParameterisedCvEkf>(
             shared, own.Get<RangeParameterisedEkfOptions>(),
-            own.Get<CvEkfOptions>());
+            own.Get<MovingObjectOptions>());
       },
   };
 }

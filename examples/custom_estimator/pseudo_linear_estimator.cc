@@ -95,7 +95,7 @@ Status PseudoLinearEstimator::Initialize(const UavState& uav,
     return Fail(FailureCode::kRangeBelowMinimum, "range guess below min_range");
   }
   // Steps 1-2 of the paper: the range guess along the first bearing.
-  e_r_ = shared_.e_r_fraction * range_guess;
+  e_r_ = shared_.RangeScale(range_guess);
   const Eigen::Vector3d point =
       uav.position + avoidlab::SphericalToCartesian<double>(Eigen::Vector3d(
                          range_guess, first.azimuth, first.elevation));

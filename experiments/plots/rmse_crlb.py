@@ -103,7 +103,9 @@ def main(argv=None):
     title = (f"{pretty_object(args.object)}: estimate error against the Cramér-Rao bound over the runs of "
              f"{table.path.parent.name or table.path}")
     if ratio_notes:
-        title += "\n" + "; ".join(ratio_notes)
+        # Two notes per line, so that four variants fit the figure's width.
+        lines = ["; ".join(ratio_notes[i:i + 2]) for i in range(0, len(ratio_notes), 2)]
+        title += "\n" + "\n".join(lines)
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(args.output, dpi=120)

@@ -43,22 +43,26 @@ for f in runs.csv series_time.csv series_tgo.csv; do
   fi
 done
 # A moving world (two intruders under nearly constant velocity, their noise
-# from its own stream) tracked by the moving-state cv_ekf, with the
-# metrics: the same on 1 and 2 threads.
+# from its own stream) tracked by each moving-state estimator, with the
+# metrics: the same on 1 and 2 threads (the particle filter's own draws
+# from its track's key).
 src="$(cd "$(dirname "$0")/../.." && pwd)"
-for t in 1 2; do
-  "$bin" mc --runs 40 --seed 7 --threads $t --quiet --out "$tmp/i$t" \
-    --config "$src/experiments/scenarios/intruder_small_uas.toml" \
-    --set scenario.obstacles=2 --set scenario.object_motion=nearly_constant_velocity \
-    --set scenario.object_motion_q=0.01 --set metrics.enabled=true \
-    --set estimator.obstacles=cv_ekf >/dev/null
+for e in cv_ekf rp_cv_ekf cv_ukf cv_particle_filter; do
+  for t in 1 2; do
+    "$bin" mc --runs 20 --seed 7 --threads $t --quiet --out "$tmp/i$e$t" \
+      --config "$src/experiments/scenarios/intruder_small_uas.toml" \
+      --set scenario.obstacles=2 --set scenario.object_motion=nearly_constant_velocity \
+      --set scenario.object_motion_q=0.01 --set metrics.enabled=true \
+      --set estimator.particle_filter.particles=200 \
+      --set estimator.obstacles=$e >/dev/null
+  done
+  for f in runs.csv series_tgo.csv; do
+    if cmp -s "$tmp/i${e}1/$f" "$tmp/i${e}2/$f"; then
+      echo "ok   moving intruders, $e: $f identical with 1 and 2 threads"
+    else
+      echo "FAIL moving intruders, $e: $f differs between 1 and 2 threads"; failures=$((failures + 1))
+    fi
+  done
 done
-for f in runs.csv series_tgo.csv; do
-  if cmp -s "$tmp/i1/$f" "$tmp/i2/$f"; then
-    echo "ok   moving intruders, cv_ekf: $f identical with 1 and 2 threads"
-  else
-    echo "FAIL moving intruders: $f differs between 1 and 2 threads"; failures=$((failures + 1))
-  fi
-done
-echo "$((8 - failures)) passed, $failures failed"
+echo "$((14 - failures)) passed, $failures failed"
 [[ $failures -eq 0 ]]

@@ -217,9 +217,10 @@ TEST(EstimatorConformance, CoversEveryBuiltinEstimator) {
       IteratedEkfTraits::kName,           SphericalUkfTraits::kName,
       InverseDepthUkfTraits::kName,       CartesianUkfTraits::kName,
       RangeParameterisedEkfTraits::kName, ParticleFilterTraits::kName};
-  // Moving-state estimators have their own conformance tests
-  // (cv_ekf_test.cc, rp_cv_ekf's there too).
-  constexpr std::array<std::string_view, 2> kMoving = {"cv_ekf", "rp_cv_ekf"};
+  // Moving-state estimators have their own suite
+  // (moving_conformance_test.cc).
+  constexpr std::array<std::string_view, 4> kMoving = {
+      "cv_ekf", "rp_cv_ekf", "cv_ukf", "cv_particle_filter"};
   for (const EstimatorRegistration& e : RegisteredEstimators()) {
     const bool moving = e.state == EstimatedState::kPositionVelocity;
     const auto& covered = moving ? std::span<const std::string_view>(kMoving)

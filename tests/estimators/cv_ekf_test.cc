@@ -34,17 +34,17 @@ Bearing TrueBearingOf(const Eigen::Vector3d& relative) {
   return {b(0), b(1)};
 }
 
-CvEkfOptions Constant(double sigma_deg) {
-  CvEkfOptions o;
+MovingObjectOptions Constant(double sigma_deg) {
+  MovingObjectOptions o;
   o.noise_model = BearingNoiseModel::kConstant;
   o.sigma_deg = sigma_deg;
   return o;
 }
 
 TEST(CvEkf, DeclaresAMovingState) {
-  const CvEkf e(EstimatorBeliefs{}, CvEkfOptions{});
+  const CvEkf e(EstimatorBeliefs{}, MovingObjectOptions{});
   EXPECT_EQ(e.state(), EstimatedState::kPositionVelocity);
-  const RangeParameterisedCvEkf bank(EstimatorBeliefs{}, {}, CvEkfOptions{});
+  const RangeParameterisedCvEkf bank(EstimatorBeliefs{}, {}, MovingObjectOptions{});
   EXPECT_EQ(bank.state(), EstimatedState::kPositionVelocity);
   int found = 0;
   for (const EstimatorRegistration& r : RegisteredEstimators()) {
@@ -100,7 +100,7 @@ TEST(MotionModel, PredictionIsTheLinearModel) {
 // x- = F x, P- = F P F^T + Q; H = [dh/dp 0]; S = H P- H^T + R;
 // K = P- H^T S^-1; x+ = x- + K nu; P+ = (I - K H) P- (I - K H)^T + K R K^T.
 TEST(CvEkf, OneStepIsTheHandWrittenKalmanFilter) {
-  CvEkfOptions o = Constant(0.5);
+  MovingObjectOptions o = Constant(0.5);
   o.speed_guess = 3.0;
   CvEkf e(EstimatorBeliefs{}, o);
   UavState uav;
@@ -209,7 +209,7 @@ class CvEkfFlight {
 };
 
 TEST(CvEkf, ConvergesOnAMovingObjectAfterTheOwnshipTurns) {
-  CvEkfOptions o = Constant(0.01);
+  MovingObjectOptions o = Constant(0.01);
   o.motion = MovingBelief::kConstantVelocity;
   CvEkf e(EstimatorBeliefs{}, o);
   double position_error = 0.0, velocity_error = 0.0;
@@ -232,7 +232,7 @@ TEST(CvEkf, CovarianceStaysPositiveDefiniteUnderNoise) {
 TEST(RpCvEkf, OneComponentIsTheComponentFilter) {
   RangeParameterisedEkfOptions one;
   one.components = 1;
-  const CvEkfOptions o = Constant(0.5);
+  const MovingObjectOptions o = Constant(0.5);
   RangeParameterisedCvEkf bank(EstimatorBeliefs{}, one, o);
   CvEkf ekf(RangeParameterisedCvEkf::ComponentBeliefs(EstimatorBeliefs{}, one),
             RangeParameterisedCvEkf::ComponentOptions(o));
@@ -256,7 +256,7 @@ TEST(RpCvEkf, OneComponentIsTheComponentFilter) {
 }
 
 TEST(RpCvEkf, ConvergesOnAMovingObjectAfterTheOwnshipTurns) {
-  CvEkfOptions o = Constant(0.01);
+  MovingObjectOptions o = Constant(0.01);
   o.motion = MovingBelief::kConstantVelocity;
   RangeParameterisedCvEkf bank(EstimatorBeliefs{}, {}, o);
   double position_error = 0.0, velocity_error = 0.0;

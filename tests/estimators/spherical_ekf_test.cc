@@ -68,7 +68,7 @@ TEST(EstimatorOptionsTest, DescribesEveryFieldAndTheTunables) {
             (std::set<std::string>{
                 "obstacles", "destination", "q_range", "q_azimuth",
                 "q_elevation", "q_interpretation", "a1", "a2", "a3",
-                "e_r_fraction", "m0", "delta", "width_of_view_deg",
+                "e_r_fraction", "e_r", "m0", "delta", "width_of_view_deg",
                 "propagator", "rk4_substeps", "rk4_covariance", "min_range"}));
   EXPECT_EQ(c.tunable,
             (std::set<std::string>{"q_range", "q_azimuth", "q_elevation", "a1",

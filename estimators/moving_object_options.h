@@ -1,10 +1,11 @@
 #pragma once
 
-// Options of the constant-velocity EKF ([estimator.cv_ekf]): the filter's
-// own motion model and bearing-noise model (motion_model.h,
-// bearing_model.h) and its prior on the object's velocity. The position
-// prior is the shared one (eq 19 mapped into Cartesian coordinates, a1..a3,
-// e_R).
+// Options of the moving-state filters' model of the object
+// ([estimator.moving_object], read by cv_ekf, rp_cv_ekf, cv_ukf,
+// cv_particle_filter and msc_ekf): the filter's own motion model and
+// bearing-noise model (motion_model.h, bearing_model.h) and its prior on
+// the object's velocity (moving_object_prior.h). The position prior is the
+// shared one (eq 19, a1..a3, e_R).
 
 #include <array>
 #include <numbers>
@@ -20,11 +21,17 @@ enum class MovingBelief { kConstantVelocity = 0, kNearlyConstantVelocity = 1 };
 inline constexpr std::array<std::string_view, 2> kMovingBeliefNames = {
     "constant_velocity", "nearly_constant_velocity"};
 
-struct CvEkfOptions {
-  static constexpr std::string_view kSection = "cv_ekf";
+// The frame the velocity prior is centred in: the first line of sight
+// (towards the UAV), or the UAV's heading when the track starts.
+enum class VelocityPriorFrame { kLineOfSight = 0, kOwnshipHeading = 1 };
+inline constexpr std::array<std::string_view, 2> kVelocityPriorFrameNames = {
+    "line_of_sight", "ownship_heading"};
+
+struct MovingObjectOptions {
+  static constexpr std::string_view kSection = "moving_object";
   static constexpr std::string_view kSectionDoc =
-      "The constant-velocity EKF (cv_ekf): its motion and bearing-noise "
-      "models and its velocity prior.";
+      "The moving-state filters' model of the object: motion, bearing "
+      "noise and the velocity prior.";
 
   MovingBelief motion = MovingBelief::kNearlyConstantVelocity;
   double q = 0.01;  // white-acceleration density [m^2/s^3]
@@ -35,10 +42,15 @@ struct CvEkfOptions {
   // along that direction, and a course std across it (the speed guess
   // times course_sigma_deg in radians, at least speed_sigma); vertically
   // speed_sigma.
+  // With prior_frame = ownship_heading the prior's direction is instead
+  // the UAV's heading plus course_deg, level.
+  VelocityPriorFrame prior_frame = VelocityPriorFrame::kLineOfSight;
+  double course_deg = 180.0;
   double speed_guess = 0.0;   // [m/s]
   double speed_sigma = 10.0;  // [m/s]
   // pi / sqrt 12 rad = 180 / (2 sqrt 3) deg.
   double course_sigma_deg = 180.0 / (2.0 * std::numbers::sqrt3);
+  double vertical_speed_sigma = 0.0;  // [m/s]; 0: speed_sigma
 
   void DescribeFields(FieldVisitor& v) {
     EnumMember(v, "motion", kMovingBeliefNames,
@@ -60,24 +72,39 @@ struct CvEkfOptions {
             "noise_model = constant: the filter's std of each bearing "
             "angle."},
            sigma_deg);
+    EnumMember(v, "prior_frame", kVelocityPriorFrameNames,
+               "Where the velocity prior points: line_of_sight (speed_guess "
+               "along the first line of sight towards the UAV) or "
+               "ownship_heading (level, at course_deg from the UAV's "
+               "heading when the track starts: an encounter model's "
+               "prior).",
+               prior_frame);
+    v.Real({"course_deg", Closed(-360.0, 360.0), "deg",
+            "prior_frame = ownship_heading: the prior's course relative to "
+            "the UAV's heading (180: head-on)."},
+           course_deg);
     v.Real({"speed_guess", NonNegative(), "m/s",
-            "Prior speed along the first line of sight towards the UAV (0: "
-            "a velocity prior centred on zero)."},
+            "Prior speed along the prior's direction (0: a velocity prior "
+            "centred on zero)."},
            speed_guess);
     v.Real({"speed_sigma", Positive(), "m/s",
-            "Prior std of the speed along that direction, and of the "
-            "vertical speed.",
+            "Prior std of the speed along that direction (and of the "
+            "vertical speed unless vertical_speed_sigma is set).",
             SearchLog(0.01, 100.0)},
            speed_sigma);
     v.Real({"course_sigma_deg", Positive(), "deg",
-            "Prior std of the course: the velocity's std across the line of "
-            "sight is speed_guess times this (in radians), at least "
+            "Prior std of the course: the velocity's std across the prior's "
+            "direction is speed_guess times this (in radians), at least "
             "speed_sigma (pi/sqrt 12 rad: a course uniform over all "
             "directions)."},
            course_sigma_deg);
+    v.Real({"vertical_speed_sigma", NonNegative(), "m/s",
+            "Prior std of the vertical speed (0: speed_sigma).",
+            SearchLog(0.01, 100.0)},
+           vertical_speed_sigma);
   }
   Status Validate() const {
-    return CheckOptionFields(*this, "estimator.cv_ekf");
+    return CheckOptionFields(*this, "estimator.moving_object");
   }
 };
 
