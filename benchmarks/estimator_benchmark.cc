@@ -5,8 +5,11 @@
 // estimator.rk4_substeps, whatever the propagator), the
 // range-parameterised bank at its default size (restarted, so spread
 // again, every 500 steps) and the particle filter (its default N, and
-// N = 250 and 4000: the cost is linear in N); the median of 5 repetitions
-// is the reported figure.
+// N = 250 and 4000: the cost is linear in N), and the moving-state filters
+// on the same flight (the object's velocity 0 to them is one more state):
+// cv_ekf, cv_ukf, rp_cv_ekf, cv_particle_filter (its default N and the
+// benchmark studies' 10 000); the median of 5 repetitions is the reported
+// figure.
 
 #include <benchmark/benchmark.h>
 
@@ -15,9 +18,12 @@
 #include <vector>
 
 #include "avoidlab/estimators/cartesian_ekf.h"
+#include "avoidlab/estimators/cv_ekf.h"
+#include "avoidlab/estimators/cv_particle_filter.h"
+#include "avoidlab/estimators/cv_ukf.h"
 #include "avoidlab/estimators/estimator_registry.h"
-#include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/particle_filter.h"
+#include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/relative_ekf.h"
 #include "avoidlab/estimators/unscented_kf.h"
 #include "avoidlab/plant/bearing.h"
@@ -133,6 +139,25 @@ void BM_ParticleFilterStep(benchmark::State& state, int particles) {
                           std::move(options));
 }
 
+void BM_CvEkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<CvEkf>(state, "cv_ekf", kind);
+}
+void BM_CvUkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<CvUkf>(state, "cv_ukf", kind);
+}
+void BM_RangeParameterisedCvEkfStep(benchmark::State& state,
+                                    PropagatorKind kind) {
+  EkfStep<RangeParameterisedCvEkf>(state, "rp_cv_ekf", kind);
+}
+void BM_CvParticleFilterStep(benchmark::State& state, int particles) {
+  EstimatorOptions options;
+  if (particles > 0) {
+    options.Section<ParticleFilterOptions>().particles = particles;
+  }
+  EkfStep<CvParticleFilter>(state, "cv_particle_filter", PropagatorKind::kRk4,
+                            true, std::move(options));
+}
+
 #define AVOIDLAB_EKF_STEP(function, label, ...) \
   BENCHMARK_CAPTURE(function, label, __VA_ARGS__)->Apply(Budget5x200ms)
 
@@ -156,6 +181,12 @@ AVOIDLAB_EKF_STEP(BM_RangeParameterisedEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, default_particles, 0);
 AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_250, 250);
 AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_4000, 4000);
+// The motion model is exact: the propagator option does not apply.
+AVOIDLAB_EKF_STEP(BM_CvEkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_CvUkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_RangeParameterisedCvEkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_CvParticleFilterStep, default_particles, 0);
+AVOIDLAB_EKF_STEP(BM_CvParticleFilterStep, particles_10000, 10000);
 
 }  // namespace
 }  // namespace avoidlab::bench
