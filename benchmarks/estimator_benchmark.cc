@@ -7,7 +7,7 @@
 // again, every 500 steps) and the particle filter (its default N, and
 // N = 250 and 4000: the cost is linear in N), and the moving-state filters
 // on the same flight (the object's velocity 0 to them is one more state):
-// cv_ekf, cv_ukf, rp_cv_ekf, cv_particle_filter (its default N and the
+// cv_ekf, cv_ukf, rp_cv_ekf, msc_ekf, cv_particle_filter (its default N and the
 // benchmark studies' 10 000); the median of 5 repetitions is the reported
 // figure.
 
@@ -22,6 +22,7 @@
 #include "avoidlab/estimators/cv_particle_filter.h"
 #include "avoidlab/estimators/cv_ukf.h"
 #include "avoidlab/estimators/estimator_registry.h"
+#include "avoidlab/estimators/msc_ekf.h"
 #include "avoidlab/estimators/particle_filter.h"
 #include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/relative_ekf.h"
@@ -149,6 +150,9 @@ void BM_RangeParameterisedCvEkfStep(benchmark::State& state,
                                     PropagatorKind kind) {
   EkfStep<RangeParameterisedCvEkf>(state, "rp_cv_ekf", kind);
 }
+void BM_MscEkfStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<MscEkf>(state, "msc_ekf", kind);
+}
 void BM_CvParticleFilterStep(benchmark::State& state, int particles) {
   EstimatorOptions options;
   if (particles > 0) {
@@ -185,6 +189,7 @@ AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_4000, 4000);
 AVOIDLAB_EKF_STEP(BM_CvEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_CvUkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_RangeParameterisedCvEkfStep, exact, PropagatorKind::kRk4);
+AVOIDLAB_EKF_STEP(BM_MscEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_CvParticleFilterStep, default_particles, 0);
 AVOIDLAB_EKF_STEP(BM_CvParticleFilterStep, particles_10000, 10000);
 

@@ -7,7 +7,8 @@ add_library(avoidlab_estimators
   cartesian_ekf.cc range_parameterised_ekf.cc unscented_kf.cc
   particle_filter.cc cv_particle_filter.cc
   batch_smoother.cc pseudo_linear.cc
-  bearing_model.cc motion_model.cc moving_object_prior.cc cv_ekf.cc cv_ukf.cc)
+  bearing_model.cc motion_model.cc moving_object_prior.cc
+  gaussian_moving_filter.cc cv_ekf.cc cv_ukf.cc msc_ekf.cc)
 add_library(avoidlab::estimators ALIAS avoidlab_estimators)
 target_link_libraries(avoidlab_estimators
   PUBLIC avoidlab::plant
@@ -42,6 +43,7 @@ avoidlab_builtin_estimator(CvEkfRegistration registered/cv_ekf.cc)
 avoidlab_builtin_estimator(RangeParameterisedCvEkfRegistration registered/rp_cv_ekf.cc)
 avoidlab_builtin_estimator(CvParticleFilterRegistration registered/cv_particle_filter.cc)
 avoidlab_builtin_estimator(CvUkfRegistration registered/cv_ukf.cc)
+avoidlab_builtin_estimator(MscEkfRegistration registered/msc_ekf.cc)
 
 set(AVOIDLAB_BUILTIN_DECLARATIONS "")
 set(AVOIDLAB_BUILTIN_CALLS "")

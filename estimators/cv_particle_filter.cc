@@ -8,6 +8,7 @@
 
 #include "avoidlab/estimators/estimator_checks.h"
 #include "avoidlab/estimators/moving_object_prior.h"
+#include "avoidlab/estimators/particle_weights.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/spherical.h"
 
@@ -97,20 +98,9 @@ bool CvParticleFilter::Resample(const Matrix6& spread) {
   const std::uint64_t event = draw_events_++;
   ++resamplings_;
   const std::size_t n = x_.size();
-  const double step = 1.0 / static_cast<double>(n);
   // Systematic resampling: one uniform, N evenly spaced points.
   const StepDraws draws = streams_.Step(Stream::kEstimator, object_, event);
-  const double u0 = draws.Uniform(0);
-  double cumulative = w_[0];
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double u = (u0 + static_cast<double>(i)) * step;
-    while (u > cumulative && j + 1 < n) cumulative += w_[++j];
-    scratch_[i] = x_[j];
-  }
-  std::swap(x_, scratch_);
-  std::fill(log_w_.begin(), log_w_.end(), -std::log(static_cast<double>(n)));
-  std::fill(w_.begin(), w_.end(), step);
+  SystematicResample(draws.Uniform(0), x_, scratch_, log_w_, w_);
   // Roughening with shrinkage (Liu & West 2001): each copy is pulled
   // towards the mean by a = sqrt(1 - (h s)^2) and jittered by N(0, (h s)^2
   // spread), so the cloud keeps its mean and covariance instead of growing
@@ -249,19 +239,7 @@ Status CvParticleFilter::Update(const UavState& uav,
   innovation_ = {nu, spread + bearing_.Covariance(d_mean.norm()), true, false};
   if (!std::isfinite(max_log_w))
     return NonFinite(kCvParticleFilter, "particle weights");
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    w_[i] = std::exp(log_w_[i] - max_log_w);
-    sum += w_[i];
-  }
-  const double log_sum = max_log_w + std::log(sum);
-  double sum_squares = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    w_[i] /= sum;
-    log_w_[i] -= log_sum;
-    sum_squares += w_[i] * w_[i];
-  }
-  ess_ = 1.0 / sum_squares;
+  ess_ = NormalizeLogWeights(log_w_, w_, max_log_w);
   ComputeMoments();
   if (ess_ < particle_filter_.resample_ess * static_cast<double>(n)) {
     if (!Resample(covariance_)) {

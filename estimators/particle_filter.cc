@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/estimators/particle_weights.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/spherical.h"
 
@@ -103,21 +104,10 @@ bool ParticleFilter::Resample(const Eigen::Matrix3d& spread) {
   const std::uint64_t event = draw_events_++;
   ++resamplings_;
   const std::size_t n = x_.size();
-  const double step = 1.0 / static_cast<double>(n);
   // Systematic resampling: one uniform, N evenly spaced points on the
   // cumulative weights.
   const double u0 = streams_.Uniform(Stream::kEstimator, object_, event, 0);
-  double cumulative = w_[0];
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double u = (u0 + static_cast<double>(i)) * step;
-    while (u > cumulative && j + 1 < n) cumulative += w_[++j];
-    scratch_[i] = x_[j];
-  }
-  std::swap(x_, scratch_);
-  const double uniform_log_w = -std::log(static_cast<double>(n));
-  std::fill(log_w_.begin(), log_w_.end(), uniform_log_w);
-  std::fill(w_.begin(), w_.end(), step);
+  SystematicResample(u0, x_, scratch_, log_w_, w_);
   // Roughening: the copies of one particle would stay together forever (no
   // process noise), so each moves by the Gaussian kernel N(0, (h s)^2
   // spread); normals 1.. of the event (Normal k uses uniforms 2k, 2k + 1,
@@ -224,19 +214,7 @@ Status ParticleFilter::Update(const UavState& uav, const Bearing& measurement) {
   if (!std::isfinite(max_log_w))
     return NonFinite(kFilterName, "particle weights");
   // Normalise in the log domain.
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    w_[i] = std::exp(log_w_[i] - max_log_w);
-    sum += w_[i];
-  }
-  const double log_sum = max_log_w + std::log(sum);
-  double sum_squares = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    w_[i] /= sum;
-    log_w_[i] -= log_sum;
-    sum_squares += w_[i] * w_[i];
-  }
-  ess_ = 1.0 / sum_squares;
+  ess_ = NormalizeLogWeights(log_w_, w_, max_log_w);
   ComputeMoments();
   if (ess_ < particle_filter_.resample_ess * static_cast<double>(n)) {
     if (!Resample(covariance_)) {

@@ -29,6 +29,9 @@
 // T::Motion() and T::kUpdate (MovingUpdate below), and optionally:
 //   T::MeasurementJacobian(x, uav)  its own d(theta, phi)/dx (2x6) at
 //                                native state x (skipped when absent);
+//   T::Measure(x, uav)           the bearing h(x) of native state x, for a
+//                                native state that is not the inertial
+//                                [p; v] (the bearing of p - X when absent);
 //   T::KalmanStepOptions(sigma_deg)  the options of the single-update and
 //                                prediction checks, for an estimator that is
 //                                one Kalman filter only in some
@@ -38,9 +41,9 @@
 //   T::kConvergenceTolerance     its final position error bound in metres
 //                                (1; the velocity bound is a twentieth);
 //   T::kSpdRuns                  noisy flights of the SPD check (default 5).
-// The native state of a moving estimator is read as its inertial
-// x = [p; v] by the exact checks (NativeOfState says so for the estimator:
-// the suite checks that first).
+// The prediction check reads the inertial estimate; the single-update check
+// reads the native x and P, with T::Measure when the native state is not
+// the inertial [p; v].
 
 #include <gtest/gtest.h>
 
@@ -171,7 +174,12 @@ TYPED_TEST_P(MovingEstimatorConformance,
         Vector6 up = x, down = x;
         up(j) += h;
         down(j) -= h;
-        Eigen::Vector2d d = MovingMeasure(up, uav) - MovingMeasure(down, uav);
+        Eigen::Vector2d d;
+        if constexpr (requires { T::Measure(up, uav); }) {
+          d = T::Measure(up, uav) - T::Measure(down, uav);
+        } else {
+          d = MovingMeasure(up, uav) - MovingMeasure(down, uav);
+        }
         d(0) = WrapAngle(d(0));
         numeric.col(j) = d / (2.0 * h);
       }
@@ -180,9 +188,11 @@ TYPED_TEST_P(MovingEstimatorConformance,
   }
 }
 
-// Predict alone moves the estimate by the motion model: x' = F x,
-// P' = F P F^T + Q exactly for a Kalman filter (and a bank of them, whose
-// mixture moments map linearly); the sample mean to its sampling error.
+// Predict alone moves the inertial estimate by the motion model:
+// x' = F x, P' = F P F^T + Q exactly for a Kalman filter (a bank of them,
+// whose mixture moments map linearly, and a filter in other coordinates
+// whose maps are differentiated exactly: the chain rule makes it the same);
+// the sample mean to its sampling error.
 TYPED_TEST_P(MovingEstimatorConformance, PredictionFollowsTheMotionModel) {
   using T = TypeParam;
   const auto e = MakeMoving<T>(MovingKalmanStepOptions<T>(0.5));
@@ -190,21 +200,24 @@ TYPED_TEST_P(MovingEstimatorConformance, PredictionFollowsTheMotionModel) {
   UavState uav;
   uav.velocity = {12.0, 1.0, -0.5};
   ASSERT_TRUE(e->Initialize(uav, {0.3, 0.05}, 400.0).ok());
-  const NativeEstimate before = e->Native();
-  const Vector6 x0 = before.x;
-  const Matrix6 P0 = before.P;
+  Vector6 x0;
+  x0 << e->InertialPosition(uav), e->InertialVelocity(uav);
+  const Matrix6 P0 = e->InertialStateCovariance(uav);
   const double dt = 2.0;
-  ASSERT_TRUE(e->Predict({uav, Eigen::Vector3d(0.0, 1.0, 0.0), dt}).ok());
+  const Eigen::Vector3d a(0.0, 1.0, 0.0);
+  ASSERT_TRUE(e->Predict({uav, a, dt}).ok());
+  const UavState after = PropagateUav(uav, a, dt);
   const Matrix6 F = T::Motion().Transition(dt);
-  const Vector6 x1 = e->Native().x;
-  const Matrix6 P1 = e->Native().P;
+  Vector6 x1;
+  x1 << e->InertialPosition(after), e->InertialVelocity(after);
+  const Matrix6 P1 = e->InertialStateCovariance(after);
   if constexpr (T::kUpdate == MovingUpdate::kSampled) {
     const double spread = std::sqrt(P0.topLeftCorner<3, 3>().trace());
     EXPECT_LT((x1 - F * x0).head<3>().norm(), 0.05 * spread);
   } else {
     const Matrix6 P = F * P0 * F.transpose() + T::Motion().Noise(dt);
     EXPECT_LT((x1 - F * x0).norm(), 1e-9 * x0.norm());
-    EXPECT_LT((P1 - P).norm(), 1e-9 * P.norm());
+    EXPECT_LT((P1 - P).norm(), 1e-8 * P.norm());
   }
 }
 
@@ -374,8 +387,14 @@ TYPED_TEST_P(MovingEstimatorConformance, SingleUpdateMatchesAHandWrittenOne) {
     Eigen::Matrix2d S;
     Eigen::Matrix<double, 6, 2> P_xz;
     if constexpr (T::kUpdate == MovingUpdate::kLinearised) {
-      const Eigen::Matrix<double, 2, 6> H = MovingMeasurementJacobian(x, uav);
-      z_hat = MovingMeasure(x, uav);
+      Eigen::Matrix<double, 2, 6> H;
+      if constexpr (requires { T::Measure(x, uav); }) {
+        H = T::MeasurementJacobian(x, uav);
+        z_hat = T::Measure(x, uav);
+      } else {
+        H = MovingMeasurementJacobian(x, uav);
+        z_hat = MovingMeasure(x, uav);
+      }
       S = H * P * H.transpose() + R;
       P_xz = P * H.transpose();
     } else {

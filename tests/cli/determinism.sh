@@ -47,7 +47,7 @@ done
 # metrics: the same on 1 and 2 threads (the particle filter's own draws
 # from its track's key).
 src="$(cd "$(dirname "$0")/../.." && pwd)"
-for e in cv_ekf rp_cv_ekf cv_ukf cv_particle_filter; do
+for e in cv_ekf rp_cv_ekf cv_ukf msc_ekf cv_particle_filter; do
   for t in 1 2; do
     "$bin" mc --runs 20 --seed 7 --threads $t --quiet --out "$tmp/i$e$t" \
       --config "$src/experiments/scenarios/intruder_small_uas.toml" \
@@ -64,5 +64,5 @@ for e in cv_ekf rp_cv_ekf cv_ukf cv_particle_filter; do
     fi
   done
 done
-echo "$((14 - failures)) passed, $failures failed"
+echo "$((16 - failures)) passed, $failures failed"
 [[ $failures -eq 0 ]]

@@ -219,8 +219,8 @@ TEST(EstimatorConformance, CoversEveryBuiltinEstimator) {
       RangeParameterisedEkfTraits::kName, ParticleFilterTraits::kName};
   // Moving-state estimators have their own suite
   // (moving_conformance_test.cc).
-  constexpr std::array<std::string_view, 4> kMoving = {
-      "cv_ekf", "rp_cv_ekf", "cv_ukf", "cv_particle_filter"};
+  constexpr std::array<std::string_view, 5> kMoving = {
+      "cv_ekf", "rp_cv_ekf", "cv_ukf", "msc_ekf", "cv_particle_filter"};
   for (const EstimatorRegistration& e : RegisteredEstimators()) {
     const bool moving = e.state == EstimatedState::kPositionVelocity;
     const auto& covered = moving ? std::span<const std::string_view>(kMoving)
