@@ -26,18 +26,21 @@ namespace {
 using testing_support::MovingUpdate;
 constexpr double kQ = 1e-4;  // the filters' white-acceleration density
 
-EstimatorOptions MovingOptions(double sigma_deg) {
-  EstimatorOptions o;
-  MovingObjectOptions& model = o.Section<MovingObjectOptions>();
-  model.noise_model = BearingNoiseModel::kConstant;
-  model.sigma_deg = sigma_deg;
-  model.q = kQ;
-  return o;
-}
-
-ObjectMotionModel MovingMotion() {
-  return {ObjectMotion::kNearlyConstantVelocity, kQ};
-}
+// What every built-in's traits share: the options believing a constant
+// bearing noise and the filters' white acceleration, and that motion model.
+struct BuiltinMovingTraits {
+  static EstimatorOptions Options(double sigma_deg) {
+    EstimatorOptions o;
+    MovingObjectOptions& model = o.Section<MovingObjectOptions>();
+    model.noise_model = BearingNoiseModel::kConstant;
+    model.sigma_deg = sigma_deg;
+    model.q = kQ;
+    return o;
+  }
+  static ObjectMotionModel Motion() {
+    return {ObjectMotion::kNearlyConstantVelocity, kQ};
+  }
+};
 
 // The bearing model's Jacobian, the one the EKFs use, as d/d[p; v].
 Eigen::Matrix<double, 2, 6> BearingModelJacobian(
@@ -48,13 +51,9 @@ Eigen::Matrix<double, 2, 6> BearingModelJacobian(
   return H;
 }
 
-struct CvEkfTraits {
+struct CvEkfTraits : BuiltinMovingTraits {
   using Estimator = CvEkf;
   static constexpr std::string_view kName = "cv_ekf";
-  static EstimatorOptions Options(double sigma_deg) {
-    return MovingOptions(sigma_deg);
-  }
-  static ObjectMotionModel Motion() { return MovingMotion(); }
   static Eigen::Matrix<double, 2, 6> MeasurementJacobian(
       const testing_support::Vector6& x, const UavState& uav) {
     return BearingModelJacobian(x, uav);
@@ -62,19 +61,15 @@ struct CvEkfTraits {
   static constexpr MovingUpdate kUpdate = MovingUpdate::kLinearised;
 };
 
-struct RpCvEkfTraits {
+struct RpCvEkfTraits : BuiltinMovingTraits {
   using Estimator = RangeParameterisedCvEkf;
   static constexpr std::string_view kName = "rp_cv_ekf";
-  static EstimatorOptions Options(double sigma_deg) {
-    return MovingOptions(sigma_deg);
-  }
   // A bank of one filter is that filter's Kalman step.
   static EstimatorOptions KalmanStepOptions(double sigma_deg) {
-    EstimatorOptions o = MovingOptions(sigma_deg);
+    EstimatorOptions o = Options(sigma_deg);
     o.Section<RangeParameterisedEkfOptions>().components = 1;
     return o;
   }
-  static ObjectMotionModel Motion() { return MovingMotion(); }
   static Eigen::Matrix<double, 2, 6> MeasurementJacobian(
       const testing_support::Vector6& x, const UavState& uav) {
     return BearingModelJacobian(x, uav);
@@ -82,24 +77,16 @@ struct RpCvEkfTraits {
   static constexpr MovingUpdate kUpdate = MovingUpdate::kLinearised;
 };
 
-struct CvUkfTraits {
+struct CvUkfTraits : BuiltinMovingTraits {
   using Estimator = CvUkf;
   static constexpr std::string_view kName = "cv_ukf";
-  static EstimatorOptions Options(double sigma_deg) {
-    return MovingOptions(sigma_deg);
-  }
-  static ObjectMotionModel Motion() { return MovingMotion(); }
   static constexpr MovingUpdate kUpdate = MovingUpdate::kUnscented;
 };
 
 // Modified spherical coordinates: the bearing is two of its components.
-struct MscEkfTraits {
+struct MscEkfTraits : BuiltinMovingTraits {
   using Estimator = MscEkf;
   static constexpr std::string_view kName = "msc_ekf";
-  static EstimatorOptions Options(double sigma_deg) {
-    return MovingOptions(sigma_deg);
-  }
-  static ObjectMotionModel Motion() { return MovingMotion(); }
   static Eigen::Vector2d Measure(const testing_support::Vector6& y,
                                  const UavState&) {
     return y.segment<2>(3);
@@ -116,13 +103,9 @@ struct MscEkfTraits {
 
 // 1000 particles, two noisy flights: a 6-D cloud of bearings 0.2 deg apart
 // converges to metres, not to the noise-free truth.
-struct CvParticleFilterTraits {
+struct CvParticleFilterTraits : BuiltinMovingTraits {
   using Estimator = CvParticleFilter;
   static constexpr std::string_view kName = "cv_particle_filter";
-  static EstimatorOptions Options(double sigma_deg) {
-    return MovingOptions(sigma_deg);
-  }
-  static ObjectMotionModel Motion() { return MovingMotion(); }
   static constexpr MovingUpdate kUpdate = MovingUpdate::kSampled;
   static constexpr double kConvergenceNoiseDeg = 0.2;
   static constexpr double kConvergenceTolerance = 20.0;
