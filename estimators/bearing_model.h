@@ -25,6 +25,13 @@ class BearingModel {
         width_of_view_rad_(width_of_view_rad),
         sigma_rad_(sigma_rad) {}
 
+  // The paper's model (eq 16-17, 28), the still-object filters' own.
+  static BearingModel RangeDependent(double m0, double delta,
+                                     double width_of_view_rad) {
+    return BearingModel(BearingNoiseModel::kRangeDependent, m0, delta,
+                        width_of_view_rad, 0.0);
+  }
+
   Eigen::Vector2d Predict(const Eigen::Vector3d& relative) const;
   // d(theta, phi)/d(relative); the caller checks that the line of sight is
   // not vertical.

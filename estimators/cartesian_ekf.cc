@@ -2,12 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
-#include "avoidlab/estimators/bearing_jacobian.h"
+#include "avoidlab/estimators/bearing_update.h"
 #include "avoidlab/estimators/estimator_checks.h"
-#include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/spherical.h"
 
 namespace avoidlab {
@@ -16,6 +14,9 @@ CartesianEkf::CartesianEkf(const EstimatorBeliefs& options,
                            const CartesianEkfOptions& cartesian)
     : options_(options),
       cartesian_(cartesian),
+      motion_(cartesian.q_position),
+      bearing_(BearingModel::RangeDependent(options.m0, options.delta,
+                                            options.width_of_view_rad())),
       relative_frame_(cartesian.frame == CartesianFrame::kRelative) {}
 
 Eigen::Vector3d CartesianEkf::RelativeOf(
@@ -36,9 +37,7 @@ Eigen::Matrix3d CartesianEkf::MappedPrior(const Eigen::Vector3d& relative,
 Eigen::Matrix2d CartesianEkf::MeasurementCovariance(double range) const {
   // eq 28 with m_k of eq 16 at the filter's own range estimate
   // (docs/NOTES.md §5).
-  const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
-                                         options_.width_of_view_rad());
-  return Eigen::Matrix2d::Identity() * (sigma * sigma);
+  return bearing_.Covariance(range);
 }
 
 Status CartesianEkf::Initialize(const UavState& uav, const Bearing& first,
@@ -87,10 +86,10 @@ Status CartesianEkf::Predict(const UavMotion& motion) {
   // Inertial frame: X_ob' = 0. Relative frame: (X_ob - X)' = -V.
   Eigen::Vector3d x = x_;
   if (relative_frame_) x -= displacement;
-  // The transition is the identity in both frames, so P' = Q integrates to
-  // P + Q dt exactly (eq 23 with A = 0).
+  // The transition is the identity in both frames (the static motion
+  // model; the relative frame's UAV displacement above).
   Eigen::Matrix3d P = P_;
-  P.diagonal().array() += cartesian_.q_position * dt;
+  motion_.Predict(dt, x, P);
   const double range =
       RelativeOf(x, motion.start.position + displacement).norm();
   if (Status s = CheckRangeEstimate("cartesian_ekf", range, options_.min_range,
@@ -126,27 +125,13 @@ Status CartesianEkf::Update(const UavState& uav, const Bearing& measurement) {
         "undefined");
   }
   // H = d(theta, phi)/dX_ob = d(theta, phi)/d(X_ob - X) in both frames.
-  const Eigen::Matrix<double, 2, 3> H = BearingJacobian<double>(d);
-  const Eigen::Matrix2d R = MeasurementCovariance(range);  // eq 28
-  // Innovation Y_k - h(x^-) of eq 25, azimuth wrapped to (-pi, pi].
-  const Eigen::Vector2d h = BearingOf<double>(d);
-  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - h(0)),
-                           measurement.elevation - h(1));
-  // eq 24 with C = H: K = P H^T S^-1, S = H P H^T + R by Cholesky; as S and
-  // P are symmetric, K^T = S^-1 (H P).
-  const Eigen::Matrix<double, 2, 3> HP = H * P_;
-  const Eigen::Matrix2d S = HP * H.transpose() + R;
-  innovation_ = {nu, S, true, false};
-  const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
-  if (!S.allFinite() || S_llt.info() != Eigen::Success) {
-    return NotPositiveDefinite("cartesian_ekf", "innovation covariance");
+  Eigen::Vector3d x = x_;
+  Eigen::Matrix3d P = P_;
+  if (Status s = KalmanBearingUpdate<3>("cartesian_ekf", bearing_, d, range,
+                                        measurement, x, P, innovation_);
+      !s.ok()) {
+    return s;
   }
-  const Eigen::Matrix<double, 3, 2> K = S_llt.solve(HP).transpose();
-  const Eigen::Vector3d x = x_ + K * nu;  // eq 25
-  // eq 26, Joseph form.
-  const Eigen::Matrix3d I_KH = Eigen::Matrix3d::Identity() - K * H;
-  Eigen::Matrix3d P = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
-  P = 0.5 * (P + P.transpose()).eval();
   if (!x.allFinite() || !P.allFinite()) {
     return NonFinite("cartesian_ekf", "state after update");
   }

@@ -12,9 +12,11 @@
 #include <Eigen/Core>
 #include <string_view>
 
+#include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/cartesian_ekf_options.h"
 #include "avoidlab/estimators/estimator.h"
 #include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/motion_model.h"
 
 namespace avoidlab {
 
@@ -60,6 +62,10 @@ class CartesianEkf final : public Estimator {
 
   EstimatorBeliefs options_;
   CartesianEkfOptions cartesian_;
+  // The object stands still up to q_position (the motion-model seam), seen
+  // by the paper's bearing model.
+  StaticMotionModel motion_;
+  BearingModel bearing_;
   Innovation innovation_;
   bool relative_frame_ = false;  // cartesian_.frame == kRelative
   double e_r_ = 0.0;             // e_R of eq 19 [m]

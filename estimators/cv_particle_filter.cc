@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include "avoidlab/estimators/estimator_checks.h"
@@ -21,7 +22,8 @@ constexpr std::string_view kCvParticleFilter = "cv_particle_filter";
 constexpr double kRangeFloor = 0.1;
 constexpr int kRangeDraws = 6;
 // Normals per particle of one initial draw: azimuth, elevation, up to six
-// ranges, three velocity components.
+// ranges, three velocity components, and one whose two uniforms draw a
+// uniform_speed_course prior's speed and course.
 constexpr std::uint64_t kDrawNormals = 12;
 
 }  // namespace
@@ -60,6 +62,15 @@ void CvParticleFilter::Draw(const UavState& uav, const Bearing& bearing,
       Eigen::LLT<Eigen::Matrix3d>(PriorVelocityCovariance(model_, uav, guess))
           .matrixL()
           .toDenseMatrix();
+  // prior_shape = uniform_speed_course: drawn exactly.
+  const bool uniform_prior =
+      model_.prior_shape == VelocityPriorShape::kUniformSpeedCourse;
+  const Eigen::Vector3d along = UniformPriorDirection(model_, uav, guess);
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(along);
+  const double spread = model_.course_spread_deg * std::numbers::pi / 180.0;
+  const double sigma_up = model_.vertical_speed_sigma > 0.0
+                              ? model_.vertical_speed_sigma
+                              : model_.speed_sigma;
   const StepDraws draws = streams_.Step(Stream::kEstimator, object_, event);
   const std::size_t n = x_.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -74,8 +85,21 @@ void CvParticleFilter::Draw(const UavState& uav, const Bearing& bearing,
     r = std::max(r, floor);
     x_[i].head<3>() = uav.position + SphericalToCartesian<double>(
                                          Eigen::Vector3d(r, theta, phi));
-    x_[i].tail<3>() =
-        v0 + Lv * Eigen::Vector3d(normal(8), normal(9), normal(10));
+    if (uniform_prior) {
+      // Speed and course from the uniforms of normal 11 (unused here),
+      // the vertical speed from normal 10.
+      const double speed =
+          model_.speed_min + (model_.speed_max - model_.speed_min) *
+                                 draws.Uniform(2 * (base + 11));
+      const double course =
+          spread * (2.0 * draws.Uniform(2 * (base + 11) + 1) - 1.0);
+      x_[i].tail<3>() =
+          speed * (std::cos(course) * along + std::sin(course) * across) +
+          (sigma_up * normal(10)) * Eigen::Vector3d::UnitZ();
+    } else {
+      x_[i].tail<3>() =
+          v0 + Lv * Eigen::Vector3d(normal(8), normal(9), normal(10));
+    }
     log_w_[i] = -std::log(static_cast<double>(n));
     w_[i] = 1.0 / static_cast<double>(n);
   }
@@ -218,25 +242,11 @@ Status CvParticleFilter::Update(const UavState& uav,
   }
   // The innovation at the mean; S is the weighted spread of the particles'
   // bearings plus R at the mean's range.
-  const Eigen::Vector2d h_mean = bearing_.Predict(d_mean);
-  const Eigen::Vector2d nu = BearingModel::Innovation(measurement, h_mean);
-  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
-  double max_log_w = -std::numeric_limits<double>::infinity();
+  const double max_log_w = AddBearingLogLikelihood(
+      bearing_, x_, w_, uav.position, mean_.head<3>(), measurement,
+      shared_.min_range, [&](double r) { return bearing_.Sigma(r); }, log_w_,
+      innovation_);
   const std::size_t n = x_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d d = x_[i].head<3>() - uav.position;
-    const Eigen::Vector2d h = bearing_.Predict(d);  // eq 6b-6c
-    const Eigen::Vector2d dh(WrapAngle(h(0) - h_mean(0)), h(1) - h_mean(1));
-    spread.noalias() += (w_[i] * dh) * dh.transpose();
-    // log N(z - h(x_i); 0, sigma_i^2 I) up to -ln(2 pi), sigma_i at the
-    // particle's own range.
-    const double sigma = bearing_.Sigma(std::max(d.norm(), shared_.min_range));
-    const Eigen::Vector2d e = BearingModel::Innovation(measurement, h);
-    log_w_[i] +=
-        -0.5 * e.squaredNorm() / (sigma * sigma) - 2.0 * std::log(sigma);
-    max_log_w = std::max(max_log_w, log_w_[i]);
-  }
-  innovation_ = {nu, spread + bearing_.Covariance(d_mean.norm()), true, false};
   if (!std::isfinite(max_log_w))
     return NonFinite(kCvParticleFilter, "particle weights");
   ess_ = NormalizeLogWeights(log_w_, w_, max_log_w);
@@ -268,11 +278,20 @@ Status CvParticleFilter::Update(const UavState& uav,
 
 Status CvParticleFilter::Reinitialize(const UavState& uav,
                                       const Eigen::Vector3d& inertial_point) {
+  return ReinitializeState(
+      uav, inertial_point,
+      PriorVelocity(model_, uav, inertial_point - uav.position));
+}
+
+Status CvParticleFilter::ReinitializeState(const UavState& uav,
+                                           const Eigen::Vector3d& position,
+                                           const Eigen::Vector3d& velocity) {
   if (!initialized_) return NotInitialized(kCvParticleFilter);
-  if (!inertial_point.allFinite() || !uav.position.allFinite()) {
+  if (!position.allFinite() || !velocity.allFinite() ||
+      !uav.position.allFinite()) {
     return NonFinite(kCvParticleFilter, "re-initialisation point");
   }
-  const Eigen::Vector3d relative = inertial_point - uav.position;
+  const Eigen::Vector3d relative = position - uav.position;
   const double range = relative.norm();
   if (Status s = CheckReinitializationRange(kCvParticleFilter, range,
                                             shared_.min_range);
@@ -282,8 +301,11 @@ Status CvParticleFilter::Reinitialize(const UavState& uav,
   const Eigen::Vector2d b = BearingOf<double>(relative);
   Draw(uav, Bearing{b(0), b(1)}, range);
   ComputeMoments();
-  const Eigen::Vector3d shift = inertial_point - mean_.head<3>();
-  for (Vector6& x : x_) x.head<3>() += shift;
+  // The draw translated so that its mean is the state given.
+  Vector6 target;
+  target << position, velocity;
+  const Vector6 shift = target - mean_;
+  for (Vector6& x : x_) x += shift;
   ComputeMoments();
   if (!IsPositiveDefinite(covariance_)) {
     return NotPositiveDefinite(kCvParticleFilter,

@@ -51,6 +51,9 @@ class CvParticleFilter final : public Estimator {
   // position is the point.
   Status Reinitialize(const UavState& uav,
                       const Eigen::Vector3d& inertial_point) override;
+  // The same draw translated so that its mean is [position; velocity].
+  Status ReinitializeState(const UavState& uav, const Eigen::Vector3d& position,
+                           const Eigen::Vector3d& velocity) override;
   Eigen::Vector3d InertialPosition(const UavState&) const override {
     return mean_.head<3>();
   }

@@ -4,6 +4,12 @@
 
 namespace avoidlab {
 
+Status Estimator::ReinitializeState(const UavState& uav,
+                                    const Eigen::Vector3d& position,
+                                    const Eigen::Vector3d&) {
+  return Reinitialize(uav, position);
+}
+
 Eigen::Vector3d Estimator::InertialVelocity(const UavState&) const {
   return Eigen::Vector3d::Zero();
 }

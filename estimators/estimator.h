@@ -96,6 +96,12 @@ class Estimator {
   // Paper Steps 5-6: restart at an inertial point with the initial P0.
   virtual Status Reinitialize(const UavState& uav,
                               const Eigen::Vector3d& inertial_point) = 0;
+  // Steps 5-6 of a moving state: restart at an inertial position with the
+  // position's P0, the velocity's mean at `velocity` with its prior
+  // spread. By default (a position state) Reinitialize(uav, position).
+  virtual Status ReinitializeState(const UavState& uav,
+                                   const Eigen::Vector3d& position,
+                                   const Eigen::Vector3d& velocity);
 
   // The object's inertial position estimate and its 3x3 covariance.
   virtual Eigen::Vector3d InertialPosition(const UavState& uav) const = 0;

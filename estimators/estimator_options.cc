@@ -232,7 +232,8 @@ Status EstimatorOptions::Validate() const {
           key, *name, RegisteredEstimatorList()));
     }
   }
-  return CheckOptionFields(*this, "estimator");
+  if (Status s = CheckOptionFields(*this, "estimator"); !s.ok()) return s;
+  return sections.Validate();
 }
 
 }  // namespace avoidlab

@@ -16,7 +16,8 @@ GaussianMovingFilter::GaussianMovingFilter(const EstimatorBeliefs& shared,
       bearing_(MakeBearingModel(shared, options)) {}
 
 Status GaussianMovingFilter::Start(const UavState& uav,
-                                   const Eigen::Vector3d& relative) {
+                                   const Eigen::Vector3d& relative,
+                                   const Eigen::Vector3d& velocity) {
   // eq 19 mapped on the position, the velocity prior (moving_object_prior.h).
   const Matrix6 P =
       PriorStateCovariance(shared_, options_, uav, relative, e_r_);
@@ -25,7 +26,7 @@ Status GaussianMovingFilter::Start(const UavState& uav,
         name(), "initial covariance (first bearing on the vertical?)");
   }
   x_.head<3>() = uav.position + relative;
-  x_.tail<3>() = PriorVelocity(options_, uav, relative);
+  x_.tail<3>() = velocity;
   P_ = P;
   return Status::Ok();
 }
@@ -45,7 +46,10 @@ Status GaussianMovingFilter::Initialize(const UavState& uav,
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
       Eigen::Vector3d(range_guess, first.azimuth, first.elevation));
   e_r_ = shared_.RangeScale(range_guess);
-  if (Status s = Start(uav, relative); !s.ok()) return s;
+  if (Status s = Start(uav, relative, PriorVelocity(options_, uav, relative));
+      !s.ok()) {
+    return s;
+  }
   initialized_ = true;
   innovation_ = {};
   return Status::Ok();
@@ -123,17 +127,26 @@ Status GaussianMovingFilter::Update(const UavState& uav,
 
 Status GaussianMovingFilter::Reinitialize(
     const UavState& uav, const Eigen::Vector3d& inertial_point) {
+  return ReinitializeState(
+      uav, inertial_point,
+      PriorVelocity(options_, uav, inertial_point - uav.position));
+}
+
+Status GaussianMovingFilter::ReinitializeState(
+    const UavState& uav, const Eigen::Vector3d& position,
+    const Eigen::Vector3d& velocity) {
   if (!initialized_) return NotInitialized(name());
-  if (!inertial_point.allFinite() || !uav.position.allFinite()) {
+  if (!position.allFinite() || !velocity.allFinite() ||
+      !uav.position.allFinite()) {
     return NonFinite(name(), "re-initialisation point");
   }
-  const Eigen::Vector3d relative = inertial_point - uav.position;
+  const Eigen::Vector3d relative = position - uav.position;
   if (Status s = CheckReinitializationRange(name(), relative.norm(),
                                             shared_.min_range);
       !s.ok()) {
     return s;
   }
-  return Start(uav, relative);
+  return Start(uav, relative, velocity);
 }
 
 Status GaussianMovingFilter::SetState(const Vector6& x, const Matrix6& P) {

@@ -37,6 +37,10 @@ class GaussianMovingFilter : public Estimator {
   // velocity at its prior.
   Status Reinitialize(const UavState& uav,
                       const Eigen::Vector3d& inertial_point) override;
+  // The moving state's Step 5: the position as above, the velocity's prior
+  // spread around `velocity`.
+  Status ReinitializeState(const UavState& uav, const Eigen::Vector3d& position,
+                           const Eigen::Vector3d& velocity) override;
   Eigen::Vector3d InertialPosition(const UavState&) const override {
     return x_.head<3>();
   }
@@ -80,7 +84,10 @@ class GaussianMovingFilter : public Estimator {
   Innovation innovation_;
 
  private:
-  Status Start(const UavState& uav, const Eigen::Vector3d& relative);
+  // The prior of [p; v] at relative = p - X, the velocity's mean at
+  // `velocity`.
+  Status Start(const UavState& uav, const Eigen::Vector3d& relative,
+               const Eigen::Vector3d& velocity);
 
   EstimatorBeliefs shared_;
   MovingObjectOptions options_;

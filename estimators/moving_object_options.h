@@ -27,6 +27,15 @@ enum class VelocityPriorFrame { kLineOfSight = 0, kOwnshipHeading = 1 };
 inline constexpr std::array<std::string_view, 2> kVelocityPriorFrameNames = {
     "line_of_sight", "ownship_heading"};
 
+// The velocity prior's shape: a Gaussian of speed_guess, speed_sigma and
+// course_sigma_deg; or speed uniform in [speed_min, speed_max] and course
+// uniform within course_spread_deg of the prior's direction (an encounter
+// family's draw), which the particle filter draws exactly and the Gaussian
+// filters take by its mean and covariance.
+enum class VelocityPriorShape { kGaussian = 0, kUniformSpeedCourse = 1 };
+inline constexpr std::array<std::string_view, 2> kVelocityPriorShapeNames = {
+    "gaussian", "uniform_speed_course"};
+
 struct MovingObjectOptions {
   static constexpr std::string_view kSection = "moving_object";
   static constexpr std::string_view kSectionDoc =
@@ -51,6 +60,10 @@ struct MovingObjectOptions {
   // pi / sqrt 12 rad = 180 / (2 sqrt 3) deg.
   double course_sigma_deg = 180.0 / (2.0 * std::numbers::sqrt3);
   double vertical_speed_sigma = 0.0;  // [m/s]; 0: speed_sigma
+  VelocityPriorShape prior_shape = VelocityPriorShape::kGaussian;
+  double speed_min = 5.0;            // [m/s], uniform_speed_course
+  double speed_max = 15.0;           // [m/s]
+  double course_spread_deg = 180.0;  // half-width [deg]
 
   void DescribeFields(FieldVisitor& v) {
     EnumMember(v, "motion", kMovingBeliefNames,
@@ -102,9 +115,33 @@ struct MovingObjectOptions {
             "Prior std of the vertical speed (0: speed_sigma).",
             SearchLog(0.01, 100.0)},
            vertical_speed_sigma);
+    EnumMember(v, "prior_shape", kVelocityPriorShapeNames,
+               "The velocity prior's shape: gaussian (speed_guess, "
+               "speed_sigma, course_sigma_deg) or uniform_speed_course "
+               "(speed uniform in [speed_min, speed_max], course uniform "
+               "within course_spread_deg of the prior's direction, the "
+               "vertical speed Gaussian with vertical_speed_sigma; the "
+               "particle filter draws it exactly, the Gaussian filters take "
+               "its mean and covariance).",
+               prior_shape);
+    v.Real({"speed_min", NonNegative(), "m/s",
+            "prior_shape = uniform_speed_course: the least speed."},
+           speed_min);
+    v.Real({"speed_max", Positive(), "m/s",
+            "prior_shape = uniform_speed_course: the greatest speed."},
+           speed_max);
+    v.Real({"course_spread_deg", Closed(0.0, 180.0), "deg",
+            "prior_shape = uniform_speed_course: the course's half-width "
+            "around the prior's direction (180: every direction)."},
+           course_spread_deg);
   }
   Status Validate() const {
-    return CheckOptionFields(*this, "estimator.moving_object");
+    if (Status s = CheckOptionFields(*this, "estimator.moving_object");
+        !s.ok()) {
+      return s;
+    }
+    return CheckOrdered("estimator.moving_object", "speed_min", speed_min,
+                        "speed_max", speed_max);
   }
 };
 

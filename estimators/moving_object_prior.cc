@@ -35,10 +35,39 @@ Eigen::Vector3d PriorDirection(const MovingObjectOptions& o,
   return along.norm() > 0.0 ? along.normalized() : Eigen::Vector3d::UnitX();
 }
 
+// The moments of s (cos c, sin c) for s uniform in [lo, hi] and c uniform
+// in [-a, a]: E[s] E[cos c], and the variances along and across.
+struct UniformSpeedCourseMoments {
+  double mean_along, var_along, var_across;
+};
+
+UniformSpeedCourseMoments MomentsOf(const MovingObjectOptions& o) {
+  const double lo = o.speed_min, hi = o.speed_max;
+  const double a = o.course_spread_deg * std::numbers::pi / 180.0;
+  const double mean_speed = 0.5 * (lo + hi);
+  const double mean_square_speed = (lo * lo + lo * hi + hi * hi) / 3.0;
+  const double mean_cos = a > 0.0 ? std::sin(a) / a : 1.0;
+  const double mean_cos2 = a > 0.0 ? 0.5 + std::sin(2.0 * a) / (4.0 * a) : 1.0;
+  const double mean_along = mean_speed * mean_cos;
+  return {mean_along, mean_square_speed * mean_cos2 - mean_along * mean_along,
+          mean_square_speed * (1.0 - mean_cos2)};
+}
+
 }  // namespace
+
+Eigen::Vector3d UniformPriorDirection(const MovingObjectOptions& o,
+                                      const UavState& uav,
+                                      const Eigen::Vector3d& relative) {
+  // Towards the UAV, level, in the line-of-sight frame.
+  const Eigen::Vector3d along = PriorDirection(o, uav, relative);
+  return o.prior_frame == VelocityPriorFrame::kOwnshipHeading ? along : -along;
+}
 
 Eigen::Vector3d PriorVelocity(const MovingObjectOptions& o, const UavState& uav,
                               const Eigen::Vector3d& relative) {
+  if (o.prior_shape == VelocityPriorShape::kUniformSpeedCourse) {
+    return MomentsOf(o).mean_along * UniformPriorDirection(o, uav, relative);
+  }
   if (o.prior_frame == VelocityPriorFrame::kOwnshipHeading) {
     return o.speed_guess * PriorDirection(o, uav, relative);
   }
@@ -50,14 +79,20 @@ Eigen::Matrix3d PriorVelocityCovariance(const MovingObjectOptions& o,
                                         const Eigen::Vector3d& relative) {
   const Eigen::Vector3d along = PriorDirection(o, uav, relative);
   const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(along);
-  const double s_along = o.speed_sigma;
+  const double s_up =
+      o.vertical_speed_sigma > 0.0 ? o.vertical_speed_sigma : o.speed_sigma;
   const double s_across =
       std::max(o.speed_sigma,
                o.speed_guess * o.course_sigma_deg * std::numbers::pi / 180.0);
-  const double s_up =
-      o.vertical_speed_sigma > 0.0 ? o.vertical_speed_sigma : o.speed_sigma;
-  return s_along * s_along * along * along.transpose() +
-         s_across * s_across * across * across.transpose() +
+  double var_along = o.speed_sigma * o.speed_sigma;
+  double var_across = s_across * s_across;
+  if (o.prior_shape == VelocityPriorShape::kUniformSpeedCourse) {
+    const UniformSpeedCourseMoments m = MomentsOf(o);
+    var_along = m.var_along;
+    var_across = m.var_across;
+  }
+  return var_along * along * along.transpose() +
+         var_across * across * across.transpose() +
          s_up * s_up * Eigen::Vector3d::UnitZ() *
              Eigen::Vector3d::UnitZ().transpose();
 }

@@ -32,9 +32,17 @@ BearingModel MakeBearingModel(const EstimatorBeliefs& shared,
 Eigen::Vector3d PriorVelocity(const MovingObjectOptions& options,
                               const UavState& uav,
                               const Eigen::Vector3d& relative);
+// With prior_shape = uniform_speed_course the two are the mean and
+// covariance of that draw (its course centred on UniformPriorDirection).
 Eigen::Matrix3d PriorVelocityCovariance(const MovingObjectOptions& options,
                                         const UavState& uav,
                                         const Eigen::Vector3d& relative);
+// The direction the uniform_speed_course prior's course is centred on
+// (unit, level): the UAV's heading plus course_deg, or along the first
+// line of sight towards the UAV.
+Eigen::Vector3d UniformPriorDirection(const MovingObjectOptions& options,
+                                      const UavState& uav,
+                                      const Eigen::Vector3d& relative);
 
 // The prior of x = [p; v] for an object at relative = p - X with e_R = e_r:
 // eq 19 mapped into Cartesian coordinates on the position, the velocity

@@ -93,7 +93,8 @@ MscEkf::Matrix6 MscEkf::ToRelativeJacobian(const Vector6& y) {
   return MscJacobianOf([](const auto& v) { return RelativeOfMsc(v); }, y);
 }
 
-Status MscEkf::Start(const UavState& uav, const Eigen::Vector3d& relative) {
+Status MscEkf::Start(const UavState& uav, const Eigen::Vector3d& relative,
+                     const Eigen::Vector3d& velocity) {
   if (!(relative.head<2>().norm() > 0.0)) {
     return Status::Error(FailureCode::kInvalidState,
                          "msc_ekf: line of sight vertical, azimuth undefined");
@@ -101,7 +102,7 @@ Status MscEkf::Start(const UavState& uav, const Eigen::Vector3d& relative) {
   // The prior of [p; v] (moving_object_prior.h), relative to the UAV,
   // mapped into y to first order.
   Vector6 q;
-  q << relative, PriorVelocity(options_, uav, relative) - uav.velocity;
+  q << relative, velocity - uav.velocity;
   const Matrix6 Pq =
       PriorStateCovariance(shared_, options_, uav, relative, e_r_);
   Vector6 y;
@@ -155,7 +156,10 @@ Status MscEkf::Initialize(const UavState& uav, const Bearing& first,
   const Eigen::Vector3d relative = SphericalToCartesian<double>(
       Eigen::Vector3d(range_guess, first.azimuth, first.elevation));
   e_r_ = shared_.RangeScale(range_guess);
-  if (Status s = Start(uav, relative); !s.ok()) return s;
+  if (Status s = Start(uav, relative, PriorVelocity(options_, uav, relative));
+      !s.ok()) {
+    return s;
+  }
   initialized_ = true;
   innovation_ = {};
   return Status::Ok();
@@ -262,17 +266,26 @@ Status MscEkf::Update(const UavState& uav, const Bearing& measurement) {
 
 Status MscEkf::Reinitialize(const UavState& uav,
                             const Eigen::Vector3d& inertial_point) {
+  return ReinitializeState(
+      uav, inertial_point,
+      PriorVelocity(options_, uav, inertial_point - uav.position));
+}
+
+Status MscEkf::ReinitializeState(const UavState& uav,
+                                 const Eigen::Vector3d& position,
+                                 const Eigen::Vector3d& velocity) {
   if (!initialized_) return NotInitialized(kMsc);
-  if (!inertial_point.allFinite() || !uav.position.allFinite()) {
+  if (!position.allFinite() || !velocity.allFinite() ||
+      !uav.position.allFinite()) {
     return NonFinite(kMsc, "re-initialisation point");
   }
-  const Eigen::Vector3d relative = inertial_point - uav.position;
+  const Eigen::Vector3d relative = position - uav.position;
   if (Status s =
           CheckReinitializationRange(kMsc, relative.norm(), shared_.min_range);
       !s.ok()) {
     return s;
   }
-  return Start(uav, relative);
+  return Start(uav, relative, velocity);
 }
 
 NativeEstimate MscEkf::Native() const { return {y_, P_, kMscAngles}; }

@@ -47,6 +47,8 @@ class MscEkf final : public Estimator {
   // Step 5: restarts at the point with the prior of Initialize.
   Status Reinitialize(const UavState& uav,
                       const Eigen::Vector3d& inertial_point) override;
+  Status ReinitializeState(const UavState& uav, const Eigen::Vector3d& position,
+                           const Eigen::Vector3d& velocity) override;
   Eigen::Vector3d InertialPosition(const UavState& uav) const override;
   Eigen::Matrix3d InertialCovariance(const UavState& uav) const override;
   Eigen::Vector3d InertialVelocity(const UavState& uav) const override;
@@ -68,7 +70,10 @@ class MscEkf final : public Estimator {
   static Matrix6 ToRelativeJacobian(const Vector6& y);
 
  private:
-  Status Start(const UavState& uav, const Eigen::Vector3d& relative);
+  // The prior of [p; v] at relative = p - X with the velocity's mean at
+  // `velocity` (inertial), mapped into y.
+  Status Start(const UavState& uav, const Eigen::Vector3d& relative,
+               const Eigen::Vector3d& velocity);
   // Carries y and P to the UAV `uav` from the one y refers to: a pilot whose
   // velocity jumps within a step (a scripted heading change) or a truth
   // with position noise moves the UAV off its predicted motion.

@@ -38,6 +38,13 @@ const OptionsSectionValue& EstimatorSections::Find(
                          identity.type->name());
 }
 
+Status EstimatorSections::Validate() const {
+  for (const auto& value : values_) {
+    if (Status s = value->Validate(); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
 EstimatorSections EstimatorSections::Only(
     const std::vector<OptionsSection>& declared) const {
   EstimatorSections only;
@@ -59,8 +66,7 @@ EstimatorSections EstimatorSections::Only(
   return only;
 }
 
-OptionsSectionValue& EstimatorSections::Materialize(
-    SectionIdentity identity) {
+OptionsSectionValue& EstimatorSections::Materialize(SectionIdentity identity) {
   for (const auto& v : values_) {
     if (v->Identity() == identity) return *v;
   }

@@ -34,6 +34,9 @@ class OptionsSectionValue {
   virtual std::unique_ptr<OptionsSectionValue> Clone() const = 0;
   virtual void DescribeFields(FieldVisitor& v) = 0;
   virtual SectionIdentity Identity() const = 0;
+  // The checks across its fields (the struct's own Validate, if it has
+  // one); each field's range is checked with the rest of [estimator].
+  virtual Status Validate() const { return Status::Ok(); }
 };
 
 template <class Options>
@@ -45,6 +48,13 @@ class OptionsSectionOf final : public OptionsSectionValue {
   }
   void DescribeFields(FieldVisitor& v) override { value.DescribeFields(v); }
   SectionIdentity Identity() const override { return {&typeid(Options)}; }
+  Status Validate() const override {
+    if constexpr (requires { value.Validate(); }) {
+      return value.Validate();
+    } else {
+      return Status::Ok();
+    }
+  }
   Options value;
 };
 
@@ -102,6 +112,10 @@ class EstimatorSections {
   OptionsSectionValue& Materialize(SectionIdentity identity);
   // The value of the section `identity` (its default when never set).
   const OptionsSectionValue& Find(SectionIdentity identity) const;
+
+  // Every section set's Validate (the defaults are valid), the first
+  // failure.
+  Status Validate() const;
 
   // Only the sections `declared` (what a factory is given): Get of any
   // other struct throws std::logic_error naming it.

@@ -29,6 +29,8 @@ ParticleFilter::ParticleFilter(const EstimatorBeliefs& options,
                                const ParticleFilterOptions& particle_filter)
     : options_(options),
       particle_filter_(particle_filter),
+      bearing_(BearingModel::RangeDependent(options.m0, options.delta,
+                                            options.width_of_view_rad())),
       streams_(options.random_key.seed, options.random_key.run),
       object_(options.random_key.object) {
   const std::size_t n =
@@ -189,28 +191,10 @@ Status ParticleFilter::Update(const UavState& uav, const Bearing& measurement) {
   }
   // The innovation at the mean (eq 6 bearing, azimuth wrapped); S is the
   // weighted spread of the particles' bearings plus R_k at the mean's range.
-  const Eigen::Vector2d h_mean = BearingOf<double>(d_mean);
-  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - h_mean(0)),
-                           measurement.elevation - h_mean(1));
-  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
-  double max_log_w = -std::numeric_limits<double>::infinity();
+  const double max_log_w = AddBearingLogLikelihood(
+      bearing_, x_, w_, uav.position, mean_, measurement, options_.min_range,
+      [&](double r) { return Sigma(r); }, log_w_, innovation_);
   const std::size_t n = x_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d d = x_[i] - uav.position;
-    const Eigen::Vector2d h = BearingOf<double>(d);  // eq 6
-    const Eigen::Vector2d dh(WrapAngle(h(0) - h_mean(0)), h(1) - h_mean(1));
-    spread.noalias() += (w_[i] * dh) * dh.transpose();
-    // log N(z - h(x_i); 0, R_k(r_i)) with R_k = sigma^2 I of eq 28 at the
-    // particle's own range, up to the constant -ln(2 pi).
-    const double sigma = Sigma(std::max(d.norm(), options_.min_range));
-    const double e_az = WrapAngle(measurement.azimuth - h(0));
-    const double e_el = measurement.elevation - h(1);
-    log_w_[i] += -0.5 * (e_az * e_az + e_el * e_el) / (sigma * sigma) -
-                 2.0 * std::log(sigma);
-    max_log_w = std::max(max_log_w, log_w_[i]);
-  }
-  innovation_ = {nu, spread + MeasurementCovariance(d_mean.norm()), true,
-                 false};
   if (!std::isfinite(max_log_w))
     return NonFinite(kFilterName, "particle weights");
   // Normalise in the log domain.

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/estimator.h"
 #include "avoidlab/estimators/estimator_options.h"
 #include "avoidlab/estimators/particle_filter_options.h"
@@ -77,11 +78,13 @@ class ParticleFilter final : public Estimator {
   // weighted covariance before it. False when spread is not positive
   // definite (the cloud collapsed).
   bool Resample(const Eigen::Matrix3d& spread);
-  // sigma of eq 16-17 at range r, the filter's own m0, delta, w_v.
+  // sigma of eq 16-17 at range r, the bearing model's in the faster form
+  // of the inner loop.
   double Sigma(double range) const;
 
   EstimatorBeliefs options_;
   ParticleFilterOptions particle_filter_;
+  BearingModel bearing_;  // eq 16-17, 28 with the shared m0, delta, w_v
   RandomStreams streams_;
   std::uint64_t object_ = 0;  // the key's object index
   // Draw events so far (initialisations and resamplings): the step

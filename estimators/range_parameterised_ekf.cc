@@ -277,6 +277,28 @@ Status RangeParameterisedBank<C>::Reinitialize(
 }
 
 template <class C>
+Status RangeParameterisedBank<C>::ReinitializeState(
+    const UavState& uav, const Eigen::Vector3d& position,
+    const Eigen::Vector3d& velocity) {
+  if (Status s = Reinitialize(uav, position); !s.ok()) return s;
+  if constexpr (kSize == 6) {
+    if (!velocity.allFinite()) {
+      return NonFinite(Traits::kName, "re-initialisation velocity");
+    }
+    for (Slot& slot : slots_) {
+      if (!slot.live) continue;
+      if (Status s = slot.filter.ReinitializeState(
+              uav, slot.filter.InertialPosition(uav), velocity);
+          !s.ok()) {
+        return s;
+      }
+    }
+    UpdateMoments();
+  }
+  return Status::Ok();
+}
+
+template <class C>
 void RangeParameterisedBank<C>::Normalize() {
   double total = 0.0;
   for (const Slot& s : slots_) {

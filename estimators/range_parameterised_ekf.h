@@ -83,6 +83,10 @@ class RangeParameterisedBank final : public Estimator {
   Status Update(const UavState& uav, const Bearing& measurement) override;
   Status Reinitialize(const UavState& uav,
                       const Eigen::Vector3d& inertial_point) override;
+  // A moving state's Step 5: spread as Reinitialize does, then every
+  // component's velocity restarted around `velocity`.
+  Status ReinitializeState(const UavState& uav, const Eigen::Vector3d& position,
+                           const Eigen::Vector3d& velocity) override;
   // The mixture's mean and covariance, in F_I.
   Eigen::Vector3d InertialPosition(const UavState&) const override {
     return moments_.mean.template head<3>();

@@ -40,7 +40,9 @@ RelativeEkf<C, kIterated>::RelativeEkf(
     const IteratedEkfOptions& iterated)
     : options_(options),
       iterated_(iterated),
-      propagator_(std::move(propagator)) {
+      propagator_(std::move(propagator)),
+      bearing_(BearingModel::RangeDependent(options.m0, options.delta,
+                                            options.width_of_view_rad())) {
   // Q of eq 30. For the continuous interpretation it is the spectral density
   // of eq 23. For the discrete one it is the per-interval covariance: Predict
   // then integrates eq 23 with Q_c = 0 and adds Q once after propagation
@@ -80,9 +82,7 @@ Eigen::Matrix2d RelativeEkf<C, kIterated>::MeasurementCovariance(
     double range) const {
   // eq 28 with m_k of eq 16 at the filter's own range estimate
   // (docs/NOTES.md §5).
-  const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
-                                         options_.width_of_view_rad());
-  return Eigen::Matrix2d::Identity() * (sigma * sigma);
+  return bearing_.Covariance(range);
 }
 
 template <RelativeCoordinates C, bool kIterated>

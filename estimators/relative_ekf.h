@@ -19,6 +19,7 @@
 #include <memory>
 #include <string_view>
 
+#include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/estimator.h"
 #include "avoidlab/estimators/estimator_options.h"
 #include "avoidlab/estimators/iterated_ekf_options.h"
@@ -75,6 +76,7 @@ class RelativeEkf final : public Estimator {
   EstimatorBeliefs options_;
   IteratedEkfOptions iterated_;
   std::unique_ptr<RelativePropagator> propagator_;
+  BearingModel bearing_;  // its R (eq 16-17, 28)
   Eigen::Matrix3d Q_c_;  // Q of eq 30 in (r, theta, phi)
   double e_r_ = 0.0;     // e_R of eq 19 [m]
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();

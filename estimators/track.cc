@@ -13,7 +13,9 @@ void TrackOptions::DescribeFields(FieldVisitor& v) {
   v.Boolean({"reinitialize",
              "At the end of the pre-run, restart the filter at the average "
              "of the pre-run inertial estimates with P0 reset, Steps 5-6, "
-             "eq 20-21 (paper: yes)."},
+             "eq 20-21 (paper: yes); a moving-state filter's estimates are "
+             "carried to the end of the pre-run by their velocities, and "
+             "its velocity restarts at the current estimate."},
             reinitialize);
   IntegerMember(v,
                 {"smoothing_window", 1, 1000,
@@ -43,6 +45,9 @@ Status Track::Initialize(const UavState& uav, const Bearing& first,
     return s;
   }
   prerun_sum_.setZero();
+  prerun_velocity_sum_.setZero();
+  prerun_velocity_time_sum_.setZero();
+  elapsed_ = 0.0;
   prerun_count_ = 0;
   bearings_since_init_ = 0;
   last_bearing_used_ = false;
@@ -80,6 +85,7 @@ Track::RangeChanges Track::range_changes(const UavState& uav) const {
 
 Status Track::Predict(const UavMotion& motion) {
   if (!initialized()) return Status::Error("track: not initialized");
+  elapsed_ += motion.dt;
   return estimator_->Predict(motion);
 }
 
@@ -99,6 +105,11 @@ void Track::Record(const UavState& uav) {
   last_estimate_ = estimator_->InertialPosition(uav);
   if (phase_ == Phase::kPrerun) {
     prerun_sum_ += last_estimate_;
+    if (estimator_->state() == EstimatedState::kPositionVelocity) {
+      const Eigen::Vector3d v = estimator_->InertialVelocity(uav);
+      prerun_velocity_sum_ += v;
+      prerun_velocity_time_sum_ += elapsed_ * v;
+    }
     ++prerun_count_;
     return;
   }
@@ -114,11 +125,23 @@ Status Track::FinishPrerun(const UavState& uav) {
   if (phase_ != Phase::kPrerun) return Status::Ok();
   if (options_.reinitialize && prerun_count_ > 0) {
     // eq 21: restart at the average of the pre-run estimates (Step 5); the
-    // estimator resets P0 (Step 6).
-    const Eigen::Vector3d mean = prerun_sum_ / prerun_count_;
+    // estimator resets P0 (Step 6). A moving state's estimates are averaged
+    // where their velocities carry them now.
+    const bool moving =
+        estimator_->state() == EstimatedState::kPositionVelocity;
+    const Eigen::Vector3d mean =
+        moving
+            ? Eigen::Vector3d((prerun_sum_ + elapsed_ * prerun_velocity_sum_ -
+                               prerun_velocity_time_sum_) /
+                              prerun_count_)
+            : Eigen::Vector3d(prerun_sum_ / prerun_count_);
     if (Status s = BookRangeChange(
             uav, &RangeChanges::by_reinitialization,
-            [&] { return estimator_->Reinitialize(uav, mean); });
+            [&] {
+              return moving ? estimator_->ReinitializeState(
+                                  uav, mean, estimator_->InertialVelocity(uav))
+                            : estimator_->Reinitialize(uav, mean);
+            });
         !s.ok()) {
       return s;
     }

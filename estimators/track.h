@@ -3,8 +3,11 @@
 // One track per object: wraps an Estimator into the paper's pipeline.
 // Pre-run (Step 4): the filter runs open loop and every estimate is kept in
 // F_I. Step 5-6: re-initialisation at the average of the pre-run estimates
-// (eq 20-21) with P0 reset. Step 7.2: a moving average of the last n
-// inertial estimates (eq 27, corrected per docs/NOTES.md §1.4) feeds guidance.
+// (eq 20-21) with P0 reset; for an estimator of a moving state, each
+// pre-run estimate is first carried to the end of the pre-run by its own
+// velocity estimate, and the velocity restarts at the current estimate.
+// Step 7.2: a moving average of the last n inertial estimates (eq 27, corrected
+// per docs/NOTES.md §1.4) feeds guidance.
 
 #include <Eigen/Core>
 #include <memory>
@@ -88,6 +91,12 @@ class Track {
   TrackOptions options_;
   Phase phase_ = Phase::kUninitialized;
   Eigen::Vector3d prerun_sum_ = Eigen::Vector3d::Zero();
+  // A moving state's pre-run: the sums of v_i and of v_i t_i, t_i the time
+  // since Initialize of estimate i, so that the estimates carried to time t
+  // sum to prerun_sum_ + t sum(v_i) - sum(v_i t_i).
+  Eigen::Vector3d prerun_velocity_sum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d prerun_velocity_time_sum_ = Eigen::Vector3d::Zero();
+  double elapsed_ = 0.0;  // s since Initialize, the predictions' dt summed
   int prerun_count_ = 0;
   long long bearings_since_init_ = 0;  // for update_every
   bool last_bearing_used_ = false;

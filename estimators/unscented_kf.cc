@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
+#include "avoidlab/estimators/bearing_update.h"
 #include "avoidlab/estimators/estimator_checks.h"
 #include "avoidlab/estimators/relative_coordinates.h"
 #include "avoidlab/plant/bearing.h"
@@ -13,8 +13,6 @@
 namespace avoidlab {
 
 namespace {
-
-constexpr std::array<bool, 2> kBearingAngles = {true, false};
 
 // The bearing-aligned coordinates of the relative parametrisations.
 constexpr RelativeCoordinates RelativeOfUkf(UkfCoordinates c) {
@@ -31,6 +29,9 @@ UnscentedKf<C>::UnscentedKf(const EstimatorBeliefs& options,
     : options_(options),
       cartesian_(cartesian),
       weights_(UnscentedWeights::Of(ukf)),
+      static_motion_(cartesian.q_position),
+      bearing_(BearingModel::RangeDependent(options.m0, options.delta,
+                                            options.width_of_view_rad())),
       relative_frame_(C != UkfCoordinates::kCartesian ||
                       cartesian.frame == CartesianFrame::kRelative) {}
 
@@ -85,8 +86,8 @@ template <UkfCoordinates C>
 Eigen::Matrix3d UnscentedKf<C>::ProcessNoise(const Eigen::Vector3d& relative,
                                              double dt) const {
   if constexpr (C == UkfCoordinates::kCartesian) {
-    // As the Cartesian EKF: P += q_position dt I.
-    return Eigen::Matrix3d::Identity() * (cartesian_.q_position * dt);
+    // As the Cartesian EKF: the static motion model, P += q_position dt I.
+    return static_motion_.Noise(dt);
   } else {
     // eq 30 in these coordinates at the interval's start; continuous: the
     // spectral density of eq 23 over dt to first order.
@@ -104,16 +105,14 @@ Eigen::Matrix3d UnscentedKf<C>::ProcessNoise(const Eigen::Vector3d& relative,
 template <UkfCoordinates C>
 Eigen::Matrix2d UnscentedKf<C>::MeasurementCovariance(double range) const {
   // eq 28 with m_k of eq 16 at the filter's own range estimate.
-  const double sigma = BearingNoiseSigma(range, options_.m0, options_.delta,
-                                         options_.width_of_view_rad());
-  return Eigen::Matrix2d::Identity() * (sigma * sigma);
+  return bearing_.Covariance(range);
 }
 
 template <UkfCoordinates C>
 Eigen::Vector2d UnscentedKf<C>::MeasurementOf(
     const Eigen::Vector3d& x, const Eigen::Vector3d& uav_position) const {
   if constexpr (C == UkfCoordinates::kCartesian) {
-    return BearingOf<double>(RelativeOf(x, uav_position));  // eq 6b-6c
+    return bearing_.Predict(RelativeOf(x, uav_position));  // eq 6b-6c
   } else {
     constexpr CoordinateLayout layout = LayoutOf(RelativeOfUkf(C));
     return {x(layout.azimuth), x(layout.elevation)};  // eq 5
@@ -292,29 +291,15 @@ Status UnscentedKf<C>::Update(const UavState& uav, const Bearing& measurement) {
     }
     bearings.col(i) = MeasurementOf(p, uav.position);
   }
-  const Eigen::Vector2d predicted =
-      AngleAwareMean<2>(bearings, weights_, kBearingAngles);
-  const Eigen::Matrix2d R =
-      MeasurementCovariance(RelativeOf(x_, uav.position).norm());  // eq 28
-  const Eigen::Matrix2d S =
-      CrossCovariance<2, 2>(bearings, predicted, kBearingAngles, bearings,
-                            predicted, kBearingAngles, weights_) +
-      R;
-  const Eigen::Matrix<double, 3, 2> P_xz = CrossCovariance<3, 2>(
-      points, x_, kAngles, bearings, predicted, kBearingAngles, weights_);
-  const Eigen::Vector2d nu(WrapAngle(measurement.azimuth - predicted(0)),
-                           measurement.elevation - predicted(1));
-  innovation_ = {nu, S, true, false};
-  const Eigen::LLT<Eigen::Matrix2d> S_llt(S);
-  if (S_llt.info() != Eigen::Success) {
-    return NotPositiveDefinite(name(), "innovation covariance");
+  Eigen::Vector3d x = x_;
+  Eigen::Matrix3d P = P_;
+  if (Status s = UnscentedBearingUpdate<3, kSigmaPoints>(
+          name(), points, bearings, kAngles, weights_,
+          MeasurementCovariance(RelativeOf(x_, uav.position).norm()),  // eq 28
+          measurement, x, P, innovation_);
+      !s.ok()) {
+    return s;
   }
-  // K = P_xz S^-1; S symmetric, so K^T = S^-1 P_xz^T.
-  const Eigen::Matrix<double, 3, 2> K =
-      S_llt.solve(P_xz.transpose()).transpose();
-  Eigen::Vector3d x = x_ + K * nu;
-  Eigen::Matrix3d P = P_ - K * S * K.transpose();
-  P = 0.5 * (P + P.transpose()).eval();
   if (!x.allFinite() || !P.allFinite()) {
     return NonFinite(name(), "state after update");
   }

@@ -18,9 +18,11 @@
 
 #include <string_view>
 
+#include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/cartesian_ekf_options.h"
 #include "avoidlab/estimators/estimator.h"
 #include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/motion_model.h"
 #include "avoidlab/estimators/ukf_options.h"
 #include "avoidlab/estimators/unscented_transform.h"
 
@@ -84,8 +86,10 @@ class UnscentedKf final : public Estimator {
   EstimatorBeliefs options_;
   CartesianEkfOptions cartesian_;
   UnscentedWeights weights_;
-  bool relative_frame_ = true;  // Cartesian: X_ob - X rather than X_ob
-  double e_r_ = 0.0;            // e_R of eq 19 [m]
+  StaticMotionModel static_motion_;  // Cartesian: q_position
+  BearingModel bearing_;             // eq 16-17, 28
+  bool relative_frame_ = true;       // Cartesian: X_ob - X rather than X_ob
+  double e_r_ = 0.0;                 // e_R of eq 19 [m]
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_ = Eigen::Matrix3d::Zero();
   bool initialized_ = false;  // Initialize has succeeded

@@ -340,6 +340,25 @@ TYPED_TEST_P(MovingEstimatorConformance,
   EXPECT_TRUE(SymmetricPositiveDefinite(e->InertialStateCovariance(uav)));
 }
 
+// Step 5 of a moving state (Track::FinishPrerun): the restart's mean is
+// the position and velocity given.
+TYPED_TEST_P(MovingEstimatorConformance,
+             StateReinitializationKeepsPositionAndVelocity) {
+  using T = TypeParam;
+  const auto e = MakeMoving<T>(T::Options(0.5));
+  ASSERT_NE(e, nullptr);
+  UavState uav;
+  uav.velocity = {15.0, 0.0, 0.0};
+  ASSERT_TRUE(e->Initialize(uav, {0.2, 0.0}, 300.0).ok());
+  const Eigen::Vector3d point(250.0, -120.0, 15.0);
+  const Eigen::Vector3d velocity(-6.0, 4.0, 0.5);
+  ASSERT_TRUE(e->ReinitializeState(uav, point, velocity).ok());
+  EXPECT_LT((e->InertialPosition(uav) - point).norm(), 1e-6 * point.norm());
+  EXPECT_LT((e->InertialVelocity(uav) - velocity).norm(),
+            1e-6 * velocity.norm());
+  EXPECT_TRUE(SymmetricPositiveDefinite(e->InertialStateCovariance(uav)));
+}
+
 // Two tracks with the same options and key given the same bearings agree
 // to the bit (a randomised estimator draws from its key only).
 TYPED_TEST_P(MovingEstimatorConformance, SameKeySameEstimate) {
@@ -449,6 +468,7 @@ REGISTER_TYPED_TEST_SUITE_P(MovingEstimatorConformance, DeclaresAMovingState,
                             ConvergesAfterTheOwnshipManoeuvre,
                             NativeStateIsItsOwnEstimate,
                             ReinitializationKeepsTheInertialPoint,
+                            StateReinitializationKeepsPositionAndVelocity,
                             SameKeySameEstimate,
                             SingleUpdateMatchesAHandWrittenOne);
 

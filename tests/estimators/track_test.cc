@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "avoidlab/estimators/relative_ekf.h"
@@ -143,6 +144,90 @@ TEST(TrackTest, PrerunAverageReinitialisesTheEstimator) {
   // The pre-run estimates do not leak into the smoothing window.
   t.RecordAt(Point(50));
   EXPECT_EQ(t.track->Smoothed(), Point(50));
+}
+
+// A moving-state estimator whose position and velocity are set by the test,
+// recording the state it is restarted at.
+class FakeMovingEstimator final : public Estimator {
+ public:
+  std::string_view name() const override { return "fake_moving"; }
+  EstimatedState state() const override {
+    return EstimatedState::kPositionVelocity;
+  }
+  Status Initialize(const UavState&, const Bearing&, double) override {
+    return Status::Ok();
+  }
+  Status Predict(const UavMotion&) override { return Status::Ok(); }
+  Status Update(const UavState&, const Bearing&) override {
+    return Status::Ok();
+  }
+  Status Reinitialize(const UavState&, const Eigen::Vector3d&) override {
+    ++position_only_restarts;
+    return Status::Ok();
+  }
+  Status ReinitializeState(const UavState&, const Eigen::Vector3d& p,
+                           const Eigen::Vector3d& v) override {
+    restarts.push_back({p, v});
+    position = p;
+    velocity = v;
+    return Status::Ok();
+  }
+  Eigen::Vector3d InertialPosition(const UavState&) const override {
+    return position;
+  }
+  Eigen::Matrix3d InertialCovariance(const UavState&) const override {
+    return Eigen::Matrix3d::Identity();
+  }
+  Eigen::Vector3d InertialVelocity(const UavState&) const override {
+    return velocity;
+  }
+  NativeEstimate Native() const override { return {}; }
+  Eigen::Vector3d NativeOf(const UavState&,
+                           const Eigen::Vector3d& object) const override {
+    return object;
+  }
+  const Innovation& LastInnovation() const override { return innovation_; }
+
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> restarts;
+  int position_only_restarts = 0;
+
+ private:
+  Innovation innovation_;
+};
+
+TEST(TrackTest, MovingStatePrerunEstimatesAreCarriedToTheEndByTheirVelocity) {
+  auto owned = std::make_unique<FakeMovingEstimator>();
+  FakeMovingEstimator* fake = owned.get();
+  Track track(std::move(owned), {});
+  ASSERT_TRUE(track.Initialize({}, {0.0, 0.0}, 100.0, true).ok());
+  // Estimate i at t_i = 0.5 i: position P_i, velocity V_i; the restart's
+  // point is the mean of P_i + V_i (T - t_i) with T = 2 s, its velocity
+  // the last estimate's.
+  const double dt = 0.5;
+  Eigen::Vector3d expected = Eigen::Vector3d::Zero();
+  const int n = 5;
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      UavMotion motion;
+      motion.dt = dt;
+      ASSERT_TRUE(track.Predict(motion).ok());
+    }
+    fake->position = Point(i);
+    fake->velocity = Eigen::Vector3d(1.0 + i, -2.0, 0.25 * i);
+    track.Record({});
+    expected += Point(i) + fake->velocity * (dt * (n - 1) - dt * i);
+  }
+  expected /= n;
+  const Eigen::Vector3d last_velocity = fake->velocity;
+  ASSERT_TRUE(track.FinishPrerun({}).ok());
+  ASSERT_EQ(fake->restarts.size(), 1u);
+  EXPECT_EQ(fake->position_only_restarts, 0);
+  EXPECT_TRUE(fake->restarts[0].first.isApprox(expected, 1e-12))
+      << fake->restarts[0].first.transpose() << " vs " << expected.transpose();
+  EXPECT_EQ(fake->restarts[0].second, last_velocity);
+  EXPECT_EQ(track.Smoothed(), fake->restarts[0].first);
 }
 
 TEST(TrackTest, WithoutReinitialisationThePrerunOnlyEnds) {
