@@ -107,7 +107,8 @@ void RegisterPythonEstimator(const std::string& name,
                              const std::string& description,
                              const py::object& factory, const py::dict& fields,
                              const std::vector<std::string>& reads,
-                             const NativeComponents& native_components) {
+                             const NativeComponents& native_components,
+                             bool moving) {
   auto declaration = std::make_shared<PythonSectionDeclaration>();
   for (const auto& [key, value] : fields) {
     declaration->fields.push_back(
@@ -115,6 +116,8 @@ void RegisterPythonEstimator(const std::string& name,
   }
   EstimatorRegistration e{.name = name,
                           .description = description,
+                          .state = moving ? EstimatedState::kPositionVelocity
+                                          : EstimatedState::kPosition,
                           .native_components = native_components,
                           .one_worker = true};
   for (const std::string& group : reads) {
@@ -286,7 +289,8 @@ void BindEstimators(py::module_& m) {
           "own m0, delta, w_v).");
   m.def("register_estimator", &RegisterPythonEstimator, py::arg("name"),
         py::arg("description"), py::arg("factory"), py::arg("fields"),
-        py::arg("reads"), py::arg("native_components"));
+        py::arg("reads"), py::arg("native_components"),
+        py::arg("moving") = false);
   m.def("estimators", [] {
     py::list names;
     for (const EstimatorRegistration& e : RegisteredEstimators()) {

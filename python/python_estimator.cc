@@ -148,6 +148,18 @@ PythonEstimator::PythonEstimator(std::string name, py::object object,
     has_native_ = py::hasattr(object_, "native");
     has_native_of_ = py::hasattr(object_, "native_of");
     has_innovation_ = py::hasattr(object_, "last_innovation");
+    has_reinitialize_state_ = py::hasattr(object_, "reinitialize_state");
+    has_native_of_state_ = py::hasattr(object_, "native_of_state");
+    const py::object state = py::getattr(object_, "state", py::none());
+    const std::string text = state.is_none()
+                                 ? std::string("position")
+                                 : py::str(state).cast<std::string>();
+    moving_ = text == "position_velocity";
+    if (!moving_ && text != "position" && error_.empty()) {
+      error_ = fmt::format(
+          "{}.state is '{}'; expected 'position' or 'position_velocity'", name_,
+          text);
+    }
   }
 }
 
@@ -202,6 +214,26 @@ Status PythonEstimator::Refresh(const UavState& uav) {
       !s.ok()) {
     return s;
   }
+  if (moving_) {
+    if (Status s = Guarded("inertial_velocity",
+                           [&](const std::string& where) {
+                             velocity_ = ToEigen<3, 0>(
+                                 object_.attr("inertial_velocity")(uav), where);
+                           });
+        !s.ok()) {
+      return s;
+    }
+    if (Status s = Guarded("inertial_state_covariance",
+                           [&](const std::string& where) {
+                             state_covariance_ = ToEigen<6, 6>(
+                                 object_.attr("inertial_state_covariance")(uav),
+                                 where);
+                             CheckCovariance<6>(state_covariance_, where);
+                           });
+        !s.ok()) {
+      return s;
+    }
+  }
   cached_uav_ = uav.position;
   return Status::Ok();
 }
@@ -213,6 +245,10 @@ Status PythonEstimator::ProbeOptional(const UavState& uav) {
   }
   if (has_native_of_) {
     NativeOf(uav, position_);
+    if (Status s = TakePending(); !s.ok()) return s;
+  }
+  if (moving_ && has_native_of_state_) {
+    NativeOfState(uav, position_, velocity_);
     if (Status s = TakePending(); !s.ok()) return s;
   }
   return Status::Ok();
@@ -278,6 +314,53 @@ Status PythonEstimator::Reinitialize(const UavState& uav,
   return Refresh(uav);
 }
 
+Status PythonEstimator::ReinitializeState(const UavState& uav,
+                                          const Eigen::Vector3d& position,
+                                          const Eigen::Vector3d& velocity) {
+  if (!moving_ || !has_reinitialize_state_) {
+    return Reinitialize(uav, position);
+  }
+  if (Status s = TakePending(); !s.ok()) return s;
+  if (Status s = Guarded("reinitialize_state",
+                         [&](const std::string&) {
+                           object_.attr("reinitialize_state")(uav, position,
+                                                              velocity);
+                         });
+      !s.ok()) {
+    return s;
+  }
+  return Refresh(uav);
+}
+
+Eigen::Vector3d PythonEstimator::InertialVelocity(const UavState& uav) const {
+  if (!moving_) return Eigen::Vector3d::Zero();
+  if (uav.position == cached_uav_) return velocity_;
+  Eigen::Vector3d v = Eigen::Vector3d::Constant(NAN);
+  Status s = Guarded("inertial_velocity", [&](const std::string& where) {
+    v = ToEigen<3, 0>(object_.attr("inertial_velocity")(uav), where);
+  });
+  if (!s.ok() && pending_.ok()) pending_ = std::move(s);
+  return v;
+}
+
+Eigen::Matrix<double, 6, 6> PythonEstimator::InertialStateCovariance(
+    const UavState& uav) const {
+  if (!moving_) return Estimator::InertialStateCovariance(uav);
+  if (uav.position == cached_uav_) return state_covariance_;
+  Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Constant(NAN);
+  Status s =
+      Guarded("inertial_state_covariance", [&](const std::string& where) {
+        P = ToEigen<6, 6>(object_.attr("inertial_state_covariance")(uav),
+                          where);
+        CheckCovariance<6>(P, where);
+      });
+  if (!s.ok()) {
+    P.setConstant(NAN);
+    if (pending_.ok()) pending_ = std::move(s);
+  }
+  return P;
+}
+
 Eigen::Vector3d PythonEstimator::InertialPosition(const UavState& uav) const {
   if (uav.position == cached_uav_) return position_;
   Eigen::Vector3d x = Eigen::Vector3d::Constant(NAN);
@@ -302,26 +385,49 @@ Eigen::Matrix3d PythonEstimator::InertialCovariance(const UavState& uav) const {
   return P;
 }
 
+namespace {
+
+// native()'s (x, P[, angle flags]) of N components into n.
+template <int N>
+void ReadNative(const py::object& value, const std::string& where,
+                NativeEstimate& n) {
+  const py::sequence t = Items(value, where, "(x, P[, angle flags])");
+  n.x = ToEigen<N, 0>(t[0], where + "()[0]");
+  const Eigen::Matrix<double, N, N> P = ToEigen<N, N>(t[1], where + "()[1]");
+  CheckCovariance<N>(P, where + "()[1]");
+  n.P = P;
+  if (t.size() == 3) {
+    const py::sequence angle = t[2];
+    if (angle.size() != N) {
+      throw Misbehaviour{
+          FailureCode::kOther,
+          fmt::format("{}()[2] must hold {} angle flags", where, N)};
+    }
+    for (int i = 0; i < N; ++i) n.angle[i] = angle[i].cast<bool>();
+  }
+}
+
+}  // namespace
+
 NativeEstimate PythonEstimator::Native() const {
   NativeEstimate n;
   if (!has_native_) {
-    n.x = position_;
-    n.P = covariance_;
+    if (moving_) {
+      n.x.resize(6);
+      n.x << position_, velocity_;
+      n.P = state_covariance_;
+    } else {
+      n.x = position_;
+      n.P = covariance_;
+    }
     return n;
   }
   Status s = Guarded("native", [&](const std::string& where) {
-    const py::sequence t =
-        Items(object_.attr("native")(), where, "(x, P[, angle flags])");
-    n.x = ToEigen<3, 0>(t[0], where + "()[0]");
-    n.P = ToEigen<3, 3>(t[1], where + "()[1]");
-    CheckCovariance<3>(n.P, where + "()[1]");
-    if (t.size() == 3) {
-      const py::sequence angle = t[2];
-      if (angle.size() != 3) {
-        throw Misbehaviour{FailureCode::kOther,
-                           where + "()[2] must hold 3 angle flags"};
-      }
-      for (int i = 0; i < 3; ++i) n.angle[i] = angle[i].cast<bool>();
+    const py::object value = object_.attr("native")();
+    if (moving_) {
+      ReadNative<6>(value, where, n);
+    } else {
+      ReadNative<3>(value, where, n);
     }
   });
   if (!s.ok()) {
@@ -330,6 +436,26 @@ NativeEstimate PythonEstimator::Native() const {
     if (pending_.ok()) pending_ = std::move(s);
   }
   return n;
+}
+
+NativeVector PythonEstimator::NativeOfState(
+    const UavState& uav, const Eigen::Vector3d& position,
+    const Eigen::Vector3d& velocity) const {
+  if (!moving_) return Estimator::NativeOfState(uav, position, velocity);
+  NativeVector x(6);
+  if (!has_native_of_state_) {
+    x << position, velocity;
+    return x;
+  }
+  Status s = Guarded("native_of_state", [&](const std::string& where) {
+    x = ToEigen<6, 0>(object_.attr("native_of_state")(uav, position, velocity),
+                      where);
+  });
+  if (!s.ok()) {
+    x.setConstant(NAN);
+    if (pending_.ok()) pending_ = std::move(s);
+  }
+  return x;
 }
 
 Eigen::Vector3d PythonEstimator::NativeOf(const UavState& uav,

@@ -12,6 +12,11 @@
 // The optional methods read by the metrics (native, native_of,
 // last_innovation) are tried once when a track starts, so a wrong one fails
 // the run at once; a later bad result fails it at the next call.
+// An object whose `state` is "position_velocity" estimates a moving object:
+// it also gives inertial_velocity (3,) and inertial_state_covariance
+// (6, 6), and optionally reinitialize_state(uav, position, velocity) and
+// native_of_state(uav, position, velocity); its native() has 6 components
+// (by default [position; velocity] with the 6 x 6 covariance).
 
 #include <pybind11/pybind11.h>
 
@@ -30,17 +35,29 @@ class PythonEstimator final : public Estimator {
   ~PythonEstimator() override;
 
   std::string_view name() const override { return name_; }
+  EstimatedState state() const override {
+    return moving_ ? EstimatedState::kPositionVelocity
+                   : EstimatedState::kPosition;
+  }
   Status Initialize(const UavState& uav, const Bearing& first,
                     double range_guess) override;
   Status Predict(const UavMotion& motion) override;
   Status Update(const UavState& uav, const Bearing& measurement) override;
   Status Reinitialize(const UavState& uav,
                       const Eigen::Vector3d& inertial_point) override;
+  Status ReinitializeState(const UavState& uav, const Eigen::Vector3d& position,
+                           const Eigen::Vector3d& velocity) override;
   Eigen::Vector3d InertialPosition(const UavState& uav) const override;
   Eigen::Matrix3d InertialCovariance(const UavState& uav) const override;
+  Eigen::Vector3d InertialVelocity(const UavState& uav) const override;
+  Eigen::Matrix<double, 6, 6> InertialStateCovariance(
+      const UavState& uav) const override;
   NativeEstimate Native() const override;
   Eigen::Vector3d NativeOf(const UavState& uav,
                            const Eigen::Vector3d& object) const override;
+  NativeVector NativeOfState(const UavState& uav,
+                             const Eigen::Vector3d& position,
+                             const Eigen::Vector3d& velocity) const override;
   const Innovation& LastInnovation() const override;
 
  private:
@@ -60,11 +77,16 @@ class PythonEstimator final : public Estimator {
   EstimatorRandomKey track_;
   std::string error_;
   bool has_native_ = false, has_native_of_ = false, has_innovation_ = false;
+  bool moving_ = false;  // state == "position_velocity"
+  bool has_reinitialize_state_ = false, has_native_of_state_ = false;
   bool innovation_probed_ = false;
   // The estimate read after the last state change, at cached_uav_.
   Eigen::Vector3d cached_uav_ = Eigen::Vector3d::Constant(NAN);
   Eigen::Vector3d position_ = Eigen::Vector3d::Constant(NAN);
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Constant(NAN);
+  Eigen::Vector3d velocity_ = Eigen::Vector3d::Constant(NAN);
+  Eigen::Matrix<double, 6, 6> state_covariance_ =
+      Eigen::Matrix<double, 6, 6>::Constant(NAN);
   mutable Innovation innovation_;
   mutable Status pending_;
 };

@@ -38,12 +38,24 @@ class Estimator:
     and optionally native() -> (x, P[, angle flags]), native_of(uav, obj)
     -> (3,), last_innovation() -> (nu (2,), S (2, 2)[, applied]) or None.
 
+    An estimator of a moving object sets ``state = "position_velocity"``
+    and also writes
+      inertial_velocity(uav) -> (3,)              its velocity in F_I
+      inertial_state_covariance(uav) -> (6, 6)    of [position; velocity]
+    and optionally reinitialize_state(uav, position, velocity) (Step 5 of
+    a moving state; without it the track calls reinitialize), native() with
+    six components (by default [position; velocity] and the 6 x 6
+    covariance) and native_of_state(uav, position, velocity) -> (6,).
+
     Raise to report a failure: the run fails (failure code exception) with
     a one-line reason, the traceback goes to tracebacks.txt, and the study
     goes on. A result of the wrong shape, a non-finite value, or a
     covariance that is not symmetric positive definite fails the run too.
     A study of a Python estimator runs on one worker (docs/python.md).
     """
+
+    #: "position" (a still object) or "position_velocity" (a moving one).
+    state: str = "position"
 
     def __init__(self, beliefs: EstimatorBeliefs, options: dict[str, Any]) -> None:
         self.beliefs = beliefs
@@ -131,9 +143,15 @@ def register_estimator(name: str, factory: Callable[..., Any], description: str,
         "process_noise", "range_prior", "angle_prior", "measurement_noise",
         "propagator"): their tunables apply when a track flies it, and
         only then.
-    native_components: the labels of native()'s three components (default
-        "x [m]", "y [m]", "z [m]": without native(), the native state is
-        the inertial position).
+    native_components: the labels of native()'s components, three (six
+        for a factory whose ``state`` is "position_velocity"); by default
+        "x [m]", "y [m]", "z [m]" (and "vx [m/s]", "vy [m/s]", "vz [m/s]"):
+        without native(), the native state is the inertial position (and
+        velocity).
+
+    The factory's ``state`` attribute ("position", the default, or
+    "position_velocity") declares what its estimators carry; anything else
+    raises ValueError.
 
     Refused, with the registry's message, before anything is registered:
     a taken name, a section that collides, a field name that is not a TOML
@@ -153,12 +171,21 @@ def register_estimator(name: str, factory: Callable[..., Any], description: str,
                 "avoidlab.Real(...), Integer(...), Boolean(...) or Text(...)")
     if isinstance(reads, str):
         reads = (reads,)
+    state = getattr(factory, "state", "position")
+    if state not in ("position", "position_velocity"):
+        raise ValueError(f"register_estimator({name!r}): state is {state!r}; "
+                         "expected \"position\" or \"position_velocity\"")
+    moving = state == "position_velocity"
+    size = 6 if moving else 3
     if native_components is None:
-        native_components = ("native 0", "native 1", "native 2") if hasattr(
-            factory, "native") else ("x [m]", "y [m]", "z [m]")
+        inertial = ("x [m]", "y [m]", "z [m]", "vx [m/s]", "vy [m/s]",
+                    "vz [m/s]")
+        native_components = tuple(
+            f"native {i}" for i in range(size)) if hasattr(
+                factory, "native") else inertial[:size]
     labels = [str(c) for c in native_components]
-    if len(labels) != 3:
+    if len(labels) != size:
         raise ValueError(f"register_estimator({name!r}): native_components "
-                         f"needs 3 labels, got {len(labels)}")
+                         f"needs {size} labels, got {len(labels)}")
     _avoidlab.register_estimator(name, description, factory, declared,
-                                 [str(r) for r in reads], labels)
+                                 [str(r) for r in reads], labels, moving)

@@ -3,6 +3,7 @@
 """
 import io
 import json
+import math
 import os
 import pathlib
 import signal
@@ -458,6 +459,138 @@ for _kind in (None, "native_shape", "native_of_shape", "innovation_shape"):
     avoidlab.register_estimator(
         f"py_native_{_kind or 'ok'}", _fault(_kind, NativeEstimator),
         "test estimator", options=SIGMA)
+
+
+class CvKalman(avoidlab.Estimator):
+    """A constant-velocity EKF on x = [p; v] in numpy (a moving state);
+    `fault` makes it misbehave from the first call as it says."""
+    state = "position_velocity"
+    fault = None
+    restarts = []  # the (position, velocity) of every reinitialize_state
+
+    def _start(self, position, velocity, r):
+        import numpy as np
+        self.x = np.concatenate([position, velocity])
+        self.P = np.diag([(0.5 * r) ** 2] * 3 + [10.0 ** 2] * 3)
+
+    def initialize(self, uav, b, r):
+        import numpy as np
+        u = np.array([np.cos(b.elevation) * np.cos(b.azimuth),
+                      np.cos(b.elevation) * np.sin(b.azimuth),
+                      np.sin(b.elevation)])
+        self._start(uav.position + r * u, np.zeros(3), r)
+
+    def predict(self, motion):
+        import numpy as np
+        dt = motion.dt
+        F = np.eye(6)
+        F[:3, 3:] = dt * np.eye(3)
+        q = 0.01
+        Q = q * np.block([[dt ** 3 / 3 * np.eye(3), dt ** 2 / 2 * np.eye(3)],
+                          [dt ** 2 / 2 * np.eye(3), dt * np.eye(3)]])
+        self.x = F @ self.x
+        self.P = F @ self.P @ F.T + Q
+
+    def update(self, uav, b):
+        import numpy as np
+        d = self.x[:3] - uav.position
+        rho2 = d[0] ** 2 + d[1] ** 2
+        rho = np.sqrt(rho2)
+        r2 = rho2 + d[2] ** 2
+        h = np.array([np.arctan2(d[1], d[0]), np.arctan2(d[2], rho)])
+        H = np.zeros((2, 6))
+        H[0, :2] = [-d[1] / rho2, d[0] / rho2]
+        H[1, :3] = [-d[0] * d[2] / (rho * r2), -d[1] * d[2] / (rho * r2),
+                    rho / r2]
+        nu = np.array([b.azimuth - h[0], b.elevation - h[1]])
+        nu[0] = (nu[0] + np.pi) % (2 * np.pi) - np.pi
+        R = np.eye(2) * self.beliefs.bearing_sigma(np.sqrt(r2)) ** 2
+        S = H @ self.P @ H.T + R
+        K = self.P @ H.T @ np.linalg.inv(S)
+        self.x = self.x + K @ nu
+        I_KH = np.eye(6) - K @ H
+        P = I_KH @ self.P @ I_KH.T + K @ R @ K.T
+        self.P = 0.5 * (P + P.T)
+
+    def reinitialize(self, uav, point):
+        import numpy as np
+        self._start(point, np.zeros(3), np.linalg.norm(point - uav.position))
+
+    def reinitialize_state(self, uav, position, velocity):
+        CvKalman.restarts.append((position.copy(), velocity.copy()))
+        self._start(position, velocity,
+                    float(((position - uav.position) ** 2).sum() ** 0.5))
+
+    def inertial_position(self, uav):
+        return self.x[:3]
+
+    def inertial_covariance(self, uav):
+        return self.P[:3, :3]
+
+    def inertial_velocity(self, uav):
+        return self.x[3:] if self.fault != "velocity_shape" else self.x[3:5]
+
+    def inertial_state_covariance(self, uav):
+        return self.P if self.fault != "state_covariance_shape" else self.P[:3]
+
+
+avoidlab.register_estimator("py_cv_ok", CvKalman, "test estimator (moving)",
+                            reads=("measurement_noise",))
+for _kind in ("velocity_shape", "state_covariance_shape"):
+    avoidlab.register_estimator(f"py_cv_{_kind}", _fault(_kind, CvKalman),
+                                "test estimator (moving)")
+
+
+class MovingPythonEstimatorTest(unittest.TestCase):
+    def intruders(self, name):
+        return (avoidlab.Config().set("scenario.family", "intruder")
+                .set("scenario.object_motion", "constant_velocity")
+                .set("metrics.enabled", True)
+                .set("estimator.obstacles", name))
+
+    def test_a_moving_state_is_declared_scored_and_restarted(self):
+        CvKalman.restarts.clear()
+        r = avoidlab.monte_carlo(self.intruders("py_cv_ok"), runs=3, seed=1)
+        self.assertEqual(r.summary["failed"], 0)
+        manifest = r.manifest
+        self.assertEqual(
+            manifest["tracks"]["obstacles"]["native_components"],
+            ["x [m]", "y [m]", "z [m]", "vx [m/s]", "vy [m/s]", "vz [m/s]"])
+        # The velocity columns hold the filter's velocity error, not the
+        # intruder's speed, which is what a still estimate's error is (the
+        # same encounters: the intruders fly straight whatever the UAV does).
+        still = avoidlab.monte_carlo(self.intruders("py_static_ok"), runs=3,
+                                     seed=1)
+        for moving, speed in zip(r.runs["ob1_vel_err_tgo5_mps"],
+                                 still.runs["ob1_vel_err_tgo5_mps"]):
+            self.assertTrue(math.isfinite(float(moving)), moving)
+            self.assertGreater(abs(float(moving) - float(speed)), 1e-6)
+        # Step 5 of a moving state: one restart per track, with a velocity.
+        self.assertEqual(len(CvKalman.restarts), 3)
+        for position, velocity in CvKalman.restarts:
+            self.assertEqual(position.shape, (3,))
+            self.assertGreater(float((velocity ** 2).sum()), 0.0)
+
+    def test_wrong_shapes_fail_the_run_naming_the_method(self):
+        for name, text in [
+                ("py_cv_velocity_shape",
+                 "py_cv_velocity_shape.inertial_velocity returned shape (2,); "
+                 "expected (3,)"),
+                ("py_cv_state_covariance_shape",
+                 "py_cv_state_covariance_shape.inertial_state_covariance "
+                 "returned shape (3, 6); expected (6, 6)")]:
+            r = avoidlab.monte_carlo(self.intruders(name), runs=2, seed=1)
+            self.assertEqual(r.summary["failed"], 2, name)
+            for reason in r.runs["reason"]:
+                self.assertIn(text, reason)
+
+    def test_a_state_that_is_not_declared_is_refused(self):
+        bad = type("BadState", (CvKalman,), {"state": "velocity"})
+        with self.assertRaises(ValueError) as e:
+            avoidlab.register_estimator("py_cv_bad_state", bad, "x")
+        self.assertIn("position_velocity", str(e.exception))
+        self.assertNotIn("py_cv_bad_state",
+                         [n for n, _ in avoidlab.estimators()])
 
 
 class PythonEstimatorTest(unittest.TestCase):
