@@ -1,6 +1,12 @@
 include(GoogleTest)
 
 # avoidlab_test(NAME SOURCES ... LIBS ... [LABEL unit|closed_loop|cli])
+# Test code is about half of every build's compile time, and the work it
+# checks runs in the libraries, which keep their build type's optimiser: so
+# the test sources compile at AVOIDLAB_TEST_OPTIMIZATION (-O1 by default;
+# the sanitizer presets set -O0, which halves their compile time).
+set(AVOIDLAB_TEST_OPTIMIZATION "-O1" CACHE STRING
+    "Optimisation flag of the unit-test sources")
 function(avoidlab_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
@@ -10,6 +16,7 @@ function(avoidlab_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main
                                         avoidlab_warnings)
+  target_compile_options(${name} PRIVATE ${AVOIDLAB_TEST_OPTIMIZATION})
   gtest_discover_tests(${name} NO_PRETTY_VALUES PROPERTIES LABELS ${T_LABEL}
                        DISCOVERY_TIMEOUT 60)
 endfunction()
