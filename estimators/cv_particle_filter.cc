@@ -287,17 +287,14 @@ Status CvParticleFilter::ReinitializeState(const UavState& uav,
                                            const Eigen::Vector3d& position,
                                            const Eigen::Vector3d& velocity) {
   if (!initialized_) return NotInitialized(kCvParticleFilter);
-  if (!position.allFinite() || !velocity.allFinite() ||
-      !uav.position.allFinite()) {
-    return NonFinite(kCvParticleFilter, "re-initialisation point");
-  }
-  const Eigen::Vector3d relative = position - uav.position;
-  const double range = relative.norm();
-  if (Status s = CheckReinitializationRange(kCvParticleFilter, range,
-                                            shared_.min_range);
+  if (Status s =
+          CheckStateReinitialization(kCvParticleFilter, uav.position, position,
+                                     velocity, shared_.min_range);
       !s.ok()) {
     return s;
   }
+  const Eigen::Vector3d relative = position - uav.position;
+  const double range = relative.norm();
   const Eigen::Vector2d b = BearingOf<double>(relative);
   Draw(uav, Bearing{b(0), b(1)}, range);
   ComputeMoments();

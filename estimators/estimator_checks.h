@@ -88,4 +88,19 @@ inline Status NonFinite(std::string_view estimator, std::string_view what) {
                        fmt::format("{}: non-finite {}", estimator, what));
 }
 
+// The checks of a moving state's restart (ReinitializeState): every input
+// finite, the position at least min_range from the UAV.
+inline Status CheckStateReinitialization(std::string_view estimator,
+                                         const Eigen::Vector3d& uav_position,
+                                         const Eigen::Vector3d& position,
+                                         const Eigen::Vector3d& velocity,
+                                         double min_range) {
+  if (!position.allFinite() || !velocity.allFinite() ||
+      !uav_position.allFinite()) {
+    return NonFinite(estimator, "re-initialisation point");
+  }
+  return CheckReinitializationRange(estimator, (position - uav_position).norm(),
+                                    min_range);
+}
+
 }  // namespace avoidlab

@@ -136,16 +136,12 @@ Status GaussianMovingFilter::ReinitializeState(
     const UavState& uav, const Eigen::Vector3d& position,
     const Eigen::Vector3d& velocity) {
   if (!initialized_) return NotInitialized(name());
-  if (!position.allFinite() || !velocity.allFinite() ||
-      !uav.position.allFinite()) {
-    return NonFinite(name(), "re-initialisation point");
-  }
-  const Eigen::Vector3d relative = position - uav.position;
-  if (Status s = CheckReinitializationRange(name(), relative.norm(),
-                                            shared_.min_range);
+  if (Status s = CheckStateReinitialization(name(), uav.position, position,
+                                            velocity, shared_.min_range);
       !s.ok()) {
     return s;
   }
+  const Eigen::Vector3d relative = position - uav.position;
   return Start(uav, relative, velocity);
 }
 

@@ -275,16 +275,12 @@ Status MscEkf::ReinitializeState(const UavState& uav,
                                  const Eigen::Vector3d& position,
                                  const Eigen::Vector3d& velocity) {
   if (!initialized_) return NotInitialized(kMsc);
-  if (!position.allFinite() || !velocity.allFinite() ||
-      !uav.position.allFinite()) {
-    return NonFinite(kMsc, "re-initialisation point");
-  }
-  const Eigen::Vector3d relative = position - uav.position;
-  if (Status s =
-          CheckReinitializationRange(kMsc, relative.norm(), shared_.min_range);
+  if (Status s = CheckStateReinitialization(kMsc, uav.position, position,
+                                            velocity, shared_.min_range);
       !s.ok()) {
     return s;
   }
+  const Eigen::Vector3d relative = position - uav.position;
   return Start(uav, relative, velocity);
 }
 

@@ -326,8 +326,10 @@ TYPED_TEST_P(MovingEstimatorConformance, NativeStateIsItsOwnEstimate) {
   EXPECT_TRUE(SymmetricPositiveDefinite(e->LastInnovation().S));
 }
 
+// Steps 5-6: a restart at a point keeps the point; a moving state's
+// restart (Track::FinishPrerun's) keeps the position and velocity given.
 TYPED_TEST_P(MovingEstimatorConformance,
-             ReinitializationKeepsTheInertialPoint) {
+             ReinitializationKeepsThePointAndTheVelocity) {
   using T = TypeParam;
   const auto e = MakeMoving<T>(T::Options(0.5));
   ASSERT_NE(e, nullptr);
@@ -338,19 +340,6 @@ TYPED_TEST_P(MovingEstimatorConformance,
   ASSERT_TRUE(e->Reinitialize(uav, point).ok());
   EXPECT_LT((e->InertialPosition(uav) - point).norm(), 1e-6 * point.norm());
   EXPECT_TRUE(SymmetricPositiveDefinite(e->InertialStateCovariance(uav)));
-}
-
-// Step 5 of a moving state (Track::FinishPrerun): the restart's mean is
-// the position and velocity given.
-TYPED_TEST_P(MovingEstimatorConformance,
-             StateReinitializationKeepsPositionAndVelocity) {
-  using T = TypeParam;
-  const auto e = MakeMoving<T>(T::Options(0.5));
-  ASSERT_NE(e, nullptr);
-  UavState uav;
-  uav.velocity = {15.0, 0.0, 0.0};
-  ASSERT_TRUE(e->Initialize(uav, {0.2, 0.0}, 300.0).ok());
-  const Eigen::Vector3d point(250.0, -120.0, 15.0);
   const Eigen::Vector3d velocity(-6.0, 4.0, 0.5);
   ASSERT_TRUE(e->ReinitializeState(uav, point, velocity).ok());
   EXPECT_LT((e->InertialPosition(uav) - point).norm(), 1e-6 * point.norm());
@@ -467,8 +456,7 @@ REGISTER_TYPED_TEST_SUITE_P(MovingEstimatorConformance, DeclaresAMovingState,
                             CovarianceSymmetricPositiveDefiniteEveryStep,
                             ConvergesAfterTheOwnshipManoeuvre,
                             NativeStateIsItsOwnEstimate,
-                            ReinitializationKeepsTheInertialPoint,
-                            StateReinitializationKeepsPositionAndVelocity,
+                            ReinitializationKeepsThePointAndTheVelocity,
                             SameKeySameEstimate,
                             SingleUpdateMatchesAHandWrittenOne);
 

@@ -98,6 +98,10 @@ expect_bad "scenario.object_motion = static: the intruder family moves its obsta
 expect_bad "scenario.intruder.speed_min = 30 must not exceed scenario.intruder.speed_max = 15" \
   mc --set scenario.family=intruder --set scenario.object_motion=constant_velocity \
   --set scenario.intruder.speed_min=30
+# A section's check across its fields (the velocity prior's speed range).
+expect_bad "estimator.moving_object.speed_min = 20 must not exceed estimator.moving_object.speed_max = 15" \
+  mc --set estimator.obstacles=cv_particle_filter \
+  --set estimator.moving_object.speed_min=20
 expect_bad "scenario.scripted.heading_time[2] = 700 is not after heading_time[1] = 900" \
   mc --set scenario.family=scripted --set scenario.object_motion=constant_velocity \
   --set 'scenario.scripted.heading_time=[0, 900, 700]' --set 'scenario.scripted.heading_deg=[10, 20, 30]'
