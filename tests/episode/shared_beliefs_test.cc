@@ -43,10 +43,11 @@ std::string Rows(const std::string& name,
   Config config;
   config.estimator.obstacles = name;
   config.estimator.destination = name;
-  // Fewer particles and fewer smoother solves: what a filter reads does not
-  // depend on them, and the test stays short under the sanitizers.
+  // Fewer particles, fewer smoother solves and the first 12 s of the
+  // flight (the runs end as timeouts): what a filter reads does not depend
+  // on them, and the test stays short under the sanitizers.
   for (const char* s : {"estimator.particle_filter.particles=100",
-                        "estimator.smoother.cadence=50"}) {
+                        "estimator.smoother.cadence=50", "sim.time_limit=12"}) {
     EXPECT_TRUE(ApplySetting(s, config).ok()) << s;
   }
   for (const std::string& s : settings) {
