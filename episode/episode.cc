@@ -16,13 +16,15 @@
 namespace avoidlab {
 namespace {
 
-// What guidance steers on at this step: the smoothed track estimates, or
-// the truth (sim.belief = truth, truth_with_tracks). Returns the number of
+// What guidance steers on at this step: the smoothed track estimates with
+// their estimators' velocities (zero for a still-object state), or the
+// truth (sim.belief = truth, truth_with_tracks). Returns the number of
 // obstacle beliefs filled in and sets `destination`; false when guidance
 // has nothing to steer on yet (the destination is not tracked).
 bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
-                     BeliefSource source, std::vector<ObstacleBelief>& beliefs,
-                     int& count, Eigen::Vector3d& destination) {
+                     BeliefSource source, const UavState& uav,
+                     std::vector<ObstacleBelief>& beliefs, int& count,
+                     Eigen::Vector3d& destination) {
   const bool truth = source != BeliefSource::kEstimated;
   count = 0;
   for (int i = 0; i < static_cast<int>(scenario.obstacles.size()); ++i) {
@@ -31,6 +33,8 @@ bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
     b.position =
         truth ? scenario.obstacles[i].position : bank.track(i).Smoothed();
     b.safety_radius = scenario.obstacles[i].safety_radius;
+    b.velocity = truth ? scenario.obstacles[i].velocity
+                       : bank.track(i).estimator().InertialVelocity(uav);
   }
   const int d = scenario.destination_index();
   destination = truth ? scenario.destination : bank.track(d).Smoothed();
@@ -74,8 +78,8 @@ class ClosedLoopPilot final : public Pilot {
     const bool guided = closed_loop && !arrived_;
     if (guided) {
       int count = 0;
-      if (GuidanceBeliefs(scenario_, bank, config_.sim.belief, beliefs_, count,
-                          destination_belief)) {
+      if (GuidanceBeliefs(scenario_, bank, config_.sim.belief, uav, beliefs_,
+                          count, destination_belief)) {
         decision_ = guidance_.Step(
             uav, std::span<const ObstacleBelief>(beliefs_.data(), count),
             destination_belief);

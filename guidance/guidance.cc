@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "avoidlab/guidance/collision_cone.h"
+#include "avoidlab/guidance/moving_object_aim.h"
 
 namespace avoidlab {
 
@@ -37,6 +38,13 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
           "Zero command while the aiming vector's x component is below "
           "this."},
          coast_distance);
+  v.Boolean({"relative_velocity",
+             "Steer on each object's velocity belief (the truth's, or a "
+             "moving-state estimator's): the collision cone of the relative "
+             "velocity and an aim that leads the object (docs/NOTES.md §2.1); "
+             "false: every object as if still, as in the paper. Still "
+             "beliefs steer the same either way."},
+            relative_velocity);
 }
 
 namespace {
@@ -80,6 +88,31 @@ bool InsideCone(const Eigen::Vector3d& los, const Eigen::Vector3d& r,
   return angle <= std::asin(d / R);
 }
 
+// Whether guidance steers on `ob`'s velocity: a moving belief with the
+// option on.
+bool Moves(const GuidanceOptions& options, const ObstacleBelief& ob) {
+  return options.relative_velocity && !ob.velocity.isZero();
+}
+
+// The UAV's velocity relative to `ob` (V itself for a still belief).
+Eigen::Vector3d RelativeVelocity(const GuidanceOptions& options,
+                                 const Eigen::Vector3d& V,
+                                 const ObstacleBelief& ob) {
+  return Moves(options, ob) ? Eigen::Vector3d(V - ob.velocity) : V;
+}
+
+// The direction whose cone test releases the latch: the line of sight to
+// the destination, or for a moving belief the relative velocity of the
+// UAV flying along it at its forward speed u (the line of sight itself
+// when the destination is not ahead).
+Eigen::Vector3d DestinationDirection(const GuidanceOptions& options,
+                                     const Eigen::Vector3d& los,
+                                     const Eigen::Vector3d& V,
+                                     const ObstacleBelief& ob) {
+  if (!Moves(options, ob) || !(los.x() > 0.0)) return los;
+  return (V.x() / los.x()) * los - ob.velocity;
+}
+
 }  // namespace
 
 Guidance::Guidance(const GuidanceOptions& options) : options_(options) {
@@ -112,9 +145,12 @@ GuidanceDecision Guidance::Step(const UavState& uav,
   if (options_.latch && latched_obstacle_ >= 0 && latched_obstacle_ < count) {
     const ObstacleBelief& ob = obstacles[latched_obstacle_];
     const Eigen::Vector3d r = ob.position - X;
-    if (r.dot(V) > 0.0 && InsideCone(los, r, ob.safety_radius)) {
+    const Eigen::Vector3d Vr = RelativeVelocity(options_, V, ob);
+    if (r.dot(Vr) > 0.0 &&
+        InsideCone(DestinationDirection(options_, los, V, ob), r,
+                   ob.safety_radius)) {
       chosen = latched_obstacle_;
-      cone = ComputeCollisionCone(r, V, ob.safety_radius);
+      cone = ComputeCollisionCone(r, Vr, ob.safety_radius);
     }
   }
   if (chosen < 0) {
@@ -122,9 +158,10 @@ GuidanceDecision Guidance::Step(const UavState& uav,
     double best_t = std::numeric_limits<double>::infinity();
     for (int i = 0; i < count; ++i) {
       const Eigen::Vector3d r = obstacles[i].position - X;
-      if (r.dot(V) <= 0.0) continue;  // passed: never critical
+      const Eigen::Vector3d Vr = RelativeVelocity(options_, V, obstacles[i]);
+      if (r.dot(Vr) <= 0.0) continue;  // passed: never critical
       const CollisionCone c =
-          ComputeCollisionCone(r, V, obstacles[i].safety_radius);
+          ComputeCollisionCone(r, Vr, obstacles[i].safety_radius);
       // Invalid with r.V > 0: inside the sphere or heading straight at the
       // centre; both are critical.
       const bool critical = c.critical() || !c.valid;
@@ -144,7 +181,8 @@ GuidanceDecision Guidance::Step(const UavState& uav,
     const bool latched = chosen == latched_obstacle_;
     const Eigen::Vector3d n_previous = PerpendicularDirection(
         r, latched ? latched_normal_ : previous_normal_[chosen]);
-    const Eigen::Vector3d n_lean = PerpendicularDirection(r, V);
+    const Eigen::Vector3d n_lean =
+        PerpendicularDirection(r, RelativeVelocity(options_, V, ob));
 
     // n: unit vector perpendicular to r towards the chosen tangent.
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
@@ -177,6 +215,11 @@ GuidanceDecision Guidance::Step(const UavState& uav,
           std::max(rho.x(), std::max(0.25 * d, 2.0 * options_.coast_distance));
     } else {
       rho = TangentOnSide(r, d, n);
+      if (Moves(options_, ob)) {
+        if (const auto lead = MovingObjectAim(rho, ob.velocity, V.x())) {
+          rho = *lead;
+        }
+      }
     }
     // Reported side: 1 when the tangent is on V's side of r (where r1 is),
     // else 2; with V parallel to r the previous label (or 1).

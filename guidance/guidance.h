@@ -36,6 +36,11 @@ struct GuidanceOptions {
   bool latch = true;
   // Coast (zero command) when the aiming vector's x component is below this.
   double coast_distance = 1.0;  // m
+  // Steer on each object's velocity belief: its collision cone is that of
+  // the relative velocity and the aim leads it (moving_object_aim.h).
+  // false: every object as if still (the paper). A still belief (zero
+  // velocity) steers bit for bit the same either way.
+  bool relative_velocity = true;
 
   void DescribeFields(FieldVisitor& v);
   Status Validate() const { return CheckOptionFields(*this, "guidance"); }
@@ -44,6 +49,9 @@ struct GuidanceOptions {
 struct ObstacleBelief {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   double safety_radius = 0.0;
+  // Inertial velocity [m/s]; zero for a still object or a still-object
+  // estimate.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
 };
 
 struct GuidanceDecision {

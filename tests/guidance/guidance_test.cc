@@ -93,9 +93,9 @@ TEST(GuidanceOptions, GainsAreTheTunableFields) {
   TunableCollector c;
   o.DescribeFields(c);
   EXPECT_EQ(c.tunable, (std::vector<std::string>{"n_g", "k_max"}));
-  EXPECT_EQ(c.all, (std::vector<std::string>{"law", "n_g", "k_max", "ngg_gain",
-                                             "acceleration_limit", "latch",
-                                             "coast_distance"}));
+  EXPECT_EQ(c.all, (std::vector<std::string>{
+                       "law", "n_g", "k_max", "ngg_gain", "acceleration_limit",
+                       "latch", "coast_distance", "relative_velocity"}));
 }
 
 // ------------------------------------------------------------ single steps
