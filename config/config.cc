@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "avoidlab/estimators/estimator_registry.h"
+
 namespace avoidlab {
 
 void Config::DescribeFields(FieldVisitor& v) {
@@ -85,6 +87,19 @@ Status Config::Validate() const {
     return Status::Error(fmt::format(
         "track.prerun_duration = {} must be below sim.time_limit = {}",
         FormatReal(track.prerun_duration), FormatReal(sim.time_limit)));
+  }
+  // Uncertainty-aware guidance on the velocity needs a velocity covariance:
+  // an estimator of a still object has none.
+  if (guidance.z_velocity > 0.0 && sim.belief == BeliefSource::kEstimated) {
+    const EstimatorRegistration* e = FindEstimator(estimator.obstacles);
+    if (e && e->state == EstimatedState::kPosition) {
+      return Status::Error(fmt::format(
+          "guidance.z_velocity = {} needs an estimate of the velocity and "
+          "its covariance, and estimator.obstacles = \"{}\" estimates a "
+          "still object's position: choose a moving-state estimator or set "
+          "guidance.z_velocity = 0",
+          FormatReal(guidance.z_velocity), estimator.obstacles));
+    }
   }
   if (metrics.tgo_max / metrics.tgo_bin > 100000.0) {
     return Status::Error(fmt::format(

@@ -17,12 +17,14 @@ namespace avoidlab {
 namespace {
 
 // What guidance steers on at this step: the smoothed track estimates with
-// their estimators' velocities (zero for a still-object state), or the
-// truth (sim.belief = truth, truth_with_tracks). Returns the number of
-// obstacle beliefs filled in and sets `destination`; false when guidance
-// has nothing to steer on yet (the destination is not tracked).
+// their estimators' velocities (zero for a still-object state) and, for
+// uncertainty-aware guidance (`covariances`), their covariances; or the
+// truth (sim.belief = truth, truth_with_tracks), which has none. Returns
+// the number of obstacle beliefs filled in and sets `destination`; false
+// when guidance has nothing to steer on yet (the destination is not
+// tracked).
 bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
-                     BeliefSource source, const UavState& uav,
+                     BeliefSource source, bool covariances, const UavState& uav,
                      std::vector<ObstacleBelief>& beliefs, int& count,
                      Eigen::Vector3d& destination) {
   const bool truth = source != BeliefSource::kEstimated;
@@ -35,6 +37,12 @@ bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
     b.safety_radius = scenario.obstacles[i].safety_radius;
     b.velocity = truth ? scenario.obstacles[i].velocity
                        : bank.track(i).estimator().InertialVelocity(uav);
+    if (covariances && !truth) {
+      const Eigen::Matrix<double, 6, 6> P =
+          bank.track(i).estimator().InertialStateCovariance(uav);
+      b.position_covariance = P.topLeftCorner<3, 3>();
+      b.velocity_covariance = P.bottomRightCorner<3, 3>();
+    }
   }
   const int d = scenario.destination_index();
   destination = truth ? scenario.destination : bank.track(d).Smoothed();
@@ -78,8 +86,9 @@ class ClosedLoopPilot final : public Pilot {
     const bool guided = closed_loop && !arrived_;
     if (guided) {
       int count = 0;
-      if (GuidanceBeliefs(scenario_, bank, config_.sim.belief, uav, beliefs_,
-                          count, destination_belief)) {
+      if (GuidanceBeliefs(scenario_, bank, config_.sim.belief,
+                          uncertainty_aware_, uav, beliefs_, count,
+                          destination_belief)) {
         decision_ = guidance_.Step(
             uav, std::span<const ObstacleBelief>(beliefs_.data(), count),
             destination_belief);
@@ -132,6 +141,8 @@ class ClosedLoopPilot final : public Pilot {
   GuidanceDecision decision_;
   long long max_steps_;
   Eigen::Vector3d process_sigma_;
+  bool uncertainty_aware_ =
+      config_.guidance.z_position > 0.0 || config_.guidance.z_velocity > 0.0;
   bool arrived_ = false;
 };
 

@@ -7,6 +7,7 @@
 
 #include "avoidlab/guidance/collision_cone.h"
 #include "avoidlab/guidance/moving_object_aim.h"
+#include "avoidlab/guidance/uncertainty_inflation.h"
 
 namespace avoidlab {
 
@@ -45,6 +46,26 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
              "false: every object as if still, as in the paper. Still "
              "beliefs steer the same either way."},
             relative_velocity);
+  v.Real({"z_position", NonNegative(), "",
+          "Uncertainty-aware guidance: each object's safety radius grows by "
+          "z_position times its estimate's position std across the line of "
+          "sight (DAIDALUS uses 1.5 horizontally); 0 = the paper's radius. "
+          "Guidance on the truth has no uncertainty to add.",
+          OnRequest(SearchLinear(0.0, 3.0))},
+         z_position);
+  v.Real({"z_velocity", NonNegative(), "",
+          "Uncertainty-aware guidance: the radius grows by z_velocity times "
+          "the velocity std across the line of sight times the time to the "
+          "closest approach (DAIDALUS: 0.5-1); needs a moving-state "
+          "estimator. 0 = off.",
+          OnRequest(SearchLinear(0.0, 2.0))},
+         z_velocity);
+  EnumMember(v, "priority", kGuidancePriorityNames,
+             "Which critical object first: closest_approach (the one whose "
+             "closest approach comes first, the paper) or sphere_entry (the "
+             "one whose safety sphere, inflated when z_position or z_velocity "
+             "is on, the relative path enters first).",
+             priority);
 }
 
 namespace {
@@ -115,6 +136,19 @@ Eigen::Vector3d DestinationDirection(const GuidanceOptions& options,
 
 }  // namespace
 
+double Guidance::SafetyRadius(const ObstacleBelief& ob,
+                              const Eigen::Vector3d& r,
+                              const Eigen::Vector3d& Vr) const {
+  if (!(options_.z_position > 0.0) && !(options_.z_velocity > 0.0)) {
+    return ob.safety_radius;
+  }
+  const double V2 = Vr.squaredNorm();
+  const double t_closest = V2 > 0.0 ? std::max(0.0, r.dot(Vr) / V2) : 0.0;
+  return InflatedSafetyRadius(ob.safety_radius, r, ob.position_covariance,
+                              ob.velocity_covariance, t_closest,
+                              options_.z_position, options_.z_velocity);
+}
+
 Guidance::Guidance(const GuidanceOptions& options) : options_(options) {
   Reset(0);
 }
@@ -146,11 +180,11 @@ GuidanceDecision Guidance::Step(const UavState& uav,
     const ObstacleBelief& ob = obstacles[latched_obstacle_];
     const Eigen::Vector3d r = ob.position - X;
     const Eigen::Vector3d Vr = RelativeVelocity(options_, V, ob);
+    const double d = SafetyRadius(ob, r, Vr);
     if (r.dot(Vr) > 0.0 &&
-        InsideCone(DestinationDirection(options_, los, V, ob), r,
-                   ob.safety_radius)) {
+        InsideCone(DestinationDirection(options_, los, V, ob), r, d)) {
       chosen = latched_obstacle_;
-      cone = ComputeCollisionCone(r, Vr, ob.safety_radius);
+      cone = ComputeCollisionCone(r, Vr, d);
     }
   }
   if (chosen < 0) {
@@ -160,13 +194,23 @@ GuidanceDecision Guidance::Step(const UavState& uav,
       const Eigen::Vector3d r = obstacles[i].position - X;
       const Eigen::Vector3d Vr = RelativeVelocity(options_, V, obstacles[i]);
       if (r.dot(Vr) <= 0.0) continue;  // passed: never critical
-      const CollisionCone c =
-          ComputeCollisionCone(r, Vr, obstacles[i].safety_radius);
+      const double d = SafetyRadius(obstacles[i], r, Vr);
+      const CollisionCone c = ComputeCollisionCone(r, Vr, d);
       // Invalid with r.V > 0: inside the sphere or heading straight at the
       // centre; both are critical.
       const bool critical = c.critical() || !c.valid;
-      if (critical && c.time_to_closest_approach < best_t) {
-        best_t = c.time_to_closest_approach;
+      double t = c.time_to_closest_approach;
+      if (options_.priority == GuidancePriority::kSphereEntry) {
+        // When the relative path enters the sphere: t* less the half chord.
+        const double chord2 = d * d - c.miss_distance * c.miss_distance;
+        const double speed = Vr.norm();
+        t = c.inside_sphere ? 0.0
+                            : std::max(0.0, t - (chord2 > 0.0 && speed > 0.0
+                                                     ? std::sqrt(chord2) / speed
+                                                     : 0.0));
+      }
+      if (critical && t < best_t) {
+        best_t = t;
         chosen = i;
         cone = c;
       }
@@ -177,7 +221,7 @@ GuidanceDecision Guidance::Step(const UavState& uav,
   if (chosen >= 0) {
     const ObstacleBelief& ob = obstacles[chosen];
     const Eigen::Vector3d r = ob.position - X;
-    const double d = ob.safety_radius;
+    const double d = SafetyRadius(ob, r, RelativeVelocity(options_, V, ob));
     const bool latched = chosen == latched_obstacle_;
     const Eigen::Vector3d n_previous = PerpendicularDirection(
         r, latched ? latched_normal_ : previous_normal_[chosen]);
@@ -238,6 +282,7 @@ GuidanceDecision Guidance::Step(const UavState& uav,
       latched_normal_ = n;
     }
     out.critical_obstacle = chosen;
+    out.safety_radius = d;
     out.side = side;
     out.cone_a = cone.a;
     out.cone_b = cone.b;

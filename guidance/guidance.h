@@ -22,6 +22,13 @@ enum class NggGainKind { kUncorrelated = 0, kCorrelated = 1 };
 inline constexpr std::array<std::string_view, 2> kNggGainNames = {
     "uncorrelated", "correlated"};
 
+// Which critical object is avoided first: the one whose closest approach
+// comes first (the paper), or the one whose safety sphere -- inflated when
+// z_position or z_velocity is on -- the relative path enters first.
+enum class GuidancePriority { kClosestApproach = 0, kSphereEntry = 1 };
+inline constexpr std::array<std::string_view, 2> kGuidancePriorityNames = {
+    "closest_approach", "sphere_entry"};
+
 struct GuidanceOptions {
   GuidanceLawKind law = GuidanceLawKind::kDgg;
   double n_g = 8.0;    // k = min(N_g / t_go, k_max)  (docs/NOTES.md §3)
@@ -41,6 +48,13 @@ struct GuidanceOptions {
   // false: every object as if still (the paper). A still belief (zero
   // velocity) steers bit for bit the same either way.
   bool relative_velocity = true;
+  // Uncertainty-aware guidance (guidance/uncertainty_inflation.h): each
+  // object's safety radius grows by z_position times its position std
+  // across the line of sight, and by z_velocity times its velocity std
+  // across it times the time to the closest approach. 0: the paper's d.
+  double z_position = 0.0;
+  double z_velocity = 0.0;
+  GuidancePriority priority = GuidancePriority::kClosestApproach;
 
   void DescribeFields(FieldVisitor& v);
   Status Validate() const { return CheckOptionFields(*this, "guidance"); }
@@ -52,6 +66,10 @@ struct ObstacleBelief {
   // Inertial velocity [m/s]; zero for a still object or a still-object
   // estimate.
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  // The estimate's covariances (zero for the truth, and the velocity's for
+  // a still-object estimate); read only when z_position or z_velocity is on.
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // [m^2]
+  Eigen::Matrix3d velocity_covariance = Eigen::Matrix3d::Zero();  // [m^2/s^2]
 };
 
 struct GuidanceDecision {
@@ -59,6 +77,7 @@ struct GuidanceDecision {
   Eigen::Vector3d unsaturated = Eigen::Vector3d::Zero();
   Eigen::Vector3d aiming_point = Eigen::Vector3d::Zero();  // X_ap in F_I
   int critical_obstacle = -1;  // index into the beliefs, -1: none
+  double safety_radius = 0.0;  // the chosen object's, inflated or not [m]
   int side = 0;                // 1: r1, 2: r2, 0: destination
   double cone_a = 0.0;         // a, b of the chosen obstacle's cone
   double cone_b = 0.0;
@@ -78,6 +97,11 @@ class Guidance {
                         const Eigen::Vector3d& destination);
 
  private:
+  // The radius object `ob` is avoided with (z-inflated when on), r = its
+  // position - X, Vr the relative velocity.
+  double SafetyRadius(const ObstacleBelief& ob, const Eigen::Vector3d& r,
+                      const Eigen::Vector3d& Vr) const;
+
   GuidanceOptions options_;
   std::vector<int> previous_side_;  // per obstacle, for degenerate cases
   // Per obstacle: unit vector perpendicular to r pointing to the tangent

@@ -102,6 +102,12 @@ expect_bad "scenario.intruder.speed_min = 30 must not exceed scenario.intruder.s
 expect_bad "estimator.moving_object.speed_min = 20 must not exceed estimator.moving_object.speed_max = 15" \
   mc --set estimator.obstacles=cv_particle_filter \
   --set estimator.moving_object.speed_min=20
+# Uncertainty-aware guidance: a z-score below zero, and the velocity's
+# with an estimator of a still object (it has no velocity covariance).
+expect_bad "guidance.z_position: value -1 is out of range" mc --set guidance.z_position=-1
+expect_bad "guidance.z_velocity: value inf is out of range" mc --set guidance.z_velocity=inf
+expect_bad "guidance.z_velocity = 1 needs an estimate of the velocity" \
+  mc --set guidance.z_velocity=1 --set estimator.obstacles=cartesian_ekf
 expect_bad "scenario.scripted.heading_time[2] = 700 is not after heading_time[1] = 900" \
   mc --set scenario.family=scripted --set scenario.object_motion=constant_velocity \
   --set 'scenario.scripted.heading_time=[0, 900, 700]' --set 'scenario.scripted.heading_deg=[10, 20, 30]'
