@@ -89,6 +89,7 @@ TEST(StudyDiff, BandsAndPairedTestsFromTheRunsTables) {
   EXPECT_EQ(p.counts[0].both, 15);
   EXPECT_DOUBLE_EQ(p.difference[0].difference, 0.5);
   EXPECT_LT(p.p_value[0], 1e-3);
+  db.reset();  // closed first, so that SQLite takes its -wal and -shm along
   std::filesystem::remove(path);
 }
 
