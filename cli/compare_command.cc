@@ -66,7 +66,8 @@ int CompareCommand(const SharedFlags& flags, const CompareFlags& /*compare*/,
   std::cout << result.report;
   std::cout << "  wrote " << out.string()
             << "/{report.md,summary.json,manifest.json,bands.csv,paired.csv,"
-               "estimation.csv,series_time.csv,series_tgo.csv,variants/}\n";
+               "gap.csv,estimation.csv,daa.csv,series_time.csv,"
+               "series_tgo.csv,variants/}\n";
   if (flags.plots) RunPlotScript("make_all.py", {out.string()});
   return kExitOk;
 }

@@ -1,7 +1,8 @@
 # Method comparison studies (`avoidlab compare`): variants of a base config on
 # common random numbers, paired statistics, the report.
 add_library(avoidlab_comparison compare_plan.cc
-  compare_study.cc compare_report.cc compare_tables.cc tune_variants.cc
+  compare_study.cc compare_report.cc compare_tables.cc compare_daa.cc
+  tune_variants.cc
   comparison.cc declared_tables.cc)
 add_library(avoidlab::comparison ALIAS avoidlab_comparison)
 target_link_libraries(avoidlab_comparison

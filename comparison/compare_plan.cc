@@ -197,6 +197,45 @@ Status CheckBaseBelief(CompareMode mode, BeliefSource belief) {
   return Status::Ok();
 }
 
+// compare.perfect_information in closed loop: the baseline flown on the
+// truth, last in the plan.
+Status AddPerfectInformation(const CompareOptions& options,
+                             const std::set<std::string>& names,
+                             ComparePlan& plan) {
+  if (!options.perfect_information || plan.mode != CompareMode::kClosedLoop) {
+    return Status::Ok();
+  }
+  const std::string name(kPerfectInformationVariant);
+  if (names.contains(name)) {
+    return Error("compare.perfect_information",
+                 fmt::format("the reference variant is named {} and a "
+                             "[[compare.variant]] already has that name; "
+                             "rename that variant, or set "
+                             "compare.perfect_information = false",
+                             Quoted(name)));
+  }
+  const CompareVariant& baseline =
+      plan.variants[static_cast<std::size_t>(plan.baseline_index)];
+  CompareVariant reference;
+  reference.name = name;
+  reference.description = fmt::format(
+      "the reference: `{}` flown on the true positions and velocities "
+      "(no estimator)",
+      baseline.name);
+  reference.overlays = baseline.overlays;
+  reference.sets = baseline.sets;
+  reference.sets.push_back("sim.belief=truth");
+  reference.config = baseline.config;
+  reference.config.sim.belief = BeliefSource::kTruth;
+  if (Status s = reference.config.Validate(); !s.ok()) {
+    return Error("compare.perfect_information",
+                 fmt::format("the reference variant: {}", s.reason()));
+  }
+  plan.reference_index = static_cast<int>(plan.variants.size());
+  plan.variants.push_back(std::move(reference));
+  return Status::Ok();
+}
+
 // The variants of the loaded base's compare section, and the checks
 // between the section and the base.
 Status ResolvePlan(ComparePlan& plan) {
@@ -245,7 +284,7 @@ Status ResolvePlan(ComparePlan& plan) {
                              Quoted(plan.baseline), list));
   }
   plan.baseline_index = static_cast<int>(found - plan.variants.begin());
-  return Status::Ok();
+  return AddPerfectInformation(options, names, plan);
 }
 
 }  // namespace

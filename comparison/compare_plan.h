@@ -47,8 +47,11 @@ struct ComparePlan {
   Config base;
   CompareMode mode = CompareMode::kClosedLoop;
   std::string baseline;
-  int baseline_index = 0;                // into variants
-  std::vector<CompareVariant> variants;  // in the order written
+  int baseline_index = 0;  // into variants
+  // In the order written, then (compare.perfect_information, closed loop)
+  // the reference: the baseline with sim.belief = truth, never tuned.
+  std::vector<CompareVariant> variants;
+  int reference_index = -1;  // into variants; -1: no reference
   SequentialOptions sequential;
   std::string source;  // the config path
 };

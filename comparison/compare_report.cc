@@ -103,6 +103,26 @@ MetricSpread SpreadOfMetric(const VariantOutcome& v, int j, Field field) {
 
 }  // namespace
 
+namespace {
+
+// Band `band` of `scope` of a variant (`hits`) against the runs of `other`
+// (the baseline, or the reference), paired run by run.
+PairedRow PairedBand(const std::string& variant, int scope, int band,
+                     const std::vector<EpisodeResult>& other,
+                     const std::vector<bool>& hits) {
+  PairedRow row;
+  row.variant = variant;
+  row.scope = ScopeName(scope);
+  row.band = band;
+  row.counts = CountPairs(BandIndicators(other, band, scope), hits);
+  row.difference = NewcombePairedDifference(row.counts);
+  row.p = ExactMcNemarPValue(row.counts.only_baseline, row.counts.only_variant);
+  row.p_holm = kNaN;
+  return row;
+}
+
+}  // namespace
+
 CompareTables BuildTables(const ComparePlan& plan,
                           const CompareOutcome& outcome) {
   CompareTables t;
@@ -110,6 +130,12 @@ CompareTables BuildTables(const ComparePlan& plan,
   const int base = plan.baseline_index;
   const auto& base_results =
       outcome.variants[static_cast<std::size_t>(base)].results;
+  const int reference = plan.reference_index;
+  static const std::vector<EpisodeResult> kNone;
+  const auto& reference_results =
+      reference >= 0
+          ? outcome.variants[static_cast<std::size_t>(reference)].results
+          : kNone;
   std::vector<int> scopes;
   for (int i = 0; i < obstacles; ++i) scopes.push_back(i);
   scopes.push_back(-1);
@@ -123,17 +149,14 @@ CompareTables BuildTables(const ComparePlan& plan,
         t.bands.push_back(
             {o.name, ScopeName(scope), band,
              WilsonProportion(k, static_cast<long long>(hits.size()))});
-        if (static_cast<int>(v) == base) continue;
-        PairedRow row;
-        row.variant = o.name;
-        row.scope = ScopeName(scope);
-        row.band = band;
-        row.counts =
-            CountPairs(BandIndicators(base_results, band, scope), hits);
-        row.difference = NewcombePairedDifference(row.counts);
-        row.p = ExactMcNemarPValue(row.counts.only_baseline,
-                                   row.counts.only_variant);
-        row.p_holm = kNaN;
+        if (reference >= 0 && static_cast<int>(v) != reference) {
+          t.gap.push_back(
+              PairedBand(o.name, scope, band, reference_results, hits));
+        }
+        if (static_cast<int>(v) == base || static_cast<int>(v) == reference) {
+          continue;
+        }
+        PairedRow row = PairedBand(o.name, scope, band, base_results, hits);
         // Open loop: a variant with the baseline's guidance flies the
         // baseline's trajectory, so its bands equal the baseline's by
         // construction; such rows stay out of the Holm family.
@@ -190,6 +213,7 @@ CompareTables BuildTables(const ComparePlan& plan,
   for (std::size_t i = 0; i < family.size(); ++i) {
     t.paired[family[i]].p_holm = adjusted[i];
   }
+  t.daa = BuildDaaRows(plan, outcome);
   return t;
 }
 
@@ -222,6 +246,7 @@ std::string MovingWorldNote(const ComparePlan& plan) {
   if (!plan.base.scenario.motion_model().moves()) return "";
   std::vector<std::string> still, moving;
   for (const CompareVariant& v : plan.variants) {
+    if (v.config.sim.belief == BeliefSource::kTruth) continue;  // reference
     const std::string& name = v.config.estimator.obstacles;
     const EstimatorRegistration* e = FindEstimator(name);
     const bool carries_velocity =
@@ -266,11 +291,30 @@ std::string IntervalText(const Proportion& p) {
   return fmt::format("{:.1f} [{:.1f}, {:.1f}]", p.percent, p.lo, p.hi);
 }
 
+// A variant's gap to the perfect-information reference in band `band` of
+// `scope`: "-4.2 [-6.1, -2.5], p 3e-05"; "-" for the reference itself.
+std::string GapText(const CompareTables& t, const std::string& variant,
+                    const std::string& scope, int band) {
+  for (const PairedRow& r : t.gap) {
+    if (r.variant != variant || r.scope != scope || r.band != band) continue;
+    return fmt::format("{:+.1f} [{:+.1f}, {:+.1f}], p {:.2g}",
+                       100.0 * r.difference.difference, 100.0 * r.difference.lo,
+                       100.0 * r.difference.hi, r.p);
+  }
+  return "-";
+}
+
 // From bands.csv's rows: every obstacle at once, then (with more than one)
-// S-1 and S-5 of each.
+// S-1 and S-5 of each; with the reference, each S-1's gap to it (gap.csv).
 std::string BandsSection(const ComparePlan& plan, const CompareOutcome& outcome,
                          const CompareTables& t) {
-  MarkdownTable all({"variant", "S-1", "S-2", "S-3", "S-4", "S-5"});
+  const bool gap = plan.reference_index >= 0;
+  const std::string gap_column =
+      "S-1 gap to perfect information (points, 95 % CI, McNemar p)";
+  std::vector<std::string> columns = {"variant", "S-1", "S-2",
+                                      "S-3",     "S-4", "S-5"};
+  if (gap) columns.push_back(gap_column);
+  MarkdownTable all(columns);
   for (const VariantOutcome& o : outcome.variants) {
     std::vector<std::string> row = {"`" + o.name + "`"};
     for (const BandRow& r : t.bands) {
@@ -279,6 +323,7 @@ std::string BandsSection(const ComparePlan& plan, const CompareOutcome& outcome,
       }
     }
     row.resize(6);
+    if (gap) row.push_back(GapText(t, o.name, "all", 1));
     all.Row(std::move(row));
   }
   std::string md =
@@ -287,7 +332,9 @@ std::string BandsSection(const ComparePlan& plan, const CompareOutcome& outcome,
       all.Text();
   const int obstacles = plan.base.scenario.obstacles;
   if (obstacles <= 1) return md;
-  MarkdownTable each({"variant", "obstacle", "S-1", "S-5"});
+  std::vector<std::string> each_columns = {"variant", "obstacle", "S-1", "S-5"};
+  if (gap) each_columns.push_back(gap_column);
+  MarkdownTable each(each_columns);
   for (const VariantOutcome& o : outcome.variants) {
     for (int i = 0; i < obstacles; ++i) {
       std::string s1, s5;
@@ -296,10 +343,36 @@ std::string BandsSection(const ComparePlan& plan, const CompareOutcome& outcome,
         if (r.band == 1) s1 = IntervalText(r.proportion);
         if (r.band == 5) s5 = IntervalText(r.proportion);
       }
-      each.Row({"`" + o.name + "`", std::to_string(i + 1), s1, s5});
+      std::vector<std::string> row = {"`" + o.name + "`", std::to_string(i + 1),
+                                      s1, s5};
+      if (gap) row.push_back(GapText(t, o.name, ScopeName(i), 1));
+      each.Row(std::move(row));
     }
   }
   return md + "\nPer obstacle (S-1 and S-5):\n\n" + each.Text();
+}
+
+// From gap.csv's rows of every obstacle at once.
+std::string GapSection(const ComparePlan& plan, const CompareTables& t) {
+  if (plan.reference_index < 0) return "";
+  MarkdownTable table({"variant", "S-1", "S-2", "S-3", "S-4", "S-5"});
+  for (const CompareVariant& v : plan.variants) {
+    if (v.name == kPerfectInformationVariant) continue;
+    std::vector<std::string> row = {"`" + v.name + "`"};
+    for (int band = 1; band <= kBandCount; ++band) {
+      row.push_back(GapText(t, v.name, "all", band));
+    }
+    table.Row(std::move(row));
+  }
+  return fmt::format(
+             "\n## The gap to perfect information (all obstacles)\n\n"
+             "Each variant's success minus that of `{}` -- the baseline "
+             "`{}` flown on the true positions and velocities, no estimator "
+             "(`compare.perfect_information`) -- on the same runs, in "
+             "percentage points: Newcombe's 95 % interval and the exact "
+             "McNemar p (`gap.csv`).\n\n",
+             kPerfectInformationVariant, plan.baseline) +
+         table.Text();
 }
 
 // From paired.csv's rows of every obstacle at once.
@@ -514,11 +587,13 @@ std::string ReportMarkdown(const ComparePlan& plan,
                            const CompareOutcome& outcome,
                            const CompareTables& t) {
   return HeaderSection(plan, outcome) + VariantsSection(plan, outcome) +
-         BandsSection(plan, outcome, t) + PairedSection(plan, t) +
+         BandsSection(plan, outcome, t) + GapSection(plan, t) +
+         PairedSection(plan, t) + DaaSection(plan, t.daa) +
          ConsistencySection(plan, outcome) + SigmaBoundSection(outcome) +
          BoundSection(t) + RangeBiasSection(plan, outcome) +
          CostSection(plan, outcome) +
-         "\n## Files\n\n`bands.csv`, `paired.csv`, `estimation.csv`, "
+         "\n## Files\n\n`bands.csv`, `paired.csv`, `gap.csv`, "
+         "`estimation.csv`, `daa.csv`, "
          "`series_time.csv` (every 0.1 s), `series_tgo.csv` (time-to-go "
          "bins), `summary.json`, `manifest.json`, `variants/<name>/runs.csv` "
          "and `timing.csv` (timings are not deterministic, so never in "
@@ -561,6 +636,40 @@ nlohmann::json CompareSummaryJson(const ComparePlan& plan,
                            {"p", r.p},
                            {"p_holm", num(r.p_holm)}});
   }
+  for (const PairedRow& r : t.gap) {
+    j["perfect_information_gap"].push_back(
+        {{"variant", r.variant},
+         {"scope", r.scope},
+         {"band", r.band},
+         {"only_reference", r.counts.only_baseline},
+         {"only_variant", r.counts.only_variant},
+         {"difference", r.difference.difference},
+         {"lo", r.difference.lo},
+         {"hi", r.difference.hi},
+         {"p", r.p}});
+  }
+  for (const DaaRow& r : t.daa) {
+    j["daa"].push_back(
+        {{"variant", r.variant},
+         {"nmac_runs", r.nmac.successes},
+         {"trials", r.nmac.trials},
+         {"nmac_difference", num(r.nmac_difference.difference)},
+         {"nmac_p", num(r.nmac_p)},
+         {"separation_median", num(r.separation_median)},
+         {"separation_min", num(r.separation_min)},
+         {"hsep_median_m", num(r.hsep_median)},
+         {"first_avoidance_median_s", num(r.first_avoidance_median)},
+         {"commit_miss_error_median_m", num(r.commit_miss_error_median)},
+         {"extra_path_mean_m", num(r.extra_path_mean)},
+         {"extra_time_mean_s", num(r.extra_time_mean)},
+         {"extra_path_difference_m", num(r.extra_path_difference)},
+         {"extra_path_lo_m", num(r.extra_path_lo)},
+         {"extra_path_hi_m", num(r.extra_path_hi)},
+         {"extra_path_p", num(r.extra_path_p)}});
+  }
+  if (plan.reference_index >= 0) {
+    j["perfect_information"] = std::string(kPerfectInformationVariant);
+  }
   for (const MomentRow& r : t.moments) {
     j["accuracy"].push_back(
         {{"variant", r.variant},
@@ -602,8 +711,9 @@ Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
     AppendSeriesRows(time_series, o.name, *o.aggregate, false, stride);
     AppendSeriesRows(tgo_series, o.name, *o.aggregate, true, stride);
   }
-  for (const Table& table : {BandsTable(t), PairedTable(t), EstimationTable(t),
-                             time_series, tgo_series}) {
+  for (const Table& table :
+       {BandsTable(t), PairedTable(t), GapTable(t), EstimationTable(t),
+        DaaTable(t.daa), time_series, tgo_series}) {
     if (Status s = dir.Stage(table.schema().file, TableCsv(table)); !s.ok()) {
       return s;
     }

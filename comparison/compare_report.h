@@ -2,7 +2,8 @@
 
 // The files of `avoidlab compare --out DIR`: report.md (the tables a
 // reviewer reads), summary.json (the same numbers), the declared tables
-// bands.csv, paired.csv, estimation.csv (comparison/compare_tables.h),
+// bands.csv, paired.csv, gap.csv, estimation.csv
+// (comparison/compare_tables.h), daa.csv (comparison/compare_daa.h),
 // series_time.csv, series_tgo.csv (metrics/series_table.h), and per variant
 // variants/<name>/runs.csv and timing.csv. manifest.json is written by the
 // command. Every number comes from the CompareOutcome.
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "avoidlab/comparison/compare_daa.h"
 #include "avoidlab/comparison/compare_plan.h"
 #include "avoidlab/comparison/compare_study.h"
 #include "avoidlab/stats/paired_statistics.h"
@@ -56,8 +58,12 @@ struct MomentRow {
 
 struct CompareTables {
   std::vector<BandRow> bands;
-  std::vector<PairedRow> paired;
+  std::vector<PairedRow> paired;  // the reference left out
+  // Every other variant against the perfect-information reference
+  // (counts.only_baseline: the reference's); empty without it.
+  std::vector<PairedRow> gap;
   std::vector<MomentRow> moments;
+  std::vector<DaaRow> daa;
 };
 
 CompareTables BuildTables(const ComparePlan& plan,

@@ -51,6 +51,32 @@ const TableSchema& PairedSchema() {
   return schema;
 }
 
+const TableSchema& GapSchema() {
+  using enum CellType;
+  static const TableSchema schema{
+      "gap",
+      "gap.csv",
+      "every variant against the perfect-information reference on the same "
+      "runs (compare.perfect_information; no rows without it)",
+      {{"variant", kText, "", "the variant's name"},
+       {"scope", kText, "", "obstacle1..obstacleN, or all"},
+       {"band", kInteger, "", "the success band (1..5)"},
+       {"both", kInteger, "", "runs inside the band for both"},
+       {"only_reference", kInteger, "",
+        "runs inside the band for the reference only"},
+       {"only_variant", kInteger, "",
+        "runs inside the band for the variant only"},
+       {"neither", kInteger, "", "runs inside the band for neither"},
+       {"difference_percent", kReal, "points",
+        "variant minus reference success, in percentage points", false},
+       {"lo", kReal, "points",
+        "lower end of Newcombe's 95 % interval of the difference", false},
+       {"hi", kReal, "points",
+        "upper end of Newcombe's 95 % interval of the difference", false},
+       {"p", kReal, "", "exact McNemar p on the discordant runs", false}}};
+  return schema;
+}
+
 const TableSchema& EstimationSchema() {
   using enum CellType;
   static const TableSchema schema{
@@ -112,6 +138,24 @@ Table PairedTable(const CompareTables& t) {
     table.Real(100.0 * r.difference.hi);
     table.Real(r.p);
     table.Real(r.p_holm);
+  }
+  return table;
+}
+
+Table GapTable(const CompareTables& t) {
+  Table table(GapSchema());
+  for (const PairedRow& r : t.gap) {
+    table.Text(r.variant);
+    table.Text(r.scope);
+    table.Integer(r.band);
+    table.Integer(r.counts.both);
+    table.Integer(r.counts.only_baseline);
+    table.Integer(r.counts.only_variant);
+    table.Integer(r.counts.neither);
+    table.Real(100.0 * r.difference.difference);
+    table.Real(100.0 * r.difference.lo);
+    table.Real(100.0 * r.difference.hi);
+    table.Real(r.p);
   }
   return table;
 }

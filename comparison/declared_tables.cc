@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "avoidlab/comparison/compare_daa.h"
 #include "avoidlab/comparison/compare_tables.h"
 #include "avoidlab/episode/bearing_log.h"
 #include "avoidlab/episode/trace_writer.h"
@@ -11,8 +12,9 @@
 namespace avoidlab {
 
 std::vector<const TableSchema*> DeclaredTables() {
-  return {&TraceSchema(), &SeriesSchema(false), &SeriesSchema(true),
-          &BandsSchema(), &PairedSchema(),      &EstimationSchema()};
+  return {&TraceSchema(),      &SeriesSchema(false), &SeriesSchema(true),
+          &BandsSchema(),      &PairedSchema(),      &GapSchema(),
+          &EstimationSchema(), &DaaSchema()};
 }
 
 std::string OutputColumnsMarkdown() {

@@ -57,6 +57,8 @@ Status PlanVariantTunings(const ComparePlan& plan,
         options.tune_seed));
   }
   for (std::size_t i = 0; i < plan.variants.size(); ++i) {
+    // The reference (last) flies on the truth: nothing to tune.
+    if (static_cast<int>(i) == plan.reference_index) continue;
     const CompareVariant& v = plan.variants[i];
     const std::string at =
         fmt::format("compare.tune_each: {} (\"{}\")",

@@ -55,6 +55,15 @@ void CompareOptions::DescribeFields(FieldVisitor& v) {
              "open_loop: every variant flies on the truth (sim.belief = "
              "truth_with_tracks) while its tracks run on the same bearings.",
              mode);
+  v.Boolean({"perfect_information",
+             "closed_loop: also fly the reference variant "
+             "perfect_information, the baseline's config with sim.belief = "
+             "truth (guidance on the true positions and velocities, no "
+             "estimator) on the same runs, never tuned; every band table "
+             "shows each variant's gap to it with the paired test "
+             "(docs/compare.md, The gap to perfect information). Ignored in "
+             "open_loop, where every variant already flies on the truth."},
+            perfect_information);
   v.Boolean({"tune_each",
              "Tune, then compare (docs/compare.md, Tuned comparisons): "
              "every variant is first tuned with the [tuning] section (the "

@@ -61,9 +61,16 @@ struct CompareVariantOptions {
   bool operator==(const CompareVariantOptions&) const = default;
 };
 
+// The name of the perfect-information reference variant.
+inline constexpr std::string_view kPerfectInformationVariant =
+    "perfect_information";
+
 struct CompareOptions {
   std::string baseline;  // the name of one variant (required by compare)
   CompareMode mode = CompareMode::kClosedLoop;
+  // Closed loop: fly the reference variant kPerfectInformationVariant (the
+  // baseline on sim.belief = truth) beside the others.
+  bool perfect_information = true;
   // Tune, then compare: each variant tuned with [tuning] on (tune_seed,
   // 0..tune_runs-1) before the comparison's runs.
   bool tune_each = false;

@@ -15,9 +15,25 @@
 
 namespace avoidlab {
 
+// What the outcome carries from step to step: the NMAC volume, the step,
+// and the path flown since the start (for the cost of avoiding).
+struct FlightTally {
+  NmacVolume nmac = NmacVolume::kSafetySphere;
+  double nmac_horizontal = 0.0, nmac_vertical = 0.0;  // [m]
+  double dt = 0.0;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  double start_time = 0.0;
+  double start_speed = 0.0;
+  double path = 0.0;  // flown so far, the integral of the speed [m]
+};
+
 // Before the first step: the outcome with the UAV at `uav`.
 void StartOutcome(const Scenario& scenario, const UavState& uav,
                   EpisodeResult& result);
+
+// The tally of a flight that starts at `uav` at time `t`.
+FlightTally StartTally(const ScenarioOptions& options, double dt,
+                       const UavState& uav, double t);
 
 // After a track bank step at UAV state `uav`: the relative range error of
 // every track whose pre-run has just ended.
@@ -27,12 +43,14 @@ void RecordPrerunRangeErrors(const Scenario& scenario, const TrackBank& bank,
 // The UAV's move from `from` to `to` over the step that starts at time `t`,
 // the obstacles now at `scenario`'s positions; `obstacles_before` holds
 // their positions at t when they moved over the step (empty: they stand
-// still). The closest approach of a moving obstacle is that of the
-// relative motion, both moving linearly over the step.
+// still). The closest approach, the horizontal separation and the NMAC
+// test of a moving obstacle are those of the relative motion, both moving
+// linearly over the step (episode/geometry.h).
 void RecordMove(const Scenario& scenario,
                 std::span<const Eigen::Vector3d> obstacles_before,
                 const TrackBank& bank, const UavState& from,
-                const Eigen::Vector3d& to, double t, EpisodeResult& result);
+                const Eigen::Vector3d& to, double t, FlightTally& tally,
+                EpisodeResult& result);
 
 // The run failed with `status` (its reason and failure code).
 void MarkFailed(EpisodeResult& result, const Status& status);

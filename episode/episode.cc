@@ -8,6 +8,7 @@
 
 #include "avoidlab/episode/encounter_outcome.h"
 #include "avoidlab/episode/flight.h"
+#include "avoidlab/episode/geometry.h"
 #include "avoidlab/episode/scripted_pilot.h"
 #include "avoidlab/episode/simulated_camera.h"
 #include "avoidlab/episode/track_bank.h"
@@ -20,17 +21,19 @@ namespace {
 // their estimators' velocities (zero for a still-object state) and, for
 // uncertainty-aware guidance (`covariances`), their covariances; or the
 // truth (sim.belief = truth, truth_with_tracks), which has none. Returns
-// the number of obstacle beliefs filled in and sets `destination`; false
-// when guidance has nothing to steer on yet (the destination is not
-// tracked).
+// the number of obstacle beliefs filled in (belief j is obstacle
+// obstacle_of[j]) and sets `destination`; false when guidance has nothing
+// to steer on yet (the destination is not tracked).
 bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
                      BeliefSource source, bool covariances, const UavState& uav,
-                     std::vector<ObstacleBelief>& beliefs, int& count,
+                     std::vector<ObstacleBelief>& beliefs,
+                     std::vector<int>& obstacle_of, int& count,
                      Eigen::Vector3d& destination) {
   const bool truth = source != BeliefSource::kEstimated;
   count = 0;
   for (int i = 0; i < static_cast<int>(scenario.obstacles.size()); ++i) {
     if (!truth && !bank.track(i).initialized()) continue;
+    obstacle_of[static_cast<std::size_t>(count)] = i;
     ObstacleBelief& b = beliefs[static_cast<std::size_t>(count++)];
     b.position =
         truth ? scenario.obstacles[i].position : bank.track(i).Smoothed();
@@ -61,6 +64,7 @@ class ClosedLoopPilot final : public Pilot {
         streams_(streams),
         guidance_(config.guidance),
         beliefs_(scenario.obstacles.size()),
+        obstacle_of_(scenario.obstacles.size()),
         max_steps_(std::llround(config.sim.time_limit / config.sim.dt)),
         process_sigma_(config.process_noise.StepSigma(config.sim.dt)) {
     guidance_.Reset(scenario.destination_index());
@@ -77,7 +81,7 @@ class ClosedLoopPilot final : public Pilot {
     }
   }
 
-  Eigen::Vector3d Command(long long, bool closed_loop, const UavState& uav,
+  Eigen::Vector3d Command(long long k, bool closed_loop, const UavState& uav,
                           const TrackBank& bank, EpisodeStep& step,
                           EpisodeResult& result) override {
     Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
@@ -87,11 +91,14 @@ class ClosedLoopPilot final : public Pilot {
     if (guided) {
       int count = 0;
       if (GuidanceBeliefs(scenario_, bank, config_.sim.belief,
-                          uncertainty_aware_, uav, beliefs_, count,
-                          destination_belief)) {
+                          uncertainty_aware_, uav, beliefs_, obstacle_of_,
+                          count, destination_belief)) {
         decision_ = guidance_.Step(
             uav, std::span<const ObstacleBelief>(beliefs_.data(), count),
             destination_belief);
+        if (decision_.critical_obstacle >= 0) {
+          RecordCommit(static_cast<double>(k) * config_.sim.dt, uav, result);
+        }
         acceleration = LimitAcceleration(decision_.acceleration,
                                          config_.uav.acceleration_limit);
         if (decision_.saturated) ++result.saturated_steps;
@@ -101,6 +108,24 @@ class ClosedLoopPilot final : public Pilot {
     step.destination_belief = destination_belief;
     step.decision = guided ? &decision_ : nullptr;
     return acceleration;
+  }
+
+  // The first step guidance avoids an obstacle: the closest point of
+  // approach its belief predicts against the truth's.
+  void RecordCommit(double t, const UavState& uav, EpisodeResult& result) {
+    const auto j = static_cast<std::size_t>(decision_.critical_obstacle);
+    const int i = obstacle_of_[j];
+    ObstacleOutcome& o = result.obstacles[static_cast<std::size_t>(i)];
+    if (!std::isnan(o.commit_time)) return;
+    const ObstacleBelief& belief = beliefs_[j];
+    const Obstacle& truth = scenario_.obstacles[static_cast<std::size_t>(i)];
+    const CpaPrediction believed = PredictCpa(belief.position - uav.position,
+                                              belief.velocity - uav.velocity);
+    const CpaPrediction actual = PredictCpa(truth.position - uav.position,
+                                            truth.velocity - uav.velocity);
+    o.commit_time = t;
+    o.commit_cpa_miss_error = believed.miss - actual.miss;
+    o.commit_cpa_time_error = believed.time - actual.time;
   }
 
   // Termination: the destination is passed (closing speed <= 0), or the
@@ -138,6 +163,7 @@ class ClosedLoopPilot final : public Pilot {
   const RandomStreams& streams_;
   Guidance guidance_;
   std::vector<ObstacleBelief> beliefs_;
+  std::vector<int> obstacle_of_;  // belief j is obstacle obstacle_of_[j]
   GuidanceDecision decision_;
   long long max_steps_;
   Eigen::Vector3d process_sigma_;

@@ -27,6 +27,8 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
   auto seconds_since = [](Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
   };
+  FlightTally tally = StartTally(config.scenario, dt, uav,
+                                 static_cast<double>(first_step) * dt);
   long long k = first_step;
   for (;; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -86,7 +88,7 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
     RecordMove(scenario,
                moved ? std::span<const Eigen::Vector3d>(motion->before())
                      : std::span<const Eigen::Vector3d>(),
-               bank, uav, next.position, t, result);
+               bank, uav, next.position, t, tally, result);
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
     const auto predict_start = timed ? Clock::now() : Clock::time_point{};
     const Status predicted = bank.Predict(k, UavMotion{uav, acceleration, dt});

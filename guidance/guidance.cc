@@ -46,6 +46,12 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
              "false: every object as if still, as in the paper. Still "
              "beliefs steer the same either way."},
             relative_velocity);
+  v.Real({"radius_margin", Closed(0.0, 1.0), "",
+          "Each object is avoided with its safety radius times (1 + this), "
+          "before any z inflation: a margin for the discrete-time guidance, "
+          "whose tangent aim ends a pass up to a few per cent inside the "
+          "sphere it aims at. 0 = the paper's d."},
+         radius_margin);
   v.Real({"z_position", NonNegative(), "",
           "Uncertainty-aware guidance: each object's safety radius grows by "
           "z_position times its estimate's position std across the line of "
@@ -139,12 +145,13 @@ Eigen::Vector3d DestinationDirection(const GuidanceOptions& options,
 double Guidance::SafetyRadius(const ObstacleBelief& ob,
                               const Eigen::Vector3d& r,
                               const Eigen::Vector3d& Vr) const {
-  if (!(options_.z_position > 0.0) && !(options_.z_velocity > 0.0)) {
-    return ob.safety_radius;
-  }
+  const double d = options_.radius_margin > 0.0
+                       ? ob.safety_radius * (1.0 + options_.radius_margin)
+                       : ob.safety_radius;
+  if (!(options_.z_position > 0.0) && !(options_.z_velocity > 0.0)) return d;
   const double V2 = Vr.squaredNorm();
   const double t_closest = V2 > 0.0 ? std::max(0.0, r.dot(Vr) / V2) : 0.0;
-  return InflatedSafetyRadius(ob.safety_radius, r, ob.position_covariance,
+  return InflatedSafetyRadius(d, r, ob.position_covariance,
                               ob.velocity_covariance, t_closest,
                               options_.z_position, options_.z_velocity);
 }

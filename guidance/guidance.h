@@ -48,6 +48,10 @@ struct GuidanceOptions {
   // false: every object as if still (the paper). A still belief (zero
   // velocity) steers bit for bit the same either way.
   bool relative_velocity = true;
+  // Each safety radius times (1 + radius_margin), before the inflation
+  // below: a margin against the few per cent a discrete-time pass ends
+  // inside the sphere it aims at. 0: the paper's d.
+  double radius_margin = 0.0;
   // Uncertainty-aware guidance (guidance/uncertainty_inflation.h): each
   // object's safety radius grows by z_position times its position std
   // across the line of sight, and by z_velocity times its velocity std

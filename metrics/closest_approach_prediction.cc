@@ -7,12 +7,6 @@
 
 namespace avoidlab {
 
-CpaPrediction PredictCpa(const Eigen::Vector3d& r, const Eigen::Vector3d& w) {
-  const double w2 = w.squaredNorm();
-  const double t = w2 > 0.0 ? std::max(0.0, -r.dot(w) / w2) : 0.0;
-  return {(r + w * t).norm(), t};
-}
-
 double PredictedMissVariance(const Eigen::Vector3d& r, const Eigen::Vector3d& w,
                              const Eigen::Matrix<double, 6, 6>& P) {
   if (!P.allFinite()) return kNaN;

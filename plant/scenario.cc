@@ -32,6 +32,18 @@ void ScenarioOptions::DescribeFields(FieldVisitor& v) {
   v.Real({"safety_radius", Positive(), "m",
           "Safety-sphere radius d of every obstacle (not given in the paper)."},
          safety_radius);
+  EnumMember(v, "nmac", kNmacVolumeNames,
+             "The near-mid-air-collision volume the run record counts "
+             "entries of (nmac{i}): safety_sphere (inside d of the "
+             "obstacle), or cylinder (within nmac_horizontal horizontally "
+             "and nmac_vertical vertically at once; the AVOIDDS preset).",
+             nmac);
+  v.Real({"nmac_horizontal", Positive(), "m",
+          "nmac = cylinder: its radius (500 ft = 152.4)."},
+         nmac_horizontal);
+  v.Real({"nmac_vertical", Positive(), "m",
+          "nmac = cylinder: its half-height (100 ft = 30.5)."},
+         nmac_vertical);
   v.Real({"speed_u_min", Positive(), "m/s", "Lower bound of u (eq 36: 5)."},
          speed_u_min);
   v.Real({"speed_u_max", Positive(), "m/s", "Upper bound of u (eq 36: 20)."},

@@ -33,6 +33,14 @@ enum class EncounterFamily { kPaper = 0, kIntruder = 1, kScripted = 2 };
 inline constexpr std::array<std::string_view, 3> kEncounterFamilyNames = {
     "paper", "intruder", "scripted"};
 
+// The near-mid-air-collision (NMAC) volume around each obstacle that the
+// run record counts entries of: the safety sphere of radius d, or a
+// vertical cylinder (the detect-and-avoid convention: 500 ft horizontally,
+// 100 ft vertically).
+enum class NmacVolume { kSafetySphere = 0, kCylinder = 1 };
+inline constexpr std::array<std::string_view, 2> kNmacVolumeNames = {
+    "safety_sphere", "cylinder"};
+
 struct ScenarioOptions {
   EncounterFamily family = EncounterFamily::kPaper;
   // How the obstacles move (the destination stands still).
@@ -40,7 +48,10 @@ struct ScenarioOptions {
   double object_motion_q = 0.0;  // nearly_constant_velocity q [m^2/s^3]
   int obstacles = 1;             // 1 (Table 2) or 2 (Tables 3-4)
   double safety_radius = 20.0;   // d [m]
-  double speed_u_min = 5.0;      // eq 36
+  NmacVolume nmac = NmacVolume::kSafetySphere;
+  double nmac_horizontal = 152.4;  // cylinder radius [m]
+  double nmac_vertical = 30.5;     // cylinder half-height [m]
+  double speed_u_min = 5.0;        // eq 36
   double speed_u_max = 20.0;
   double speed_lateral_max = 5.0;           // |v|, |w| <= this (eq 36)
   double destination_distance_min = 550.0;  // "about 600 m"

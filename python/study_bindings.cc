@@ -226,7 +226,8 @@ StudyCore Compare(ComparePlan plan, bool quiet) {
   core.summary = std::move(result.summary);
   core.report = std::move(result.report);
   for (Table table : {BandsTable(result.tables), PairedTable(result.tables),
-                      EstimationTable(result.tables)}) {
+                      GapTable(result.tables), EstimationTable(result.tables),
+                      DaaTable(result.tables.daa)}) {
     core.tables.emplace(table.schema().name, std::move(table));
   }
   const int obstacles = request.plan.base.scenario.obstacles;

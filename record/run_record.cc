@@ -1,5 +1,6 @@
 #include "avoidlab/record/run_record.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "avoidlab/record/success_bands.h"
@@ -193,6 +194,55 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
           "(estimation and guidance stop there); empty if it never did",
           Missing::kEstimate},
          arrival_time);
+  EachElement(v, RecordGroup::kObstacle, obstacles,
+              [&](ObstacleOutcome& o, int) {
+                v.Real({"hsep_min{i}_m", "m",
+                        "the smallest horizontal separation from obstacle i "
+                        "over the whole flight",
+                        Missing::kMeasured, Statistic::kFlights},
+                       o.min_horizontal_separation);
+                v.Real({"nmac{i}", "",
+                        "1 when the UAV entered obstacle i's near-mid-air-"
+                        "collision volume (scenario.nmac), else 0",
+                        Missing::kMeasured, Statistic::kFlights},
+                       o.nmac);
+                v.Real({"commit{i}_s", "s",
+                        "the first time guidance steered to avoid obstacle "
+                        "i; empty if it never did",
+                        Missing::kEstimate, Statistic::kFlights},
+                       o.commit_time);
+                v.Real({"commit_cpa_miss_err{i}_m", "m",
+                        "then: the miss distance of the closest point of "
+                        "approach predicted from guidance's belief "
+                        "(position and velocity, straight lines) minus the "
+                        "one predicted from the truth",
+                        Missing::kEstimate, Statistic::kFlights},
+                       o.commit_cpa_miss_error);
+                v.Real({"commit_cpa_time_err{i}_s", "s",
+                        "the same for the time to that closest point",
+                        Missing::kEstimate, Statistic::kFlights},
+                       o.commit_cpa_time_error);
+              });
+  v.DerivedReal(
+      {"nmac_any", "", "1 when the UAV entered any obstacle's NMAC volume",
+       Missing::kMeasured, Statistic::kFlights},
+      AnyNmac(*this));
+  v.DerivedReal({"first_avoidance_s", "s",
+                 "the first time guidance steered to avoid any obstacle "
+                 "(the earliest commit{i}_s); empty if it never did",
+                 Missing::kEstimate, Statistic::kFlights},
+                FirstAvoidanceTime(*this));
+  v.Real({"extra_path_m", "m",
+          "path flown (the integral of the UAV's speed) to its closest "
+          "approach to the destination minus the straight line from the "
+          "start to that point",
+          Missing::kMeasured, Statistic::kFlights},
+         extra_path);
+  v.Real({"extra_time_s", "s",
+          "time to the closest approach to the destination minus that "
+          "straight line at the initial speed",
+          Missing::kMeasured, Statistic::kFlights},
+         extra_time);
   v.WithMetrics(has_metrics, [&] {
     EachElement(v, RecordGroup::kObject, tracks,
                 [&](TrackOutcome& t, int) { t.metrics.DescribeColumns(v); });
@@ -234,6 +284,23 @@ bool BandSuccess(const EpisodeResult& result, int band, int obstacle) {
     if (!one(o)) return false;
   }
   return true;
+}
+
+double AnyNmac(const EpisodeResult& result) {
+  double any = 0.0;
+  for (const ObstacleOutcome& o : result.obstacles) {
+    if (std::isnan(o.nmac)) return kNaN;
+    any = std::max(any, o.nmac);
+  }
+  return any;
+}
+
+double FirstAvoidanceTime(const EpisodeResult& result) {
+  double first = kNaN;
+  for (const ObstacleOutcome& o : result.obstacles) {
+    first = std::fmin(first, o.commit_time);  // fmin skips a NaN
+  }
+  return first;
 }
 
 bool Measured(const EpisodeResult& result) {

@@ -36,6 +36,18 @@ struct ObstacleOutcome {
   double estimate_error_at_closest = 0.0;
   // Range error of the guidance belief at that step, (|est-X| - |ob-X|) [m].
   double range_error_at_closest = 0.0;
+  // Detect-and-avoid measures: the smallest horizontal separation over the
+  // flight [m]; 1 when the UAV entered the obstacle's NMAC volume
+  // (scenario.nmac), else 0.
+  double min_horizontal_separation = 0.0;
+  double nmac = 0.0;
+  // The first step guidance steered to avoid this obstacle [s], and the
+  // error of the closest point of approach it predicted then from its
+  // belief against the one the truth predicts (miss [m], time [s]); NaN
+  // when guidance never avoided it.
+  double commit_time = kNaN;
+  double commit_cpa_miss_error = kNaN;
+  double commit_cpa_time_error = kNaN;
 };
 
 // The per-run values of one track (metrics.enabled), condensed from its
@@ -94,6 +106,12 @@ struct EpisodeResult {
   std::string track_failure_reason;
   // When the UAV came inside sim.arrival_radius (NaN if it never did).
   double arrival_time = std::numeric_limits<double>::quiet_NaN();
+  // The cost of avoiding, at the UAV's closest approach to the
+  // destination: the path flown there (the integral of the speed) minus
+  // the straight line from the start to that point [m], and the time taken
+  // minus that line at the initial speed [s].
+  double extra_path = 0.0;
+  double extra_time = 0.0;
   // The tracks' metrics were measured (metrics.enabled).
   bool has_metrics = false;
 
@@ -127,6 +145,14 @@ bool BandSuccess(const EpisodeResult& result, int band, int obstacle);
 EpisodeResult UnmeasuredRun(std::uint64_t run, int obstacles,
                             double safety_radius, bool with_metrics,
                             std::string reason);
+
+// 1 when the run entered any obstacle's NMAC volume, else 0 (NaN for a
+// run that measured nothing).
+double AnyNmac(const EpisodeResult& result);
+
+// The earliest commit time over the obstacles; NaN when guidance never
+// avoided one.
+double FirstAvoidanceTime(const EpisodeResult& result);
 
 // False for a run that ended in an exception (it measured nothing).
 bool Measured(const EpisodeResult& result);

@@ -44,6 +44,9 @@ PairedTTest PairedT(std::span<const double> a, std::span<const double> b) {
   test.p_greater = boost::math::cdf(boost::math::complement(student, test.t));
   test.p_two_sided = 2.0 * boost::math::cdf(boost::math::complement(
                                student, std::abs(test.t)));
+  test.half_width_95 =
+      boost::math::quantile(boost::math::complement(student, 0.025)) *
+      test.standard_error;
   return test;
 }
 

@@ -23,6 +23,9 @@ struct PairedTTest {
   double p_greater = 1.0;
   // Two-sided p-value of "the means differ".
   double p_two_sided = 1.0;
+  // Half the width of the two-sided 95 % confidence interval of the mean
+  // difference (Student's t with n - 1 degrees of freedom).
+  double half_width_95 = 0.0;
 };
 
 // Throws std::invalid_argument when the sizes differ, n < 2 or a value is

@@ -69,6 +69,16 @@ Status ResolveReplayConfig(
         kObjectMotionNames[static_cast<std::size_t>(
             config.scenario.object_motion)]));
   }
+  // Perfect information (guidance on the truth, no tracks) has nothing to
+  // replay: the log flies the UAV, the estimators are what a replay runs.
+  if (config.sim.belief == BeliefSource::kTruth) {
+    return Status::Error(fmt::format(
+        "{}: sim.belief = \"truth\" (the perfect-information reference) "
+        "runs no estimator, and a replay flies the log's UAV with its "
+        "estimators only; allowed in a replay: \"estimated\" or "
+        "\"truth_with_tracks\"",
+        log));
+  }
   return Status::Ok();
 }
 

@@ -75,10 +75,10 @@ std::vector<std::string> OutputEntries(OutputKind kind) {
       return {"journal.jsonl", "tuned.toml",    "report.md",
               "summary.json",  "manifest.json", "validation"};
     case OutputKind::kCompare:
-      return {
-          "report.md",  "summary.json",   "manifest.json",   "bands.csv",
-          "paired.csv", "estimation.csv", "series_time.csv", "series_tgo.csv",
-          "variants",   "plots"};
+      return {"report.md",      "summary.json", "manifest.json",
+              "bands.csv",      "paired.csv",   "gap.csv",
+              "estimation.csv", "daa.csv",      "series_time.csv",
+              "series_tgo.csv", "variants",     "plots"};
     case OutputKind::kReplay:
       return {"trace.csv", "runs.csv", "manifest.json"};
   }

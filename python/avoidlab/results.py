@@ -176,8 +176,9 @@ class ReproduceResult(Output):
 
 class CompareResult(Output):
     """``avoidlab compare``: ``report`` (report.md), ``bands``,
-    ``paired``, ``estimation`` (bands.csv, paired.csv, estimation.csv as
-    typed DataFrames), ``runs`` (variant -> its runs)."""
+    ``paired``, ``gap``, ``estimation``, ``daa`` (bands.csv, paired.csv,
+    gap.csv, estimation.csv, daa.csv as typed DataFrames), ``runs``
+    (variant -> its runs)."""
 
     @property
     def report(self) -> str:
@@ -192,8 +193,18 @@ class CompareResult(Output):
         return frame(self._core.table("paired"))
 
     @property
+    def gap(self) -> "pandas.DataFrame":
+        """Every variant against the perfect-information reference."""
+        return frame(self._core.table("gap"))
+
+    @property
     def estimation(self) -> "pandas.DataFrame":
         return frame(self._core.table("estimation"))
+
+    @property
+    def daa(self) -> "pandas.DataFrame":
+        """The detect-and-avoid measures, paired against the baseline."""
+        return frame(self._core.table("daa"))
 
     @property
     def runs(self) -> dict[str, "pandas.DataFrame"]:

@@ -174,7 +174,8 @@ try {
         compared += 1;
         if (!point || point.y !== Number(percent)) wrong += 1;
       }
-      check(`compare: the band chart's ${compared} points are bands.csv's percentages`, compared === 10 && wrong === 0,
+      // a, b and the perfect-information reference, S-1..S-5 each.
+      check(`compare: the band chart's ${compared} points are bands.csv's percentages`, compared === 15 && wrong === 0,
             `${wrong} differ`);
     }
     await page.close();

@@ -79,6 +79,9 @@ expect_bad "compare.variant[2].overlays[0]: $tmp/big_overlay.toml: 4194306 bytes
 plan "$tmp/good.toml" "" "$two"
 expect_bad 'compare.baseline: no variant named "zz" (variants: a, b)' \
   "$tmp/good.toml" --set compare.baseline=zz
+plan "$tmp/taken.toml" "" "$two[[compare.variant]]\nname = \"perfect_information\"\n"
+expect_bad 'compare.perfect_information: the reference variant is named "perfect_information" and a [[compare.variant]] already has that name' \
+  "$tmp/taken.toml"
 checks=$((checks + 1))
 if "$bin" compare --out "$tmp/noconfig" --quiet >/dev/null 2>&1; then
   echo "FAIL compare without --config succeeded"; failures=$((failures + 1))
@@ -107,15 +110,18 @@ for t in 1 2; do
   "$bin" compare --config "$tmp/good.toml" --threads $t --out "$tmp/good$t" --quiet \
     >"$tmp/good$t.txt" 2>&1 || { echo "FAIL good compare ($t threads):"; cat "$tmp/good$t.txt"; }
 done
-for f in report.md summary.json manifest.json bands.csv paired.csv estimation.csv \
-  series_time.csv series_tgo.csv variants/a/runs.csv variants/b/timing.csv; do
+for f in report.md summary.json manifest.json bands.csv paired.csv gap.csv \
+  estimation.csv daa.csv series_time.csv series_tgo.csv variants/a/runs.csv \
+  variants/b/timing.csv variants/perfect_information/runs.csv; do
   check "compare writes $f" test -s "$tmp/good1/$f"
 done
-for f in bands.csv paired.csv estimation.csv series_time.csv series_tgo.csv \
-  variants/a/runs.csv variants/b/runs.csv; do
+for f in bands.csv paired.csv gap.csv estimation.csv daa.csv series_time.csv \
+  series_tgo.csv variants/a/runs.csv variants/b/runs.csv \
+  variants/perfect_information/runs.csv; do
   check "$f identical with 1 and 2 threads" cmp -s "$tmp/good1/$f" "$tmp/good2/$f"
 done
-for f in series_time.csv series_tgo.csv bands.csv paired.csv estimation.csv variants/a/runs.csv; do
+for f in series_time.csv series_tgo.csv bands.csv paired.csv gap.csv \
+  estimation.csv daa.csv variants/a/runs.csv; do
   check "$f: every row has the header's number of cells" python3 -c "
 import csv, sys
 rows = list(csv.reader(open('$tmp/good1/$f')))
@@ -128,6 +134,29 @@ check "report has the paired table and the CRLB table" \
 check "report states the stopping rule" grep -q "fixed run count: 12 runs" "$tmp/good1/report.md"
 check "paired.csv holds 5 bands x 2 scopes for variant b" \
   test "$(grep -c '^b,' "$tmp/good1/paired.csv")" -eq 10
+# The perfect-information reference: the baseline on sim.belief = truth,
+# on the same runs; in gap.csv against every variant, not in paired.csv.
+check "paired.csv leaves the reference out" \
+  test "$(grep -c '^perfect_information,' "$tmp/good1/paired.csv")" -eq 0
+check "gap.csv holds 5 bands x 2 scopes for each of a and b" \
+  test "$(grep -c '^[ab],' "$tmp/good1/gap.csv")" -eq 20
+"$bin" mc --config "$tmp/base.toml" --set sim.belief=truth --out "$tmp/truth" --quiet \
+  >/dev/null 2>&1
+check "the reference flies what mc --set sim.belief=truth flies (D1_m)" \
+  cmp -s <(cut -d, -f6 "$tmp/truth/runs.csv") \
+  <(cut -d, -f6 "$tmp/good1/variants/perfect_information/runs.csv")
+check "the report shows each variant's S-1 gap" \
+  grep -q "S-1 gap to perfect information" "$tmp/good1/report.md"
+check "the report has the detect-and-avoid measures" \
+  grep -q "## Detect-and-avoid measures" "$tmp/good1/report.md"
+"$bin" compare --config "$tmp/good.toml" --set compare.perfect_information=false \
+  --out "$tmp/noref" --quiet >/dev/null 2>&1
+check "compare.perfect_information = false: no reference" \
+  test ! -e "$tmp/noref/variants/perfect_information"
+check "compare.perfect_information = false: gap.csv has its header only" \
+  test "$(wc -l <"$tmp/noref/gap.csv")" -eq 1
+check "compare.perfect_information = false: the other variants' runs unchanged" \
+  cmp -s "$tmp/noref/variants/b/runs.csv" "$tmp/good1/variants/b/runs.csv"
 
 # Sequential: batches of 4 up to 12 runs with an unreachable width.
 plan "$tmp/seq.toml" "[compare.sequential]\nenabled = true\nbatch = 4\nmax_runs = 12\nwidth = 1.0\n" "$two"
@@ -141,4 +170,6 @@ plan "$tmp/open.toml" 'mode = "open_loop"\n' "$two"
 "$bin" compare --config "$tmp/open.toml" --out "$tmp/open" --quiet >/dev/null 2>&1
 check "open loop: identical closest approaches for both estimators" \
   cmp -s <(cut -d, -f6 "$tmp/open/variants/a/runs.csv") <(cut -d, -f6 "$tmp/open/variants/b/runs.csv")
+check "open loop: no reference (every variant flies on the truth)" \
+  test ! -e "$tmp/open/variants/perfect_information"
 checks_done

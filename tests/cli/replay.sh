@@ -87,6 +87,12 @@ check "a moving world refuses a log: exit 2" test $? -eq 2
 check "a moving world refuses a log: names the key" \
   grep -qF "a bearing log holds still objects only, and the config gives scenario.object_motion = constant_velocity" "$tmp/stderr"
 check "a moving world refuses a log: nothing written" test ! -e "$tmp/rejected"
+"$bin" replay "$log" --set sim.belief=truth --out "$tmp/rejected" \
+  >/dev/null 2>"$tmp/stderr"
+check "perfect information in a replay: exit 2" test $? -eq 2
+check "perfect information in a replay: names the key" \
+  grep -qF 'sim.belief = "truth" (the perfect-information reference) runs no estimator' "$tmp/stderr"
+check "perfect information in a replay: nothing written" test ! -e "$tmp/rejected"
 sed '1s/scenario.obstacles = 2/scenario.obstacles = two/' "$log" >"$tmp/bad_header.csv"
 expect_rejected "$tmp/bad_header.csv:1: the avoidlab log header's scenario.obstacles = 'two' is not a whole number" "$tmp/bad_header.csv"
 # Without the header line the config decides: under the default one

@@ -50,7 +50,7 @@ for sid, directory, name, part, schema in c.execute(
 EOF
 kinds="$(cut -d' ' -f3 tables.txt | sort -u | tr '\n' ' ')"
 check "every kind of table is stored ($kinds)" \
-  test "$kinds" = "bands estimation paired runs series_tgo series_time timing trace "
+  test "$kinds" = "bands daa estimation gap paired runs series_tgo series_time timing trace "
 mismatches=0
 while read -r id directory name part file; do
   [[ $part == - ]] && part="" && args=() || args=(--part "$part")

@@ -94,7 +94,16 @@ m0 = 15.0
   EXPECT_EQ(plan.mode, CompareMode::kClosedLoop);
   EXPECT_EQ(plan.baseline, "spherical_dgg");
   EXPECT_EQ(plan.baseline_index, 1);
-  ASSERT_EQ(plan.variants.size(), 2u);
+  // The two written, then the perfect-information reference: the baseline
+  // on the truth (compare.perfect_information, on by default).
+  ASSERT_EQ(plan.variants.size(), 3u);
+  EXPECT_EQ(plan.reference_index, 2);
+  const CompareVariant& reference = plan.variants[2];
+  EXPECT_EQ(reference.name, "perfect_information");
+  EXPECT_EQ(reference.config.sim.belief, BeliefSource::kTruth);
+  EXPECT_EQ(reference.config.guidance.law, GuidanceLawKind::kDgg);
+  EXPECT_EQ(reference.overlays, plan.variants[1].overlays);
+  EXPECT_EQ(reference.sets.back(), "sim.belief=truth");
   const CompareVariant& a = plan.variants[0];
   const CompareVariant& b = plan.variants[1];
   EXPECT_EQ(a.name, "cartesian-ngg");
@@ -303,7 +312,7 @@ name = "b"
 )",
                         plan);
   ASSERT_TRUE(s.ok()) << s.reason();
-  ASSERT_EQ(plan.variants.size(), 2u);
+  ASSERT_EQ(plan.variants.size(), 3u);  // a, b, the reference
   EXPECT_EQ(plan.baseline_index, 1);
   EXPECT_EQ(plan.variants[0].config.guidance.law, GuidanceLawKind::kNgg);
   EXPECT_DOUBLE_EQ(plan.variants[1].config.guidance.n_g, 4.0);
@@ -772,8 +781,13 @@ TEST(ShippedComparisonStudies, LoadWithEveryEstimatorTwiceOnTheSameRuns) {
         [](const EstimatorRegistration& e) {
           return e.state == EstimatedState::kPosition;
         });
+    // Closed loop adds the perfect-information reference.
+    const bool closed = plan.mode == CompareMode::kClosedLoop;
     EXPECT_EQ(plan.variants.size(),
-              static_cast<std::size_t>((tuned ? 1 : 2) * still))
+              static_cast<std::size_t>((tuned ? 1 : 2) * still + closed))
+        << name;
+    EXPECT_EQ(plan.reference_index,
+              closed ? static_cast<int>(plan.variants.size()) - 1 : -1)
         << name;
     EXPECT_EQ(plan.base.compare.tune_each, tuned) << name;
     std::vector<VariantTuning> tunings;

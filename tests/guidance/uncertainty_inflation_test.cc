@@ -71,6 +71,31 @@ TEST(UncertaintyAwareGuidance, AnUncertainNearMissBecomesCritical) {
   EXPECT_NEAR(out.safety_radius, 20.0 + 1.5 * std::sqrt(across), 1e-12);
 }
 
+TEST(UncertaintyAwareGuidance, TheMarginScalesTheRadiusBeforeTheInflation) {
+  // The line passes 21 m from the obstacle: outside d = 20 m, inside
+  // 1.1 d = 22 m; with z_position = 1.5 and a 2 m cross-range std the
+  // radius is 1.1 * 20 + 1.5 * 2.
+  ObstacleBelief ob{{200.0, 21.0, 0.0}, 20.0};
+  const std::array<ObstacleBelief, 1> obstacles = {ob};
+  const Eigen::Vector3d destination(600.0, 0.0, 0.0);
+  Guidance plain(GuidanceOptions{});
+  EXPECT_EQ(plain.Step(AlongX(), obstacles, destination).critical_obstacle, -1);
+  GuidanceOptions margin;
+  margin.radius_margin = 0.1;
+  Guidance g(margin);
+  const GuidanceDecision out = g.Step(AlongX(), obstacles, destination);
+  EXPECT_EQ(out.critical_obstacle, 0);
+  EXPECT_DOUBLE_EQ(out.safety_radius, 22.0);
+  ObstacleBelief uncertain = ob;
+  uncertain.position_covariance = Eigen::Vector3d(4.0, 4.0, 4.0).asDiagonal();
+  const std::array<ObstacleBelief, 1> uncertain_obstacles = {uncertain};
+  margin.z_position = 1.5;
+  Guidance both(margin);
+  EXPECT_NEAR(
+      both.Step(AlongX(), uncertain_obstacles, destination).safety_radius,
+      22.0 + 1.5 * 2.0, 1e-12);
+}
+
 TEST(UncertaintyAwareGuidance, SphereEntryPutsTheUncertainObjectFirst) {
   // A: 150 m ahead on the line, d = 20 m: closest approach in 15 s, entry
   // at 13 s. B: 160 m ahead, cross-range std 80/3 m: closest approach in

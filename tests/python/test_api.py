@@ -266,9 +266,13 @@ class CommandsTest(unittest.TestCase):
 
     def test_compare_two_variants(self):
         r = compare_with_spherical("cartesian", "cartesian_ekf", runs=6)
-        self.assertEqual(sorted(r.runs), ["cartesian", "spherical"])
+        self.assertEqual(sorted(r.runs),
+                         ["cartesian", "perfect_information", "spherical"])
         self.assertEqual(len(r.runs["cartesian"]), 6)
         self.assertIn("cartesian", set(r.paired["variant"]))
+        self.assertEqual(set(r.gap["variant"]), {"cartesian", "spherical"})
+        self.assertEqual(list(r.daa["variant"]),
+                         ["spherical", "cartesian", "perfect_information"])
         self.assertIn("## Success bands", r.report)
 
     def test_compare_replay_and_tune_write_the_command_lines_bytes(self):
@@ -281,7 +285,8 @@ class CommandsTest(unittest.TestCase):
                             "--out", str(cli)], check=True,
                            stdout=subprocess.DEVNULL)
             r.write(pathlib.Path(tmp, "py"))
-            for name in ("bands.csv", "paired.csv", "estimation.csv",
+            for name in ("bands.csv", "paired.csv", "gap.csv",
+                         "estimation.csv", "daa.csv",
                          "series_time.csv", "series_tgo.csv",
                          "variants/spherical/runs.csv",
                          "variants/cartesian/runs.csv"):

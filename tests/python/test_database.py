@@ -107,8 +107,8 @@ class StudyDatabaseTest(unittest.TestCase):
         assert_frames_equal(self, series, read_csv(RESULTS / "mc" / "series_tgo.csv"))
         compare = self.db.study(2)
         self.assertEqual(set(compare.tables()["name"]),
-                         {"bands", "paired", "estimation", "runs", "timing",
-                          "series_time", "series_tgo"})
+                         {"bands", "paired", "gap", "estimation", "daa",
+                          "runs", "timing", "series_time", "series_tgo"})
         assert_frames_equal(self, compare.table("runs", part="variants/b"),
                             read_csv(RESULTS / "cmp" / "variants" / "b" / "runs.csv"))
         assert_frames_equal(self, compare.table("paired"),

@@ -137,9 +137,10 @@ TEST(RunTable, ComputedNonFiniteTrajectoryNumbersAreWritten) {
   EXPECT_EQ(cells.at("D1_over_d"), "nan");
 }
 
-// Columns that existed before the safety radius and the arrival time were
-// added keep their bytes and their places: the header of one obstacle is
-// the earlier one with the two new columns appended.
+// Columns that existed before the safety radius and the arrival time, and
+// then the detect-and-avoid measures, were added keep their bytes and
+// their places: the header of one obstacle is the earlier one with the new
+// columns appended.
 TEST(RunTable, HeaderKeepsEveryEarlierColumnInPlace) {
   EXPECT_EQ(
       RunsCsvHeader({1, false}),
@@ -148,10 +149,15 @@ TEST(RunTable, HeaderKeepsEveryEarlierColumnInPlace) {
       "prerun_range_err_obstacle1,prerun_range_err_destination,S1_obstacle1,"
       "S2_obstacle1,S3_obstacle1,S4_obstacle1,S5_obstacle1,S1_all,S2_all,"
       "S3_all,S4_all,S5_all,saturated_steps,track_failures,reason,"
-      "track_failure_reason,failure_code,d1_m,arrival_time_s\n");
+      "track_failure_reason,failure_code,d1_m,arrival_time_s,hsep_min1_m,"
+      "nmac1,commit1_s,commit_cpa_miss_err1_m,commit_cpa_time_err1_s,"
+      "nmac_any,first_avoidance_s,extra_path_m,extra_time_s\n");
   const std::string metrics = RunsCsvHeader({2, true});
-  EXPECT_NE(metrics.find(",d1_m,d2_m,arrival_time_s,ob1_rmse_m,"),
+  EXPECT_NE(metrics.find(",d1_m,d2_m,arrival_time_s,hsep_min1_m,"),
             std::string::npos);
+  EXPECT_NE(metrics.find(",commit_cpa_time_err2_s,nmac_any,"),
+            std::string::npos);
+  EXPECT_NE(metrics.find(",extra_time_s,ob1_rmse_m,"), std::string::npos);
   EXPECT_NE(metrics.find(",ob2_within3sigma_x2,dest_rmse_m,"),
             std::string::npos);
   EXPECT_TRUE(metrics.ends_with(",dest_within3sigma_x2\n")) << metrics;
@@ -214,7 +220,7 @@ TEST(RunTable, ABadCellIsRefusedNamingItsColumn) {
   s = ParseRunsCsvRow(bad, layout, back);
   EXPECT_EQ(s.reason(), "column status: 'fine' is not one of its names");
   s = ParseRunsCsvRow(row + ",1", layout, back);
-  EXPECT_EQ(s.reason(), "30 fields, expected 29");
+  EXPECT_EQ(s.reason(), "39 fields, expected 38");
 }
 
 // The table's typed cells are what a reader of the file gets: the same

@@ -32,6 +32,11 @@ TEST(PairedT, MatchesAHandComputedCaseWithThreeDegreesOfFreedom) {
   EXPECT_NEAR(t.p_greater, 1.0 - StudentT3Cdf(std::sqrt(15.0)), 1e-12);
   EXPECT_NEAR(t.p_greater, 0.015233, 1e-6);
   EXPECT_NEAR(t.p_two_sided, 2.0 * t.p_greater, 1e-15);
+  // The 97.5 % point of t(3) is 3.182446 (tables): the 95 % interval's
+  // half width is that times the standard error, where the CDF above
+  // gives 0.975.
+  EXPECT_NEAR(t.half_width_95 / t.standard_error, 3.182446, 1e-6);
+  EXPECT_NEAR(StudentT3Cdf(t.half_width_95 / t.standard_error), 0.975, 1e-12);
   // The other way round the same evidence says "not larger".
   const PairedTTest r = PairedT(b, a);
   EXPECT_NEAR(r.t, -std::sqrt(15.0), 1e-13);
