@@ -22,7 +22,11 @@
 # (which --resume had re-drawn from the scenario stream) and arrival_time_s
 # after failure_code; the rerun output was checked to hold every earlier
 # column with every cell unchanged (scripts/same_columns.py OLD NEW, which
-# also names the added columns) and then replaced the files.
+# also names the added columns) and then replaced the files. A fifth, the
+# same way: the detect-and-avoid measures (hsep_min{i}_m, nmac{i},
+# commit{i}_s, commit_cpa_miss_err{i}_m, commit_cpa_time_err{i}_s,
+# nmac_any, first_avoidance_s, extra_path_m, extra_time_s) after
+# arrival_time_s, every earlier column unchanged.
 set -eu
 bin="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"
