@@ -738,6 +738,37 @@ TEST_F(ComparePlanTest, TheBaseKeepsTheSectionAndVariantsDoNot) {
   }
 }
 
+// The detect-and-avoid studies: closed loop with the perfect-information
+// reference last; the tuned ones plan a tuning study for every other
+// variant with the same budget; the uncertainty-aware variants are valid.
+TEST(ShippedComparisonStudies, TheDetectAndAvoidStudiesLoad) {
+  const std::filesystem::path dir =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
+  for (const char* name :
+       {"intruders_closed_loop.toml", "two_obstacles_closed_loop_tuned.toml",
+        "uncertainty_aware_guidance.toml"}) {
+    ComparePlan plan;
+    const Status s = LoadComparePlan((dir / name).string(), {}, plan);
+    ASSERT_TRUE(s.ok()) << name << ": " << s.reason();
+    EXPECT_EQ(plan.mode, CompareMode::kClosedLoop) << name;
+    EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
+    ASSERT_EQ(plan.reference_index, static_cast<int>(plan.variants.size()) - 1)
+        << name;
+    EXPECT_EQ(plan.variants.back().config.sim.belief, BeliefSource::kTruth);
+    int aware = 0;
+    for (const CompareVariant& v : plan.variants) {
+      EXPECT_TRUE(v.config.Validate().ok()) << name << " " << v.name;
+      aware += v.config.guidance.z_position > 0.0;
+    }
+    EXPECT_GE(aware, 2) << name;
+    std::vector<VariantTuning> tunings;
+    EXPECT_TRUE(PlanVariantTunings(plan, tunings).ok()) << name;
+    EXPECT_EQ(tunings.size(),
+              plan.base.compare.tune_each ? plan.variants.size() - 1 : 0u)
+        << name;
+  }
+}
+
 // Every registered estimator of a still object under both guidance laws, so
 // a new one joins the shipped studies of the paper's still world; the tuned
 // study has each with DGG and plans a tuning study for each. Moving-state
