@@ -41,11 +41,9 @@ double ClosestHorizontal(const EpisodeResult& r) {
   return closest;
 }
 
-std::vector<bool> NmacIndicators(const std::vector<EpisodeResult>& results) {
-  std::vector<bool> hits;
-  for (const EpisodeResult& r : results) hits.push_back(AnyNmac(r) == 1.0);
-  return hits;
-}
+// A flight: a run that did not fail (a failed run's flight was cut short,
+// so it would look safe and cheap).
+bool Flew(const EpisodeResult& r) { return r.status != RunStatus::kFailed; }
 
 DaaRow MeasuresOf(const VariantOutcome& o) {
   DaaRow row;
@@ -53,6 +51,7 @@ DaaRow MeasuresOf(const VariantOutcome& o) {
   long long nmac = 0, trials = 0;
   std::vector<double> separation, hsep, first, commit, path, time;
   for (const EpisodeResult& r : o.results) {
+    if (!Flew(r)) continue;
     const double any = AnyNmac(r);
     if (!std::isnan(any)) ++trials, nmac += any == 1.0;
     auto keep = [](std::vector<double>& into, double v) {
@@ -81,20 +80,29 @@ DaaRow MeasuresOf(const VariantOutcome& o) {
   return row;
 }
 
-// The variant's NMACs and extra path against the baseline's, run by run.
+// The variant's NMACs and extra path against the baseline's, run by run,
+// on the runs both flew with the value measured.
 void PairWithBaseline(const VariantOutcome& variant,
                       const VariantOutcome& baseline, DaaRow& row) {
-  const PairedCounts counts = CountPairs(NmacIndicators(baseline.results),
-                                         NmacIndicators(variant.results));
-  if (counts.n() > 0) {
-    row.nmac_difference = NewcombePairedDifference(counts);
-    row.nmac_p = ExactMcNemarPValue(counts.only_baseline, counts.only_variant);
-  }
+  std::vector<bool> nmac_base, nmac_variant;
   std::vector<double> a, b;
   for (std::size_t i = 0; i < variant.results.size(); ++i) {
-    const double x = variant.results[i].extra_path;
-    const double y = baseline.results[i].extra_path;
-    if (std::isfinite(x) && std::isfinite(y)) a.push_back(x), b.push_back(y);
+    const EpisodeResult& v = variant.results[i];
+    const EpisodeResult& w = baseline.results[i];
+    if (!Flew(v) || !Flew(w)) continue;
+    if (!std::isnan(AnyNmac(v)) && !std::isnan(AnyNmac(w))) {
+      nmac_variant.push_back(AnyNmac(v) == 1.0);
+      nmac_base.push_back(AnyNmac(w) == 1.0);
+    }
+    if (std::isfinite(v.extra_path) && std::isfinite(w.extra_path)) {
+      a.push_back(v.extra_path);
+      b.push_back(w.extra_path);
+    }
+  }
+  if (!nmac_base.empty()) {
+    const PairedCounts counts = CountPairs(nmac_base, nmac_variant);
+    row.nmac_difference = NewcombePairedDifference(counts);
+    row.nmac_p = ExactMcNemarPValue(counts.only_baseline, counts.only_variant);
   }
   if (a.size() < 2) return;
   const PairedTTest t = PairedT(a, b);
@@ -127,12 +135,13 @@ const TableSchema& DaaSchema() {
   static const TableSchema schema{
       "daa",
       "daa.csv",
-      "every variant's detect-and-avoid measures, NMACs and extra path "
-      "paired against the baseline",
+      "every variant's detect-and-avoid measures over its flights (the runs "
+      "that did not fail), NMACs and extra path paired against the "
+      "baseline on the runs both flew",
       {{"variant", kText, "", "the variant's name"},
        {"nmac_runs", kInteger, "",
         "runs that entered an NMAC volume (nmac_any)"},
-       {"trials", kInteger, "", "runs that measured it"},
+       {"trials", kInteger, "", "flights that measured it"},
        {"nmac_percent", kReal, "%", "nmac_runs / trials", false},
        {"nmac_lo", kReal, "%", "lower end of the 95 % Wilson interval", false},
        {"nmac_hi", kReal, "%", "upper end", false},
@@ -255,7 +264,9 @@ std::string DaaSection(const ComparePlan& plan,
              "closest point of approach it predicted then from its belief "
              "(median of the absolute values); the extra path is the path "
              "flown to the closest approach to the destination minus the "
-             "straight line. Paired against `{}` on the same runs: NMACs by "
+             "straight line. Over each variant's flights (the runs that did "
+             "not fail: a failed run's flight is cut short). Paired against "
+             "`{}` on the runs both flew: NMACs by "
              "Newcombe's interval and the exact McNemar test, the extra "
              "path by the paired t-test (`daa.csv`).\n\n",
              volume, plan.baseline) +

@@ -5,7 +5,7 @@
 // close it came, when guidance first avoided and what its prediction of
 // the closest point of approach was worth then, and what avoiding cost in
 // path and time; NMACs and extra path paired against the baseline on the
-// same runs.
+// same runs. Failed runs are left out: their flights were cut short.
 
 #include <string>
 #include <vector>
@@ -21,7 +21,8 @@ namespace avoidlab {
 
 struct DaaRow {
   std::string variant;
-  Proportion nmac;  // runs with an NMAC (nmac_any) over the measured runs
+  // Over the variant's flights (the runs that did not fail):
+  Proportion nmac;  // flights with an NMAC (nmac_any)
   // NMAC share minus the baseline's (proportions) and its exact McNemar
   // p; NaN for the baseline itself.
   PairedDifference nmac_difference{kNaN, kNaN, kNaN};

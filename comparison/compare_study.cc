@@ -24,10 +24,11 @@ std::vector<bool> BandIndicators(const std::vector<EpisodeResult>& results,
 }
 
 double WidestIntervalOfInterest(const std::vector<VariantOutcome>& variants,
-                                int baseline) {
+                                int baseline, int reference) {
   double widest = 0.0;
   const auto& base = variants[static_cast<std::size_t>(baseline)].results;
   for (std::size_t v = 0; v < variants.size(); ++v) {
+    if (static_cast<int>(v) == reference) continue;
     const auto& results = variants[v].results;
     for (int band = 1; band <= kBandCount; ++band) {
       const std::vector<bool> hits = BandIndicators(results, band, -1);
@@ -118,8 +119,8 @@ CompareOutcome RunComparison(const ComparePlan& plan,
           fmt::format("fixed run count: {} runs per variant", done);
       break;
     }
-    out.widest_interval =
-        WidestIntervalOfInterest(out.variants, plan.baseline_index);
+    out.widest_interval = WidestIntervalOfInterest(
+        out.variants, plan.baseline_index, plan.reference_index);
     if (out.widest_interval < seq.width) {
       out.stopping_rule = fmt::format(
           "sequential: every interval of interest (Wilson intervals of "
@@ -138,8 +139,8 @@ CompareOutcome RunComparison(const ComparePlan& plan,
   }
   out.runs = done;
   if (!seq.enabled) {
-    out.widest_interval =
-        WidestIntervalOfInterest(out.variants, plan.baseline_index);
+    out.widest_interval = WidestIntervalOfInterest(
+        out.variants, plan.baseline_index, plan.reference_index);
   }
   for (VariantOutcome& o : out.variants) o.summary = Summarize(o.results);
   out.wall_seconds =

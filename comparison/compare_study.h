@@ -72,8 +72,9 @@ std::vector<bool> BandIndicators(const std::vector<EpisodeResult>& results,
 
 // The widest interval of interest in percentage points: every variant's
 // Wilson interval of S-1..S-5 (all obstacles) and every paired difference
-// against the baseline.
+// against the baseline; the perfect-information reference (`reference`,
+// -1: none) does not hold the study up.
 double WidestIntervalOfInterest(const std::vector<VariantOutcome>& variants,
-                                int baseline);
+                                int baseline, int reference = -1);
 
 }  // namespace avoidlab

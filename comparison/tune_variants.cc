@@ -160,13 +160,22 @@ Status TuneVariants(const std::filesystem::path& dir,
     t.summary = std::move(outcome.summary);
     t.tuned = std::move(outcome.tuned);
   }
-  for (std::size_t i = 0; i < tunings.size(); ++i) {
-    CompareVariant& v = plan.variants[i];
-    if (Status s = tunings[i].plan.space.Apply(tunings[i].tuned, v.config);
-        !s.ok()) {
+  for (const VariantTuning& t : tunings) {
+    const auto v =
+        std::find_if(plan.variants.begin(), plan.variants.end(),
+                     [&](const CompareVariant& c) { return c.name == t.name; });
+    if (Status s = t.plan.space.Apply(t.tuned, v->config); !s.ok()) {
       return Status::Error(
-          fmt::format("{}: the tuned point: {}", v.name, s.reason()));
+          fmt::format("{}: the tuned point: {}", v->name, s.reason()));
     }
+  }
+  // The reference flies the tuned baseline's guidance on the truth.
+  if (plan.reference_index >= 0) {
+    Config& reference =
+        plan.variants[static_cast<std::size_t>(plan.reference_index)].config;
+    reference =
+        plan.variants[static_cast<std::size_t>(plan.baseline_index)].config;
+    reference.sim.belief = BeliefSource::kTruth;
   }
   return Status::Ok();
 }
@@ -184,8 +193,10 @@ std::string BandCell(const nlohmann::json& side, int band) {
 
 std::string Short(double x) { return fmt::format("{:.4g}", x); }
 
-// Every pair of tuned variants on S-1 (all obstacles), row minus column.
-std::string PairsMarkdown(const CompareOutcome& outcome) {
+// Every pair of tuned variants on S-1 (all obstacles), row minus column;
+// the perfect-information reference (`reference`, -1: none) is no tuned
+// variant.
+std::string PairsMarkdown(const CompareOutcome& outcome, int reference) {
   struct Pair {
     std::size_t a, b;
     PairedCounts counts;
@@ -195,6 +206,10 @@ std::string PairsMarkdown(const CompareOutcome& outcome) {
   const std::vector<VariantOutcome>& v = outcome.variants;
   for (std::size_t a = 0; a < v.size(); ++a) {
     for (std::size_t b = a + 1; b < v.size(); ++b) {
+      if (static_cast<int>(a) == reference ||
+          static_cast<int>(b) == reference) {
+        continue;
+      }
       const PairedCounts c = CountPairs(BandIndicators(v[b].results, 1, -1),
                                         BandIndicators(v[a].results, 1, -1));
       pairs.push_back(
@@ -287,7 +302,7 @@ std::string TunedVariantsMarkdown(const ComparePlan& plan,
                       Short(p.at("tuned").get<double>())});
     }
   }
-  return md + variants.Text() + PairsMarkdown(outcome) +
+  return md + variants.Text() + PairsMarkdown(outcome, plan.reference_index) +
          "\nThe tuned parameters:\n\n" + parameters.Text() + "\n";
 }
 

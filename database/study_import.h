@@ -3,7 +3,8 @@
 // An output directory read as a study of the database: its manifest.json
 // and summary.json, every declared table found in it (runs.csv or
 // runs.partial.csv, timing.csv, trace.csv, the series, bands.csv,
-// paired.csv, estimation.csv; at the top and in the folders of variants,
+// paired.csv, gap.csv, estimation.csv, daa.csv; at the top and in the
+// folders of variants,
 // studies, validations and tuning studies, each folder its own part), the
 // tuning journals' evaluations (and each journal's header line, as the
 // file journal_header.json of its folder), and the text files (report.md,

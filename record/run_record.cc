@@ -194,6 +194,12 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
           "(estimation and guidance stop there); empty if it never did",
           Missing::kEstimate},
          arrival_time);
+  v.WithMetrics(has_metrics, [&] {
+    EachElement(v, RecordGroup::kObject, tracks,
+                [&](TrackOutcome& t, int) { t.metrics.DescribeColumns(v); });
+  });
+  // The detect-and-avoid measures, after every earlier column (the metric
+  // ones included), so earlier files keep their columns' places.
   EachElement(v, RecordGroup::kObstacle, obstacles,
               [&](ObstacleOutcome& o, int) {
                 v.Real({"hsep_min{i}_m", "m",
@@ -213,9 +219,10 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
                        o.commit_time);
                 v.Real({"commit_cpa_miss_err{i}_m", "m",
                         "then: the miss distance of the closest point of "
-                        "approach predicted from guidance's belief "
-                        "(position and velocity, straight lines) minus the "
-                        "one predicted from the truth",
+                        "approach predicted from guidance's belief (its "
+                        "position, and its velocity unless "
+                        "guidance.relative_velocity = false; straight "
+                        "lines) minus the one predicted from the truth",
                         Missing::kEstimate, Statistic::kFlights},
                        o.commit_cpa_miss_error);
                 v.Real({"commit_cpa_time_err{i}_s", "s",
@@ -243,10 +250,6 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
           "straight line at the initial speed",
           Missing::kMeasured, Statistic::kFlights},
          extra_time);
-  v.WithMetrics(has_metrics, [&] {
-    EachElement(v, RecordGroup::kObject, tracks,
-                [&](TrackOutcome& t, int) { t.metrics.DescribeColumns(v); });
-  });
 
   // timing.csv
   v.Real({"run_cpu_s", "s", "CPU time of the run on its worker thread",
@@ -287,12 +290,12 @@ bool BandSuccess(const EpisodeResult& result, int band, int obstacle) {
 }
 
 double AnyNmac(const EpisodeResult& result) {
-  double any = 0.0;
+  bool unknown = false;
   for (const ObstacleOutcome& o : result.obstacles) {
-    if (std::isnan(o.nmac)) return kNaN;
-    any = std::max(any, o.nmac);
+    if (o.nmac == 1.0) return 1.0;
+    unknown = unknown || std::isnan(o.nmac);
   }
-  return any;
+  return unknown ? kNaN : 0.0;
 }
 
 double FirstAvoidanceTime(const EpisodeResult& result) {

@@ -146,8 +146,9 @@ EpisodeResult UnmeasuredRun(std::uint64_t run, int obstacles,
                             double safety_radius, bool with_metrics,
                             std::string reason);
 
-// 1 when the run entered any obstacle's NMAC volume, else 0 (NaN for a
-// run that measured nothing).
+// 1 when the run entered any obstacle's NMAC volume; else NaN when an
+// obstacle's is unknown (a run that measured nothing, a replayed object
+// without truth); else 0.
 double AnyNmac(const EpisodeResult& result);
 
 // The earliest commit time over the obstacles; NaN when guidance never

@@ -1710,7 +1710,7 @@ REQUIRED = {
     "tune": ["tuned.toml", "report.md", "summary.json", "journal.jsonl", "manifest.json",
              "validation/untuned/runs.csv", "validation/tuned/runs.csv"],
     "compare": ["report.md", "summary.json", "manifest.json", "bands.csv", "paired.csv",
-                "estimation.csv"],
+                "gap.csv", "estimation.csv", "daa.csv"],
 }
 STUDIES = {2: ["table2_dgg", "table2_ngg"], 3: ["table3_dgg"], 4: ["table4_ngg"]}
 ERROR_LINE = "avoidlab: error:"
