@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "avoidlab/common/not_a_number.h"
 #include "avoidlab/episode/geometry.h"
 
 namespace avoidlab {
@@ -102,7 +103,9 @@ void RecordMove(const Scenario& scenario,
     const double straight = (closest - tally.start).norm();
     result.extra_path = tally.path + s * step_length - straight;
     result.extra_time =
-        t + s * tally.dt - tally.start_time - straight / tally.start_speed;
+        tally.start_speed > 0.0
+            ? t + s * tally.dt - tally.start_time - straight / tally.start_speed
+            : kNaN;
   }
   tally.path += step_length;
 }

@@ -111,7 +111,8 @@ class ClosedLoopPilot final : public Pilot {
   }
 
   // The first step guidance avoids an obstacle: the closest point of
-  // approach its belief predicts against the truth's.
+  // approach its belief predicts (with the velocity guidance steers on)
+  // against the truth's.
   void RecordCommit(double t, const UavState& uav, EpisodeResult& result) {
     const auto j = static_cast<std::size_t>(decision_.critical_obstacle);
     const int i = obstacle_of_[j];
@@ -119,8 +120,12 @@ class ClosedLoopPilot final : public Pilot {
     if (!std::isnan(o.commit_time)) return;
     const ObstacleBelief& belief = beliefs_[j];
     const Obstacle& truth = scenario_.obstacles[static_cast<std::size_t>(i)];
+    // The velocity guidance steers on: none when it reads objects as still.
+    const Eigen::Vector3d believed_velocity = config_.guidance.relative_velocity
+                                                  ? belief.velocity
+                                                  : Eigen::Vector3d::Zero();
     const CpaPrediction believed = PredictCpa(belief.position - uav.position,
-                                              belief.velocity - uav.velocity);
+                                              believed_velocity - uav.velocity);
     const CpaPrediction actual = PredictCpa(truth.position - uav.position,
                                             truth.velocity - uav.velocity);
     o.commit_time = t;
