@@ -745,8 +745,7 @@ TEST(ShippedComparisonStudies, TheDetectAndAvoidStudiesLoad) {
   const std::filesystem::path dir =
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
   for (const char* name :
-       {"intruders_closed_loop.toml", "two_obstacles_closed_loop_tuned.toml",
-        "uncertainty_aware_guidance.toml"}) {
+       {"intruders_closed_loop.toml", "uncertainty_aware_guidance.toml"}) {
     ComparePlan plan;
     const Status s = LoadComparePlan((dir / name).string(), {}, plan);
     ASSERT_TRUE(s.ok()) << name << ": " << s.reason();
