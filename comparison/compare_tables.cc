@@ -21,59 +21,67 @@ const TableSchema& BandsSchema() {
   return schema;
 }
 
-const TableSchema& PairedSchema() {
+namespace {
+
+// The columns paired.csv and gap.csv share: a variant against `other`
+// ("baseline" or "reference"), band by band on the same runs.
+std::vector<TableColumn> PairedBandColumns(const std::string& other) {
   using enum CellType;
-  static const TableSchema schema{
-      "paired",
-      "paired.csv",
-      "every variant against the baseline on the same runs",
-      {{"variant", kText, "", "the variant's name"},
-       {"scope", kText, "", "obstacle1..obstacleN, or all"},
-       {"band", kInteger, "", "the success band (1..5)"},
-       {"both", kInteger, "", "runs inside the band for both"},
-       {"only_baseline", kInteger, "",
-        "runs inside the band for the baseline only"},
-       {"only_variant", kInteger, "",
-        "runs inside the band for the variant "
-        "only"},
-       {"neither", kInteger, "", "runs inside the band for neither"},
-       {"difference_percent", kReal, "points",
-        "variant minus baseline success, in percentage points", false},
-       {"lo", kReal, "points",
-        "lower end of Newcombe's 95 % interval of the difference", false},
-       {"hi", kReal, "points",
-        "upper end of Newcombe's 95 % interval of the difference", false},
-       {"p", kReal, "", "exact McNemar p on the discordant runs", false},
-       {"p_holm", kReal, "",
-        "p adjusted by Holm over every variant x S-1..S-5 for all "
-        "obstacles",
-        true, "outside that family"}}};
+  return {{"variant", kText, "", "the variant's name"},
+          {"scope", kText, "", "obstacle1..obstacleN, or all"},
+          {"band", kInteger, "", "the success band (1..5)"},
+          {"both", kInteger, "", "runs inside the band for both"},
+          {"only_" + other, kInteger, "",
+           "runs inside the band for the " + other + " only"},
+          {"only_variant", kInteger, "",
+           "runs inside the band for the variant only"},
+          {"neither", kInteger, "", "runs inside the band for neither"},
+          {"difference_percent", kReal, "points",
+           "variant minus " + other + " success, in percentage points", false},
+          {"lo", kReal, "points",
+           "lower end of Newcombe's 95 % interval of the difference", false},
+          {"hi", kReal, "points",
+           "upper end of Newcombe's 95 % interval of the difference", false},
+          {"p", kReal, "", "exact McNemar p on the discordant runs", false}};
+}
+
+// The cells of those columns.
+void PairedBandCells(Table& table, const PairedRow& r) {
+  table.Text(r.variant);
+  table.Text(r.scope);
+  table.Integer(r.band);
+  table.Integer(r.counts.both);
+  table.Integer(r.counts.only_baseline);
+  table.Integer(r.counts.only_variant);
+  table.Integer(r.counts.neither);
+  table.Real(100.0 * r.difference.difference);
+  table.Real(100.0 * r.difference.lo);
+  table.Real(100.0 * r.difference.hi);
+  table.Real(r.p);
+}
+
+}  // namespace
+
+const TableSchema& PairedSchema() {
+  static const TableSchema schema = [] {
+    TableSchema s{"paired", "paired.csv",
+                  "every variant against the baseline on the same runs",
+                  PairedBandColumns("baseline")};
+    s.columns.push_back({"p_holm", CellType::kReal, "",
+                         "p adjusted by Holm over every variant x S-1..S-5 "
+                         "for all obstacles",
+                         true, "outside that family"});
+    return s;
+  }();
   return schema;
 }
 
 const TableSchema& GapSchema() {
-  using enum CellType;
   static const TableSchema schema{
-      "gap",
-      "gap.csv",
+      "gap", "gap.csv",
       "every variant against the perfect-information reference on the same "
       "runs (compare.perfect_information; no rows without it)",
-      {{"variant", kText, "", "the variant's name"},
-       {"scope", kText, "", "obstacle1..obstacleN, or all"},
-       {"band", kInteger, "", "the success band (1..5)"},
-       {"both", kInteger, "", "runs inside the band for both"},
-       {"only_reference", kInteger, "",
-        "runs inside the band for the reference only"},
-       {"only_variant", kInteger, "",
-        "runs inside the band for the variant only"},
-       {"neither", kInteger, "", "runs inside the band for neither"},
-       {"difference_percent", kReal, "points",
-        "variant minus reference success, in percentage points", false},
-       {"lo", kReal, "points",
-        "lower end of Newcombe's 95 % interval of the difference", false},
-       {"hi", kReal, "points",
-        "upper end of Newcombe's 95 % interval of the difference", false},
-       {"p", kReal, "", "exact McNemar p on the discordant runs", false}}};
+      PairedBandColumns("reference")};
   return schema;
 }
 
@@ -126,17 +134,7 @@ Table BandsTable(const CompareTables& t) {
 Table PairedTable(const CompareTables& t) {
   Table table(PairedSchema());
   for (const PairedRow& r : t.paired) {
-    table.Text(r.variant);
-    table.Text(r.scope);
-    table.Integer(r.band);
-    table.Integer(r.counts.both);
-    table.Integer(r.counts.only_baseline);
-    table.Integer(r.counts.only_variant);
-    table.Integer(r.counts.neither);
-    table.Real(100.0 * r.difference.difference);
-    table.Real(100.0 * r.difference.lo);
-    table.Real(100.0 * r.difference.hi);
-    table.Real(r.p);
+    PairedBandCells(table, r);
     table.Real(r.p_holm);
   }
   return table;
@@ -144,19 +142,7 @@ Table PairedTable(const CompareTables& t) {
 
 Table GapTable(const CompareTables& t) {
   Table table(GapSchema());
-  for (const PairedRow& r : t.gap) {
-    table.Text(r.variant);
-    table.Text(r.scope);
-    table.Integer(r.band);
-    table.Integer(r.counts.both);
-    table.Integer(r.counts.only_baseline);
-    table.Integer(r.counts.only_variant);
-    table.Integer(r.counts.neither);
-    table.Real(100.0 * r.difference.difference);
-    table.Real(100.0 * r.difference.lo);
-    table.Real(100.0 * r.difference.hi);
-    table.Real(r.p);
-  }
+  for (const PairedRow& r : t.gap) PairedBandCells(table, r);
   return table;
 }
 
