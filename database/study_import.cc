@@ -15,20 +15,32 @@ namespace {
 namespace fs = std::filesystem;
 
 // runs.csv of any layout: the obstacle count and the metrics from its
-// header.
+// header. A file of an earlier build, whose header is the first columns of
+// one this build writes (columns are only ever added after the existing
+// ones), is read with those columns; the later ones stay empty in the
+// database.
 Status ReadRuns(const std::string& text, const std::string& source,
                 Table& table) {
   const std::string header = text.substr(0, text.find('\n') + 1);
+  const std::string earlier = header.substr(0, header.size() - 1) + ",";
   for (int obstacles = 1; obstacles <= 64; ++obstacles) {
     for (bool metrics : {false, true}) {
-      if (RunsCsvHeader({obstacles, metrics}) == header) {
+      const std::string full = RunsCsvHeader({obstacles, metrics});
+      if (full == header) {
         return ReadTableCsv(RunsSchema({obstacles, metrics}), text, source,
                             table);
+      }
+      if (header.size() > 1 && full.starts_with(earlier)) {
+        TableSchema schema = RunsSchema({obstacles, metrics});
+        schema.columns.resize(std::count(earlier.begin(), earlier.end(), ','));
+        return ReadTableCsv(schema, text, source, table);
       }
     }
   }
   return Status::Error(fmt::format(
-      "{}:1: not the header of a runs.csv this build writes", source));
+      "{}:1: not the header of a runs.csv this build writes, nor the first "
+      "columns of one (an earlier build's)",
+      source));
 }
 
 // The journal's evaluations, and its header line (the parameter space,

@@ -106,6 +106,26 @@ check "import, then import again: recorded once" \
   bash -c "grep -q 'imported as study 1' import.txt && grep -q 'already in the database as study 1' import2.txt && grep -q 'imported as study 2' import2.txt"
 check "an imported runs table equals its file" \
   bash -c "'$avoidlab' studies table 1 runs --db imported.sqlite | cmp -s - old/mc/runs.csv"
+# An earlier build's runs.csv (no detect-and-avoid columns yet) imports
+# with the columns it has; a header that is no layout's is refused.
+mkdir -p earlier/mc && cp old/mc/manifest.json earlier/mc/
+python3 -c "
+import csv, sys
+rows = list(csv.reader(open('old/mc/runs.csv')))
+k = rows[0].index('hsep_min1_m')
+csv.writer(open('earlier/mc/runs.csv', 'w', newline=''), lineterminator='\\n').writerows(r[:k] for r in rows)"
+"$avoidlab" studies import earlier/mc --db imported.sqlite >import3.txt
+"$avoidlab" studies table 3 runs --db imported.sqlite >earlier.csv
+check "an earlier build's runs.csv imports with its columns" \
+  bash -c "grep -q 'imported as study 3' import3.txt && python3 -c \"
+import csv, sys
+sys.exit(list(csv.reader(open('earlier.csv'))) != list(csv.reader(open('earlier/mc/runs.csv'))))\""
+mkdir -p renamed/mc && cp old/mc/manifest.json renamed/mc/
+sed '1s/^run,/trial,/' old/mc/runs.csv >renamed/mc/runs.csv
+"$avoidlab" studies import renamed/mc --db imported.sqlite >import4.txt 2>&1
+rc=$?
+check "a runs.csv of no layout: exit $rc, names the file" \
+  bash -c "[[ $rc -ne 0 ]] && grep -q 'renamed/mc/runs.csv:1: not the header of a runs.csv' import4.txt"
 
 # Two studies writing one database at once.
 "$avoidlab" mc --runs 150 --seed 11 --quiet --db both.sqlite --out both/a >/dev/null &
