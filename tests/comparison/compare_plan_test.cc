@@ -746,7 +746,8 @@ TEST(ShippedComparisonStudies, TheDetectAndAvoidStudiesLoad) {
       std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
   for (const char* name :
        {"intruders_closed_loop.toml", "intruders_avoidds_closed_loop.toml",
-        "uncertainty_aware_guidance.toml"}) {
+        "uncertainty_aware_guidance.toml",
+        "uncertainty_aware_guidance_tuned.toml"}) {
     ComparePlan plan;
     const Status s = LoadComparePlan((dir / name).string(), {}, plan);
     ASSERT_TRUE(s.ok()) << name << ": " << s.reason();
