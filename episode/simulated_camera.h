@@ -4,7 +4,8 @@
 // true objects every camera period, noise of eq 16-17 from the measurement
 // noise stream of (seed, run, object, step) - drawn whether or not the
 // object is seen, so the world's noise does not depend on anything else
-// (common random numbers).
+// (common random numbers). An obstacle is missed in a frame with
+// probability 1 - P_D(r), by a draw of the detection stream.
 
 #include "avoidlab/episode/measurement_source.h"
 #include "avoidlab/plant/camera.h"
@@ -21,7 +22,9 @@ class SimulatedCamera final : public MeasurementSource {
       : scenario_(scenario),
         camera_(options),
         streams_(streams),
-        period_steps_(period_steps) {}
+        period_steps_(period_steps),
+        may_miss_(options.detection_probability < 1.0 ||
+                  options.detection_range_m > 0.0) {}
 
   // It keeps references: temporaries would dangle.
   SimulatedCamera(Scenario&&, const CameraOptions&, const RandomStreams&,
@@ -37,6 +40,7 @@ class SimulatedCamera final : public MeasurementSource {
   Camera camera_;
   const RandomStreams& streams_;
   int period_steps_;
+  bool may_miss_;  // P_D < 1 somewhere: obstacles can be missed
 };
 
 }  // namespace avoidlab

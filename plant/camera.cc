@@ -31,6 +31,28 @@ void CameraOptions::DescribeFields(FieldVisitor& v) {
           "noise_model = constant: the std of each bearing angle "
           "(benchmark: 1.5 or 2)."},
          sigma_deg);
+  v.Real({"detection_probability", Closed(0.0, 1.0), "",
+          "Probability that an obstacle is detected in a frame, at close "
+          "range (1: always, the paper); each frame's draw comes from the "
+          "detection stream, so the bearing noise stays the same. The "
+          "destination is always seen."},
+         detection_probability);
+  v.Real({"detection_range_m", NonNegative(), "m",
+          "Range at which the detection probability falls to half of "
+          "detection_probability: P_D(r) = detection_probability / (1 + "
+          "(r / detection_range_m)^detection_falloff) (0: the same at every "
+          "range)."},
+         detection_range_m);
+  v.Real({"detection_falloff", Positive(), "",
+          "The exponent of the detection probability's fall with range "
+          "(detection_range_m > 0)."},
+         detection_falloff);
+  IntegerMember(v,
+                {"image_pixels", 0, 1000000,
+                 "Pixels across the width of view w_v on each axis: each "
+                 "reported angle is rounded to the centre of its pixel, a "
+                 "step of w_v / image_pixels (0: not quantised)."},
+                image_pixels);
 }
 
 double Camera::NoiseSigma(double range) const {
@@ -46,6 +68,25 @@ double Camera::NoiseLogSlope(double range) const {
   return BearingNoiseLogSlope(range, options_.delta);
 }
 
+double Camera::DetectionProbability(double range) const {
+  const double p = options_.detection_probability;
+  if (options_.detection_range_m <= 0.0) return p;
+  return p / (1.0 + std::pow(range / options_.detection_range_m,
+                             options_.detection_falloff));
+}
+
+double Camera::PixelAngle() const {
+  return options_.image_pixels > 0
+             ? options_.width_of_view_rad() / options_.image_pixels
+             : 0.0;
+}
+
+double Camera::ReportedSigma(double range) const {
+  const double sigma = NoiseSigma(range);
+  const double q = PixelAngle();
+  return q > 0.0 ? std::sqrt(sigma * sigma + q * q / 12.0) : sigma;
+}
+
 bool Camera::InFieldOfView(const Eigen::Vector3d& relative) const {
   if (!options_.field_of_view_gate) return true;
   const Eigen::Vector2d b = BearingOf<double>(relative);
@@ -59,8 +100,13 @@ std::optional<Bearing> Camera::Measure(
   if (!InFieldOfView(relative)) return std::nullopt;
   const Eigen::Vector2d b = BearingOf<double>(relative);
   const double sigma = NoiseSigma(relative.norm());
-  return Bearing{WrapAngle(b(0) + sigma * standard_normals(0)),
-                 b(1) + sigma * standard_normals(1)};
+  double azimuth = b(0) + sigma * standard_normals(0);
+  double elevation = b(1) + sigma * standard_normals(1);
+  if (const double q = PixelAngle(); q > 0.0) {
+    azimuth = q * (std::floor(azimuth / q) + 0.5);
+    elevation = q * (std::floor(elevation / q) + 0.5);
+  }
+  return Bearing{WrapAngle(azimuth), elevation};
 }
 
 }  // namespace avoidlab

@@ -29,6 +29,15 @@ struct CameraOptions {
   double rate_hz = 50.0;             // measurement rate; a multiple of sim.dt
   BearingNoiseModel noise_model = BearingNoiseModel::kRangeDependent;
   double sigma_deg = 1.5;  // noise_model = constant [deg]
+  // Detection of an obstacle, P_D(r) = detection_probability /
+  // (1 + (r / detection_range_m)^detection_falloff); detection_range_m = 0:
+  // detection_probability at every range (1: always seen, the paper).
+  double detection_probability = 1.0;
+  double detection_range_m = 0.0;  // [m]
+  double detection_falloff = 4.0;
+  // Bearings rounded to the centre of one of image_pixels pixels across
+  // w_v on each axis (0: not quantised).
+  int image_pixels = 0;
 
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
@@ -47,9 +56,17 @@ class Camera {
   // the range (0 for constant noise).
   double NoiseLogSlope(double range) const;
   bool InFieldOfView(const Eigen::Vector3d& relative) const;
+  // P_D(r): the probability an obstacle at range r is detected in a frame.
+  double DetectionProbability(double range) const;
+  // The pixel's angular size w_v / image_pixels [rad] (0: not quantised).
+  double PixelAngle() const;
+  // The std of each reported angle: the noise and, when quantised, the
+  // pixel's uniform rounding error, sqrt(sigma^2 + q^2 / 12).
+  double ReportedSigma(double range) const;
 
   // Bearing of `relative` (= X_ob - X) corrupted by sigma(r) times the two
-  // given standard normal draws; nullopt when gated out of the field of view.
+  // given standard normal draws, then rounded to its pixel's centre when
+  // quantised; nullopt when gated out of the field of view.
   std::optional<Bearing> Measure(const Eigen::Vector3d& relative,
                                  const Eigen::Vector2d& standard_normals) const;
 

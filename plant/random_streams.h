@@ -21,6 +21,9 @@ enum class Stream : std::uint64_t {
   // The world's object motion noise (nearly_constant_velocity), one
   // sub-stream per object.
   kObjectMotion = 5,
+  // The camera's detection draws (camera.detection_probability), one
+  // sub-stream per object.
+  kDetection = 6,
 };
 
 // The draws of one (seed, run, stream, object, step), with the key's

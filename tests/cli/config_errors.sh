@@ -108,6 +108,12 @@ expect_bad "guidance.z_position: value -1 is out of range" mc --set guidance.z_p
 expect_bad "guidance.z_velocity: value inf is out of range" mc --set guidance.z_velocity=inf
 expect_bad "guidance.z_velocity = 1 needs an estimate of the velocity" \
   mc --set guidance.z_velocity=1 --set estimator.obstacles=cartesian_ekf
+# The camera's detection probability and pixels.
+expect_bad "camera.detection_probability: value 1.5 is out of range; allowed range [0, 1]" \
+  mc --set camera.detection_probability=1.5
+expect_bad "camera.detection_range_m: value -5 is out of range" \
+  mc --set camera.detection_range_m=-5
+expect_bad "camera.image_pixels: value -1 is out of range" mc --set camera.image_pixels=-1
 expect_bad "scenario.scripted.heading_time[2] = 700 is not after heading_time[1] = 900" \
   mc --set scenario.family=scripted --set scenario.object_motion=constant_velocity \
   --set 'scenario.scripted.heading_time=[0, 900, 700]' --set 'scenario.scripted.heading_deg=[10, 20, 30]'

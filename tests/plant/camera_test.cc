@@ -61,6 +61,69 @@ TEST(Camera, FieldOfViewGate) {
                   .has_value());
 }
 
+TEST(Camera, DetectionProbabilityFallsWithRange) {
+  CameraOptions options;
+  EXPECT_EQ(Camera(options).DetectionProbability(1e6), 1.0);
+  options.detection_probability = 0.9;
+  EXPECT_EQ(Camera(options).DetectionProbability(1e6), 0.9);
+  options.detection_range_m = 200.0;
+  options.detection_falloff = 4.0;
+  const Camera camera(options);
+  EXPECT_DOUBLE_EQ(camera.DetectionProbability(200.0), 0.45);
+  EXPECT_DOUBLE_EQ(camera.DetectionProbability(400.0), 0.9 / 17.0);
+  EXPECT_DOUBLE_EQ(camera.DetectionProbability(0.0), 0.9);
+  double previous = 1.0;
+  for (double r = 10.0; r < 1000.0; r += 10.0) {
+    EXPECT_LT(camera.DetectionProbability(r), previous);
+    previous = camera.DetectionProbability(r);
+  }
+}
+
+// Each angle goes to the centre of its pixel, w_v / pixels wide; the
+// reported std adds the rounding's q^2 / 12.
+TEST(Camera, QuantisedBearingIsThePixelCentre) {
+  CameraOptions options;
+  options.image_pixels = 1200;  // 0.1 degree pixels across 120 degrees
+  const Camera camera(options);
+  const double q = camera.PixelAngle();
+  EXPECT_DOUBLE_EQ(q, options.width_of_view_rad() / 1200.0);
+  const Eigen::Vector3d rel(100.0, 37.0, -11.0);
+  const auto b = camera.Measure(rel, Eigen::Vector2d::Zero());
+  ASSERT_TRUE(b.has_value());
+  const double azimuth = std::atan2(37.0, 100.0);
+  const double elevation = std::atan2(-11.0, std::hypot(100.0, 37.0));
+  EXPECT_LE(std::abs(b->azimuth - azimuth), 0.5 * q);
+  EXPECT_LE(std::abs(b->elevation - elevation), 0.5 * q);
+  EXPECT_NEAR(std::remainder(b->azimuth / q - 0.5, 1.0), 0.0, 1e-9);
+  EXPECT_NEAR(std::remainder(b->elevation / q - 0.5, 1.0), 0.0, 1e-9);
+  const double sigma = camera.NoiseSigma(rel.norm());
+  EXPECT_DOUBLE_EQ(camera.ReportedSigma(rel.norm()),
+                   std::sqrt(sigma * sigma + q * q / 12.0));
+  EXPECT_EQ(Camera(CameraOptions{}).PixelAngle(), 0.0);
+  EXPECT_EQ(Camera(CameraOptions{}).ReportedSigma(rel.norm()),
+            Camera(CameraOptions{}).NoiseSigma(rel.norm()));
+}
+
+TEST(CameraOptions, DetectionAndPixelsAreChecked) {
+  CameraOptions options;
+  options.detection_probability = 1.5;
+  Status s = options.Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("camera.detection_probability"), std::string::npos)
+      << s.reason();
+  EXPECT_NE(s.reason().find("[0, 1]"), std::string::npos) << s.reason();
+  options = CameraOptions{};
+  options.detection_range_m = -1.0;
+  s = options.Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("camera.detection_range_m"), std::string::npos);
+  options = CameraOptions{};
+  options.image_pixels = -3;
+  s = options.Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("camera.image_pixels"), std::string::npos);
+}
+
 TEST(CameraOptions, ValidationNamesKeyAndRange) {
   CameraOptions options;
   options.delta = 1.5;
