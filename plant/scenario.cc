@@ -26,8 +26,11 @@ void ScenarioOptions::DescribeFields(FieldVisitor& v) {
           "acceleration (the bearings-only benchmark: 9e-6)."},
          object_motion_q);
   IntegerMember(v,
-                {"obstacles", 1, 2,
-                 "Number of obstacles: 1 (paper Table 2) or 2 (Tables 3-4)."},
+                {"obstacles", 1, kMaxObstacles,
+                 "Number of obstacles: 1 (paper Table 2), 2 (Tables 3-4) or "
+                 "more. Two or more stand on the initial path, each "
+                 "obstacle_spacing before the next, the last that far before "
+                 "the destination, the first beyond obstacle_distance_min."},
                 obstacles);
   v.Real({"safety_radius", Positive(), "m",
           "Safety-sphere radius d of every obstacle (not given in the paper)."},
@@ -60,18 +63,18 @@ void ScenarioOptions::DescribeFields(FieldVisitor& v) {
          destination_distance_max);
   v.Real({"obstacle_distance_min", Positive(), "m",
           "One obstacle: distance along the initial path, lower bound "
-          "(paper: 300)."},
+          "(paper: 300); two or more: the least distance of the first."},
          obstacle_distance_min);
   v.Real({"obstacle_distance_max", Positive(), "m",
           "One obstacle: distance along the initial path, upper bound "
           "(paper: 500)."},
          obstacle_distance_max);
   v.Real({"obstacle_spacing_min", Positive(), "m",
-          "Two obstacles: spacing obstacle 1 -> obstacle 2 -> destination, "
-          "lower bound (paper: about 100)."},
+          "Two or more obstacles: each spacing obstacle 1 -> obstacle 2 -> "
+          "... -> destination, lower bound (paper, two: about 100)."},
          obstacle_spacing_min);
   v.Real({"obstacle_spacing_max", Positive(), "m",
-          "Two obstacles: spacing, upper bound."},
+          "Two or more obstacles: each spacing, upper bound."},
          obstacle_spacing_max);
   v.Real({"lateral_offset_max_fraction", Closed(0.0, 1.0), "",
           "Obstacle offset from the initial straight path is uniform in "
@@ -118,12 +121,19 @@ Status ScenarioOptions::Validate() const {
         FormatReal(obstacle_distance_max),
         FormatReal(destination_distance_min)));
   }
-  if (obstacles == 2 &&
-      2.0 * obstacle_spacing_max >= destination_distance_min) {
+  // N >= 2 obstacles stand in a row before the destination, the first
+  // beyond obstacle_distance_min (past the pre-run's straight flight).
+  if (family == EncounterFamily::kPaper && obstacles >= 2 &&
+      obstacle_distance_min + obstacles * obstacle_spacing_max >
+          destination_distance_min) {
     return Status::Error(fmt::format(
-        "scenario.obstacle_spacing_max = {} is too large: two spacings must "
-        "fit before scenario.destination_distance_min = {}",
-        FormatReal(obstacle_spacing_max),
+        "scenario.obstacle_spacing_max = {} is too large for "
+        "scenario.obstacles = {}: scenario.obstacle_distance_min = {} plus {} "
+        "spacings must fit before scenario.destination_distance_min = {} "
+        "(lower the spacing or the obstacles, or move the destination "
+        "further)",
+        FormatReal(obstacle_spacing_max), obstacles,
+        FormatReal(obstacle_distance_min), obstacles,
         FormatReal(destination_distance_min)));
   }
   return Status::Ok();
@@ -198,6 +208,7 @@ enum Draw : std::uint64_t {
   kRangeGuessBase = 100,       // + object
   kOffsetMagnitudeBase = 200,  // + obstacle
   kOffsetAngleBase = 300,      // + obstacle
+  kSpacingBase = 400,          // + obstacle i: spacing i -> i + 1, i < N - 2
 };
 
 }  // namespace
@@ -259,13 +270,23 @@ Scenario DrawScenario(const ScenarioOptions& o, const RandomStreams& streams) {
     path_distances.push_back(uniform(kObstacleDistance, o.obstacle_distance_min,
                                      o.obstacle_distance_max));
   } else {
-    const double spacing_to_destination =
+    // Backwards from the destination: the last obstacle a spacing before
+    // it (draw kSpacing2), the one before that a spacing before the last
+    // (kSpacing1: two obstacles are the paper's draws), earlier ones
+    // kSpacingBase + i.
+    const int n = o.obstacles;
+    path_distances.resize(static_cast<std::size_t>(n));
+    double at =
+        destination_distance -
         uniform(kSpacing2, o.obstacle_spacing_min, o.obstacle_spacing_max);
-    const double spacing_between =
-        uniform(kSpacing1, o.obstacle_spacing_min, o.obstacle_spacing_max);
-    const double second = destination_distance - spacing_to_destination;
-    path_distances.push_back(second - spacing_between);
-    path_distances.push_back(second);
+    for (int i = n - 1; i >= 0; --i) {
+      path_distances[static_cast<std::size_t>(i)] = at;
+      if (i == 0) break;
+      const std::uint64_t draw =
+          i == n - 1 ? kSpacing1
+                     : kSpacingBase + static_cast<std::uint64_t>(i - 1);
+      at -= uniform(draw, o.obstacle_spacing_min, o.obstacle_spacing_max);
+    }
   }
   for (std::size_t i = 0;
        o.family == EncounterFamily::kPaper && i < path_distances.size(); ++i) {

@@ -41,13 +41,16 @@ enum class NmacVolume { kSafetySphere = 0, kCylinder = 1 };
 inline constexpr std::array<std::string_view, 2> kNmacVolumeNames = {
     "safety_sphere", "cylinder"};
 
+// The most obstacles a scenario holds.
+inline constexpr int kMaxObstacles = 8;
+
 struct ScenarioOptions {
   EncounterFamily family = EncounterFamily::kPaper;
   // How the obstacles move (the destination stands still).
   ObjectMotion object_motion = ObjectMotion::kStatic;
   double object_motion_q = 0.0;  // nearly_constant_velocity q [m^2/s^3]
-  int obstacles = 1;             // 1 (Table 2) or 2 (Tables 3-4)
-  double safety_radius = 20.0;   // d [m]
+  int obstacles = 1;  // 1 (Table 2), 2 (Tables 3-4), up to kMaxObstacles
+  double safety_radius = 20.0;  // d [m]
   NmacVolume nmac = NmacVolume::kSafetySphere;
   double nmac_horizontal = 152.4;  // cylinder radius [m]
   double nmac_vertical = 30.5;     // cylinder half-height [m]

@@ -114,6 +114,11 @@ expect_bad "camera.detection_probability: value 1.5 is out of range; allowed ran
 expect_bad "camera.detection_range_m: value -5 is out of range" \
   mc --set camera.detection_range_m=-5
 expect_bad "camera.image_pixels: value -1 is out of range" mc --set camera.image_pixels=-1
+# More obstacles than the placement rule can place.
+expect_bad "scenario.obstacles: value 9 is out of range; allowed range [1, 8]" \
+  mc --set scenario.obstacles=9
+expect_bad "scenario.obstacle_spacing_max = 110 is too large for scenario.obstacles = 8" \
+  mc --set scenario.obstacles=8
 expect_bad "scenario.scripted.heading_time[2] = 700 is not after heading_time[1] = 900" \
   mc --set scenario.family=scripted --set scenario.object_motion=constant_velocity \
   --set 'scenario.scripted.heading_time=[0, 900, 700]' --set 'scenario.scripted.heading_deg=[10, 20, 30]'

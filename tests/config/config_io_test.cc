@@ -297,8 +297,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{
             "Infinity", "[camera]\ndelta = inf\n", {"camera.delta", "(0, 1)"}},
         BadCase{"IntegerOutOfRange",
-                "[scenario]\nobstacles = 3\n",
-                {"scenario.obstacles", "[1, 2]"}},
+                "[scenario]\nobstacles = 9\n",
+                {"scenario.obstacles", "[1, 8]"}},
         BadCase{"FloatForInteger",
                 "[scenario]\nobstacles = 1.5\n",
                 {"scenario.obstacles: expected an integer", ""}},
