@@ -49,6 +49,10 @@ int Config::CameraPeriodSteps() const {
   return static_cast<int>(std::lround(1.0 / (camera.rate_hz * sim.dt)));
 }
 
+int Config::CameraLatencySteps() const {
+  return static_cast<int>(std::lround(camera.latency_s / sim.dt));
+}
+
 Status Config::Validate() const {
   // The estimator names first: an unregistered one lists the registered.
   if (Status s = estimator.Validate(); !s.ok()) return s;
@@ -82,6 +86,21 @@ Status Config::Validate() const {
         "camera.rate_hz = {}: 1/(camera.rate_hz * sim.dt) = {} must be a "
         "whole number of steps >= 1 (sim.dt = {})",
         FormatReal(camera.rate_hz), FormatReal(period), FormatReal(sim.dt)));
+  }
+  if (camera.latency_s > 0.0) {
+    const double delay = camera.latency_s / sim.dt;
+    if (camera.latency_s >= sim.time_limit) {
+      return Status::Error(fmt::format(
+          "camera.latency_s = {} must be below sim.time_limit = {}: no "
+          "bearing would reach the tracks",
+          FormatReal(camera.latency_s), FormatReal(sim.time_limit)));
+    }
+    if (std::abs(delay - std::round(delay)) > 1e-6) {
+      return Status::Error(fmt::format(
+          "camera.latency_s = {}: latency_s / sim.dt = {} must be a whole "
+          "number of steps (sim.dt = {})",
+          FormatReal(camera.latency_s), FormatReal(delay), FormatReal(sim.dt)));
+    }
   }
   if (track.prerun_duration >= sim.time_limit) {
     return Status::Error(fmt::format(

@@ -45,6 +45,8 @@ struct Config {
 
   // Camera period in simulation steps (camera.rate_hz * sim.dt must divide).
   int CameraPeriodSteps() const;
+  // camera.latency_s in steps of sim.dt (Validate: a whole number).
+  int CameraLatencySteps() const;
 };
 
 }  // namespace avoidlab

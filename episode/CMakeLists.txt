@@ -6,7 +6,8 @@ add_library(avoidlab_episode flight.cc episode.cc replay.cc
                              simulated_camera.cc logged_measurements.cc
                              bearing_log.cc bearing_log_recorder.cc
                              estimator_fault_seam.cc trace_writer.cc
-                             moving_objects.cc scripted_pilot.cc)
+                             moving_objects.cc scripted_pilot.cc
+                             delayed_measurements.cc)
 add_library(avoidlab::episode ALIAS avoidlab_episode)
 target_link_libraries(avoidlab_episode
   PUBLIC avoidlab::config avoidlab::record avoidlab::estimators

@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include "avoidlab/episode/delayed_measurements.h"
 #include "avoidlab/episode/encounter_outcome.h"
 #include "avoidlab/episode/flight.h"
 #include "avoidlab/episode/geometry.h"
@@ -186,6 +188,12 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   Scenario scenario = DrawScenario(config.scenario, streams);
   const SimulatedCamera camera(scenario, config.camera, streams,
                                config.CameraPeriodSteps());
+  // A camera with latency delivers its bearings late.
+  const int latency = config.CameraLatencySteps();
+  std::optional<DelayedMeasurements> delayed;
+  if (latency > 0) delayed.emplace(camera, latency, scenario.object_count());
+  const MeasurementSource& source =
+      delayed ? static_cast<const MeasurementSource&>(*delayed) : camera;
   TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), seed,
                  run);
   // With the truth belief source guidance is tested alone: no tracks run.
@@ -213,11 +221,11 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   const UavState start = scenario.uav;
   if (config.scenario.family == EncounterFamily::kScripted) {
     ScriptedPilot pilot(config, scenario, streams);
-    FlySteps(config, scenario, 0, start, camera, pilot, bank, observer, result,
+    FlySteps(config, scenario, 0, start, source, pilot, bank, observer, result,
              &motion);
   } else {
     ClosedLoopPilot pilot(config, scenario, streams);
-    FlySteps(config, scenario, 0, start, camera, pilot, bank, observer, result,
+    FlySteps(config, scenario, 0, start, source, pilot, bank, observer, result,
              &motion);
   }
   return result;

@@ -22,6 +22,12 @@ void CameraOptions::DescribeFields(FieldVisitor& v) {
           "Measurement rate; 1/(rate_hz*sim.dt) must be a whole number of "
           "steps (default 50 Hz = every 0.02 s step)."},
          rate_hz);
+  v.Real({"latency_s", NonNegative(), "s",
+          "Latency: a bearing taken at t reaches the tracks at t + "
+          "latency_s, and they take it as measured then, from the UAV's "
+          "state then (a filter unaware of the delay). A whole number of "
+          "sim.dt steps, below sim.time_limit (0: none, the paper)."},
+         latency_s);
   EnumMember(v, "noise_model", kBearingNoiseModelNames,
              "range_dependent: eq 16-17 (m0, delta, w_v); constant: "
              "sigma_deg on each angle at every range (the bearings-only "

@@ -27,6 +27,8 @@ struct CameraOptions {
   double width_of_view_deg = 120.0;  // w_v, horizontal and vertical (eq 17)
   bool field_of_view_gate = false;   // no measurement outside +-w_v/2
   double rate_hz = 50.0;             // measurement rate; a multiple of sim.dt
+  double latency_s =
+      0.0;  // a bearing taken at t reaches the tracks at t + this
   BearingNoiseModel noise_model = BearingNoiseModel::kRangeDependent;
   double sigma_deg = 1.5;  // noise_model = constant [deg]
   // Detection of an obstacle, P_D(r) = detection_probability /

@@ -114,6 +114,11 @@ expect_bad "camera.detection_probability: value 1.5 is out of range; allowed ran
 expect_bad "camera.detection_range_m: value -5 is out of range" \
   mc --set camera.detection_range_m=-5
 expect_bad "camera.image_pixels: value -1 is out of range" mc --set camera.image_pixels=-1
+# A latency below zero, of no whole number of steps, or as long as the flight.
+expect_bad "camera.latency_s: value -0.1 is out of range" mc --set camera.latency_s=-0.1
+expect_bad "camera.latency_s = 0.03: latency_s / sim.dt = 1.5 must be a whole number of steps" \
+  mc --set camera.latency_s=0.03
+expect_bad "camera.latency_s = 500 must be below sim.time_limit" mc --set camera.latency_s=500
 # More obstacles than the placement rule can place.
 expect_bad "scenario.obstacles: value 9 is out of range; allowed range [1, 8]" \
   mc --set scenario.obstacles=9
