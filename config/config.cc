@@ -17,6 +17,11 @@ void Config::DescribeFields(FieldVisitor& v) {
             [this](FieldVisitor& s) { uav.DescribeFields(s); });
   v.Section("camera", "The world's camera (eq 16-17).",
             [this](FieldVisitor& s) { camera.DescribeFields(s); });
+  v.Section("navigation",
+            "The UAV's navigation error: the estimators and guidance believe "
+            "the UAV's own state with this error while the truth flies on "
+            "(docs/world.md, Navigation error).",
+            [this](FieldVisitor& s) { navigation.DescribeFields(s); });
   v.Section("process_noise",
             "The world's truth process noise (docs/NOTES.md §1.9).",
             [this](FieldVisitor& s) { process_noise.DescribeFields(s); });

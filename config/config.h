@@ -13,6 +13,7 @@
 #include "avoidlab/estimators/track.h"
 #include "avoidlab/guidance/guidance.h"
 #include "avoidlab/plant/camera.h"
+#include "avoidlab/plant/navigation_error.h"
 #include "avoidlab/plant/process_noise.h"
 #include "avoidlab/plant/scenario.h"
 #include "avoidlab/plant/uav.h"
@@ -28,6 +29,7 @@ struct Config {
   ScenarioOptions scenario;
   UavOptions uav;
   CameraOptions camera;               // the world's camera
+  NavigationErrorOptions navigation;  // the UAV's navigation error
   ProcessNoiseOptions process_noise;  // the world's truth process noise
   EstimatorOptions estimator;         // the filter's own beliefs
   TrackOptions track;

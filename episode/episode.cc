@@ -84,8 +84,12 @@ class ClosedLoopPilot final : public Pilot {
   }
 
   Eigen::Vector3d Command(long long k, bool closed_loop, const UavState& uav,
-                          const TrackBank& bank, EpisodeStep& step,
-                          EpisodeResult& result) override {
+                          const UavState& believed, const TrackBank& bank,
+                          EpisodeStep& step, EpisodeResult& result) override {
+    // Guidance on the estimates steers from the UAV's believed state;
+    // the perfect-information reference from the truth.
+    const UavState& own =
+        config_.sim.belief == BeliefSource::kEstimated ? believed : uav;
     Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
     decision_ = GuidanceDecision{};
     Eigen::Vector3d destination_belief = scenario_.destination;
@@ -93,13 +97,14 @@ class ClosedLoopPilot final : public Pilot {
     if (guided) {
       int count = 0;
       if (GuidanceBeliefs(scenario_, bank, config_.sim.belief,
-                          uncertainty_aware_, uav, beliefs_, obstacle_of_,
+                          uncertainty_aware_, own, beliefs_, obstacle_of_,
                           count, destination_belief)) {
         decision_ = guidance_.Step(
-            uav, std::span<const ObstacleBelief>(beliefs_.data(), count),
+            own, std::span<const ObstacleBelief>(beliefs_.data(), count),
             destination_belief);
         if (decision_.critical_obstacle >= 0) {
-          RecordCommit(static_cast<double>(k) * config_.sim.dt, uav, result);
+          RecordCommit(static_cast<double>(k) * config_.sim.dt, uav, own,
+                       result);
         }
         acceleration = LimitAcceleration(decision_.acceleration,
                                          config_.uav.acceleration_limit);
@@ -113,9 +118,10 @@ class ClosedLoopPilot final : public Pilot {
   }
 
   // The first step guidance avoids an obstacle: the closest point of
-  // approach its belief predicts (with the velocity guidance steers on)
-  // against the truth's.
-  void RecordCommit(double t, const UavState& uav, EpisodeResult& result) {
+  // approach its belief predicts (from the UAV's state guidance steers
+  // from, `own`, with the velocity it steers on) against the truth's.
+  void RecordCommit(double t, const UavState& uav, const UavState& own,
+                    EpisodeResult& result) {
     const auto j = static_cast<std::size_t>(decision_.critical_obstacle);
     const int i = obstacle_of_[j];
     ObstacleOutcome& o = result.obstacles[static_cast<std::size_t>(i)];
@@ -126,8 +132,8 @@ class ClosedLoopPilot final : public Pilot {
     const Eigen::Vector3d believed_velocity = config_.guidance.relative_velocity
                                                   ? belief.velocity
                                                   : Eigen::Vector3d::Zero();
-    const CpaPrediction believed = PredictCpa(belief.position - uav.position,
-                                              believed_velocity - uav.velocity);
+    const CpaPrediction believed = PredictCpa(belief.position - own.position,
+                                              believed_velocity - own.velocity);
     const CpaPrediction actual = PredictCpa(truth.position - uav.position,
                                             truth.velocity - uav.velocity);
     o.commit_time = t;
@@ -219,14 +225,19 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   MovingObjects motion(config.scenario.motion_model(), streams, config.sim.dt,
                        static_cast<int>(scenario.obstacles.size()));
   const UavState start = scenario.uav;
+  std::optional<NavigationError> navigation;
+  if (config.navigation.enabled()) {
+    navigation.emplace(config.navigation, streams, config.sim.dt);
+  }
+  NavigationError* const navigation_error = navigation ? &*navigation : nullptr;
   if (config.scenario.family == EncounterFamily::kScripted) {
     ScriptedPilot pilot(config, scenario, streams);
     FlySteps(config, scenario, 0, start, source, pilot, bank, observer, result,
-             &motion);
+             &motion, navigation_error);
   } else {
     ClosedLoopPilot pilot(config, scenario, streams);
     FlySteps(config, scenario, 0, start, source, pilot, bank, observer, result,
-             &motion);
+             &motion, navigation_error);
   }
   return result;
 }

@@ -14,7 +14,7 @@ namespace avoidlab {
 void FlySteps(const Config& config, Scenario& world, long long first_step,
               UavState uav, const MeasurementSource& source, Pilot& pilot,
               TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,
-              MovingObjects* motion) {
+              MovingObjects* motion, NavigationError* navigation) {
   const Scenario& scenario = world;
   const double dt = config.sim.dt;
   const long long prerun_steps =
@@ -33,12 +33,21 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
   for (;; ++k) {
     const double t = static_cast<double>(k) * dt;
     pilot.BeginStep(k, t, uav, bank, result);
+    // What the avionics believe of the UAV: the truth, or the truth with
+    // the navigation error of this step.
+    if (navigation) navigation->Advance(k);
+    const UavState believed = navigation ? navigation->Believed(uav) : uav;
     // Measurements at this grid time, then the tracks' step (Steps 4-7.2).
     const bool tracking = !bank.stopped();
     const bool measured = tracking && source.Measure(k, uav, sightings);
+    if (measured && navigation) {
+      for (auto& s : sightings) {
+        if (s) s->bearing = navigation->Turned(s->bearing);
+      }
+    }
     const auto step_start = timed ? Clock::now() : Clock::time_point{};
     const Status stepped =
-        bank.Step(k, uav,
+        bank.Step(k, believed,
                   measured ? std::span<const std::optional<Sighting>>(sightings)
                            : std::span<const std::optional<Sighting>>());
     if (tracking) {
@@ -58,7 +67,7 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
     const bool closed_loop = k >= prerun_steps;
     EpisodeStep step;
     const Eigen::Vector3d acceleration =
-        pilot.Command(k, closed_loop, uav, bank, step, result);
+        pilot.Command(k, closed_loop, uav, believed, bank, step, result);
     if (observer) {
       step.t = t;
       step.closed_loop = closed_loop;
@@ -91,7 +100,8 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
                bank, uav, next.position, t, tally, result);
     // Time update of every track over [t, t + dt] (Steps 4.1-4.2).
     const auto predict_start = timed ? Clock::now() : Clock::time_point{};
-    const Status predicted = bank.Predict(k, UavMotion{uav, acceleration, dt});
+    const Status predicted =
+        bank.Predict(k, UavMotion{believed, acceleration, dt});
     if (timed && !bank.stopped()) {
       result.estimator_seconds += seconds_since(predict_start);
     }

@@ -17,6 +17,7 @@
 #include "avoidlab/episode/measurement_source.h"
 #include "avoidlab/episode/moving_objects.h"
 #include "avoidlab/episode/track_bank.h"
+#include "avoidlab/plant/navigation_error.h"
 #include "avoidlab/plant/scenario.h"
 #include "avoidlab/plant/uav.h"
 #include "avoidlab/record/run_record.h"
@@ -32,9 +33,12 @@ class Pilot {
                          EpisodeResult& result) = 0;
   // The acceleration over [t, t + dt], after the tracks' step, with the
   // guidance part of the step view (decision, beliefs) when there is one.
+  // `uav` is the truth, `believed` the UAV's state as its navigation has
+  // it (the truth without navigation error).
   virtual Eigen::Vector3d Command(long long k, bool closed_loop,
-                                  const UavState& uav, const TrackBank& bank,
-                                  EpisodeStep& step, EpisodeResult& result) = 0;
+                                  const UavState& uav, const UavState& believed,
+                                  const TrackBank& bank, EpisodeStep& step,
+                                  EpisodeResult& result) = 0;
   // True when the episode ends after step k (the destination passed, the
   // time limit, the log's last step); a timeout sets its status here.
   virtual bool Done(long long k, bool closed_loop, const UavState& uav,
@@ -51,10 +55,12 @@ class Pilot {
 // result (FinishRun). The caller has started the outcome (StartOutcome)
 // and told the observer (OnStart). `world` is the truth the step reads;
 // `motion` (null: the objects stand still) moves its obstacles after each
-// step.
+// step; `navigation` (null: none) gives the tracks and the pilot the UAV's
+// state and bearings with its navigation error.
 void FlySteps(const Config& config, Scenario& world, long long first_step,
               UavState uav, const MeasurementSource& source, Pilot& pilot,
               TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,
-              MovingObjects* motion = nullptr);
+              MovingObjects* motion = nullptr,
+              NavigationError* navigation = nullptr);
 
 }  // namespace avoidlab

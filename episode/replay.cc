@@ -62,8 +62,9 @@ class ReplayPilot final : public Pilot {
     }
   }
 
-  Eigen::Vector3d Command(long long, bool, const UavState&, const TrackBank&,
-                          EpisodeStep& step, EpisodeResult&) override {
+  Eigen::Vector3d Command(long long, bool, const UavState&, const UavState&,
+                          const TrackBank&, EpisodeStep& step,
+                          EpisodeResult&) override {
     step.obstacle_beliefs = &no_beliefs_;
     step.destination_belief = scenario_.destination;
     return acceleration_;

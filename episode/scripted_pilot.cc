@@ -17,8 +17,8 @@ ScriptedPilot::ScriptedPilot(const Config& config, const Scenario& world,
       process_sigma_(config.process_noise.StepSigma(config.sim.dt)) {}
 
 Eigen::Vector3d ScriptedPilot::Command(long long, bool, const UavState&,
-                                       const TrackBank&, EpisodeStep& step,
-                                       EpisodeResult&) {
+                                       const UavState&, const TrackBank&,
+                                       EpisodeStep& step, EpisodeResult&) {
   step.obstacle_beliefs = &beliefs_;
   step.destination_belief = world_.destination;
   step.decision = nullptr;

@@ -21,8 +21,8 @@ class ScriptedPilot final : public Pilot {
   void BeginStep(long long, double, UavState&, TrackBank&,
                  EpisodeResult&) override {}
   Eigen::Vector3d Command(long long k, bool closed_loop, const UavState& uav,
-                          const TrackBank& bank, EpisodeStep& step,
-                          EpisodeResult& result) override;
+                          const UavState& believed, const TrackBank& bank,
+                          EpisodeStep& step, EpisodeResult& result) override;
   bool Done(long long k, bool closed_loop, const UavState& uav,
             EpisodeResult& result) override;
   UavState Next(long long k, const UavState& uav,

@@ -24,6 +24,9 @@ enum class Stream : std::uint64_t {
   // The camera's detection draws (camera.detection_probability), one
   // sub-stream per object.
   kDetection = 6,
+  // The UAV's navigation error (navigation.*): sub-stream 0 position, 1
+  // velocity, 2 attitude.
+  kNavigation = 7,
 };
 
 // The draws of one (seed, run, stream, object, step), with the key's

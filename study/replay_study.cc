@@ -79,6 +79,24 @@ Status ResolveReplayConfig(
         "\"truth_with_tracks\"",
         log));
   }
+  // The log's UAV states and bearings are what the vehicle had: the
+  // world's imperfections are in them already, or not at all.
+  if (config.navigation.enabled()) {
+    return Status::Error(fmt::format(
+        "{}: navigation.* sets a navigation error, and a replay gives the "
+        "estimators the log's own UAV states and bearings; drop the "
+        "navigation settings to replay the log",
+        log));
+  }
+  if (config.camera.latency_s > 0.0 ||
+      config.camera.detection_probability < 1.0 ||
+      config.camera.detection_range_m > 0.0 || config.camera.image_pixels > 0) {
+    return Status::Error(fmt::format(
+        "{}: camera.latency_s, detection_probability, detection_range_m or "
+        "image_pixels is set, and a replay takes the log's bearings as they "
+        "are; drop those settings to replay the log",
+        log));
+  }
   return Status::Ok();
 }
 

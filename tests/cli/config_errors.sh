@@ -119,6 +119,7 @@ expect_bad "camera.latency_s: value -0.1 is out of range" mc --set camera.latenc
 expect_bad "camera.latency_s = 0.03: latency_s / sim.dt = 1.5 must be a whole number of steps" \
   mc --set camera.latency_s=0.03
 expect_bad "camera.latency_s = 500 must be below sim.time_limit" mc --set camera.latency_s=500
+expect_bad "navigation.position_sigma: value -1 is out of range" mc --set navigation.position_sigma=-1
 # More obstacles than the placement rule can place.
 expect_bad "scenario.obstacles: value 9 is out of range; allowed range [1, 8]" \
   mc --set scenario.obstacles=9

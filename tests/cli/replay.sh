@@ -93,6 +93,17 @@ check "perfect information in a replay: exit 2" test $? -eq 2
 check "perfect information in a replay: names the key" \
   grep -qF 'sim.belief = "truth" (the perfect-information reference) runs no estimator' "$tmp/stderr"
 check "perfect information in a replay: nothing written" test ! -e "$tmp/rejected"
+"$bin" replay "$log" --set navigation.position_sigma=1 --out "$tmp/rejected" \
+  >/dev/null 2>"$tmp/stderr"
+check "navigation error in a replay: exit 2" test $? -eq 2
+check "navigation error in a replay: names the key" \
+  grep -qF 'navigation.* sets a navigation error' "$tmp/stderr"
+"$bin" replay "$log" --set camera.latency_s=0.1 --out "$tmp/rejected" \
+  >/dev/null 2>"$tmp/stderr"
+check "camera latency in a replay: exit 2" test $? -eq 2
+check "camera latency in a replay: names the key" \
+  grep -qF 'camera.latency_s, detection_probability' "$tmp/stderr"
+check "camera latency in a replay: nothing written" test ! -e "$tmp/rejected"
 sed '1s/scenario.obstacles = 2/scenario.obstacles = two/' "$log" >"$tmp/bad_header.csv"
 expect_rejected "$tmp/bad_header.csv:1: the avoidlab log header's scenario.obstacles = 'two' is not a whole number" "$tmp/bad_header.csv"
 # Without the header line the config decides: under the default one
