@@ -31,6 +31,7 @@ set(AVOIDLAB_PUBLIC_HEADERS
   plant/bearing.h
   plant/camera.h
   plant/intruder_encounter.h
+  plant/navigation_error.h
   plant/object_motion.h
   plant/process_noise.h
   plant/random_streams.h
