@@ -83,7 +83,11 @@ Status ApplySets(const CompareVariantOptions& options, const std::string& key,
 
 // Every variant runs the same runs of the same world: the noise streams of
 // (object, step) must describe the same encounters, or the paired tests
-// would pair nothing. Variants change the filter, the track and guidance.
+// would pair nothing. Variants change the filter, the track and guidance,
+// and the sensing imperfections that draw from streams of their own (the
+// camera's detections, pixels and latency, the navigation error): those
+// leave the encounters and every bearing they do not touch as they were,
+// so a variant can be paired against the ideal camera.
 Status CheckSameRunsAndWorld(const Config& base, const Config& config,
                              const std::string& key) {
   auto changed = [&](std::string_view field, const std::string& from,
@@ -104,8 +108,14 @@ Status CheckSameRunsAndWorld(const Config& base, const Config& config,
   }
   const nlohmann::json from = ConfigToJson(base);
   const nlohmann::json to = ConfigToJson(config);
+  const std::set<std::string_view> sensing = {
+      "detection_probability", "detection_range_m", "detection_falloff",
+      "image_pixels", "latency_s"};
   for (const char* section : {"scenario", "camera", "process_noise", "uav"}) {
     for (const auto& [field, value] : from[section].items()) {
+      if (std::string_view(section) == "camera" && sensing.contains(field)) {
+        continue;
+      }
       if (to[section][field] != value) {
         return changed(fmt::format("{}.{}", section, field), value.dump(),
                        to[section][field].dump());

@@ -738,6 +738,29 @@ TEST_F(ComparePlanTest, TheBaseKeepsTheSectionAndVariantsDoNot) {
   }
 }
 
+// The sensing imperfections draw from streams of their own: a variant may
+// set them (camera.m0 stays refused, SetChangesTheWorldsCamera above).
+TEST_F(ComparePlanTest, AVariantMaySetTheSensingImperfections) {
+  ComparePlan plan;
+  const Status s = Load(R"(
+[compare]
+baseline = "a"
+
+[[compare.variant]]
+name = "a"
+
+[[compare.variant]]
+name = "b"
+set = { "camera.detection_probability" = 0.8, "camera.latency_s" = 0.1, "camera.image_pixels" = 640, "navigation.position_sigma" = 1.0 }
+)",
+                        plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_EQ(plan.variants[1].config.camera.detection_probability, 0.8);
+  EXPECT_EQ(plan.variants[1].config.camera.latency_s, 0.1);
+  EXPECT_EQ(plan.variants[1].config.navigation.position_sigma, 1.0);
+  EXPECT_EQ(plan.variants[0].config.camera.detection_probability, 1.0);
+}
+
 // The detect-and-avoid studies: closed loop with the perfect-information
 // reference last; the tuned ones plan a tuning study for every other
 // variant with the same budget; the uncertainty-aware variants are valid.
@@ -747,7 +770,8 @@ TEST(ShippedComparisonStudies, TheDetectAndAvoidStudiesLoad) {
   for (const char* name :
        {"intruders_closed_loop.toml", "intruders_avoidds_closed_loop.toml",
         "uncertainty_aware_guidance.toml",
-        "uncertainty_aware_guidance_tuned.toml"}) {
+        "uncertainty_aware_guidance_tuned.toml",
+        "uncertainty_aware_guidance_table2_tuned.toml"}) {
     ComparePlan plan;
     const Status s = LoadComparePlan((dir / name).string(), {}, plan);
     ASSERT_TRUE(s.ok()) << name << ": " << s.reason();
@@ -768,6 +792,31 @@ TEST(ShippedComparisonStudies, TheDetectAndAvoidStudiesLoad) {
               plan.base.compare.tune_each ? plan.variants.size() - 1 : 0u)
         << name;
   }
+}
+
+// The sensor study: every imperfection is a variant of the ideal camera on
+// the same runs (its keys are the sensing ones compare lets a variant
+// change), each variant valid, the reference on the ideal camera.
+TEST(ShippedComparisonStudies, TheSensorImperfectionsStudyLoads) {
+  const std::filesystem::path path =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies" /
+      "sensor_imperfections.toml";
+  ComparePlan plan;
+  const Status s = LoadComparePlan(path.string(), {}, plan);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_EQ(plan.baseline, "ideal");
+  int imperfect = 0;
+  for (const CompareVariant& v : plan.variants) {
+    EXPECT_TRUE(v.config.Validate().ok()) << v.name;
+    const CameraOptions& c = v.config.camera;
+    imperfect += c.detection_probability < 1.0 || c.detection_range_m > 0.0 ||
+                 c.image_pixels > 0 || c.latency_s > 0.0 ||
+                 v.config.navigation.enabled();
+  }
+  EXPECT_EQ(imperfect, 9);
+  const Config& reference = plan.variants.back().config;
+  EXPECT_EQ(reference.sim.belief, BeliefSource::kTruth);
+  EXPECT_EQ(reference.camera.detection_probability, 1.0);
 }
 
 // Every registered estimator of a still object under both guidance laws, so
