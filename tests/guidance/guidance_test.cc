@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -162,6 +163,36 @@ TEST(Guidance, PicksTheCriticalObstacleWithTheSmallerTimeToClosestApproach) {
     EXPECT_EQ(out.critical_obstacle, swap ? 2 : 0);
     // The tangent of the near obstacle: about 150 m ahead.
     EXPECT_NEAR(out.aiming_point.x(), 150.0, 5.0);
+  }
+}
+
+// Eight obstacles in a row ahead (scenario.obstacles = 8), in any order of
+// the list: the nearest critical one is avoided, those passed or off the
+// path never are.
+TEST(Guidance, PicksTheFirstCriticalObstacleOfEightInARow) {
+  const UavState uav = FlyingAlongX(10.0);
+  const Eigen::Vector3d destination(900.0, 0.0, 0.0);
+  std::vector<ObstacleBelief> row;
+  row.push_back({{-40.0, 2.0, 0.0}, 20.0});   // passed
+  row.push_back({{120.0, 80.0, 0.0}, 20.0});  // nearest ahead, off the path
+  for (int i = 0; i < 6; ++i) {
+    row.push_back({{200.0 + 65.0 * i, i % 2 ? 4.0 : -4.0, 0.0}, 20.0});
+  }
+  std::mt19937 shuffle(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<int> order(row.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+      order[i] = static_cast<int>(i);
+    std::shuffle(order.begin(), order.end(), shuffle);
+    std::vector<ObstacleBelief> listed;
+    for (int i : order) listed.push_back(row[static_cast<std::size_t>(i)]);
+    Guidance g(GuidanceOptions{});
+    g.Reset(static_cast<int>(listed.size()));
+    const GuidanceDecision out = g.Step(uav, listed, destination);
+    ASSERT_GE(out.critical_obstacle, 0);
+    EXPECT_EQ(order[static_cast<std::size_t>(out.critical_obstacle)], 2)
+        << "trial " << trial;
+    EXPECT_NEAR(out.aiming_point.x(), 200.0, 5.0);
   }
 }
 
