@@ -54,6 +54,12 @@ int Config::CameraPeriodSteps() const {
   return static_cast<int>(std::lround(1.0 / (camera.rate_hz * sim.dt)));
 }
 
+namespace {
+// The most steps a bearing may be delayed: the buffer holds that many steps
+// of every object's sightings (about 30 MB with 8 obstacles).
+constexpr int kMaxLatencySteps = 100000;
+}  // namespace
+
 int Config::CameraLatencySteps() const {
   return static_cast<int>(std::lround(camera.latency_s / sim.dt));
 }
@@ -99,6 +105,12 @@ Status Config::Validate() const {
           "camera.latency_s = {} must be below sim.time_limit = {}: no "
           "bearing would reach the tracks",
           FormatReal(camera.latency_s), FormatReal(sim.time_limit)));
+    }
+    if (delay > kMaxLatencySteps) {
+      return Status::Error(fmt::format(
+          "camera.latency_s = {}: latency_s / sim.dt = {:.6g} steps is above "
+          "{} (the delayed bearings are held in memory)",
+          FormatReal(camera.latency_s), delay, kMaxLatencySteps));
     }
     if (std::abs(delay - std::round(delay)) > 1e-6) {
       return Status::Error(fmt::format(

@@ -14,6 +14,7 @@
 #include "avoidlab/episode/scripted_pilot.h"
 #include "avoidlab/episode/simulated_camera.h"
 #include "avoidlab/episode/track_bank.h"
+#include "avoidlab/episode/turned_measurements.h"
 #include "avoidlab/plant/random_streams.h"
 
 namespace avoidlab {
@@ -194,12 +195,21 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   Scenario scenario = DrawScenario(config.scenario, streams);
   const SimulatedCamera camera(scenario, config.camera, streams,
                                config.CameraPeriodSteps());
-  // A camera with latency delivers its bearings late.
+  // The UAV's navigation error turns each bearing as it is taken; a
+  // camera with latency then delivers it late.
+  std::optional<NavigationError> navigation;
+  std::optional<TurnedMeasurements> turned;
+  if (config.navigation.enabled()) {
+    navigation.emplace(config.navigation, streams, config.sim.dt);
+    turned.emplace(camera, *navigation);
+  }
+  const MeasurementSource& taken =
+      turned ? static_cast<const MeasurementSource&>(*turned) : camera;
   const int latency = config.CameraLatencySteps();
   std::optional<DelayedMeasurements> delayed;
-  if (latency > 0) delayed.emplace(camera, latency, scenario.object_count());
+  if (latency > 0) delayed.emplace(taken, latency, scenario.object_count());
   const MeasurementSource& source =
-      delayed ? static_cast<const MeasurementSource&>(*delayed) : camera;
+      delayed ? static_cast<const MeasurementSource&>(*delayed) : taken;
   TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), seed,
                  run);
   // With the truth belief source guidance is tested alone: no tracks run.
@@ -225,10 +235,6 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   MovingObjects motion(config.scenario.motion_model(), streams, config.sim.dt,
                        static_cast<int>(scenario.obstacles.size()));
   const UavState start = scenario.uav;
-  std::optional<NavigationError> navigation;
-  if (config.navigation.enabled()) {
-    navigation.emplace(config.navigation, streams, config.sim.dt);
-  }
   NavigationError* const navigation_error = navigation ? &*navigation : nullptr;
   if (config.scenario.family == EncounterFamily::kScripted) {
     ScriptedPilot pilot(config, scenario, streams);

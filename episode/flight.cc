@@ -40,11 +40,6 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
     // Measurements at this grid time, then the tracks' step (Steps 4-7.2).
     const bool tracking = !bank.stopped();
     const bool measured = tracking && source.Measure(k, uav, sightings);
-    if (measured && navigation) {
-      for (auto& s : sightings) {
-        if (s) s->bearing = navigation->Turned(s->bearing);
-      }
-    }
     const auto step_start = timed ? Clock::now() : Clock::time_point{};
     const Status stepped =
         bank.Step(k, believed,

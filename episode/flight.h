@@ -55,8 +55,9 @@ class Pilot {
 // result (FinishRun). The caller has started the outcome (StartOutcome)
 // and told the observer (OnStart). `world` is the truth the step reads;
 // `motion` (null: the objects stand still) moves its obstacles after each
-// step; `navigation` (null: none) gives the tracks and the pilot the UAV's
-// state and bearings with its navigation error.
+// step; `navigation` (null: none), advanced to each step before it is
+// measured, gives the tracks and the pilot the UAV's state with its
+// navigation error (the source turns the bearings, TurnedMeasurements).
 void FlySteps(const Config& config, Scenario& world, long long first_step,
               UavState uav, const MeasurementSource& source, Pilot& pilot,
               TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,

@@ -27,7 +27,9 @@ class MeasurementSource {
   // The bearings of step k taken from UAV state `uav`, one slot per object
   // (obstacles first, then the destination); a slot without a bearing at
   // this step is nullopt. Returns false when step k is no measurement
-  // instant at all (every slot nullopt).
+  // instant at all (every slot nullopt). A source may keep state from step
+  // to step (DelayedMeasurements): it is asked for every step in order,
+  // by one episode, and is not shared between threads.
   virtual bool Measure(long long k, const UavState& uav,
                        std::span<std::optional<Sighting>> out) const = 0;
 };

@@ -108,9 +108,11 @@ std::optional<Bearing> Camera::Measure(
   const double sigma = NoiseSigma(relative.norm());
   double azimuth = b(0) + sigma * standard_normals(0);
   double elevation = b(1) + sigma * standard_normals(1);
+  // The pixel grid starts at the edge of the view, -w_v / 2.
   if (const double q = PixelAngle(); q > 0.0) {
-    azimuth = q * (std::floor(azimuth / q) + 0.5);
-    elevation = q * (std::floor(elevation / q) + 0.5);
+    const double edge = 0.5 * options_.width_of_view_rad();
+    azimuth = q * (std::floor((azimuth + edge) / q) + 0.5) - edge;
+    elevation = q * (std::floor((elevation + edge) / q) + 0.5) - edge;
   }
   return Bearing{WrapAngle(azimuth), elevation};
 }

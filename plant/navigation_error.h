@@ -39,8 +39,11 @@ struct NavigationErrorOptions {
 // The error process of one run, advanced one step at a time.
 class NavigationError {
  public:
+  // Keeps a reference to `streams`: it must outlive the error.
   NavigationError(const NavigationErrorOptions& options,
                   const RandomStreams& streams, double dt);
+  NavigationError(const NavigationErrorOptions&, RandomStreams&&,
+                  double) = delete;
 
   // The error of step k; steps are taken in order, k = 0, 1, ...
   void Advance(long long k);

@@ -30,7 +30,8 @@ void ScenarioOptions::DescribeFields(FieldVisitor& v) {
                  "Number of obstacles: 1 (paper Table 2), 2 (Tables 3-4) or "
                  "more. Two or more stand on the initial path, each "
                  "obstacle_spacing before the next, the last that far before "
-                 "the destination, the first beyond obstacle_distance_min."},
+                 "the destination; from three on the first lies beyond "
+                 "obstacle_distance_min."},
                 obstacles);
   v.Real({"safety_radius", Positive(), "m",
           "Safety-sphere radius d of every obstacle (not given in the paper)."},
@@ -63,7 +64,7 @@ void ScenarioOptions::DescribeFields(FieldVisitor& v) {
          destination_distance_max);
   v.Real({"obstacle_distance_min", Positive(), "m",
           "One obstacle: distance along the initial path, lower bound "
-          "(paper: 300); two or more: the least distance of the first."},
+          "(paper: 300); three or more: the least distance of the first."},
          obstacle_distance_min);
   v.Real({"obstacle_distance_max", Positive(), "m",
           "One obstacle: distance along the initial path, upper bound "
@@ -121,9 +122,18 @@ Status ScenarioOptions::Validate() const {
         FormatReal(obstacle_distance_max),
         FormatReal(destination_distance_min)));
   }
-  // N >= 2 obstacles stand in a row before the destination, the first
-  // beyond obstacle_distance_min (past the pre-run's straight flight).
-  if (family == EncounterFamily::kPaper && obstacles >= 2 &&
+  // Two obstacles: two spacings fit before the destination (the paper's
+  // Tables 3-4). Three or more stand in a row before the destination, the
+  // first beyond obstacle_distance_min (past the pre-run's straight flight).
+  if (obstacles == 2 &&
+      2.0 * obstacle_spacing_max >= destination_distance_min) {
+    return Status::Error(fmt::format(
+        "scenario.obstacle_spacing_max = {} is too large: two spacings must "
+        "fit before scenario.destination_distance_min = {}",
+        FormatReal(obstacle_spacing_max),
+        FormatReal(destination_distance_min)));
+  }
+  if (family == EncounterFamily::kPaper && obstacles >= 3 &&
       obstacle_distance_min + obstacles * obstacle_spacing_max >
           destination_distance_min) {
     return Status::Error(fmt::format(

@@ -10,6 +10,8 @@
 
 #include "avoidlab/config/config.h"
 #include "avoidlab/episode/episode.h"
+#include "avoidlab/episode/turned_measurements.h"
+#include "avoidlab/plant/navigation_error.h"
 
 namespace avoidlab {
 namespace {
@@ -48,6 +50,36 @@ TEST(DelayedMeasurements, DeliversEachStepsBearingsLSteps) {
         EXPECT_EQ(out[1]->bearing.azimuth, -static_cast<double>(taken));
         EXPECT_EQ(out[1]->sigma, 2.0);
       }
+    }
+  }
+}
+
+// With an attitude error and a latency, a bearing is turned by the error
+// of the step it is taken, not of the step it arrives.
+TEST(DelayedMeasurements, TurnedWhenTakenNotWhenDelivered) {
+  const StepStamps source;
+  NavigationErrorOptions o;
+  o.attitude_sigma_deg = 2.0;
+  o.correlation_time_s = 0.1;
+  const RandomStreams streams(5, 1);
+  NavigationError navigation(o, streams, 0.02);
+  NavigationError replica(o, streams, 0.02);
+  const TurnedMeasurements turned(source, navigation);
+  const int delay = 3;
+  const DelayedMeasurements delayed(turned, delay, 2);
+  std::vector<Bearing> expected;
+  std::vector<std::optional<Sighting>> out(2), raw(2);
+  for (long long k = 0; k < 30; ++k) {
+    navigation.Advance(k);
+    replica.Advance(k);
+    source.Measure(k, UavState{}, raw);
+    expected.push_back(raw[0] ? replica.Turned(raw[0]->bearing) : Bearing{});
+    delayed.Measure(k, UavState{}, out);
+    if (k >= delay && (k - delay) % 2 == 0) {
+      ASSERT_TRUE(out[0].has_value());
+      const Bearing& e = expected[static_cast<std::size_t>(k - delay)];
+      EXPECT_EQ(out[0]->bearing.azimuth, e.azimuth) << k;
+      EXPECT_EQ(out[0]->bearing.elevation, e.elevation) << k;
     }
   }
 }
