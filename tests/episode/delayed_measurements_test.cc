@@ -107,6 +107,13 @@ TEST(DelayedMeasurements, EpisodeWithLatency) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.reason().find("must be below sim.time_limit"), std::string::npos)
       << s.reason();
+  // At most 100 000 steps of delay are held.
+  config.sim.time_limit = 5000.0;
+  config.camera.latency_s = 2500.0;
+  s = config.Validate();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.reason().find("125000 steps is above 100000"), std::string::npos)
+      << s.reason();
 }
 
 }  // namespace
