@@ -15,7 +15,7 @@ endforeach()
 # avoidlab::avoidlab: every layer.
 add_library(avoidlab_all INTERFACE)
 target_link_libraries(avoidlab_all INTERFACE avoidlab_cli)
-set(_avoidlab_layers common plant estimators guidance config record stats
+set(_avoidlab_layers common plant estimators guidance association config record stats
                      episode metrics study tuning comparison database
                      html_report cli)
 if(TARGET avoidlab_mpi)

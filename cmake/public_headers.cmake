@@ -3,6 +3,7 @@
 # cmake/public_headers.cmake`; the test install.custom_estimator keeps it
 # equal to the script's list.
 set(AVOIDLAB_PUBLIC_HEADERS
+  association/association_options.h
   cli/command_line.h
   common/fields.h
   common/not_a_number.h

@@ -85,7 +85,8 @@ Status ApplySets(const CompareVariantOptions& options, const std::string& key,
 // (object, step) must describe the same encounters, or the paired tests
 // would pair nothing. Variants change the filter, the track and guidance,
 // and the sensing imperfections that draw from streams of their own (the
-// camera's detections, pixels and latency, the navigation error): those
+// camera's detections, false alarms, pixels and latency, the navigation
+// error; the association is the tracker's own): those
 // leave the encounters and every bearing they do not touch as they were,
 // so a variant can be paired against the ideal camera.
 Status CheckSameRunsAndWorld(const Config& base, const Config& config,
@@ -108,9 +109,9 @@ Status CheckSameRunsAndWorld(const Config& base, const Config& config,
   }
   const nlohmann::json from = ConfigToJson(base);
   const nlohmann::json to = ConfigToJson(config);
-  const std::set<std::string_view> sensing = {
-      "detection_probability", "detection_range_m", "detection_falloff",
-      "image_pixels", "latency_s"};
+  const std::set<std::string_view> sensing(
+      CameraOptions::kImperfectionKeys.begin(),
+      CameraOptions::kImperfectionKeys.end());
   for (const char* section : {"scenario", "camera", "process_noise", "uav"}) {
     for (const auto& [field, value] : from[section].items()) {
       if (std::string_view(section) == "camera" && sensing.contains(field)) {

@@ -699,7 +699,8 @@ Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
     const VariantOutcome& o = outcome.variants[i];
     const std::string variant = "variants/" + o.name + "/";
     if (Status s = dir.StageRuns(variant + "runs.csv", o.results,
-                                 {obstacles, /*with_metrics=*/true});
+                                 {obstacles, /*with_metrics=*/true,
+                                  plan.variants[i].config.association.enabled()});
         !s.ok()) {
       return s;
     }

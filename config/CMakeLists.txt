@@ -5,6 +5,7 @@ add_library(avoidlab_config config.cc config_reader.cc config_writer.cc
                             sim_options.cc tuning_options.cc compare_options.cc)
 add_library(avoidlab::config ALIAS avoidlab_config)
 target_link_libraries(avoidlab_config
-  PUBLIC avoidlab::estimators avoidlab::guidance avoidlab::plant
+  PUBLIC avoidlab::association avoidlab::estimators avoidlab::guidance
+         avoidlab::plant
          nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

@@ -22,6 +22,12 @@ void Config::DescribeFields(FieldVisitor& v) {
             "the UAV's own state with this error while the truth flies on "
             "(docs/world.md, Navigation error).",
             [this](FieldVisitor& s) { navigation.DescribeFields(s); });
+  v.Section("association",
+            "How the camera's detections reach the tracks: perfect labels "
+            "(the paper), or unlabelled detections gated, assigned (gnn, "
+            "pda), started M of N and deleted (docs/world.md, Data "
+            "association).",
+            [this](FieldVisitor& s) { association.DescribeFields(s); });
   v.Section("process_noise",
             "The world's truth process noise (docs/NOTES.md §1.9).",
             [this](FieldVisitor& s) { process_noise.DescribeFields(s); });
@@ -74,6 +80,7 @@ Status Config::Validate() const {
     return s;
   }
   if (Status s = scenario.Validate(); !s.ok()) return s;
+  if (Status s = association.Validate(); !s.ok()) return s;
   // Every count derived from a real value must fit its integer type before
   // any code rounds it: steps per run, camera period, bins.
   const double steps = sim.time_limit / sim.dt;

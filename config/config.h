@@ -4,6 +4,7 @@
 // each an Options struct with documented defaults. The built-in default is
 // the paper's setup (Table 2 scenario, DGG).
 
+#include "avoidlab/association/association_options.h"
 #include "avoidlab/common/fields.h"
 #include "avoidlab/config/compare_options.h"
 #include "avoidlab/config/metrics_options.h"
@@ -30,6 +31,7 @@ struct Config {
   UavOptions uav;
   CameraOptions camera;               // the world's camera
   NavigationErrorOptions navigation;  // the UAV's navigation error
+  AssociationOptions association;     // detections to tracks
   ProcessNoiseOptions process_noise;  // the world's truth process noise
   EstimatorOptions estimator;         // the filter's own beliefs
   TrackOptions track;

@@ -25,15 +25,18 @@ Status ReadRuns(const std::string& text, const std::string& source,
   const std::string earlier = header.substr(0, header.size() - 1) + ",";
   for (int obstacles = 1; obstacles <= 64; ++obstacles) {
     for (bool metrics : {false, true}) {
-      const std::string full = RunsCsvHeader({obstacles, metrics});
-      if (full == header) {
-        return ReadTableCsv(RunsSchema({obstacles, metrics}), text, source,
-                            table);
-      }
-      if (header.size() > 1 && full.starts_with(earlier)) {
-        TableSchema schema = RunsSchema({obstacles, metrics});
-        schema.columns.resize(std::count(earlier.begin(), earlier.end(), ','));
-        return ReadTableCsv(schema, text, source, table);
+      for (bool association : {false, true}) {
+        const RunsCsvLayout layout{obstacles, metrics, association};
+        const std::string full = RunsCsvHeader(layout);
+        if (full == header) {
+          return ReadTableCsv(RunsSchema(layout), text, source, table);
+        }
+        if (header.size() > 1 && full.starts_with(earlier)) {
+          TableSchema schema = RunsSchema(layout);
+          schema.columns.resize(
+              std::count(earlier.begin(), earlier.end(), ','));
+          return ReadTableCsv(schema, text, source, table);
+        }
       }
     }
   }

@@ -7,9 +7,10 @@ add_library(avoidlab_episode flight.cc episode.cc replay.cc
                              bearing_log.cc bearing_log_recorder.cc
                              estimator_fault_seam.cc trace_writer.cc
                              moving_objects.cc scripted_pilot.cc
-                             delayed_measurements.cc)
+                             delayed_measurements.cc associator.cc)
 add_library(avoidlab::episode ALIAS avoidlab_episode)
 target_link_libraries(avoidlab_episode
-  PUBLIC avoidlab::config avoidlab::record avoidlab::estimators
+  PUBLIC avoidlab::association avoidlab::config avoidlab::record
+         avoidlab::estimators
          avoidlab::guidance avoidlab::plant
   PRIVATE fmt::fmt $<BUILD_INTERFACE:avoidlab_warnings>)

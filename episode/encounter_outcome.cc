@@ -44,10 +44,14 @@ FlightTally StartTally(const ScenarioOptions& options, double dt,
 
 void RecordPrerunRangeErrors(const Scenario& scenario, const TrackBank& bank,
                              const UavState& uav, EpisodeResult& result) {
-  for (int j = 0; j < scenario.object_count(); ++j) {
-    if (!bank.finished_prerun(j)) continue;
-    const double truth = (scenario.ObjectPosition(j) - uav.position).norm();
-    result.tracks[static_cast<std::size_t>(j)].prerun_range_error =
+  // Slot j follows object bank.object_of(j) (itself without data
+  // association; none for a false alarm's track).
+  for (int j = 0; j < bank.size(); ++j) {
+    const int object = bank.object_of(j);
+    if (!bank.finished_prerun(j) || object < 0) continue;
+    const double truth =
+        (scenario.ObjectPosition(object) - uav.position).norm();
+    result.tracks[static_cast<std::size_t>(object)].prerun_range_error =
         ((bank.track(j).Current(uav) - uav.position).norm() - truth) / truth;
   }
 }
@@ -81,8 +85,9 @@ void RecordMove(const Scenario& scenario,
     if (d < o.closest_approach) {
       o.closest_approach = d;
       o.time_of_closest_approach = t;
-      if (bank.track(i).initialized()) {
-        const Eigen::Vector3d estimate = bank.track(i).Smoothed();
+      if (const int j = bank.slot_of(i);
+          j >= 0 && bank.track(j).initialized()) {
+        const Eigen::Vector3d estimate = bank.track(j).Smoothed();
         o.estimate_error_at_closest = (estimate - truth).norm();
         o.range_error_at_closest =
             (estimate - from.position).norm() - (truth - from.position).norm();

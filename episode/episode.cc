@@ -34,23 +34,33 @@ bool GuidanceBeliefs(const Scenario& scenario, const TrackBank& bank,
                      Eigen::Vector3d& destination) {
   const bool truth = source != BeliefSource::kEstimated;
   count = 0;
-  for (int i = 0; i < static_cast<int>(scenario.obstacles.size()); ++i) {
-    if (!truth && !bank.track(i).initialized()) continue;
-    obstacle_of[static_cast<std::size_t>(count)] = i;
+  const int d = scenario.destination_index();
+  const int obstacles = static_cast<int>(scenario.obstacles.size());
+  // The truth's obstacles, or the bank's obstacle slots: slot j follows
+  // object bank.object_of(j), j itself without data association (with it,
+  // the slots after the destination's are obstacle slots too).
+  const int slots = truth ? obstacles : bank.size();
+  for (int j = 0; j < slots; ++j) {
+    if (j == d || (!truth && !bank.track(j).initialized())) continue;
+    obstacle_of[static_cast<std::size_t>(count)] =
+        truth ? j : bank.object_of(j);
     ObstacleBelief& b = beliefs[static_cast<std::size_t>(count++)];
     b.position =
-        truth ? scenario.obstacles[i].position : bank.track(i).Smoothed();
-    b.safety_radius = scenario.obstacles[i].safety_radius;
-    b.velocity = truth ? scenario.obstacles[i].velocity
-                       : bank.track(i).estimator().InertialVelocity(uav);
+        truth ? scenario.obstacles[j].position : bank.track(j).Smoothed();
+    // The protected radius is the obstacles' (the same for every obstacle
+    // of a family): a slot past them takes the last one's.
+    b.safety_radius =
+        scenario.obstacles[static_cast<std::size_t>(std::min(j, obstacles - 1))]
+            .safety_radius;
+    b.velocity = truth ? scenario.obstacles[j].velocity
+                       : bank.track(j).estimator().InertialVelocity(uav);
     if (covariances && !truth) {
       const Eigen::Matrix<double, 6, 6> P =
-          bank.track(i).estimator().InertialStateCovariance(uav);
+          bank.track(j).estimator().InertialStateCovariance(uav);
       b.position_covariance = P.topLeftCorner<3, 3>();
       b.velocity_covariance = P.bottomRightCorner<3, 3>();
     }
   }
-  const int d = scenario.destination_index();
   destination = truth ? scenario.destination : bank.track(d).Smoothed();
   return truth || bank.track(d).initialized();
 }
@@ -66,8 +76,8 @@ class ClosedLoopPilot final : public Pilot {
         scenario_(scenario),
         streams_(streams),
         guidance_(config.guidance),
-        beliefs_(scenario.obstacles.size()),
-        obstacle_of_(scenario.obstacles.size()),
+        beliefs_(scenario.obstacles.size() + ExtraTrackSlots(config)),
+        obstacle_of_(beliefs_.size()),
         max_steps_(std::llround(config.sim.time_limit / config.sim.dt)),
         process_sigma_(config.process_noise.StepSigma(config.sim.dt)) {
     guidance_.Reset(scenario.destination_index());
@@ -125,6 +135,7 @@ class ClosedLoopPilot final : public Pilot {
                     EpisodeResult& result) {
     const auto j = static_cast<std::size_t>(decision_.critical_obstacle);
     const int i = obstacle_of_[j];
+    if (i < 0) return;  // a false alarm's track
     ObstacleOutcome& o = result.obstacles[static_cast<std::size_t>(i)];
     if (!std::isnan(o.commit_time)) return;
     const ObstacleBelief& belief = beliefs_[j];
@@ -207,11 +218,14 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
       turned ? static_cast<const MeasurementSource&>(*turned) : camera;
   const int latency = config.CameraLatencySteps();
   std::optional<DelayedMeasurements> delayed;
-  if (latency > 0) delayed.emplace(taken, latency, scenario.object_count());
+  if (latency > 0) {
+    delayed.emplace(taken, latency,
+                    scenario.object_count() + Camera(config.camera).ClutterCapacity());
+  }
   const MeasurementSource& source =
       delayed ? static_cast<const MeasurementSource&>(*delayed) : taken;
   TrackBank bank(config, scenario.range_guesses, ObjectNames(scenario), seed,
-                 run);
+                 run, ExtraTrackSlots(config));
   // With the truth belief source guidance is tested alone: no tracks run.
   if (config.sim.belief == BeliefSource::kTruth) bank.Stop();
 
@@ -236,14 +250,25 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
                        static_cast<int>(scenario.obstacles.size()));
   const UavState start = scenario.uav;
   NavigationError* const navigation_error = navigation ? &*navigation : nullptr;
+  // Data association: the tracks start from the detections.
+  std::optional<Associator> associator;
+  if (config.association.enabled() &&
+      config.sim.belief != BeliefSource::kTruth) {
+    associator.emplace(config, scenario, bank);
+  }
+  Associator* const association = associator ? &*associator : nullptr;
   if (config.scenario.family == EncounterFamily::kScripted) {
     ScriptedPilot pilot(config, scenario, streams);
     FlySteps(config, scenario, 0, start, source, pilot, bank, observer, result,
-             &motion, navigation_error);
+             &motion, navigation_error, association);
   } else {
     ClosedLoopPilot pilot(config, scenario, streams);
     FlySteps(config, scenario, 0, start, source, pilot, bank, observer, result,
-             &motion, navigation_error);
+             &motion, navigation_error, association);
+  }
+  if (config.association.enabled()) {
+    result.has_association = true;
+    if (associator) result.association = associator->Outcome();
   }
   return result;
 }

@@ -30,6 +30,9 @@ struct EpisodeStep {
   // whether it froze after a failure (sim.on_track_failure = freeze_track).
   std::span<const char> updated;
   std::span<const char> frozen;
+  // Per track slot: the object it follows (-1: none, or a false alarm's
+  // track). Empty: slot j is object j's, as without data association.
+  std::span<const int> object_of_slot;
   // This step's bearings, one slot per object (empty span: no measurement
   // instant, or tracking has stopped).
   std::span<const std::optional<Sighting>> sightings;

@@ -14,13 +14,19 @@ namespace avoidlab {
 void FlySteps(const Config& config, Scenario& world, long long first_step,
               UavState uav, const MeasurementSource& source, Pilot& pilot,
               TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,
-              MovingObjects* motion, NavigationError* navigation) {
+              MovingObjects* motion, NavigationError* navigation,
+              Associator* associator) {
   const Scenario& scenario = world;
   const double dt = config.sim.dt;
   const long long prerun_steps =
       std::llround(config.track.prerun_duration / dt);
   const int objects = scenario.object_count();
-  std::vector<std::optional<Sighting>> sightings(objects);
+  // The source's slots (the objects', then any false alarms), and with
+  // data association the bank's slots' detections.
+  std::vector<std::optional<Sighting>> sightings(
+      static_cast<std::size_t>(objects + Camera(config.camera).ClutterCapacity()));
+  std::vector<std::optional<Sighting>> assigned(
+      associator ? static_cast<std::size_t>(bank.size()) : 0);
   // With metrics on, the estimators' share of the run is timed (timing.csv).
   using Clock = std::chrono::steady_clock;
   const bool timed = config.metrics.enabled;
@@ -41,10 +47,17 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
     const bool tracking = !bank.stopped();
     const bool measured = tracking && source.Measure(k, uav, sightings);
     const auto step_start = timed ? Clock::now() : Clock::time_point{};
-    const Status stepped =
-        bank.Step(k, believed,
-                  measured ? std::span<const std::optional<Sighting>>(sightings)
-                           : std::span<const std::optional<Sighting>>());
+    if (measured && associator) {
+      associator->Assign(k, t, believed, bank, sightings, assigned);
+    }
+    const Status stepped = bank.Step(
+        k, believed,
+        measured ? std::span<const std::optional<Sighting>>(
+                       associator ? assigned : sightings)
+                 : std::span<const std::optional<Sighting>>());
+    if (measured && associator && stepped.ok()) {
+      associator->Score(scenario, bank, believed);
+    }
     if (tracking) {
       if (timed) result.estimator_seconds += seconds_since(step_start);
       for (int j = 0; j < objects; ++j) {
@@ -72,7 +85,11 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
       step.tracks = &bank.tracks();
       step.updated = bank.updated_flags();
       step.frozen = bank.frozen_flags();
-      if (measured) step.sightings = sightings;
+      if (measured) {
+        step.sightings = std::span<const std::optional<Sighting>>(
+            sightings.data(), static_cast<std::size_t>(objects));
+      }
+      if (associator) step.object_of_slot = bank.objects_of_slots();
       step.tracking = tracking;
       observer->OnStep(step);
     }

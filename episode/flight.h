@@ -13,6 +13,7 @@
 
 #include "avoidlab/common/status.h"
 #include "avoidlab/config/config.h"
+#include "avoidlab/episode/associator.h"
 #include "avoidlab/episode/episode_step.h"
 #include "avoidlab/episode/measurement_source.h"
 #include "avoidlab/episode/moving_objects.h"
@@ -57,11 +58,14 @@ class Pilot {
 // `motion` (null: the objects stand still) moves its obstacles after each
 // step; `navigation` (null: none), advanced to each step before it is
 // measured, gives the tracks and the pilot the UAV's state with its
-// navigation error (the source turns the bearings, TurnedMeasurements).
+// navigation error (the source turns the bearings, TurnedMeasurements);
+// `associator` (null: each object's bearing to its own track) gives the
+// bank's slots their detections.
 void FlySteps(const Config& config, Scenario& world, long long first_step,
               UavState uav, const MeasurementSource& source, Pilot& pilot,
               TrackBank& bank, EpisodeObserver* observer, EpisodeResult& result,
               MovingObjects* motion = nullptr,
-              NavigationError* navigation = nullptr);
+              NavigationError* navigation = nullptr,
+              Associator* associator = nullptr);
 
 }  // namespace avoidlab

@@ -25,7 +25,8 @@ class MeasurementSource {
  public:
   virtual ~MeasurementSource() = default;
   // The bearings of step k taken from UAV state `uav`, one slot per object
-  // (obstacles first, then the destination); a slot without a bearing at
+  // (obstacles first, then the destination, then any false alarms of a
+  // camera with clutter, unlabelled); a slot without a bearing at
   // this step is nullopt. Returns false when step k is no measurement
   // instant at all (every slot nullopt). A source may keep state from step
   // to step (DelayedMeasurements): it is asked for every step in order,

@@ -5,7 +5,9 @@
 // noise stream of (seed, run, object, step) - drawn whether or not the
 // object is seen, so the world's noise does not depend on anything else
 // (common random numbers). An obstacle is missed in a frame with
-// probability 1 - P_D(r), by a draw of the detection stream.
+// probability 1 - P_D(r), by a draw of the detection stream. False alarms
+// (camera.false_alarm_rate) fill the slots after the objects', as many as
+// the span holds (Camera::ClutterCapacity()), from the clutter stream.
 
 #include "avoidlab/episode/measurement_source.h"
 #include "avoidlab/plant/camera.h"

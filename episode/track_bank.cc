@@ -21,31 +21,60 @@ std::vector<std::string> ObjectNames(const Scenario& scenario) {
 
 TrackBank::TrackBank(const Config& config, std::vector<double> range_guesses,
                      std::vector<std::string> object_names, std::uint64_t seed,
-                     std::uint64_t run)
-    : range_guesses_(std::move(range_guesses)),
+                     std::uint64_t run, int extra_slots)
+    : destination_(static_cast<int>(range_guesses.size()) - 1),
+      range_guesses_(std::move(range_guesses)),
       names_(std::move(object_names)),
       dt_(config.sim.dt),
       prerun_steps_(std::llround(config.track.prerun_duration / config.sim.dt)),
-      policy_(config.sim.on_track_failure) {
-  const int objects = static_cast<int>(range_guesses_.size());
-  const int destination = objects - 1;
+      policy_(config.sim.on_track_failure),
+      estimator_options_(config.estimator),
+      track_options_(config.track),
+      seed_(seed),
+      run_(run) {
+  for (int i = 0; i < extra_slots; ++i) {
+    range_guesses_.push_back(range_guesses_.front());
+    names_.push_back(fmt::format("track {}", destination_ + i + 1));
+  }
+  const int slots = static_cast<int>(range_guesses_.size());
   tracks_.reserve(range_guesses_.size());
-  // Each track's copy of the options carries the key of its own random
-  // stream: (seed, run, object).
-  EstimatorOptions options = config.estimator;
-  for (int j = 0; j < objects; ++j) {
-    const std::string& name = j == destination ? config.estimator.destination
-                                               : config.estimator.obstacles;
-    options.random_key = {seed, run, static_cast<std::uint64_t>(j)};
-    std::unique_ptr<Estimator> estimator = MakeEstimator(name, options);
-    if (const EstimatorWrapper& wrap = EstimatorWrapperForTesting(); wrap) {
-      estimator = wrap(std::move(estimator), run, j);
-    }
-    tracks_.emplace_back(std::move(estimator), config.track);
+  for (int j = 0; j < slots; ++j) {
+    tracks_.push_back(MakeTrack(j));
+    object_of_.push_back(j < destination_ + 1 ? j : -1);
   }
   frozen_.assign(range_guesses_.size(), 0);
   updated_.assign(range_guesses_.size(), 0);
   finished_prerun_.assign(range_guesses_.size(), 0);
+}
+
+Track TrackBank::MakeTrack(int j) const {
+  const bool destination = j == destination_;
+  // Each track's copy of the options carries the key of its own random
+  // stream: (seed, run, slot).
+  EstimatorOptions options = estimator_options_;
+  options.random_key = {seed_, run_, static_cast<std::uint64_t>(j)};
+  std::unique_ptr<Estimator> estimator = MakeEstimator(
+      destination ? options.destination : options.obstacles, options);
+  if (const EstimatorWrapper& wrap = EstimatorWrapperForTesting(); wrap) {
+    estimator = wrap(std::move(estimator), run_, j);
+  }
+  return Track(std::move(estimator), track_options_);
+}
+
+void TrackBank::Reset(int j, double range_guess, int object) {
+  tracks_[Index(j)] = MakeTrack(j);
+  range_guesses_[Index(j)] = range_guess;
+  object_of_[Index(j)] = object;
+  frozen_[Index(j)] = 0;
+  updated_[Index(j)] = 0;
+  finished_prerun_[Index(j)] = 0;
+}
+
+int TrackBank::slot_of(int object) const {
+  for (int j = 0; j < size(); ++j) {
+    if (object_of_[Index(j)] == object) return j;
+  }
+  return -1;
 }
 
 Status TrackBank::Fail(long long k, int j, const Status& status) {

@@ -30,9 +30,11 @@ class TrackBank {
   // `seed` and `run` key each track's own random stream (with the object's
   // index, EstimatorRandomKey); `run` also goes to the test seam
   // (episode/estimator_fault_seam.h).
+  // `extra_slots` obstacle slots follow the destination's (data
+  // association's room for false tracks; they start free).
   TrackBank(const Config& config, std::vector<double> range_guesses,
             std::vector<std::string> object_names, std::uint64_t seed,
-            std::uint64_t run);
+            std::uint64_t run, int extra_slots = 0);
 
   // Step k at UAV state `uav`: the measurement update with this step's
   // bearings (Steps 4.5-4.7; a first bearing initialises the track), then
@@ -44,6 +46,19 @@ class TrackBank {
   // Time update of every live track over [t, t + dt] (Steps 4.1-4.2), with
   // the same failure policy; `k` stamps a failure.
   Status Predict(long long k, const UavMotion& motion);
+
+  // Data association (association.method = gnn or pda) reuses the
+  // obstacle slots: Reset(j) puts slot j back to a new, uninitialised
+  // track (a deleted track) that its next sighting initialises with range
+  // guess `range_guess`; `object` is the object the slot follows from
+  // then on, for the metrics only (-1: a false alarm's track, or none).
+  void Reset(int j, double range_guess, int object);
+  // The object slot j follows (j itself without data association; -1:
+  // none, or a track started by a false alarm), and the slot that follows
+  // object i (-1: none).
+  int object_of(int j) const { return object_of_[Index(j)]; }
+  int slot_of(int object) const;
+  std::span<const int> objects_of_slots() const { return object_of_; }
 
   // Estimation is over (arrival): Step and Predict do nothing any more.
   void Stop() { stopped_ = true; }
@@ -69,12 +84,19 @@ class TrackBank {
   // Returns the run-ending status under fail_run, Ok after freezing.
   Status Fail(long long k, int j, const Status& status);
 
+  Track MakeTrack(int j) const;
+
   std::vector<Track> tracks_;
+  int destination_;  // the destination's slot
+  std::vector<int> object_of_;
   std::vector<double> range_guesses_;
   std::vector<std::string> names_;
   double dt_;
   long long prerun_steps_;
   TrackFailurePolicy policy_;
+  EstimatorOptions estimator_options_;
+  TrackOptions track_options_;
+  std::uint64_t seed_, run_;
   std::vector<char> frozen_, updated_, finished_prerun_;
   bool stopped_ = false;
   int failures_ = 0;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "avoidlab/common/not_a_number.h"
@@ -125,8 +126,17 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
       information_[ju].AddBearing(relative, sigma, log_slope);
       bearings_only_[ju].AddBearing(relative, sigma, log_slope);
     }
-    const Track& track = (*step.tracks)[ju];
-    if (!track.initialized() || (ju < step.frozen.size() && step.frozen[ju])) {
+    // The track slot that follows object j (with data association, any).
+    std::size_t slot = ju;
+    if (!step.object_of_slot.empty()) {
+      const auto found = std::find(step.object_of_slot.begin(),
+                                   step.object_of_slot.end(), j);
+      if (found == step.object_of_slot.end()) continue;
+      slot = static_cast<std::size_t>(found - step.object_of_slot.begin());
+    }
+    const Track& track = (*step.tracks)[slot];
+    if (!track.initialized() ||
+        (slot < step.frozen.size() && step.frozen[slot])) {
       continue;
     }
     const Estimator& estimator = track.estimator();
@@ -150,7 +160,7 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
       s.sigma_ratio[c] = var > 0.0 ? std::abs(en(c)) / std::sqrt(var) : kNaN;
     }
     const Innovation& innovation = estimator.LastInnovation();
-    if (ju < step.updated.size() && step.updated[ju] && innovation.valid) {
+    if (slot < step.updated.size() && step.updated[slot] && innovation.valid) {
       s.nis = Mahalanobis<2>(innovation.nu, innovation.S);
     }
     const double range = relative.norm();

@@ -59,6 +59,13 @@ void CameraOptions::DescribeFields(FieldVisitor& v) {
                  "reported angle is rounded to the centre of its pixel, a "
                  "step of w_v / image_pixels (0: not quantised)."},
                 image_pixels);
+  v.Real({"false_alarm_rate", NonNegative(), "1/frame",
+          "Mean number of false alarms per frame (clutter: birds, glints, "
+          "ground features): a Poisson count, each bearing uniform in the "
+          "field of view, from the clutter stream. Without labels only "
+          "association.method = gnn or pda can tell them from the "
+          "obstacles; perfect drops them (0: none, the paper)."},
+         false_alarm_rate);
 }
 
 double Camera::NoiseSigma(double range) const {
@@ -115,6 +122,17 @@ std::optional<Bearing> Camera::Measure(
     elevation = q * (std::floor((elevation + edge) / q) + 0.5) - edge;
   }
   return Bearing{WrapAngle(azimuth), elevation};
+}
+
+int Camera::ClutterCapacity() const {
+  const double rate = options_.false_alarm_rate;
+  if (rate <= 0.0) return 0;
+  return static_cast<int>(std::ceil(rate + 8.0 * std::sqrt(rate) + 16.0));
+}
+
+Bearing Camera::FalseAlarm(double u_azimuth, double u_elevation) const {
+  const double w = options_.width_of_view_rad();
+  return Bearing{(u_azimuth - 0.5) * w, (u_elevation - 0.5) * w};
 }
 
 }  // namespace avoidlab

@@ -40,6 +40,22 @@ struct CameraOptions {
   // Bearings rounded to the centre of one of image_pixels pixels across
   // w_v on each axis (0: not quantised).
   int image_pixels = 0;
+  // False alarms per frame: a Poisson number, each uniform in the field
+  // of view (+-w_v/2 on both angles), drawn from the clutter stream (0:
+  // none, the paper).
+  double false_alarm_rate = 0.0;
+
+  // The imperfections of a real camera (docs/world.md): each draws from a
+  // stream of its own or from none, so they leave the encounter and every
+  // bearing they do not touch as they were.
+  static constexpr std::array<std::string_view, 6> kImperfectionKeys = {
+      "detection_probability", "detection_range_m", "detection_falloff",
+      "image_pixels",          "latency_s",         "false_alarm_rate"};
+  bool imperfect() const {
+    return latency_s > 0.0 || detection_probability < 1.0 ||
+           detection_range_m > 0.0 || image_pixels > 0 ||
+           false_alarm_rate > 0.0;
+  }
 
   double width_of_view_rad() const {
     return width_of_view_deg * std::numbers::pi / 180.0;
@@ -71,6 +87,13 @@ class Camera {
   // quantised; nullopt when gated out of the field of view.
   std::optional<Bearing> Measure(const Eigen::Vector3d& relative,
                                  const Eigen::Vector2d& standard_normals) const;
+
+  // The most false alarms one frame holds: a Poisson count above it (odds
+  // below 1e-12 at every rate) is cut there. 0 without false alarms.
+  int ClutterCapacity() const;
+  // A false alarm from two uniform draws in (0, 1): uniform over the
+  // field of view.
+  Bearing FalseAlarm(double u_azimuth, double u_elevation) const;
 
  private:
   CameraOptions options_;

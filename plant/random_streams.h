@@ -27,6 +27,9 @@ enum class Stream : std::uint64_t {
   // The UAV's navigation error (navigation.*): sub-stream 0 position, 1
   // velocity, 2 attitude.
   kNavigation = 7,
+  // The camera's false alarms (camera.false_alarm_rate): the count of
+  // frame k at index 0, then two uniforms per false alarm.
+  kClutter = 8,
 };
 
 // The draws of one (seed, run, stream, object, step), with the key's

@@ -166,7 +166,8 @@ StudyCore MonteCarlo(const Config& config, bool quiet, py::object progress) {
   core.summary = std::move(outcome.summary_json);
   core.runs.emplace_back(
       "", RunSet{std::move(outcome.results),
-                 {config.scenario.obstacles, config.metrics.enabled}});
+                 {config.scenario.obstacles, config.metrics.enabled,
+                  config.association.enabled()}});
   core.callback_error = relay.error();
   return core;
 }
@@ -197,7 +198,8 @@ StudyCore Reproduce(const Config& config, const std::vector<int>& tables,
     core.runs.emplace_back(
         std::string(st.study->id),
         RunSet{std::move(st.outcome.results),
-               {st.study->obstacles, config.metrics.enabled}});
+               {st.study->obstacles, config.metrics.enabled,
+                config.association.enabled()}});
   }
   return core;
 }

@@ -75,11 +75,14 @@ class TableWriter final : public RecordVisitor {
     if (resize) resize(std::max<std::size_t>(size, 1));
     element(0);
   }
-  void WithMetrics(bool&, const std::function<void()>& columns) override {
-    const bool saved = metrics_;
-    metrics_ = true;
+  void WithOptional(OptionalColumns set, bool&,
+                    const std::function<void()>& columns) override {
+    const std::string_view saved = present_;
+    present_ = set == OptionalColumns::kMetrics
+                   ? "metrics.enabled"
+                   : "association.method = gnn or pda";
     columns();
-    metrics_ = saved;
+    present_ = saved;
   }
   std::string TakeText() { return table_.Text(); }
 
@@ -99,13 +102,13 @@ class TableWriter final : public RecordVisitor {
            std::string_view empty, std::string_view statistic,
            std::string_view meaning) {
     table_.Row({fmt::format("`{}`", name),
-                metrics_ ? "metrics.enabled" : "always", std::string(type),
+                std::string(present_), std::string(type),
                 std::string(unit), std::string(empty), std::string(statistic),
                 MarkdownCell(std::string(meaning))});
   }
 
   ColumnFile file_;
-  bool metrics_ = false;
+  std::string_view present_ = "always";
   MarkdownTable table_{{"column", "present", "type", "unit", "empty when",
                         "summary.json over", "meaning"}};
 };
@@ -113,6 +116,7 @@ class TableWriter final : public RecordVisitor {
 std::string FileColumns(ColumnFile file) {
   EpisodeResult shape;
   shape.has_metrics = true;
+  shape.has_association = true;
   TableWriter writer(file);
   shape.DescribeColumns(writer);
   return writer.TakeText();

@@ -16,8 +16,8 @@ class StatisticWalker final : public ColumnWalker {
   void Choice(const ChoiceColumn&, int&, bool) override {}
   void DerivedReal(const RealColumn& c, double v) override { Take_(c, v); }
   void DerivedFlag(const FlagColumn&, bool) override {}
-  void WithMetrics(bool& present,
-                   const std::function<void()>& columns) override {
+  void WithOptional(OptionalColumns, bool& present,
+                    const std::function<void()>& columns) override {
     if (present) columns();
   }
 

@@ -31,8 +31,8 @@ class Encoder final : public RecordVisitor {
     if (resize) w_.Size(size);
     for (std::size_t j = 0; j < size; ++j) element(static_cast<int>(j));
   }
-  void WithMetrics(bool& present,
-                   const std::function<void()>& columns) override {
+  void WithOptional(OptionalColumns, bool& present,
+                    const std::function<void()>& columns) override {
     w_.Put(static_cast<std::uint8_t>(present));
     if (present) columns();
   }
@@ -71,8 +71,8 @@ class Decoder final : public RecordVisitor {
     }
     for (std::size_t j = 0; j < size && ok_; ++j) element(static_cast<int>(j));
   }
-  void WithMetrics(bool& present,
-                   const std::function<void()>& columns) override {
+  void WithOptional(OptionalColumns, bool& present,
+                    const std::function<void()>& columns) override {
     std::uint8_t flag = 0;
     Check(r_.Get(flag) && flag <= 1);
     present = ok_ && flag == 1;

@@ -93,6 +93,11 @@ struct FlagColumn {
 };
 
 // Columns repeated once per element of a group, named by a placeholder.
+// The column sets only some studies have: the track metrics
+// (metrics.enabled) and the data association's (association.method = gnn
+// or pda).
+enum class OptionalColumns { kMetrics = 0, kAssociation = 1 };
+
 enum class RecordGroup {
   kObstacle = 0,  // {i}: 1..N
   kObject = 1,    // {object}: obstacle1..obstacleN, destination;
@@ -121,10 +126,10 @@ class RecordVisitor {
   virtual void Group(RecordGroup group, std::size_t size,
                      const std::function<void(std::size_t)>& resize,
                      const std::function<void(int)>& element) = 0;
-  // Columns that exist with metrics.enabled only; `present` says whether
-  // this record holds them (a reader sets it).
-  virtual void WithMetrics(bool& present,
-                           const std::function<void()>& columns) = 0;
+  // Columns that exist only in some studies (`set`); `present` says
+  // whether this record holds them (a reader sets it).
+  virtual void WithOptional(OptionalColumns set, bool& present,
+                            const std::function<void()>& columns) = 0;
 };
 
 // Adapters so the record keeps natural member types.

@@ -194,7 +194,7 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
           "(estimation and guidance stop there); empty if it never did",
           Missing::kEstimate},
          arrival_time);
-  v.WithMetrics(has_metrics, [&] {
+  v.WithOptional(OptionalColumns::kMetrics, has_metrics, [&] {
     EachElement(v, RecordGroup::kObject, tracks,
                 [&](TrackOutcome& t, int) { t.metrics.DescribeColumns(v); });
   });
@@ -250,6 +250,48 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
           "straight line at the initial speed",
           Missing::kMeasured, Statistic::kFlights},
          extra_time);
+  // The data association's measures, after every earlier column.
+  v.WithOptional(OptionalColumns::kAssociation, has_association, [&] {
+    AssociationOutcome& a = association;
+    IntegerMember(v, {"assoc_frames", "camera frames the associator saw"},
+                  a.frames);
+    IntegerMember(
+        v, {"assoc_false_alarms", "false alarms among those frames' detections"},
+        a.false_alarms);
+    v.Real({"assoc_correct_share", "",
+            "of the frames a real object's track took a detection (pda: its "
+            "heaviest), the share that was that object's own; empty if none",
+            Missing::kEstimate, Statistic::kFlights},
+           a.correct_share);
+    IntegerMember(v,
+                  {"false_tracks", "tracks confirmed from a false alarm"},
+                  a.false_tracks);
+    IntegerMember(v,
+                  {"deleted_tracks",
+                   "tracks deleted after association.delete_after_misses "
+                   "frames without a detection"},
+                  a.deleted_tracks);
+    IntegerMember(v,
+                  {"track_swaps",
+                   "times a track took another real object's detection after "
+                   "its own"},
+                  a.swaps);
+    IntegerMember(v,
+                  {"missed_objects",
+                   "obstacles that no confirmed track ever followed"},
+                  a.missed_objects);
+    v.Real({"first_track_s", "s",
+            "when the first track of an obstacle was confirmed; empty if "
+            "never",
+            Missing::kEstimate, Statistic::kFlights},
+           a.first_track_time);
+    v.Real({"ospa_mean_m", "m",
+            "the OSPA distance between the confirmed obstacle tracks and the "
+            "true obstacles (association.ospa_cutoff_m, ospa_order), "
+            "averaged over the camera frames",
+            Missing::kEstimate, Statistic::kFlights},
+           a.ospa_mean);
+  });
 
   // timing.csv
   v.Real({"run_cpu_s", "s", "CPU time of the run on its worker thread",
@@ -326,8 +368,8 @@ class UnmeasuredFill final : public ColumnWalker {
   void Choice(const ChoiceColumn&, int&, bool) override {}
   void DerivedReal(const RealColumn&, double) override {}
   void DerivedFlag(const FlagColumn&, bool) override {}
-  void WithMetrics(bool& present,
-                   const std::function<void()>& columns) override {
+  void WithOptional(OptionalColumns, bool& present,
+                    const std::function<void()>& columns) override {
     if (present) columns();
   }
 

@@ -89,6 +89,23 @@ struct TrackOutcome {
   TrackMetrics metrics;  // with EpisodeResult::has_metrics
 };
 
+// The data association's measures over a run (association.method = gnn or
+// pda): scored against the camera's labels, which the tracker never reads.
+struct AssociationOutcome {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  long long frames = 0;        // camera frames the associator saw
+  long long false_alarms = 0;  // false alarms among their detections
+  // Of the frames a track of a real object took a detection (for pda, its
+  // heaviest one): the share that was that object's own.
+  double correct_share = kNaN;
+  long long false_tracks = 0;    // tracks confirmed from a false alarm
+  long long deleted_tracks = 0;  // tracks deleted after their misses
+  long long swaps = 0;  // a track took another real object's detection
+  int missed_objects = 0;  // obstacles no confirmed track ever followed
+  double first_track_time = kNaN;  // first confirmed obstacle track [s]
+  double ospa_mean = kNaN;         // mean OSPA over the frames [m]
+};
+
 struct EpisodeResult {
   std::uint64_t run = 0;
   RunStatus status = RunStatus::kOk;
@@ -114,6 +131,9 @@ struct EpisodeResult {
   double extra_time = 0.0;
   // The tracks' metrics were measured (metrics.enabled).
   bool has_metrics = false;
+  // The detections were associated (association.method = gnn or pda).
+  bool has_association = false;
+  AssociationOutcome association;
 
   // With metrics.enabled, the per-step series, which the Monte Carlo layer
   // folds into its aggregates in run order and releases. Not a column.

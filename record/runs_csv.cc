@@ -46,12 +46,18 @@ std::string RealCell(const RealColumn& c, double v, bool measured) {
 // record's sizes.
 class FileWalker : public ColumnWalker {
  public:
-  FileWalker(ColumnFile file, bool with_metrics, int obstacles)
-      : file_(file), with_metrics_(with_metrics), obstacles_(obstacles) {}
+  FileWalker(ColumnFile file, const RunsCsvLayout& layout, int obstacles)
+      : file_(file),
+        with_metrics_(layout.with_metrics),
+        with_association_(layout.with_association),
+        obstacles_(obstacles) {}
 
-  void WithMetrics(bool& present,
-                   const std::function<void()>& columns) override {
-    if (!with_metrics_) return;
+  void WithOptional(OptionalColumns set, bool& present,
+                    const std::function<void()>& columns) override {
+    if (!(set == OptionalColumns::kMetrics ? with_metrics_
+                                           : with_association_)) {
+      return;
+    }
     if (obstacles_ >= 0) present = true;  // a reader: the row has them
     columns();
   }
@@ -68,6 +74,7 @@ class FileWalker : public ColumnWalker {
  private:
   ColumnFile file_;
   bool with_metrics_;
+  bool with_association_;
   int obstacles_;
 };
 
@@ -75,8 +82,9 @@ class FileWalker : public ColumnWalker {
 // its type, unit and meaning, and the cell rules of RealCell.
 class SchemaBuilder final : public FileWalker {
  public:
-  SchemaBuilder(ColumnFile file, bool with_metrics, TableSchema& schema)
-      : FileWalker(file, with_metrics, -1), schema_(schema) {}
+  SchemaBuilder(ColumnFile file, const RunsCsvLayout& layout,
+                TableSchema& schema)
+      : FileWalker(file, layout, -1), schema_(schema) {}
   void Integer(const IntegerColumn& c, long long&) override {
     if (InFile(c.file)) Add(c.name, CellType::kInteger, "", c.meaning);
   }
@@ -120,8 +128,9 @@ class SchemaBuilder final : public FileWalker {
 // One record's cells of one file, appended to a table of its schema.
 class RowFiller final : public FileWalker {
  public:
-  RowFiller(ColumnFile file, bool with_metrics, bool measured, Table& table)
-      : FileWalker(file, with_metrics, -1),
+  RowFiller(ColumnFile file, const RunsCsvLayout& layout, bool measured,
+            Table& table)
+      : FileWalker(file, layout, -1),
         measured_(measured),
         table_(table) {}
   void Integer(const IntegerColumn& c, long long& v) override {
@@ -182,7 +191,7 @@ bool ParseInteger(const std::string& text, long long& value) {
 class RowReader final : public FileWalker {
  public:
   RowReader(const std::vector<std::string>& cells, const RunsCsvLayout& layout)
-      : FileWalker(ColumnFile::kRuns, layout.with_metrics, layout.obstacles),
+      : FileWalker(ColumnFile::kRuns, layout, layout.obstacles),
         cells_(cells) {}
   void Integer(const IntegerColumn& c, long long& v) override {
     if (!InFile(c.file)) return;
@@ -243,7 +252,7 @@ TableSchema RunsSchema(const RunsCsvLayout& layout) {
                      "reason (the run record)",
                      {}};
   EpisodeResult shape = Shaped(layout);
-  SchemaBuilder builder(ColumnFile::kRuns, layout.with_metrics, schema);
+  SchemaBuilder builder(ColumnFile::kRuns, layout, schema);
   shape.DescribeColumns(builder);
   return schema;
 }
@@ -255,7 +264,7 @@ TableSchema TimingSchema() {
                      "(not deterministic)",
                      {}};
   EpisodeResult shape;
-  SchemaBuilder builder(ColumnFile::kTiming, false, schema);
+  SchemaBuilder builder(ColumnFile::kTiming, RunsCsvLayout{}, schema);
   shape.DescribeColumns(builder);
   return schema;
 }
@@ -265,8 +274,7 @@ Table RunsTable(const std::vector<EpisodeResult>& results,
   Table table(RunsSchema(layout));
   for (const EpisodeResult& r : results) {
     EpisodeResult copy = r;  // DescribeColumns visits mutable members
-    RowFiller filler(ColumnFile::kRuns, layout.with_metrics, Measured(r),
-                     table);
+    RowFiller filler(ColumnFile::kRuns, layout, Measured(r), table);
     copy.DescribeColumns(filler);
   }
   return table;
@@ -276,7 +284,7 @@ Table TimingTable(const std::vector<EpisodeResult>& results) {
   Table table(TimingSchema());
   for (const EpisodeResult& r : results) {
     EpisodeResult copy = r;
-    RowFiller filler(ColumnFile::kTiming, false, true, table);
+    RowFiller filler(ColumnFile::kTiming, RunsCsvLayout{}, true, table);
     copy.DescribeColumns(filler);
   }
   return table;

@@ -20,11 +20,13 @@
 
 namespace avoidlab {
 
-// The columns of a study's runs.csv: the obstacle count, and whether the
-// track metrics are on (metrics.enabled appends their columns).
+// The columns of a study's runs.csv: the obstacle count, whether the
+// track metrics are on (metrics.enabled appends their columns) and the
+// data association's (association.method = gnn or pda appends theirs).
 struct RunsCsvLayout {
   int obstacles = 1;
   bool with_metrics = false;
+  bool with_association = false;
 };
 
 std::string RunsCsvHeader(const RunsCsvLayout& layout);

@@ -88,14 +88,21 @@ Status ResolveReplayConfig(
         "navigation settings to replay the log",
         log));
   }
-  if (config.camera.latency_s > 0.0 ||
-      config.camera.detection_probability < 1.0 ||
-      config.camera.detection_range_m > 0.0 || config.camera.image_pixels > 0) {
+  if (config.camera.imperfect()) {
     return Status::Error(fmt::format(
-        "{}: camera.latency_s, detection_probability, detection_range_m or "
-        "image_pixels is set, and a replay takes the log's bearings as they "
-        "are; drop those settings to replay the log",
+        "{}: camera.latency_s, detection_probability, detection_range_m, "
+        "image_pixels or false_alarm_rate is set, and a replay takes the "
+        "log's bearings as they are; drop those settings to replay the log",
         log));
+  }
+  if (config.association.enabled()) {
+    return Status::Error(fmt::format(
+        "{}: association.method = \"{}\" needs the simulated camera's "
+        "detections, and a log holds each object's labelled bearing; set "
+        "association.method = \"perfect\" to replay the log",
+        log,
+        kAssociationMethodNames[static_cast<std::size_t>(
+            config.association.method)]));
   }
   return Status::Ok();
 }

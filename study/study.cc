@@ -51,7 +51,8 @@ Status RunStudy(const StudyRequest& request, StudyOutcome& outcome,
           ? StudyDirectory()
           : StudyDirectory(request.out_dir, OutputKind::kMc);
   if (metrics) outcome.aggregate.emplace(config.scenario.obstacles + 1, config);
-  const RunsCsvLayout layout{config.scenario.obstacles, metrics};
+  const RunsCsvLayout layout{config.scenario.obstacles, metrics,
+                             config.association.enabled()};
 
   // Resume: the runs already done, their rows kept byte for byte.
   ResumeState resumed;

@@ -48,7 +48,7 @@ TEST(ColumnTable, EveryWrittenColumnIsDocumented) {
   ASSERT_GT(patterns.size(), 30u);
   EXPECT_TRUE(MatchesPattern("D12_m", "D{i}_m"));
   EXPECT_FALSE(MatchesPattern("D_m", "D{i}_m"));
-  std::string header = RunsCsvHeader({2, true});
+  std::string header = RunsCsvHeader({2, true, true});
   header.pop_back();
   std::set<std::size_t> used;
   std::stringstream columns(header);
