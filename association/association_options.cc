@@ -61,10 +61,10 @@ double AssociationOptions::GateThreshold() const {
 Status AssociationOptions::Validate() const {
   if (Status s = CheckOptionFields(*this, "association"); !s.ok()) return s;
   if (confirm_hits > confirm_frames) {
-    return Status::Error(fmt::format(
-        "association.confirm_hits = {} must be at most association."
-        "confirm_frames = {} (M of N with M <= N)",
-        confirm_hits, confirm_frames));
+    return Status::Error(
+        fmt::format("association.confirm_hits = {} must be at most association."
+                    "confirm_frames = {} (M of N with M <= N)",
+                    confirm_hits, confirm_frames));
   }
   return Status::Ok();
 }

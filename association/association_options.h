@@ -28,8 +28,8 @@ struct AssociationOptions {
   double gate_probability = 0.99;
   // A tentative track is confirmed after confirm_hits detections in its
   // first confirm_frames frames (M of N).
-  int confirm_hits = 3;
-  int confirm_frames = 4;
+  int confirm_hits = 6;
+  int confirm_frames = 6;
   // A confirmed track is deleted after this many frames in a row without
   // a detection (it coasts on its prediction until then).
   int delete_after_misses = 50;

@@ -698,9 +698,10 @@ Status StageComparison(StudyDirectory& dir, const ComparePlan& plan,
   for (std::size_t i = 0; i < outcome.variants.size(); ++i) {
     const VariantOutcome& o = outcome.variants[i];
     const std::string variant = "variants/" + o.name + "/";
-    if (Status s = dir.StageRuns(variant + "runs.csv", o.results,
-                                 {obstacles, /*with_metrics=*/true,
-                                  plan.variants[i].config.association.enabled()});
+    if (Status s =
+            dir.StageRuns(variant + "runs.csv", o.results,
+                          {obstacles, /*with_metrics=*/true,
+                           plan.variants[i].config.association.enabled()});
         !s.ok()) {
       return s;
     }

@@ -18,7 +18,8 @@ namespace {
 // The most tentative tracks kept at once; further starts wait.
 constexpr std::size_t kMaxCandidates = 64;
 
-Eigen::Vector2d BearingInnovation(const Bearing& z, const Eigen::Vector2d& predicted) {
+Eigen::Vector2d BearingInnovation(const Bearing& z,
+                                  const Eigen::Vector2d& predicted) {
   return {WrapAngle(z.azimuth - predicted(0)), z.elevation - predicted(1)};
 }
 
@@ -101,8 +102,8 @@ void Associator::Assign(long long /*k*/, double t, const UavState& believed,
     slot.live = bank.track(j).initialized() && !bank.frozen(j);
     if (!slot.live) continue;
     const Estimator& e = bank.track(j).estimator();
-    const Eigen::Vector3d relative = e.InertialPosition(believed) -
-                                     believed.position;
+    const Eigen::Vector3d relative =
+        e.InertialPosition(believed) - believed.position;
     const double rho = relative.head<2>().norm();
     if (!relative.allFinite() || !(rho > 1e-9)) {
       slot.live = false;
@@ -141,8 +142,8 @@ void Associator::AssignGnn(const TrackBank& bank,
   for (std::size_t r = 0; r < live_.size(); ++r) {
     const Slot& slot = slots_[static_cast<std::size_t>(live_[r])];
     for (std::size_t c = 0; c < detections_.size(); ++c) {
-      const double d2 =
-          GateDistance(BearingInnovation(detections_[c].bearing, slot.predicted), slot.S);
+      const double d2 = GateDistance(
+          BearingInnovation(detections_[c].bearing, slot.predicted), slot.S);
       cost(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
           d2 < gate_ ? d2 : std::numeric_limits<double>::infinity();
     }
@@ -225,7 +226,7 @@ void Associator::Initiate(double t, TrackBank& bank,
   // gate: the difference of two bearings of one object has covariance
   // 2 sigma^2 I, sigma at its range guess.
   for (Candidate& c : candidates_) {
-    const double sigma = camera_.ReportedSigma(RangeGuess(c.label));
+    const double sigma = camera_.ReportedSigma(RangeGuess(-1));
     const Eigen::Matrix2d S = 2.0 * sigma * sigma * Eigen::Matrix2d::Identity();
     const Eigen::Vector2d at(c.bearing.azimuth, c.bearing.elevation);
     double best = gate_;
@@ -242,14 +243,19 @@ void Associator::Initiate(double t, TrackBank& bank,
     if (hit) {
       hit->used = true;
       c.bearing = hit->bearing;
-      c.label = hit->label;
       ++c.hits;
+      if (c.votes == 0) {
+        c.label = hit->label;
+        c.votes = 1;
+      } else {
+        c.votes += hit->label == c.label ? 1 : -1;
+      }
     }
   }
   // New tentative tracks from the detections left.
   for (const Detection& d : detections_) {
     if (d.used || candidates_.size() >= kMaxCandidates) continue;
-    candidates_.push_back({d.bearing, d.label});
+    candidates_.push_back({.bearing = d.bearing, .label = d.label});
   }
   // Confirmation (M of N) into a free obstacle slot; a tentative track
   // that can no longer reach M is dropped, and so is one with no slot.
@@ -295,7 +301,8 @@ void Associator::Score(const Scenario& truth, const TrackBank& bank,
       track_points_.push_back(bank.track(j).Current(believed));
     }
   }
-  for (const Obstacle& o : truth.obstacles) object_points_.push_back(o.position);
+  for (const Obstacle& o : truth.obstacles)
+    object_points_.push_back(o.position);
   ospa_sum_ += OspaDistance(track_points_, object_points_,
                             options_.ospa_cutoff_m, options_.ospa_order);
   ++ospa_count_;

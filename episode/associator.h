@@ -42,8 +42,7 @@ class Associator {
   // the source's slots (the objects', then false alarms); `assigned` gets
   // one sighting per bank slot, the destination's passed through. Starts
   // (Reset) and deletes bank slots.
-  void Assign(long long k, double t, const UavState& believed,
-              TrackBank& bank,
+  void Assign(long long k, double t, const UavState& believed, TrackBank& bank,
               std::span<const std::optional<Sighting>> detections,
               std::span<std::optional<Sighting>> assigned);
   // After the bank's step: the OSPA distance between the confirmed
@@ -61,7 +60,10 @@ class Associator {
   };
   struct Candidate {
     Bearing bearing;  // its latest detection
+    // The majority label of its detections (Boyer-Moore vote: `label`
+    // and its lead `votes`).
     int label = -1;
+    int votes = 1;
     int hits = 1;
     int frames = 1;
   };

@@ -219,8 +219,9 @@ EpisodeResult RunEpisode(const Config& config, std::uint64_t seed,
   const int latency = config.CameraLatencySteps();
   std::optional<DelayedMeasurements> delayed;
   if (latency > 0) {
-    delayed.emplace(taken, latency,
-                    scenario.object_count() + Camera(config.camera).ClutterCapacity());
+    delayed.emplace(
+        taken, latency,
+        scenario.object_count() + Camera(config.camera).ClutterCapacity());
   }
   const MeasurementSource& source =
       delayed ? static_cast<const MeasurementSource&>(*delayed) : taken;

@@ -42,6 +42,16 @@ struct EpisodeStep {
   const GuidanceDecision* decision = nullptr;  // null during the pre-run
 };
 
+// The track slot that follows object j at this step: j itself without
+// data association; -1 when no track follows it.
+inline int SlotOfObject(const EpisodeStep& step, int j) {
+  if (step.object_of_slot.empty()) return j;
+  for (std::size_t s = 0; s < step.object_of_slot.size(); ++s) {
+    if (step.object_of_slot[s] == j) return static_cast<int>(s);
+  }
+  return -1;
+}
+
 class EpisodeObserver {
  public:
   virtual ~EpisodeObserver() = default;

@@ -23,8 +23,8 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
   const int objects = scenario.object_count();
   // The source's slots (the objects', then any false alarms), and with
   // data association the bank's slots' detections.
-  std::vector<std::optional<Sighting>> sightings(
-      static_cast<std::size_t>(objects + Camera(config.camera).ClutterCapacity()));
+  std::vector<std::optional<Sighting>> sightings(static_cast<std::size_t>(
+      objects + Camera(config.camera).ClutterCapacity()));
   std::vector<std::optional<Sighting>> assigned(
       associator ? static_cast<std::size_t>(bank.size()) : 0);
   // With metrics on, the estimators' share of the run is timed (timing.csv).
@@ -50,11 +50,11 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
     if (measured && associator) {
       associator->Assign(k, t, believed, bank, sightings, assigned);
     }
-    const Status stepped = bank.Step(
-        k, believed,
-        measured ? std::span<const std::optional<Sighting>>(
-                       associator ? assigned : sightings)
-                 : std::span<const std::optional<Sighting>>());
+    const Status stepped =
+        bank.Step(k, believed,
+                  measured ? std::span<const std::optional<Sighting>>(
+                                 associator ? assigned : sightings)
+                           : std::span<const std::optional<Sighting>>());
     if (measured && associator && stepped.ok()) {
       associator->Score(scenario, bank, believed);
     }

@@ -32,9 +32,9 @@ bool SimulatedCamera::Measure(long long k, const UavState& uav,
   // False alarms in the slots after the objects': a Poisson count by
   // inversion of the clutter stream's first uniform, then two uniforms
   // each (CRN: the objects' draws above are untouched).
-  const int capacity = std::min<int>(
-      camera_.ClutterCapacity(),
-      static_cast<int>(out.size()) - scenario_.object_count());
+  const int capacity =
+      std::min<int>(camera_.ClutterCapacity(),
+                    static_cast<int>(out.size()) - scenario_.object_count());
   if (capacity > 0) {
     const StepDraws draws = streams_.Step(Stream::kClutter, 0, k);
     const double rate = camera_.options().false_alarm_rate;

@@ -122,8 +122,12 @@ void TraceWriter::OnStep(const EpisodeStep& step) {
     } else {
       Empty(3);
     }
-    const Track& track = (*step.tracks)[j];
-    if (track.initialized()) {
+    // The track that follows object j (with data association, any slot).
+    const int slot = SlotOfObject(step, j);
+    const Track* followed =
+        slot >= 0 ? &(*step.tracks)[static_cast<std::size_t>(slot)] : nullptr;
+    if (followed && followed->initialized()) {
+      const Track& track = *followed;
       Vector(track.Current(uav));
       if (track.phase() == Track::Phase::kClosedLoop) {
         Vector(track.Smoothed());

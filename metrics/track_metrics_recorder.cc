@@ -127,13 +127,9 @@ void TrackMetricsRecorder::OnStep(const EpisodeStep& step) {
       bearings_only_[ju].AddBearing(relative, sigma, log_slope);
     }
     // The track slot that follows object j (with data association, any).
-    std::size_t slot = ju;
-    if (!step.object_of_slot.empty()) {
-      const auto found = std::find(step.object_of_slot.begin(),
-                                   step.object_of_slot.end(), j);
-      if (found == step.object_of_slot.end()) continue;
-      slot = static_cast<std::size_t>(found - step.object_of_slot.begin());
-    }
+    const int found = SlotOfObject(step, j);
+    if (found < 0) continue;
+    const auto slot = static_cast<std::size_t>(found);
     const Track& track = (*step.tracks)[slot];
     if (!track.initialized() ||
         (slot < step.frozen.size() && step.frozen[slot])) {

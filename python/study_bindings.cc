@@ -195,11 +195,10 @@ StudyCore Reproduce(const Config& config, const std::vector<int>& tables,
   core.summary = std::move(outcome.summary);
   core.report = std::move(outcome.tables_text);
   for (ReproducedStudy& st : outcome.studies) {
-    core.runs.emplace_back(
-        std::string(st.study->id),
-        RunSet{std::move(st.outcome.results),
-               {st.study->obstacles, config.metrics.enabled,
-                config.association.enabled()}});
+    core.runs.emplace_back(std::string(st.study->id),
+                           RunSet{std::move(st.outcome.results),
+                                  {st.study->obstacles, config.metrics.enabled,
+                                   config.association.enabled()}});
   }
   return core;
 }

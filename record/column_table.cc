@@ -101,10 +101,9 @@ class TableWriter final : public RecordVisitor {
   void Row(std::string_view name, std::string_view type, std::string_view unit,
            std::string_view empty, std::string_view statistic,
            std::string_view meaning) {
-    table_.Row({fmt::format("`{}`", name),
-                std::string(present_), std::string(type),
-                std::string(unit), std::string(empty), std::string(statistic),
-                MarkdownCell(std::string(meaning))});
+    table_.Row({fmt::format("`{}`", name), std::string(present_),
+                std::string(type), std::string(unit), std::string(empty),
+                std::string(statistic), MarkdownCell(std::string(meaning))});
   }
 
   ColumnFile file_;

@@ -256,15 +256,15 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
     IntegerMember(v, {"assoc_frames", "camera frames the associator saw"},
                   a.frames);
     IntegerMember(
-        v, {"assoc_false_alarms", "false alarms among those frames' detections"},
+        v,
+        {"assoc_false_alarms", "false alarms among those frames' detections"},
         a.false_alarms);
     v.Real({"assoc_correct_share", "",
             "of the frames a real object's track took a detection (pda: its "
             "heaviest), the share that was that object's own; empty if none",
             Missing::kEstimate, Statistic::kFlights},
            a.correct_share);
-    IntegerMember(v,
-                  {"false_tracks", "tracks confirmed from a false alarm"},
+    IntegerMember(v, {"false_tracks", "tracks confirmed from a false alarm"},
                   a.false_tracks);
     IntegerMember(v,
                   {"deleted_tracks",
@@ -276,10 +276,10 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
                    "times a track took another real object's detection after "
                    "its own"},
                   a.swaps);
-    IntegerMember(v,
-                  {"missed_objects",
-                   "obstacles that no confirmed track ever followed"},
-                  a.missed_objects);
+    IntegerMember(
+        v,
+        {"missed_objects", "obstacles that no confirmed track ever followed"},
+        a.missed_objects);
     v.Real({"first_track_s", "s",
             "when the first track of an obstacle was confirmed; empty if "
             "never",

@@ -130,9 +130,7 @@ class RowFiller final : public FileWalker {
  public:
   RowFiller(ColumnFile file, const RunsCsvLayout& layout, bool measured,
             Table& table)
-      : FileWalker(file, layout, -1),
-        measured_(measured),
-        table_(table) {}
+      : FileWalker(file, layout, -1), measured_(measured), table_(table) {}
   void Integer(const IntegerColumn& c, long long& v) override {
     if (InFile(c.file)) table_.Integer(v);
   }

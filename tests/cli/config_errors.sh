@@ -119,6 +119,12 @@ expect_bad "camera.latency_s: value -0.1 is out of range" mc --set camera.latenc
 expect_bad "camera.latency_s = 0.03: latency_s / sim.dt = 1.5 must be a whole number of steps" \
   mc --set camera.latency_s=0.03
 expect_bad "camera.latency_s = 500 must be below sim.time_limit" mc --set camera.latency_s=500
+# A negative false-alarm rate, an M of N with M > N, an unknown associator.
+expect_bad "camera.false_alarm_rate: value -1 is out of range" \
+  mc --set camera.false_alarm_rate=-1
+expect_bad "association.confirm_hits = 5 must be at most association.confirm_frames = 4" \
+  mc --set association.confirm_hits=5 --set association.confirm_frames=4
+expect_bad "association.method" mc --set 'association.method="jpda"'
 expect_bad "navigation.position_sigma: value -1 is out of range" mc --set navigation.position_sigma=-1
 # More obstacles than the placement rule can place.
 expect_bad "scenario.obstacles: value 9 is out of range; allowed range [1, 8]" \

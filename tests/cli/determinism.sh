@@ -29,6 +29,23 @@ if cmp -s "$tmp/t2b/runs.csv" "$tmp/t2c/runs.csv"; then
 else
   echo "FAIL two-obstacle runs.csv differs"; failures=$((failures + 1))
 fi
+# Clutter, missed detections and each associator on two obstacles, with
+# the metrics: the same on 1 and 2 threads.
+for a in gnn pda; do
+  for t in 1 2; do
+    "$bin" mc --runs 30 --seed 7 --threads $t --quiet --out "$tmp/c$a$t" \
+      --set scenario.obstacles=2 --set camera.false_alarm_rate=1 \
+      --set camera.detection_probability=0.9 --set association.method=$a \
+      --set metrics.enabled=true >/dev/null
+  done
+  if cmp -s "$tmp/c${a}1/runs.csv" "$tmp/c${a}2/runs.csv" &&
+     grep -q assoc_correct_share "$tmp/c${a}1/runs.csv"; then
+    echo "ok   clutter with $a: runs.csv identical with 1 and 2 threads"
+  else
+    echo "FAIL clutter with $a: runs.csv differs between 1 and 2 threads"
+    failures=$((failures + 1))
+  fi
+done
 # With the track metrics on: runs.csv and the per-step aggregates (summed in
 # run order) are byte-identical on 1 and 2 threads.
 for t in 1 2; do
