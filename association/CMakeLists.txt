@@ -3,7 +3,7 @@
 # probabilities, the OSPA distance between point sets; and the tracker's
 # [association] options.
 add_library(avoidlab_association optimal_assignment.cc pda_weights.cc ospa.cc
-                                 association_options.cc)
+                                 jpda_weights.cc association_options.cc)
 add_library(avoidlab::association ALIAS avoidlab_association)
 # avoidlab::common carries the "avoidlab/..." include root and C++20 to
 # every layer (common/CMakeLists.txt); plant links Eigen the same way.

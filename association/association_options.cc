@@ -13,9 +13,11 @@ void AssociationOptions::DescribeFields(FieldVisitor& v) {
              "gated and assigned to the tracks by an optimal assignment "
              "(global nearest neighbour); pda: each track takes the "
              "probability-weighted combination of the detections in its gate "
-             "(probabilistic data association, each track on its own). gnn "
-             "and pda start tracks from unassigned detections (confirm_hits "
-             "of confirm_frames) and delete them (delete_after_misses).",
+             "(probabilistic data association, each track on its own); jpda: "
+             "the same weights taken jointly over the tracks whose gates "
+             "share detections (joint PDA; one track is pda). gnn, pda and "
+             "jpda start tracks from unassigned detections (confirm_hits of "
+             "confirm_frames) and delete them (delete_after_misses).",
              method);
   v.Real({"gate_probability", Open(0.0, 1.0), "",
           "P_G: the probability that a track's own detection falls inside "

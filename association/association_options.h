@@ -17,9 +17,9 @@
 
 namespace avoidlab {
 
-enum class AssociationMethod { kPerfect = 0, kGnn = 1, kPda = 2 };
-inline constexpr std::array<std::string_view, 3> kAssociationMethodNames = {
-    "perfect", "gnn", "pda"};
+enum class AssociationMethod { kPerfect = 0, kGnn = 1, kPda = 2, kJpda = 3 };
+inline constexpr std::array<std::string_view, 4> kAssociationMethodNames = {
+    "perfect", "gnn", "pda", "jpda"};
 
 struct AssociationOptions {
   AssociationMethod method = AssociationMethod::kPerfect;

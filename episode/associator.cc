@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "avoidlab/association/jpda_weights.h"
 #include "avoidlab/association/optimal_assignment.h"
 #include "avoidlab/association/ospa.h"
 #include "avoidlab/association/pda_weights.h"
@@ -171,43 +172,72 @@ void Associator::AssignGnn(const TrackBank& bank,
 
 void Associator::AssignPda(const TrackBank& bank,
                            std::span<std::optional<Sighting>> out) {
-  const PdaParameters parameters{camera_.options().detection_probability,
-                                 options_.gate_probability, clutter_density_};
-  std::vector<double>& nis = nis_;
-  std::vector<Eigen::Vector2d>& innovations = innovations_;
-  std::vector<std::size_t>& members = members_;
-  for (const int j : live_) {
-    Slot& slot = slots_[static_cast<std::size_t>(j)];
-    nis.clear();
-    innovations.clear();
-    members.clear();
-    for (std::size_t c = 0; c < detections_.size(); ++c) {
-      const Eigen::Vector2d nu =
-          BearingInnovation(detections_[c].bearing, slot.predicted);
-      const double d2 = GateDistance(nu, slot.S);
-      if (!(d2 < gate_)) continue;
-      nis.push_back(d2);
-      innovations.push_back(nu);
-      members.push_back(c);
-    }
-    if (members.empty()) continue;  // coasts
+  // Every live track's innovation against every detection, and log(P_D
+  // N(nu; 0, S)) inside its gate (-infinity outside).
+  const auto tracks = static_cast<Eigen::Index>(live_.size());
+  const auto m = static_cast<Eigen::Index>(detections_.size());
+  const double p_d = camera_.options().detection_probability;
+  const double log_zero = -std::numeric_limits<double>::infinity();
+  innovations_.resize(live_.size() * detections_.size());
+  Eigen::MatrixXd log_assigned = Eigen::MatrixXd::Constant(tracks, m, log_zero);
+  Eigen::MatrixXd beta = Eigen::MatrixXd::Zero(tracks, m + 1);
+  for (Eigen::Index r = 0; r < tracks; ++r) {
+    const Slot& slot = slots_[static_cast<std::size_t>(live_[r])];
     const double normaliser =
         std::sqrt((2.0 * std::numbers::pi * slot.S).determinant());
-    const std::vector<double> beta = PdaWeights(nis, normaliser, parameters);
+    nis_.clear();
+    members_.clear();
+    for (Eigen::Index c = 0; c < m; ++c) {
+      const Eigen::Vector2d nu = BearingInnovation(
+          detections_[static_cast<std::size_t>(c)].bearing, slot.predicted);
+      innovations_[static_cast<std::size_t>(r * m + c)] = nu;
+      const double d2 = GateDistance(nu, slot.S);
+      if (!(d2 < gate_)) continue;
+      nis_.push_back(d2);
+      members_.push_back(static_cast<std::size_t>(c));
+      if (p_d > 0.0) {
+        log_assigned(r, c) = std::log(p_d) - std::log(normaliser) - 0.5 * d2;
+      }
+    }
+    // PDA: each track on its own (also JPDA's fallback).
+    const std::vector<double> b = PdaWeights(
+        nis_, normaliser, {p_d, options_.gate_probability, clutter_density_});
+    beta(r, 0) = b[0];
+    for (std::size_t i = 0; i < members_.size(); ++i) {
+      beta(r, static_cast<Eigen::Index>(members_[i]) + 1) = b[i + 1];
+    }
+  }
+  if (options_.method == AssociationMethod::kJpda && tracks > 1) {
+    const double miss =
+        std::max(1.0 - p_d * options_.gate_probability, 0.0) * clutter_density_;
+    if (auto joint =
+            JpdaWeights(log_assigned, miss > 0.0 ? std::log(miss) : log_zero)) {
+      beta = *joint;
+    } else {
+      ++jpda_fallbacks_;
+    }
+  }
+  for (Eigen::Index r = 0; r < tracks; ++r) {
+    if (beta(r, 0) >= 1.0) continue;  // nothing in the gate: coasts
+    const int j = live_[static_cast<std::size_t>(r)];
+    Slot& slot = slots_[static_cast<std::size_t>(j)];
     // The PDA mean update x + K sum_i beta_i nu_i is the filter's update
     // with the bearing predicted + sum_i beta_i nu_i (the estimator seam
     // takes one bearing; the spread-of-innovations term of PDA's
     // covariance is not applied, docs/world.md).
-    const Eigen::Vector2d combined =
-        slot.predicted + PdaCombinedInnovation(innovations, beta);
+    Eigen::Vector2d combined = slot.predicted;
+    Eigen::Index heaviest = -1;
+    for (Eigen::Index c = 0; c < m; ++c) {
+      const double w = beta(r, c + 1);
+      if (w <= 0.0) continue;
+      combined += w * innovations_[static_cast<std::size_t>(r * m + c)];
+      detections_[static_cast<std::size_t>(c)].used = true;
+      if (heaviest < 0 || w > beta(r, heaviest + 1)) heaviest = c;
+    }
+    if (heaviest < 0) continue;
     out[static_cast<std::size_t>(j)] =
         Sighting{Bearing{WrapAngle(combined(0)), combined(1)}};
-    std::size_t heaviest = 0;
-    for (std::size_t i = 1; i < members.size(); ++i) {
-      if (beta[i + 1] > beta[heaviest + 1]) heaviest = i;
-    }
-    for (const std::size_t c : members) detections_[c].used = true;
-    const int label = detections_[members[heaviest]].label;
+    const int label = detections_[static_cast<std::size_t>(heaviest)].label;
     const int object = bank.object_of(j);
     if (object >= 0) {
       ++real_assignments_;

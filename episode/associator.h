@@ -1,7 +1,7 @@
 #pragma once
 
 // Data association between the camera and the obstacle tracks
-// (association.method = gnn or pda; docs/world.md, Data association). The
+// (association.method = gnn, pda or jpda; docs/world.md, Data association). The
 // camera's slots arrive with their labels; the associator sees only the
 // bearings. Each frame it gates every detection on each confirmed track's
 // predicted bearing, gives each track its detection (gnn: an optimal
@@ -94,6 +94,7 @@ class Associator {
   std::vector<int> live_;  // slots of the live tracks, this frame
   // PDA's gate members of one track, and OSPA's two sets (kept to spare
   // the allocations).
+  long long jpda_fallbacks_ = 0;  // frames JPDA left to PDA (too many events)
   std::vector<double> nis_;
   std::vector<Eigen::Vector2d> innovations_;
   std::vector<std::size_t> members_;

@@ -47,7 +47,7 @@ class TrackBank {
   // the same failure policy; `k` stamps a failure.
   Status Predict(long long k, const UavMotion& motion);
 
-  // Data association (association.method = gnn or pda) reuses the
+  // Data association (association.method = gnn, pda or jpda) reuses the
   // obstacle slots: Reset(j) puts slot j back to a new, uninitialised
   // track (a deleted track) that its next sighting initialises with range
   // guess `range_guess`; `object` is the object the slot follows from

@@ -63,7 +63,7 @@ void CameraOptions::DescribeFields(FieldVisitor& v) {
           "Mean number of false alarms per frame (clutter: birds, glints, "
           "ground features): a Poisson count, each bearing uniform in the "
           "field of view, from the clutter stream. Without labels only "
-          "association.method = gnn or pda can tell them from the "
+          "association.method = gnn, pda or jpda can tell them from the "
           "obstacles; perfect drops them (0: none, the paper)."},
          false_alarm_rate);
 }

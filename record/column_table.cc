@@ -80,7 +80,7 @@ class TableWriter final : public RecordVisitor {
     const std::string_view saved = present_;
     present_ = set == OptionalColumns::kMetrics
                    ? "metrics.enabled"
-                   : "association.method = gnn or pda";
+                   : "association.method = gnn, pda or jpda";
     columns();
     present_ = saved;
   }

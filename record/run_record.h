@@ -131,7 +131,7 @@ struct EpisodeResult {
   double extra_time = 0.0;
   // The tracks' metrics were measured (metrics.enabled).
   bool has_metrics = false;
-  // The detections were associated (association.method = gnn or pda).
+  // The detections were associated (association.method = gnn, pda or jpda).
   bool has_association = false;
   AssociationOutcome association;
 

@@ -22,7 +22,7 @@ namespace avoidlab {
 
 // The columns of a study's runs.csv: the obstacle count, whether the
 // track metrics are on (metrics.enabled appends their columns) and the
-// data association's (association.method = gnn or pda appends theirs).
+// data association's (association.method = gnn, pda or jpda appends theirs).
 struct RunsCsvLayout {
   int obstacles = 1;
   bool with_metrics = false;

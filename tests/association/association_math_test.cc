@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "avoidlab/association/jpda_weights.h"
 #include "avoidlab/association/optimal_assignment.h"
 #include "avoidlab/association/ospa.h"
 #include "avoidlab/association/pda_weights.h"
@@ -457,6 +458,68 @@ TEST(Ospa, RejectsBadParameters) {
   const Points x = {{0, 0, 0}};
   EXPECT_THROW(OspaDistance(x, x, 0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(OspaDistance(x, x, 1.0, 0.5), std::invalid_argument);
+}
+
+// JPDA, two tracks sharing detection 0 (the second cannot take
+// detection 1), with a_ij = P_D N(nu_ij; 0, S_i) = a11 2, a12 1, a21 3 and
+// the per-track unassigned factor u = (1 - P_D P_G) lambda = 0.5. The
+// feasible events and their weights:
+//   (none, none) u^2 = 0.25      (1, none) a11 u = 1
+//   (2, none) a12 u = 0.5        (none, 1) u a21 = 1.5
+//   (2, 1) a12 a21 = 3           ((1, 1) is infeasible)
+// Z = 6.25: beta_11 = 1 / Z = 0.16, beta_12 = (0.5 + 3) / Z = 0.56,
+// beta_10 = (0.25 + 1.5) / Z = 0.28; beta_21 = (1.5 + 3) / Z = 0.72,
+// beta_20 = (0.25 + 1 + 0.5) / Z = 0.28, beta_22 = 0.
+TEST(JpdaWeights, HandComputedTwoTracks) {
+  const double zero = -std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd a(2, 2);
+  a << std::log(2.0), std::log(1.0), std::log(3.0), zero;
+  const auto beta = JpdaWeights(a, std::log(0.5));
+  ASSERT_TRUE(beta.has_value());
+  EXPECT_NEAR((*beta)(0, 0), 0.28, 1e-12);
+  EXPECT_NEAR((*beta)(0, 1), 0.16, 1e-12);
+  EXPECT_NEAR((*beta)(0, 2), 0.56, 1e-12);
+  EXPECT_NEAR((*beta)(1, 0), 0.28, 1e-12);
+  EXPECT_NEAR((*beta)(1, 1), 0.72, 1e-12);
+  EXPECT_EQ((*beta)(1, 2), 0.0);
+}
+
+// One track is PDA: the same weights as PdaWeights for the same inputs.
+TEST(JpdaWeights, OneTrackIsPda) {
+  const std::vector<double> nis = {0.5, 2.0, 6.0};
+  const double normaliser = 0.02;
+  const PdaParameters p{0.9, 0.99, 0.3};
+  const std::vector<double> pda = PdaWeights(nis, normaliser, p);
+  Eigen::MatrixXd a(1, 3);
+  for (int j = 0; j < 3; ++j) {
+    a(0, j) = std::log(0.9) - std::log(normaliser) -
+              0.5 * nis[static_cast<std::size_t>(j)];
+  }
+  const auto beta = JpdaWeights(a, std::log((1.0 - 0.9 * 0.99) * 0.3));
+  ASSERT_TRUE(beta.has_value());
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_NEAR((*beta)(0, j), pda[static_cast<std::size_t>(j)], 1e-12) << j;
+  }
+}
+
+// A track with nothing in its gate keeps beta_0 = 1; too many events give
+// nullopt (the caller's PDA fallback); no clutter (u = 0) forces every
+// track that can to take a detection.
+TEST(JpdaWeights, EmptyGatesLimitsAndNoClutter) {
+  const double zero = -std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Constant(2, 2, zero);
+  a(0, 0) = 0.0;
+  const auto beta = JpdaWeights(a, std::log(0.1));
+  ASSERT_TRUE(beta.has_value());
+  EXPECT_EQ((*beta)(1, 0), 1.0);
+  EXPECT_NEAR((*beta)(0, 0) + (*beta)(0, 1), 1.0, 1e-12);
+  EXPECT_FALSE(JpdaWeights(Eigen::MatrixXd::Zero(6, 6), 0.0, 100).has_value());
+  Eigen::MatrixXd b(2, 2);
+  b << 0.0, 0.0, 0.0, zero;  // track 2 can take detection 0 only
+  const auto forced = JpdaWeights(b, zero);
+  ASSERT_TRUE(forced.has_value());
+  EXPECT_NEAR((*forced)(0, 2), 1.0, 1e-12);  // track 1 must take detection 1
+  EXPECT_NEAR((*forced)(1, 1), 1.0, 1e-12);
 }
 
 }  // namespace

@@ -124,7 +124,7 @@ expect_bad "camera.false_alarm_rate: value -1 is out of range" \
   mc --set camera.false_alarm_rate=-1
 expect_bad "association.confirm_hits = 5 must be at most association.confirm_frames = 4" \
   mc --set association.confirm_hits=5 --set association.confirm_frames=4
-expect_bad "association.method" mc --set 'association.method="jpda"'
+expect_bad "association.method" mc --set 'association.method="mht"'
 expect_bad "navigation.position_sigma: value -1 is out of range" mc --set navigation.position_sigma=-1
 # More obstacles than the placement rule can place.
 expect_bad "scenario.obstacles: value 9 is out of range; allowed range [1, 8]" \

@@ -31,7 +31,7 @@ else
 fi
 # Clutter, missed detections and each associator on two obstacles, with
 # the metrics: the same on 1 and 2 threads.
-for a in gnn pda; do
+for a in gnn pda jpda; do
   for t in 1 2; do
     "$bin" mc --runs 30 --seed 7 --threads $t --quiet --out "$tmp/c$a$t" \
       --set scenario.obstacles=2 --set camera.false_alarm_rate=1 \
