@@ -273,8 +273,8 @@ void EpisodeResult::DescribeColumns(RecordVisitor& v) {
                   a.deleted_tracks);
     IntegerMember(v,
                   {"track_swaps",
-                   "times a track took another real object's detection after "
-                   "its own"},
+                   "times a track's detection (pda, jpda: its heaviest) came "
+                   "from another real object than its previous one did"},
                   a.swaps);
     IntegerMember(
         v,

@@ -100,8 +100,9 @@ struct AssociationOutcome {
   double correct_share = kNaN;
   long long false_tracks = 0;    // tracks confirmed from a false alarm
   long long deleted_tracks = 0;  // tracks deleted after their misses
-  long long swaps = 0;           // a track took another real object's detection
-  int missed_objects = 0;        // obstacles no confirmed track ever followed
+  // A track's detection came from another real object than its last one.
+  long long swaps = 0;
+  int missed_objects = 0;          // obstacles no confirmed track ever followed
   double first_track_time = kNaN;  // first confirmed obstacle track [s]
   double ospa_mean = kNaN;         // mean OSPA over the frames [m]
 };
