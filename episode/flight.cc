@@ -60,7 +60,7 @@ void FlySteps(const Config& config, Scenario& world, long long first_step,
     }
     if (tracking) {
       if (timed) result.estimator_seconds += seconds_since(step_start);
-      for (int j = 0; j < objects; ++j) {
+      for (int j = 0; j < bank.size(); ++j) {
         result.track_steps += bank.track(j).initialized() && !bank.frozen(j);
       }
     }
