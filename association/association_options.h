@@ -1,11 +1,12 @@
 #pragma once
 
-// How the camera's detections are given to the tracks (docs/world.md, Data
-// association). perfect is the paper's world: each object's bearing goes to
-// its own track, and false alarms are dropped. gnn and pda receive the
-// detections without labels: each frame they gate them on the tracks'
-// predicted bearings, assign them (global nearest neighbour: an optimal
-// assignment; pda: a probability-weighted combined bearing per track),
+// How the camera's detections are given to the tracks (docs/world.md,
+// False alarms and data association). perfect is the paper's world: each
+// object's bearing goes to its own track, and false alarms are dropped.
+// gnn, pda and jpda receive the detections without labels: each frame
+// they gate them on the tracks' predicted bearings, assign them (global
+// nearest neighbour: an optimal assignment; pda: a probability-weighted
+// combined bearing per track; jpda: the same weights taken jointly),
 // start tracks from detections no track takes (M of N) and delete tracks
 // that go unseen.
 

@@ -25,8 +25,8 @@ void Config::DescribeFields(FieldVisitor& v) {
   v.Section("association",
             "How the camera's detections reach the tracks: perfect labels "
             "(the paper), or unlabelled detections gated, assigned (gnn, "
-            "pda), started M of N and deleted (docs/world.md, Data "
-            "association).",
+            "pda, jpda), started M of N and deleted "
+            "(docs/world.md, False alarms and data association).",
             [this](FieldVisitor& s) { association.DescribeFields(s); });
   v.Section("process_noise",
             "The world's truth process noise (docs/NOTES.md §1.9).",

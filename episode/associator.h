@@ -1,12 +1,13 @@
 #pragma once
 
 // Data association between the camera and the obstacle tracks
-// (association.method = gnn, pda or jpda; docs/world.md, Data association). The
-// camera's slots arrive with their labels; the associator sees only the
-// bearings. Each frame it gates every detection on each confirmed track's
-// predicted bearing, gives each track its detection (gnn: an optimal
-// assignment of the normalised innovations squared; pda: the
-// probability-weighted combined bearing of its gate), coasts a track
+// (association.method = gnn, pda or jpda; docs/world.md, False alarms and
+// data association). The camera's slots arrive with their labels; the
+// associator sees only the bearings. Each frame it gates every detection
+// on each confirmed track's predicted bearing, gives each track its
+// detection (gnn: an optimal assignment of the normalised innovations
+// squared; pda: the probability-weighted combined bearing of its gate;
+// jpda: the same with the weights taken jointly), coasts a track
 // without one and deletes it after association.delete_after_misses frames,
 // and starts tentative tracks from the detections no track took, confirmed
 // after M of N frames into a free obstacle slot of the bank. The labels
