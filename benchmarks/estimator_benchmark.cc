@@ -9,25 +9,30 @@
 // on the same flight (the object's velocity 0 to them is one more state):
 // cv_ekf, cv_ukf, rp_cv_ekf, msc_ekf, cv_particle_filter (its default N and the
 // benchmark studies' 10 000); the median of 5 repetitions is the reported
-// figure.
+// figure. (e) The particle filter's floors (below).
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <memory>
 #include <random>
 #include <utility>
 #include <vector>
 
+#include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/cartesian_ekf.h"
 #include "avoidlab/estimators/cv_ekf.h"
 #include "avoidlab/estimators/cv_particle_filter.h"
 #include "avoidlab/estimators/cv_ukf.h"
 #include "avoidlab/estimators/estimator_registry.h"
 #include "avoidlab/estimators/msc_ekf.h"
+#include "avoidlab/estimators/particle_bearing_kernel.h"
 #include "avoidlab/estimators/particle_filter.h"
 #include "avoidlab/estimators/range_parameterised_ekf.h"
 #include "avoidlab/estimators/relative_ekf.h"
 #include "avoidlab/estimators/unscented_kf.h"
 #include "avoidlab/plant/bearing.h"
+#include "avoidlab/plant/random_streams.h"
 #include "benchmarks/benchmark_budget.h"
 #include "benchmarks/benchmark_scenarios.h"
 
@@ -161,6 +166,119 @@ void BM_CvParticleFilterStep(benchmark::State& state, int particles) {
   EkfStep<CvParticleFilter>(state, "cv_particle_filter", PropagatorKind::kRk4,
                             true, std::move(options));
 }
+
+// The floors of the particle filter's step (docs/performance.md, The
+// particle filter's update): its cloud after 250 steps of the pre-run (the
+// UAV there, the next bearing), and on it the per-particle bearing
+// likelihood terms in the vectorised kernel (particle_bearing_kernel.h) and
+// the same terms with <cmath> (BearingModel's bearing, the filter's exp
+// form of eq 16-17, as the filter computed them before the kernel); and
+// the 3000 normals of one resampling's roughening, one by one with <cmath>
+// (StepDraws::Normal) and in the kernel.
+constexpr std::size_t kParticles = 1000;
+constexpr int kCloudStep = 250;
+
+struct Cloud {
+  Cloud() : x(kParticles), y(kParticles), z(kParticles) {
+    const Flight& f = PrerunFlight();
+    const std::unique_ptr<Estimator> made =
+        MakeEstimator("particle_filter", EstimatorOptions());
+    auto& pf = dynamic_cast<ParticleFilter&>(*made);
+    bool ok = pf.Initialize(f.start, f.first, f.range_guess).ok();
+    for (int k = 0; ok && k < kCloudStep; ++k) {
+      ok = pf.Predict(f.motions[k]).ok() &&
+           pf.Update(f.next[k], f.measurements[k]).ok();
+    }
+    const std::vector<Eigen::Vector3d> p = pf.particles();
+    for (std::size_t i = 0; i < kParticles; ++i) {
+      x[i] = p[i].x();
+      y[i] = p[i].y();
+      z[i] = p[i].z();
+    }
+    uav = f.next[kCloudStep].position;
+    measured = f.measurements[kCloudStep];
+    const EstimatorOptions o;
+    m0 = o.m0;
+    delta = o.delta;
+    width_of_view = o.width_of_view_rad();
+    min_range = o.min_range;
+  }
+  std::vector<double> x, y, z;
+  Eigen::Vector3d uav;
+  Bearing measured;
+  double m0, delta, width_of_view, min_range;
+};
+
+void BM_ParticleFloor_kernel_likelihood(benchmark::State& state) {
+  const Cloud cloud;
+  std::vector<double> a(kParticles), e(kParticles), q(kParticles),
+      g(kParticles);
+  const RangeDependentSigma sigma{cloud.m0 * cloud.width_of_view / 300.0,
+                                  std::log(cloud.delta), cloud.min_range};
+  for (auto _ : state) {
+    BearingLikelihoodTerms(
+        {cloud.x.data(), cloud.y.data(), cloud.z.data(), kParticles}, cloud.uav,
+        cloud.measured, sigma, {a.data(), e.data(), q.data(), g.data()});
+    benchmark::DoNotOptimize(q.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_ParticleFloor_cmath_likelihood(benchmark::State& state) {
+  const Cloud cloud;
+  const BearingModel model =
+      BearingModel::RangeDependent(cloud.m0, cloud.delta, cloud.width_of_view);
+  const double scale = cloud.m0 * cloud.width_of_view / 300.0;
+  const double log_delta = std::log(cloud.delta);
+  std::vector<double> log_w(kParticles);
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < kParticles; ++i) {
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(cloud.x[i], cloud.y[i], cloud.z[i]) - cloud.uav;
+      const Eigen::Vector2d e =
+          BearingModel::Innovation(cloud.measured, model.Predict(d));
+      // eq 16-17 in the filter's form, delta^r = exp(r ln delta).
+      const double s =
+          scale *
+          (1.0 - std::exp(std::max(d.norm(), cloud.min_range) * log_delta));
+      log_w[i] = -0.5 * e.squaredNorm() / (s * s) - 2.0 * std::log(s);
+    }
+    benchmark::DoNotOptimize(log_w.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_ParticleFloor_cmath_normals(benchmark::State& state) {
+  const RandomStreams streams(1, 2);
+  std::uint64_t event = 0;
+  std::vector<double> normals(3 * kParticles);
+  for (auto _ : state) {
+    const StepDraws draws = streams.Step(Stream::kEstimator, 0, event++);
+    for (std::size_t k = 0; k < normals.size(); ++k) {
+      normals[k] = draws.Normal(1 + k);
+    }
+    benchmark::DoNotOptimize(normals.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_ParticleFloor_kernel_normals(benchmark::State& state) {
+  const RandomStreams streams(1, 2);
+  std::uint64_t event = 0;
+  std::vector<double> uniforms(6 * kParticles), normals(3 * kParticles);
+  for (auto _ : state) {
+    const StepDraws draws = streams.Step(Stream::kEstimator, 0, event++);
+    draws.Uniforms(2, uniforms.size(), uniforms.data());
+    BoxMullerNormals(uniforms.data(), normals.size(), normals.data());
+    benchmark::DoNotOptimize(normals.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+BENCHMARK(BM_ParticleFloor_kernel_likelihood)->Apply(Budget5x200ms);
+BENCHMARK(BM_ParticleFloor_cmath_likelihood)->Apply(Budget5x200ms);
+BENCHMARK(BM_ParticleFloor_cmath_normals)->Apply(Budget5x200ms);
+BENCHMARK(BM_ParticleFloor_kernel_normals)->Apply(Budget5x200ms);
 
 #define AVOIDLAB_EKF_STEP(function, label, ...) \
   BENCHMARK_CAPTURE(function, label, __VA_ARGS__)->Apply(Budget5x200ms)

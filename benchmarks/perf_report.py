@@ -146,6 +146,12 @@ def markdown(data, rows, command, speedup, runs):
     for name, (ns, row) in rows.items():
         if name.startswith("BM_Episode/"):
             other.append(f"- One closed-loop episode, {name.split('/', 1)[1]}: {ns / 1e6:.1f} ms.")
+        elif name.startswith("BM_ParticleFloor_"):
+            label = name[len("BM_ParticleFloor_"):].split("/")[0].replace("_", " ")
+            what = ("a resampling's three normals" if "normals" in label
+                    else "one update's terms")
+            other.append(f"- Particle filter floor, {label}: {ns / 1000:.2f} ns "
+                         f"per particle ({what}; 1000 particles).")
         elif name.startswith("BM_GuidanceStep"):
             other.append(f"- Guidance step: {ns:.0f} ns.")
         elif name.startswith("BM_MonteCarloThroughput") and "runs_per_s" in row:

@@ -5,7 +5,7 @@ add_library(avoidlab_estimators
   cvode_vector_kernels.cc
   discrete_propagator.cc
   cartesian_ekf.cc range_parameterised_ekf.cc unscented_kf.cc
-  particle_filter.cc cv_particle_filter.cc
+  particle_filter.cc particle_bearing_kernel.cc cv_particle_filter.cc
   batch_smoother.cc pseudo_linear.cc
   bearing_model.cc motion_model.cc moving_object_prior.cc
   gaussian_moving_filter.cc cv_ekf.cc cv_ukf.cc msc_ekf.cc)
@@ -18,6 +18,13 @@ target_link_libraries(avoidlab_estimators
 # are the two heaviest files anyway, compiled on their own.
 set_source_files_properties(cvode_propagator.cc batch_smoother.cc PROPERTIES
                             SKIP_UNITY_BUILD_INCLUSION ON)
+# The particle filter's loops vectorise only where a compare-and-select may
+# be evaluated in every lane: no floating-point traps are observed and no
+# errno is set (neither changes a value). Compiled on its own so that the
+# flags stay in it.
+set_source_files_properties(particle_bearing_kernel.cc PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON
+                            COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 
 # The built-in estimators, in the order `avoidlab estimators` lists them. A
 # line names the registration function its source defines in

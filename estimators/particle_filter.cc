@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "avoidlab/estimators/estimator_checks.h"
+#include "avoidlab/estimators/particle_bearing_kernel.h"
 #include "avoidlab/estimators/particle_weights.h"
 #include "avoidlab/plant/bearing.h"
 #include "avoidlab/plant/spherical.h"
@@ -35,16 +36,40 @@ ParticleFilter::ParticleFilter(const EstimatorBeliefs& options,
       object_(options.random_key.object) {
   const std::size_t n =
       static_cast<std::size_t>(std::max(1, particle_filter.particles));
-  x_.assign(n, Eigen::Vector3d::Zero());
-  scratch_.assign(n, Eigen::Vector3d::Zero());
-  log_w_.assign(n, 0.0);
+  const Eigen::Index rows = static_cast<Eigen::Index>(n);
+  x_ = Particles::Zero(rows, 3);
+  scratch_ = Particles::Zero(rows, 3);
   w_.assign(n, 0.0);
+  previous_w_.assign(n, 0.0);
+  azimuth_error_.assign(n, 0.0);
+  elevation_error_.assign(n, 0.0);
+  exponent_.assign(n, 0.0);
+  inverse_variance_.assign(n, 0.0);
+  uniforms_.assign(6 * n, 0.0);
+  normals_.assign(3 * n, 0.0);
   // The regularised particle filter's Gaussian kernel, d = 3.
   constexpr double d = 3.0;
   bandwidth_ =
       std::pow(4.0 / ((d + 2.0) * static_cast<double>(n)), 1.0 / (d + 4.0));
   log_delta_ = std::log(options.delta);
   sigma_scale_ = options.m0 * options.width_of_view_rad() / 100.0 / 3.0;
+}
+
+std::vector<Eigen::Vector3d> ParticleFilter::particles() const {
+  std::vector<Eigen::Vector3d> copy(static_cast<std::size_t>(x_.rows()));
+  for (Eigen::Index i = 0; i < x_.rows(); ++i) {
+    copy[static_cast<std::size_t>(i)] = x_.row(i).transpose();
+  }
+  return copy;
+}
+
+double ParticleFilter::allocated_bytes() const {
+  const std::size_t doubles =
+      static_cast<std::size_t>(x_.size() + scratch_.size()) + w_.size() +
+      previous_w_.size() + azimuth_error_.size() + elevation_error_.size() +
+      exponent_.size() + inverse_variance_.size() + uniforms_.size() +
+      normals_.size();
+  return static_cast<double>(doubles * sizeof(double));
 }
 
 double ParticleFilter::Sigma(double range) const {
@@ -68,13 +93,11 @@ void ParticleFilter::Draw(const UavState& uav, const Bearing& bearing,
   const double sigma_range = std::sqrt(options_.a1) * e_r;
   const double range_floor =
       std::max(options_.min_range, kRangeFloorFraction * range_guess);
-  const std::size_t n = x_.size();
-  const double uniform_log_w = -std::log(static_cast<double>(n));
+  const std::size_t n = w_.size();
+  const StepDraws draws = streams_.Step(Stream::kEstimator, object_, event);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint64_t base = i * kNormalsPerParticle;
-    auto normal = [&](std::uint64_t k) {
-      return streams_.Normal(Stream::kEstimator, object_, event, base + k);
-    };
+    auto normal = [&](std::uint64_t k) { return draws.Normal(base + k); };
     const double theta = bearing.azimuth + sigma_angle * normal(0);
     const double phi = bearing.elevation + sigma_angle * normal(1);
     double r = range_guess + sigma_range * normal(2);
@@ -82,50 +105,79 @@ void ParticleFilter::Draw(const UavState& uav, const Bearing& bearing,
       r = range_guess + sigma_range * normal(2 + static_cast<std::uint64_t>(k));
     }
     r = std::max(r, range_floor);
-    x_[i] = uav.position +
-            SphericalToCartesian<double>(Eigen::Vector3d(r, theta, phi));
-    log_w_[i] = uniform_log_w;
+    x_.row(static_cast<Eigen::Index>(i)) =
+        (uav.position +
+         SphericalToCartesian<double>(Eigen::Vector3d(r, theta, phi)))
+            .transpose();
     w_[i] = 1.0 / static_cast<double>(n);
   }
   ess_ = static_cast<double>(n);
 }
 
+ParticleColumns ParticleFilter::Columns() const {
+  return {x_.col(0).data(), x_.col(1).data(), x_.col(2).data(), w_.size()};
+}
+
 void ParticleFilter::ComputeMoments() {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < x_.size(); ++i) mean += w_[i] * x_[i];
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < x_.size(); ++i) {
-    const Eigen::Vector3d e = x_[i] - mean;
-    cov.noalias() += (w_[i] * e) * e.transpose();
+  Eigen::Matrix3d cov;
+  WeightedMoments(Columns(), w_.data(), mean_, cov);
+  covariance_ = cov;
+}
+
+double ParticleFilter::ReweightAndNormalize(double shift) {
+  const std::size_t n = w_.size();
+  std::copy(w_.begin(), w_.end(), previous_w_.begin());
+  double sum = ScaleWeightsByLikelihood(
+      exponent_.data(), inverse_variance_.data(), shift, n, w_.data());
+  if (!(sum >= std::numeric_limits<double>::min())) {
+    // Every product underflowed (the particles that fit the bearing had all
+    // but lost their weight): the same update in the log domain.
+    double max_log_w = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      w_[i] = std::log(previous_w_[i]) + exponent_[i] +
+              std::log(inverse_variance_[i]);
+      max_log_w = std::max(max_log_w, w_[i]);
+    }
+    if (!std::isfinite(max_log_w)) return 0.0;
+    sum = 0.0;
+    for (double& w : w_) {
+      w = std::exp(w - max_log_w);
+      sum += w;
+    }
   }
-  mean_ = mean;
-  covariance_ = 0.5 * (cov + cov.transpose());
+  if (!std::isfinite(sum)) return 0.0;
+  return 1.0 / NormalizeWeights(sum, n, w_.data());
 }
 
 bool ParticleFilter::Resample(const Eigen::Matrix3d& spread) {
   const std::uint64_t event = draw_events_++;
   ++resamplings_;
-  const std::size_t n = x_.size();
+  const std::size_t n = w_.size();
   // Systematic resampling: one uniform, N evenly spaced points on the
   // cumulative weights.
-  const double u0 = streams_.Uniform(Stream::kEstimator, object_, event, 0);
-  SystematicResample(u0, x_, scratch_, log_w_, w_);
+  const StepDraws draws = streams_.Step(Stream::kEstimator, object_, event);
+  const double u0 = draws.Uniform(0);
+  SystematicSelect(u0, w_, [&](std::size_t i, std::size_t j) {
+    scratch_.row(static_cast<Eigen::Index>(i)) =
+        x_.row(static_cast<Eigen::Index>(j));
+  });
+  x_.swap(scratch_);
+  std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(n));
   // Roughening: the copies of one particle would stay together forever (no
   // process noise), so each moves by the Gaussian kernel N(0, (h s)^2
-  // spread); normals 1.. of the event (Normal k uses uniforms 2k, 2k + 1,
-  // apart from the uniform 0 above).
+  // spread); copy i by normals 1 + 3i .. 3 + 3i of the event (normal k of
+  // uniforms 2k, 2k + 1, apart from the uniform 0 above), drawn together.
   const double scale = bandwidth_ * particle_filter_.bandwidth_scale;
   if (scale <= 0.0) return true;
   const Eigen::LLT<Eigen::Matrix3d> llt(spread);
   if (!spread.allFinite() || llt.info() != Eigen::Success) return false;
   const Eigen::Matrix3d L = scale * llt.matrixL().toDenseMatrix();
+  draws.Uniforms(2, 6 * n, uniforms_.data());
+  BoxMullerNormals(uniforms_.data(), 3 * n, normals_.data());
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t base = 1 + 3 * i;
-    const Eigen::Vector3d z(
-        streams_.Normal(Stream::kEstimator, object_, event, base),
-        streams_.Normal(Stream::kEstimator, object_, event, base + 1),
-        streams_.Normal(Stream::kEstimator, object_, event, base + 2));
-    x_[i] += L * z;
+    const Eigen::Vector3d z(normals_[3 * i], normals_[3 * i + 1],
+                            normals_[3 * i + 2]);
+    x_.row(static_cast<Eigen::Index>(i)) += (L * z).transpose();
   }
   return true;
 }
@@ -189,16 +241,30 @@ Status ParticleFilter::Update(const UavState& uav, const Bearing& measurement) {
                          "particle_filter: estimated line of sight is "
                          "vertical, azimuth undefined");
   }
+  // Per particle: the bearing error z - h(x_i) (eq 6b-6c) and the
+  // Gaussian likelihood's terms with R_k at its own range (eq 28).
+  const std::size_t n = w_.size();
+  BearingLikelihoodTerms(Columns(), uav.position, measurement,
+                         {sigma_scale_, log_delta_, options_.min_range},
+                         {azimuth_error_.data(), elevation_error_.data(),
+                          exponent_.data(), inverse_variance_.data()});
   // The innovation at the mean (eq 6 bearing, azimuth wrapped); S is the
-  // weighted spread of the particles' bearings plus R_k at the mean's range.
-  const double max_log_w = AddBearingLogLikelihood(
-      bearing_, x_, w_, uav.position, mean_, measurement, options_.min_range,
-      [&](double r) { return Sigma(r); }, log_w_, innovation_);
-  const std::size_t n = x_.size();
-  if (!std::isfinite(max_log_w))
+  // weighted spread of the particles' bearings h_i about the mean's (h_i -
+  // h_mean = nu - e_i) plus R_k at the mean's range.
+  const Eigen::Vector2d nu =
+      BearingModel::Innovation(measurement, bearing_.Predict(d_mean));
+  const BearingSpread spread =
+      SpreadOfBearings(azimuth_error_.data(), elevation_error_.data(),
+                       exponent_.data(), w_.data(), nu, n);
+  if (!std::isfinite(spread.largest_exponent)) {
     return NonFinite(kFilterName, "particle weights");
-  // Normalise in the log domain.
-  ess_ = NormalizeLogWeights(log_w_, w_, max_log_w);
+  }
+  const double s_mean = Sigma(d_mean.norm());
+  innovation_ = {
+      nu, spread.spread + Eigen::Matrix2d::Identity() * (s_mean * s_mean), true,
+      false};
+  ess_ = ReweightAndNormalize(spread.largest_exponent);
+  if (!(ess_ > 0.0)) return NonFinite(kFilterName, "particle weights");
   ComputeMoments();
   if (ess_ < particle_filter_.resample_ess * static_cast<double>(n)) {
     if (!Resample(covariance_)) {
@@ -245,7 +311,7 @@ Status ParticleFilter::Reinitialize(const UavState& uav,
   Draw(uav, Bearing{b(0), b(1)}, range, e_r_);
   ComputeMoments();
   const Eigen::Vector3d shift = inertial_point - mean_;
-  for (Eigen::Vector3d& x : x_) x += shift;
+  x_.rowwise() += shift.transpose();
   ComputeMoments();
   if (!IsPositiveDefinite(covariance_)) {
     return NotPositiveDefinite(kFilterName,

@@ -9,8 +9,12 @@
 // R_k(r_i)) (eq 6 bearing, eq 28 at the particle's own range), and when
 // the effective sample size is low resamples systematically and roughens
 // the copies with a Gaussian kernel. Every draw comes from the track's own
-// stream (EstimatorRandomKey, Stream::kEstimator). The particles are
-// allocated once, in the constructor; Predict and Update allocate nothing.
+// stream (EstimatorRandomKey, Stream::kEstimator). The particles are stored
+// by component, N x 3, and the update's arithmetic per particle runs in
+// particle_bearing_kernel.h's vectorised loops; the weights are kept
+// normalised and multiplied by each likelihood (in the log domain only when
+// that would underflow). Everything is allocated once, in the constructor;
+// Predict and Update allocate nothing.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -20,6 +24,7 @@
 #include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/estimator.h"
 #include "avoidlab/estimators/estimator_options.h"
+#include "avoidlab/estimators/particle_bearing_kernel.h"
 #include "avoidlab/estimators/particle_filter_options.h"
 #include "avoidlab/plant/random_streams.h"
 
@@ -53,8 +58,15 @@ class ParticleFilter final : public Estimator {
   }
   const Innovation& LastInnovation() const override { return innovation_; }
 
-  int particle_count() const { return static_cast<int>(x_.size()); }
-  const std::vector<Eigen::Vector3d>& particles() const { return x_; }
+  // The particles by component: row i is particle i [m, F_I].
+  using Particles = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+  int particle_count() const { return static_cast<int>(x_.rows()); }
+  Eigen::Vector3d particle(int i) const { return x_.row(i).transpose(); }
+  // A copy of every particle, for inspection.
+  std::vector<Eigen::Vector3d> particles() const;
+  // The bytes of every per-particle array the track holds.
+  double allocated_bytes() const;
   // Normalised weights (sum 1).
   const std::vector<double>& weights() const { return w_; }
   // The effective sample size 1 / sum w_i^2 after the last update, before
@@ -74,6 +86,11 @@ class ParticleFilter final : public Estimator {
             double e_r);
   // The weighted mean and covariance of the particles.
   void ComputeMoments();
+  ParticleColumns Columns() const;
+  // Multiplies the weights by the likelihood terms of BearingLikelihoodTerms
+  // (their largest exponent `shift`) and normalises them; returns the
+  // effective sample size, or 0 when no weight is left.
+  double ReweightAndNormalize(double shift);
   // Systematic resampling, then the jitter of the kernel; `spread` is the
   // weighted covariance before it. False when spread is not positive
   // definite (the cloud collapsed).
@@ -91,12 +108,18 @@ class ParticleFilter final : public Estimator {
   // counter of the next one's draws.
   std::uint64_t draw_events_ = 0;
   double bandwidth_ = 0.0;
-  double log_delta_ = 0.0;                // ln delta of eq 16
-  double sigma_scale_ = 0.0;              // m0 w_v / 300 of eq 16-17
-  std::vector<Eigen::Vector3d> x_;        // the particles [m, F_I]
-  std::vector<Eigen::Vector3d> scratch_;  // resampling's copies
-  std::vector<double> log_w_;             // normalised log-weights
-  std::vector<double> w_;                 // normalised weights
+  double log_delta_ = 0.0;          // ln delta of eq 16
+  double sigma_scale_ = 0.0;        // m0 w_v / 300 of eq 16-17
+  Particles x_;                     // the particles [m, F_I]
+  Particles scratch_;               // resampling's copies
+  std::vector<double> w_;           // normalised weights
+  std::vector<double> previous_w_;  // the weights before an update
+  // An update's terms per particle (BearingLikelihoodOutput).
+  std::vector<double> azimuth_error_, elevation_error_, exponent_,
+      inverse_variance_;
+  // A resampling's roughening draws: 2 uniforms per normal, 3 normals per
+  // particle.
+  std::vector<double> uniforms_, normals_;
   Eigen::Vector3d mean_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
   Innovation innovation_;

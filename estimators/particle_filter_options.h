@@ -34,7 +34,8 @@ struct ParticleFilterOptions {
     IntegerMember(v,
                   {"particles", 16, 100000,
                    "Number of particles N, allocated when the track starts "
-                   "(64 bytes each); the cost per step is linear in N.",
+                   "(168 bytes each in particle_filter, 112 in "
+                   "cv_particle_filter); the cost per step is linear in N.",
                    OnRequest(SearchLog(100, 10000))},
                   particles);
     v.Real({"resample_ess", OpenClosed(0.0, 1.0), "",

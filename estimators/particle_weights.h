@@ -1,8 +1,10 @@
 #pragma once
 
-// What every particle filter shares (particle_filter.h,
-// cv_particle_filter.h): the bearing model's update of the log-weights,
-// normalising them, and systematic resampling. Nothing here allocates.
+// What the particle filters share (particle_filter.h, cv_particle_filter.h):
+// the bearing model's update of the log-weights and normalising them (the
+// moving-state filter's; the still-object filter has its vectorised kernel,
+// particle_bearing_kernel.h), and systematic resampling. Nothing here
+// allocates.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -76,24 +78,34 @@ inline double NormalizeLogWeights(std::vector<double>& log_w,
   return 1.0 / sum_squares;
 }
 
-// Systematic resampling: N evenly spaced points (u0 + i) / N on the
-// cumulative weights `w`, u0 uniform in (0, 1); the copies replace
-// `particles` (`scratch` is their storage, swapped in), and every weight
-// becomes 1 / N.
-template <class Particle>
-void SystematicResample(double u0, std::vector<Particle>& particles,
-                        std::vector<Particle>& scratch,
-                        std::vector<double>& log_w, std::vector<double>& w) {
-  const std::size_t n = particles.size();
+// Systematic resampling's choice: N evenly spaced points (u0 + i) / N on
+// the cumulative weights `w` (N of them), u0 uniform in (0, 1); copy(i, j)
+// makes particle j the i-th copy, for i = 0 .. N - 1 in order.
+template <class Copy>
+void SystematicSelect(double u0, const std::vector<double>& w,
+                      const Copy& copy) {
+  const std::size_t n = w.size();
   const double step = 1.0 / static_cast<double>(n);
   double cumulative = w[0];
   std::size_t j = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double u = (u0 + static_cast<double>(i)) * step;
     while (u > cumulative && j + 1 < n) cumulative += w[++j];
-    scratch[i] = particles[j];
+    copy(i, j);
   }
+}
+
+// Systematic resampling (SystematicSelect): the copies replace `particles`
+// (`scratch` is their storage, swapped in), and every weight becomes 1 / N.
+template <class Particle>
+void SystematicResample(double u0, std::vector<Particle>& particles,
+                        std::vector<Particle>& scratch,
+                        std::vector<double>& log_w, std::vector<double>& w) {
+  SystematicSelect(
+      u0, w, [&](std::size_t i, std::size_t j) { scratch[i] = particles[j]; });
   std::swap(particles, scratch);
+  const std::size_t n = particles.size();
+  const double step = 1.0 / static_cast<double>(n);
   const double uniform_log_w = -std::log(static_cast<double>(n));
   for (std::size_t i = 0; i < n; ++i) {
     log_w[i] = uniform_log_w;

@@ -45,6 +45,12 @@ double StepDraws::Uniform(std::uint64_t index) const {
   return UniformOf(prefix_, index);
 }
 
+void StepDraws::Uniforms(std::uint64_t first, std::size_t count,
+                         double* out) const {
+  for (std::size_t k = 0; k < count; ++k)
+    out[k] = UniformOf(prefix_, first + k);
+}
+
 double StepDraws::Normal(std::uint64_t index) const {
   return NormalOf(prefix_, index);
 }

@@ -7,6 +7,7 @@
 // depends on how many draws were taken before it.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 
 namespace avoidlab {
@@ -40,6 +41,8 @@ class StepDraws {
  public:
   explicit StepDraws(std::uint64_t prefix) : prefix_(prefix) {}
   double Uniform(std::uint64_t index) const;
+  // out[k] = Uniform(first + k) for k < count, bit for bit.
+  void Uniforms(std::uint64_t first, std::size_t count, double* out) const;
   double Normal(std::uint64_t index) const;
   // Both Box-Muller normals of the uniforms 2 index, 2 index + 1: the
   // first is Normal(index), the second its independent sine twin.

@@ -24,16 +24,17 @@ EstimatorRegistration ParticleFilterRegistration() {
         return std::make_unique<ParticleFilter>(
             shared, own.Get<ParticleFilterOptions>());
       },
-      // The particles and their resampling copies (two 3-vectors), the
-      // log-weight and the weight: 64 bytes each, allocated when the track
-      // is made.
+      // Per particle, allocated when the track is made: the particle and
+      // its resampling copy (two 3-vectors), the weight and the weight
+      // before an update, the update's four terms, and a resampling's six
+      // uniforms and three normals: 168 bytes.
       .memory =
           [](const EstimatorSections& own) {
             const int n = own.Get<ParticleFilterOptions>().particles;
             return TrackMemory{
                 .setting =
                     fmt::format("estimator.particle_filter.particles = {}", n),
-                .fixed_bytes = 64.0 * static_cast<double>(n)};
+                .fixed_bytes = 168.0 * static_cast<double>(n)};
           },
   };
 }

@@ -81,5 +81,21 @@ for e in cv_ekf rp_cv_ekf cv_ukf msc_ekf cv_particle_filter; do
     fi
   done
 done
-echo "$((16 - failures)) passed, $failures failed"
+# The still-object particle filter's vectorised update on two obstacles,
+# with an odd N (a last, partial block of its four partial sums) and the
+# metrics: the same on 1 and 2 threads.
+for t in 1 2; do
+  "$bin" mc --runs 20 --seed 9 --threads $t --quiet --out "$tmp/p$t" \
+    --set scenario.obstacles=2 --set metrics.enabled=true \
+    --set estimator.particle_filter.particles=1001 \
+    --estimator particle_filter >/dev/null
+done
+for f in runs.csv series_time.csv series_tgo.csv; do
+  if cmp -s "$tmp/p1/$f" "$tmp/p2/$f"; then
+    echo "ok   particle filter, N = 1001: $f identical with 1 and 2 threads"
+  else
+    echo "FAIL particle filter, N = 1001: $f differs between 1 and 2 threads"; failures=$((failures + 1))
+  fi
+done
+echo "$((19 - failures)) passed, $failures failed"
 [[ $failures -eq 0 ]]

@@ -57,6 +57,12 @@ mpi 2 "${mcm[@]}" --threads 1 --out "$tmp/m2" >/dev/null 2>&1
 for f in runs.csv series_time.csv series_tgo.csv; do
   same "mc with metrics: $f identical on 2 ranks" "$tmp/m1/$f" "$tmp/m2/$f"
 done
+# The particle filter's vectorised update and its own draws on 2 ranks.
+mcp=(mc --runs 12 --seed 5 --estimator particle_filter
+     --set estimator.particle_filter.particles=1001 --quiet)
+"$bin" "${mcp[@]}" --threads 1 --out "$tmp/p1" >/dev/null
+mpi 2 "${mcp[@]}" --threads 1 --out "$tmp/p2" >/dev/null 2>&1
+same "mc with the particle filter: runs.csv identical on 2 ranks" "$tmp/p1/runs.csv" "$tmp/p2/runs.csv"
 
 # reproduce, Table 2 (DGG and NGG).
 rep=(reproduce --tables 2 --runs 30 --quiet)

@@ -7,6 +7,7 @@ avoidlab_test(test_estimators
           conformance_test.cc inverse_depth_ekf_test.cc iterated_ekf_test.cc
           ukf_test.cc rp_ekf_test.cc particle_filter_test.cc cv_ekf_test.cc
           moving_conformance_test.cc moving_object_prior_test.cc
+          particle_bearing_kernel_test.cc
   LIBS avoidlab::estimators avoidlab::testing)
 # Smaller batches than the default 8: the conformance suite alone is the
 # heaviest file, and one batch of eight took 138 s under the sanitizers, the

@@ -116,7 +116,9 @@ TEST(ParticleFilterTest, MemoryIsTheParticlesBytes) {
   ASSERT_TRUE(r->memory);
   EstimatorOptions options = WithParticles(4000);
   const TrackMemory m = r->memory(options.sections.Only(r->sections));
-  EXPECT_EQ(m.fixed_bytes, 64.0 * 4000);
+  // What the registration tells the preflight is what the track holds.
+  EXPECT_EQ(m.fixed_bytes, MakeParticleFilter(options)->allocated_bytes());
+  EXPECT_EQ(m.fixed_bytes, 168.0 * 4000);
   EXPECT_EQ(m.bytes_per_bearing, 0.0);
   EXPECT_TRUE(Contains(m.setting, "estimator.particle_filter.particles"));
 }
@@ -143,8 +145,8 @@ TEST(ParticleFilterTest, InitialDrawFollowsThePriors) {
   double sum_r = 0, sum_rr = 0, sum_t = 0, sum_tt = 0, sum_p = 0, min_r = g;
   for (int i = 0; i < n; ++i) {
     EXPECT_EQ(pf->weights()[static_cast<std::size_t>(i)], 1.0 / n);
-    const Eigen::Vector3d s = CartesianToSpherical<double>(Eigen::Vector3d(
-        pf->particles()[static_cast<std::size_t>(i)] - uav.position));
+    const Eigen::Vector3d s = CartesianToSpherical<double>(
+        Eigen::Vector3d(pf->particle(i) - uav.position));
     const double dt = WrapAngle(s(1) - first.azimuth);
     sum_r += s(0);
     sum_rr += s(0) * s(0);

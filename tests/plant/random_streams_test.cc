@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <set>
+#include <vector>
 
 namespace avoidlab {
 namespace {
@@ -66,6 +67,16 @@ TEST(RandomStreams, UniformInOpenUnitInterval) {
   }
   // se of the mean of U(0,1) = sqrt(1/12/N).
   EXPECT_LT(std::abs(sum / kN - 0.5), 4.0 * std::sqrt(1.0 / 12.0 / kN));
+}
+
+TEST(StepDraws, UniformsAreTheUniformsOneByOne) {
+  const RandomStreams s(3, 4);
+  const StepDraws draws = s.Step(Stream::kEstimator, 2, 17);
+  std::vector<double> batch(1000);
+  draws.Uniforms(5, batch.size(), batch.data());
+  for (std::size_t k = 0; k < batch.size(); ++k) {
+    ASSERT_EQ(batch[k], s.Uniform(Stream::kEstimator, 2, 17, 5 + k)) << k;
+  }
 }
 
 }  // namespace

@@ -151,7 +151,7 @@ TEST(MonteCarlo, ParticleFilterBitIdenticalForAnyThreadCount) {
 }
 
 // The memory preflight counts the particles a particle filter allocates
-// when its track starts (TrackMemory::fixed_bytes, 64 bytes each) and
+// when its track starts (TrackMemory::fixed_bytes, 168 bytes each) and
 // names the setting when they dominate.
 TEST(MonteCarlo, MemoryPreflightCountsTheParticles) {
   Config config;
@@ -159,7 +159,7 @@ TEST(MonteCarlo, MemoryPreflightCountsTheParticles) {
   config.estimator.obstacles = config.estimator.destination = "particle_filter";
   config.estimator.Section<ParticleFilterOptions>().particles = 100000;
   const MemoryEstimate m = EstimateMemory(config, {.threads = 2});
-  EXPECT_GE(m.per_run_bytes, 2 * 64.0 * 100000);
+  EXPECT_GE(m.per_run_bytes, 2 * 168.0 * 100000);
   EXPECT_NE(m.largest_part.find("estimator.particle_filter.particles = 100000"),
             std::string::npos)
       << m.largest_part;
