@@ -9,8 +9,11 @@
 #include "avoidlab/estimators/vector_math.h"
 
 // Each loop is compiled for AVX2 and for the x86-64 baseline (SSE2), the
-// dynamic loader choosing by the CPU; elsewhere, once.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// dynamic loader choosing by the CPU; elsewhere, once. Not under the
+// thread sanitizer: its runtime is not up when the loader runs the clones'
+// resolvers (a crash at start-up), and the bits are the same either way.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_THREAD__)
 #define AVOIDLAB_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define AVOIDLAB_VECTOR_CLONES
