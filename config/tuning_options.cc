@@ -4,10 +4,11 @@ namespace avoidlab {
 
 void TuningOptions::DescribeFields(FieldVisitor& v) {
   v.Text({"algorithm",
-          "NLopt algorithm by name: LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD, "
-          "LN_COBYLA, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS, "
-          "GN_MLSL_LDS, ... (derivative-free only; `avoidlab tune --list` "
-          "shows the space)."},
+          "Search algorithm: TPE (avoidlab's tree-structured Parzen "
+          "estimator, docs/tuning.md) or an NLopt algorithm by name: "
+          "LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD, LN_COBYLA, GN_DIRECT_L, "
+          "GN_CRS2_LM, GN_ISRES, G_MLSL_LDS, GN_MLSL_LDS, ... "
+          "(derivative-free only; `avoidlab tune --list` shows the space)."},
          algorithm);
   v.Text({"local_algorithm",
           "Local optimiser of a multi-level algorithm (G_MLSL, GN_MLSL and "
@@ -56,9 +57,26 @@ void TuningOptions::DescribeFields(FieldVisitor& v) {
                  "Halton sequence; the budget is shared equally."},
                 starts);
   v.Integer({"random_seed", 0, 4294967295LL,
-             "Seed of NLopt's random numbers (GN_CRS2_LM, GN_ISRES, MLSL), "
-             "so stochastic searches repeat exactly."},
+             "Seed of the random numbers of TPE and of NLopt (GN_CRS2_LM, "
+             "GN_ISRES, MLSL), so stochastic searches repeat exactly."},
             random_seed);
+  IntegerMember(v,
+                {"tpe_startup", 1, 1000000,
+                 "TPE: evaluations before the model proposes; the first "
+                 "at the config's values, the others uniform in the "
+                 "search box."},
+                tpe_startup);
+  IntegerMember(v,
+                {"tpe_candidates", 1, 100000,
+                 "TPE: points drawn from the good evaluations' density per "
+                 "proposal; the one with the largest ratio to the others' "
+                 "density is evaluated."},
+                tpe_candidates);
+  v.Boolean({"tpe_multivariate",
+             "TPE: one joint density of all the parameters (product kernels "
+             "of Scott's-rule width, as BOHB) instead of one density per "
+             "parameter."},
+            tpe_multivariate);
   v.TextList({"search_settings",
               "key=value settings applied while searching only, e.g. "
               "[\"estimator.propagator=rk4\"] for speed; the baseline, the "

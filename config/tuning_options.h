@@ -30,9 +30,12 @@ struct TuningOptions {
   double max_time = 0.0;            // s of search, 0 = no limit
   double ftol_rel = 0.0;            // NLopt stopping tolerances, 0 = off
   double xtol_rel = 1e-3;
-  double initial_step = 0.1;  // first step of local algorithms, unit box
-  int starts = 1;             // local searches from a low-discrepancy set
-  long long random_seed = 1;  // stochastic algorithms (nlopt_srand)
+  double initial_step = 0.1;      // first step of local algorithms, unit box
+  int starts = 1;                 // local searches from a low-discrepancy set
+  long long random_seed = 1;      // stochastic algorithms (nlopt_srand, TPE)
+  int tpe_startup = 10;           // TPE: evaluations before the model
+  int tpe_candidates = 24;        // TPE: draws from the good density
+  bool tpe_multivariate = false;  // TPE: one joint density
   // `key=value` settings used while searching only (e.g. a cheaper
   // propagator); validation and the reported bands use the config as is.
   std::vector<std::string> search_settings;

@@ -1,6 +1,6 @@
 add_library(avoidlab_tuning
   parameter_space.cc objective.cc nlopt_search.cc halton.cc journal.cc
-  search.cc race.cc pareto_front.cc candidate.cc tuning_scenario.cc
+  search.cc tpe_sampler.cc race.cc pareto_front.cc candidate.cc tuning_scenario.cc
   tuning_plan.cc
   tuning_report.cc tuning_phases.cc tuning_study.cc)
 add_library(avoidlab::tuning ALIAS avoidlab_tuning)

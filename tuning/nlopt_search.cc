@@ -30,7 +30,8 @@ bool IsMultiLevel(std::string_view name) {
 Status CheckName(std::string_view key, const std::string& name) {
   if (nlopt_algorithm_from_string(name.c_str()) < 0) {
     return Status::Error(fmt::format(
-        "{}: unknown NLopt algorithm \"{}\"; derivative-free ones are "
+        "{}: unknown algorithm \"{}\"; avoidlab's own is TPE, NLopt's "
+        "derivative-free ones are "
         "LN_BOBYQA, LN_SBPLX, LN_NELDERMEAD, LN_COBYLA, LN_NEWUOA_BOUND, "
         "LN_PRAXIS, GN_DIRECT, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, GN_ESCH, "
         "G_MLSL_LDS, GN_MLSL_LDS, ...",

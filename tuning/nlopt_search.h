@@ -6,12 +6,12 @@
 // rethrown after NLopt returns, so its reason is never lost (NLopt itself
 // would turn it into "nlopt failure").
 
-#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "avoidlab/common/status.h"
+#include "avoidlab/tuning/unit_box_function.h"
 
 namespace avoidlab {
 
@@ -34,10 +34,6 @@ enum class AlgorithmKind { kLocal, kGlobal, kMultiLevel };
 // or one NLopt rejects for n. Messages name the tuning.* key.
 Status CheckNloptSettings(const NloptSettings& settings, int n,
                           AlgorithmKind& kind);
-
-// f(x, stop): the value at x; set stop = true to end the search after it.
-using UnitBoxFunction =
-    std::function<double(const std::vector<double>& x, bool& stop)>;
 
 struct NloptOutcome {
   // NLopt's result name, e.g. "MAXEVAL_REACHED"; for a failure also

@@ -116,6 +116,21 @@ std::string StopReasonOf(const std::string& nlopt_result) {
 
 }  // namespace
 
+Status CheckSearchOptions(SearchOptions& options, int n) {
+  const NloptSettings& s = options.nlopt;
+  if (s.algorithm != kTpeAlgorithm) {
+    return CheckNloptSettings(s, n, options.kind);
+  }
+  options.kind = AlgorithmKind::kGlobal;
+  if (!s.local_algorithm.empty()) {
+    return Status::Error(fmt::format(
+        "tuning.local_algorithm = \"{}\": TPE uses no local optimiser; "
+        "leave it empty",
+        s.local_algorithm));
+  }
+  return Status::Ok();
+}
+
 SearchResult RunSearch(const ParameterSpace& space,
                        const SearchOptions& options, const Evaluator& evaluate,
                        EvaluationLog& log, const SearchCallbacks& callbacks) {
@@ -197,10 +212,15 @@ SearchResult RunSearch(const ParameterSpace& space,
       }
       return last.objective;
     };
-    const NloptOutcome outcome = MinimiseInUnitBox(settings, x0, f);
+    std::string algorithm_result = "MAXEVAL_REACHED";
+    if (settings.algorithm == kTpeAlgorithm) {
+      MinimiseByTpe(options.tpe, share, settings.random_seed, x0, f);
+    } else {
+      algorithm_result = MinimiseInUnitBox(settings, x0, f).result;
+    }
     result.per_start.push_back(!own_stop.empty() ? own_stop
                                : share_used      ? "max_evaluations"
-                                            : StopReasonOf(outcome.result));
+                                            : StopReasonOf(algorithm_result));
   }
   if (log.pending_search() > 0 && own_stop.empty()) {
     throw JournalMismatch(fmt::format(

@@ -1,7 +1,8 @@
 #pragma once
 
-// The deterministic search over a parameter space: NLopt in the unit box,
-// optionally several local searches from Halton start points, stopped by
+// The deterministic search over a parameter space: NLopt or TPE
+// (tuning/tpe_sampler.h) in the unit box, optionally several local
+// searches from Halton start points, stopped by
 // the evaluation budget, the time budget, NLopt's tolerances or a request
 // (Ctrl-C). Every evaluation goes through an EvaluationLog that appends it
 // to the journal; on resume the log replays the recorded values into the
@@ -16,6 +17,7 @@
 #include "avoidlab/tuning/journal.h"
 #include "avoidlab/tuning/nlopt_search.h"
 #include "avoidlab/tuning/parameter_space.h"
+#include "avoidlab/tuning/tpe_sampler.h"
 
 namespace avoidlab {
 
@@ -70,11 +72,18 @@ struct JournalMismatch : std::runtime_error {
 };
 
 struct SearchOptions {
-  NloptSettings nlopt;  // max_evaluations: the whole budget
+  // The algorithm by name (NLopt's, or kTpeAlgorithm); max_evaluations:
+  // the whole budget; random_seed: also TPE's.
+  NloptSettings nlopt;
+  TpeSettings tpe;  // TPE only
   AlgorithmKind kind = AlgorithmKind::kLocal;
   int starts = 1;
   double max_time = 0.0;  // s of evaluation wall time, 0 = none
 };
+
+// Checks the algorithm for an n-dimensional search and sets options.kind:
+// TPE (global, no local optimiser) or NLopt's (CheckNloptSettings).
+Status CheckSearchOptions(SearchOptions& options, int n);
 
 struct SearchProgress {
   long long evaluation = 0;  // this one's index

@@ -40,9 +40,10 @@ Status PlanTuning(const Config& config, TuningPlan& plan) {
   search.nlopt.random_seed = static_cast<unsigned long>(t.random_seed);
   search.starts = t.starts;
   search.max_time = t.max_time;
-  if (Status s =
-          CheckNloptSettings(search.nlopt, plan.space.size(), search.kind);
-      !s.ok()) {
+  search.tpe.startup = t.tpe_startup;
+  search.tpe.candidates = t.tpe_candidates;
+  search.tpe.multivariate = t.tpe_multivariate;
+  if (Status s = CheckSearchOptions(search, plan.space.size()); !s.ok()) {
     return s;
   }
   if (t.starts > t.max_evaluations) {

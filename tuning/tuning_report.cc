@@ -382,7 +382,14 @@ std::string OverviewSection(const TuningResults& res,
       {"algorithm",
        fmt::format(
            "{}{}, {} start(s), budget {} evaluations{}", t.algorithm,
-           t.local_algorithm.empty() ? "" : " with " + t.local_algorithm,
+           t.algorithm == kTpeAlgorithm
+               ? fmt::format(" ({} start-up, {} candidates, {}, seed {})",
+                             t.tpe_startup, t.tpe_candidates,
+                             t.tpe_multivariate ? "multivariate"
+                                                : "one density per parameter",
+                             t.random_seed)
+           : t.local_algorithm.empty() ? ""
+                                       : " with " + t.local_algorithm,
            plan.search.kind == AlgorithmKind::kLocal ? t.starts : 1,
            t.max_evaluations,
            t.max_time > 0 ? fmt::format(" or {} s", FormatReal(t.max_time))

@@ -144,8 +144,9 @@ def tune(config: ConfigLike, runs: Optional[int] = None,
          seed: Optional[int] = None, threads: Optional[int] = None,
          settings: Optional[Mapping[str, Any]] = None,
          quiet: bool = True) -> TuneResult:
-    """``avoidlab tune``: NLopt search of the [tuning] section's parameters
-    against closed-loop Monte Carlo success, validated on held-out runs.
+    """``avoidlab tune``: the search (NLopt or TPE) of the [tuning]
+    section's parameters against closed-loop Monte Carlo success, validated
+    on held-out runs.
 
     config: a Config or a config file with a [tuning] section. Returns a
     TuneResult (journal, tuned overlay, report, validation runs).

@@ -51,13 +51,17 @@ expect_bad "leave the allowed range (0, 1) of estimator.delta" \
   --set tuning.bounds.estimator.delta.hi=1.2
 expect_bad "log scale needs lo > 0" \
   --set tuning.bounds.estimator.q_range.lo=0
-expect_bad "tuning.algorithm: unknown NLopt algorithm \"LN_NOPE\"" \
+expect_bad "tuning.algorithm: unknown algorithm \"LN_NOPE\"" \
   --set tuning.algorithm=LN_NOPE
 expect_bad "global algorithms need finite bounds" \
   --set tuning.algorithm=GN_DIRECT_L --set tuning.bounds.estimator.a2.hi=inf
 expect_bad "tuning.local_algorithm: G_MLSL_LDS is a multi-level algorithm" \
   --set tuning.algorithm=G_MLSL_LDS
 expect_bad "needs derivatives" --set tuning.algorithm=LD_LBFGS
+expect_bad "tuning.local_algorithm = \"LN_BOBYQA\": TPE uses no local optimiser" \
+  --set tuning.algorithm=TPE --set tuning.local_algorithm=LN_BOBYQA
+expect_bad "tuning.tpe_startup: value 0 is out of range" \
+  --set tuning.algorithm=TPE --set tuning.tpe_startup=0
 expect_bad "tuning.max_evaluations: value 0 is out of range" \
   --set tuning.max_evaluations=0
 expect_bad "tuning.starts = 8: more local searches than tuning.max_evaluations" \
@@ -223,6 +227,38 @@ if [[ $status -eq 0 && "$want" == "$got" ]]; then
   ok "mc --overlay tuned.toml reproduces the validated S-1 ($got of 16)"
 else
   fail "mc --overlay: exit $status, S-1 $got vs report $want"; cat "$tmp/err"
+fi
+
+# Raced TPE: 1 and 2 threads give the same evaluations, and a study killed
+# in the middle ends, resumed, with the same journal and tuned.toml.
+tpe=(--set tuning.algorithm=TPE --set tuning.tpe_startup=6
+     --set 'tuning.stages=[8, 16]' --set tuning.race_alpha=0.2 "${small[@]}")
+"$bin" tune "${tpe[@]}" --out "$tmp/t2" --quiet >/dev/null 2>"$tmp/err" ||
+  { fail "raced TPE study"; cat "$tmp/err"; }
+"$bin" tune "${tpe[@]:0:${#tpe[@]}-2}" --threads 1 --out "$tmp/t1" --quiet \
+  >/dev/null 2>&1
+stopped=$(grep -c '"stopped":true' "$tmp/t2/journal.jsonl")
+if cmp -s <(strip_timing "$tmp/t2/journal.jsonl" | tail -n +2) \
+          <(strip_timing "$tmp/t1/journal.jsonl" | tail -n +2) &&
+   cmp -s "$tmp/t2/tuned.toml" "$tmp/t1/tuned.toml" && grep -q "TPE (6 start-up" "$tmp/t2/report.md"; then
+  ok "raced TPE, 1 and 2 threads: same evaluations and tuned.toml ($stopped stopped early)"
+else
+  fail "raced TPE: 1 vs 2 threads differ"
+fi
+"$bin" tune "${tpe[@]}" --out "$tmp/t3" --quiet >/dev/null 2>&1 &
+pid=$!
+wait_lines $pid 12 "$tmp/t3/journal.jsonl"
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+killed_at=$(($(wc -l <"$tmp/t3/journal.jsonl") - 2))
+"$bin" tune "${tpe[@]}" --resume "$tmp/t3" --quiet >/dev/null 2>"$tmp/err"
+status=$?
+if [[ $status -eq 0 ]] && ((killed_at < evaluations)) &&
+   cmp -s "$tmp/t2/tuned.toml" "$tmp/t3/tuned.toml" &&
+   cmp -s <(strip_timing "$tmp/t2/journal.jsonl") <(strip_timing "$tmp/t3/journal.jsonl"); then
+  ok "raced TPE, kill -9 after $killed_at search evaluations + --resume: same journal and tuned.toml"
+else
+  fail "raced TPE resume: exit $status, killed at $killed_at"; cat "$tmp/err"
 fi
 
 echo "$((cases)) bad-input cases; $failures failure(s)"

@@ -47,7 +47,7 @@ SearchOptions Options(const std::string& spec) {
   o.starts = star == std::string::npos ? 1 : std::stoi(spec.substr(star + 1));
   o.nlopt.max_evaluations = 40;
   o.nlopt.random_seed = 7;
-  EXPECT_TRUE(CheckNloptSettings(o.nlopt, 3, o.kind).ok());
+  EXPECT_TRUE(CheckSearchOptions(o, 3).ok());
   return o;
 }
 
@@ -131,7 +131,7 @@ TEST_P(ResumeAfterKill, GivesTheSameJournalAndResult) {
 INSTANTIATE_TEST_SUITE_P(Algorithms, ResumeAfterKill,
                          ::testing::Values("LN_BOBYQA", "LN_SBPLX",
                                            "LN_NELDERMEAD*3", "GN_CRS2_LM",
-                                           "GN_DIRECT_L"),
+                                           "GN_DIRECT_L", "TPE"),
                          [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name) {

@@ -44,8 +44,7 @@ SearchResult Minimise(const ParameterSpace& space, const std::string& algorithm,
   options.nlopt.max_evaluations = budget;
   options.nlopt.xtol_rel = 0.0;
   options.nlopt.initial_step = 0.1;
-  const Status s =
-      CheckNloptSettings(options.nlopt, space.size(), options.kind);
+  const Status s = CheckSearchOptions(options, space.size());
   EXPECT_TRUE(s.ok()) << s.reason();
   EvaluationLog log(nullptr, {}, SteadyClock());
   return RunSearch(space, options, f, log, {});
@@ -122,13 +121,16 @@ TEST(Search, NeverExceedsTheBudget) {
 }
 
 TEST(Search, StochasticAlgorithmsRepeatExactly) {
-  const SearchResult a =
-      Minimise(RosenbrockSpace(), "GN_CRS2_LM", "", 200, Synthetic(Rosenbrock));
-  const SearchResult b =
-      Minimise(RosenbrockSpace(), "GN_CRS2_LM", "", 200, Synthetic(Rosenbrock));
-  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
-  for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
-    EXPECT_EQ(a.evaluations[i].unit, b.evaluations[i].unit) << i;
+  for (const char* algorithm : {"GN_CRS2_LM", "TPE"}) {
+    const SearchResult a =
+        Minimise(RosenbrockSpace(), algorithm, "", 200, Synthetic(Rosenbrock));
+    const SearchResult b =
+        Minimise(RosenbrockSpace(), algorithm, "", 200, Synthetic(Rosenbrock));
+    ASSERT_EQ(a.evaluations.size(), b.evaluations.size()) << algorithm;
+    for (std::size_t i = 0; i < a.evaluations.size(); ++i) {
+      EXPECT_EQ(a.evaluations[i].unit, b.evaluations[i].unit)
+          << algorithm << " " << i;
+    }
   }
 }
 
@@ -137,7 +139,7 @@ SearchOptions CheckedOptions(const std::string& algorithm, long long budget) {
   SearchOptions options;
   options.nlopt.algorithm = algorithm;
   options.nlopt.max_evaluations = budget;
-  EXPECT_TRUE(CheckNloptSettings(options.nlopt, 2, options.kind).ok());
+  EXPECT_TRUE(CheckSearchOptions(options, 2).ok());
   return options;
 }
 
@@ -205,11 +207,10 @@ struct BadAlgorithm {
 class NloptSettingsErrors : public ::testing::TestWithParam<BadAlgorithm> {};
 
 TEST_P(NloptSettingsErrors, AreRejectedBeforeAnyEvaluation) {
-  NloptSettings s;
-  s.algorithm = GetParam().algorithm;
-  s.local_algorithm = GetParam().local;
-  AlgorithmKind kind;
-  const Status st = CheckNloptSettings(s, GetParam().n, kind);
+  SearchOptions options;
+  options.nlopt.algorithm = GetParam().algorithm;
+  options.nlopt.local_algorithm = GetParam().local;
+  const Status st = CheckSearchOptions(options, GetParam().n);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.reason().find(GetParam().needle), std::string::npos)
       << st.reason();
@@ -219,7 +220,7 @@ INSTANTIATE_TEST_SUITE_P(
     All, NloptSettingsErrors,
     ::testing::Values(
         BadAlgorithm{"Unknown", "LN_BOBYQUA", "", 2,
-                     "tuning.algorithm: unknown NLopt algorithm"},
+                     "tuning.algorithm: unknown algorithm"},
         BadAlgorithm{"Gradient", "LD_LBFGS", "", 2, "needs derivatives"},
         BadAlgorithm{"Constrained", "LN_AUGLAG", "", 2, "constrained"},
         BadAlgorithm{"MultiLevelWithoutLocal", "GN_MLSL_LDS", "", 2,
@@ -229,6 +230,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadAlgorithm{"GradientLocal", "G_MLSL_LDS", "LD_MMA", 2,
                      "tuning.local_algorithm"},
         BadAlgorithm{"Legacy", "GN_ORIG_DIRECT_L", "", 2, "legacy"},
+        BadAlgorithm{"TpeWithLocal", "TPE", "LN_BOBYQA", 2,
+                     "tuning.local_algorithm = \"LN_BOBYQA\": TPE uses no "
+                     "local optimiser"},
         BadAlgorithm{"OneDimensionalNewuoa", "LN_NEWUOA", "", 1,
                      "NLopt rejects LN_NEWUOA"}),
     [](const auto& info) { return std::string(info.param.name); });
@@ -264,7 +268,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values("LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD", "LN_COBYLA",
                       "LN_NEWUOA_BOUND", "LN_PRAXIS", "GN_DIRECT",
                       "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES", "GN_ESCH",
-                      "G_MLSL_LDS+LN_BOBYQA", "GN_MLSL_LDS+LN_SBPLX"),
+                      "G_MLSL_LDS+LN_BOBYQA", "GN_MLSL_LDS+LN_SBPLX", "TPE"),
     [](const auto& info) {
       std::string name = info.param;
       for (char& c : name) {

@@ -60,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "tuning.parameters: unknown key 'estimator.q'"},
         BadPlan{"UnknownAlgorithm",
                 {"tuning.algorithm=LN_FOO"},
-                "tuning.algorithm: unknown NLopt algorithm \"LN_FOO\""},
+                "tuning.algorithm: unknown algorithm \"LN_FOO\""},
         BadPlan{"MultiLevelWithoutLocal",
                 {"tuning.algorithm=G_MLSL_LDS"},
                 "tuning.local_algorithm"},
