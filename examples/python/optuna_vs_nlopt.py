@@ -135,15 +135,18 @@ def main():
         tune_config.get("tuning.algorithm"),
         f", raced {list(stages)}" if stages else "",
         min(e["objective"] for e in search), *interval(held_out["nlopt"]),
-        nlopt_seconds))
+        nlopt_seconds))  # nan: taken from --tuned
     print("| Optuna TPE | {:.3f} | {:.3f} [{:.3f}, {:.3f}] | {:.0f} |".format(
         best_value, *interval(held_out["optuna"]), optuna_seconds))
     d = held_out["optuna"] - held_out["nlopt"]
     m, lo, hi = interval(d)
     better = ("Optuna" if hi < 0 else "avoidlab tune" if lo > 0
               else "neither (the interval holds 0)")
+    t = (m / (float(np.std(d, ddof=1)) / math.sqrt(len(d)))
+         if np.any(d != d[0]) else 0.0)
     print(f"paired held-out difference Optuna - avoidlab tune: {m:+.3f} "
-          f"[{lo:+.3f}, {hi:+.3f}]; better: {better}")
+          f"[{lo:+.3f}, {hi:+.3f}], two-sided p = "
+          f"{math.erfc(abs(t) / math.sqrt(2)):.2g}; better: {better}")
 
 
 if __name__ == "__main__":

@@ -175,13 +175,22 @@ wait_lines() {
   done
 }
 
+# Starts a study into $tmp/$1, kills it with SIGKILL once its journal holds
+# $2 lines and sets killed_at to its search evaluations; the rest are its
+# arguments.
+kill_midway() {
+  local dir="$tmp/$1" lines="$2"
+  shift 2
+  "$bin" tune "$@" --out "$dir" --quiet >/dev/null 2>&1 &
+  local pid=$!
+  wait_lines $pid "$lines" "$dir/journal.jsonl"
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  killed_at=$(($(wc -l <"$dir/journal.jsonl") - 2))
+}
+
 # Killed with SIGKILL in the middle of the search, then resumed.
-"$bin" tune "${small[@]}" --out "$tmp/b" --quiet >/dev/null 2>&1 &
-pid=$!
-wait_lines $pid 5 "$tmp/b/journal.jsonl"
-kill -9 $pid 2>/dev/null
-wait $pid 2>/dev/null
-killed_at=$(($(wc -l <"$tmp/b/journal.jsonl") - 2))
+kill_midway b 5 "${small[@]}"
 if ((killed_at >= evaluations)); then
   fail "kill -9 came after the search had finished ($killed_at evaluations)"
 fi
@@ -245,12 +254,7 @@ if cmp -s <(strip_timing "$tmp/t2/journal.jsonl" | tail -n +2) \
 else
   fail "raced TPE: 1 vs 2 threads differ"
 fi
-"$bin" tune "${tpe[@]}" --out "$tmp/t3" --quiet >/dev/null 2>&1 &
-pid=$!
-wait_lines $pid 12 "$tmp/t3/journal.jsonl"
-kill -9 $pid 2>/dev/null
-wait $pid 2>/dev/null
-killed_at=$(($(wc -l <"$tmp/t3/journal.jsonl") - 2))
+kill_midway t3 12 "${tpe[@]}"
 "$bin" tune "${tpe[@]}" --resume "$tmp/t3" --quiet >/dev/null 2>"$tmp/err"
 status=$?
 if [[ $status -eq 0 ]] && ((killed_at < evaluations)) &&
