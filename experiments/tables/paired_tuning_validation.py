@@ -12,6 +12,10 @@ validation runs of the shipped studies differs from it in the third digit.
 With scenario families (docs/tuning.md), --scenario-a / --scenario-b name
 the scenario of each study to compare (e.g. table3_dgg); a study's own
 config beside transfer scenarios is "config".
+
+B may also be the file `examples/python/optuna_vs_nlopt.py --save-optuna`
+writes: Optuna's tuned point and its per-run losses on the same held-out
+runs (the default study's validation runs).
 """
 import argparse
 import json
@@ -46,10 +50,17 @@ def main():
     parser.add_argument("--scenario-b", default="", help="scenario of study B")
     args = parser.parse_args()
     ta, va, sa = read(args.a, args.scenario_a)
-    tb, vb, sb = read(args.b, args.scenario_b)
-    la, lb = ta["details"]["run_losses"], tb["details"]["run_losses"]
-    if len(la) != len(lb) or va["seed"] != vb["seed"]:
-        raise SystemExit("the two studies were not validated on the same runs")
+    la = ta["details"]["run_losses"]
+    if args.b.is_file():
+        optuna = json.loads(args.b.read_text())
+        lb, vb, sb, tb = optuna["held_out_losses"], None, None, None
+        if len(la) != len(lb):
+            raise SystemExit("the two studies were not validated on the same runs")
+    else:
+        tb, vb, sb = read(args.b, args.scenario_b)
+        lb = tb["details"]["run_losses"]
+        if len(la) != len(lb) or va["seed"] != vb["seed"]:
+            raise SystemExit("the two studies were not validated on the same runs")
     d = [x - y for x, y in zip(la, lb)]
     n = len(d)
     mean = sum(d) / n
@@ -57,6 +68,10 @@ def main():
     t = mean / se if se > 0 else math.copysign(math.inf, mean) if mean else 0.0
     p = math.erfc(abs(t) / math.sqrt(2)) if math.isfinite(t) else (0.0 if mean else 1.0)
     for name, v, s, r in ((args.a, va, sa, ta), (args.b, vb, sb, tb)):
+        if v is None:
+            print(f"{name}: Optuna (seed {optuna['seed']}), held-out objective "
+                  f"{sum(lb) / len(lb):.4g}")
+            continue
         s1 = v["tuned"]["bands_all_obstacles"]["S-1"]
         print(f"{name}: {s['training_episodes']['flown']} training episodes, "
               f"held-out objective {r['objective']:.4g}, S-1 {s1['percent']:.1f} "
