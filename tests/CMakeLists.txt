@@ -214,7 +214,8 @@ if(TARGET _avoidlab)
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/numpy_ekf.py 6)
   add_test(NAME python.example_optuna_vs_nlopt
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/optuna_vs_nlopt.py
-                   --evaluations 4 --runs 20 --validation-runs 20 --threads 2)
+                   --evaluations 4 --runs 20 --validation-runs 20 --threads 2
+                   --save-optuna ${CMAKE_CURRENT_BINARY_DIR}/optuna_smoke.json)
   set_tests_properties(python.example_table2 python.example_numpy_ekf
                        python.example_optuna_vs_nlopt PROPERTIES
                        LABELS "python"
