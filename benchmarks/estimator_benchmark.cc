@@ -9,7 +9,8 @@
 // on the same flight (the object's velocity 0 to them is one more state):
 // cv_ekf, cv_ukf, rp_cv_ekf, msc_ekf, cv_particle_filter (its default N and the
 // benchmark studies' 10 000); the median of 5 repetitions is the reported
-// figure. (e) The particle filter's floors (below).
+// figure; and the batch smoother with its defaults (a solve every 10th
+// step). (e) The particle filter's floors (below).
 
 #include <benchmark/benchmark.h>
 
@@ -19,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "avoidlab/estimators/batch_smoother.h"
 #include "avoidlab/estimators/bearing_model.h"
 #include "avoidlab/estimators/cartesian_ekf.h"
 #include "avoidlab/estimators/cv_ekf.h"
@@ -143,6 +145,13 @@ void BM_ParticleFilterStep(benchmark::State& state, int particles) {
   }
   EkfStep<ParticleFilter>(state, "particle_filter", PropagatorKind::kRk4, true,
                           std::move(options));
+}
+
+// Its defaults: a Ceres solve every cadence-th step over the window and the
+// bins of older bearings; the first solve after each restart starts from
+// the candidates of InitialGuess.
+void BM_BatchSmootherStep(benchmark::State& state, PropagatorKind kind) {
+  EkfStep<BatchSmoother>(state, "batch_smoother", kind);
 }
 
 void BM_CvEkfStep(benchmark::State& state, PropagatorKind kind) {
@@ -303,6 +312,7 @@ AVOIDLAB_EKF_STEP(BM_RangeParameterisedEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, default_particles, 0);
 AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_250, 250);
 AVOIDLAB_EKF_STEP(BM_ParticleFilterStep, particles_4000, 4000);
+AVOIDLAB_EKF_STEP(BM_BatchSmootherStep, defaults, PropagatorKind::kRk4);
 // The motion model is exact: the propagator option does not apply.
 AVOIDLAB_EKF_STEP(BM_CvEkfStep, exact, PropagatorKind::kRk4);
 AVOIDLAB_EKF_STEP(BM_CvUkfStep, exact, PropagatorKind::kRk4);

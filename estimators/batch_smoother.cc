@@ -325,6 +325,14 @@ struct BatchSmoother::Impl {
 
   std::unique_ptr<ceres::LossFunction> loss;
   std::unique_ptr<PriorCost> prior_cost;
+  // robust_loss = none: every bearing residual in one block (BearingsCost),
+  // re-added with its new size before each solve. Otherwise one block per
+  // slot (costs, bin_costs), each under the robust loss.
+  class BearingsCost;
+  std::unique_ptr<BearingsCost> bearings_cost;
+  ceres::ResidualBlockId bearings_id = nullptr;
+  bool per_slot_blocks() const { return loss != nullptr; }
+  void SyncBearingsBlock();
   // Declared after the cost and loss functions it points to (not owned), so
   // it is destroyed first.
   std::unique_ptr<ceres::Problem> problem;
@@ -352,6 +360,62 @@ struct BatchSmoother::Impl {
   bool rank_deficient = true;
   bool covariance_from_fallback = false;
 };
+
+// Every bearing residual of the problem as one Ceres block, in the order of
+// ForEachSlot, with its Jacobian by hand: u(theta, phi) of eq 7 and its
+// derivatives once per evaluation, then per slot the bearing Jacobian of
+// eq 6b-6c (bearing_jacobian.h) by the chain rule through
+// d = u + rho (A - X_k). The residuals are BearingResidual's to the bit;
+// one block instead of one per bearing saves Ceres' per-block work, and the
+// hand-written Jacobian the dual numbers' sines, cosines and arc tangents.
+class BatchSmoother::Impl::BearingsCost final : public ceres::CostFunction {
+ public:
+  explicit BearingsCost(const Impl& m) : m_(m) {
+    mutable_parameter_block_sizes()->push_back(3);
+  }
+  void Resize(int slot_count) { set_num_residuals(2 * slot_count); }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* q = parameters[0];
+    const double ct = std::cos(q[0]), st = std::sin(q[0]);
+    const double cp = std::cos(q[1]), sp = std::sin(q[1]);
+    const Eigen::Vector3d u(ct * cp, st * cp, sp);
+    Eigen::Matrix3d dd_dq;  // columns d u / d theta, d u / d phi, A - X_k
+    dd_dq.col(0) << -st * cp, ct * cp, 0.0;
+    dd_dq.col(1) << -ct * sp, -st * sp, cp;
+    double* J = jacobians != nullptr ? jacobians[0] : nullptr;
+    int k = 0;
+    m_.ForEachSlot([&](const Slot& s) {
+      const Eigen::Vector3d b = m_.anchor - s.origin;
+      const Eigen::Vector3d d(u(0) + q[2] * b(0), u(1) + q[2] * b(1),
+                              u(2) + q[2] * b(2));
+      WhitenedResidual(s, d, residuals + 2 * k);
+      if (J != nullptr) {
+        dd_dq.col(2) = b;
+        Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>(J + 6 * k) =
+            s.inv_sigma * BearingJacobian<double>(d) * dd_dq;
+      }
+      ++k;
+    });
+    return true;
+  }
+
+ private:
+  const Impl& m_;
+};
+
+void BatchSmoother::Impl::SyncBearingsBlock() {
+  if (per_slot_blocks()) return;
+  const int count = stored + static_cast<int>(bins.size());
+  if (bearings_id != nullptr) {
+    if (bearings_cost->num_residuals() == 2 * count) return;
+    problem->RemoveResidualBlock(bearings_id);
+  }
+  bearings_cost->Resize(count);
+  bearings_id =
+      problem->AddResidualBlock(bearings_cost.get(), nullptr, parameters);
+}
 
 BatchSmoother::Impl::Impl(const EstimatorBeliefs& o,
                           const BatchSmootherOptions& smoother_options)
@@ -387,28 +451,33 @@ BatchSmoother::Impl::Impl(const EstimatorBeliefs& o,
   // Ceres' AutoDiffCostFunction takes its functor by pointer and owns it.
   prior_cost = std::make_unique<PriorCost>(
       new PriorResidual{&prior_A, &prior_b, &anchor});
+  if (!per_slot_blocks()) bearings_cost = std::make_unique<BearingsCost>(*this);
   if (window > 0) {
     // The whole window is allocated once.
     const auto n = static_cast<std::size_t>(window);
     slots.resize(n);
-    ids.resize(n, nullptr);
-    costs.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      costs.push_back(std::make_unique<BearingCost>(
-          new BearingResidual{&slots, i, &anchor}));
+    if (per_slot_blocks()) {
+      ids.resize(n, nullptr);
+      costs.reserve(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        costs.push_back(std::make_unique<BearingCost>(
+            new BearingResidual{&slots, i, &anchor}));
+      }
     }
     // Bins for 120 s at 50 Hz; a longer flight grows the buffer.
     if (s.history == SmootherHistory::kBinned) {
       const auto bins_reserved =
           static_cast<std::size_t>(6000 / std::max(1, s.bin_size) + 1);
       bins.reserve(bins_reserved);
-      bin_costs.reserve(bins_reserved);
+      if (per_slot_blocks()) bin_costs.reserve(bins_reserved);
     }
   } else {
     // window = 0 keeps every bearing: reserve 60 s at 50 Hz, grow beyond.
     slots.reserve(3000);
-    ids.reserve(3000);
-    costs.reserve(3000);
+    if (per_slot_blocks()) {
+      ids.reserve(3000);
+      costs.reserve(3000);
+    }
   }
 }
 
@@ -430,6 +499,7 @@ void BatchSmoother::Impl::ResetProblem() {
   problem->SetParameterLowerBound(parameters, 2, kMinInverseRange);
   problem->SetParameterUpperBound(parameters, 2, 1.0 / options.min_range);
   problem->AddResidualBlock(prior_cost.get(), nullptr, parameters);
+  bearings_id = nullptr;
   if (window == 0) {
     slots.clear();
     ids.clear();
@@ -494,17 +564,11 @@ void BatchSmoother::Impl::UpdatePriorSquareRoot() {
 double BatchSmoother::Impl::LinearizeSlot(
     Slot& s, const Eigen::Vector3d& point, Eigen::Vector2d* r,
     Eigen::Matrix<double, 2, 3, Eigen::RowMajor>* G) {
-  // d r / d p by forward-mode Jets on the Cartesian line of sight p - X_k.
+  // d r / d p: the bearing Jacobian of the line of sight p - X_k, whitened.
   s.inv_sigma = InvSigma(point, s);
-  using Jet = ceres::Jet<double, 3>;
-  const Vector3<Jet> d(Jet(point(0) - s.origin(0), 0),
-                       Jet(point(1) - s.origin(1), 1),
-                       Jet(point(2) - s.origin(2), 2));
-  Jet res[2];
-  WhitenedResidual(s, d, res);
-  *r = Eigen::Vector2d(res[0].a, res[1].a);
-  G->row(0) = res[0].v.transpose();
-  G->row(1) = res[1].v.transpose();
+  const Eigen::Vector3d d = point - s.origin;
+  WhitenedResidual(s, d, r->data());
+  *G = s.inv_sigma * BearingJacobian<double>(d);
   if (!r->allFinite() || !G->allFinite()) return 0.0;  // no information
   if (!loss) return 1.0;
   // Robust weight rho'(s) of the iteratively reweighted normal equations.
@@ -531,8 +595,10 @@ void BatchSmoother::Impl::Retire(std::size_t i) {
     case SmootherHistory::kDropped:
       break;
   }
-  problem->RemoveResidualBlock(ids[i]);
-  ids[i] = nullptr;
+  if (per_slot_blocks()) {
+    problem->RemoveResidualBlock(ids[i]);
+    ids[i] = nullptr;
+  }
 }
 
 void BatchSmoother::Impl::AddToBin(const Slot& s) {
@@ -548,11 +614,13 @@ void BatchSmoother::Impl::AddToBin(const Slot& s) {
     const std::size_t index = bins.size();
     bins.emplace_back();
     bins.back().count = 0.0;
-    bin_costs.push_back(std::make_unique<BearingCost>(
-        new BearingResidual{&bins, index, &anchor}));
     bin_origin_sum.setZero();
     bin_innovation_sum.setZero();
-    problem->AddResidualBlock(bin_costs.back().get(), loss.get(), parameters);
+    if (per_slot_blocks()) {
+      bin_costs.push_back(std::make_unique<BearingCost>(
+          new BearingResidual{&bins, index, &anchor}));
+      problem->AddResidualBlock(bin_costs.back().get(), loss.get(), parameters);
+    }
   }
   Slot& bin = bins.back();
   const Eigen::Vector2d h = BearingOf<double>(p - s.origin);
@@ -580,9 +648,11 @@ void BatchSmoother::Impl::Append(const Eigen::Vector3d& origin,
   } else {
     i = slots.size();
     slots.emplace_back();
-    ids.push_back(nullptr);
-    costs.push_back(
-        std::make_unique<BearingCost>(new BearingResidual{&slots, i, &anchor}));
+    if (per_slot_blocks()) {
+      ids.push_back(nullptr);
+      costs.push_back(std::make_unique<BearingCost>(
+          new BearingResidual{&slots, i, &anchor}));
+    }
   }
   Slot& s = slots[i];
   s.origin = origin;
@@ -590,7 +660,9 @@ void BatchSmoother::Impl::Append(const Eigen::Vector3d& origin,
   s.elevation = bearing.elevation;
   s.count = 1.0;
   s.inv_sigma = InvSigma(p, s);
-  ids[i] = problem->AddResidualBlock(costs[i].get(), loss.get(), parameters);
+  if (per_slot_blocks()) {
+    ids[i] = problem->AddResidualBlock(costs[i].get(), loss.get(), parameters);
+  }
   ++stored;
   ++total;
   last_origin = origin;
@@ -693,6 +765,7 @@ Status BatchSmoother::Impl::RunPasses(Eigen::Vector3d* x, std::string* reason) {
     parameters[1] = start(2);
     parameters[2] =
         std::clamp(1.0 / start(0), kMinInverseRange, 1.0 / options.min_range);
+    SyncBearingsBlock();
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, problem.get(), &summary);
     iterations += static_cast<long long>(summary.iterations.size());

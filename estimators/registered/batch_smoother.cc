@@ -28,7 +28,8 @@ EstimatorRegistration BatchSmootherRegistration() {
       },
       // Measured on `avoidlab run` flights of 40-800 s (peak resident size
       // against the number of bearings), rounded up: the residual block,
-      // its cost and the slot of each stored bearing. A window is
+      // its cost and the slot of each stored bearing. Without a robust loss
+      // the bearings share one block, so this is an upper bound. A window is
       // allocated in full when the track starts; window 0 grows. Binned
       // history grows too, one slot per bin_size bearings (the window's
       // fixed window x 512 bytes are then left out of the estimate).

@@ -27,6 +27,16 @@
 # commit{i}_s, commit_cpa_miss_err{i}_m, commit_cpa_time_err{i}_s,
 # nmac_any, first_avoidance_s, extra_path_m, extra_time_s) after
 # arrival_time_s, every earlier column unchanged.
+#
+# Re-recorded once, smoother_obstacles.csv only: the batch smoother's bearing
+# residuals became one Ceres block with a hand-written Jacobian instead of
+# one block per bearing differentiated by dual numbers (the residuals
+# themselves are the same to the bit). The Jacobian's rounding moves each
+# solve within the solver's tolerance: every status, band, step count and
+# time column of the 12 runs is unchanged, and no other cell moved by more
+# than 5e-11 of its value. On 500 closed-loop Table 2 runs the bands were
+# identical and the estimation errors unchanged (docs/performance.md, Cost
+# of the batch smoother).
 set -eu
 bin="$1"
 root="$(cd "$(dirname "$0")/../.." && pwd)"

@@ -376,6 +376,54 @@ TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
   }
 }
 
+// Without a robust loss every bearing residual is one Ceres block with a
+// hand-written Jacobian; with one, each bearing is its own block, its
+// Jacobian by dual numbers. A Huber loss whose scale no residual reaches is
+// the plain square, so both paths solve the same problem: a wrong Jacobian
+// or a slot left out of the one block would move the solution well beyond
+// the solver's tolerance. Noisy bearings, a window of 40 and its bins.
+TEST(BatchSmootherTest, OneBlockAndPerBearingBlocksSolveTheSameProblem) {
+  const ObliqueFlight f;
+  for (const SmootherHistory history :
+       {SmootherHistory::kBinned, SmootherHistory::kMarginal}) {
+    EstimatorOptions plain = FilterOptions();
+    plain.Section<BatchSmootherOptions>().window = 40;
+    plain.Section<BatchSmootherOptions>().bin_size = 10;
+    plain.Section<BatchSmootherOptions>().history = history;
+    EstimatorOptions huber = plain;
+    huber.Section<BatchSmootherOptions>().robust_loss = RobustLoss::kHuber;
+    huber.Section<BatchSmootherOptions>().loss_scale = 1e6;
+    BatchSmoother a(plain, plain.Section<BatchSmootherOptions>());
+    BatchSmoother b(huber, huber.Section<BatchSmootherOptions>());
+    std::mt19937 rng(11);
+    std::normal_distribution<double> normal;
+    const UavState uav0 = f.At(0);
+    const Bearing first = TrueBearing(f.object, uav0.position);
+    ASSERT_TRUE(a.Initialize(uav0, first, 120.0).ok());
+    ASSERT_TRUE(b.Initialize(uav0, first, 120.0).ok());
+    for (int k = 1; k < 400; ++k) {
+      const UavState uav = f.At(k);
+      const double sigma = BearingNoiseSigma((f.object - uav.position).norm(),
+                                             20.0, 0.99, kWidthOfViewRad);
+      Bearing z = TrueBearing(f.object, uav.position);
+      z.azimuth = WrapAngle(z.azimuth + sigma * normal(rng));
+      z.elevation += sigma * normal(rng);
+      ASSERT_TRUE(a.Update(uav, z).ok());
+      ASSERT_TRUE(b.Update(uav, z).ok());
+      const Eigen::Vector3d pa = a.InertialPosition(uav);
+      const Eigen::Vector3d pb = b.InertialPosition(uav);
+      ASSERT_LT((pa - pb).norm(), 1e-6 * (pa - uav.position).norm())
+          << kSmootherHistoryNames[static_cast<int>(history)] << " step " << k;
+      const Eigen::Matrix3d Pa = a.InertialCovariance(uav);
+      ASSERT_LT((Pa - b.InertialCovariance(uav)).norm(), 1e-6 * Pa.norm())
+          << kSmootherHistoryNames[static_cast<int>(history)] << " step " << k;
+    }
+    EXPECT_EQ(a.solves(), b.solves());
+    EXPECT_EQ(a.failed_solves(), 0) << a.last_failure();
+    EXPECT_EQ(b.failed_solves(), 0) << b.last_failure();
+  }
+}
+
 // The Fisher information of bearings k = 0..count-1 of the flight at the
 // truth, with the filter's own sigma(r) of eq 16-17 (equal to the camera's
 // here): sum of H_k^T H_k / sigma_k^2.
