@@ -28,7 +28,8 @@ Status PlanRace(const TuningOptions& tuning, long long training_runs,
     return Status::Error(fmt::format(
         "tuning.stages = [{}]: the last stage must be the training run count "
         "monte_carlo.runs = {} (the incumbent and the tuned point fly every "
-        "training run)",
+        "training run); give stages that end at it, or tuning.stages = [] to "
+        "fly every candidate on every run",
         fmt::join(s, ", "), training_runs));
   }
   if (const std::string batch = objective.BatchTerms(); !batch.empty()) {

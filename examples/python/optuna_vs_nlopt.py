@@ -12,8 +12,9 @@ Prints the held-out objective of each (mean of the per-run losses, with a
 
 Default study: experiments/studies/table2_spherical_ekf.toml with its own
 budget (200 evaluations x 1000 training runs, 1000 held-out runs) and its
-algorithm (SBPLX); --overlay applies overlays to `avoidlab tune`'s side
-only, e.g. experiments/studies/racing_tpe.toml for avoidlab's raced TPE;
+search (raced TPE); --overlay applies overlays to `avoidlab tune`'s side
+only, e.g. experiments/studies/search_sbplx.toml for NLopt's SBPLX; a
+--runs other than the last racing stage turns racing off on that side;
 --tuned takes that side from a finished `avoidlab tune --out DIR` of the
 same study instead of tuning again. --save-optuna writes Optuna's best
 parameters and held-out per-run losses, --optuna-best reads the
@@ -60,6 +61,8 @@ def main():
                        ("tuning.validation_runs", args.validation_runs)):
         if value is not None:
             config.set(key, value)
+    # Optuna flies every trial on every training run: no racing on its side.
+    config.set("tuning.stages", [])
     n = config.get("tuning.max_evaluations")
     runs, seed = config.get("monte_carlo.runs"), config.get("monte_carlo.seed")
     v_runs = config.get("tuning.validation_runs")
@@ -70,6 +73,13 @@ def main():
     for key in ("tuning.max_evaluations", "monte_carlo.runs",
                 "tuning.validation_runs"):
         tune_config.set(key, config.get(key))
+    stages = tune_config.get("tuning.stages")
+    if stages and stages[-1] != runs:
+        # Racing's last stage is the training run count: with another
+        # --runs, avoidlab's side flies every candidate on every run.
+        print(f"--runs {runs}: racing's stages {stages} end at "
+              f"{stages[-1]} runs; avoidlab tune races no candidate")
+        tune_config.set("tuning.stages", [])
     if args.tuned:
         with open(args.tuned / "journal.jsonl") as f:
             journal = [json.loads(line) for line in f]
