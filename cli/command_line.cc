@@ -206,7 +206,8 @@ int RunCommands(int argc, char** argv) {
 
   CLI::App* tune = app.add_subcommand(
       "tune",
-      "Auto-tune filter parameters with NLopt against closed-loop Monte "
+      "Auto-tune filter parameters (raced TPE or NLopt) against closed-loop "
+      "Monte "
       "Carlo success ([tuning] section), validated on held-out runs");
   AddSharedFlags(tune, tune_shared);
   tune->add_flag("--list", tune_flags.list,

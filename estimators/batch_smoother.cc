@@ -38,8 +38,8 @@ void BatchSmootherOptions::DescribeFields(FieldVisitor& v) {
                 {"window", 0, 100000,
                  "Sliding window: residuals of the last window bearings only "
                  "(0 = all bearings; the buffer then grows with the flight). "
-                 "The window is allocated when the track starts, about 0.5 kB "
-                 "per bearing."},
+                 "The window is allocated when the track starts: at most "
+                 "0.5 kB per bearing (with a robust loss; less without)."},
                 window);
   EnumMember(v, "history", kSmootherHistoryNames,
              "What becomes of a bearing that leaves the window: binned (it "
@@ -300,7 +300,8 @@ struct BatchSmoother::Impl {
 
   // Bearing buffer: a ring of `window` slots, or growing when window = 0.
   std::vector<Slot> slots;
-  std::vector<std::unique_ptr<BearingCost>> costs;  // one per slot
+  // With a robust loss only: one cost and one residual block per slot.
+  std::vector<std::unique_ptr<BearingCost>> costs;
   std::vector<ceres::ResidualBlockId> ids;
   std::size_t head = 0;  // oldest stored slot (ring)
   int stored = 0;
@@ -385,6 +386,11 @@ class BatchSmoother::Impl::BearingsCost final : public ceres::CostFunction {
     dd_dq.col(0) << -st * cp, ct * cp, 0.0;
     dd_dq.col(1) << -ct * sp, -st * sp, cp;
     double* J = jacobians != nullptr ? jacobians[0] : nullptr;
+    // SyncBearingsBlock sized the block for these slots; refuse otherwise
+    // rather than write past Ceres' arrays (the solve then fails, counted).
+    if (2 * (m_.stored + static_cast<int>(m_.bins.size())) != num_residuals()) {
+      return false;
+    }
     int k = 0;
     m_.ForEachSlot([&](const Slot& s) {
       const Eigen::Vector3d b = m_.anchor - s.origin;

@@ -381,13 +381,21 @@ TEST(BatchSmootherTest, SlidingWindowBoundsTheStoredResiduals) {
 // Jacobian by dual numbers. A Huber loss whose scale no residual reaches is
 // the plain square, so both paths solve the same problem: a wrong Jacobian
 // or a slot left out of the one block would move the solution well beyond
-// the solver's tolerance. Noisy bearings, a window of 40 and its bins.
+// the solver's tolerance. Noisy bearings; a window of 40 with each history,
+// and every bearing kept (window 0).
 TEST(BatchSmootherTest, OneBlockAndPerBearingBlocksSolveTheSameProblem) {
   const ObliqueFlight f;
-  for (const SmootherHistory history :
-       {SmootherHistory::kBinned, SmootherHistory::kMarginal}) {
+  struct Case {
+    int window;
+    SmootherHistory history;
+  };
+  for (const Case c : {Case{40, SmootherHistory::kBinned},
+                       Case{40, SmootherHistory::kMarginal},
+                       Case{40, SmootherHistory::kDropped},
+                       Case{0, SmootherHistory::kBinned}}) {
+    const SmootherHistory history = c.history;
     EstimatorOptions plain = FilterOptions();
-    plain.Section<BatchSmootherOptions>().window = 40;
+    plain.Section<BatchSmootherOptions>().window = c.window;
     plain.Section<BatchSmootherOptions>().bin_size = 10;
     plain.Section<BatchSmootherOptions>().history = history;
     EstimatorOptions huber = plain;
@@ -413,10 +421,12 @@ TEST(BatchSmootherTest, OneBlockAndPerBearingBlocksSolveTheSameProblem) {
       const Eigen::Vector3d pa = a.InertialPosition(uav);
       const Eigen::Vector3d pb = b.InertialPosition(uav);
       ASSERT_LT((pa - pb).norm(), 1e-6 * (pa - uav.position).norm())
-          << kSmootherHistoryNames[static_cast<int>(history)] << " step " << k;
+          << kSmootherHistoryNames[static_cast<int>(history)] << " window "
+          << c.window << " step " << k;
       const Eigen::Matrix3d Pa = a.InertialCovariance(uav);
       ASSERT_LT((Pa - b.InertialCovariance(uav)).norm(), 1e-6 * Pa.norm())
-          << kSmootherHistoryNames[static_cast<int>(history)] << " step " << k;
+          << kSmootherHistoryNames[static_cast<int>(history)] << " window "
+          << c.window << " step " << k;
     }
     EXPECT_EQ(a.solves(), b.solves());
     EXPECT_EQ(a.failed_solves(), 0) << a.last_failure();
