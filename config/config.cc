@@ -131,6 +131,14 @@ Status Config::Validate() const {
         "track.prerun_duration = {} must be below sim.time_limit = {}",
         FormatReal(track.prerun_duration), FormatReal(sim.time_limit)));
   }
+  if (guidance.prerun_weave_acceleration > 0.0 &&
+      scenario.family == EncounterFamily::kScripted) {
+    return Status::Error(fmt::format(
+        "guidance.prerun_weave_acceleration = {}: scenario.family = "
+        "\"scripted\" flies its own heading schedule and has no pre-run "
+        "weave; set it to 0",
+        FormatReal(guidance.prerun_weave_acceleration)));
+  }
   // Uncertainty-aware guidance on the velocity needs a velocity covariance:
   // an estimator of a still object has none.
   if (guidance.z_velocity > 0.0 && sim.belief == BeliefSource::kEstimated) {

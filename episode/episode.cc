@@ -15,6 +15,7 @@
 #include "avoidlab/episode/simulated_camera.h"
 #include "avoidlab/episode/track_bank.h"
 #include "avoidlab/episode/turned_measurements.h"
+#include "avoidlab/guidance/prerun_weave.h"
 #include "avoidlab/plant/random_streams.h"
 
 namespace avoidlab {
@@ -121,6 +122,15 @@ class ClosedLoopPilot final : public Pilot {
                                          config_.uav.acceleration_limit);
         if (decision_.saturated) ++result.saturated_steps;
       }
+    }
+    // The pre-run's observability weave, when declared.
+    if (!closed_loop && !arrived_ &&
+        config_.guidance.prerun_weave_acceleration > 0.0) {
+      acceleration = LimitAcceleration(
+          PrerunWeaveAcceleration(config_.guidance.prerun_weave_acceleration,
+                                  config_.guidance.prerun_weave_period,
+                                  static_cast<double>(k) * config_.sim.dt),
+          config_.uav.acceleration_limit);
     }
     step.obstacle_beliefs = &beliefs_;
     step.destination_belief = destination_belief;

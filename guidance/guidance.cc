@@ -72,6 +72,20 @@ void GuidanceOptions::DescribeFields(FieldVisitor& v) {
              "one whose safety sphere, inflated when z_position or z_velocity "
              "is on, the relative path enters first).",
              priority);
+  v.Real({"prerun_weave_acceleration", Closed(0.0, 100.0), "m/s^2",
+          "An observability manoeuvre during the pre-run: the UAV weaves "
+          "across its path with a_y = A cos(2 pi t / prerun_weave_period), "
+          "back on its course and path after each whole period, so that its "
+          "bearings can fix a moving object's range (a UAV at constant "
+          "velocity cannot); clipped to uav.acceleration_limit. 0 = the "
+          "paper's straight pre-run.",
+          OnRequest(SearchLinear(0.0, 20.0))},
+         prerun_weave_acceleration);
+  v.Real({"prerun_weave_period", Positive(), "s",
+          "Period T of the pre-run weave (a whole number of periods in "
+          "track.prerun_duration ends it on the original course and path).",
+          OnRequest(SearchLinear(2.0, 20.0))},
+         prerun_weave_period);
 }
 
 namespace {

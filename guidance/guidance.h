@@ -59,6 +59,10 @@ struct GuidanceOptions {
   double z_position = 0.0;
   double z_velocity = 0.0;
   GuidancePriority priority = GuidancePriority::kClosestApproach;
+  // An observability manoeuvre instead of the straight pre-run
+  // (guidance/prerun_weave.h): a_y = A cos(2 pi t / T). 0: the paper's.
+  double prerun_weave_acceleration = 0.0;  // A [m/s^2]
+  double prerun_weave_period = 10.0;       // T [s]
 
   void DescribeFields(FieldVisitor& v);
   Status Validate() const { return CheckOptionFields(*this, "guidance"); }

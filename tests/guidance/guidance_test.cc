@@ -93,13 +93,15 @@ TEST(GuidanceOptions, GainsAreTheTunableFields) {
   GuidanceOptions o;
   TunableCollector c;
   o.DescribeFields(c);
-  EXPECT_EQ(c.tunable, (std::vector<std::string>{"n_g", "k_max", "z_position",
-                                                 "z_velocity"}));
-  EXPECT_EQ(c.all,
-            (std::vector<std::string>{
-                "law", "n_g", "k_max", "ngg_gain", "acceleration_limit",
-                "latch", "coast_distance", "relative_velocity", "radius_margin",
-                "z_position", "z_velocity", "priority"}));
+  EXPECT_EQ(c.tunable,
+            (std::vector<std::string>{"n_g", "k_max", "z_position",
+                                      "z_velocity", "prerun_weave_acceleration",
+                                      "prerun_weave_period"}));
+  EXPECT_EQ(c.all, (std::vector<std::string>{
+                       "law", "n_g", "k_max", "ngg_gain", "acceleration_limit",
+                       "latch", "coast_distance", "relative_velocity",
+                       "radius_margin", "z_position", "z_velocity", "priority",
+                       "prerun_weave_acceleration", "prerun_weave_period"}));
 }
 
 // ------------------------------------------------------------ single steps
