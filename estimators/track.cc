@@ -30,6 +30,13 @@ void TrackOptions::DescribeFields(FieldVisitor& v) {
                  "world's camera is unchanged).",
                  OnRequest(SearchLinear(1, 10))},
                 update_every);
+  v.Boolean({"smoothing_carries_velocity",
+             "eq 27 for an estimator of a moving state: each of the last n "
+             "estimates is carried to now by the latest velocity estimate "
+             "before the mean, as the Step 5 average is; false: the plain "
+             "mean (the paper), which trails a moving object by (n - 1) / 2 "
+             "steps of its motion. No effect on a still-object state."},
+            smoothing_carries_velocity);
 }
 
 Track::Track(std::unique_ptr<Estimator> estimator, const TrackOptions& options)
@@ -37,7 +44,9 @@ Track::Track(std::unique_ptr<Estimator> estimator, const TrackOptions& options)
       options_(options),
       // Sized once; at least one slot even for options that fail Validate().
       window_(static_cast<std::size_t>(std::max(1, options.smoothing_window)),
-              Eigen::Vector3d::Zero()) {}
+              Eigen::Vector3d::Zero()),
+      window_time_(options.smoothing_carries_velocity ? window_.size() : 0,
+                   0.0) {}
 
 Status Track::Initialize(const UavState& uav, const Bearing& first,
                          double range_guess, bool in_prerun) {
@@ -114,6 +123,11 @@ void Track::Record(const UavState& uav) {
     return;
   }
   window_[static_cast<std::size_t>(window_next_)] = last_estimate_;
+  if (CarriesVelocity()) {
+    window_time_[static_cast<std::size_t>(window_next_)] = elapsed_;
+    last_velocity_ = estimator_->InertialVelocity(uav);
+    last_time_ = elapsed_;
+  }
   const int size = static_cast<int>(window_.size());
   window_next_ = (window_next_ + 1) % size;
   window_count_ = std::min(window_count_ + 1, size);
@@ -165,7 +179,19 @@ Eigen::Vector3d Track::Smoothed() const {
   for (int i = 0; i < window_count_; ++i) {
     sum += window_[static_cast<std::size_t>(i)];
   }
-  return sum / window_count_;
+  if (!CarriesVelocity()) return sum / window_count_;
+  // mean_i (p_i + v (t - t_i)) = mean_i p_i + v (t - mean_i t_i).
+  double time_sum = 0.0;
+  for (int i = 0; i < window_count_; ++i) {
+    time_sum += window_time_[static_cast<std::size_t>(i)];
+  }
+  return sum / window_count_ +
+         (last_time_ - time_sum / window_count_) * last_velocity_;
+}
+
+bool Track::CarriesVelocity() const {
+  return options_.smoothing_carries_velocity &&
+         estimator_->state() == EstimatedState::kPositionVelocity;
 }
 
 }  // namespace avoidlab

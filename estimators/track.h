@@ -22,6 +22,11 @@ struct TrackOptions {
   double prerun_duration = 10.0;  // s, open-loop pre-run (Step 4)
   bool reinitialize = true;       // Steps 5-6 at the end of the pre-run
   int smoothing_window = 10;      // n of eq 27; 1 = no smoothing
+  // eq 27 for a moving-state estimator: each of the n estimates carried to
+  // now by the latest velocity estimate before the mean, as Step 5's
+  // average is. false: the plain mean, which trails a moving object by
+  // (n - 1) / 2 steps of its motion.
+  bool smoothing_carries_velocity = false;
   // Use only every k-th bearing in the measurement update (1 = all). A
   // filter-side choice: the world's camera still takes every bearing.
   int update_every = 1;
@@ -80,6 +85,8 @@ class Track {
 
  private:
   double RangeEstimate(const UavState& uav) const;
+  // Whether eq 27 carries the window to now (a moving state, on request).
+  bool CarriesVelocity() const;
   // Runs `change` (an update or the re-initialisation) and books how it
   // moved the range estimate into `part`; what moved since the last
   // booking goes to the predictions.
@@ -103,6 +110,11 @@ class Track {
   RangeChanges range_changes_;
   double last_range_ = 0.0;  // range estimate after the last accounted change
   std::vector<Eigen::Vector3d> window_;  // ring buffer, allocated once
+  // With smoothing_carries_velocity: each window entry's time (elapsed_),
+  // and the latest recorded velocity estimate and time.
+  std::vector<double> window_time_;
+  Eigen::Vector3d last_velocity_ = Eigen::Vector3d::Zero();
+  double last_time_ = 0.0;
   int window_next_ = 0;
   int window_count_ = 0;
   // What Smoothed() returns while the window is empty: the latest recorded

@@ -274,6 +274,72 @@ TEST(TrackTest, SmoothedIsTheMeanOfTheLastNEstimates) {
   }
 }
 
+// smoothing_carries_velocity: an object moving at constant velocity, its
+// estimates exact, is smoothed to where it is now, not (n - 1) / 2 steps
+// behind; with changing velocities, each entry is carried by the latest.
+TEST(TrackTest, SmoothingCarriedByTheVelocityDoesNotTrailAMovingObject) {
+  for (const bool carries : {false, true}) {
+    TrackOptions options;
+    options.smoothing_window = 4;
+    options.smoothing_carries_velocity = carries;
+    auto owned = std::make_unique<FakeMovingEstimator>();
+    FakeMovingEstimator* fake = owned.get();
+    Track track(std::move(owned), options);
+    ASSERT_TRUE(track.Initialize({}, {0.0, 0.0}, 100.0, false).ok());
+    const double dt = 0.5;
+    const Eigen::Vector3d v(3.0, -1.0, 0.5);
+    for (int k = 0; k < 9; ++k) {
+      if (k > 0) {
+        UavMotion motion;
+        motion.dt = dt;
+        ASSERT_TRUE(track.Predict(motion).ok());
+      }
+      fake->position = Point(0) + v * (dt * k);
+      fake->velocity = v;
+      track.Record({});
+      const int n = std::min(k + 1, 4);
+      const Eigen::Vector3d trail = v * (dt * (n - 1) / 2.0);
+      const Eigen::Vector3d expected =
+          carries ? fake->position : Eigen::Vector3d(fake->position - trail);
+      EXPECT_LT((track.Smoothed() - expected).norm(), 1e-12 * expected.norm())
+          << "carries " << carries << ", k " << k;
+    }
+  }
+  TrackOptions options;
+  options.smoothing_window = 3;
+  options.smoothing_carries_velocity = true;
+  auto owned = std::make_unique<FakeMovingEstimator>();
+  FakeMovingEstimator* fake = owned.get();
+  Track track(std::move(owned), options);
+  ASSERT_TRUE(track.Initialize({}, {0.0, 0.0}, 100.0, false).ok());
+  for (int k = 0; k < 3; ++k) {
+    if (k > 0) {
+      UavMotion motion;
+      motion.dt = 2.0;
+      ASSERT_TRUE(track.Predict(motion).ok());
+    }
+    fake->position = Point(k);
+    fake->velocity = Eigen::Vector3d(k, 1.0, -k);
+    track.Record({});
+  }
+  // Times 0, 2, 4; the latest velocity (2, 1, -2) carries each to t = 4.
+  const Eigen::Vector3d v = fake->velocity;
+  const Eigen::Vector3d expected =
+      (Point(0) + 4.0 * v + Point(1) + 2.0 * v + Point(2)) / 3.0;
+  EXPECT_LT((track.Smoothed() - expected).norm(), 1e-12 * expected.norm());
+}
+
+// A still-object state is smoothed by the plain mean either way.
+TEST(TrackTest, SmoothingCarriesNoVelocityForAStillState) {
+  TrackOptions options;
+  options.smoothing_window = 10;
+  options.smoothing_carries_velocity = true;
+  FakeTrack t(options);
+  ASSERT_TRUE(t.track->Initialize({}, {}, 100.0, false).ok());
+  for (int k = 0; k < 3; ++k) t.RecordAt(Point(k));
+  EXPECT_EQ(t.track->Smoothed(), (Point(0) + Point(1) + Point(2)) / 3.0);
+}
+
 TEST(TrackTest, WindowOfOneIsTheCurrentEstimate) {
   TrackOptions options;
   options.smoothing_window = 1;
