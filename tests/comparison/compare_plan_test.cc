@@ -794,6 +794,37 @@ TEST(ShippedComparisonStudies, TheDetectAndAvoidStudiesLoad) {
   }
 }
 
+// The two small-UAS follow-ups: the pre-run weave and the carried eq 27,
+// each variant valid and flown both ways, the reference with the
+// baseline's pre-run and smoothing on the truth.
+TEST(ShippedComparisonStudies, TheWeaveAndCarriedSmoothingStudiesLoad) {
+  const std::filesystem::path dir =
+      std::filesystem::path(AVOIDLAB_SOURCE_DIR) / "experiments" / "studies";
+  for (const char* name :
+       {"prerun_weave_intruders.toml", "intruders_closed_loop_carried.toml"}) {
+    ComparePlan plan;
+    const Status s = LoadComparePlan((dir / name).string(), {}, plan);
+    ASSERT_TRUE(s.ok()) << name << ": " << s.reason();
+    EXPECT_EQ(plan.base.monte_carlo.runs, 500) << name;
+    ASSERT_EQ(plan.variants.size(), 5u) << name;
+    ASSERT_EQ(plan.reference_index, 4) << name;
+    const Config& reference = plan.variants.back().config;
+    EXPECT_EQ(reference.sim.belief, BeliefSource::kTruth) << name;
+    int on = 0;
+    for (const CompareVariant& v : plan.variants) {
+      EXPECT_TRUE(v.config.Validate().ok()) << name << " " << v.name;
+      EXPECT_EQ(v.config.scenario.family, EncounterFamily::kIntruder);
+      if (&v == &plan.variants.back()) continue;
+      on += v.config.guidance.prerun_weave_acceleration > 0.0 ||
+            v.config.track.smoothing_carries_velocity;
+    }
+    EXPECT_EQ(on, 2) << name;
+    EXPECT_TRUE(reference.guidance.prerun_weave_acceleration > 0.0 ||
+                reference.track.smoothing_carries_velocity)
+        << name;
+  }
+}
+
 // The sensor study: every imperfection is a variant of the ideal camera on
 // the same runs (its keys are the sensing ones compare lets a variant
 // change), each variant valid, the reference on the ideal camera.
