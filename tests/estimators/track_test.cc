@@ -197,6 +197,29 @@ class FakeMovingEstimator final : public Estimator {
   Innovation innovation_;
 };
 
+// A track of a FakeMovingEstimator: Step predicts over dt (not before the
+// first estimate), then records the estimate (p, v).
+struct FakeMovingTrack {
+  explicit FakeMovingTrack(const TrackOptions& options) {
+    auto owned = std::make_unique<FakeMovingEstimator>();
+    fake = owned.get();
+    track = std::make_unique<Track>(std::move(owned), options);
+  }
+  void Step(double dt, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+    if (recorded++ > 0) {
+      UavMotion motion;
+      motion.dt = dt;
+      ASSERT_TRUE(track->Predict(motion).ok());
+    }
+    fake->position = p;
+    fake->velocity = v;
+    track->Record({});
+  }
+  FakeMovingEstimator* fake = nullptr;
+  std::unique_ptr<Track> track;
+  int recorded = 0;
+};
+
 TEST(TrackTest, MovingStatePrerunEstimatesAreCarriedToTheEndByTheirVelocity) {
   auto owned = std::make_unique<FakeMovingEstimator>();
   FakeMovingEstimator* fake = owned.get();
@@ -282,51 +305,35 @@ TEST(TrackTest, SmoothingCarriedByTheVelocityDoesNotTrailAMovingObject) {
     TrackOptions options;
     options.smoothing_window = 4;
     options.smoothing_carries_velocity = carries;
-    auto owned = std::make_unique<FakeMovingEstimator>();
-    FakeMovingEstimator* fake = owned.get();
-    Track track(std::move(owned), options);
-    ASSERT_TRUE(track.Initialize({}, {0.0, 0.0}, 100.0, false).ok());
+    FakeMovingTrack t(options);
+    ASSERT_TRUE(t.track->Initialize({}, {0.0, 0.0}, 100.0, false).ok());
     const double dt = 0.5;
     const Eigen::Vector3d v(3.0, -1.0, 0.5);
     for (int k = 0; k < 9; ++k) {
-      if (k > 0) {
-        UavMotion motion;
-        motion.dt = dt;
-        ASSERT_TRUE(track.Predict(motion).ok());
-      }
-      fake->position = Point(0) + v * (dt * k);
-      fake->velocity = v;
-      track.Record({});
+      const Eigen::Vector3d now = Point(0) + v * (dt * k);
+      t.Step(dt, now, v);
       const int n = std::min(k + 1, 4);
       const Eigen::Vector3d trail = v * (dt * (n - 1) / 2.0);
       const Eigen::Vector3d expected =
-          carries ? fake->position : Eigen::Vector3d(fake->position - trail);
-      EXPECT_LT((track.Smoothed() - expected).norm(), 1e-12 * expected.norm())
+          carries ? now : Eigen::Vector3d(now - trail);
+      EXPECT_LT((t.track->Smoothed() - expected).norm(),
+                1e-12 * expected.norm())
           << "carries " << carries << ", k " << k;
     }
   }
   TrackOptions options;
   options.smoothing_window = 3;
   options.smoothing_carries_velocity = true;
-  auto owned = std::make_unique<FakeMovingEstimator>();
-  FakeMovingEstimator* fake = owned.get();
-  Track track(std::move(owned), options);
-  ASSERT_TRUE(track.Initialize({}, {0.0, 0.0}, 100.0, false).ok());
+  FakeMovingTrack t(options);
+  ASSERT_TRUE(t.track->Initialize({}, {0.0, 0.0}, 100.0, false).ok());
   for (int k = 0; k < 3; ++k) {
-    if (k > 0) {
-      UavMotion motion;
-      motion.dt = 2.0;
-      ASSERT_TRUE(track.Predict(motion).ok());
-    }
-    fake->position = Point(k);
-    fake->velocity = Eigen::Vector3d(k, 1.0, -k);
-    track.Record({});
+    t.Step(2.0, Point(k), Eigen::Vector3d(k, 1.0, -k));
   }
   // Times 0, 2, 4; the latest velocity (2, 1, -2) carries each to t = 4.
-  const Eigen::Vector3d v = fake->velocity;
+  const Eigen::Vector3d v = t.fake->velocity;
   const Eigen::Vector3d expected =
       (Point(0) + 4.0 * v + Point(1) + 2.0 * v + Point(2)) / 3.0;
-  EXPECT_LT((track.Smoothed() - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_LT((t.track->Smoothed() - expected).norm(), 1e-12 * expected.norm());
 }
 
 // A still-object state is smoothed by the plain mean either way.
